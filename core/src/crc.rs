@@ -1,0 +1,40 @@
+//! CRC-32 (ISO-HDLC, the one zlib, PNG and Ethernet use), for the weight file's trailer.
+//!
+//! Written out here (a 1 KiB table built at compile time) to keep the core's dependencies to the
+//! few it is allowed; the trainer's tests check it against the `crc32fast` crate.
+
+const fn make_table() -> [u32; 256] {
+    let mut table = [0u32; 256];
+    let mut i = 0;
+    while i < 256 {
+        let mut c = i as u32;
+        let mut k = 0;
+        while k < 8 {
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+            k += 1;
+        }
+        table[i] = c;
+        i += 1;
+    }
+    table
+}
+
+static TABLE: [u32; 256] = make_table();
+
+/// The CRC-32 of `bytes`.
+///
+/// # Example
+/// ```
+/// assert_eq!(armflow_core::crc::crc32(b"123456789"), 0xCBF4_3926);
+/// ```
+pub fn crc32(bytes: &[u8]) -> u32 {
+    let mut c = !0u32;
+    for &b in bytes {
+        c = TABLE[((c ^ b as u32) & 0xFF) as usize] ^ (c >> 8);
+    }
+    !c
+}

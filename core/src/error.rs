@@ -1,0 +1,259 @@
+//! The error types, one per boundary: decoding weights, building a scene, running the model.
+
+use core::fmt;
+
+/// Why a weight file was refused by [`decode`](crate::format::decode).
+///
+/// Every way a byte string can fail to be a usable model for the requested type has its own
+/// variant, so firmware can report a precise error code (see [`DecodeError::code`]).
+///
+/// # Example
+/// ```
+/// use armflow_core::{format, DecodeError};
+/// let mut params = [0.0f32; 16];
+/// let err = format::decode::<_, 2, 4, 8, 0, 1>(b"nope", &mut params[..]).unwrap_err();
+/// assert!(matches!(err, DecodeError::Truncated { .. } | DecodeError::BadMagic { .. }));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum DecodeError {
+    /// The first four bytes are not `ARMF`.
+    BadMagic {
+        /// The bytes found (zero-padded when the input is shorter than four bytes).
+        found: [u8; 4],
+    },
+    /// The format version is not one this build reads.
+    UnsupportedVersion {
+        /// Version found in the file.
+        found: u16,
+        /// The version this build reads.
+        supported: u16,
+    },
+    /// The input ends before the length the file declares (or before its fixed preamble).
+    Truncated {
+        /// Bytes the file says it has.
+        expected: usize,
+        /// Bytes actually given.
+        found: usize,
+    },
+    /// The input is longer than the length the file declares.
+    TrailingBytes {
+        /// Bytes the file says it has.
+        expected: usize,
+        /// Bytes actually given.
+        found: usize,
+    },
+    /// The CRC-32 at the end does not match the bytes before it.
+    ChecksumMismatch {
+        /// The checksum stored in the file.
+        stored: u32,
+        /// The checksum of the bytes as read.
+        computed: u32,
+    },
+    /// A field could not be parsed (a bad varint, a length running past the end).
+    Malformed {
+        /// Byte offset at which parsing failed.
+        offset: usize,
+        /// What was being read.
+        what: &'static str,
+    },
+    /// A field holds a code or value this build does not know (an activation, a solver, ...).
+    Unsupported {
+        /// The field.
+        field: &'static str,
+        /// The value found.
+        value: u32,
+    },
+    /// The architecture in the file does not fit the const-generic model type it is decoded into.
+    ShapeMismatch {
+        /// The dimension that differs.
+        field: &'static str,
+        /// The value the Rust type fixes.
+        expected: u32,
+        /// The value in the file.
+        found: u32,
+    },
+    /// The caller's parameter storage does not have exactly the length the architecture needs.
+    StorageSize {
+        /// Number of `f32` the architecture needs.
+        expected: usize,
+        /// Number of `f32` the storage holds.
+        found: usize,
+    },
+    /// A weight is NaN or infinite.
+    NonFinite {
+        /// The tensor that holds it.
+        tensor: &'static str,
+        /// Its index inside that tensor.
+        index: usize,
+    },
+}
+
+impl DecodeError {
+    /// A small stable number for each variant, for firmware that reports errors as codes.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::DecodeError;
+    /// assert_eq!(DecodeError::BadMagic { found: *b"ELF\0" }.code(), 1);
+    /// ```
+    pub const fn code(&self) -> u8 {
+        match self {
+            Self::BadMagic { .. } => 1,
+            Self::UnsupportedVersion { .. } => 2,
+            Self::Truncated { .. } => 3,
+            Self::TrailingBytes { .. } => 4,
+            Self::ChecksumMismatch { .. } => 5,
+            Self::Malformed { .. } => 6,
+            Self::Unsupported { .. } => 7,
+            Self::ShapeMismatch { .. } => 8,
+            Self::StorageSize { .. } => 9,
+            Self::NonFinite { .. } => 10,
+        }
+    }
+}
+
+impl fmt::Display for DecodeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::BadMagic { found } => write!(
+                f,
+                "not an armflow weight file: magic bytes are {found:02x?}, expected \"ARMF\""
+            ),
+            Self::UnsupportedVersion { found, supported } => write!(
+                f,
+                "weight format version {found} is not supported (this build reads version {supported})"
+            ),
+            Self::Truncated { expected, found } => write!(
+                f,
+                "weight file is truncated: it declares {expected} bytes but only {found} are present"
+            ),
+            Self::TrailingBytes { expected, found } => write!(
+                f,
+                "weight file has trailing bytes: it declares {expected} bytes but {found} are present"
+            ),
+            Self::ChecksumMismatch { stored, computed } => write!(
+                f,
+                "weight file is corrupt: CRC-32 stored {stored:#010x}, computed {computed:#010x}"
+            ),
+            Self::Malformed { offset, what } => {
+                write!(f, "weight file is malformed at byte {offset}: bad {what}")
+            }
+            Self::Unsupported { field, value } => {
+                write!(f, "weight file uses unsupported {field} code {value}")
+            }
+            Self::ShapeMismatch {
+                field,
+                expected,
+                found,
+            } => write!(
+                f,
+                "weight file shape does not fit this model type: {field} is {found}, the type expects {expected}"
+            ),
+            Self::StorageSize { expected, found } => write!(
+                f,
+                "parameter storage holds {found} f32 but the architecture needs exactly {expected}"
+            ),
+            Self::NonFinite { tensor, index } => {
+                write!(f, "weight file holds a non-finite value in {tensor}[{index}]")
+            }
+        }
+    }
+}
+
+impl core::error::Error for DecodeError {}
+
+/// Why a [`Scene`](crate::scene::Scene) or [`Arm`](crate::kinematics::Arm) could not be built.
+///
+/// # Example
+/// ```
+/// use armflow_core::{Arm, SceneError};
+/// assert_eq!(Arm::new([1.0, -2.0]).unwrap_err(), SceneError::BadLink { index: 1 });
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum SceneError {
+    /// A link length is not a positive finite number.
+    BadLink {
+        /// Index of the link (0 is the one at the base).
+        index: usize,
+    },
+    /// An obstacle has a non-finite centre or a radius that is not positive and finite.
+    BadObstacle {
+        /// Index of the obstacle.
+        index: usize,
+    },
+    /// More obstacles than the scene's fixed capacity.
+    TooManyObstacles {
+        /// The capacity of the scene type.
+        capacity: usize,
+    },
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::BadLink { index } => {
+                write!(f, "link {index} must have a positive, finite length")
+            }
+            Self::BadObstacle { index } => write!(
+                f,
+                "obstacle {index} must have a finite centre and a positive, finite radius"
+            ),
+            Self::TooManyObstacles { capacity } => {
+                write!(f, "the scene holds at most {capacity} obstacles")
+            }
+        }
+    }
+}
+
+impl core::error::Error for SceneError {}
+
+/// Why an evaluation of the velocity field or a sampler call failed.
+///
+/// # Example
+/// ```
+/// use armflow_core::InferenceError;
+/// let e = InferenceError::ZeroSteps;
+/// assert_eq!(format!("{e}"), "a sampler needs at least one step");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum InferenceError {
+    /// The conditioning slice does not have the length the model's header declares.
+    CondLength {
+        /// Inputs the model takes.
+        expected: usize,
+        /// Inputs given.
+        found: usize,
+    },
+    /// The model carries a time-conditioning table and `t` is not one of its time points.
+    TimeNotInTable {
+        /// The bits of the time that was asked for.
+        t_bits: u32,
+    },
+    /// A step count of zero was asked for.
+    ZeroSteps,
+    /// An input or a result was NaN or infinite.
+    NonFinite,
+}
+
+impl fmt::Display for InferenceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::CondLength { expected, found } => write!(
+                f,
+                "the model takes {expected} conditioning inputs but {found} were given"
+            ),
+            Self::TimeNotInTable { t_bits } => write!(
+                f,
+                "t = {} is not on the step grid this model's time table was baked for",
+                f32::from_bits(*t_bits)
+            ),
+            Self::ZeroSteps => write!(f, "a sampler needs at least one step"),
+            Self::NonFinite => write!(f, "a non-finite number reached the model"),
+        }
+    }
+}
+
+impl core::error::Error for InferenceError {}

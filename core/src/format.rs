@@ -1,0 +1,376 @@
+//! The weight file: a postcard-encoded header and tensors behind a magic and a CRC-32.
+//!
+//! The byte layout is specified in `core/FORMAT.md`. Decoding needs no heap and reads the
+//! weights one `f32` at a time into storage the caller owns, so a model of any size decodes with
+//! a small, fixed stack frame; encoding needs the `alloc` feature.
+
+use crate::arch::{Activation, Arch, Features, TimeConditioning};
+use crate::error::DecodeError;
+use crate::model::Model;
+use crate::solver::Solver;
+
+/// The four bytes every weight file starts with.
+pub const MAGIC: [u8; 4] = *b"ARMF";
+/// The format version this build reads and writes.
+pub const VERSION: u16 = 1;
+/// Extension tags at or above this value may be skipped by a reader that does not know them;
+/// unknown tags below it make the file unreadable.
+pub const OPTIONAL_EXTENSION_TAGS: u32 = 128;
+
+/// What [`read_header`] finds at the front of a weight file, checked against its CRC.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Header {
+    /// Format version.
+    pub version: u16,
+    /// The architecture the file declares.
+    pub arch: Arch,
+    /// Length of the whole file in bytes.
+    pub file_len: usize,
+    /// The CRC-32 stored (and verified) in the trailer.
+    pub crc: u32,
+    /// Optional extensions that were present and skipped.
+    pub skipped_extensions: u32,
+    /// Byte offset of the first tensor.
+    pub tensors_at: usize,
+}
+
+/// A cursor over the file's bytes that turns postcard errors into [`DecodeError::Malformed`].
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+/// One typed read per postcard primitive the format uses; the types are named here so the core
+/// needs no direct serde dependency.
+macro_rules! reads {
+    ($($name:ident -> $t:ty),* $(,)?) => {
+        $(
+            fn $name(&mut self, what: &'static str) -> Result<$t, DecodeError> {
+                let rest = self.bytes.get(self.at..).unwrap_or(&[]);
+                match postcard::take_from_bytes::<$t>(rest) {
+                    Ok((v, tail)) => {
+                        self.at = self.bytes.len() - tail.len();
+                        Ok(v)
+                    }
+                    Err(_) => Err(DecodeError::Malformed { offset: self.at, what }),
+                }
+            }
+        )*
+    };
+}
+
+impl Reader<'_> {
+    reads! {
+        byte -> u8,
+        varint16 -> u16,
+        varint32 -> u32,
+        flag -> bool,
+        float -> f32,
+        quad -> [u8; 4],
+    }
+
+    fn code<T>(
+        &mut self,
+        field: &'static str,
+        parse: impl Fn(u8) -> Option<T>,
+    ) -> Result<T, DecodeError> {
+        let c = self.byte(field)?;
+        parse(c).ok_or(DecodeError::Unsupported {
+            field,
+            value: c as u32,
+        })
+    }
+}
+
+/// Reads and checks everything in front of the tensors: magic, version, length, CRC, header.
+///
+/// The CRC is verified over the whole file before any header field is trusted, so a corrupt
+/// byte anywhere is reported as [`DecodeError::ChecksumMismatch`].
+///
+/// # Example
+/// ```
+/// use armflow_core::{format, DecodeError};
+/// assert!(matches!(format::read_header(b"ARMF"), Err(DecodeError::Truncated { .. })));
+/// assert!(matches!(format::read_header(b"\x7fELF...."), Err(DecodeError::BadMagic { .. })));
+/// ```
+pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
+    const PREAMBLE: usize = 4 + 1 + 4; // magic, one-byte version varint, length
+    let mut found = [0u8; 4];
+    let n = bytes.len().min(4);
+    found[..n].copy_from_slice(&bytes[..n]);
+    if found[..n] != MAGIC[..n] {
+        return Err(DecodeError::BadMagic { found });
+    }
+    let truncated = DecodeError::Truncated {
+        expected: PREAMBLE + 4,
+        found: bytes.len(),
+    };
+    if bytes.len() < PREAMBLE {
+        return Err(truncated);
+    }
+    let mut r = Reader { bytes, at: 4 };
+    let version = r.varint16("version")?;
+    if version != VERSION {
+        return Err(DecodeError::UnsupportedVersion {
+            found: version,
+            supported: VERSION,
+        });
+    }
+    let file_len = u32::from_le_bytes(r.quad("file length").map_err(|_| truncated)?) as usize;
+    if bytes.len() < file_len {
+        return Err(DecodeError::Truncated {
+            expected: file_len,
+            found: bytes.len(),
+        });
+    }
+    if bytes.len() > file_len {
+        return Err(DecodeError::TrailingBytes {
+            expected: file_len,
+            found: bytes.len(),
+        });
+    }
+    if file_len < r.at + 4 {
+        return Err(DecodeError::Malformed {
+            offset: r.at - 4,
+            what: "file length",
+        });
+    }
+    let (body, trailer) = bytes.split_at(file_len - 4);
+    let stored = u32::from_le_bytes([trailer[0], trailer[1], trailer[2], trailer[3]]);
+    let computed = crate::crc::crc32(body);
+    if stored != computed {
+        return Err(DecodeError::ChecksumMismatch { stored, computed });
+    }
+
+    let mut r = Reader { bytes: body, at: r.at };
+    let joints = r.varint32("joint count")?;
+    let cond = r.varint32("conditioning width")?;
+    let features = r.code("feature kind", |c| match c {
+        0 => Some(Features::Raw),
+        1 => Some(Features::Periodic),
+        _ => None,
+    })?;
+    let channels = r.varint32("channel count")?;
+    let blocks = r.varint32("block count")?;
+    let activation = r.code("activation", Activation::from_code)?;
+    let residual = r.flag("residual flag")?;
+    let time = match r.byte("time conditioning")? {
+        0 => TimeConditioning::Embedding {
+            dim: r.varint32("time embedding width")?,
+            scale: r.float("time scale")?,
+        },
+        1 => TimeConditioning::Table {
+            points: r.varint32("time table size")?,
+        },
+        other => {
+            return Err(DecodeError::Unsupported {
+                field: "time conditioning",
+                value: other as u32,
+            });
+        }
+    };
+    let solver = r.code("solver", Solver::from_code)?;
+    let steps = r.varint32("default step count")?;
+    let arch = Arch {
+        joints,
+        cond,
+        features,
+        channels,
+        blocks,
+        activation,
+        residual,
+        time,
+        solver,
+        steps,
+    };
+    let mut skipped_extensions = 0;
+    for _ in 0..r.varint32("extension count")? {
+        let tag = r.varint32("extension tag")?;
+        if tag < OPTIONAL_EXTENSION_TAGS {
+            return Err(DecodeError::Unsupported {
+                field: "extension tag",
+                value: tag,
+            });
+        }
+        let len = r.varint32("extension length")? as usize;
+        if r.at + len > body.len() {
+            return Err(DecodeError::Malformed {
+                offset: r.at,
+                what: "extension length",
+            });
+        }
+        r.at += len;
+        skipped_extensions += 1;
+    }
+    arch.validate()?;
+    Ok(Header {
+        version,
+        arch,
+        file_len,
+        crc: stored,
+        skipped_extensions,
+        tensors_at: r.at,
+    })
+}
+
+/// Decodes a weight file into `storage` and returns the model over it.
+///
+/// `storage` must hold exactly [`Arch::param_count`] values for the file's architecture; the
+/// architecture must fit the const-generic shape `D, F, C, E, L`. No heap is used and the stack
+/// frame does not depend on the model's size, so a seed-sized model (1.58 M parameters) decodes
+/// into a `Vec<f32>` on a host as well as a small one into a `static` array on a device.
+///
+/// # Example
+/// ```
+/// use armflow_core::{format, Arch, Features, Activation, Solver, TimeConditioning, VelocityField};
+/// # #[cfg(feature = "alloc")] {
+/// let arch = Arch {
+///     joints: 2, cond: 0, features: Features::Periodic, channels: 8, blocks: 1,
+///     activation: Activation::Relu, residual: false,
+///     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
+///     solver: Solver::Euler, steps: 4,
+/// };
+/// let bytes = format::encode(&arch, &[0.01f32; 170]).unwrap();
+/// let mut storage = [0.0f32; 170];
+/// let model = format::decode::<_, 2, 4, 8, 4, 1>(&bytes, &mut storage[..])?;
+/// assert_eq!(model.arch(), &arch);
+/// # }
+/// # Ok::<(), armflow_core::DecodeError>(())
+/// ```
+pub fn decode<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
+    bytes: &[u8],
+    mut storage: S,
+) -> Result<Model<S, D, F, C, E, L>, DecodeError>
+where
+    S: AsRef<[f32]> + AsMut<[f32]>,
+{
+    let header = read_header(bytes)?;
+    let arch = header.arch;
+    crate::model::check_shape::<D, F, C, E, L>(&arch)?;
+    let dst = storage.as_mut();
+    let expected = arch.param_count();
+    if dst.len() != expected {
+        return Err(DecodeError::StorageSize {
+            expected,
+            found: dst.len(),
+        });
+    }
+    let body = &bytes[..header.file_len - 4];
+    let mut r = Reader {
+        bytes: body,
+        at: header.tensors_at,
+    };
+    let mut at = 0;
+    for (_, len) in arch.tensors() {
+        if r.varint32("tensor length")? as usize != len {
+            return Err(DecodeError::Malformed {
+                offset: r.at,
+                what: "tensor length",
+            });
+        }
+        for v in &mut dst[at..at + len] {
+            *v = r.float("weight")?;
+        }
+        at += len;
+    }
+    if r.at != body.len() {
+        return Err(DecodeError::Malformed {
+            offset: r.at,
+            what: "end of tensors",
+        });
+    }
+    Model::new(arch, storage)
+}
+
+/// Encodes an architecture and its parameters (in [`Arch::tensors`] order) as a weight file.
+///
+/// Refuses an architecture that does not validate, parameters of the wrong length, and
+/// non-finite weights, with the error decoding would give.
+#[cfg(feature = "alloc")]
+pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, DecodeError> {
+    use alloc::vec::Vec;
+    arch.validate()?;
+    let expected = arch.param_count();
+    if params.len() != expected {
+        return Err(DecodeError::StorageSize {
+            expected,
+            found: params.len(),
+        });
+    }
+    let mut at = 0;
+    for (tensor, len) in arch.tensors() {
+        if let Some(index) = params[at..at + len].iter().position(|v| !v.is_finite()) {
+            return Err(DecodeError::NonFinite { tensor, index });
+        }
+        at += len;
+    }
+    let mut w = Writer(Vec::with_capacity(64 + 4 * expected));
+    w.0.extend_from_slice(&MAGIC);
+    w.varint16(VERSION);
+    let len_at = w.0.len();
+    w.0.extend_from_slice(&[0; 4]);
+    w.varint32(arch.joints);
+    w.varint32(arch.cond);
+    w.byte(match arch.features {
+        Features::Raw => 0,
+        Features::Periodic => 1,
+    });
+    w.varint32(arch.channels);
+    w.varint32(arch.blocks);
+    w.byte(arch.activation.code());
+    w.flag(arch.residual);
+    match arch.time {
+        TimeConditioning::Embedding { dim, scale } => {
+            w.byte(0);
+            w.varint32(dim);
+            w.float(scale);
+        }
+        TimeConditioning::Table { points } => {
+            w.byte(1);
+            w.varint32(points);
+        }
+    }
+    w.byte(arch.solver.code());
+    w.varint32(arch.steps);
+    w.varint32(0); // no extensions in version 1
+    let mut at = 0;
+    for (_, len) in arch.tensors() {
+        w.floats(&params[at..at + len]);
+        at += len;
+    }
+    let file_len = (w.0.len() + 4) as u32;
+    w.0[len_at..len_at + 4].copy_from_slice(&file_len.to_le_bytes());
+    let crc = crate::crc::crc32(&w.0);
+    w.0.extend_from_slice(&crc.to_le_bytes());
+    Ok(w.0)
+}
+
+/// Appends postcard encodings to a buffer, one concrete type per method (no serde bound named).
+#[cfg(feature = "alloc")]
+struct Writer(alloc::vec::Vec<u8>);
+
+#[cfg(feature = "alloc")]
+macro_rules! writes {
+    ($($name:ident($t:ty)),* $(,)?) => {
+        $(
+            fn $name(&mut self, v: $t) {
+                // Writing into a growable buffer cannot fail for these types.
+                if let Ok(b) = postcard::to_extend(&v, core::mem::take(&mut self.0)) {
+                    self.0 = b;
+                }
+            }
+        )*
+    };
+}
+
+#[cfg(feature = "alloc")]
+impl Writer {
+    writes! {
+        byte(u8),
+        varint16(u16),
+        varint32(u32),
+        flag(bool),
+        float(f32),
+        floats(&[f32]),
+    }
+}

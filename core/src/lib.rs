@@ -1,0 +1,69 @@
+//! # armflow-core
+//!
+//! A `no_std`, heap-free sampler of collision-free configurations for planar robot arms, learned
+//! by flow matching: a small network `v(x, t)` is integrated from Gaussian noise with a fixed
+//! number of steps, and the result lands in the arm's free configuration space without any
+//! collision geometry at sampling time.
+//!
+//! | module | holds |
+//! |---|---|
+//! | [`angle`] | wrapping joint angles into [-pi, pi) |
+//! | [`kinematics`] | planar serial arms and forward kinematics |
+//! | [`scene`] | circular obstacles, the exact collision test, signed clearance |
+//! | [`arch`] | the architecture a weight file declares |
+//! | [`time`] | the seed's sinusoidal time embedding |
+//! | [`model`] | the velocity field with const-generic shapes |
+//! | [`solver`] | fixed-step ODE schemes and their time grids |
+//! | [`sampler`] | drawing configurations: one, or a batch into a slice |
+//! | [`format`] | the postcard weight file: decode (no heap), encode (`alloc`) |
+//! | [`crc`] | the weight file's CRC-32 |
+//! | [`rng`] | the shipped PRNG, normal and uniform draws |
+//! | [`error`] | one error enum per boundary |
+//!
+//! ## Example
+//! ```
+//! use armflow_core::{format, rng::{Prng, SeedableRng}, Arch, Activation, Features, Sampler,
+//!     Solver, TimeConditioning};
+//! # #[cfg(feature = "alloc")] {
+//! # let arch = Arch { joints: 2, cond: 0, features: Features::Periodic, channels: 8, blocks: 1,
+//! #     activation: Activation::Relu, residual: false,
+//! #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
+//! #     solver: Solver::Euler, steps: 4 };
+//! # let bytes = format::encode(&arch, &[0.01f32; 170]).unwrap();
+//! // `bytes` is a weight file, e.g. `include_bytes!("seed.postcard")`.
+//! let mut storage = [0.0f32; 170];
+//! let model = format::decode::<_, 2, 4, 8, 4, 1>(&bytes, &mut storage[..])?;
+//! let sampler = Sampler::for_model(model.arch())?;
+//! let q: [f32; 2] = sampler.sample(&model, &mut Prng::seed_from_u64(7), &[])?;
+//! assert!(q.iter().all(|a| (-3.1416..3.1416).contains(a)));
+//! # }
+//! # Ok::<(), Box<dyn core::error::Error>>(())
+//! ```
+#![cfg_attr(not(test), no_std)]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+#![warn(clippy::use_self, clippy::doc_markdown)]
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
+pub mod angle;
+pub mod arch;
+pub mod crc;
+pub mod error;
+pub mod format;
+pub mod kinematics;
+pub mod model;
+pub mod rng;
+pub mod sampler;
+pub mod scene;
+pub mod solver;
+pub mod time;
+
+pub use arch::{Activation, Arch, Features, TimeConditioning};
+pub use error::{DecodeError, InferenceError, SceneError};
+pub use kinematics::{Arm, Point};
+pub use model::{Model, VelocityField};
+pub use sampler::Sampler;
+pub use scene::{Circle, Scene};
+pub use solver::Solver;

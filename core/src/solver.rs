@@ -1,0 +1,154 @@
+//! Fixed-step ODE solvers: their time grids and their cost in network evaluations.
+
+/// A fixed-step scheme for integrating dx/dt = v(x, t) from t = 0 to t = 1.
+///
+/// With `K` steps of `dt = 1/K`:
+///
+/// | solver | evaluates v at | network evaluations |
+/// |---|---|---|
+/// | `Euler` | t_k = k/K | K |
+/// | `SeedEuler` | linspace(0, 1, K), as the seed's notebook does (last step starts at t = 1) | K |
+/// | `Midpoint` | t_k, then t_k + dt/2 | 2K |
+/// | `Heun` | t_k, then t_{k+1} | 2K |
+///
+/// # Example
+/// ```
+/// use armflow_core::Solver;
+/// assert_eq!(Solver::Heun.nfe(4), 8);
+/// assert_eq!(Solver::Euler.time(1, 4), 0.25);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Solver {
+    /// Forward Euler on t_k = k/K.
+    Euler,
+    /// Forward Euler evaluated on linspace(0, 1, K) with dt = 1/K, reproducing the seed.
+    SeedEuler,
+    /// The explicit midpoint rule (second order).
+    Midpoint,
+    /// Heun's method, the explicit trapezoidal rule (second order).
+    Heun,
+}
+
+impl Solver {
+    /// Every solver, in code order.
+    pub const ALL: [Self; 4] = [Self::Euler, Self::SeedEuler, Self::Midpoint, Self::Heun];
+
+    /// The code stored in a weight file's header.
+    pub const fn code(self) -> u8 {
+        match self {
+            Self::Euler => 0,
+            Self::SeedEuler => 1,
+            Self::Midpoint => 2,
+            Self::Heun => 3,
+        }
+    }
+
+    /// The solver for a header code.
+    pub const fn from_code(code: u8) -> Option<Self> {
+        match code {
+            0 => Some(Self::Euler),
+            1 => Some(Self::SeedEuler),
+            2 => Some(Self::Midpoint),
+            3 => Some(Self::Heun),
+            _ => None,
+        }
+    }
+
+    /// The name used on command lines: `euler`, `seed-euler`, `midpoint`, `heun`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Euler => "euler",
+            Self::SeedEuler => "seed-euler",
+            Self::Midpoint => "midpoint",
+            Self::Heun => "heun",
+        }
+    }
+
+    /// Network evaluations per step.
+    pub const fn evals_per_step(self) -> u32 {
+        match self {
+            Self::Euler | Self::SeedEuler => 1,
+            Self::Midpoint | Self::Heun => 2,
+        }
+    }
+
+    /// Network evaluations for a whole sample of `steps` steps.
+    pub const fn nfe(self, steps: u32) -> u32 {
+        self.evals_per_step().saturating_mul(steps)
+    }
+
+    /// The time at which step `k` of `steps` starts (its first evaluation).
+    pub fn time(self, k: u32, steps: u32) -> f32 {
+        match self {
+            Self::Euler | Self::Midpoint | Self::Heun => grid(k, steps),
+            Self::SeedEuler => linspace(k, steps),
+        }
+    }
+
+    /// Every time at which the solver evaluates the field over `steps` steps, in order.
+    ///
+    /// A time-conditioning table baked for a model must hold each of these.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::Solver;
+    /// let mut ts = [0.0f32; 4];
+    /// let mut i = 0;
+    /// Solver::Midpoint.for_each_time(2, |t| { ts[i] = t; i += 1; });
+    /// assert_eq!(ts, [0.0, 0.25, 0.5, 0.75]);
+    /// ```
+    pub fn for_each_time(self, steps: u32, mut f: impl FnMut(f32)) {
+        for k in 0..steps {
+            f(self.time(k, steps));
+            match self {
+                Self::Euler | Self::SeedEuler => {}
+                Self::Midpoint => f(half_grid(k, steps)),
+                Self::Heun => f(grid(k + 1, steps)),
+            }
+        }
+    }
+}
+
+/// k / K in `f32`, the grid every solver but `SeedEuler` uses.
+pub(crate) fn grid(k: u32, steps: u32) -> f32 {
+    k as f32 / steps as f32
+}
+
+/// (2k + 1) / 2K, the midpoint of step k.
+pub(crate) fn half_grid(k: u32, steps: u32) -> f32 {
+    (2 * k + 1) as f32 / (2 * steps) as f32
+}
+
+/// The k-th of `steps` evenly spaced points from 0 to 1 inclusive, computed as PyTorch's
+/// `linspace` does on the CPU (from the nearer end, so both ends are exact).
+fn linspace(k: u32, steps: u32) -> f32 {
+    if steps < 2 {
+        return 0.0;
+    }
+    let step = 1.0 / (steps - 1) as f32;
+    if k < steps / 2 {
+        k as f32 * step
+    } else {
+        1.0 - (steps - 1 - k) as f32 * step
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grids() {
+        assert_eq!(Solver::SeedEuler.time(0, 5), 0.0);
+        assert_eq!(Solver::SeedEuler.time(4, 5), 1.0);
+        assert_eq!(Solver::SeedEuler.time(2, 5), 0.5);
+        assert_eq!(Solver::SeedEuler.time(0, 1), 0.0);
+        let mut n = 0;
+        Solver::Heun.for_each_time(3, |_| n += 1);
+        assert_eq!(n, 6);
+        for s in Solver::ALL {
+            assert_eq!(Solver::from_code(s.code()), Some(s));
+        }
+        assert_eq!(Solver::from_code(9), None);
+    }
+}
