@@ -131,7 +131,7 @@ pub const MIN_JOINTS: u32 = 2;
 pub const MAX_JOINTS: u32 = 8;
 
 impl Arch {
-    /// The seed's architecture: raw 2-D input, 512 channels, dim_t 512, 5 ReLU blocks, 100 steps
+    /// The seed's architecture: raw 2-D input, 512 channels, `dim_t` 512, 5 `ReLU` blocks, 100 steps
     /// on the seed's grid.
     pub const fn seed() -> Self {
         Self {
@@ -275,7 +275,10 @@ mod tests {
         let expected = 1024 + 512 + 262_144 + 512 + 5 * (262_144 + 512) + 1024 + 2;
         assert_eq!(Arch::seed().param_count(), expected);
         for code in 0..3 {
-            assert_eq!(Activation::from_code(code).map(Activation::code), Some(code));
+            assert_eq!(
+                Activation::from_code(code).map(Activation::code),
+                Some(code)
+            );
         }
     }
 }

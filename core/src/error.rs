@@ -155,7 +155,10 @@ impl fmt::Display for DecodeError {
                 "parameter storage holds {found} f32 but the architecture needs exactly {expected}"
             ),
             Self::NonFinite { tensor, index } => {
-                write!(f, "weight file holds a non-finite value in {tensor}[{index}]")
+                write!(
+                    f,
+                    "weight file holds a non-finite value in {tensor}[{index}]"
+                )
             }
         }
     }

@@ -142,7 +142,10 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
         return Err(DecodeError::ChecksumMismatch { stored, computed });
     }
 
-    let mut r = Reader { bytes: body, at: r.at };
+    let mut r = Reader {
+        bytes: body,
+        at: r.at,
+    };
     let joints = r.varint32("joint count")?;
     let cond = r.varint32("conditioning width")?;
     let features = r.code("feature kind", |c| match c {

@@ -110,7 +110,10 @@ mod tests {
     #[test]
     fn rejects_bad_links() {
         assert_eq!(Arm::new([1.0, 0.0]), Err(SceneError::BadLink { index: 1 }));
-        assert_eq!(Arm::new([f32::NAN, 1.0]), Err(SceneError::BadLink { index: 0 }));
+        assert_eq!(
+            Arm::new([f32::NAN, 1.0]),
+            Err(SceneError::BadLink { index: 0 })
+        );
         assert_eq!(
             Arm::new([1.0, f32::INFINITY, 1.0]),
             Err(SceneError::BadLink { index: 1 })

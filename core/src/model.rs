@@ -69,7 +69,13 @@ pub struct Model<S, const D: usize, const F: usize, const C: usize, const E: usi
 }
 
 /// Checks that `arch` is well formed and fits the const-generic shape `D, F, C, E, L`.
-pub(crate) fn check_shape<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
+pub(crate) fn check_shape<
+    const D: usize,
+    const F: usize,
+    const C: usize,
+    const E: usize,
+    const L: usize,
+>(
     arch: &Arch,
 ) -> Result<(), DecodeError> {
     let fits = |field, expected: usize, found: u32| {
@@ -160,7 +166,9 @@ where
                 let row = times
                     .iter()
                     .position(|s| s.to_bits() == t.to_bits())
-                    .ok_or(InferenceError::TimeNotInTable { t_bits: t.to_bits() })?;
+                    .ok_or(InferenceError::TimeNotInTable {
+                        t_bits: t.to_bits(),
+                    })?;
                 Ok(SVectorView::<f32, C>::from_slice(&self.tensor(3)[row * C..]).into_owned())
             }
         }

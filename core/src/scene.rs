@@ -171,11 +171,8 @@ mod tests {
         assert!(!s.is_free(&[0.0, FRAC_PI_2]));
         assert!((s.clearance(&[0.0, FRAC_PI_2]) + 0.5).abs() < 1e-6);
         // Touching exactly is free: a circle of radius 1 tangent to the first link.
-        let t: Scene<2, 1> = Scene::new(
-            Arm::new([2.0, 1.0]).unwrap(),
-            &[Circle::new(1.0, 1.0, 1.0)],
-        )
-        .unwrap();
+        let t: Scene<2, 1> =
+            Scene::new(Arm::new([2.0, 1.0]).unwrap(), &[Circle::new(1.0, 1.0, 1.0)]).unwrap();
         assert!(t.is_free(&[0.0, -FRAC_PI_2]));
         assert_eq!(t.clearance(&[0.0, -FRAC_PI_2]), 0.0);
     }
@@ -184,7 +181,10 @@ mod tests {
     fn validates_obstacles() {
         let arm = Arm::new([1.0, 1.0]).unwrap();
         assert_eq!(
-            Scene::<2, 1>::new(arm, &[Circle::new(0.0, 0.0, 1.0), Circle::new(1.0, 1.0, 1.0)]),
+            Scene::<2, 1>::new(
+                arm,
+                &[Circle::new(0.0, 0.0, 1.0), Circle::new(1.0, 1.0, 1.0)]
+            ),
             Err(SceneError::TooManyObstacles { capacity: 1 })
         );
         assert_eq!(
@@ -192,7 +192,10 @@ mod tests {
             Err(SceneError::BadObstacle { index: 0 })
         );
         assert_eq!(
-            Scene::<2, 4>::new(arm, &[Circle::new(0.0, 0.0, 1.0), Circle::new(0.0, 0.0, -1.0)]),
+            Scene::<2, 4>::new(
+                arm,
+                &[Circle::new(0.0, 0.0, 1.0), Circle::new(0.0, 0.0, -1.0)]
+            ),
             Err(SceneError::BadObstacle { index: 1 })
         );
         let empty = Scene::<2, 4>::new(arm, &[]).unwrap();

@@ -6,10 +6,10 @@
 ///
 /// | solver | evaluates v at | network evaluations |
 /// |---|---|---|
-/// | `Euler` | t_k = k/K | K |
+/// | `Euler` | `t_k = k/K` | K |
 /// | `SeedEuler` | linspace(0, 1, K), as the seed's notebook does (last step starts at t = 1) | K |
-/// | `Midpoint` | t_k, then t_k + dt/2 | 2K |
-/// | `Heun` | t_k, then t_{k+1} | 2K |
+/// | `Midpoint` | `t_k`, then `t_k + dt/2` | 2K |
+/// | `Heun` | `t_k`, then `t_{k+1}` | 2K |
 ///
 /// # Example
 /// ```
@@ -19,7 +19,7 @@
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Solver {
-    /// Forward Euler on t_k = k/K.
+    /// Forward Euler on `t_k = k/K`.
     Euler,
     /// Forward Euler evaluated on linspace(0, 1, K) with dt = 1/K, reproducing the seed.
     SeedEuler,
@@ -119,7 +119,7 @@ pub(crate) fn half_grid(k: u32, steps: u32) -> f32 {
     (2 * k + 1) as f32 / (2 * steps) as f32
 }
 
-/// The k-th of `steps` evenly spaced points from 0 to 1 inclusive, computed as PyTorch's
+/// The k-th of `steps` evenly spaced points from 0 to 1 inclusive, computed as `PyTorch`'s
 /// `linspace` does on the CPU (from the nearer end, so both ends are exact).
 fn linspace(k: u32, steps: u32) -> f32 {
     if steps < 2 {

@@ -1,0 +1,47 @@
+//! Helpers shared by the core's integration tests.
+#![allow(dead_code)]
+
+use armflow_core::{
+    Activation, Arch, Arm, Circle, Features, Scene, Solver, TimeConditioning,
+    rng::{Prng, SeedableRng, uniform},
+};
+
+/// The seed's scene.
+pub fn seed_scene() -> Scene<2, 8> {
+    Scene::new(
+        Arm::new([1.5, 1.0]).unwrap(),
+        &[
+            Circle::new(-0.8, 1.6, 0.45),
+            Circle::new(1.5, 1.0, 0.5),
+            Circle::new(0.6, -1.4, 0.4),
+        ],
+    )
+    .unwrap()
+}
+
+/// A small periodic architecture: shape (2, 4, 8, 4, 2).
+pub fn small_arch() -> Arch {
+    Arch {
+        joints: 2,
+        cond: 0,
+        features: Features::Periodic,
+        channels: 8,
+        blocks: 2,
+        activation: Activation::Silu,
+        residual: true,
+        time: TimeConditioning::Embedding {
+            dim: 4,
+            scale: 10_000.0,
+        },
+        solver: Solver::Heun,
+        steps: 4,
+    }
+}
+
+/// Deterministic weights of the right length for `arch`, scaled like a fresh initialisation.
+pub fn random_params(arch: &Arch, seed: u64) -> Vec<f32> {
+    let mut rng = Prng::seed_from_u64(seed);
+    (0..arch.param_count())
+        .map(|_| uniform(&mut rng, -0.5, 0.5))
+        .collect()
+}
