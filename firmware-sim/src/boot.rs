@@ -1,0 +1,87 @@
+//! Boot: decode the weight blob once and check it against the arm the firmware drives.
+
+use armflow_core::{DecodeError, InferenceError, Model, Sampler, format};
+use core::fmt;
+
+/// Why the firmware refused to start sampling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum BootError {
+    /// The weight blob did not decode.
+    Decode(DecodeError),
+    /// The weights are for an arm with another number of joints.
+    JointMismatch {
+        /// Joints the weights were trained for.
+        weights: u32,
+        /// Joints the firmware drives.
+        arm: u32,
+    },
+    /// The header's default solver settings are unusable.
+    Sampler(InferenceError),
+}
+
+impl BootError {
+    /// A one-byte error code for telemetry: 1 to 15 are [`DecodeError::code`], then 32 for a
+    /// joint mismatch and 33 for bad solver settings.
+    pub const fn code(&self) -> u8 {
+        match self {
+            Self::Decode(e) => e.code(),
+            Self::JointMismatch { .. } => 32,
+            Self::Sampler(_) => 33,
+        }
+    }
+}
+
+impl fmt::Display for BootError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Decode(e) => write!(f, "weights refused: {e}"),
+            Self::JointMismatch { weights, arm } => write!(
+                f,
+                "weights are for a {weights}-joint arm but this firmware drives {arm} joints"
+            ),
+            Self::Sampler(e) => write!(f, "weights name unusable solver settings: {e}"),
+        }
+    }
+}
+
+impl core::error::Error for BootError {}
+
+impl From<DecodeError> for BootError {
+    fn from(e: DecodeError) -> Self {
+        Self::Decode(e)
+    }
+}
+
+/// Decodes `blob` into `storage`, checks that it drives `N` joints, and returns the model with
+/// the sampler its header names.
+///
+/// The joint count is checked before the const-generic shape, so a blob for another arm is
+/// reported as such rather than as a shape mismatch.
+///
+/// # Example
+/// ```
+/// use armflow_firmware_sim::boot::{boot, BootError};
+/// let mut storage = [0.0f32; 8];
+/// let err = boot::<_, 2, 4, 8, 0, 1>(b"not weights", &mut storage[..]).unwrap_err();
+/// assert_eq!(err.code(), 1); // bad magic
+/// ```
+#[allow(clippy::type_complexity)]
+pub fn boot<S, const N: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
+    blob: &[u8],
+    storage: S,
+) -> Result<(Model<S, N, F, C, E, L>, Sampler), BootError>
+where
+    S: AsRef<[f32]> + AsMut<[f32]>,
+{
+    let header = format::read_header(blob)?;
+    if header.arch.joints as usize != N {
+        return Err(BootError::JointMismatch {
+            weights: header.arch.joints,
+            arm: N as u32,
+        });
+    }
+    let model = format::decode(blob, storage)?;
+    let sampler = Sampler::for_model(model.arch()).map_err(BootError::Sampler)?;
+    Ok((model, sampler))
+}

@@ -1,0 +1,238 @@
+//! The per-tick loop: sample, validate, retry, fall back, hand on, count.
+
+use armflow_core::{InferenceError, Sampler, Scene, VelocityField, rng::uniform_config};
+use core::fmt;
+use rand_core::Rng;
+use serde::{Deserialize, Serialize};
+
+/// The most model draws a tick may make (the length of the retries histogram).
+pub const MAX_TRIES: usize = 8;
+
+/// Bounds on the work of one tick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// Model draws per tick before falling back, 1 to [`MAX_TRIES`] (clamped into that range).
+    pub tries: u8,
+    /// Uniform draws the fallback may make before the tick gives up.
+    pub fallback_draws: u32,
+}
+
+impl Default for Limits {
+    /// Four model draws, then up to 4,096 uniform draws.
+    fn default() -> Self {
+        Self {
+            tries: 4,
+            fallback_draws: 4096,
+        }
+    }
+}
+
+/// Counters kept across ticks, as reported in telemetry.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Stats {
+    /// Ticks run.
+    pub ticks: u32,
+    /// Configurations drawn from the model.
+    pub samples_drawn: u32,
+    /// Ticks whose first model draw was collision-free.
+    pub first_try_valid: u32,
+    /// Ticks that handed on a collision-free configuration (by the model or the fallback).
+    pub valid: u32,
+    /// Bucket `i`: ticks whose model draw number `i + 1` was the first collision-free one.
+    pub retries_histogram: [u32; MAX_TRIES],
+    /// Ticks that needed the uniform fallback.
+    pub fallbacks: u32,
+    /// Ticks whose fallback found nothing either.
+    pub exhausted: u32,
+    /// Collision checks made.
+    pub collision_checks: u64,
+    /// Most network evaluations any one tick made.
+    pub max_nfe_per_tick: u32,
+    /// Most collision checks any one tick made.
+    pub max_checks_per_tick: u32,
+}
+
+impl Stats {
+    /// Share of ticks whose first model draw was valid.
+    pub fn first_try_valid_rate(&self) -> f64 {
+        ratio(self.first_try_valid, self.ticks)
+    }
+
+    /// Share of ticks that handed on a valid configuration.
+    pub fn valid_rate(&self) -> f64 {
+        ratio(self.valid, self.ticks)
+    }
+}
+
+fn ratio(a: u32, b: u32) -> f64 {
+    if b == 0 { 0.0 } else { a as f64 / b as f64 }
+}
+
+/// What one tick hands on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Handoff<const N: usize> {
+    /// The collision-free configuration.
+    pub q: [f32; N],
+    /// Model draws this tick made.
+    pub tries: u8,
+    /// Whether the uniform fallback found `q`.
+    pub fallback: bool,
+    /// Network evaluations this tick made.
+    pub nfe: u32,
+    /// Collision checks this tick made.
+    pub checks: u32,
+}
+
+/// Why a tick handed nothing on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum TickError {
+    /// The model failed (a non-finite result, a bad time table).
+    Inference(InferenceError),
+    /// Neither the model draws nor the fallback found a collision-free configuration.
+    Exhausted,
+}
+
+impl TickError {
+    /// A one-byte code for telemetry: 64 + the inference error's position, or 80 when exhausted.
+    pub const fn code(&self) -> u8 {
+        match self {
+            Self::Inference(InferenceError::CondLength { .. }) => 64,
+            Self::Inference(InferenceError::TimeNotInTable { .. }) => 65,
+            Self::Inference(InferenceError::ZeroSteps) => 66,
+            Self::Inference(InferenceError::NonFinite) => 67,
+            Self::Inference(_) => 79,
+            Self::Exhausted => 80,
+        }
+    }
+}
+
+impl fmt::Display for TickError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Inference(e) => write!(f, "sampling failed: {e}"),
+            Self::Exhausted => write!(
+                f,
+                "no collision-free configuration found within the tick's bounds"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for TickError {}
+
+/// The controller's sampling loop for an `N`-joint arm among at most `M` obstacles.
+///
+/// Each [`tick`](Self::tick) costs at most `tries * nfe` network evaluations and
+/// `tries + fallback_draws` collision checks, uses no heap and a stack frame independent of
+/// the tick's history, and is deterministic given the generator's state.
+pub struct Controller<'a, V: ?Sized, R, const N: usize, const M: usize> {
+    field: &'a V,
+    scene: &'a Scene<N, M>,
+    sampler: Sampler,
+    rng: R,
+    limits: Limits,
+    stats: Stats,
+}
+
+impl<'a, V, R, const N: usize, const M: usize> Controller<'a, V, R, N, M>
+where
+    V: VelocityField<N> + ?Sized,
+    R: Rng,
+{
+    /// A controller sampling `field` with `sampler`, validating against `scene`.
+    pub fn new(
+        field: &'a V,
+        scene: &'a Scene<N, M>,
+        sampler: Sampler,
+        rng: R,
+        limits: Limits,
+    ) -> Self {
+        let tries = limits.tries.clamp(1, MAX_TRIES as u8);
+        Self {
+            field,
+            scene,
+            sampler,
+            rng,
+            limits: Limits { tries, ..limits },
+            stats: Stats::default(),
+        }
+    }
+
+    /// The statistics so far.
+    pub const fn stats(&self) -> &Stats {
+        &self.stats
+    }
+
+    /// The bounds in force (tries clamped into range).
+    pub const fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    /// Runs one tick: up to `tries` model draws, then the fallback.
+    pub fn tick(&mut self) -> Result<Handoff<N>, TickError> {
+        let nfe_per_draw = self.sampler.nfe();
+        let (mut nfe, mut checks) = (0u32, 0u32);
+        self.stats.ticks += 1;
+        let mut found = None;
+        let mut tries = 0u8;
+        while tries < self.limits.tries {
+            tries += 1;
+            let q = self.sampler.sample(self.field, &mut self.rng, &[]);
+            nfe += nfe_per_draw;
+            self.stats.samples_drawn += 1;
+            let q = match q {
+                Ok(q) => q,
+                Err(e) => {
+                    self.finish(nfe, checks);
+                    return Err(TickError::Inference(e));
+                }
+            };
+            checks += 1;
+            if self.scene.is_free(&q) {
+                found = Some(q);
+                break;
+            }
+        }
+        if let Some(q) = found {
+            if tries == 1 {
+                self.stats.first_try_valid += 1;
+            }
+            self.stats.retries_histogram[tries as usize - 1] += 1;
+            self.stats.valid += 1;
+            self.finish(nfe, checks);
+            return Ok(Handoff {
+                q,
+                tries,
+                fallback: false,
+                nfe,
+                checks,
+            });
+        }
+        self.stats.fallbacks += 1;
+        for _ in 0..self.limits.fallback_draws {
+            let q: [f32; N] = uniform_config(&mut self.rng);
+            checks += 1;
+            if self.scene.is_free(&q) {
+                self.stats.valid += 1;
+                self.finish(nfe, checks);
+                return Ok(Handoff {
+                    q,
+                    tries,
+                    fallback: true,
+                    nfe,
+                    checks,
+                });
+            }
+        }
+        self.stats.exhausted += 1;
+        self.finish(nfe, checks);
+        Err(TickError::Exhausted)
+    }
+
+    fn finish(&mut self, nfe: u32, checks: u32) {
+        self.stats.collision_checks += checks as u64;
+        self.stats.max_nfe_per_tick = self.stats.max_nfe_per_tick.max(nfe);
+        self.stats.max_checks_per_tick = self.stats.max_checks_per_tick.max(checks);
+    }
+}
