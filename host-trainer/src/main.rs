@@ -1,1 +1,22 @@
-fn main() {}
+//! `armflow`: parses the command line and hands it to [`armflow_trainer::commands`].
+
+use armflow_trainer::cli::{Cli, Command};
+use armflow_trainer::{commands, error};
+use clap::Parser;
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Sample(a) => commands::sample::run(&a),
+        Command::Eval(a) => commands::eval::run(&a),
+        Command::Plot(a) => commands::plot::run(&a),
+        Command::ImportTorch(a) => commands::import_torch::run(&a),
+        Command::Check(a) => commands::check::run(&a),
+        Command::Info(a) => commands::info::run(&a),
+        Command::Velocity(a) => commands::velocity::run(&a),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {}", error::one_line(&e));
+        std::process::exit(error::exit_code(&e));
+    }
+}

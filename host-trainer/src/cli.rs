@@ -1,0 +1,152 @@
+//! The command line: one `Args` struct per subcommand, and [`Command`] listing them.
+//!
+//! Adding a subcommand takes one variant in [`Command`], its `Args` struct, a module with a
+//! `run` function, and one arm in `main.rs`'s match.
+
+use crate::weights::parse_solver;
+use armflow_core::Solver;
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// Flow-matching sampler of collision-free planar-arm configurations.
+#[derive(Debug, Parser)]
+#[command(name = "armflow", version, about)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Every subcommand.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Draw configurations from a model (CSV, radians, wrapped to [-pi, pi)).
+    Sample(SampleArgs),
+    /// Evaluate a model on a scene: free rate, distribution distance, coverage, time.
+    Eval(EvalArgs),
+    /// Draw the PNG figures of a model on a scene.
+    Plot(PlotArgs),
+    /// Convert the seed's PyTorch safetensors into armflow's weight format.
+    ImportTorch(ImportTorchArgs),
+    /// Check configurations against a scene: free flag and signed clearance.
+    Check(CheckArgs),
+    /// Print a weight file's header.
+    Info(InfoArgs),
+    /// Print the model's velocity v(x, t) at configurations.
+    Velocity(VelocityArgs),
+}
+
+/// Which model and how to integrate it: shared by the sampling commands.
+#[derive(Debug, Clone, Args)]
+pub struct ModelArgs {
+    /// Weight file (default: the weights built into this binary).
+    #[arg(long, value_name = "W")]
+    pub weights: Option<PathBuf>,
+    /// Seed of all randomness.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// ODE steps (default: the weight file's).
+    #[arg(long, value_name = "K")]
+    pub steps: Option<u32>,
+    /// ODE solver: euler, midpoint, heun or seed-euler (default: the weight file's).
+    #[arg(long, value_parser = parse_solver)]
+    pub solver: Option<Solver>,
+}
+
+/// `armflow sample`.
+#[derive(Debug, Clone, Args)]
+pub struct SampleArgs {
+    /// The model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Number of configurations.
+    #[arg(long, default_value_t = 1000)]
+    pub n: usize,
+    /// Output CSV (default: stdout).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+}
+
+/// `armflow eval`.
+#[derive(Debug, Clone, Args)]
+pub struct EvalArgs {
+    /// Scene file (default: the seed scene built into this binary).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
+    /// The model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Number of model samples.
+    #[arg(long, default_value_t = 10_000)]
+    pub n: usize,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `armflow plot`.
+#[derive(Debug, Clone, Args)]
+pub struct PlotArgs {
+    /// Scene file (default: the seed scene built into this binary).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
+    /// The model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Directory for the PNG files (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out_dir: PathBuf,
+    /// Number of model samples drawn.
+    #[arg(long, default_value_t = 2000)]
+    pub n: usize,
+    /// Training loss CSV `step,loss` (default: `<weights>.loss.csv` when it exists).
+    #[arg(long, value_name = "CSV")]
+    pub loss: Option<PathBuf>,
+}
+
+/// `armflow import-torch`.
+#[derive(Debug, Clone, Args)]
+pub struct ImportTorchArgs {
+    /// The safetensors file saved from the seed's `model.state_dict()`.
+    #[arg(long, value_name = "F")]
+    pub safetensors: PathBuf,
+    /// The weight file to write.
+    #[arg(long, value_name = "W.postcard")]
+    pub out: PathBuf,
+}
+
+/// `armflow check`.
+#[derive(Debug, Clone, Args)]
+pub struct CheckArgs {
+    /// Scene file (default: the seed scene built into this binary).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
+    /// Configurations CSV (default: stdin).
+    #[arg(long, value_name = "X.csv")]
+    pub input: Option<PathBuf>,
+}
+
+/// `armflow info`.
+#[derive(Debug, Clone, Args)]
+pub struct InfoArgs {
+    /// The weight file (default: the weights built into this binary).
+    #[arg(value_name = "W")]
+    pub weights: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `armflow velocity`.
+#[derive(Debug, Clone, Args)]
+pub struct VelocityArgs {
+    /// Weight file (default: the weights built into this binary).
+    #[arg(long, value_name = "W")]
+    pub weights: Option<PathBuf>,
+    /// The time at which to evaluate (a baked model knows only its table's times).
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub t: f32,
+    /// Configurations CSV (default: stdin).
+    #[arg(long, value_name = "X.csv")]
+    pub input: Option<PathBuf>,
+}

@@ -1,0 +1,59 @@
+//! `armflow check`: the core's collision test and clearance for configurations from a CSV.
+
+use crate::cli::CheckArgs;
+use crate::scene::LoadedScene;
+use anyhow::Result;
+use std::io::Write;
+
+/// Writes `free,clearance` and one line per configuration of `flat`.
+pub fn write_checks(scene: &LoadedScene, flat: &[f32], out: &mut dyn Write) -> Result<()> {
+    writeln!(out, "free,clearance")?;
+    for q in flat.chunks_exact(scene.joints()) {
+        let free = u8::from(scene.check.is_free(q));
+        writeln!(out, "{free},{:e}", scene.check.clearance(q))?;
+    }
+    Ok(())
+}
+
+/// Runs `armflow check` with output to `out`.
+pub fn run_to(args: &CheckArgs, out: &mut dyn Write) -> Result<()> {
+    let scene = LoadedScene::load(args.scene.as_deref())?;
+    let flat = crate::csv::read_configs_from(args.input.as_deref(), scene.joints())?;
+    write_checks(&scene, &flat, out)
+}
+
+/// Runs `armflow check` to stdout.
+pub fn run(args: &CheckArgs) -> Result<()> {
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    run_to(args, &mut out)?;
+    out.flush()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checks_with_the_core() {
+        let scene = LoadedScene::load(None).unwrap();
+        let mut out = Vec::new();
+        write_checks(
+            &scene,
+            &[
+                core::f32::consts::FRAC_PI_2,
+                0.0,
+                0.0,
+                core::f32::consts::FRAC_PI_2,
+            ],
+            &mut out,
+        )
+        .unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "free,clearance");
+        let field = |l: &str| -> f32 { l.split(',').nth(1).unwrap().parse().unwrap() };
+        assert!(lines[1].starts_with("1,") && (field(lines[1]) - 0.35).abs() < 1e-6);
+        assert!(lines[2].starts_with("0,") && (field(lines[2]) + 0.5).abs() < 1e-6);
+    }
+}

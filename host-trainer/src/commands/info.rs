@@ -1,0 +1,109 @@
+//! `armflow info`: a weight file's header and what it costs to run.
+
+use crate::cli::InfoArgs;
+use crate::error::input;
+use crate::shapes::{self, Shape};
+use crate::weights::DEFAULT_WEIGHTS;
+use anyhow::Result;
+use armflow_core::{Features, TimeConditioning, format};
+use std::io::Write;
+
+/// Writes the description of the weights named by `args` to `out`.
+pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
+    // The header alone: a file of an unsupported shape is still described.
+    let (bytes, name) = match &args.weights {
+        Some(p) => (crate::io::read(p)?, p.display().to_string()),
+        None => (
+            DEFAULT_WEIGHTS.to_vec(),
+            "default weights (built in)".to_string(),
+        ),
+    };
+    let h = format::read_header(&bytes).map_err(|e| input(format!("{name}: {e}")))?;
+    let a = h.arch;
+    let shape = Shape::of(&a);
+    let features = match a.features {
+        Features::Raw => "raw",
+        Features::Periodic => "periodic",
+    };
+    let (time, time_json) = match a.time {
+        TimeConditioning::Embedding { dim, scale } => (
+            format!("sinusoidal embedding, dim {dim}, scale {scale}"),
+            serde_json::json!({"kind": "embedding", "dim": dim, "scale": scale}),
+        ),
+        TimeConditioning::Table { points } => (
+            format!("baked table of {points} time points"),
+            serde_json::json!({"kind": "table", "points": points}),
+        ),
+    };
+    let nfe = a.solver.nfe(a.steps);
+    if args.json {
+        let j = serde_json::json!({
+            "file": name,
+            "file_bytes": h.file_len,
+            "format_version": h.version,
+            "crc32": format!("{:#010x}", h.crc),
+            "checksum": "verified",
+            "skipped_extensions": h.skipped_extensions,
+            "joints": a.joints,
+            "cond": a.cond,
+            "features": features,
+            "input_width": a.input_width(),
+            "channels": a.channels,
+            "blocks": a.blocks,
+            "activation": a.activation.name(),
+            "residual": a.residual,
+            "time": time_json,
+            "param_count": a.param_count(),
+            "macs_per_eval": a.macs_per_eval(),
+            "solver": a.solver.name(),
+            "steps": a.steps,
+            "nfe": nfe,
+            "shape": shape.to_string(),
+            "supported": shapes::is_supported(shape),
+        });
+        writeln!(out, "{j}")?;
+        return Ok(());
+    }
+    writeln!(out, "file            {} ({} bytes)", name, h.file_len)?;
+    writeln!(
+        out,
+        "format          version {}, CRC-32 {:#010x} verified, {} optional extensions skipped",
+        h.version, h.crc, h.skipped_extensions
+    )?;
+    writeln!(out, "joints          {}", a.joints)?;
+    writeln!(out, "conditioning    {}", a.cond)?;
+    writeln!(
+        out,
+        "features        {features} (input width {})",
+        a.input_width()
+    )?;
+    writeln!(out, "channels        {}", a.channels)?;
+    writeln!(out, "blocks          {}", a.blocks)?;
+    writeln!(out, "activation      {}", a.activation.name())?;
+    writeln!(out, "residual        {}", a.residual)?;
+    writeln!(out, "time            {time}")?;
+    writeln!(out, "parameters      {}", a.param_count())?;
+    writeln!(out, "MACs per eval   {}", a.macs_per_eval())?;
+    writeln!(
+        out,
+        "default solver  {}, {} steps, {nfe} network evaluations per sample",
+        a.solver.name(),
+        a.steps
+    )?;
+    writeln!(
+        out,
+        "shape           {shape}, {}",
+        if shapes::is_supported(shape) {
+            "supported"
+        } else {
+            "not supported by this build"
+        }
+    )?;
+    Ok(())
+}
+
+/// Runs `armflow info` to stdout.
+pub fn run(args: &InfoArgs) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    run_to(args, &mut out)
+}

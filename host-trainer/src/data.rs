@@ -1,0 +1,150 @@
+//! Rejection sampling of collision-free configurations with the core's check, with a bounded
+//! number of draws.
+
+use crate::scene::SceneCheck;
+use anyhow::{Result, bail};
+use armflow_core::rng::Prng;
+
+/// Draws allowed per requested configuration before giving up.
+pub const MAX_DRAWS_PER_SAMPLE: u64 = 200;
+/// Draws after which the observed acceptance rate is trusted enough to give up early.
+const EARLY_VERDICT_DRAWS: u64 = 20_000;
+
+/// What a rejection sampler keeps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rejection {
+    /// Keep only configurations whose signed clearance exceeds this margin (none: free ones).
+    pub margin: Option<f32>,
+}
+
+/// `n` configurations drawn uniformly and kept when collision-free (and clear by the margin),
+/// flat (`n * joints` values), in draw order; `progress` is called with the count kept so far.
+///
+/// Gives up after [`MAX_DRAWS_PER_SAMPLE`]` * n` draws, or earlier when the acceptance rate seen
+/// over the first draws could not reach `n` within that budget, with an error that gives the
+/// accepted share seen.
+pub fn rejection_sample(
+    scene: &dyn SceneCheck,
+    n: usize,
+    rng: &mut Prng,
+    opts: Rejection,
+    mut progress: impl FnMut(usize),
+) -> Result<Vec<f32>> {
+    let d = scene.joints();
+    let mut out = vec![0.0f32; n * d];
+    let budget = MAX_DRAWS_PER_SAMPLE
+        .saturating_mul(n as u64)
+        .max(EARLY_VERDICT_DRAWS);
+    let (mut kept, mut draws) = (0usize, 0u64);
+    let mut q = vec![0.0f32; d];
+    let every = crate::progress::tick_every(n);
+    while kept < n {
+        if draws >= budget {
+            bail!(give_up(kept, draws, n, opts));
+        }
+        if draws == EARLY_VERDICT_DRAWS && (kept as f64 / draws as f64) * (budget as f64) < n as f64
+        {
+            bail!(give_up(kept, draws, n, opts));
+        }
+        scene.uniform(rng, &mut q);
+        draws += 1;
+        let ok = match opts.margin {
+            None => scene.is_free(&q),
+            Some(m) => scene.clearance(&q) > m,
+        };
+        if ok {
+            out[kept * d..(kept + 1) * d].copy_from_slice(&q);
+            kept += 1;
+            if kept % every == 0 {
+                progress(kept);
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn give_up(kept: usize, draws: u64, n: usize, opts: Rejection) -> String {
+    let what = match opts.margin {
+        None => "collision-free".to_string(),
+        Some(m) => format!("clearance above {m}"),
+    };
+    format!(
+        "rejection sampling gave up: {kept} of {draws} uniform draws ({:.4}%) were {what}, too few to collect {n} within {} draws",
+        100.0 * kept as f64 / draws as f64,
+        MAX_DRAWS_PER_SAMPLE
+            .saturating_mul(n as u64)
+            .max(EARLY_VERDICT_DRAWS)
+    )
+}
+
+/// Share of `draws` uniform configurations that are collision-free (the uniform baseline).
+pub fn uniform_free_share(
+    scene: &dyn SceneCheck,
+    draws: usize,
+    rng: &mut Prng,
+    mut progress: impl FnMut(usize),
+) -> f64 {
+    let mut q = vec![0.0f32; scene.joints()];
+    let mut free = 0usize;
+    let every = crate::progress::tick_every(draws);
+    for i in 0..draws {
+        scene.uniform(rng, &mut q);
+        free += usize::from(scene.is_free(&q));
+        if (i + 1) % every == 0 {
+            progress(i + 1);
+        }
+    }
+    free as f64 / draws.max(1) as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::SceneSpec;
+    use armflow_core::rng::SeedableRng;
+
+    #[test]
+    fn keeps_only_free_configurations_deterministically() {
+        let s = SceneSpec::parse(crate::scene::SEED_SCENE, "seed")
+            .unwrap()
+            .build()
+            .unwrap();
+        let a = rejection_sample(
+            &*s,
+            500,
+            &mut Prng::seed_from_u64(3),
+            Rejection::default(),
+            |_| {},
+        )
+        .unwrap();
+        let b = rejection_sample(
+            &*s,
+            500,
+            &mut Prng::seed_from_u64(3),
+            Rejection::default(),
+            |_| {},
+        )
+        .unwrap();
+        assert_eq!(a, b);
+        assert!(a.chunks(2).all(|q| s.is_free(q)));
+        let m = Rejection { margin: Some(0.2) };
+        let c = rejection_sample(&*s, 200, &mut Prng::seed_from_u64(3), m, |_| {}).unwrap();
+        assert!(c.chunks(2).all(|q| s.clearance(q) > 0.2));
+        let share = uniform_free_share(&*s, 50_000, &mut Prng::seed_from_u64(1), |_| {});
+        assert!((share - 0.655).abs() < 0.01, "{share}");
+    }
+
+    #[test]
+    fn hopeless_requests_fail_with_the_share_seen() {
+        let s = SceneSpec::parse(crate::scene::SEED_SCENE, "seed")
+            .unwrap()
+            .build()
+            .unwrap();
+        let m = Rejection { margin: Some(10.0) };
+        let e = rejection_sample(&*s, 10, &mut Prng::seed_from_u64(3), m, |_| {}).unwrap_err();
+        assert!(
+            e.to_string().contains("0 of 20000 uniform draws (0.0000%)"),
+            "{e}"
+        );
+    }
+}

@@ -1,0 +1,53 @@
+//! Errors: `anyhow` everywhere, with a marker for input errors so `main` can exit with 2.
+
+use std::fmt;
+
+/// An error in what the user gave: a malformed scene or CSV, a missing file, a bad value.
+///
+/// Wrapped in an [`anyhow::Error`]; [`exit_code`] finds it anywhere in the chain.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct InputError(pub String);
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// An [`anyhow::Error`] marked as an input error.
+pub fn input(msg: impl Into<String>) -> anyhow::Error {
+    anyhow::Error::new(InputError(msg.into()))
+}
+
+/// The process exit code for an error: 2 for input errors, 1 for everything else.
+pub fn exit_code(err: &anyhow::Error) -> i32 {
+    if err
+        .chain()
+        .any(|e| e.downcast_ref::<InputError>().is_some())
+    {
+        2
+    } else {
+        1
+    }
+}
+
+/// The one line printed for an error: every message of the chain, joined by `: `.
+pub fn one_line(err: &anyhow::Error) -> String {
+    let parts: Vec<String> = err.chain().map(|e| e.to_string()).collect();
+    parts.join(": ").replace('\n', " ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn input_errors_exit_with_two() {
+        let e = input("bad scene").context("while loading");
+        assert_eq!(exit_code(&e), 2);
+        assert_eq!(one_line(&e), "while loading: bad scene");
+        assert_eq!(exit_code(&anyhow::anyhow!("inference failed")), 1);
+    }
+}

@@ -1,0 +1,49 @@
+//! Independent seeds derived from one user seed, so every phase of a command is reproducible.
+
+/// Streams of randomness a command draws from, each seeded from the user seed and its number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u64)]
+pub enum Stream {
+    /// Uniform draws for the free-rate baseline.
+    Uniform = 1,
+    /// The large rejection sample the model is compared with.
+    Reference = 2,
+    /// The independent rejection sample of the model's size (the noise floor).
+    Floor = 3,
+    /// Anything a plot draws besides the model's samples.
+    Plot = 4,
+}
+
+/// SplitMix64's finaliser: a bijection that scatters nearby inputs.
+const fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The seed of `stream` for user seed `seed` (never equal to `seed` itself in practice).
+pub const fn derive(seed: u64, stream: Stream) -> u64 {
+    mix(seed ^ mix(0x9e37_79b9_7f4a_7c15u64.wrapping_mul(stream as u64)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn streams_differ() {
+        let s = [
+            Stream::Uniform,
+            Stream::Reference,
+            Stream::Floor,
+            Stream::Plot,
+        ];
+        for (i, a) in s.iter().enumerate() {
+            assert_ne!(derive(7, *a), 7);
+            for b in &s[i + 1..] {
+                assert_ne!(derive(7, *a), derive(7, *b));
+            }
+        }
+        assert_eq!(derive(7, Stream::Floor), derive(7, Stream::Floor));
+    }
+}

@@ -1,0 +1,218 @@
+//! The model shapes this CLI can run: **the one list to edit** is the [`supported_shapes!`]
+//! invocation below. Each entry becomes one monomorphized `Model<Vec<f32>, D, F, C, E, L>`
+//! behind the object-safe [`Field`] trait, chosen at run time from a weight file's header.
+
+use anyhow::Result;
+use armflow_core::rng::Prng;
+use armflow_core::{Arch, DecodeError, InferenceError, Model, Sampler, VelocityField, format};
+use nalgebra::SVector;
+
+/// Hidden width of the trainer's presets.
+pub const PRESET_CHANNELS: usize = 64;
+/// Hidden blocks of the trainer's presets.
+pub const PRESET_BLOCKS: usize = 3;
+/// Time-embedding width of the trainer's presets before baking (for debugging unbaked models).
+pub const PRESET_EMBEDDING: usize = 32;
+
+/// A model shape `(D, F, C, E, L)`: joints, input width, channels, time-embedding width (0 for a
+/// baked time table) and blocks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shape {
+    /// Joints `D`.
+    pub joints: usize,
+    /// Input-projection width `F`.
+    pub input: usize,
+    /// Channels `C`.
+    pub channels: usize,
+    /// Time-embedding width `E` (0 with a time table).
+    pub time_dim: usize,
+    /// Blocks `L`.
+    pub blocks: usize,
+}
+
+impl Shape {
+    /// The shape an architecture needs.
+    pub const fn of(arch: &Arch) -> Self {
+        Self {
+            joints: arch.joints as usize,
+            input: arch.input_width() as usize,
+            channels: arch.channels as usize,
+            time_dim: arch.time_dim() as usize,
+            blocks: arch.blocks as usize,
+        }
+    }
+}
+
+impl std::fmt::Display for Shape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "(D={}, F={}, C={}, E={}, L={})",
+            self.joints, self.input, self.channels, self.time_dim, self.blocks
+        )
+    }
+}
+
+/// A loaded velocity field of any supported shape, with slice-based entry points that run the
+/// core's monomorphized code.
+pub trait Field: Send + Sync {
+    /// The architecture from the weight file.
+    fn arch(&self) -> &Arch;
+    /// The parameters, in the core's tensor order.
+    fn params(&self) -> &[f32];
+    /// The core's `v(x, t)` (no conditioning inputs); `x` has exactly `D` values.
+    fn velocity(&self, x: &[f32], t: f32) -> Result<Vec<f32>, InferenceError>;
+    /// Draws one configuration with the core's sampler into `out` (`D` values).
+    fn sample(
+        &self,
+        sampler: &Sampler,
+        rng: &mut Prng,
+        out: &mut [f32],
+    ) -> Result<(), InferenceError>;
+    /// Integrates from `x0` with the core's sampler, calling `observe(t, x)` with the unwrapped
+    /// state as [`Sampler::integrate_observed`] does; returns the wrapped end point.
+    fn integrate_observed(
+        &self,
+        sampler: &Sampler,
+        x0: &[f32],
+        observe: &mut dyn FnMut(f32, &[f32]),
+    ) -> Result<Vec<f32>, InferenceError>;
+}
+
+impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize> Field
+    for Model<Vec<f32>, D, F, C, E, L>
+{
+    fn arch(&self) -> &Arch {
+        Self::arch(self)
+    }
+    fn params(&self) -> &[f32] {
+        Self::params(self)
+    }
+    fn velocity(&self, x: &[f32], t: f32) -> Result<Vec<f32>, InferenceError> {
+        let x = SVector::<f32, D>::from_fn(|i, _| x[i]);
+        Ok(VelocityField::velocity(self, &x, &[], t)?
+            .as_slice()
+            .to_vec())
+    }
+    fn sample(
+        &self,
+        sampler: &Sampler,
+        rng: &mut Prng,
+        out: &mut [f32],
+    ) -> Result<(), InferenceError> {
+        let q: [f32; D] = sampler.sample(self, rng, &[])?;
+        out[..D].copy_from_slice(&q);
+        Ok(())
+    }
+    fn integrate_observed(
+        &self,
+        sampler: &Sampler,
+        x0: &[f32],
+        observe: &mut dyn FnMut(f32, &[f32]),
+    ) -> Result<Vec<f32>, InferenceError> {
+        let x0: [f32; D] = core::array::from_fn(|i| x0[i]);
+        let q = sampler.integrate_observed(self, x0, &[], |t, x| observe(t, x))?;
+        Ok(q.to_vec())
+    }
+}
+
+/// Declares the supported shapes: generates [`SUPPORTED`] and the decoder that dispatches on them.
+macro_rules! supported_shapes {
+    ($( $what:literal => ($d:expr, $f:expr, $c:expr, $e:expr, $l:expr) ),* $(,)?) => {
+        /// Every supported shape, with what it is for.
+        pub const SUPPORTED: &[(Shape, &str)] = &[
+            $((Shape { joints: $d, input: $f, channels: $c, time_dim: $e, blocks: $l }, $what)),*
+        ];
+
+        /// Decodes `bytes` into the monomorphized model of `shape`; `None` when unsupported.
+        fn decode_shape(bytes: &[u8], shape: Shape, len: usize)
+            -> Result<Option<Box<dyn Field>>, DecodeError>
+        {
+            $(
+                if shape == (Shape { joints: $d, input: $f, channels: $c, time_dim: $e, blocks: $l }) {
+                    let m = format::decode::<Vec<f32>, { $d }, { $f }, { $c }, { $e }, { $l }>(
+                        bytes, vec![0.0; len])?;
+                    return Ok(Some(Box::new(m)));
+                }
+            )*
+            Ok(None)
+        }
+    };
+}
+
+// The one list to edit. Presets use periodic features (F = 2D) and, once baked, a time table.
+supported_shapes! {
+    "the seed's network (import-torch)" => (2, 2, 512, 512, 5),
+    "preset, baked" => (2, 4, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => (2, 4, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => (3, 6, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => (3, 6, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => (4, 8, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => (4, 8, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => (5, 10, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => (5, 10, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => (6, 12, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => (6, 12, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => (7, 14, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => (7, 14, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => (8, 16, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => (8, 16, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+}
+
+/// Whether this build can run a model of `shape`.
+pub fn is_supported(shape: Shape) -> bool {
+    SUPPORTED.iter().any(|(s, _)| *s == shape)
+}
+
+/// The supported shapes as one line, for error messages.
+pub fn supported_list() -> String {
+    let v: Vec<String> = SUPPORTED.iter().map(|(s, _)| s.to_string()).collect();
+    v.join(", ")
+}
+
+/// Decodes a weight file into the model type its header asks for.
+///
+/// Errors: the core's decode error, or an unsupported shape (naming the supported ones), or
+/// conditioning inputs (this CLI passes none).
+pub fn decode(bytes: &[u8]) -> Result<Box<dyn Field>> {
+    let header = format::read_header(bytes)?;
+    let arch = header.arch;
+    let shape = Shape::of(&arch);
+    if arch.cond != 0 {
+        anyhow::bail!(
+            "the model takes {} conditioning inputs; this CLI supports only models without",
+            arch.cond
+        );
+    }
+    match decode_shape(bytes, shape, arch.param_count())? {
+        Some(m) => Ok(m),
+        None => anyhow::bail!(
+            "model shape {shape} is not supported by this build; supported: {}",
+            supported_list()
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn list_holds_the_seed_and_every_preset() {
+        assert!(is_supported(Shape::of(&Arch::seed())));
+        for d in 2..=8 {
+            for e in [0, PRESET_EMBEDDING] {
+                let s = Shape {
+                    joints: d,
+                    input: 2 * d,
+                    channels: PRESET_CHANNELS,
+                    time_dim: e,
+                    blocks: PRESET_BLOCKS,
+                };
+                assert!(is_supported(s), "{s}");
+            }
+        }
+        assert_eq!(SUPPORTED.len(), 15);
+        assert!(supported_list().starts_with("(D=2, F=2, C=512, E=512, L=5), "));
+    }
+}

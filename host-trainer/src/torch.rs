@@ -1,0 +1,400 @@
+//! Converting the seed's PyTorch model, saved with
+//! `safetensors.torch.save_file(model.state_dict(), F)`, into the core's weight format.
+//!
+//! Expected keys (torch `Linear` weights are `[out, in]` row-major, the core's layout):
+//! `in_proj.weight [C, D]`, `in_proj.bias [C]`, `t_proj.weight [C, dim_t]`, `t_proj.bias [C]`,
+//! `blocks.<i>.<name>.weight [C, C]` and `.bias [C]` (exactly one linear map per block, any
+//! `<name>`), `out_proj.weight [D, C]`, `out_proj.bias [D]`; `f32`, `f16`, `bf16` or `f64`.
+
+use crate::error::input;
+use anyhow::Result;
+use armflow_core::{Activation, Arch, Features, Solver, TimeConditioning, format};
+use safetensors::{Dtype, SafeTensors};
+use std::collections::BTreeMap;
+
+/// The seed's time scale (`max_positions`).
+pub const SEED_TIME_SCALE: f32 = 10_000.0;
+/// The seed's step count.
+pub const SEED_STEPS: u32 = 100;
+
+fn shape_str(s: &[usize]) -> String {
+    let v: Vec<String> = s.iter().map(usize::to_string).collect();
+    format!("[{}]", v.join(", "))
+}
+
+fn f16_to_f32(h: u16) -> f32 {
+    let negative = h & 0x8000 != 0;
+    let exp = u32::from((h >> 10) & 0x1f);
+    let man = u32::from(h & 0x3ff);
+    let v = if exp == 0 {
+        man as f32 * (1.0 / 16_777_216.0)
+    } else if exp == 31 {
+        f32::from_bits(0x7f80_0000 | (man << 13))
+    } else {
+        f32::from_bits(((exp + 112) << 23) | (man << 13))
+    };
+    if negative { -v } else { v }
+}
+
+/// The tensors of one file, read as `f32` with their shapes.
+struct Tensors<'a> {
+    st: SafeTensors<'a>,
+    name: &'a str,
+}
+
+impl Tensors<'_> {
+    fn get(&self, key: &str, expected: &[usize], what: &str) -> Result<Vec<f32>> {
+        let view = self
+            .st
+            .tensor(key)
+            .map_err(|_| input(format!("{}: missing tensor `{key}` ({what})", self.name)))?;
+        if view.shape() != expected {
+            return Err(input(format!(
+                "{}: tensor `{key}` has shape {}, expected {} ({what})",
+                self.name,
+                shape_str(view.shape()),
+                shape_str(expected)
+            )));
+        }
+        let data = view.data();
+        let out = match view.dtype() {
+            Dtype::F32 => data
+                .chunks_exact(4)
+                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                .collect(),
+            Dtype::F64 => data
+                .chunks_exact(8)
+                .map(|b| f64::from_le_bytes(core::array::from_fn(|i| b[i])) as f32)
+                .collect(),
+            Dtype::F16 => data
+                .chunks_exact(2)
+                .map(|b| f16_to_f32(u16::from_le_bytes([b[0], b[1]])))
+                .collect(),
+            Dtype::BF16 => data
+                .chunks_exact(2)
+                .map(|b| f32::from_bits(u32::from(u16::from_le_bytes([b[0], b[1]])) << 16))
+                .collect(),
+            other => {
+                return Err(input(format!(
+                    "{}: tensor `{key}` has dtype {other:?}; expected F32, F16, BF16 or F64",
+                    self.name
+                )));
+            }
+        };
+        Ok(out)
+    }
+
+    fn shape(&self, key: &str, rank: usize, what: &str) -> Result<Vec<usize>> {
+        let view = self
+            .st
+            .tensor(key)
+            .map_err(|_| input(format!("{}: missing tensor `{key}` ({what})", self.name)))?;
+        if view.shape().len() != rank {
+            return Err(input(format!(
+                "{}: tensor `{key}` has shape {}, expected a rank-{rank} tensor ({what})",
+                self.name,
+                shape_str(view.shape())
+            )));
+        }
+        Ok(view.shape().to_vec())
+    }
+}
+
+/// Converts a safetensors file of the seed's network into an architecture and parameters in
+/// the core's tensor order; `name` (the file) starts every error, which names the key.
+pub fn import(bytes: &[u8], name: &str) -> Result<(Arch, Vec<f32>)> {
+    let st = SafeTensors::deserialize(bytes)
+        .map_err(|e| input(format!("{name}: not a safetensors file: {e}")))?;
+    let t = Tensors { st, name };
+    let s = t.shape("in_proj.weight", 2, "[channels, joints]")?;
+    let (c, d) = (s[0], s[1]);
+    if !(2..=8).contains(&d) {
+        return Err(input(format!(
+            "{name}: tensor `in_proj.weight` has shape {}: the joint count {d} must be 2 to 8",
+            shape_str(&s)
+        )));
+    }
+    let dim_t = t.shape("t_proj.weight", 2, "[channels, dim_t]")?[1];
+
+    // Group `blocks.<i>.<name>.<weight|bias>` by block index.
+    let mut blocks: BTreeMap<usize, Vec<(String, String)>> = BTreeMap::new();
+    for key in t.st.names() {
+        let known = [
+            "in_proj.weight",
+            "in_proj.bias",
+            "t_proj.weight",
+            "t_proj.bias",
+            "out_proj.weight",
+            "out_proj.bias",
+        ];
+        if known.contains(&key) {
+            continue;
+        }
+        let parsed = key.strip_prefix("blocks.").and_then(|rest| {
+            let (i, rest) = rest.split_once('.')?;
+            let i: usize = i.parse().ok()?;
+            let (layer, kind) = rest.rsplit_once('.')?;
+            matches!(kind, "weight" | "bias").then(|| (i, layer.to_string(), kind.to_string()))
+        });
+        match parsed {
+            Some((i, layer, kind)) => blocks.entry(i).or_default().push((layer, kind)),
+            None => {
+                return Err(input(format!(
+                    "{name}: unexpected tensor `{key}`; expected in_proj, t_proj, blocks.<i>.<name>.weight|bias and out_proj"
+                )));
+            }
+        }
+    }
+    let l = blocks.len();
+    let mut block_keys = Vec::with_capacity(l);
+    for (expect, (i, entries)) in blocks.iter().enumerate() {
+        if *i != expect {
+            return Err(input(format!(
+                "{name}: missing tensors `blocks.{expect}.*` (found blocks up to {})",
+                blocks.keys().last().copied().unwrap_or(0)
+            )));
+        }
+        let mut layers: Vec<&String> = entries.iter().map(|e| &e.0).collect();
+        layers.sort();
+        layers.dedup();
+        let complete = entries.len() == 2 && layers.len() == 1;
+        if !complete {
+            let keys: Vec<String> = entries
+                .iter()
+                .map(|(n, k)| format!("`blocks.{i}.{n}.{k}`"))
+                .collect();
+            return Err(input(format!(
+                "{name}: block {i} must hold exactly one linear map (one weight and one bias), found {}",
+                keys.join(", ")
+            )));
+        }
+        block_keys.push(format!("blocks.{i}.{}", layers[0]));
+    }
+
+    let arch = Arch {
+        joints: d as u32,
+        cond: 0,
+        features: Features::Raw,
+        channels: c as u32,
+        blocks: l as u32,
+        activation: Activation::Relu,
+        residual: false,
+        time: TimeConditioning::Embedding {
+            dim: dim_t as u32,
+            scale: SEED_TIME_SCALE,
+        },
+        solver: Solver::SeedEuler,
+        steps: SEED_STEPS,
+    };
+    arch.validate()
+        .map_err(|e| input(format!("{name}: not a model the core can hold: {e}")))?;
+    let mut params = Vec::with_capacity(arch.param_count());
+    params.extend(t.get("in_proj.weight", &[c, d], "[channels, joints]")?);
+    params.extend(t.get("in_proj.bias", &[c], "[channels]")?);
+    params.extend(t.get("t_proj.weight", &[c, dim_t], "[channels, dim_t]")?);
+    params.extend(t.get("t_proj.bias", &[c], "[channels]")?);
+    for k in &block_keys {
+        params.extend(t.get(&format!("{k}.weight"), &[c, c], "[channels, channels]")?);
+    }
+    for k in &block_keys {
+        params.extend(t.get(&format!("{k}.bias"), &[c], "[channels]")?);
+    }
+    params.extend(t.get("out_proj.weight", &[d, c], "[joints, channels]")?);
+    params.extend(t.get("out_proj.bias", &[d], "[joints]")?);
+    Ok((arch, params))
+}
+
+/// [`import`], then the core's encoder: the bytes of the weight file.
+pub fn import_to_weights(bytes: &[u8], name: &str) -> Result<(Arch, Vec<u8>)> {
+    let (arch, params) = import(bytes, name)?;
+    let out = format::encode(&arch, &params).map_err(|e| input(format!("{name}: {e}")))?;
+    Ok((arch, out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use armflow_core::VelocityField;
+    use armflow_core::rng::{Prng, SeedableRng, uniform};
+    use safetensors::tensor::TensorView;
+
+    const C: usize = 32;
+    const DT: usize = 16;
+    const L: usize = 5;
+
+    /// A seed-shaped model's tensors, random, with `rename` and `reshape` applied for the
+    /// failure cases.
+    fn tensors(layer: &str) -> Vec<(String, Vec<usize>, Vec<f32>)> {
+        let mut rng = Prng::seed_from_u64(42);
+        let mut r = |n: usize, fan_in: usize| -> Vec<f32> {
+            let b = 1.0 / (fan_in as f32).sqrt();
+            (0..n).map(|_| uniform(&mut rng, -b, b)).collect()
+        };
+        let mut v = vec![
+            ("in_proj.weight".into(), vec![C, 2], r(C * 2, 2)),
+            ("in_proj.bias".into(), vec![C], r(C, 2)),
+            ("t_proj.weight".into(), vec![C, DT], r(C * DT, DT)),
+            ("t_proj.bias".into(), vec![C], r(C, DT)),
+            ("out_proj.weight".into(), vec![2, C], r(2 * C, C)),
+            ("out_proj.bias".into(), vec![2], r(2, C)),
+        ];
+        for i in 0..L {
+            v.push((
+                format!("blocks.{i}.{layer}.weight"),
+                vec![C, C],
+                r(C * C, C),
+            ));
+            v.push((format!("blocks.{i}.{layer}.bias"), vec![C], r(C, C)));
+        }
+        v
+    }
+
+    fn file(ts: &[(String, Vec<usize>, Vec<f32>)]) -> Vec<u8> {
+        let bytes: Vec<(String, Vec<usize>, Vec<u8>)> = ts
+            .iter()
+            .map(|(k, s, d)| {
+                (
+                    k.clone(),
+                    s.clone(),
+                    d.iter().flat_map(|v| v.to_le_bytes()).collect(),
+                )
+            })
+            .collect();
+        let views: Vec<(String, TensorView<'_>)> = bytes
+            .iter()
+            .map(|(k, s, d)| {
+                (
+                    k.clone(),
+                    TensorView::new(Dtype::F32, s.clone(), d).unwrap(),
+                )
+            })
+            .collect();
+        safetensors::serialize(views, None).unwrap()
+    }
+
+    fn get<'a>(ts: &'a [(String, Vec<usize>, Vec<f32>)], key: &str) -> &'a [f32] {
+        &ts.iter().find(|t| t.0 == key).unwrap().2
+    }
+
+    /// `W x + b` in f64 for a row-major `[out, in]` weight.
+    fn linear(w: &[f32], b: &[f32], x: &[f64]) -> Vec<f64> {
+        b.iter()
+            .enumerate()
+            .map(|(o, &bo)| {
+                let row = &w[o * x.len()..(o + 1) * x.len()];
+                bo as f64 + row.iter().zip(x).map(|(&a, &b)| a as f64 * b).sum::<f64>()
+            })
+            .collect()
+    }
+
+    /// The seed's forward pass in f64, with the time embedding computed in f32 as PyTorch does.
+    fn reference(
+        ts: &[(String, Vec<usize>, Vec<f32>)],
+        layer: &str,
+        x: [f32; 2],
+        t: f32,
+    ) -> Vec<f64> {
+        let mut freqs = [0.0f32; DT];
+        armflow_core::time::frequencies(DT, SEED_TIME_SCALE, &mut freqs);
+        let mut emb = [0.0f32; DT];
+        armflow_core::time::embed(t, SEED_TIME_SCALE, &freqs, &mut emb);
+        let emb: Vec<f64> = emb.iter().map(|&v| v as f64).collect();
+        let xin: Vec<f64> = x.iter().map(|&v| v as f64).collect();
+        let a = linear(get(ts, "in_proj.weight"), get(ts, "in_proj.bias"), &xin);
+        let b = linear(get(ts, "t_proj.weight"), get(ts, "t_proj.bias"), &emb);
+        let mut h: Vec<f64> = a.iter().zip(&b).map(|(p, q)| p + q).collect();
+        for i in 0..L {
+            let w = get(ts, &format!("blocks.{i}.{layer}.weight"));
+            let bb = get(ts, &format!("blocks.{i}.{layer}.bias"));
+            h = linear(w, bb, &h).into_iter().map(|v| v.max(0.0)).collect();
+        }
+        linear(get(ts, "out_proj.weight"), get(ts, "out_proj.bias"), &h)
+    }
+
+    #[test]
+    fn imported_model_matches_the_seed_forward() {
+        for layer in ["linear", "0"] {
+            let ts = tensors(layer);
+            let (arch, bytes) = import_to_weights(&file(&ts), "seed.safetensors").unwrap();
+            assert_eq!(arch.features, Features::Raw);
+            assert_eq!(arch.solver, Solver::SeedEuler);
+            assert_eq!(arch.steps, 100);
+            assert_eq!(
+                arch.time,
+                TimeConditioning::Embedding {
+                    dim: DT as u32,
+                    scale: 10_000.0
+                }
+            );
+            let model =
+                format::decode::<_, 2, 2, C, DT, L>(&bytes, vec![0.0; arch.param_count()]).unwrap();
+            let mut rng = Prng::seed_from_u64(9);
+            for k in 0..50 {
+                let x = [uniform(&mut rng, -3.0, 3.0), uniform(&mut rng, -3.0, 3.0)];
+                let t = k as f32 / 49.0;
+                let v = model.velocity(&x.into(), &[], t).unwrap();
+                let r = reference(&ts, layer, x, t);
+                let err = ((v[0] as f64 - r[0]).powi(2) + (v[1] as f64 - r[1]).powi(2)).sqrt();
+                let norm = (r[0] * r[0] + r[1] * r[1]).sqrt().max(1e-6);
+                assert!(err / norm < 1e-5, "x {x:?} t {t}: {v:?} vs {r:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn other_dtypes_convert() {
+        assert_eq!(f16_to_f32(0x3c00), 1.0);
+        assert_eq!(f16_to_f32(0xc000), -2.0);
+        assert_eq!(f16_to_f32(0x0001), 2f32.powi(-24));
+        assert_eq!(f16_to_f32(0x7bff), 65504.0);
+        assert!(f16_to_f32(0x7c00).is_infinite());
+    }
+
+    fn import_err(ts: &[(String, Vec<usize>, Vec<f32>)]) -> String {
+        let e = import(&file(ts), "seed.safetensors").unwrap_err();
+        assert_eq!(crate::error::exit_code(&e), 2);
+        e.to_string()
+    }
+
+    #[test]
+    fn wrong_keys_and_shapes_are_named() {
+        let mut ts = tensors("linear");
+        ts.retain(|t| t.0 != "t_proj.bias");
+        assert_eq!(
+            import_err(&ts),
+            "seed.safetensors: missing tensor `t_proj.bias` ([channels])"
+        );
+        let mut ts = tensors("linear");
+        let i = ts
+            .iter()
+            .position(|t| t.0 == "blocks.3.linear.weight")
+            .unwrap();
+        ts[i] = (
+            "blocks.3.linear.weight".into(),
+            vec![C, C + 1],
+            vec![0.0; C * (C + 1)],
+        );
+        assert_eq!(
+            import_err(&ts),
+            "seed.safetensors: tensor `blocks.3.linear.weight` has shape [32, 33], expected [32, 32] ([channels, channels])"
+        );
+        let mut ts = tensors("linear");
+        let i = ts.iter().position(|t| t.0 == "out_proj.weight").unwrap();
+        ts[i] = ("out_proj.weight".into(), vec![3, C], vec![0.0; 3 * C]);
+        assert!(import_err(&ts).contains("`out_proj.weight` has shape [3, 32], expected [2, 32]"));
+        let mut ts = tensors("linear");
+        ts.push(("head.weight".into(), vec![2], vec![0.0; 2]));
+        assert!(import_err(&ts).starts_with("seed.safetensors: unexpected tensor `head.weight`"));
+        let mut ts = tensors("linear");
+        ts.push(("blocks.1.extra.weight".into(), vec![C, C], vec![0.0; C * C]));
+        assert!(import_err(&ts).contains("block 1 must hold exactly one linear map"));
+        let mut ts = tensors("linear");
+        ts.retain(|t| !t.0.starts_with("blocks.2."));
+        assert!(import_err(&ts).contains("missing tensors `blocks.2.*`"));
+        let e = import(b"garbage", "x.safetensors").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("x.safetensors: not a safetensors file")
+        );
+    }
+}

@@ -1,0 +1,178 @@
+//! Weight files: the shipped default, loading any supported file, the placeholder generator and
+//! choosing a sampler for a model.
+
+use crate::error::input;
+use crate::shapes::{self, Field, PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING};
+use anyhow::Result;
+use armflow_core::format::{self, Header};
+use armflow_core::rng::{Prng, SeedableRng, uniform};
+use armflow_core::{Activation, Arch, Features, Model, Sampler, Solver, TimeConditioning};
+use std::path::Path;
+
+/// The default weights, built into the binary (used when `--weights` is absent).
+pub const DEFAULT_WEIGHTS: &[u8] = include_bytes!("../../weights/seed.postcard");
+
+/// A decoded weight file.
+pub struct LoadedWeights {
+    /// The file name, or `default weights (built in)`.
+    pub name: String,
+    /// The checked header.
+    pub header: Header,
+    /// The model.
+    pub field: Box<dyn Field>,
+}
+
+impl LoadedWeights {
+    /// Decodes `bytes`, naming `name` in every error.
+    pub fn from_bytes(bytes: &[u8], name: &str) -> Result<Self> {
+        let header = format::read_header(bytes).map_err(|e| input(format!("{name}: {e}")))?;
+        let field = shapes::decode(bytes).map_err(|e| input(format!("{name}: {e}")))?;
+        Ok(Self {
+            name: name.to_string(),
+            header,
+            field,
+        })
+    }
+
+    /// Loads the file at `path`, or the built-in default when `path` is `None`.
+    pub fn load(path: Option<&Path>) -> Result<Self> {
+        match path {
+            None => Self::from_bytes(DEFAULT_WEIGHTS, "default weights (built in)"),
+            Some(p) => Self::from_bytes(&crate::io::read(p)?, &p.display().to_string()),
+        }
+    }
+
+    /// The architecture.
+    pub fn arch(&self) -> &Arch {
+        self.field.arch()
+    }
+
+    /// Number of joints.
+    pub fn joints(&self) -> usize {
+        self.arch().joints as usize
+    }
+
+    /// The times of a baked time table, or `None` for a model with an embedding.
+    pub fn table_times(&self) -> Option<&[f32]> {
+        let arch = self.arch();
+        match arch.time {
+            TimeConditioning::Table { points } => {
+                let at: usize = arch.tensors()[..2].iter().map(|t| t.1).sum();
+                Some(&self.field.params()[at..at + points as usize])
+            }
+            TimeConditioning::Embedding { .. } => None,
+        }
+    }
+
+    /// The sampler for optional `--solver` / `--steps` overrides of the header's defaults.
+    ///
+    /// For a model with a baked time table, refuses a combination that evaluates the field at
+    /// a time the table does not hold (the core would fail on the first sample).
+    pub fn sampler(&self, solver: Option<Solver>, steps: Option<u32>) -> Result<Sampler> {
+        let arch = self.arch();
+        let solver = solver.unwrap_or(arch.solver);
+        let steps = steps.unwrap_or(arch.steps);
+        let sampler = Sampler::new(solver, steps).map_err(|e| input(format!("--steps: {e}")))?;
+        if let Some(times) = self.table_times() {
+            let mut missing = None;
+            solver.for_each_time(steps, |t| {
+                if missing.is_none() && !times.iter().any(|s| s.to_bits() == t.to_bits()) {
+                    missing = Some(t);
+                }
+            });
+            if let Some(t) = missing {
+                return Err(input(format!(
+                    "{}: the time table was baked for {} with {} steps; {} with {} steps needs t = {} which it lacks",
+                    self.name,
+                    arch.solver.name(),
+                    arch.steps,
+                    solver.name(),
+                    steps,
+                    t
+                )));
+            }
+        }
+        Ok(sampler)
+    }
+}
+
+/// Parses a solver name as the command line spells it.
+pub fn parse_solver(s: &str) -> Result<Solver, String> {
+    Solver::ALL
+        .into_iter()
+        .find(|v| v.name() == s)
+        .ok_or_else(|| {
+            let names: Vec<&str> = Solver::ALL.iter().map(|v| v.name()).collect();
+            format!("unknown solver `{s}`; expected one of {}", names.join(", "))
+        })
+}
+
+/// The placeholder shipped until trained weights land: the 2-joint preset with random weights
+/// (PyTorch's default initialisation, drawn from `seed`), time table baked for `steps` Euler
+/// steps.
+pub fn placeholder(seed: u64, steps: u32) -> Result<Vec<u8>> {
+    const D: usize = 2;
+    const F: usize = 2 * D;
+    let arch = Arch {
+        joints: D as u32,
+        cond: 0,
+        features: Features::Periodic,
+        channels: PRESET_CHANNELS as u32,
+        blocks: PRESET_BLOCKS as u32,
+        activation: Activation::Relu,
+        residual: false,
+        time: TimeConditioning::Embedding {
+            dim: PRESET_EMBEDDING as u32,
+            scale: 10_000.0,
+        },
+        solver: Solver::Euler,
+        steps,
+    };
+    let c = PRESET_CHANNELS;
+    let fan_ins = [F, F, PRESET_EMBEDDING, PRESET_EMBEDDING, c, c, c, c];
+    let mut rng = Prng::seed_from_u64(seed);
+    let mut params = Vec::with_capacity(arch.param_count());
+    for ((_, len), fan_in) in arch.tensors().into_iter().zip(fan_ins) {
+        let bound = 1.0 / (fan_in as f32).sqrt();
+        params.extend((0..len).map(|_| uniform(&mut rng, -bound, bound)));
+    }
+    let model: Model<_, D, F, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS> =
+        Model::new(arch, params)?;
+    let (baked, params) = model.bake_time_table(Solver::Euler, steps)?;
+    Ok(format::encode(&baked, &params)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_default_decodes_into_a_supported_shape() {
+        let w = LoadedWeights::load(None).unwrap();
+        assert!(shapes::is_supported(shapes::Shape::of(w.arch())));
+        assert!(w.sampler(None, None).is_ok());
+    }
+
+    #[test]
+    fn placeholder_is_deterministic_and_baked() {
+        let a = placeholder(1, 32).unwrap();
+        assert_eq!(a, placeholder(1, 32).unwrap());
+        let w = LoadedWeights::from_bytes(&a, "p").unwrap();
+        assert_eq!(w.table_times().map(<[f32]>::len), Some(32));
+        assert!(w.sampler(Some(Solver::Euler), Some(16)).is_ok());
+        let e = w.sampler(Some(Solver::Midpoint), Some(32)).unwrap_err();
+        assert_eq!(crate::error::exit_code(&e), 2);
+        assert!(e.to_string().contains("lacks"), "{e}");
+    }
+
+    #[test]
+    fn bad_files_are_input_errors() {
+        let Err(e) = LoadedWeights::from_bytes(b"nope", "w.postcard") else {
+            panic!("decoded garbage")
+        };
+        assert!(e.to_string().starts_with("w.postcard: "), "{e}");
+        assert_eq!(crate::error::exit_code(&e), 2);
+        assert_eq!(parse_solver("heun"), Ok(Solver::Heun));
+        assert!(parse_solver("rk4").unwrap_err().contains("seed-euler"));
+    }
+}
