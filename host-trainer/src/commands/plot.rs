@@ -5,5 +5,5 @@ use anyhow::Result;
 
 /// Runs `armflow plot`.
 pub fn run(args: &PlotArgs) -> Result<()> {
-    crate::plot::render_all(args)
+    crate::plot::render_all(args).map(|_| ())
 }
