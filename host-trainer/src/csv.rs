@@ -98,12 +98,12 @@ mod tests {
 
     #[test]
     fn round_trips_bit_exactly() {
-        let flat = [0.1f32, -3.141_592_7, 1e-30, 2.5, f32::MIN_POSITIVE, -0.0];
+        let flat = [0.1f32, -3.125_001, 1e-30, 2.5, f32::MIN_POSITIVE, -0.0];
         let mut buf = Vec::new();
         write_rows(&mut buf, &header("theta", 2), &flat, 2).unwrap();
         let text = String::from_utf8(buf.clone()).unwrap();
         assert!(
-            text.starts_with("theta1,theta2\n1e-1,-3.1415927e0\n"),
+            text.starts_with("theta1,theta2\n1e-1,-3.125001e0\n"),
             "{text}"
         );
         let back = read_configs(&buf[..], 2, "x").unwrap();

@@ -33,6 +33,14 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
     }
 }
 
+/// Whether the error is a write to a closed pipe (stdout read by `head`, say).
+pub fn is_broken_pipe(err: &anyhow::Error) -> bool {
+    err.chain().any(|e| {
+        e.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
 /// The one line printed for an error: every message of the chain, joined by `: `.
 pub fn one_line(err: &anyhow::Error) -> String {
     let parts: Vec<String> = err.chain().map(|e| e.to_string()).collect();

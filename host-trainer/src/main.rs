@@ -16,6 +16,10 @@ fn main() {
         Command::Velocity(a) => commands::velocity::run(&a),
     };
     if let Err(e) = result {
+        if error::is_broken_pipe(&e) {
+            // The reader went away (`armflow sample | head`): nothing is left to report.
+            return;
+        }
         eprintln!("error: {}", error::one_line(&e));
         std::process::exit(error::exit_code(&e));
     }

@@ -1,4 +1,4 @@
-//! The PNG figures of `armflow plot`, drawn with plotters' bitmap backend and a DejaVu Sans font
+//! The PNG figures of `armflow plot`, drawn with plotters' bitmap backend and a `DejaVu` Sans font
 //! shipped in the `dejavu` crate (no system fonts needed).
 //!
 //! | file | shows |

@@ -14,7 +14,7 @@ pub enum Stream {
     Plot = 4,
 }
 
-/// SplitMix64's finaliser: a bijection that scatters nearby inputs.
+/// `SplitMix64`'s finaliser: a bijection that scatters nearby inputs.
 const fn mix(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);

@@ -1,4 +1,4 @@
-//! Converting the seed's PyTorch model, saved with
+//! Converting the seed's `PyTorch` model, saved with
 //! `safetensors.torch.save_file(model.state_dict(), F)`, into the core's weight format.
 //!
 //! Expected keys (torch `Linear` weights are `[out, in]` row-major, the core's layout):
@@ -287,7 +287,7 @@ mod tests {
             .collect()
     }
 
-    /// The seed's forward pass in f64, with the time embedding computed in f32 as PyTorch does.
+    /// The seed's forward pass in f64, with the time embedding computed in f32 as `PyTorch` does.
     fn reference(
         ts: &[(String, Vec<usize>, Vec<f32>)],
         layer: &str,

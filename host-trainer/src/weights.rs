@@ -108,7 +108,7 @@ pub fn parse_solver(s: &str) -> Result<Solver, String> {
 }
 
 /// The placeholder shipped until trained weights land: the 2-joint preset with random weights
-/// (PyTorch's default initialisation, drawn from `seed`), time table baked for `steps` Euler
+/// (`PyTorch`'s default initialisation, drawn from `seed`), time table baked for `steps` Euler
 /// steps.
 pub fn placeholder(seed: u64, steps: u32) -> Result<Vec<u8>> {
     const D: usize = 2;

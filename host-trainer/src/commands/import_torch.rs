@@ -1,4 +1,4 @@
-//! `armflow import-torch`: the seed's PyTorch model into the core's weight format.
+//! `armflow import-torch`: the seed's `PyTorch` model into the core's weight format.
 
 use crate::cli::ImportTorchArgs;
 use crate::shapes::{self, Shape};

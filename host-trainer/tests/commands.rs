@@ -1,0 +1,200 @@
+//! The subcommands as library calls: determinism, agreement with the core, output formats and
+//! error messages.
+
+use armflow_core::Sampler;
+use armflow_core::rng::{Prng, SeedableRng};
+use armflow_trainer::cli::{CheckArgs, EvalArgs, ModelArgs, PlotArgs, SampleArgs, VelocityArgs};
+use armflow_trainer::commands::{check, eval, sample, velocity};
+use armflow_trainer::error::{exit_code, one_line};
+use armflow_trainer::weights::LoadedWeights;
+use std::path::{Path, PathBuf};
+
+fn model(seed: u64) -> ModelArgs {
+    ModelArgs {
+        weights: None,
+        seed,
+        steps: None,
+        solver: None,
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("armflow-cmd-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn scene(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenes")
+        .join(name)
+}
+
+#[test]
+fn sample_is_the_cores_sampler_and_deterministic() {
+    let args = SampleArgs {
+        model: model(11),
+        n: 50,
+        out: None,
+    };
+    let mut a = Vec::new();
+    sample::run_to(&args, &mut a).unwrap();
+    let mut b = Vec::new();
+    sample::run_to(&args, &mut b).unwrap();
+    assert_eq!(a, b);
+    let text = String::from_utf8(a).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("theta1,theta2"));
+    // The same draws straight from the core.
+    let w = LoadedWeights::load(None).unwrap();
+    let s = Sampler::for_model(w.arch()).unwrap();
+    let mut rng = Prng::seed_from_u64(11);
+    for line in lines {
+        let mut q = [0.0f32; 2];
+        w.field.sample(&s, &mut rng, &mut q).unwrap();
+        let got: Vec<f32> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(got[0].to_bits(), q[0].to_bits());
+        assert_eq!(got[1].to_bits(), q[1].to_bits());
+        assert!(
+            q.iter()
+                .all(|a| (-std::f32::consts::PI..std::f32::consts::PI).contains(a))
+        );
+    }
+    // --out writes the same bytes atomically.
+    let d = scratch("sample");
+    let out = d.join("s.csv");
+    sample::run(&SampleArgs {
+        out: Some(out.clone()),
+        ..args
+    })
+    .unwrap();
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), text);
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
+}
+
+#[test]
+fn eval_json_has_the_promised_keys_and_is_deterministic() {
+    let args = EvalArgs {
+        scene: None,
+        model: model(3),
+        n: 400,
+        json: true,
+    };
+    let run = || {
+        let r = eval::evaluate(&args).unwrap();
+        let mut out = Vec::new();
+        eval::write_report(&r, true, &mut out).unwrap();
+        serde_json::from_slice::<serde_json::Value>(&out).unwrap()
+    };
+    let (mut a, mut b) = (run(), run());
+    for key in [
+        "free_rate",
+        "free_rate_ci95",
+        "uniform_free_rate",
+        "nfe",
+        "tv",
+        "tv_floor",
+        "coverage",
+        "coverage_floor",
+        "sample_seconds",
+        "n",
+    ] {
+        assert!(a.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(a["n"], 400);
+    assert_eq!(a["nfe"], 32);
+    let ci = a["free_rate_ci95"].as_array().unwrap();
+    let f = a["free_rate"].as_f64().unwrap();
+    assert!(ci[0].as_f64().unwrap() <= f && f <= ci[1].as_f64().unwrap());
+    let u = a["uniform_free_rate"].as_f64().unwrap();
+    assert!((u - 0.655).abs() < 0.01, "{u}");
+    assert!(a["tv_floor"].as_f64().unwrap() < a["tv"].as_f64().unwrap());
+    a.as_object_mut().unwrap().remove("sample_seconds");
+    b.as_object_mut().unwrap().remove("sample_seconds");
+    assert_eq!(a, b);
+}
+
+#[test]
+fn mismatched_joints_and_bad_input_are_input_errors() {
+    let args = EvalArgs {
+        scene: Some(scene("three-link.toml")),
+        model: model(0),
+        n: 10,
+        json: false,
+    };
+    let e = eval::evaluate(&args).unwrap_err();
+    assert_eq!(exit_code(&e), 2);
+    assert!(one_line(&e).contains("has 3 joints but the model"), "{e}");
+
+    let d = scratch("check");
+    let input = d.join("x.csv");
+    std::fs::write(&input, "theta1,theta2\n0.1,0.2\n0.1,0.2,0.3\n").unwrap();
+    let args = CheckArgs {
+        scene: None,
+        input: Some(input.clone()),
+    };
+    let e = check::run_to(&args, &mut Vec::new()).unwrap_err();
+    assert_eq!(exit_code(&e), 2);
+    assert!(one_line(&e).ends_with("x.csv: line 3: expected 2 columns (one per joint), found 3"));
+
+    std::fs::write(&input, "0.1,0.2\n").unwrap();
+    let e = velocity::run_to(
+        &VelocityArgs {
+            weights: None,
+            t: 0.3,
+            input: Some(input.clone()),
+        },
+        &mut Vec::new(),
+    )
+    .unwrap_err();
+    assert!(one_line(&e).contains("baked time table"), "{e}");
+    let mut out = Vec::new();
+    velocity::run_to(
+        &VelocityArgs {
+            weights: None,
+            t: 0.5,
+            input: Some(input),
+        },
+        &mut out,
+    )
+    .unwrap();
+    let text = String::from_utf8(out).unwrap();
+    assert!(
+        text.starts_with("theta1,theta2\n") && text.lines().count() == 2,
+        "{text}"
+    );
+}
+
+#[test]
+fn plot_writes_every_figure_and_no_temporary_file() {
+    let d = scratch("plot");
+    let args = PlotArgs {
+        scene: None,
+        model: model(1),
+        out_dir: d.clone(),
+        n: 200,
+        loss: None,
+    };
+    let written = armflow_trainer::plot::render_all(&args).unwrap();
+    assert_eq!(written.len(), 5); // no loss CSV: the loss figure is skipped
+    let mut names: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "1-workspace-cspace.png",
+            "2-transport.png",
+            "3-velocity.png",
+            "5-collisions.png",
+            "6-free-rate.png"
+        ]
+    );
+    for n in &names {
+        let bytes = std::fs::read(d.join(n)).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG", "{n}");
+    }
+}
