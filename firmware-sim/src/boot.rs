@@ -18,16 +18,25 @@ pub enum BootError {
     },
     /// The header's default solver settings are unusable.
     Sampler(InferenceError),
+    /// The parameters decoded at build time are not those of the blob checked at boot.
+    PrebuiltMismatch {
+        /// CRC-32 of the blob the parameters were decoded from.
+        prebuilt: u32,
+        /// CRC-32 of the blob found at boot.
+        blob: u32,
+    },
 }
 
 impl BootError {
     /// A one-byte error code for telemetry: 1 to 15 are [`DecodeError::code`], then 32 for a
-    /// joint mismatch and 33 for bad solver settings.
+    /// joint mismatch, 33 for bad solver settings and 34 for build-time parameters that do not
+    /// belong to the blob.
     pub const fn code(&self) -> u8 {
         match self {
             Self::Decode(e) => e.code(),
             Self::JointMismatch { .. } => 32,
             Self::Sampler(_) => 33,
+            Self::PrebuiltMismatch { .. } => 34,
         }
     }
 }
@@ -41,6 +50,11 @@ impl fmt::Display for BootError {
                 "weights are for a {weights}-joint arm but this firmware drives {arm} joints"
             ),
             Self::Sampler(e) => write!(f, "weights name unusable solver settings: {e}"),
+            Self::PrebuiltMismatch { prebuilt, blob } => write!(
+                f,
+                "flash parameters were decoded from a blob with CRC-32 {prebuilt:#010x}, but the \
+                 blob checked at boot has {blob:#010x}: rebuild the image"
+            ),
         }
     }
 }
@@ -82,6 +96,54 @@ where
         });
     }
     let model = format::decode(blob, storage)?;
+    let sampler = Sampler::for_model(model.arch()).map_err(BootError::Sampler)?;
+    Ok((model, sampler))
+}
+
+/// Boots from parameters already decoded (at build time, into flash) without copying them:
+/// checks `blob`'s header and CRC and its joint count exactly as [`boot`] does, then that the
+/// build-time decode of the same blob succeeded (`prebuilt` holds its CRC-32 or its error),
+/// then builds the model over `params`, which checks the shape, the length and that every
+/// weight is finite.
+///
+/// # Example
+/// ```
+/// use armflow_firmware_sim::boot::boot_prebuilt;
+/// let params: &[f32] = &[];
+/// let err = boot_prebuilt::<_, 2, 4, 8, 0, 1>(b"not weights", params, Ok(0)).unwrap_err();
+/// assert_eq!(err.code(), 1); // bad magic, found before anything else
+/// ```
+#[allow(clippy::type_complexity)]
+pub fn boot_prebuilt<
+    S,
+    const N: usize,
+    const F: usize,
+    const C: usize,
+    const E: usize,
+    const L: usize,
+>(
+    blob: &[u8],
+    params: S,
+    prebuilt: Result<u32, DecodeError>,
+) -> Result<(Model<S, N, F, C, E, L>, Sampler), BootError>
+where
+    S: AsRef<[f32]>,
+{
+    let header = format::read_header(blob)?;
+    if header.arch.joints as usize != N {
+        return Err(BootError::JointMismatch {
+            weights: header.arch.joints,
+            arm: N as u32,
+        });
+    }
+    let crc = prebuilt?;
+    if crc != header.crc {
+        return Err(BootError::PrebuiltMismatch {
+            prebuilt: crc,
+            blob: header.crc,
+        });
+    }
+    let model = Model::new(header.arch, params)?;
     let sampler = Sampler::for_model(model.arch()).map_err(BootError::Sampler)?;
     Ok((model, sampler))
 }

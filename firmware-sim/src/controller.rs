@@ -5,6 +5,34 @@ use core::fmt;
 use rand_core::Rng;
 use serde::{Deserialize, Serialize};
 
+/// Timestamps and observations around the work of a tick, for measuring it from outside.
+///
+/// The controller calls [`now`](Self::now) right before and right after every model draw and
+/// hands both readings to [`sampled`](Self::sampled) with the draw's result, so a probe can sum
+/// the time spent in the sampler and keep the first draws. [`NoProbe`] does nothing.
+pub trait Probe<const N: usize> {
+    /// A timestamp in the probe's own unit (nanoseconds, `SysTick` ticks, ...).
+    fn now(&mut self) -> u64;
+    /// One model draw ran from `start` to `end` and gave `q`.
+    fn sampled(&mut self, q: &Result<[f32; N], InferenceError>, start: u64, end: u64);
+    /// Tick number `tick` (from 0) ran from `start` to `end` and gave `result`; called by
+    /// [`run`](crate::run::run), not by [`Controller::tick_probed`].
+    fn ticked(&mut self, tick: u32, result: &Result<Handoff<N>, TickError>, start: u64, end: u64) {
+        let _ = (tick, result, start, end);
+    }
+}
+
+/// A probe that measures nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoProbe;
+
+impl<const N: usize> Probe<N> for NoProbe {
+    fn now(&mut self) -> u64 {
+        0
+    }
+    fn sampled(&mut self, _: &Result<[f32; N], InferenceError>, _: u64, _: u64) {}
+}
+
 /// The most model draws a tick may make (the length of the retries histogram).
 pub const MAX_TRIES: usize = 8;
 
@@ -171,6 +199,14 @@ where
 
     /// Runs one tick: up to `tries` model draws, then the fallback.
     pub fn tick(&mut self) -> Result<Handoff<N>, TickError> {
+        self.tick_probed(&mut NoProbe)
+    }
+
+    /// As [`tick`](Self::tick), reporting every model draw to `probe`.
+    pub fn tick_probed<P: Probe<N> + ?Sized>(
+        &mut self,
+        probe: &mut P,
+    ) -> Result<Handoff<N>, TickError> {
         let nfe_per_draw = self.sampler.nfe();
         let (mut nfe, mut checks) = (0u32, 0u32);
         self.stats.ticks += 1;
@@ -178,7 +214,10 @@ where
         let mut tries = 0u8;
         while tries < self.limits.tries {
             tries += 1;
+            let start = probe.now();
             let q = self.sampler.sample(self.field, &mut self.rng, &[]);
+            let end = probe.now();
+            probe.sampled(&q, start, end);
             nfe += nfe_per_draw;
             self.stats.samples_drawn += 1;
             let q = match q {

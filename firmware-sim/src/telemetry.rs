@@ -28,6 +28,154 @@ impl Sink for CountingSink {
     }
 }
 
+impl<K: Sink + ?Sized> Sink for &mut K {
+    fn write(&mut self, bytes: &[u8]) {
+        (**self).write(bytes);
+    }
+}
+
+/// Both sinks get every byte, the first one first.
+impl<A: Sink, B: Sink> Sink for (A, B) {
+    fn write(&mut self, bytes: &[u8]) {
+        self.0.write(bytes);
+        self.1.write(bytes);
+    }
+}
+
+/// A sink that keeps a count and a 64-bit FNV-1a digest of the byte stream, so two runs'
+/// telemetry can be compared without storing it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DigestSink {
+    /// Bytes and frames written.
+    pub count: CountingSink,
+    /// FNV-1a of every byte written.
+    pub fnv: u64,
+}
+
+impl Default for DigestSink {
+    fn default() -> Self {
+        Self {
+            count: CountingSink::default(),
+            fnv: 0xcbf2_9ce4_8422_2325,
+        }
+    }
+}
+
+impl Sink for DigestSink {
+    fn write(&mut self, bytes: &[u8]) {
+        self.count.write(bytes);
+        for &b in bytes {
+            self.fnv = (self.fnv ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+}
+
+/// A sink that splits the stream into frames and decodes each one as its zero byte arrives,
+/// handing the result to a callback: what a receiver on the other end of the UART does.
+///
+/// A frame longer than [`MAX_FRAME`] is reported as a decode error and skipped.
+///
+/// # Example
+/// ```
+/// use armflow_firmware_sim::telemetry::{emit, Frame, FrameDecoder};
+/// let mut got = None;
+/// let mut rx = FrameDecoder::new(|f| got = f.ok());
+/// emit(&mut rx, &Frame::BootFailed { code: 5 });
+/// drop(rx);
+/// assert_eq!(got, Some(Frame::BootFailed { code: 5 }));
+/// ```
+pub struct FrameDecoder<F: FnMut(Result<Frame, postcard::Error>)> {
+    buf: [u8; MAX_FRAME],
+    len: usize,
+    overflow: bool,
+    on_frame: F,
+}
+
+impl<F: FnMut(Result<Frame, postcard::Error>)> FrameDecoder<F> {
+    /// A decoder calling `on_frame` once per frame.
+    pub const fn new(on_frame: F) -> Self {
+        Self {
+            buf: [0; MAX_FRAME],
+            len: 0,
+            overflow: false,
+            on_frame,
+        }
+    }
+}
+
+impl<F: FnMut(Result<Frame, postcard::Error>)> Sink for FrameDecoder<F> {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            if let Some(slot) = self.buf.get_mut(self.len) {
+                *slot = b;
+                self.len += 1;
+            } else {
+                self.overflow = true;
+            }
+            if b == 0 {
+                let r = if self.overflow {
+                    Err(postcard::Error::DeserializeUnexpectedEnd)
+                } else {
+                    decode_frame(&mut self.buf[..self.len])
+                };
+                (self.on_frame)(r);
+                self.len = 0;
+                self.overflow = false;
+            }
+        }
+    }
+}
+
+/// A sink that keeps a copy of the last complete frame (a few bytes of RAM, no decoding on the
+/// hot path); [`LastFrame::decode`] decodes it afterwards.
+#[derive(Clone, Copy, Debug)]
+pub struct LastFrame {
+    cur: [u8; MAX_FRAME],
+    cur_len: usize,
+    last: [u8; MAX_FRAME],
+    last_len: usize,
+}
+
+impl Default for LastFrame {
+    fn default() -> Self {
+        Self {
+            cur: [0; MAX_FRAME],
+            cur_len: 0,
+            last: [0; MAX_FRAME],
+            last_len: 0,
+        }
+    }
+}
+
+impl LastFrame {
+    /// Decodes the last complete frame, if there was one.
+    pub fn decode(&self) -> Option<Result<Frame, postcard::Error>> {
+        if self.last_len == 0 {
+            return None;
+        }
+        let mut copy = self.last;
+        Some(decode_frame(&mut copy[..self.last_len]))
+    }
+}
+
+impl Sink for LastFrame {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            if let Some(slot) = self.cur.get_mut(self.cur_len) {
+                *slot = b;
+            }
+            self.cur_len += 1;
+            if b == 0 {
+                if self.cur_len <= MAX_FRAME {
+                    self.last = self.cur;
+                    self.last_len = self.cur_len;
+                }
+                self.cur_len = 0;
+            }
+        }
+    }
+}
+
 /// One telemetry report.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Frame {

@@ -1,0 +1,32 @@
+//! HardFault handler: the default one in cortex-m-rt is `loop {}`, which makes
+//! QEMU hang silently. This one prints the stacked registers and the fault
+//! status registers over semihosting, then exits QEMU with code 99.
+use core::fmt::Write;
+use cortex_m::peripheral::SCB;
+use cortex_m_rt::{ExceptionFrame, exception};
+use cortex_m_semihosting::hio;
+
+/// Exit status used for a hard fault (panics exit with 1).
+pub const HARDFAULT_EXIT_CODE: u32 = 99;
+
+#[exception]
+unsafe fn HardFault(ef: &ExceptionFrame) -> ! {
+    // SAFETY: read-only access to the SCB fault status registers.
+    let scb = unsafe { &*SCB::PTR };
+    // A fresh handle instead of hprintln!: no shared state (the fault may have
+    // hit in the middle of an hprintln!) and no panic path.
+    if let Ok(mut out) = hio::hstdout() {
+        let _ = writeln!(
+            out,
+            "HARDFAULT pc={:#010x} lr={:#010x} xpsr={:#010x} HFSR={:#010x} CFSR={:#010x} MMFAR={:#010x} BFAR={:#010x}",
+            ef.pc(),
+            ef.lr(),
+            ef.xpsr(),
+            scb.hfsr.read(),
+            scb.cfsr.read(),
+            scb.mmfar.read(),
+            scb.bfar.read()
+        );
+    }
+    crate::exit::with_code(HARDFAULT_EXIT_CODE)
+}

@@ -1,0 +1,228 @@
+//! The firmware loop as a Cortex-M4F image for QEMU `mps2-an386` (`thumbv7em-none-eabihf`).
+//!
+//! Boots from the weights embedded at build time (by default the parameters decoded by
+//! `build.rs` into a `static` in flash; with feature `ram-weights`, decoded at boot into a RAM
+//! copy), runs [`built::TICKS`] ticks of the same loop as the host runner with seed
+//! [`built::SEED`], and reports over semihosting:
+//!
+//! * a line `{"samples_hex":[...]}` with the first [`built::SAMPLES`] model draws' bits,
+//! * as its last line, one JSON object with the host runner's statistics plus the instruction
+//!   counts (SysTick under `qemu-system-arm -icount shift=0`: one tick is 40 instructions) and
+//!   the peak stack found by painting.
+//!
+//! Exit status: 0 after a run; the boot error's code (`BootError::code`) when the weights are
+//! refused, printed with its message first; 1 on a panic; 99 on a hard fault.
+//!
+//! On the host this file compiles to a stub, so `cargo test --workspace` builds it.
+#![cfg_attr(target_os = "none", no_std, no_main)]
+#![deny(unsafe_code)]
+
+#[cfg(not(target_os = "none"))]
+fn main() {
+    eprintln!(
+        "the image is bare-metal: build it with --target thumbv7em-none-eabihf, or run \
+         firmware-sim/qemu.sh"
+    );
+}
+
+#[cfg(target_os = "none")]
+#[allow(unsafe_code)]
+mod exit;
+#[cfg(target_os = "none")]
+#[allow(unsafe_code)]
+mod fault;
+#[cfg(target_os = "none")]
+mod icount;
+#[cfg(target_os = "none")]
+#[allow(unsafe_code)]
+mod stack;
+
+#[cfg(target_os = "none")]
+mod firmware {
+    use crate::{exit, icount, stack};
+    use armflow_core::rng::{Prng, SeedableRng};
+    use armflow_core::{Arm, InferenceError, Sampler, Scene};
+    use armflow_firmware_sim::boot::BootError;
+    use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS, OBSTACLE_CAPACITY};
+    use armflow_firmware_sim::controller::{Controller, Handoff, Limits, Probe, TickError};
+    use armflow_firmware_sim::run::{self, write_common_fields, write_hex_list, write_json_str};
+    use armflow_firmware_sim::telemetry::{DigestSink, Frame, LastFrame, emit};
+    use core::fmt::Write;
+    use cortex_m::peripheral::Peripherals;
+    use cortex_m_rt::entry;
+    use cortex_m_semihosting::hio;
+    use panic_semihosting as _;
+
+    /// Draws whose bits are kept.
+    const KEEP: usize = built::SAMPLES as usize;
+
+    /// Where the model's parameters live, as the report names it.
+    #[cfg(not(feature = "ram-weights"))]
+    const WEIGHTS_IN: &str = "flash";
+    #[cfg(feature = "ram-weights")]
+    const WEIGHTS_IN: &str = "ram";
+
+    #[cfg(not(feature = "ram-weights"))]
+    include!(concat!(env!("OUT_DIR"), "/weights.rs"));
+
+    /// The flash variant: no copy; the build decoded the blob, boot checks it again.
+    #[cfg(not(feature = "ram-weights"))]
+    fn boot_model() -> Result<(FirmwareModel<&'static [f32]>, Sampler), BootError> {
+        armflow_firmware_sim::boot::boot_prebuilt(built::BLOB, &WEIGHTS[..], built::PREBUILT)
+    }
+
+    /// The RAM variant: decoded at boot into a zero-initialised static (`.bss`).
+    #[cfg(feature = "ram-weights")]
+    fn boot_model() -> Result<(FirmwareModel<&'static mut [f32; built::PARAMS]>, Sampler), BootError>
+    {
+        let Some(storage) = cortex_m::singleton!(: [f32; built::PARAMS] = [0.0; built::PARAMS])
+        else {
+            exit::failure()
+        };
+        armflow_firmware_sim::boot::boot(built::BLOB, storage)
+    }
+
+    /// `SysTick` timestamps; sums the draws' spans, keeps the worst tick and the first draws.
+    struct ImageProbe {
+        sample_ticks: u64,
+        draws: u64,
+        tick_max: u64,
+        tick_total: u64,
+        first: [[f32; JOINTS]; KEEP],
+        kept: usize,
+    }
+
+    impl Probe<JOINTS> for ImageProbe {
+        #[inline(always)]
+        fn now(&mut self) -> u64 {
+            icount::now()
+        }
+        fn sampled(&mut self, q: &Result<[f32; JOINTS], InferenceError>, start: u64, end: u64) {
+            self.sample_ticks += end - start;
+            self.draws += 1;
+            if let (Ok(q), Some(slot)) = (q, self.first.get_mut(self.kept)) {
+                *slot = *q;
+                self.kept += 1;
+            }
+        }
+        fn ticked(&mut self, _: u32, _: &Result<Handoff<JOINTS>, TickError>, start: u64, end: u64) {
+            self.tick_max = self.tick_max.max(end - start);
+            self.tick_total += end - start;
+        }
+    }
+
+    #[entry]
+    fn main() -> ! {
+        let Ok(mut out) = hio::hstdout() else {
+            exit::failure()
+        };
+        let Some(p) = Peripherals::take() else {
+            exit::failure()
+        };
+        // Semihosting output errors leave nothing sensible to do: ignore them.
+        macro_rules! say { ($($t:tt)*) => { let _ = write!(out, $($t)*); } }
+        icount::init(p.SYST);
+        let mut sink = (DigestSink::default(), LastFrame::default());
+
+        let (model, sampler) = match boot_model() {
+            Ok(m) => m,
+            Err(e) => {
+                emit(&mut sink, &Frame::BootFailed { code: e.code() });
+                let code = match sink.1.decode() {
+                    Some(Ok(Frame::BootFailed { code })) => code,
+                    _ => e.code(),
+                };
+                say!("boot failed: error code {code}: {e}\n{{\"error\":");
+                let _ = write_json_str(&mut out, &e);
+                say!(",\"error_code\":{code}}}\n");
+                exit::with_code(u32::from(code))
+            }
+        };
+        let crc = armflow_core::format::read_header(built::BLOB).map_or(0, |h| h.crc);
+        let params = model.params().len();
+        emit(
+            &mut sink,
+            &run::booted(model.arch(), params, sampler.nfe(), crc),
+        );
+        let scene = match Arm::new(built::LINKS)
+            .and_then(|arm| Scene::<JOINTS, OBSTACLE_CAPACITY>::new(arm, &built::OBSTACLES))
+        {
+            Ok(s) => s,
+            Err(e) => {
+                say!("scene refused: {e}\n{{\"error\":");
+                let _ = write_json_str(&mut out, &e);
+                say!(",\"error_code\":64}}\n");
+                exit::with_code(64)
+            }
+        };
+
+        let mut probe = ImageProbe {
+            sample_ticks: 0,
+            draws: 0,
+            tick_max: 0,
+            tick_total: 0,
+            first: [[0.0; JOINTS]; KEEP],
+            kept: 0,
+        };
+        // The cost of a pair of readings with nothing between them, as the controller takes
+        // them around a draw: subtracted from every span (mean of many, in 1/1000 instruction).
+        const CALIBRATION: u64 = 1000;
+        let mut empty = 0;
+        for _ in 0..CALIBRATION {
+            let a = probe.now();
+            let b = probe.now();
+            empty += b - a;
+        }
+        let overhead_milli = icount::ticks_to_insns(empty) * 1000 / CALIBRATION;
+
+        let mut controller = Controller::new(
+            &model,
+            &scene,
+            sampler,
+            Prng::seed_from_u64(built::SEED),
+            Limits::default(),
+        );
+        let base = stack::repaint_below_sp();
+        run::run(&mut controller, built::TICKS, &mut sink, &mut probe);
+        let loop_stack = stack::high_water_bytes().saturating_sub(base);
+        let stack_peak = stack::high_water_bytes();
+
+        let stats = *controller.stats();
+        // The report's statistics are the ones decoded from the last telemetry frame.
+        let decoded = match sink.1.decode() {
+            Some(Ok(Frame::Stats(s))) => s,
+            _ => {
+                say!("telemetry: the last frame is not a statistics report\n");
+                exit::with_code(70)
+            }
+        };
+        if decoded != stats {
+            say!("telemetry disagrees with the loop\n");
+            exit::with_code(70)
+        }
+        let draws = probe.draws.max(1);
+        let sample_milli = icount::ticks_to_insns(probe.sample_ticks) * 1000;
+        let per_sample_milli = sample_milli.saturating_sub(probe.draws * overhead_milli) / draws;
+        let tick_max = icount::ticks_to_insns(probe.tick_max).saturating_sub(overhead_milli / 1000);
+        let tick_mean = icount::ticks_to_insns(probe.tick_total) / u64::from(stats.ticks.max(1));
+
+        say!("{{");
+        let _ = write_hex_list(&mut out, "samples_hex", &probe.first[..probe.kept]);
+        say!("}}\n{{");
+        let first = &probe.first[..probe.kept.min(8)];
+        let _ = write_common_fields(&mut out, &decoded, first, &sink.0);
+        say!(
+            ",\"instructions_per_sample\":{},\"instructions_per_tick_max\":{tick_max},\
+             \"instructions_per_tick_mean\":{tick_mean},\"measure_overhead_instructions\":{}.{:03},\
+             \"stack_peak_bytes\":{stack_peak},\"loop_stack_bytes\":{loop_stack},\
+             \"heap_allocations\":0,\"weights_in\":\"{WEIGHTS_IN}\",\"params\":{params},\
+             \"nfe_per_sample\":{},\"seed\":{}}}\n",
+            per_sample_milli / 1000,
+            overhead_milli / 1000,
+            overhead_milli % 1000,
+            sampler.nfe(),
+            built::SEED
+        );
+        exit::success()
+    }
+}
