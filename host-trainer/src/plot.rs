@@ -107,23 +107,23 @@ type Chart<'a, 'b> = ChartContext<
 >;
 
 fn cspace_chart<'a, 'b>(area: &'a Area<'b>, caption: &str, d: usize) -> Result<Chart<'a, 'b>> {
+    let (caption, size) = if d > 2 {
+        (format!("{caption} [background: joints 3-{d} at 0]"), 17)
+    } else {
+        (caption.to_string(), 20)
+    };
     let mut chart = ChartBuilder::on(area)
-        .caption(caption, (FONT, 20))
+        .caption(caption, (FONT, size))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(50)
         .build_cartesian_2d(-PI..PI, -PI..PI)
         .map_err(pe)?;
-    let ydesc = if d > 2 {
-        "theta2 (rad; others 0 in the background)"
-    } else {
-        "theta2 (rad)"
-    };
     chart
         .configure_mesh()
         .disable_mesh()
         .x_desc("theta1 (rad)")
-        .y_desc(ydesc)
+        .y_desc("theta2 (rad)")
         .label_style((FONT, 14))
         .draw()
         .map_err(pe)?;

@@ -69,6 +69,15 @@ pub trait Field: Send + Sync {
         rng: &mut Prng,
         out: &mut [f32],
     ) -> Result<(), InferenceError>;
+    /// Draws the starting noise of one sample into `out` (`D` values), as `Sampler::noise` does.
+    fn noise(&self, rng: &mut Prng, out: &mut [f32]);
+    /// Integrates from `x0` with the core's sampler and wraps: `Sampler::integrate`.
+    fn integrate(
+        &self,
+        sampler: &Sampler,
+        x0: &[f32],
+        out: &mut [f32],
+    ) -> Result<(), InferenceError>;
     /// Integrates from `x0` with the core's sampler, calling `observe(t, x)` with the unwrapped
     /// state as [`Sampler::integrate_observed`] does; returns the wrapped end point.
     fn integrate_observed(
@@ -101,6 +110,20 @@ impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: us
         out: &mut [f32],
     ) -> Result<(), InferenceError> {
         let q: [f32; D] = sampler.sample(self, rng, &[])?;
+        out[..D].copy_from_slice(&q);
+        Ok(())
+    }
+    fn noise(&self, rng: &mut Prng, out: &mut [f32]) {
+        let x: [f32; D] = Sampler::noise(rng);
+        out[..D].copy_from_slice(&x);
+    }
+    fn integrate(
+        &self,
+        sampler: &Sampler,
+        x0: &[f32],
+        out: &mut [f32],
+    ) -> Result<(), InferenceError> {
+        let q = sampler.integrate(self, core::array::from_fn(|i| x0[i]), &[])?;
         out[..D].copy_from_slice(&q);
         Ok(())
     }

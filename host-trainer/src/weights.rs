@@ -107,12 +107,17 @@ pub fn parse_solver(s: &str) -> Result<Solver, String> {
         })
 }
 
-/// The placeholder shipped until trained weights land: the 2-joint preset with random weights
-/// (`PyTorch`'s default initialisation, drawn from `seed`), time table baked for `steps` Euler
-/// steps.
+/// The placeholder shipped until trained weights land: the 2-joint preset with random weights,
+/// time table baked for `steps` Euler steps (see [`random_preset`]).
 pub fn placeholder(seed: u64, steps: u32) -> Result<Vec<u8>> {
-    const D: usize = 2;
-    const F: usize = 2 * D;
+    random_preset::<2, 4>(seed, steps)
+}
+
+/// A weight file of the `D`-joint preset shape (`F = 2D` periodic features) with random weights
+/// (`PyTorch`'s default initialisation, drawn from `seed`), its time table baked for `steps`
+/// Euler steps: for tests and placeholders.
+pub fn random_preset<const D: usize, const F: usize>(seed: u64, steps: u32) -> Result<Vec<u8>> {
+    anyhow::ensure!(F == 2 * D, "the preset needs F = 2D");
     let arch = Arch {
         joints: D as u32,
         cond: 0,

@@ -198,3 +198,99 @@ fn plot_writes_every_figure_and_no_temporary_file() {
         assert_eq!(&bytes[1..4], b"PNG", "{n}");
     }
 }
+
+#[test]
+fn wider_arms_run_end_to_end() {
+    let d = scratch("eight");
+    let w = d.join("w8.postcard");
+    let bytes = armflow_trainer::weights::random_preset::<8, 16>(8, 16).unwrap();
+    armflow_trainer::io::write_atomic(&w, &bytes).unwrap();
+    let m = ModelArgs {
+        weights: Some(w.clone()),
+        seed: 2,
+        steps: None,
+        solver: None,
+    };
+    let args = EvalArgs {
+        scene: Some(scene("eight-link.toml")),
+        model: m.clone(),
+        n: 100,
+        json: true,
+    };
+    let r = eval::evaluate(&args).unwrap();
+    assert_eq!(r.nfe, 16);
+    assert!((r.uniform_free_rate - 0.444).abs() < 0.01);
+    let out = d.join("plots");
+    let args = PlotArgs {
+        scene: Some(scene("eight-link.toml")),
+        model: m,
+        out_dir: out,
+        n: 100,
+        loss: None,
+    };
+    assert_eq!(armflow_trainer::plot::render_all(&args).unwrap().len(), 5);
+}
+
+#[test]
+fn import_torch_of_the_seed_shape_runs_through_the_cli() {
+    use armflow_core::rng::uniform;
+    use safetensors::{Dtype, tensor::TensorView};
+    let (c, d, dt, l) = (512usize, 2usize, 512usize, 5usize);
+    let mut rng = Prng::seed_from_u64(1);
+    let mut t: Vec<(String, Vec<usize>, Vec<u8>)> = Vec::new();
+    let mut add = |name: String, shape: Vec<usize>, fan_in: usize| {
+        let b = 1.0 / (fan_in as f32).sqrt();
+        let n: usize = shape.iter().product();
+        let bytes = (0..n)
+            .flat_map(|_| uniform(&mut rng, -b, b).to_le_bytes())
+            .collect();
+        t.push((name, shape, bytes));
+    };
+    add("in_proj.weight".into(), vec![c, d], d);
+    add("in_proj.bias".into(), vec![c], d);
+    add("t_proj.weight".into(), vec![c, dt], dt);
+    add("t_proj.bias".into(), vec![c], dt);
+    for i in 0..l {
+        add(format!("blocks.{i}.0.weight"), vec![c, c], c);
+        add(format!("blocks.{i}.0.bias"), vec![c], c);
+    }
+    add("out_proj.weight".into(), vec![d, c], c);
+    add("out_proj.bias".into(), vec![d], c);
+    let views: Vec<(String, TensorView<'_>)> = t
+        .iter()
+        .map(|(k, s, b)| {
+            (
+                k.clone(),
+                TensorView::new(Dtype::F32, s.clone(), b).unwrap(),
+            )
+        })
+        .collect();
+    let dir = scratch("torch");
+    let st = dir.join("seed.safetensors");
+    std::fs::write(&st, safetensors::serialize(views, None).unwrap()).unwrap();
+    let out = dir.join("seed.postcard");
+    armflow_trainer::commands::import_torch::run(&armflow_trainer::cli::ImportTorchArgs {
+        safetensors: st,
+        out: out.clone(),
+    })
+    .unwrap();
+    let w = LoadedWeights::load(Some(&out)).unwrap();
+    assert_eq!(*w.arch(), armflow_core::Arch::seed());
+    let m = ModelArgs {
+        weights: Some(out),
+        seed: 0,
+        steps: Some(4),
+        solver: None,
+    };
+    let mut csv = Vec::new();
+    sample::run_to(
+        &SampleArgs {
+            model: m,
+            n: 3,
+            out: None,
+        },
+        &mut csv,
+    )
+    .unwrap();
+    assert_eq!(String::from_utf8(csv).unwrap().lines().count(), 4);
+}

@@ -6,23 +6,57 @@ use anyhow::{Context, Result};
 use armflow_core::Sampler;
 use armflow_core::rng::{Prng, SeedableRng};
 use std::io::Write;
+use std::sync::atomic::{AtomicU64, Ordering};
 
-/// `n` configurations, flat, drawn in order from one `Prng::seed_from_u64(seed)` stream, exactly
-/// as repeated calls of the core's `Sampler::sample` give them.
+/// `n` configurations, flat, bit-identical to `n` calls of the core's `Sampler::sample` on one
+/// `Prng::seed_from_u64(seed)` stream.
+///
+/// The noise is drawn sequentially from that stream first (it is all `sample` takes from the
+/// generator), then the integrations, which need no randomness, run on every available core.
 pub fn draw(w: &LoadedWeights, sampler: &Sampler, n: usize, seed: u64) -> Result<Vec<f32>> {
     let d = w.joints();
-    let mut out = vec![0.0f32; n * d];
     let mut rng = Prng::seed_from_u64(seed);
-    let pb = crate::progress::bar(n as u64, "sampling");
-    let every = crate::progress::tick_every(n);
-    for (i, q) in out.chunks_exact_mut(d).enumerate() {
-        w.field
-            .sample(sampler, &mut rng, q)
-            .with_context(|| format!("sample {i} failed"))?;
-        if (i + 1) % every == 0 {
-            pb.set_position(i as u64 + 1);
-        }
+    let mut noise = vec![0.0f32; n * d];
+    for x0 in noise.chunks_exact_mut(d) {
+        w.field.noise(&mut rng, x0);
     }
+    let mut out = vec![0.0f32; n * d];
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |t| t.get())
+        .clamp(1, 16);
+    let per = n.div_ceil(threads).max(1);
+    let pb = crate::progress::bar(n as u64, "sampling");
+    let every = crate::progress::tick_every(n) as u64;
+    let done = AtomicU64::new(0);
+    let field = &*w.field;
+    std::thread::scope(|scope| -> Result<()> {
+        let handles: Vec<_> = out
+            .chunks_mut(per * d)
+            .zip(noise.chunks(per * d))
+            .enumerate()
+            .map(|(c, (dst, src))| {
+                let (pb, done) = (&pb, &done);
+                scope.spawn(move || -> Result<()> {
+                    for (i, (q, x0)) in dst.chunks_exact_mut(d).zip(src.chunks_exact(d)).enumerate()
+                    {
+                        field
+                            .integrate(sampler, x0, q)
+                            .with_context(|| format!("sample {} failed", c * per + i))?;
+                        let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+                        if k % every == 0 {
+                            pb.set_position(k);
+                        }
+                    }
+                    Ok(())
+                })
+            })
+            .collect();
+        for h in handles {
+            h.join()
+                .map_err(|_| anyhow::anyhow!("a sampling thread panicked"))??;
+        }
+        Ok(())
+    })?;
     pb.finish_and_clear();
     Ok(out)
 }
