@@ -8,6 +8,20 @@ use armflow_core::Solver;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
+/// Most configurations one command draws (keeps memory bounded: 8 joints of f32 each).
+pub const MAX_N: usize = 50_000_000;
+
+/// Parses a sample count from 0 to [`MAX_N`].
+fn parse_n(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|e| format!("`{s}` is not a count: {e}"))?;
+    if n > MAX_N {
+        return Err(format!("at most {MAX_N} samples, got {n}"));
+    }
+    Ok(n)
+}
+
 /// Flow-matching sampler of collision-free planar-arm configurations.
 #[derive(Debug, Parser)]
 #[command(name = "armflow", version, about)]
@@ -60,7 +74,7 @@ pub struct SampleArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Number of configurations.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, value_parser = parse_n)]
     pub n: usize,
     /// Output CSV (default: stdout).
     #[arg(long, value_name = "FILE.csv")]
@@ -77,7 +91,7 @@ pub struct EvalArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Number of model samples.
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = 10_000, value_parser = parse_n)]
     pub n: usize,
     /// Print one JSON object instead of a table.
     #[arg(long)]
@@ -97,7 +111,7 @@ pub struct PlotArgs {
     #[arg(long, value_name = "DIR")]
     pub out_dir: PathBuf,
     /// Number of model samples drawn.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = parse_n)]
     pub n: usize,
     /// Training loss CSV `step,loss` (default: `<weights>.loss.csv` when it exists).
     #[arg(long, value_name = "CSV")]
