@@ -1,4 +1,4 @@
-//! The model shapes this CLI can run: **the one list to edit** is the [`supported_shapes!`]
+//! The model shapes this CLI can run: **the one list to edit** is the `supported_shapes!`
 //! invocation below. Each entry becomes one monomorphized `Model<Vec<f32>, D, F, C, E, L>`
 //! behind the object-safe [`Field`] trait, chosen at run time from a weight file's header.
 
