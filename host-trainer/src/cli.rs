@@ -40,7 +40,7 @@ pub enum Command {
     Eval(EvalArgs),
     /// Draw the PNG figures of a model on a scene.
     Plot(PlotArgs),
-    /// Convert the seed's `PyTorch` safetensors into armflow's weight format.
+    /// Convert the seed's torch model (a safetensors file) into armflow's weight format.
     ImportTorch(ImportTorchArgs),
     /// Check configurations against a scene: free flag and signed clearance.
     Check(CheckArgs),
