@@ -236,6 +236,18 @@ mod tests {
             }
         }
         assert_eq!(SUPPORTED.len(), 15);
+        // A valid file of another shape is refused with the list, on one line.
+        let arch = Arch {
+            channels: 16,
+            ..Arch::seed()
+        };
+        let bytes = format::encode(&arch, &vec![0.0; arch.param_count()]).unwrap();
+        let e = decode(&bytes).err().unwrap().to_string();
+        assert!(
+            e.starts_with("model shape (D=2, F=2, C=16, E=512, L=5) is not supported by this build; supported: (D=2, F=2, C=512"),
+            "{e}"
+        );
+        assert!(!e.contains('\n'));
         assert!(supported_list().starts_with("(D=2, F=2, C=512, E=512, L=5), "));
     }
 }
