@@ -19,6 +19,22 @@
 //! | [`torch`] | converting the seed's PyTorch `safetensors` into the core's format |
 //! | [`plot`] | the PNG figures |
 //! | [`seeds`] | deriving independent seeds from one user seed |
+//!
+//! Adding a subcommand (training, say) takes one variant in [`cli::Command`] with its `Args`
+//! struct, one module with a `run` function, and one arm in `main.rs`.
+//!
+//! ## Example
+//! ```
+//! use armflow_core::rng::{Prng, SeedableRng};
+//! use armflow_trainer::{data, scene::LoadedScene};
+//! let text = "[arm]\nlinks = [1.5, 1.0]\n[[obstacles]]\ncenter = [2.0, 0.0]\nradius = 0.3\n";
+//! let scene = LoadedScene::from_text(text, "doc.toml")?;
+//! assert!(!scene.check.is_free(&[0.0, 0.0])); // straight along +x, through the circle
+//! let free = data::rejection_sample(&*scene.check, 100, &mut Prng::seed_from_u64(1),
+//!     data::Rejection::default(), |_| {})?;
+//! assert!(free.chunks(2).all(|q| scene.check.is_free(q)));
+//! # Ok::<(), anyhow::Error>(())
+//! ```
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![warn(clippy::use_self, clippy::doc_markdown)]
