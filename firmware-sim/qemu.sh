@@ -65,7 +65,7 @@ head -n -1 "$log"
 if [[ "$last" == "{"*"}" ]]; then
   extra="\"flash_bytes\":$((text + data)),\"ram_bytes\":$((data + bss))"
   if [[ ${#icount[@]} == 0 ]]; then
-    last="$(sed -E 's/"(instructions_[a-z_]+|measure_overhead_instructions)":[0-9.]+/"\1":null/g' <<<"$last")"
+    last="$(sed -E 's/"(instructions_[a-z_]+|measure_overhead_instructions|boot_instructions)":[0-9.]+/"\1":null/g' <<<"$last")"
   fi
   echo "${last%\}},$extra}"
 else

@@ -147,3 +147,71 @@ where
     let sampler = Sampler::for_model(model.arch()).map_err(BootError::Sampler)?;
     Ok((model, sampler))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use armflow_core::{Activation, Arch, Features, Solver, TimeConditioning};
+
+    const ARCH: Arch = Arch {
+        joints: 2,
+        cond: 0,
+        features: Features::Periodic,
+        channels: 8,
+        blocks: 1,
+        activation: Activation::Relu,
+        residual: false,
+        time: TimeConditioning::Table { points: 4 },
+        solver: Solver::Euler,
+        steps: 4,
+    };
+
+    fn params() -> Vec<f32> {
+        (0..ARCH.param_count())
+            .map(|i| (i % 7) as f32 * 0.01)
+            .collect()
+    }
+
+    #[test]
+    fn prebuilt_boot_agrees_with_decoding_boot() {
+        let p = params();
+        let blob = format::encode(&ARCH, &p).unwrap();
+        let crc = format::read_header(&blob).unwrap().crc;
+        let (m, s) = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc)).unwrap();
+        let (d, t) = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()]).unwrap();
+        assert_eq!(m.params(), d.params());
+        assert_eq!((m.arch(), s), (d.arch(), t));
+        assert_eq!(
+            boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc ^ 1)).unwrap_err(),
+            BootError::PrebuiltMismatch {
+                prebuilt: crc ^ 1,
+                blob: crc
+            }
+        );
+        let e = DecodeError::Truncated {
+            expected: 9,
+            found: 2,
+        };
+        assert_eq!(
+            boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Err(e)).unwrap_err(),
+            BootError::Decode(e)
+        );
+    }
+
+    #[test]
+    fn corrupt_and_foreign_blobs_are_refused_with_codes() {
+        let p = params();
+        let mut blob = format::encode(&ARCH, &p).unwrap();
+        let mid = blob.len() / 2;
+        blob[mid] ^= 0x40;
+        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()]).unwrap_err();
+        assert_eq!(e.code(), 5);
+        let e = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(0)).unwrap_err();
+        assert_eq!(e.code(), 5);
+        let three = Arch { joints: 3, ..ARCH };
+        let blob = format::encode(&three, &vec![0.0; three.param_count()]).unwrap();
+        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()]).unwrap_err();
+        assert_eq!(e, BootError::JointMismatch { weights: 3, arm: 2 });
+        assert_eq!(e.code(), 32);
+    }
+}

@@ -200,7 +200,6 @@ fn run_host(args: &Args) -> Result<String, Fail> {
                 }),
             );
             emit(&mut sink, &Frame::BootFailed { code: e.code() });
-            drop(sink);
             let code = code.unwrap_or(e.code());
             let msg = format!("{name}: boot failed with error code {code}: {e}");
             return Err(Fail(code, msg));
@@ -245,7 +244,6 @@ fn run_host(args: &Args) -> Result<String, Fail> {
     let before = counting::count();
     run::run(&mut controller, args.ticks, &mut sink, &mut probe);
     let heap_allocations = counting::count() - before;
-    drop(sink);
 
     let stats = *controller.stats();
     if rx.last_stats != Some(stats) && args.ticks > 0 {

@@ -277,6 +277,36 @@ mod tests {
     }
 
     #[test]
+    fn sinks_compose() {
+        let frames = [
+            Frame::BootFailed { code: 5 },
+            Frame::TickFailed { tick: 9, code: 80 },
+        ];
+        let mut got = [None, None];
+        let mut n = 0;
+        let mut sink = (
+            (DigestSink::default(), LastFrame::default()),
+            FrameDecoder::new(|f| {
+                got[n] = f.ok();
+                n += 1;
+            }),
+        );
+        for f in &frames {
+            emit(&mut sink, f);
+        }
+        let ((digest, last), _) = sink;
+        assert_eq!(got, [Some(frames[0]), Some(frames[1])]);
+        assert_eq!(last.decode(), Some(Ok(frames[1])));
+        assert_eq!(digest.count.frames, 2);
+        let mut again = DigestSink::default();
+        for f in &frames {
+            emit(&mut again, f);
+        }
+        assert_eq!(again, digest);
+        assert_ne!(again.fnv, DigestSink::default().fnv);
+    }
+
+    #[test]
     fn frames_round_trip_and_fit() {
         let stats = Stats {
             ticks: u32::MAX,

@@ -124,7 +124,10 @@ mod firmware {
         icount::init(p.SYST);
         let mut sink = (DigestSink::default(), LastFrame::default());
 
-        let (model, sampler) = match boot_model() {
+        let boot_start = icount::now();
+        let booted = boot_model();
+        let boot_insns = icount::ticks_to_insns(icount::now() - boot_start);
+        let (model, sampler) = match booted {
             Ok(m) => m,
             Err(e) => {
                 emit(&mut sink, &Frame::BootFailed { code: e.code() });
@@ -214,7 +217,7 @@ mod firmware {
         say!(
             ",\"instructions_per_sample\":{},\"instructions_per_tick_max\":{tick_max},\
              \"instructions_per_tick_mean\":{tick_mean},\"measure_overhead_instructions\":{}.{:03},\
-             \"stack_peak_bytes\":{stack_peak},\"loop_stack_bytes\":{loop_stack},\
+             \"boot_instructions\":{boot_insns},\"stack_peak_bytes\":{stack_peak},\"loop_stack_bytes\":{loop_stack},\
              \"heap_allocations\":0,\"weights_in\":\"{WEIGHTS_IN}\",\"params\":{params},\
              \"nfe_per_sample\":{},\"seed\":{}}}\n",
             per_sample_milli / 1000,
