@@ -144,6 +144,51 @@ where
         self.params.as_ref()
     }
 
+    /// The time points of a baked time table, or `None` for a model that embeds time itself.
+    pub fn table_times(&self) -> Option<&[f32]> {
+        match self.arch.time {
+            TimeConditioning::Table { points } => Some(&self.tensor(2)[..points as usize]),
+            TimeConditioning::Embedding { .. } => None,
+        }
+    }
+
+    /// Checks that every time `sampler` evaluates at is available, so a sampler that does not
+    /// fit a baked table is refused before the first sample rather than during it.
+    ///
+    /// # Example
+    /// ```
+    /// # use armflow_core::{Activation, Arch, Features, Model, Sampler, Solver, TimeConditioning};
+    /// # let arch = Arch { joints: 2, cond: 0, features: Features::Periodic, channels: 8, blocks: 1,
+    /// #     activation: Activation::Relu, residual: false,
+    /// #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
+    /// #     solver: Solver::Euler, steps: 4 };
+    /// # #[cfg(feature = "alloc")] {
+    /// let model: Model<_, 2, 4, 8, 4, 1> = Model::new(arch, vec![0.01f32; 170])?;
+    /// let (baked_arch, baked) = model.bake_time_table(Solver::Euler, 4).unwrap();
+    /// let baked: Model<_, 2, 4, 8, 0, 1> = Model::new(baked_arch, baked)?;
+    /// assert!(baked.check_sampler(&Sampler::new(Solver::Euler, 2).unwrap()).is_ok());
+    /// assert!(baked.check_sampler(&Sampler::new(Solver::Euler, 3).unwrap()).is_err());
+    /// # }
+    /// # Ok::<(), armflow_core::DecodeError>(())
+    /// ```
+    pub fn check_sampler(&self, sampler: &crate::Sampler) -> Result<(), InferenceError> {
+        let Some(times) = self.table_times() else {
+            return Ok(());
+        };
+        let mut missing = None;
+        sampler.solver().for_each_time(sampler.steps(), |t| {
+            if missing.is_none() && !times.iter().any(|s| s.to_bits() == t.to_bits()) {
+                missing = Some(t);
+            }
+        });
+        match missing {
+            Some(t) => Err(InferenceError::TimeNotInTable {
+                t_bits: t.to_bits(),
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// Gives the storage back.
     pub fn into_params(self) -> S {
         self.params

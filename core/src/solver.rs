@@ -64,6 +64,18 @@ impl Solver {
         }
     }
 
+    /// The solver for a command-line name (see [`name`](Self::name)).
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::Solver;
+    /// assert_eq!(Solver::from_name("heun"), Some(Solver::Heun));
+    /// assert_eq!(Solver::from_name("rk4"), None);
+    /// ```
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
     /// Network evaluations per step.
     pub const fn evals_per_step(self) -> u32 {
         match self {
