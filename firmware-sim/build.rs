@@ -81,7 +81,6 @@ fn main() {
 
     let mut s = String::new();
     let w = &mut s;
-    let num = |v: &dyn std::fmt::Display| v.to_string();
     writeln!(
         w,
         "/// Joints of the arm the firmware drives (the seed scene's link count)."
@@ -216,7 +215,7 @@ fn main() {
             .unwrap_or(default);
         let ty = if name == "SEED" { "u64" } else { "u32" };
         writeln!(w, "/// {doc} (`{var}` at build time, default {default}).").unwrap();
-        writeln!(w, "pub const {name}: {ty} = {};", num(&v)).unwrap();
+        writeln!(w, "pub const {name}: {ty} = {v};").unwrap();
     }
     fs::write(out.join("built.rs"), s).unwrap();
 

@@ -151,33 +151,34 @@ pub fn write_json_str<W: Write + ?Sized>(w: &mut W, value: &dyn fmt::Display) ->
 mod tests {
     use super::*;
 
-    struct S(heapless_string::Buf);
-    mod heapless_string {
-        pub struct Buf(pub [u8; 256], pub usize);
+    /// A fixed-capacity text buffer.
+    struct Buf([u8; 256], usize);
+
+    impl Buf {
+        fn text(&self) -> &str {
+            core::str::from_utf8(&self.0[..self.1]).unwrap()
+        }
     }
-    impl Write for S {
+
+    impl Write for Buf {
         fn write_str(&mut self, s: &str) -> fmt::Result {
-            let b = s.as_bytes();
-            let end = self.0.1 + b.len();
+            let end = self.1 + s.len();
             self.0
-                .0
-                .get_mut(self.0.1..end)
+                .get_mut(self.1..end)
                 .ok_or(fmt::Error)?
-                .copy_from_slice(b);
-            self.0.1 = end;
+                .copy_from_slice(s.as_bytes());
+            self.1 = end;
             Ok(())
         }
     }
 
     #[test]
-    fn hex_lists() {
-        let mut s = S(heapless_string::Buf([0; 256], 0));
-        write_hex_list(&mut s, "k", &[[1.0f32, -2.0], [0.0, 0.5]]).unwrap();
-        let text = core::str::from_utf8(&s.0.0[..s.0.1]).unwrap();
-        assert_eq!(text, r#""k":["3f800000:c0000000","00000000:3f000000"]"#);
-        let mut s = S(heapless_string::Buf([0; 256], 0));
-        write_json_str(&mut s, &"a \"b\" \\ c\n").unwrap();
-        let text = core::str::from_utf8(&s.0.0[..s.0.1]).unwrap();
-        assert_eq!(text, r#""a \"b\" \\ c\u000a""#);
+    fn hex_lists_and_strings() {
+        let mut b = Buf([0; 256], 0);
+        write_hex_list(&mut b, "k", &[[1.0f32, -2.0], [0.0, 0.5]]).unwrap();
+        assert_eq!(b.text(), r#""k":["3f800000:c0000000","00000000:3f000000"]"#);
+        let mut b = Buf([0; 256], 0);
+        write_json_str(&mut b, &"a \"b\" \\ c\n").unwrap();
+        assert_eq!(b.text(), r#""a \"b\" \\ c\u000a""#);
     }
 }

@@ -2,10 +2,10 @@
 //!
 //! Boots from the weights embedded at build time (by default the parameters decoded by
 //! `build.rs` into a `static` in flash; with feature `ram-weights`, decoded at boot into a RAM
-//! copy), runs [`built::TICKS`] ticks of the same loop as the host runner with seed
-//! [`built::SEED`], and reports over semihosting:
+//! copy), runs [`TICKS`] ticks of the same loop as the host runner with seed [`SEED`], and
+//! reports over semihosting:
 //!
-//! * a line `{"samples_hex":[...]}` with the first [`built::SAMPLES`] model draws' bits,
+//! * a line `{"samples_hex":[...]}` with the first [`SAMPLES`] model draws' bits,
 //! * as its last line, one JSON object with the host runner's statistics plus the instruction
 //!   counts (SysTick under `qemu-system-arm -icount shift=0`: one tick is 40 instructions) and
 //!   the peak stack found by painting.
@@ -14,6 +14,10 @@
 //! refused, printed with its message first; 1 on a panic; 99 on a hard fault.
 //!
 //! On the host this file compiles to a stub, so `cargo test --workspace` builds it.
+//!
+//! [`TICKS`]: armflow_firmware_sim::built::TICKS
+//! [`SEED`]: armflow_firmware_sim::built::SEED
+//! [`SAMPLES`]: armflow_firmware_sim::built::SAMPLES
 #![cfg_attr(target_os = "none", no_std, no_main)]
 #![deny(unsafe_code)]
 
