@@ -20,6 +20,36 @@ impl Features {
             Self::Periodic => 2 * joints,
         }
     }
+
+    /// Writes the features of configuration `x` into the front of `out` and returns how many
+    /// were written: [`width`](Self::width) of them, or none when `out` is shorter than that.
+    /// The model and the trainer both call this, so they see the same bits.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::Features;
+    /// let mut f = [9.0f32; 5];
+    /// assert_eq!(Features::Periodic.write(&[0.0, core::f32::consts::FRAC_PI_2], &mut f), 4);
+    /// assert_eq!(f, [0.0, 1.0, 1.0, libm::cosf(core::f32::consts::FRAC_PI_2), 9.0]);
+    /// ```
+    pub fn write(self, x: &[f32], out: &mut [f32]) -> usize {
+        let d = x.len();
+        let width = self.width(d as u32) as usize;
+        let Some(out) = out.get_mut(..width) else {
+            return 0;
+        };
+        match self {
+            Self::Raw => out.copy_from_slice(x),
+            Self::Periodic => {
+                let (sines, cosines) = out.split_at_mut(d);
+                for ((s, c), &a) in sines.iter_mut().zip(cosines).zip(x) {
+                    *s = libm::sinf(a);
+                    *c = libm::cosf(a);
+                }
+            }
+        }
+        width
+    }
 }
 
 /// The nonlinearity after each hidden block's linear map.

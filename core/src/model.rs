@@ -1,6 +1,6 @@
 //! The velocity field v(x, t): an MLP with fixed-size weights.
 
-use crate::arch::{Activation, Arch, Features, TimeConditioning};
+use crate::arch::{Activation, Arch, TimeConditioning};
 use crate::error::{DecodeError, InferenceError};
 use nalgebra::{SMatrixView, SVector, SVectorView};
 
@@ -293,19 +293,7 @@ where
             return Err(InferenceError::NonFinite);
         }
         let mut f = SVector::<f32, F>::zeros();
-        let width = match self.arch.features {
-            Features::Raw => {
-                f.as_mut_slice()[..D].copy_from_slice(x.as_slice());
-                D
-            }
-            Features::Periodic => {
-                for (j, &a) in x.iter().enumerate() {
-                    f[j] = libm::sinf(a);
-                    f[D + j] = libm::cosf(a);
-                }
-                2 * D
-            }
-        };
+        let width = self.arch.features.write(x.as_slice(), f.as_mut_slice());
         f.as_mut_slice()[width..].copy_from_slice(cond);
 
         let mut h = dense::<F, C>(self.tensor(0), self.tensor(1), &f);
