@@ -66,10 +66,24 @@ fn host(args: &[&str]) -> Output {
 /// The image for seed 7 and 1,000 ticks under `-icount shift=0`, embedding `weights` (the
 /// shipped blob when `None`).
 fn image(weights: Option<&Path>) -> Output {
+    image_variant(weights, false)
+}
+
+/// As [`image`]; `ram` builds the variant that copies the weights into RAM at boot (in a
+/// target directory of its own, so switching variants rebuilds nothing).
+fn image_variant(weights: Option<&Path>, ram: bool) -> Output {
     require_qemu();
     let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
-    cmd.arg("--icount")
-        .env("CARGO_TARGET_DIR", target_dir())
+    cmd.arg("--icount");
+    if ram {
+        cmd.arg("--ram-weights");
+    }
+    let dir = if ram {
+        root().join("target").join("firmware-ram")
+    } else {
+        target_dir()
+    };
+    cmd.env("CARGO_TARGET_DIR", dir)
         .env("ARMFLOW_IMAGE_SEED", "7")
         .env("ARMFLOW_IMAGE_TICKS", "1000")
         .env("ARMFLOW_IMAGE_SAMPLES", "100");
@@ -98,6 +112,7 @@ fn hex_list(v: &Value) -> Vec<String> {
 
 #[test]
 fn image_draws_the_host_bits_and_counts_the_same() {
+    require_qemu();
     let _guard = lock();
     let img = image(None);
     assert!(img.status.success(), "image failed:\n{}", text(&img.stdout));
@@ -179,6 +194,7 @@ fn image_draws_the_host_bits_and_counts_the_same() {
 
 #[test]
 fn corrupt_blob_is_refused_by_host_and_image() {
+    require_qemu();
     let _guard = lock();
     let mut blob = std::fs::read(root().join("weights/seed.postcard")).unwrap();
     let mid = blob.len() / 2;
@@ -217,4 +233,46 @@ fn host_loop_allocates_nothing_and_hands_on_only_free_configurations() {
     let handoffs = r["handoffs"].as_u64().unwrap();
     let exhausted = r["exhausted"].as_u64().unwrap();
     assert_eq!(handoffs + exhausted, 100_000, "{r}");
+}
+
+#[test]
+fn ram_copy_variant_computes_the_same_and_moves_the_weights_to_ram() {
+    require_qemu();
+    let _guard = lock();
+    let flash = image(None);
+    let ram = image_variant(None, true);
+    assert!(flash.status.success() && ram.status.success());
+    let (f, r) = (last_json(&flash), last_json(&ram));
+    for key in [
+        "first_samples_hex",
+        "samples_drawn",
+        "telemetry_fnv",
+        "retries_histogram",
+    ] {
+        assert_eq!(f[key], r[key], "{key} differs between the variants");
+    }
+    assert_eq!(
+        (f["weights_in"].as_str(), r["weights_in"].as_str()),
+        (Some("flash"), Some("ram"))
+    );
+    let params = r["params"].as_u64().unwrap();
+    let n = |v: &Value, k: &str| v[k].as_u64().unwrap();
+    // The RAM copy costs 4 bytes per parameter of RAM; the flash variant costs them in flash.
+    assert!(n(&r, "ram_bytes") >= 4 * params, "{r}");
+    assert!(
+        n(&f, "flash_bytes") >= n(&r, "flash_bytes") + 4 * params - 64,
+        "{f}\n{r}"
+    );
+    eprintln!(
+        "flash variant: flash {} B, RAM {} B, {} instructions per sample, boot {}\n\
+         RAM variant:   flash {} B, RAM {} B, {} instructions per sample, boot {}",
+        n(&f, "flash_bytes"),
+        n(&f, "ram_bytes"),
+        n(&f, "instructions_per_sample"),
+        n(&f, "boot_instructions"),
+        n(&r, "flash_bytes"),
+        n(&r, "ram_bytes"),
+        n(&r, "instructions_per_sample"),
+        n(&r, "boot_instructions"),
+    );
 }
