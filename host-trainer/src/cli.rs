@@ -34,6 +34,10 @@ pub struct Cli {
 /// Every subcommand.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// The main job on the shipped defaults: sample, validate, compare with the seed, plot.
+    Demo(DemoArgs),
+    /// Train a velocity field on a scene and export its weights.
+    Train(TrainArgs),
     /// Draw configurations from a model (CSV, radians, wrapped to [-pi, pi)).
     Sample(SampleArgs),
     /// Evaluate a model on a scene: free rate, distribution distance, coverage, time.
@@ -65,6 +69,70 @@ pub struct ModelArgs {
     /// ODE solver: euler, midpoint, heun or seed-euler (default: the weight file's).
     #[arg(long, value_parser = parse_solver)]
     pub solver: Option<Solver>,
+}
+
+/// `armflow demo`.
+#[derive(Debug, Clone, Args)]
+pub struct DemoArgs {
+    /// Scene file (default: the seed scene built into this binary).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
+    /// Weight file (default: the weights built into this binary).
+    #[arg(long, value_name = "W")]
+    pub weights: Option<PathBuf>,
+    /// Number of model samples evaluated.
+    #[arg(long, default_value_t = 10_000, value_parser = parse_n)]
+    pub n: usize,
+    /// Seed of all randomness.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Directory for the PNG figures and `report.json` (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out_dir: PathBuf,
+}
+
+/// `armflow train`.
+#[derive(Debug, Clone, Args)]
+pub struct TrainArgs {
+    /// Scene file (default: the seed scene built into this binary).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
+    /// The weight file to write; the loss curve goes beside it as `<out>.loss.csv`.
+    #[arg(long, value_name = "W.postcard", default_value = "armflow.postcard")]
+    pub out: PathBuf,
+    /// Optimiser steps.
+    #[arg(long, default_value_t = 100_000, value_parser = parse_n)]
+    pub steps: usize,
+    /// Noise-data pairs per step.
+    #[arg(long, default_value_t = 256, value_parser = parse_n)]
+    pub batch: usize,
+    /// Peak learning rate (warm-up, then cosine decay).
+    #[arg(long, default_value_t = 3e-3)]
+    pub lr: f64,
+    /// Seed of all randomness.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Collision-free configurations to rejection-sample as training data.
+    #[arg(long, default_value_t = 5_000, value_parser = parse_n)]
+    pub data: usize,
+    /// Keep only training configurations whose clearance exceeds this (0: every free one).
+    #[arg(long, default_value_t = 0.0)]
+    pub margin: f32,
+    /// Pairs per exact optimal-transport assignment (1: independent pairing, as in the seed).
+    #[arg(long, default_value_t = 512, value_parser = parse_n)]
+    pub ot_chunk: usize,
+    /// Solver the exported time table is baked for (euler, midpoint, heun, seed-euler).
+    #[arg(long, value_parser = parse_solver, default_value = "midpoint")]
+    pub solver: Solver,
+    /// Solver steps the exported time table is baked for.
+    #[arg(long, default_value_t = 4)]
+    pub sample_steps: u32,
+    /// Export the time embedding itself instead of a baked table (any solver, more work).
+    #[arg(long)]
+    pub no_bake: bool,
+    /// Print one JSON object at the end.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `armflow sample`.

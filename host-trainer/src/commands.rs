@@ -2,11 +2,13 @@
 //! returns errors for `main` to print.
 
 pub mod check;
+pub mod demo;
 pub mod eval;
 pub mod import_torch;
 pub mod info;
 pub mod plot;
 pub mod sample;
+pub mod train;
 pub mod velocity;
 
 use crate::error::input;

@@ -17,10 +17,11 @@
 //! | [`io`] | atomic file writes |
 //! | [`progress`] | progress bars on stderr |
 //! | [`torch`] | converting the seed's PyTorch `safetensors` into the core's format |
+//! | [`train`] | conditional flow matching on candle: the recipe, OT pairing, the training loop |
 //! | [`plot`] | the PNG figures |
 //! | [`seeds`] | deriving independent seeds from one user seed |
 //!
-//! Adding a subcommand (training, say) takes one variant in [`cli::Command`] with its `Args`
+//! Adding a subcommand takes one variant in [`cli::Command`] with its `Args`
 //! struct, one module with a `run` function, and one arm in `main.rs`.
 //!
 //! ## Example
@@ -52,4 +53,5 @@ pub mod scene;
 pub mod seeds;
 pub mod shapes;
 pub mod torch;
+pub mod train;
 pub mod weights;

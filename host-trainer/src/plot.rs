@@ -243,6 +243,11 @@ pub fn read_loss(path: &Path) -> Result<Vec<(f64, f64)>> {
     let name = path.display().to_string();
     let text =
         std::fs::read_to_string(path).map_err(|e| input(format!("{name}: cannot read: {e}")))?;
+    parse_loss(&text, &name)
+}
+
+/// Parses `step,loss` CSV text (an optional header line first); `name` labels errors.
+pub fn parse_loss(text: &str, name: &str) -> Result<Vec<(f64, f64)>> {
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -306,16 +311,23 @@ pub fn render_all(args: &PlotArgs) -> Result<Vec<PathBuf>> {
         return Err(input("--n must be at least 1"));
     }
     let sampler = weights.sampler(args.model.solver, args.model.steps)?;
-    let loss_path = match (&args.loss, &args.model.weights) {
-        (Some(p), _) => Some(p.clone()),
+    let loss = match (&args.loss, &args.model.weights) {
+        (Some(p), _) => Some((read_loss(p)?, p.display().to_string())),
         (None, Some(w)) => {
-            let mut s = w.as_os_str().to_owned();
-            s.push(".loss.csv");
-            Some(PathBuf::from(s)).filter(|p| p.exists())
+            let p = crate::commands::train::loss_path(w);
+            match p.exists() {
+                true => Some((read_loss(&p)?, p.display().to_string())),
+                false => None,
+            }
         }
-        (None, None) => None,
+        (None, None) => {
+            let name = "the shipped weights' training";
+            Some((
+                parse_loss(crate::weights::DEFAULT_LOSS, name)?,
+                name.to_string(),
+            ))
+        }
     };
-    let loss = loss_path.as_deref().map(read_loss).transpose()?;
     std::fs::create_dir_all(&args.out_dir).map_err(|e| {
         input(format!(
             "{}: cannot create directory: {e}",
@@ -345,11 +357,7 @@ pub fn render_all(args: &PlotArgs) -> Result<Vec<PathBuf>> {
     transport(&inp, args.model.seed, &out("2-transport.png"))?;
     velocity(&inp, &out("3-velocity.png"))?;
     match &loss {
-        Some(l) => loss_curve(
-            l,
-            loss_path.as_deref().unwrap_or(Path::new("")),
-            &out("4-loss.png"),
-        )?,
+        Some((l, source)) => loss_curve(l, source, &out("4-loss.png"))?,
         None => eprintln!(
             "note: no loss CSV (give --loss, or put <weights>.loss.csv beside --weights); 4-loss.png skipped"
         ),
@@ -499,13 +507,13 @@ fn velocity(inp: &Inputs, path: &Path) -> Result<()> {
     })
 }
 
-fn loss_curve(loss: &[(f64, f64)], source: &Path, path: &Path) -> Result<()> {
+fn loss_curve(loss: &[(f64, f64)], source: &str, path: &Path) -> Result<()> {
     let (x0, x1) = (loss[0].0, loss[loss.len() - 1].0.max(loss[0].0 + 1.0));
     let positive = loss.iter().all(|p| p.1 > 0.0);
     let lo = loss.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
     let hi = loss.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
     render_png(path, (1000, 600), |root| {
-        let caption = format!("training loss ({})", source.display());
+        let caption = format!("training loss ({source})");
         let mut b = ChartBuilder::on(root);
         b.caption(caption, (FONT, 20))
             .margin(15)

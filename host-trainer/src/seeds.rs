@@ -12,6 +12,10 @@ pub enum Stream {
     Floor = 3,
     /// Anything a plot draws besides the model's samples.
     Plot = 4,
+    /// The training data set.
+    Data = 5,
+    /// Initialisation, pairing and batches of training.
+    Train = 6,
 }
 
 /// `SplitMix64`'s finaliser: a bijection that scatters nearby inputs.
@@ -37,6 +41,8 @@ mod tests {
             Stream::Reference,
             Stream::Floor,
             Stream::Plot,
+            Stream::Data,
+            Stream::Train,
         ];
         for (i, a) in s.iter().enumerate() {
             assert_ne!(derive(7, *a), 7);

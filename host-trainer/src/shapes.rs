@@ -4,11 +4,13 @@
 
 use anyhow::Result;
 use armflow_core::rng::Prng;
-use armflow_core::{Arch, DecodeError, InferenceError, Model, Sampler, VelocityField, format};
+use armflow_core::{
+    Arch, DecodeError, InferenceError, Model, Sampler, Solver, VelocityField, format,
+};
 use nalgebra::SVector;
 
 /// Hidden width of the trainer's presets.
-pub const PRESET_CHANNELS: usize = 64;
+pub const PRESET_CHANNELS: usize = 48;
 /// Hidden blocks of the trainer's presets.
 pub const PRESET_BLOCKS: usize = 3;
 /// Time-embedding width of the trainer's presets before baking (for debugging unbaked models).
@@ -86,6 +88,9 @@ pub trait Field: Send + Sync {
         x0: &[f32],
         observe: &mut dyn FnMut(f32, &[f32]),
     ) -> Result<Vec<f32>, InferenceError>;
+    /// The core's [`Model::bake_time_table`]: the architecture and parameters of this model with
+    /// its time term baked into a table for `solver` and `steps`.
+    fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>), InferenceError>;
 }
 
 impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize> Field
@@ -136,6 +141,9 @@ impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: us
         let x0: [f32; D] = core::array::from_fn(|i| x0[i]);
         let q = sampler.integrate_observed(self, x0, &[], |t, x| observe(t, x))?;
         Ok(q.to_vec())
+    }
+    fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>), InferenceError> {
+        self.bake_time_table(solver, steps)
     }
 }
 

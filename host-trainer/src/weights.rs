@@ -11,6 +11,8 @@ use std::path::Path;
 
 /// The default weights, built into the binary (used when `--weights` is absent).
 pub const DEFAULT_WEIGHTS: &[u8] = include_bytes!("../../weights/seed.postcard");
+/// The training loss curve of [`DEFAULT_WEIGHTS`] (`step,loss` CSV), built into the binary.
+pub const DEFAULT_LOSS: &str = include_str!("../../weights/seed.postcard.loss.csv");
 
 /// A decoded weight file.
 pub struct LoadedWeights {

@@ -1,0 +1,158 @@
+//! `armflow train`: rejection-sample data, train, bake the time table, export.
+
+use crate::cli::TrainArgs;
+use crate::data::{self, Rejection};
+use crate::error::input;
+use crate::progress;
+use crate::scene::LoadedScene;
+use crate::seeds::{Stream, derive};
+use crate::shapes;
+use crate::train::{self, Recipe};
+use anyhow::{Context, Result};
+use armflow_core::format;
+use armflow_core::rng::{Prng, SeedableRng};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What a training run reports (the `--json` object).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Report {
+    /// Optimiser steps run.
+    pub steps: usize,
+    /// Mean loss over the last logged stretch of steps.
+    pub final_loss: f32,
+    /// Wall time of the whole command.
+    pub wall_seconds: f64,
+    /// Training configurations.
+    pub data: usize,
+    /// Parameters in the exported file.
+    pub params: usize,
+    /// Bytes of the exported file.
+    pub weight_bytes: usize,
+    /// Where the weights went.
+    pub out: PathBuf,
+    /// Where the loss curve went.
+    pub loss_csv: PathBuf,
+}
+
+/// The loss curve's path for a weight file: `<out>.loss.csv`.
+pub fn loss_path(out: &Path) -> PathBuf {
+    let mut s = out.as_os_str().to_owned();
+    s.push(".loss.csv");
+    PathBuf::from(s)
+}
+
+/// The recipe `args` ask for.
+pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
+    if !(args.lr.is_finite() && args.lr > 0.0) {
+        return Err(input(format!(
+            "--lr must be positive and finite, got {}",
+            args.lr
+        )));
+    }
+    if !(args.margin.is_finite() && args.margin >= 0.0) {
+        return Err(input(format!(
+            "--margin must be zero or positive, got {}",
+            args.margin
+        )));
+    }
+    if args.sample_steps == 0 {
+        return Err(input("--sample-steps must be at least 1"));
+    }
+    Ok(Recipe {
+        steps: args.steps,
+        batch: args.batch,
+        lr: args.lr,
+        ot_chunk: args.ot_chunk,
+        solver: args.solver,
+        solver_steps: args.sample_steps,
+        seed: derive(args.seed, Stream::Train),
+        ..Recipe::default()
+    })
+}
+
+/// Trains, writes the weights and the loss curve (each atomically), and returns the report.
+pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
+    let start = Instant::now();
+    let scene = LoadedScene::load(args.scene.as_deref())?;
+    let recipe = recipe(args)?;
+    let d = scene.joints();
+
+    let bar = progress::bar(args.data as u64, "data");
+    let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Data));
+    let opts = Rejection {
+        margin: (args.margin > 0.0).then_some(args.margin),
+    };
+    let data = data::rejection_sample(&*scene.check, args.data, &mut rng, opts, |k| {
+        bar.set_position(k as u64)
+    })
+    .map_err(|e| input(format!("{}: {e}", scene.name)))?;
+    bar.finish_and_clear();
+
+    let pairing = progress::bar(args.data as u64, "OT pairing");
+    let steps = progress::bar(recipe.steps as u64, "training");
+    let trained = train::train(
+        &data,
+        d,
+        &recipe,
+        |k| pairing.set_position(k as u64),
+        |step, loss| {
+            steps.set_position(step as u64);
+            steps.set_message(format!("loss {loss:.4}"));
+        },
+    )?;
+    pairing.finish_and_clear();
+    steps.finish_and_clear();
+
+    let embedded = format::encode(&trained.arch, &trained.params)?;
+    let bytes = if args.no_bake {
+        embedded
+    } else {
+        let field = shapes::decode(&embedded).context("the trained model")?;
+        let (arch, params) = field.bake(recipe.solver, recipe.solver_steps)?;
+        format::encode(&arch, &params)?
+    };
+    let params = format::read_header(&bytes)?.arch.param_count();
+
+    let loss_csv = loss_path(&args.out);
+    let mut curve = String::from("step,loss\n");
+    for (s, l) in &trained.loss {
+        curve.push_str(&format!("{s},{l}\n"));
+    }
+    crate::io::write_atomic(&loss_csv, curve.as_bytes())?;
+    crate::io::write_atomic(&args.out, &bytes)?;
+    Ok(Report {
+        steps: recipe.steps,
+        final_loss: trained.loss.last().map_or(f32::NAN, |l| l.1),
+        wall_seconds: start.elapsed().as_secs_f64(),
+        data: args.data,
+        params,
+        weight_bytes: bytes.len(),
+        out: args.out.clone(),
+        loss_csv,
+    })
+}
+
+/// `armflow train`: trains and prints a summary (or one JSON object with `--json`).
+pub fn run(args: &TrainArgs) -> Result<()> {
+    let r = train_to_files(args)?;
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        writeln!(out, "{}", serde_json::to_string(&r)?)?;
+    } else {
+        writeln!(
+            out,
+            "trained {} steps on {} configurations in {:.1} s: final loss {:.4}\nwrote {} ({} parameters, {} bytes) and {}",
+            r.steps,
+            r.data,
+            r.wall_seconds,
+            r.final_loss,
+            r.out.display(),
+            r.params,
+            r.weight_bytes,
+            r.loss_csv.display()
+        )?;
+    }
+    Ok(())
+}
