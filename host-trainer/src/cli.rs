@@ -46,6 +46,8 @@ pub enum Command {
     Plot(PlotArgs),
     /// Convert the seed's torch model (a safetensors file) into armflow's weight format.
     ImportTorch(ImportTorchArgs),
+    /// Bake a model's time embedding into a table for one solver and step count.
+    Bake(BakeArgs),
     /// Check configurations against a scene: free flag and signed clearance.
     Check(CheckArgs),
     /// Print a weight file's header.
@@ -184,6 +186,23 @@ pub struct PlotArgs {
     /// Training loss CSV `step,loss` (default: `<weights>.loss.csv` when it exists).
     #[arg(long, value_name = "CSV")]
     pub loss: Option<PathBuf>,
+}
+
+/// `armflow bake`.
+#[derive(Debug, Clone, Args)]
+pub struct BakeArgs {
+    /// A weight file that embeds time (`armflow train --no-bake`).
+    #[arg(long, value_name = "W")]
+    pub weights: PathBuf,
+    /// Solver to bake for: euler, midpoint, heun or seed-euler.
+    #[arg(long, value_parser = parse_solver)]
+    pub solver: Solver,
+    /// Steps to bake for.
+    #[arg(long, value_name = "K")]
+    pub steps: u32,
+    /// The baked weight file to write.
+    #[arg(long, value_name = "W.postcard")]
+    pub out: PathBuf,
 }
 
 /// `armflow import-torch`.

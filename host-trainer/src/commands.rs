@@ -1,6 +1,7 @@
 //! One module per subcommand; each `run` takes the parsed arguments, writes its output and
 //! returns errors for `main` to print.
 
+pub mod bake;
 pub mod check;
 pub mod demo;
 pub mod eval;

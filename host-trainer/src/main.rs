@@ -13,6 +13,7 @@ fn main() {
     }
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Bake(a) => commands::bake::run(&a),
         Command::Demo(a) => commands::demo::run(&a),
         Command::Train(a) => commands::train::run(&a),
         Command::Sample(a) => commands::sample::run(&a),

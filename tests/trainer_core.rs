@@ -1,0 +1,107 @@
+//! Trainer against core: the candle network the trainer optimises and the core's evaluation of the
+//! exported weights agree, for 2-, 3- and 4-link models; training is reproducible to the byte;
+//! baking keeps the velocities bit for bit.
+
+use armflow_core::format;
+use armflow_core::rng::{Prng, SeedableRng, uniform};
+use armflow_trainer::data::{Rejection, rejection_sample};
+use armflow_trainer::scene::LoadedScene;
+use armflow_trainer::shapes;
+use armflow_trainer::train::{Recipe, forward_batch, train};
+use core::f32::consts::PI;
+
+fn scene(name: &str) -> LoadedScene {
+    let path = format!("{}/scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    LoadedScene::load(Some(std::path::Path::new(&path))).unwrap()
+}
+
+/// A short training run: enough steps for weights far from their initialisation.
+fn short(seed: u64) -> Recipe {
+    Recipe {
+        steps: 60,
+        batch: 64,
+        ot_chunk: 32,
+        seed,
+        log_every: 10,
+        ..Recipe::default()
+    }
+}
+
+fn trained_file(scene: &LoadedScene, recipe: &Recipe) -> Vec<u8> {
+    let mut rng = Prng::seed_from_u64(3);
+    let data =
+        rejection_sample(&*scene.check, 256, &mut rng, Rejection::default(), |_| {}).unwrap();
+    let t = train(&data, scene.joints(), recipe, |_| {}, |_, _| {}).unwrap();
+    format::encode(&t.arch, &t.params).unwrap()
+}
+
+#[test]
+fn trainer_forward_matches_the_core_for_2_3_and_4_links() {
+    for name in ["seed", "three-link", "four-link"] {
+        let scene = scene(name);
+        let d = scene.joints();
+        let bytes = trained_file(&scene, &short(1));
+        let field = shapes::decode(&bytes).unwrap();
+        let arch = *field.arch();
+        let mut rng = Prng::seed_from_u64(9);
+        let n = 200;
+        // Angles beyond [-pi, pi) too: the periodic features must agree there as well.
+        let x: Vec<f32> = (0..n * d)
+            .map(|_| uniform(&mut rng, -2.0 * PI, 2.0 * PI))
+            .collect();
+        let t: Vec<f32> = (0..n).map(|_| uniform(&mut rng, 0.0, 1.0)).collect();
+        let candle = forward_batch(&arch, field.params(), &x, &t).unwrap();
+        let (mut num, mut den) = (0.0f64, 0.0f64);
+        for i in 0..n {
+            let core = field.velocity(&x[i * d..(i + 1) * d], t[i]).unwrap();
+            for (a, b) in core.iter().zip(&candle[i * d..(i + 1) * d]) {
+                num += ((a - b) as f64).powi(2);
+                den += (*a as f64).powi(2);
+            }
+        }
+        let rel = (num / den).sqrt();
+        assert!(rel < 1e-5, "{name}: relative difference {rel:e}");
+        assert!(den > 1e-3, "{name}: the velocities are not trivially zero");
+    }
+}
+
+#[test]
+fn training_twice_with_one_seed_gives_the_same_bytes() {
+    let scene = scene("seed");
+    let a = trained_file(&scene, &short(5));
+    let b = trained_file(&scene, &short(5));
+    assert_eq!(a, b);
+    let c = trained_file(&scene, &short(6));
+    assert_ne!(a, c, "another seed must give other weights");
+}
+
+#[test]
+fn baking_keeps_every_velocity_on_the_grid_bit_for_bit() {
+    let scene = scene("seed");
+    let bytes = trained_file(&scene, &short(2));
+    let field = shapes::decode(&bytes).unwrap();
+    let (arch, params) = field.bake(armflow_core::Solver::Midpoint, 4).unwrap();
+    let baked = shapes::decode(&format::encode(&arch, &params).unwrap()).unwrap();
+    let mut rng = Prng::seed_from_u64(4);
+    for k in 0..8 {
+        let t = k as f32 / 8.0;
+        for _ in 0..20 {
+            let x = [uniform(&mut rng, -PI, PI), uniform(&mut rng, -PI, PI)];
+            let a = field.velocity(&x, t).unwrap();
+            let b = baked.velocity(&x, t).unwrap();
+            assert_eq!(
+                a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                b.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            );
+        }
+    }
+}
+
+#[test]
+fn shipped_weights_are_what_the_readme_promises() {
+    let bytes = include_bytes!("../weights/seed.postcard");
+    assert!(bytes.len() <= 32 * 1024, "{} bytes", bytes.len());
+    let h = format::read_header(bytes).unwrap();
+    assert_eq!(h.arch.joints, 2);
+    assert!(h.arch.solver.nfe(h.arch.steps) <= 8);
+}
