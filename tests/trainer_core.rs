@@ -105,3 +105,16 @@ fn shipped_weights_are_what_the_readme_promises() {
     assert_eq!(h.arch.joints, 2);
     assert!(h.arch.solver.nfe(h.arch.steps) <= 8);
 }
+
+#[test]
+fn readme_linking_example_runs() {
+    use armflow_core::{Model, Sampler};
+    static WEIGHTS: &[u8] = include_bytes!("../weights/seed.postcard");
+    let mut storage = [0.0f32; 7786];
+    let model: Model<_, 2, 4, 48, 0, 3> = format::decode(WEIGHTS, &mut storage[..]).unwrap();
+    let sampler = Sampler::for_model(model.arch()).unwrap();
+    let mut rng = Prng::seed_from_u64(7);
+    let q: [f32; 2] = sampler.sample(&model, &mut rng, &[]).unwrap();
+    assert!(q.iter().all(|a| (-PI..PI).contains(a)));
+    assert_eq!(sampler.nfe(), 8);
+}

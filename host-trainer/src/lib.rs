@@ -16,7 +16,7 @@
 //! | [`csv`] | reading and writing configuration CSV files |
 //! | [`io`] | atomic file writes |
 //! | [`progress`] | progress bars on stderr |
-//! | [`torch`] | converting the seed's PyTorch `safetensors` into the core's format |
+//! | [`torch`] | converting the seed's `PyTorch` `safetensors` into the core's format |
 //! | [`train`] | conditional flow matching on candle: the recipe, OT pairing, the training loop |
 //! | [`plot`] | the PNG figures |
 //! | [`seeds`] | deriving independent seeds from one user seed |

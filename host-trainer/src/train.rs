@@ -1,7 +1,7 @@
 //! Training the velocity field with conditional flow matching, on candle's CPU backend.
 //!
 //! The loss, interpolant and target are the seed's: `x_t = (1 - t) x0 + t x1`, regress
-//! `v(x_t, t)` on `x1 - x0` with a mean squared error, AdamW. What this adds, each measured in
+//! `v(x_t, t)` on `x1 - x0` with a mean squared error, `AdamW`. What this adds, each measured in
 //! the closing notes and `BENCHMARKS.md`:
 //!
 //! - a **torus-aware path**: `x1` is replaced by its periodic image nearest to `x0`
@@ -50,7 +50,7 @@ pub struct Recipe {
     pub warmup: usize,
     /// The learning rate decays to `lr * min_lr_frac`.
     pub min_lr_frac: f64,
-    /// AdamW weight decay.
+    /// `AdamW` weight decay.
     pub weight_decay: f64,
     /// EMA decay of the exported weights (0 disables the EMA).
     pub ema: f64,
@@ -205,7 +205,7 @@ pub fn ot_pairs(
     (x0, x1)
 }
 
-/// PyTorch's default initialisation of a Linear: uniform in +-1/sqrt(fan_in).
+/// `PyTorch`'s default initialisation of a Linear: uniform in `+-1/sqrt(fan_in)`.
 fn init(rng: &mut Prng, len: usize, fan_in: usize) -> Vec<f32> {
     let b = 1.0 / (fan_in as f32).sqrt();
     (0..len).map(|_| (2.0 * uniform01(rng) - 1.0) * b).collect()
@@ -348,7 +348,7 @@ pub fn train(
 ) -> Result<Trained> {
     let d = joints;
     ensure!(
-        d > 0 && data.len() % d == 0 && !data.is_empty(),
+        d > 0 && data.len().is_multiple_of(d) && !data.is_empty(),
         "no training data"
     );
     ensure!(
