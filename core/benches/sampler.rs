@@ -1,14 +1,41 @@
-//! The core on the host, one thread: a sample at batch 1 and 1,000, one network evaluation, and
-//! the dense kernel (nalgebra's view product against a plain loop), for a small shape and the
-//! seed's shape. Run with `cargo bench -p armflow-core`.
+//! The core on the host, one thread: a sample at batch 1 and 1,000 and one network evaluation
+//! (with its multiply-accumulate count as the throughput) for the shipped weights and for the
+//! seed's shape with random weights; the classical alternative, uniform rejection sampling with
+//! the same collision test, on the seed scene and on `scenes/cluttered.toml`; and the dense
+//! kernel two ways (nalgebra's view product against a plain loop).
+//!
+//! Run with `cargo bench -p armflow-core`; `bench/run.sh` runs it with short measurement times
+//! and turns the results into `BENCHMARKS.md`. Besides criterion's own output, the bench prints
+//! one `armflow-bench {json}` line per sampler with counted figures (network evaluations and
+//! collision checks per valid configuration), measured outside the timed loops.
 
 use armflow_core::{
-    Activation, Arch, Features, Model, Sampler, Solver, TimeConditioning, VelocityField,
-    rng::{Prng, SeedableRng, uniform},
+    Activation, Arch, Arm, Circle, Features, Model, Sampler, Scene, Solver, TimeConditioning,
+    VelocityField, format,
+    rng::{Prng, SeedableRng, uniform, uniform_config},
 };
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{SMatrixView, SVector};
 use std::hint::black_box;
+
+/// The shipped weights: C = 48, L = 3, periodic features, a time table baked for midpoint x 4.
+static SHIPPED: &[u8] = include_bytes!("../../weights/seed.postcard");
+static SEED_SCENE: &str = include_str!("../../scenes/seed.toml");
+static CLUTTERED_SCENE: &str = include_str!("../../scenes/cluttered.toml");
+
+/// Obstacle capacity of the bench's scene type (the cluttered scene has 26).
+const OBSTACLES: usize = 32;
+
+/// Valid configurations drawn (outside the timed loops) to count collision checks.
+const COUNT_VALID: usize = 20_000;
+
+type Shipped = Model<Vec<f32>, 2, 4, 48, 0, 3>;
+
+fn shipped() -> Shipped {
+    let header = format::read_header(SHIPPED).expect("shipped header");
+    let storage = vec![0.0f32; header.arch.param_count()];
+    format::decode::<_, 2, 4, 48, 0, 3>(SHIPPED, storage).expect("shipped weights decode")
+}
 
 fn params(arch: &Arch) -> Vec<f32> {
     let mut rng = Prng::seed_from_u64(1);
@@ -36,50 +63,219 @@ fn small_arch() -> Arch {
     }
 }
 
+/// The numbers after the first `=` of a TOML line, e.g. `center = [1.0, -2.0]` or
+/// `radius = 0.3` (the scene files hold nothing more elaborate).
+fn numbers(line: &str) -> Vec<f32> {
+    let rhs = line.split_once('=').map_or("", |(_, r)| r);
+    rhs.split(|c: char| c == '[' || c == ']' || c == ',' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+        .map(|s| s.parse().expect("a number"))
+        .collect()
+}
+
+/// A two-link scene from a scene file: `links`, then `center` and `radius` per obstacle.
+fn scene(text: &str) -> Scene<2, OBSTACLES> {
+    let (mut links, mut circles, mut center) = (None, Vec::new(), None);
+    for line in text.lines().map(str::trim) {
+        if line.starts_with("links") {
+            let l = numbers(line);
+            links = Some([l[0], l[1]]);
+        } else if line.starts_with("center") {
+            center = Some(numbers(line));
+        } else if line.starts_with("radius") {
+            let c = center.take().expect("center before radius");
+            circles.push(Circle::new(c[0], c[1], numbers(line)[0]));
+        }
+    }
+    Scene::new(Arm::new(links.expect("links")).unwrap(), &circles).unwrap()
+}
+
+/// Draws uniformly until a free configuration: the classical sampler. Adds its collision checks
+/// to `checks`.
+fn reject(scene: &Scene<2, OBSTACLES>, rng: &mut Prng, checks: &mut u64) -> [f32; 2] {
+    loop {
+        let q: [f32; 2] = uniform_config(rng);
+        *checks += 1;
+        if scene.is_free(&q) {
+            return q;
+        }
+    }
+}
+
+/// Draws from the model until a free configuration (validation on): one check per draw.
+fn model_validated<V: VelocityField<2>>(
+    sampler: &Sampler,
+    model: &V,
+    scene: &Scene<2, OBSTACLES>,
+    rng: &mut Prng,
+    checks: &mut u64,
+) -> [f32; 2] {
+    loop {
+        let q: [f32; 2] = sampler.sample(model, rng, &[]).unwrap();
+        *checks += 1;
+        if scene.is_free(&q) {
+            return q;
+        }
+    }
+}
+
+/// Prints the counted figures of one sampler, for `bench/report.py`.
+fn report(name: &str, nfe: u32, checks: u64, valid: usize, macs: usize) {
+    println!(
+        "armflow-bench {{\"sampler\":\"{name}\",\"nfe_per_draw\":{nfe},\"macs_per_eval\":{macs},\
+         \"valid\":{valid},\"collision_checks\":{checks},\"checks_per_valid\":{:.4}}}",
+        checks as f64 / valid as f64
+    );
+}
+
 fn bench_sampling(c: &mut Criterion) {
-    let arch = small_arch();
-    let embedded: Model<_, 2, 4, 64, 32, 3> = Model::new(arch, params(&arch)).unwrap();
-    let (table_arch, table_params) = embedded.bake_time_table(Solver::Euler, 8).unwrap();
-    let table: Model<_, 2, 4, 64, 0, 3> = Model::new(table_arch, table_params).unwrap();
+    let ship = shipped();
+    let ship_sampler = Sampler::for_model(ship.arch()).unwrap();
+    ship.check_sampler(&ship_sampler).unwrap();
     let seed_arch = Arch::seed();
     let seed: Model<_, 2, 2, 512, 512, 5> = Model::new(seed_arch, params(&seed_arch)).unwrap();
+    let seed_sampler = Sampler::new(Solver::SeedEuler, 100).unwrap();
+    let arch = small_arch();
+    let embedded: Model<_, 2, 4, 64, 32, 3> = Model::new(arch, params(&arch)).unwrap();
+    let s8 = Sampler::new(Solver::Euler, 8).unwrap();
 
     let mut g = c.benchmark_group("sample");
-    let s8 = Sampler::new(Solver::Euler, 8).unwrap();
-    g.bench_function("64x3 table, euler 8, batch 1", |b| {
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("shipped 48x3, midpoint 4, batch 1", |b| {
         let mut rng = Prng::seed_from_u64(2);
-        b.iter(|| s8.sample::<_, _, 2>(&table, &mut rng, &[]).unwrap())
+        b.iter(|| {
+            ship_sampler
+                .sample::<_, _, 2>(&ship, &mut rng, &[])
+                .unwrap()
+        })
     });
     g.bench_function("64x3 embedding, euler 8, batch 1", |b| {
         let mut rng = Prng::seed_from_u64(2);
         b.iter(|| s8.sample::<_, _, 2>(&embedded, &mut rng, &[]).unwrap())
     });
     g.throughput(Throughput::Elements(1000));
-    g.bench_function("64x3 table, euler 8, batch 1000", |b| {
+    g.bench_function("shipped 48x3, midpoint 4, batch 1000", |b| {
         let mut rng = Prng::seed_from_u64(2);
         let mut out = vec![[0.0f32; 2]; 1000];
-        b.iter(|| s8.sample_into(&table, &mut rng, &[], &mut out).unwrap())
+        b.iter(|| {
+            ship_sampler
+                .sample_into(&ship, &mut rng, &[], &mut out)
+                .unwrap()
+        })
     });
     g.finish();
 
     let mut g = c.benchmark_group("sample seed shape");
     g.sample_size(10);
-    let s100 = Sampler::new(Solver::SeedEuler, 100).unwrap();
+    g.throughput(Throughput::Elements(1));
     g.bench_function("512x5, seed-euler 100, batch 1", |b| {
         let mut rng = Prng::seed_from_u64(2);
-        b.iter(|| s100.sample::<_, _, 2>(&seed, &mut rng, &[]).unwrap())
+        b.iter(|| {
+            seed_sampler
+                .sample::<_, _, 2>(&seed, &mut rng, &[])
+                .unwrap()
+        })
     });
+    // About 40 s an iteration and at least 11 of them: only when asked for
+    // (`ARMFLOW_BENCH_FULL=1`). `sample_into` is a loop over `sample`, so batch 1 gives the same
+    // cost per sample.
+    if std::env::var_os("ARMFLOW_BENCH_FULL").is_some_and(|v| v == "1") {
+        g.throughput(Throughput::Elements(1000));
+        g.bench_function("512x5, seed-euler 100, batch 1000", |b| {
+            let mut rng = Prng::seed_from_u64(2);
+            let mut out = vec![[0.0f32; 2]; 1000];
+            b.iter(|| {
+                seed_sampler
+                    .sample_into(&seed, &mut rng, &[], &mut out)
+                    .unwrap()
+            })
+        });
+    }
     g.finish();
 
     let mut g = c.benchmark_group("one network evaluation");
     let x = SVector::from([0.3f32, -1.2]);
-    g.throughput(Throughput::Elements(table.arch().macs_per_eval() as u64));
-    g.bench_function(BenchmarkId::new("64x3 table", "MACs"), |b| {
-        b.iter(|| table.velocity(black_box(&x), &[], 0.5).unwrap())
+    g.throughput(Throughput::Elements(ship.arch().macs_per_eval() as u64));
+    g.bench_function(BenchmarkId::new("shipped 48x3", "MACs"), |b| {
+        b.iter(|| ship.velocity(black_box(&x), &[], 0.25).unwrap())
     });
     g.throughput(Throughput::Elements(seed.arch().macs_per_eval() as u64));
     g.bench_function(BenchmarkId::new("seed 512x5", "MACs"), |b| {
         b.iter(|| seed.velocity(black_box(&x), &[], 0.5).unwrap())
+    });
+    g.finish();
+
+    report(
+        "shipped",
+        ship_sampler.nfe(),
+        0,
+        1,
+        ship.arch().macs_per_eval(),
+    );
+    report(
+        "seed-shape",
+        seed_sampler.nfe(),
+        0,
+        1,
+        seed.arch().macs_per_eval(),
+    );
+}
+
+/// Valid configurations: uniform rejection on the seed scene and the cluttered one, and the
+/// shipped model with validation on the seed scene (the scene it was trained on).
+fn bench_valid(c: &mut Criterion) {
+    let seed_scene = scene(SEED_SCENE);
+    let cluttered = scene(CLUTTERED_SCENE);
+    assert_eq!(seed_scene.obstacles().len(), 3);
+    assert_eq!(cluttered.obstacles().len(), 26);
+    let ship = shipped();
+    let ship_sampler = Sampler::for_model(ship.arch()).unwrap();
+    let macs = ship.arch().macs_per_eval() as usize;
+
+    for (name, sc) in [("seed", &seed_scene), ("cluttered", &cluttered)] {
+        let mut rng = Prng::seed_from_u64(3);
+        let mut checks = 0;
+        for _ in 0..COUNT_VALID {
+            black_box(reject(sc, &mut rng, &mut checks));
+        }
+        report(&format!("rejection {name}"), 0, checks, COUNT_VALID, 0);
+    }
+    let mut rng = Prng::seed_from_u64(3);
+    let mut checks = 0;
+    for _ in 0..COUNT_VALID {
+        black_box(model_validated(
+            &ship_sampler,
+            &ship,
+            &seed_scene,
+            &mut rng,
+            &mut checks,
+        ));
+    }
+    report(
+        "shipped validated seed",
+        ship_sampler.nfe(),
+        checks,
+        COUNT_VALID,
+        macs,
+    );
+
+    let mut g = c.benchmark_group("valid configuration");
+    g.throughput(Throughput::Elements(1));
+    for (name, sc) in [("seed", &seed_scene), ("cluttered", &cluttered)] {
+        g.bench_function(format!("uniform rejection, {name} scene"), |b| {
+            let mut rng = Prng::seed_from_u64(4);
+            let mut checks = 0;
+            b.iter(|| reject(sc, &mut rng, &mut checks))
+        });
+    }
+    g.bench_function("shipped model + validation, seed scene", |b| {
+        let mut rng = Prng::seed_from_u64(4);
+        let mut checks = 0;
+        b.iter(|| model_validated(&ship_sampler, &ship, &seed_scene, &mut rng, &mut checks))
+    });
+    g.bench_function("one collision check, cluttered scene", |b| {
+        let q = [0.3f32, -1.2];
+        b.iter(|| cluttered.is_free(black_box(&q)))
     });
     g.finish();
 }
@@ -111,5 +307,5 @@ fn bench_kernel(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_sampling, bench_kernel);
+criterion_group!(benches, bench_sampling, bench_valid, bench_kernel);
 criterion_main!(benches);
