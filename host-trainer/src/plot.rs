@@ -21,8 +21,8 @@ use crate::scene::LoadedScene;
 use crate::seeds::{Stream, derive};
 use crate::weights::LoadedWeights;
 use anyhow::{Context, Result, anyhow};
-use armflow_core::Sampler;
 use armflow_core::rng::{Prng, SeedableRng};
+use armflow_core::{Sampler, Solver};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -407,13 +407,19 @@ fn transport(inp: &Inputs, seed: u64, path: &Path) -> Result<()> {
     let mut rng = Prng::seed_from_u64(seed);
     let mut snaps: Vec<Vec<f32>> = vec![Vec::with_capacity(n * d); SNAPSHOT_TIMES.len()];
     let mut times = [0.0f32; 6];
+    // The finest Euler grid the model can run (a baked table limits it) shows the transport at
+    // times near the wanted ones; the model's own sampler may take fewer, longer steps.
+    let sampler = [100u32, 40, 20, 16, 8]
+        .into_iter()
+        .find_map(|k| inp.weights.sampler(Some(Solver::Euler), Some(k)).ok())
+        .unwrap_or(inp.sampler);
     for _ in 0..n {
         let mut x0 = vec![0.0f32; d];
         armflow_core::rng::fill_normal(&mut rng, &mut x0);
         let mut obs: Vec<(f32, Vec<f32>)> = Vec::new();
         inp.weights
             .field
-            .integrate_observed(&inp.sampler, &x0, &mut |t, x| obs.push((t, x.to_vec())))?;
+            .integrate_observed(&sampler, &x0, &mut |t, x| obs.push((t, x.to_vec())))?;
         for (k, idx) in nearest_snapshots(&obs, &SNAPSHOT_TIMES)
             .into_iter()
             .enumerate()
@@ -427,7 +433,7 @@ fn transport(inp: &Inputs, seed: u64, path: &Path) -> Result<()> {
     render_png(path, (1500, 1000), |root| {
         let panels = root.split_evenly((2, 3));
         for (k, area) in panels.iter().enumerate() {
-            let caption = format!("t = {} (wrapped)", times[k]);
+            let caption = format!("t = {} (Euler, {} steps)", times[k], sampler.steps());
             let mut c = cspace_chart(area, &caption, d)?;
             draw_cspace_background(&mut c, &inp.grid, inp.res)?;
             draw_points(&mut c, &snaps[k], d, SAMPLE, 1)?;
