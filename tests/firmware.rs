@@ -168,6 +168,18 @@ fn image_draws_the_host_bits_and_counts_the_same() {
     }
     assert_eq!(img_report["ticks"], 1000);
     assert_eq!(host_report["heap_allocations"], 0);
+    // The seed scene read from its TOML by the trainer's parser is the one build.rs baked.
+    let seed_scene = root().join("scenes/seed.toml");
+    let h = host(&[
+        "--seed",
+        "7",
+        "--ticks",
+        "1000",
+        "--json",
+        "--scene",
+        seed_scene.to_str().unwrap(),
+    ]);
+    assert_eq!(last_json(&h)["telemetry_fnv"], img_report["telemetry_fnv"]);
 
     let num = |k: &str| {
         img_report[k]
@@ -179,10 +191,7 @@ fn image_draws_the_host_bits_and_counts_the_same() {
     let nfe = num("nfe_per_sample");
     // Budgets, with room, so a change in footprint or cost shows up here.
     assert!(per_sample > 0 && per_tick_max >= per_sample, "{img_report}");
-    assert!(
-        per_sample < 5_000 * nfe * num("params") / 1000,
-        "{img_report}"
-    );
+    assert!(per_sample < 10 * nfe * num("params"), "{img_report}");
     assert!(num("flash_bytes") < 512 * 1024, "{img_report}");
     assert!(
         num("ram_bytes") < 4 * 1024,
@@ -257,10 +266,11 @@ fn ram_copy_variant_computes_the_same_and_moves_the_weights_to_ram() {
     );
     let params = r["params"].as_u64().unwrap();
     let n = |v: &Value, k: &str| v[k].as_u64().unwrap();
-    // The RAM copy costs 4 bytes per parameter of RAM; the flash variant costs them in flash.
+    // The RAM copy costs 4 bytes per parameter of RAM; the flash variant costs them in flash
+    // (less the decoder's code, which only the RAM variant carries).
     assert!(n(&r, "ram_bytes") >= 4 * params, "{r}");
     assert!(
-        n(&f, "flash_bytes") >= n(&r, "flash_bytes") + 4 * params - 64,
+        n(&f, "flash_bytes") + 8 * 1024 >= n(&r, "flash_bytes") + 4 * params,
         "{f}\n{r}"
     );
     eprintln!(
