@@ -283,6 +283,39 @@ impl Arch {
         self.tensors().iter().map(|t| t.1).sum()
     }
 
+    /// Checks that storage of `len` values fits this architecture exactly.
+    pub fn check_storage(&self, len: usize) -> Result<(), DecodeError> {
+        let expected = self.param_count();
+        if len == expected {
+            Ok(())
+        } else {
+            Err(DecodeError::StorageSize {
+                expected,
+                found: len,
+            })
+        }
+    }
+
+    /// Checks that `params` fit this architecture and are all finite.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::{Arch, DecodeError};
+    /// let arch = Arch::seed();
+    /// assert!(matches!(arch.check_params(&[0.0; 3]), Err(DecodeError::StorageSize { .. })));
+    /// ```
+    pub fn check_params(&self, params: &[f32]) -> Result<(), DecodeError> {
+        self.check_storage(params.len())?;
+        let mut at = 0;
+        for (tensor, len) in self.tensors() {
+            if let Some(index) = params[at..at + len].iter().position(|v| !v.is_finite()) {
+                return Err(DecodeError::NonFinite { tensor, index });
+            }
+            at += len;
+        }
+        Ok(())
+    }
+
     /// Multiply-accumulates in one network evaluation (linear maps only).
     pub fn macs_per_eval(&self) -> usize {
         let (d, f, c, l) = (

@@ -251,13 +251,7 @@ where
     let arch = header.arch;
     crate::model::check_shape::<D, F, C, E, L>(&arch)?;
     let dst = storage.as_mut();
-    let expected = arch.param_count();
-    if dst.len() != expected {
-        return Err(DecodeError::StorageSize {
-            expected,
-            found: dst.len(),
-        });
-    }
+    arch.check_storage(dst.len())?;
     let body = &bytes[..header.file_len - 4];
     let mut r = Reader {
         bytes: body,
@@ -293,20 +287,8 @@ where
 pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, DecodeError> {
     use alloc::vec::Vec;
     arch.validate()?;
+    arch.check_params(params)?;
     let expected = arch.param_count();
-    if params.len() != expected {
-        return Err(DecodeError::StorageSize {
-            expected,
-            found: params.len(),
-        });
-    }
-    let mut at = 0;
-    for (tensor, len) in arch.tensors() {
-        if let Some(index) = params[at..at + len].iter().position(|v| !v.is_finite()) {
-            return Err(DecodeError::NonFinite { tensor, index });
-        }
-        at += len;
-    }
     let mut w = Writer(Vec::with_capacity(64 + 4 * expected));
     w.0.extend_from_slice(&MAGIC);
     w.varint16(VERSION);

@@ -105,21 +105,11 @@ where
     pub fn new(arch: Arch, params: S) -> Result<Self, DecodeError> {
         arch.validate()?;
         check_shape::<D, F, C, E, L>(&arch)?;
-        let expected = arch.param_count();
-        let p = params.as_ref();
-        if p.len() != expected {
-            return Err(DecodeError::StorageSize {
-                expected,
-                found: p.len(),
-            });
-        }
+        arch.check_params(params.as_ref())?;
         let mut offsets = [0; 8];
         let mut at = 0;
-        for (i, (tensor, len)) in arch.tensors().into_iter().enumerate() {
+        for (i, (_, len)) in arch.tensors().into_iter().enumerate() {
             offsets[i] = at;
-            if let Some(index) = p[at..at + len].iter().position(|v| !v.is_finite()) {
-                return Err(DecodeError::NonFinite { tensor, index });
-            }
             at += len;
         }
         let mut freqs = [0.0; E];
