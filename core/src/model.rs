@@ -309,6 +309,12 @@ where
 
 /// `W x + b` for `W` stored row-major (`O` rows of `I`), read as the column-major `I x O`
 /// matrix `W^T`, so that each output is one contiguous dot product.
+///
+/// nalgebra's product stays on this hot path because it measured faster: its dot product keeps
+/// eight partial sums, which the compiler vectorises, and took 3.0 us for a 64x64 product against
+/// 17.2 us for a plain one-accumulator loop on x86-64 (`cargo bench -p armflow-core`, group
+/// `dense 64x64`, one run). The order of its additions is fixed by its code, not by the target,
+/// so host and Cortex-M4F results stay bit-identical (the firmware cross-check tests it).
 #[inline]
 fn dense<const I: usize, const O: usize>(
     w: &[f32],
