@@ -1,0 +1,393 @@
+#!/usr/bin/env python3
+"""Writes BENCHMARKS.md (to stdout) from the raw results bench/run.sh leaves in one directory.
+
+Usage: bench/report.py OUT_DIR > BENCHMARKS.md    (Python 3, standard library only)
+
+Reads OUT_DIR/machine.txt, OUT_DIR/criterion.log (the `armflow-bench {json}` lines),
+OUT_DIR/eval/*.json (`armflow eval --json`), OUT_DIR/m4/*.json (`firmware-sim/qemu.sh`), and
+criterion's own results under target/criterion (only those written by this run, except the
+optional seed-shape batch of 1,000, which is shown with its date when it is older).
+"""
+
+import json
+import os
+import sys
+from datetime import datetime, timezone
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROWS = [("euler", k) for k in (1, 2, 4, 8, 16, 100)] + [
+    (s, k) for s in ("midpoint", "heun") for k in (2, 4, 8)
+]
+# The seed's figures, quoted rather than measured here (training its shape the seed's way takes
+# about 45 minutes, more than the 10 minutes a benchmark run may spend).
+SEED_PUBLISHED = "96.2% free at 100 Euler steps; 1,578,498 parameters (2 -> 512 x 5 -> 2, dim_t 512)"
+SEED_RERUN = [
+    ("seed code re-run elsewhere, 100k steps (45 min)", "seed-euler", 100, "90.7%", "0.180", "0.109"),
+    ("seed code re-run elsewhere", "seed-euler", 10, "88.3%", "", ""),
+    ("seed code re-run elsewhere", "seed-euler", 5, "77.5%", "", ""),
+]
+
+
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def machine(out):
+    facts = {}
+    with open(os.path.join(out, "machine.txt")) as f:
+        for line in f:
+            k, _, v = line.rstrip("\n").partition("=")
+            facts[k] = v.strip()
+    return facts
+
+
+def criterion(out):
+    """{full_id: (mean ns, throughput dict, fresh?, mtime)} for every criterion result."""
+    since = os.path.getmtime(os.path.join(out, "started.stamp"))
+    base = os.path.join(ROOT, "target", "criterion")
+    found = {}
+    for dirpath, _, files in os.walk(base):
+        if os.path.basename(dirpath) != "new" or "benchmark.json" not in files:
+            continue
+        meta = load_json(os.path.join(dirpath, "benchmark.json"))
+        est_path = os.path.join(dirpath, "estimates.json")
+        est = load_json(est_path)
+        mtime = os.path.getmtime(est_path)
+        found[meta["full_id"]] = {
+            "ns": est["mean"]["point_estimate"],
+            "lo": est["mean"]["confidence_interval"]["lower_bound"],
+            "hi": est["mean"]["confidence_interval"]["upper_bound"],
+            "throughput": meta.get("throughput") or {},
+            "fresh": mtime >= since,
+            "mtime": mtime,
+        }
+    return found
+
+
+def counted(out):
+    """The bench's `armflow-bench {json}` lines, by sampler name."""
+    rows = {}
+    with open(os.path.join(out, "criterion.log")) as f:
+        for line in f:
+            if line.startswith("armflow-bench "):
+                d = json.loads(line[len("armflow-bench "):])
+                rows[d["sampler"]] = d
+    return rows
+
+
+def fmt_ns(ns):
+    if ns >= 1e9:
+        return f"{ns / 1e9:.2f} s"
+    if ns >= 1e6:
+        return f"{ns / 1e6:.2f} ms"
+    if ns >= 1e3:
+        return f"{ns / 1e3:.2f} µs"
+    return f"{ns:.1f} ns"
+
+
+def fmt_int(v):
+    return f"{v:,}" if v is not None else "n/a"
+
+
+def main():
+    out = sys.argv[1]
+    m = machine(out)
+    cr = criterion(out)
+    cnt = counted(out)
+    started = open(os.path.join(out, "started")).read().strip()
+
+    def get(full_id, allow_stale=False):
+        r = cr.get(full_id)
+        if r is None or (not r["fresh"] and not allow_stale):
+            return None
+        return r
+
+    mhz = float(m.get("cpu_mhz") or 0)
+    ghz = mhz / 1000
+    # AVX-512: two 512-bit FMA ports (Skylake-SP Gold/Platinum and later Xeons), 16 f32 lanes
+    # each, one fused multiply-add (= 1 MAC = 2 flops) per lane per cycle.
+    peak_macs_per_cycle = 2 * 16
+    peak_gmac = peak_macs_per_cycle * ghz
+    sse_gmac = 2 * 4 / 2 * ghz  # baseline x86-64: SSE2, no FMA: a MAC is a mul and an add
+
+    p = []
+    w = p.append
+    w("# Benchmarks")
+    w("")
+    w("Regenerate every number below with one command, from the workspace root:")
+    w("")
+    w("```sh")
+    w("bench/run.sh")
+    w("```")
+    w("")
+    w(
+        f"Generated {started} at commit `{m.get('commit', '?')}` by `bench/run.sh` "
+        "(raw results in `target/bench-report/`). Criterion ran with short measurement times "
+        "(`--warm-up-time 0.5 --measurement-time 1`) on a shared, noisy two-core machine: "
+        "compare figures within this one run, not across runs or machines."
+    )
+    w("")
+    w("## Machine")
+    w("")
+    w("| | |")
+    w("|---|---|")
+    w(f"| CPU (`lscpu` model name) | {m.get('model_name')} |")
+    w(f"| cores | {m.get('cpus')} ({m.get('threads_per_core')} thread per core); every benchmark is single-threaded |")
+    w(f"| clock (`/proc/cpuinfo` cpu MHz, the TSC rate) | {mhz:.0f} MHz |")
+    w(f"| AVX-512 | {'present: ' + m['avx512'] if m.get('avx512') else 'absent'} |")
+    w(f"| FMA | {'present' if m.get('fma') == '1' else 'absent'} |")
+    w(f"| virtualised | {'yes (hypervisor flag)' if m.get('hypervisor') == '1' else 'no'} |")
+    w(f"| rustc | {m.get('rustc')} |")
+    w(f"| QEMU | {m.get('qemu')} |")
+    w("")
+
+    # --- Host sampling -------------------------------------------------------------------
+    ship = cnt.get("shipped", {})
+    seedc = cnt.get("seed-shape", {})
+    ship_eval = get("one network evaluation/shipped 48x3/MACs")
+    seed_eval = get("one network evaluation/seed 512x5/MACs")
+    w("## Host: the core, one thread")
+    w("")
+    w(
+        "`cargo bench -p armflow-core --bench sampler` (criterion; `core/benches/sampler.rs`). "
+        "The shipped model is `weights/seed.postcard` itself (C = 48, L = 3, periodic features, "
+        "ReLU, time table baked for midpoint x 4); the seed-shaped model is 2 -> 512 x 5 -> 2 "
+        "with a 512-wide time embedding and random weights (its speed does not depend on the "
+        "values), run with the seed's solver (Euler on linspace, 100 steps)."
+    )
+    w("")
+    w("| model | solver | network evaluations per sample | MACs per evaluation | batch | time per sample | samples/s |")
+    w("|---|---|---:|---:|---:|---:|---:|")
+    sample_rows = [
+        ("shipped 48x3", "midpoint 4", ship, "sample/shipped 48x3, midpoint 4, batch 1", 1),
+        ("shipped 48x3", "midpoint 4", ship, "sample/shipped 48x3, midpoint 4, batch 1000", 1000),
+        ("seed shape 512x5", "seed-euler 100", seedc, "sample seed shape/512x5, seed-euler 100, batch 1", 1),
+        ("seed shape 512x5", "seed-euler 100", seedc, "sample seed shape/512x5, seed-euler 100, batch 1000", 1000),
+    ]
+    notes = []
+    for name, solver, c, bid, batch in sample_rows:
+        r = get(bid, allow_stale=True)
+        if r is None:
+            w(f"| {name} | {solver} | {c.get('nfe_per_draw', '?')} | {fmt_int(c.get('macs_per_eval'))} | {batch:,} | not run (`ARMFLOW_BENCH_FULL=1`, adds ~7 min) | |")
+            continue
+        per = r["ns"] / batch
+        mark = ""
+        if not r["fresh"]:
+            when = datetime.fromtimestamp(r["mtime"], timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+            mark = " *"
+            notes.append(
+                f"\\* from an earlier run ({when}, `ARMFLOW_BENCH_FULL=1`), not this one: "
+                "compare it with the other rows with care."
+            )
+        w(f"| {name} | {solver} | {c.get('nfe_per_draw', '?')} | {fmt_int(c.get('macs_per_eval'))} | {batch:,} | {fmt_ns(per)}{mark} | {1e9 / per:,.0f} |")
+    w("")
+    for n_ in notes:
+        w(n_)
+        w("")
+    w(
+        "`Sampler::sample_into` is a loop over `Sampler::sample`, so a batch costs the same per "
+        "sample as batch 1 (no batching across samples: one configuration is a matrix-vector "
+        "product chain, not a matrix-matrix one)."
+    )
+    w("")
+
+    w("### One network evaluation against the f32 FMA peak")
+    w("")
+    w("| model | MACs per evaluation | time per evaluation | ns per MAC | GMAC/s | fraction of one core's AVX-512 peak |")
+    w("|---|---:|---:|---:|---:|---:|")
+    for name, c, r in (("shipped 48x3", ship, ship_eval), ("seed shape 512x5", seedc, seed_eval)):
+        if r is None:
+            w(f"| {name} | | not measured | | | |")
+            continue
+        macs = c.get("macs_per_eval") or r["throughput"].get("Elements")
+        gmac = macs / r["ns"]
+        w(f"| {name} | {macs:,} | {fmt_ns(r['ns'])} | {r['ns'] / macs:.3f} | {gmac:.2f} | {100 * gmac / peak_gmac:.1f}% |")
+    w("")
+    w(
+        f"**How the peak is derived** (theoretical, per core): AVX-512 with two 512-bit FMA units "
+        f"(as on Skylake-SP Gold/Platinum and later Xeons; a part with one unit has half this), "
+        f"16 f32 lanes each, one fused multiply-add (1 MAC = 2 flops) per lane per cycle: "
+        f"2 x 16 x 2 = 64 flops/cycle = {peak_macs_per_cycle} MACs/cycle, times the "
+        f"{ghz:.2f} GHz nominal clock (`cpu MHz` in `/proc/cpuinfo`, the TSC rate; the real "
+        f"turbo clock of this virtual machine is not visible, and AVX-512 licence clocks are "
+        f"usually lower) = **{peak_gmac:.1f} GMAC/s = {2 * peak_gmac:.1f} GFLOP/s per core**."
+    )
+    w("")
+    w(
+        f"The bench is built for the default target (`x86_64-unknown-linux-gnu`, baseline "
+        f"x86-64: SSE2, no FMA, no AVX; the workspace sets no `target-cpu`), so the compiled "
+        f"core cannot issue an AVX-512 or FMA instruction at all: its own ceiling is two 4-lane "
+        f"SSE ports with a separate multiply and add per MAC, about {sse_gmac:.1f} GMAC/s "
+        f"({100 * sse_gmac / peak_gmac:.1f}% of the AVX-512 peak). The fraction above is "
+        f"against the machine's peak, as asked."
+    )
+    w("")
+
+    # --- Valid configurations --------------------------------------------------------------
+    w("## Valid configurations: the model against uniform rejection sampling")
+    w("")
+    w(
+        "Uniform rejection draws q uniformly from [-pi, pi)^2 and runs the same exact collision "
+        "test (`Scene::is_free`) until one is free; the model sampler with validation draws "
+        "from the shipped model and checks each draw once, redrawing when it collides. "
+        "Collision checks per valid configuration were counted over 20,000 valid configurations "
+        "per sampler (outside the timed loops); the times are criterion means of one valid "
+        "configuration."
+    )
+    w("")
+    w("| sampler | scene | free share of its draws | collision checks per valid configuration | time per valid configuration | vs rejection on the same scene |")
+    w("|---|---|---:|---:|---:|---:|")
+    rej_seed = get("valid configuration/uniform rejection, seed scene")
+    rej_clut = get("valid configuration/uniform rejection, cluttered scene")
+    mod_seed = get("valid configuration/shipped model + validation, seed scene")
+    for name, scene, key, r, base in (
+        ("uniform rejection", "seed (3 circles)", "rejection seed", rej_seed, rej_seed),
+        ("uniform rejection", "cluttered (26 circles)", "rejection cluttered", rej_clut, rej_clut),
+        ("shipped model + validation", "seed (3 circles)", "shipped validated seed", mod_seed, rej_seed),
+    ):
+        c = cnt.get(key, {})
+        cpv = c.get("checks_per_valid")
+        share = f"{100 / cpv:.1f}%" if cpv else "?"
+        t = fmt_ns(r["ns"]) if r else "not measured"
+        ratio = f"{r['ns'] / base['ns']:.1f}x" if r and base else ""
+        w(f"| {name} | {scene} | {share} | {cpv:.3f} | {t} | {ratio} |")
+    chk = get("valid configuration/one collision check, cluttered scene")
+    w("")
+    w(
+        "There is no model for the cluttered scene (the shipped weights are trained on the seed "
+        "scene), so the model row exists for the seed scene only. Its cost does not depend on "
+        "the scene's clutter except through the checks: one check per draw, "
+        f"{cnt.get('shipped validated seed', {}).get('checks_per_valid', float('nan')):.3f} per valid "
+        "configuration here."
+        + (f" One collision check on the cluttered scene costs {fmt_ns(chk['ns'])}." if chk else "")
+    )
+    w("")
+
+    k1 = get("dense 64x64/nalgebra view tr_mul")
+    k2 = get("dense 64x64/plain loop, one accumulator per row")
+    if k1 and k2:
+        w("### The dense kernel (64 x 64 matrix-vector)")
+        w("")
+        w("| kernel | time | GMAC/s |")
+        w("|---|---:|---:|")
+        for name, r in (("nalgebra view `tr_mul` (what the core uses)", k1), ("plain loop, one accumulator per row", k2)):
+            w(f"| {name} | {fmt_ns(r['ns'])} | {4096 / r['ns']:.2f} |")
+        w("")
+        w(f"nalgebra is {k2['ns'] / k1['ns']:.1f}x faster than the plain loop in this run.")
+        w("")
+
+    # --- Quality versus cost ---------------------------------------------------------------
+    evals = {}
+    for name in os.listdir(os.path.join(out, "eval")):
+        evals[name[:-5]] = load_json(os.path.join(out, "eval", name))
+    m4 = {}
+    for name in os.listdir(os.path.join(out, "m4")):
+        try:
+            m4[name[:-5]] = load_json(os.path.join(out, "m4", name))
+        except json.JSONDecodeError:
+            pass
+    n_eval = next(iter(evals.values()))["n"] if evals else 0
+    ns_eval = ship_eval["ns"] if ship_eval else None
+    w("## Quality versus cost on the seed scene")
+    w("")
+    w(
+        f"`armflow eval --json --weights weights/seed-embedding.postcard --solver S --steps K "
+        f"--n {n_eval}` per row (the shipped model before baking: its time embedding allows any "
+        f"solver and step count; baking `midpoint 4` from it gives `weights/seed.postcard` byte "
+        f"for byte), and the shipped file itself. Free = collision-free rate (95% Wilson "
+        f"interval); TV = total-variation distance to uniform-on-free-space samples, against "
+        f"its floor (the TV of an exact sampler of the same size); coverage = share of free "
+        f"grid cells reached, against that of an exact sampler of the same size. Host cost = network evaluations x the "
+        f"shipped model's ns per evaluation above (one thread); M4 = instructions per sample "
+        f"of that baked blob on the Cortex-M4F image (next section)."
+    )
+    w("")
+    w("| weights | solver | steps | network evaluations | free (95% CI) | TV | TV floor | coverage | exact sampler's coverage | host cost per sample | M4 instructions per sample |")
+    w("|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|")
+
+    def qrow(label, key, m4key):
+        e = evals.get(key)
+        if e is None:
+            w(f"| {label} | | | | not measured | | | | | | |")
+            return
+        lo, hi = e["free_rate_ci95"]
+        host = fmt_ns(e["nfe"] * ns_eval) if ns_eval else ""
+        ins = m4.get(m4key, {}).get("instructions_per_sample")
+        w(
+            f"| {label} | {e['solver']} | {e['steps']} | {e['nfe']} | {100 * e['free_rate']:.2f}% "
+            f"({100 * lo:.1f}-{100 * hi:.1f}) | {e['tv']:.3f} | {e['tv_floor']:.3f} | "
+            f"{e['coverage']:.3f} | {e['coverage_floor']:.3f} | {host} | {fmt_int(ins)} |"
+        )
+
+    qrow("`seed.postcard` (shipped)", "shipped", "shipped")
+    for s, k in ROWS:
+        qrow("`seed-embedding.postcard`", f"{s}-{k}", f"{s}-{k}")
+    for label, s, k, free, tv, floor in SEED_RERUN:
+        w(f"| seed shape, {label} | {s} | {k} | {k} | {free} | {tv} | {floor} | | | | |")
+    w(f"| seed shape, as published | euler | 100 | 100 | 96.2% | | | | | | |")
+    w("")
+    w(
+        "The seed-shaped model trained the seed's way does not fit in the 10 minutes a "
+        "benchmark may train (the seed's own code takes about 45 minutes for its 100k steps "
+        "here), so its rows are quoted, not measured by this script: the seed's published "
+        f"figure ({SEED_PUBLISHED}), and a re-run of the seed's code measured elsewhere "
+        "(TV 0.180 against a floor of 0.109 at 100 steps). Its cost per sample, had it run: "
+    )
+    if seed_eval:
+        w(
+            f"100 evaluations x {fmt_ns(seed_eval['ns'])} = {fmt_ns(100 * seed_eval['ns'])} on "
+            "this host (one thread, from the evaluation benchmark above)."
+        )
+    w("")
+
+    # --- Cortex-M4F ------------------------------------------------------------------------
+    w("## Cortex-M4F (QEMU mps2-an386, `-icount shift=0`)")
+    w("")
+    w(
+        "Each blob is embedded with `ARMFLOW_WEIGHTS=<blob> firmware-sim/qemu.sh --icount` "
+        "(flash-resident weights, the image's default); the blobs are baked from "
+        "`weights/seed-embedding.postcard` with `armflow bake --solver S --steps K`. SysTick "
+        "counts instructions at `-icount shift=0`, quantised to 40 instructions; "
+        "`instructions_per_sample` is the image's mean over its ticks' draws, measurement "
+        "overhead removed. Ticks run: 1,000 for the shipped blob, 300 for the others, 60 for "
+        "100 steps (the figure is a mean per sample; fewer ticks keep QEMU short)."
+    )
+    w("")
+    w("| blob | solver | steps | network evaluations | instructions per sample | instructions per evaluation | first-try valid rate | flash bytes | stack peak bytes |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    keys = ["shipped"] + [f"{s}-{k}" for s, k in ROWS]
+    for key in keys:
+        r = m4.get(key)
+        if key == "shipped":
+            label, s, k = "`seed.postcard` (shipped)", "midpoint", 4
+        else:
+            s, k = key.split("-")
+            label = "baked"
+        if r is None or r.get("instructions_per_sample") is None:
+            w(f"| {label} | {s} | {k} | | not measured | | | | |")
+            continue
+        nfe = r.get("nfe_per_sample")
+        ips = r["instructions_per_sample"]
+        w(
+            f"| {label} | {s} | {k} | {nfe} | {ips:,} | {ips / nfe:,.0f} | "
+            f"{100 * r.get('first_try_valid_rate', 0):.1f}% | {fmt_int(r.get('flash_bytes'))} | {fmt_int(r.get('stack_peak_bytes'))} |"
+        )
+    w("")
+    w(
+        "Instructions, not cycles: QEMU does not model the M4's pipeline, so multiply these by "
+        "the core's cycles per instruction for a time (the `vfma.f32` loop is close to one per "
+        "cycle on a real M4F with zero-wait-state memory)."
+    )
+    w("")
+    w("## CI")
+    w("")
+    w(
+        "`.ci/run` does not run the benchmarks; the line that builds them there is "
+        "`cargo bench --no-run -p armflow-core --locked`."
+    )
+    print("\n".join(p))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Regenerates BENCHMARKS.md: the core's criterion benchmarks on the host (short measurement
+# times), the quality-versus-cost table of the seed-scene model under every solver and step
+# count offered, the Cortex-M4F instructions per sample of each of those (QEMU, -icount), and
+# the report itself (bench/report.py, Python 3 standard library only).
+#
+# Usage: bench/run.sh            (about 6 to 10 minutes on two cores)
+# Env:   ARMFLOW_BENCH_FULL=1    also time the seed-shaped model at batch 1,000 (adds ~7 min)
+#        BENCH_OUT               where the raw results go (default target/bench-report)
+#        BENCH_N                 samples per quality row (default 10000)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root="$(pwd)"
+out="${BENCH_OUT:-$root/target/bench-report}"
+n="${BENCH_N:-10000}"
+rm -rf "$out"
+mkdir -p "$out/blobs" "$out/eval" "$out/m4"
+date -u +%Y-%m-%dT%H:%M:%SZ > "$out/started"
+touch "$out/started.stamp"
+start=$(date +%s)
+stamp() { echo "== $1 ($(( $(date +%s) - start )) s)" >&2; }
+
+embedding=weights/seed-embedding.postcard
+shipped=weights/seed.postcard
+# Every (solver, steps) the table offers.
+rows=(euler:1 euler:2 euler:4 euler:8 euler:16 euler:100
+      midpoint:2 midpoint:4 midpoint:8 heun:2 heun:4 heun:8)
+
+stamp "build the CLI and the benches"
+cargo build --release -j 2 -p armflow-trainer
+cargo bench --no-run -j 2 -p armflow-core --bench sampler
+armflow="$root/target/release/armflow"
+
+stamp "host benchmarks (criterion)"
+cargo bench -j 2 -p armflow-core --bench sampler -- \
+  --warm-up-time 0.5 --measurement-time 1 --noplot 2>&1 | tee "$out/criterion.log"
+
+stamp "quality versus cost on the seed scene (n = $n per row)"
+"$armflow" eval --json --weights "$shipped" --n "$n" > "$out/eval/shipped.json"
+for r in "${rows[@]}"; do
+  s="${r%%:*}" k="${r##*:}"
+  "$armflow" eval --json --weights "$embedding" --solver "$s" --steps "$k" --n "$n" \
+    > "$out/eval/$s-$k.json"
+done
+
+stamp "Cortex-M4F instructions per sample (QEMU -icount)"
+m4() { # name blob ticks
+  local line
+  line="$(ARMFLOW_WEIGHTS="$2" ARMFLOW_IMAGE_TICKS="$3" firmware-sim/qemu.sh --icount | tail -n 1)"
+  echo "$line" > "$out/m4/$1.json"
+  echo "m4 $1: $(grep -o '"instructions_per_sample":[0-9]*' <<<"$line")" >&2
+}
+m4 shipped "$root/$shipped" 1000
+for r in "${rows[@]}"; do
+  s="${r%%:*}" k="${r##*:}"
+  blob="$out/blobs/$s-$k.postcard"
+  "$armflow" bake --weights "$embedding" --solver "$s" --steps "$k" --out "$blob" >&2
+  # Fewer ticks for the long integrations keep QEMU under a minute; the figure is a mean.
+  ticks=300
+  [[ $k -ge 100 ]] && ticks=60
+  m4 "$s-$k" "$blob" "$ticks"
+done
+
+stamp "machine facts"
+{
+  echo "model_name=$(lscpu | sed -n 's/^Model name: *//p')"
+  echo "cpus=$(nproc)"
+  echo "threads_per_core=$(lscpu | sed -n 's/^Thread(s) per core: *//p')"
+  echo "cpu_mhz=$(sed -n 's/^cpu MHz[^:]*: *//p' /proc/cpuinfo | head -n 1)"
+  echo "avx512=$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep '^avx512' | sort -u | tr '\n' ' ')"
+  echo "fma=$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -cx fma)"
+  echo "hypervisor=$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -cx hypervisor)"
+  echo "rustc=$(rustc -V)"
+  echo "qemu=$(qemu-system-arm --version | head -n 1)"
+  echo "commit=$(git rev-parse --short HEAD)"
+} > "$out/machine.txt"
+
+stamp "report"
+python3 bench/report.py "$out" > BENCHMARKS.md
+stamp "wrote BENCHMARKS.md"
