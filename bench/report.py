@@ -42,10 +42,10 @@ def machine(out):
     return facts
 
 
-def criterion(out):
+def criterion(out, target="target"):
     """{full_id: (mean ns, throughput dict, fresh?, mtime)} for every criterion result."""
     since = os.path.getmtime(os.path.join(out, "started.stamp"))
-    base = os.path.join(ROOT, "target", "criterion")
+    base = os.path.join(ROOT, target, "criterion")
     found = {}
     for dirpath, _, files in os.walk(base):
         if os.path.basename(dirpath) != "new" or "benchmark.json" not in files:
@@ -94,11 +94,12 @@ def main():
     out = sys.argv[1]
     m = machine(out)
     cr = criterion(out)
+    crn = criterion(out, os.path.join("target", "bench-native"))
     cnt = counted(out)
     started = open(os.path.join(out, "started")).read().strip()
 
-    def get(full_id, allow_stale=False):
-        r = cr.get(full_id)
+    def get(full_id, allow_stale=False, native=False):
+        r = (crn if native else cr).get(full_id)
         if r is None or (not r["fresh"] and not allow_stale):
             return None
         return r
@@ -138,6 +139,7 @@ def main():
     w(f"| AVX-512 | {'present: ' + m['avx512'] if m.get('avx512') else 'absent'} |")
     w(f"| FMA | {'present' if m.get('fma') == '1' else 'absent'} |")
     w(f"| virtualised | {'yes (hypervisor flag)' if m.get('hypervisor') == '1' else 'no'} |")
+    w(f"| caches (`lscpu`, totals over the cores) | {m.get('caches', '?')} |")
     w(f"| rustc | {m.get('rustc')} |")
     w(f"| QEMU | {m.get('qemu')} |")
     w("")
@@ -157,8 +159,8 @@ def main():
         "values), run with the seed's solver (Euler on linspace, 100 steps)."
     )
     w("")
-    w("| model | solver | network evaluations per sample | MACs per evaluation | batch | time per sample | samples/s |")
-    w("|---|---|---:|---:|---:|---:|---:|")
+    w("| model | solver | network evaluations per sample | MACs per evaluation | batch | time per sample | samples/s | time per sample, `target-cpu=native` build |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|")
     sample_rows = [
         ("shipped 48x3", "midpoint 4", ship, "sample/shipped 48x3, midpoint 4, batch 1", 1),
         ("shipped 48x3", "midpoint 4", ship, "sample/shipped 48x3, midpoint 4, batch 1000", 1000),
@@ -169,7 +171,7 @@ def main():
     for name, solver, c, bid, batch in sample_rows:
         r = get(bid, allow_stale=True)
         if r is None:
-            w(f"| {name} | {solver} | {c.get('nfe_per_draw', '?')} | {fmt_int(c.get('macs_per_eval'))} | {batch:,} | not run (`ARMFLOW_BENCH_FULL=1`, adds ~7 min) | |")
+            w(f"| {name} | {solver} | {c.get('nfe_per_draw', '?')} | {fmt_int(c.get('macs_per_eval'))} | {batch:,} | not run (`ARMFLOW_BENCH_FULL=1`, adds ~7 min) | | |")
             continue
         per = r["ns"] / batch
         mark = ""
@@ -180,7 +182,9 @@ def main():
                 f"\\* from an earlier run ({when}, `ARMFLOW_BENCH_FULL=1`), not this one: "
                 "compare it with the other rows with care."
             )
-        w(f"| {name} | {solver} | {c.get('nfe_per_draw', '?')} | {fmt_int(c.get('macs_per_eval'))} | {batch:,} | {fmt_ns(per)}{mark} | {1e9 / per:,.0f} |")
+        rn = get(bid, native=True)
+        nat = fmt_ns(rn["ns"] / batch) if rn else "not run"
+        w(f"| {name} | {solver} | {c.get('nfe_per_draw', '?')} | {fmt_int(c.get('macs_per_eval'))} | {batch:,} | {fmt_ns(per)}{mark} | {1e9 / per:,.0f} | {nat} |")
     w("")
     for n_ in notes:
         w(n_)
@@ -194,9 +198,16 @@ def main():
 
     w("### One network evaluation against the f32 FMA peak")
     w("")
-    w("| model | MACs per evaluation | time per evaluation | ns per MAC | GMAC/s | fraction of one core's AVX-512 peak |")
-    w("|---|---:|---:|---:|---:|---:|")
-    for name, c, r in (("shipped 48x3", ship, ship_eval), ("seed shape 512x5", seedc, seed_eval)):
+    w("| model | build | MACs per evaluation | time per evaluation | ns per MAC | GMAC/s | fraction of one core's AVX-512 peak |")
+    w("|---|---|---:|---:|---:|---:|---:|")
+    ship_nat = get("one network evaluation/shipped 48x3/MACs", native=True)
+    seed_nat = get("one network evaluation/seed 512x5/MACs", native=True)
+    for name, c, r in (
+        ("shipped 48x3 | default target", ship, ship_eval),
+        ("seed shape 512x5 | default target", seedc, seed_eval),
+        ("shipped 48x3 | `-C target-cpu=native`", ship, ship_nat),
+        ("seed shape 512x5 | `-C target-cpu=native`", seedc, seed_nat),
+    ):
         if r is None:
             w(f"| {name} | | not measured | | | |")
             continue
@@ -220,9 +231,27 @@ def main():
         f"core cannot issue an AVX-512 or FMA instruction at all: its own ceiling is two 4-lane "
         f"SSE ports with a separate multiply and add per MAC, about {sse_gmac:.1f} GMAC/s "
         f"({100 * sse_gmac / peak_gmac:.1f}% of the AVX-512 peak). The fraction above is "
-        f"against the machine's peak, as asked."
+        f"against the machine's peak, as asked. The `-C target-cpu=native` rows are the same "
+        f"bench built for this CPU (AVX-512 and FMA allowed; separate target directory "
+        f"`target/bench-native`), to show what the compiler makes of the same code when it may "
+        f"use them: what ships is the default build."
     )
     w("")
+
+    if seed_eval and ship_eval:
+        sb = 4 * seedc.get("macs_per_eval", 0)
+        hb = 4 * ship.get("macs_per_eval", 0)
+        w(
+            f"Why so far from the peak: one sample is a chain of matrix-vector products (every "
+            f"weight is used once per evaluation, 1 MAC per 4 bytes loaded), so the core is bound "
+            f"by moving weights, not by FMA throughput. The seed shape's weights ({sb / 1e6:.1f} MB "
+            f"of f32 per evaluation) do not fit in a core's L2 (see the caches above) and stream from L3 at about "
+            f"{sb / seed_eval['ns']:.1f} GB/s (default build) here; the shipped model's "
+            f"({hb / 1e3:.1f} kB) sit in L1, and there the short (48-wide) dot products and "
+            f"their horizontal sums, not the multiply-adds, set the pace "
+            f"({hb / ship_eval['ns']:.1f} GB/s from L1)."
+        )
+        w("")
 
     # --- Valid configurations --------------------------------------------------------------
     w("## Valid configurations: the model against uniform rejection sampling")
@@ -269,10 +298,13 @@ def main():
     if k1 and k2:
         w("### The dense kernel (64 x 64 matrix-vector)")
         w("")
-        w("| kernel | time | GMAC/s |")
-        w("|---|---:|---:|")
-        for name, r in (("nalgebra view `tr_mul` (what the core uses)", k1), ("plain loop, one accumulator per row", k2)):
-            w(f"| {name} | {fmt_ns(r['ns'])} | {4096 / r['ns']:.2f} |")
+        n1 = get("dense 64x64/nalgebra view tr_mul", native=True)
+        n2 = get("dense 64x64/plain loop, one accumulator per row", native=True)
+        w("| kernel | time | GMAC/s | time, `target-cpu=native` | GMAC/s, `target-cpu=native` |")
+        w("|---|---:|---:|---:|---:|")
+        for name, r, rn in (("nalgebra view `tr_mul` (what the core uses)", k1, n1), ("plain loop, one accumulator per row", k2, n2)):
+            nat = f"{fmt_ns(rn['ns'])} | {4096 / rn['ns']:.2f}" if rn else "not run | "
+            w(f"| {name} | {fmt_ns(r['ns'])} | {4096 / r['ns']:.2f} | {nat} |")
         w("")
         w(f"nalgebra is {k2['ns'] / k1['ns']:.1f}x faster than the plain loop in this run.")
         w("")

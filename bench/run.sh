@@ -35,6 +35,13 @@ stamp "host benchmarks (criterion)"
 cargo bench -j 2 -p armflow-core --bench sampler -- \
   --warm-up-time 0.5 --measurement-time 1 --noplot 2>&1 | tee "$out/criterion.log"
 
+stamp "host benchmarks again, built for this CPU (-C target-cpu=native: AVX-512, FMA)"
+# A separate target directory, so the shared one keeps its default-target artefacts.
+CARGO_TARGET_DIR="$root/target/bench-native" RUSTFLAGS="-C target-cpu=native" \
+  cargo bench -j 2 -p armflow-core --bench sampler -- \
+  --warm-up-time 0.5 --measurement-time 1 --noplot \
+  '^(one network evaluation|sample|dense)' 2>&1 | tee "$out/criterion-native.log"
+
 stamp "quality versus cost on the seed scene (n = $n per row)"
 "$armflow" eval --json --weights "$shipped" --n "$n" > "$out/eval/shipped.json"
 for r in "${rows[@]}"; do
@@ -70,6 +77,7 @@ stamp "machine facts"
   echo "avx512=$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep '^avx512' | sort -u | tr '\n' ' ')"
   echo "fma=$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -cx fma)"
   echo "hypervisor=$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -cx hypervisor)"
+  echo "caches=$(lscpu | sed -n 's/^\(L[0-9a-z]* cache\): *\(.*\)/\1 \2/p' | paste -sd ';' | sed 's/;/; /g')"
   echo "rustc=$(rustc -V)"
   echo "qemu=$(qemu-system-arm --version | head -n 1)"
   echo "commit=$(git rev-parse --short HEAD)"
