@@ -361,8 +361,8 @@ def main():
     w("")
     w(
         "The seed-shaped model trained the seed's way does not fit in the 10 minutes a "
-        "benchmark may train (the seed's own code takes about 45 minutes for its 100k steps "
-        "here), so its rows are quoted, not measured by this script: the seed's published "
+        "benchmark may train (the seed's own code took about 45 minutes for its 100k steps when measured elsewhere, "
+        "not on this machine), so its rows are quoted, not measured by this script: the seed's published "
         f"figure ({SEED_PUBLISHED}), and a re-run of the seed's code measured elsewhere "
         "(TV 0.180 against a floor of 0.109 at 100 steps). Its cost per sample, had it run: "
     )
