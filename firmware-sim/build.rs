@@ -36,6 +36,9 @@ fn provisional(joints: u32) -> Arch {
     }
 }
 
+#[path = "src/scene_file.rs"]
+mod scene_file;
+
 fn main() {
     let manifest = PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").unwrap());
     let root = manifest.parent().unwrap().to_path_buf();
@@ -280,33 +283,9 @@ fn params_of(blob: &[u8], h: &Header) -> Result<Vec<f32>, DecodeError> {
     }
 }
 
-/// The seed scene's link lengths and circles `[x, y, r]`, read as the trainer reads them
-/// (numbers as `f64`, then rounded to `f32`).
+/// The seed scene's link lengths and circles `[x, y, r]`, read by the same module as the host
+/// runner reads `--scene`.
 fn seed_scene(path: &Path) -> (Vec<f32>, Vec<[f32; 3]>) {
     let text = fs::read_to_string(path).unwrap();
-    let t: toml::Table = toml::from_str(&text).unwrap();
-    let f = |v: &toml::Value| match v {
-        toml::Value::Float(x) => *x as f32,
-        toml::Value::Integer(i) => *i as f32,
-        other => panic!("{}: not a number: {other:?}", path.display()),
-    };
-    let links = t["arm"]["links"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(f)
-        .collect();
-    let obstacles = t
-        .get("obstacles")
-        .and_then(|o| o.as_array())
-        .map(|a| {
-            a.iter()
-                .map(|o| {
-                    let c = o["center"].as_array().unwrap();
-                    [f(&c[0]), f(&c[1]), f(&o["radius"])]
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    (links, obstacles)
+    scene_file::parse(&text, &path.display().to_string()).unwrap()
 }

@@ -19,12 +19,17 @@ use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS};
 use armflow_firmware_sim::controller::{Controller, Handoff, Limits, Probe, Stats, TickError};
 use armflow_firmware_sim::run::{self, write_common_fields};
 use armflow_firmware_sim::telemetry::{DigestSink, Frame, FrameDecoder, emit};
-use armflow_trainer::scene::{MAX_OBSTACLES, SceneSpec};
 use clap::Parser;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
+
+#[path = "scene_file.rs"]
+mod scene_file;
+
+/// Most obstacles a scene given with `--scene` may have.
+const MAX_OBSTACLES: usize = 32;
 
 /// Counts heap allocations, to show the loop makes none.
 #[allow(unsafe_code)]
@@ -142,8 +147,12 @@ fn load_scene(path: Option<&PathBuf>) -> Result<Scene<JOINTS, MAX_OBSTACLES>, Fa
             let name = p.display().to_string();
             let text = std::fs::read_to_string(p)
                 .map_err(|e| Fail(64, format!("{name}: cannot read: {e}")))?;
-            let spec = SceneSpec::parse(&text, &name).map_err(|e| Fail(64, format!("{e:#}")))?;
-            (spec.links, spec.obstacles)
+            let (links, circles) = scene_file::parse(&text, &name).map_err(|e| Fail(64, e))?;
+            let obstacles = circles
+                .iter()
+                .map(|&[x, y, r]| Circle::new(x, y, r))
+                .collect();
+            (links, obstacles)
         }
     };
     let links: [f32; JOINTS] = links.as_slice().try_into().map_err(|_| {
@@ -155,8 +164,9 @@ fn load_scene(path: Option<&PathBuf>) -> Result<Scene<JOINTS, MAX_OBSTACLES>, Fa
             ),
         )
     })?;
-    let arm = Arm::new(links).map_err(|e| Fail(64, e.to_string()))?;
-    Scene::new(arm, &obstacles).map_err(|e| Fail(64, e.to_string()))
+    let name = path.map_or("seed scene".to_string(), |p| p.display().to_string());
+    let arm = Arm::new(links).map_err(|e| Fail(64, format!("{name}: {e}")))?;
+    Scene::new(arm, &obstacles).map_err(|e| Fail(64, format!("{name}: {e}")))
 }
 
 fn percentile(sorted: &[u64], p: usize) -> u64 {
