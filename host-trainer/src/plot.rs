@@ -521,8 +521,10 @@ fn loss_curve(loss: &[(f64, f64)], source: &str, path: &Path) -> Result<()> {
     render_png(path, (1000, 600), |root| {
         let caption = format!("training loss ({source})");
         let mut b = ChartBuilder::on(root);
+        // The wider right margin leaves room for the last step's label (six digits).
         b.caption(caption, (FONT, 20))
             .margin(15)
+            .margin_right(40)
             .x_label_area_size(40)
             .y_label_area_size(70);
         if positive && hi / lo > 10.0 {
