@@ -103,7 +103,8 @@ fn eval_json_has_the_promised_keys_and_is_deterministic() {
         assert!(a.get(key).is_some(), "missing {key}");
     }
     assert_eq!(a["n"], 400);
-    assert_eq!(a["nfe"], 32);
+    // The shipped weights: midpoint with 4 steps.
+    assert_eq!(a["nfe"], 8);
     let ci = a["free_rate_ci95"].as_array().unwrap();
     let f = a["free_rate"].as_f64().unwrap();
     assert!(ci[0].as_f64().unwrap() <= f && f <= ci[1].as_f64().unwrap());
@@ -177,7 +178,8 @@ fn plot_writes_every_figure_and_no_temporary_file() {
         loss: None,
     };
     let written = armflow_trainer::plot::render_all(&args).unwrap();
-    assert_eq!(written.len(), 5); // no loss CSV: the loss figure is skipped
+    // The default weights carry their loss curve built in, so all six figures are drawn.
+    assert_eq!(written.len(), 6);
     let mut names: Vec<String> = std::fs::read_dir(&d)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -189,6 +191,7 @@ fn plot_writes_every_figure_and_no_temporary_file() {
             "1-workspace-cspace.png",
             "2-transport.png",
             "3-velocity.png",
+            "4-loss.png",
             "5-collisions.png",
             "6-free-rate.png"
         ]
