@@ -19,20 +19,21 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::{env, fs};
 
-/// The shape used when the blob cannot be read: periodic features, 64 channels, 3 blocks, a
-/// baked table of 16 time points.
+/// The shape used when the blob cannot be read: the trainer's preset as shipped (periodic
+/// features, 48 channels, 3 ReLU blocks, a time table baked for midpoint with 4 steps, whose 8
+/// time points are k/8).
 fn provisional(joints: u32) -> Arch {
     Arch {
         joints,
         cond: 0,
         features: Features::Periodic,
-        channels: 64,
+        channels: 48,
         blocks: 3,
         activation: Activation::Relu,
         residual: false,
-        time: TimeConditioning::Table { points: 16 },
-        solver: Solver::Euler,
-        steps: 16,
+        time: TimeConditioning::Table { points: 8 },
+        solver: Solver::Midpoint,
+        steps: 4,
     }
 }
 
