@@ -26,6 +26,7 @@ fn provisional(joints: u32) -> Arch {
     Arch {
         joints,
         cond: 0,
+        components: 0,
         features: Features::Periodic,
         channels: 48,
         blocks: 3,
@@ -258,28 +259,17 @@ fn header_crc(blob: &[u8]) -> u32 {
     u32::from_le_bytes([t[0], t[1], t[2], t[3]])
 }
 
-/// The parameters of a blob whose header checked, read tensor by tensor and accepted only if
-/// the core's encoder gives back the very same bytes.
+/// The parameters of a blob whose header checked, read by the core's own reader and accepted
+/// only if the core's encoder gives back the very same bytes.
 fn params_of(blob: &[u8], h: &Header) -> Result<Vec<f32>, DecodeError> {
-    let body = &blob[..h.file_len - 4];
-    let mut rest = &body[h.tensors_at..];
-    let mut params = Vec::with_capacity(h.arch.param_count());
-    let bad = |what| DecodeError::Malformed { offset: 0, what };
-    for (_, len) in h.arch.tensors() {
-        let (n, tail) = postcard::take_from_bytes::<u32>(rest).map_err(|_| bad("tensor length"))?;
-        if n as usize != len {
-            return Err(bad("tensor length"));
-        }
-        rest = tail;
-        for _ in 0..len {
-            let (v, tail) = postcard::take_from_bytes::<f32>(rest).map_err(|_| bad("weight"))?;
-            params.push(v);
-            rest = tail;
-        }
-    }
+    let mut params = vec![0.0f32; h.arch.param_count()];
+    format::read_params(blob, h, &mut params)?;
     match format::encode(&h.arch, &params) {
         Ok(again) if again == blob => Ok(params),
-        Ok(_) => Err(bad("build-time round trip")),
+        Ok(_) => Err(DecodeError::Malformed {
+            offset: 0,
+            what: "build-time round trip",
+        }),
         Err(e) => Err(e),
     }
 }

@@ -4,10 +4,11 @@
 
 use armflow_core::format;
 use armflow_core::rng::{Prng, SeedableRng, uniform};
+use armflow_trainer::components::{self, Method};
 use armflow_trainer::data::{Rejection, rejection_sample};
 use armflow_trainer::scene::LoadedScene;
 use armflow_trainer::shapes;
-use armflow_trainer::train::{Recipe, forward_batch, train};
+use armflow_trainer::train::{Mixture, Recipe, forward_batch, train};
 use core::f32::consts::PI;
 
 fn scene(name: &str) -> LoadedScene {
@@ -27,22 +28,36 @@ fn short(seed: u64) -> Recipe {
     }
 }
 
-fn trained_file(scene: &LoadedScene, recipe: &Recipe) -> Vec<u8> {
+/// A short training run's weight file, with a table of `k` components when `k > 1`.
+fn trained_file(scene: &LoadedScene, recipe: &Recipe, k: usize) -> Vec<u8> {
     let mut rng = Prng::seed_from_u64(3);
     let data =
         rejection_sample(&*scene.check, 256, &mut rng, Rejection::default(), |_| {}).unwrap();
-    let t = train(&data, scene.joints(), recipe, |_| {}, |_, _| {}).unwrap();
+    let d = scene.joints();
+    let mixture = (k > 1).then(|| {
+        let p = components::find(&data, d, k, Method::PiecesKmeans, &mut rng);
+        Mixture::padded(&p, d, k)
+    });
+    let t = train(&data, d, recipe, mixture.as_ref(), |_| {}, |_, _| {}).unwrap();
     format::encode(&t.arch, &t.params).unwrap()
 }
 
 #[test]
-fn trainer_forward_matches_the_core_for_2_3_and_4_links() {
-    for name in ["seed", "three-link", "four-link"] {
+fn trainer_forward_matches_the_core_for_2_3_and_4_links_with_and_without_components() {
+    for (name, k) in [
+        ("seed", 1),
+        ("three-link", 1),
+        ("four-link", 1),
+        ("seed", 4),
+        ("four-link", 8),
+    ] {
         let scene = scene(name);
         let d = scene.joints();
-        let bytes = trained_file(&scene, &short(1));
+        let bytes = trained_file(&scene, &short(1), k);
         let field = shapes::decode(&bytes).unwrap();
         let arch = *field.arch();
+        let width = arch.cond as usize;
+        assert_eq!(width, if k > 1 { k } else { 0 });
         let mut rng = Prng::seed_from_u64(9);
         let n = 200;
         // Angles beyond [-pi, pi) too: the periodic features must agree there as well.
@@ -50,45 +65,60 @@ fn trainer_forward_matches_the_core_for_2_3_and_4_links() {
             .map(|_| uniform(&mut rng, -2.0 * PI, 2.0 * PI))
             .collect();
         let t: Vec<f32> = (0..n).map(|_| uniform(&mut rng, 0.0, 1.0)).collect();
-        let candle = forward_batch(&arch, field.params(), &x, &t).unwrap();
+        let mut cond = vec![0.0f32; n * width];
+        for row in cond
+            .chunks_exact_mut(width.max(1))
+            .take(if width > 0 { n } else { 0 })
+        {
+            row[(uniform(&mut rng, 0.0, 1.0) * width as f32) as usize % width] = 1.0;
+        }
+        let candle = forward_batch(&arch, field.params(), &x, &cond, &t).unwrap();
         let (mut num, mut den) = (0.0f64, 0.0f64);
         for i in 0..n {
-            let core = field.velocity(&x[i * d..(i + 1) * d], t[i]).unwrap();
+            let c = &cond[i * width..(i + 1) * width];
+            let core = field.velocity(&x[i * d..(i + 1) * d], c, t[i]).unwrap();
             for (a, b) in core.iter().zip(&candle[i * d..(i + 1) * d]) {
                 num += ((a - b) as f64).powi(2);
                 den += (*a as f64).powi(2);
             }
         }
         let rel = (num / den).sqrt();
-        assert!(rel < 1e-5, "{name}: relative difference {rel:e}");
-        assert!(den > 1e-3, "{name}: the velocities are not trivially zero");
+        assert!(rel < 1e-5, "{name}, {k}: relative difference {rel:e}");
+        assert!(
+            den > 1e-3,
+            "{name}, {k}: the velocities are not trivially zero"
+        );
     }
 }
 
 #[test]
 fn training_twice_with_one_seed_gives_the_same_bytes() {
     let scene = scene("seed");
-    let a = trained_file(&scene, &short(5));
-    let b = trained_file(&scene, &short(5));
-    assert_eq!(a, b);
-    let c = trained_file(&scene, &short(6));
-    assert_ne!(a, c, "another seed must give other weights");
+    for k in [1, 4] {
+        let a = trained_file(&scene, &short(5), k);
+        let b = trained_file(&scene, &short(5), k);
+        assert_eq!(a, b);
+        let c = trained_file(&scene, &short(6), k);
+        assert_ne!(a, c, "another seed must give other weights");
+    }
 }
 
 #[test]
 fn baking_keeps_every_velocity_on_the_grid_bit_for_bit() {
     let scene = scene("seed");
-    let bytes = trained_file(&scene, &short(2));
+    let bytes = trained_file(&scene, &short(2), 4);
     let field = shapes::decode(&bytes).unwrap();
     let (arch, params) = field.bake(armflow_core::Solver::Midpoint, 4).unwrap();
+    assert_eq!(arch.components, 4, "the table survives baking");
     let baked = shapes::decode(&format::encode(&arch, &params).unwrap()).unwrap();
     let mut rng = Prng::seed_from_u64(4);
     for k in 0..8 {
         let t = k as f32 / 8.0;
         for _ in 0..20 {
             let x = [uniform(&mut rng, -PI, PI), uniform(&mut rng, -PI, PI)];
-            let a = field.velocity(&x, t).unwrap();
-            let b = baked.velocity(&x, t).unwrap();
+            let code = [0.0, 0.0, 1.0, 0.0];
+            let a = field.velocity(&x, &code, t).unwrap();
+            let b = baked.velocity(&x, &code, t).unwrap();
             assert_eq!(
                 a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
                 b.iter().map(|v| v.to_bits()).collect::<Vec<_>>()

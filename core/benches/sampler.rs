@@ -49,6 +49,7 @@ fn small_arch() -> Arch {
     Arch {
         joints: 2,
         cond: 0,
+        components: 0,
         features: Features::Periodic,
         channels: 64,
         blocks: 3,
@@ -131,7 +132,8 @@ fn report(name: &str, nfe: u32, checks: u64, valid: usize, macs: usize) {
 fn bench_sampling(c: &mut Criterion) {
     let ship = shipped();
     let ship_sampler = Sampler::for_model(ship.arch()).unwrap();
-    ship.check_sampler(&ship_sampler).unwrap();
+    ship.check_grid(ship_sampler.solver(), ship_sampler.steps())
+        .unwrap();
     let seed_arch = Arch::seed();
     let seed: Model<_, 2, 2, 512, 512, 5> = Model::new(seed_arch, params(&seed_arch)).unwrap();
     let seed_sampler = Sampler::new(Solver::SeedEuler, 100).unwrap();

@@ -13,6 +13,31 @@ pub enum Features {
 }
 
 impl Features {
+    /// The code stored in a weight file's header.
+    pub const fn code(self) -> u8 {
+        match self {
+            Self::Raw => 0,
+            Self::Periodic => 1,
+        }
+    }
+
+    /// The feature kind for a header code.
+    pub const fn from_code(code: u8) -> Option<Self> {
+        match code {
+            0 => Some(Self::Raw),
+            1 => Some(Self::Periodic),
+            _ => None,
+        }
+    }
+
+    /// A lower-case name: `raw`, `periodic`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Raw => "raw",
+            Self::Periodic => "periodic",
+        }
+    }
+
     /// Inputs the features of a `joints`-joint configuration take.
     pub const fn width(self, joints: u32) -> u32 {
         match self {
@@ -94,6 +119,90 @@ impl Activation {
     }
 }
 
+/// The role of each tensor a weight file holds, in file order (see [`Arch::tensors`]).
+///
+/// The two time tensors are the projection of the embedding or the baked table, whichever the
+/// architecture uses; the three component tensors exist only in a file with a component table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Tensor {
+    /// `in_proj.weight`, `C x F` row-major: the input projection of `[features(q), c]`.
+    InWeight,
+    /// `in_proj.bias`, `C`.
+    InBias,
+    /// `t_proj.weight`, `C x E`: the projection of the time embedding.
+    TimeWeight,
+    /// `t_proj.bias`, `C`.
+    TimeBias,
+    /// `time_table.t`, `P`: the time points of a baked table, exact `f32`.
+    TableTimes,
+    /// `time_table.h`, `P x C`: row `p` is the time term at point `p`.
+    TableRows,
+    /// `blocks.weight`, `L x C x C`, block 0 first.
+    BlockWeights,
+    /// `blocks.bias`, `L x C`.
+    BlockBiases,
+    /// `out_proj.weight`, `D x C`.
+    OutWeight,
+    /// `out_proj.bias`, `D`.
+    OutBias,
+    /// `components.weight`, `K`: the probability of drawing each component.
+    ComponentWeights,
+    /// `components.mean`, `K x D`: the centre of each component's starting noise.
+    ComponentMeans,
+    /// `components.scale`, `K x D`: the standard deviation of each component's starting noise.
+    ComponentScales,
+}
+
+/// How many storage slots [`Tensor::slot`] numbers (the network's eight and the table's three).
+pub const TENSOR_SLOTS: usize = 11;
+
+impl Tensor {
+    /// The tensor's name in a weight file, as `armflow info` and decode errors print it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::InWeight => "in_proj.weight",
+            Self::InBias => "in_proj.bias",
+            Self::TimeWeight => "t_proj.weight",
+            Self::TimeBias => "t_proj.bias",
+            Self::TableTimes => "time_table.t",
+            Self::TableRows => "time_table.h",
+            Self::BlockWeights => "blocks.weight",
+            Self::BlockBiases => "blocks.bias",
+            Self::OutWeight => "out_proj.weight",
+            Self::OutBias => "out_proj.bias",
+            Self::ComponentWeights => "components.weight",
+            Self::ComponentMeans => "components.mean",
+            Self::ComponentScales => "components.scale",
+        }
+    }
+
+    /// Its position in file order, below [`TENSOR_SLOTS`]; the two forms of the time tensors
+    /// share slots 2 and 3.
+    pub const fn slot(self) -> usize {
+        match self {
+            Self::InWeight => 0,
+            Self::InBias => 1,
+            Self::TimeWeight | Self::TableTimes => 2,
+            Self::TimeBias | Self::TableRows => 3,
+            Self::BlockWeights => 4,
+            Self::BlockBiases => 5,
+            Self::OutWeight => 6,
+            Self::OutBias => 7,
+            Self::ComponentWeights => 8,
+            Self::ComponentMeans => 9,
+            Self::ComponentScales => 10,
+        }
+    }
+
+    /// Whether it belongs to the component table.
+    pub const fn is_component(self) -> bool {
+        matches!(
+            self,
+            Self::ComponentWeights | Self::ComponentMeans | Self::ComponentScales
+        )
+    }
+}
+
 /// How the network is told the time `t`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TimeConditioning {
@@ -116,7 +225,8 @@ pub enum TimeConditioning {
 /// The architecture and defaults a weight file declares.
 ///
 /// The network computes, for a configuration `x` of `joints` angles, conditioning inputs `c`
-/// (`cond` of them; none yet) and time `t`:
+/// (`cond` of them: the drawn component's one-hot code when the file has a component table)
+/// and time `t`:
 ///
 /// ```text
 /// h = W_in [features(x), c] + b_in + time(t)       (channels wide)
@@ -135,8 +245,13 @@ pub enum TimeConditioning {
 pub struct Arch {
     /// Number of joints `D`, 2 to 8: the width of a configuration and of the velocity.
     pub joints: u32,
-    /// Number of extra conditioning inputs after the configuration's features (0 for now).
+    /// Number of conditioning inputs `K_c` after the configuration's features. The first
+    /// [`components`](Self::components) of them are the one-hot code of the mixture component
+    /// the sampler drew; any after those are the caller's (none in the shipped models).
     pub cond: u32,
+    /// Number of mixture components `K` in the file's component table, 0 for a file without one
+    /// (one Gaussian, no component input). At most [`MAX_COMPONENTS`] and at most `cond`.
+    pub components: u32,
     /// How angles are presented to the network.
     pub features: Features,
     /// Hidden width `C`.
@@ -159,6 +274,10 @@ pub struct Arch {
 pub const MIN_JOINTS: u32 = 2;
 /// Most joints an arch may declare.
 pub const MAX_JOINTS: u32 = 8;
+/// Most conditioning inputs an arch may declare (component codes and the caller's together).
+pub const MAX_COND: u32 = 64;
+/// Most mixture components a component table may hold.
+pub const MAX_COMPONENTS: u32 = 64;
 
 impl Arch {
     /// The seed's architecture: raw 2-D input, 512 channels, `dim_t` 512, 5 `ReLU` blocks, 100 steps
@@ -167,6 +286,7 @@ impl Arch {
         Self {
             joints: 2,
             cond: 0,
+            components: 0,
             features: Features::Raw,
             channels: 512,
             blocks: 5,
@@ -200,7 +320,17 @@ impl Arch {
             "joint count",
             self.joints,
         )?;
-        check(self.cond <= 64, "conditioning width", self.cond)?;
+        check(self.cond <= MAX_COND, "conditioning width", self.cond)?;
+        check(
+            self.components <= MAX_COMPONENTS,
+            "component count",
+            self.components,
+        )?;
+        check(
+            self.components <= self.cond,
+            "component count (above the conditioning width)",
+            self.components,
+        )?;
         check(
             (1..=4096).contains(&self.channels),
             "channel count",
@@ -249,38 +379,68 @@ impl Arch {
         }
     }
 
-    /// The tensors of this architecture, in file and storage order, with their lengths.
-    pub fn tensors(&self) -> [(&'static str, usize); 8] {
-        let (d, f, c, l) = (
+    /// The tensors of this architecture, in file and storage order, with their lengths: the
+    /// eight network tensors, then the three of the component table when there is one.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::{Arch, Tensor};
+    /// let roles: Vec<Tensor> = Arch::seed().tensors().map(|(role, _)| role).collect();
+    /// assert_eq!(roles.first(), Some(&Tensor::InWeight));
+    /// assert_eq!(roles.len(), 8);
+    /// ```
+    pub fn tensors(&self) -> impl Iterator<Item = (Tensor, usize)> + Clone {
+        let (d, f, c, l, k) = (
             self.joints as usize,
             self.input_width() as usize,
             self.channels as usize,
             self.blocks as usize,
+            self.components as usize,
         );
         let (t0, t1) = match self.time {
-            TimeConditioning::Embedding { dim, .. } => {
-                (("t_proj.weight", c * dim as usize), ("t_proj.bias", c))
-            }
+            TimeConditioning::Embedding { dim, .. } => (
+                (Tensor::TimeWeight, c * dim as usize),
+                (Tensor::TimeBias, c),
+            ),
             TimeConditioning::Table { points } => (
-                ("time_table.t", points as usize),
-                ("time_table.h", points as usize * c),
+                (Tensor::TableTimes, points as usize),
+                (Tensor::TableRows, points as usize * c),
             ),
         };
-        [
-            ("in_proj.weight", c * f),
-            ("in_proj.bias", c),
+        let all = [
+            (Tensor::InWeight, c * f),
+            (Tensor::InBias, c),
             t0,
             t1,
-            ("blocks.weight", l * c * c),
-            ("blocks.bias", l * c),
-            ("out_proj.weight", d * c),
-            ("out_proj.bias", d),
-        ]
+            (Tensor::BlockWeights, l * c * c),
+            (Tensor::BlockBiases, l * c),
+            (Tensor::OutWeight, d * c),
+            (Tensor::OutBias, d),
+            (Tensor::ComponentWeights, k),
+            (Tensor::ComponentMeans, k * d),
+            (Tensor::ComponentScales, k * d),
+        ];
+        let with_table = k > 0;
+        all.into_iter()
+            .filter(move |(role, _)| with_table || !role.is_component())
+    }
+
+    /// Where tensor `role` sits in a model's storage, or `None` when this architecture has no
+    /// such tensor (a table for a model that embeds time, components for a file without them).
+    pub fn tensor_range(&self, role: Tensor) -> Option<core::ops::Range<usize>> {
+        let mut at = 0;
+        for (r, len) in self.tensors() {
+            if r == role {
+                return Some(at..at + len);
+            }
+            at += len;
+        }
+        None
     }
 
     /// Total number of `f32` parameters (the length of a model's storage).
     pub fn param_count(&self) -> usize {
-        self.tensors().iter().map(|t| t.1).sum()
+        self.tensors().map(|t| t.1).sum()
     }
 
     /// Checks that storage of `len` values fits this architecture exactly.
@@ -307,23 +467,39 @@ impl Arch {
     pub fn check_params(&self, params: &[f32]) -> Result<(), DecodeError> {
         self.check_storage(params.len())?;
         let mut at = 0;
-        for (tensor, len) in self.tensors() {
-            if let Some(index) = params[at..at + len].iter().position(|v| !v.is_finite()) {
-                return Err(DecodeError::NonFinite { tensor, index });
+        let mut table = [&[][..]; 3];
+        for (role, len) in self.tensors() {
+            let values = &params[at..at + len];
+            if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+                return Err(DecodeError::NonFinite {
+                    tensor: role.name(),
+                    index,
+                });
+            }
+            if role.is_component() {
+                table[role.slot() - Tensor::ComponentWeights.slot()] = values;
             }
             at += len;
+        }
+        if self.components > 0 {
+            crate::mixture::Components::new(self.joints as usize, table[0], table[1], table[2])?;
         }
         Ok(())
     }
 
     /// Multiply-accumulates in one network evaluation (linear maps only).
+    ///
+    /// A component's one-hot code costs one multiply-accumulate per channel (the model skips the
+    /// zeros), the caller's conditioning inputs one each.
     pub fn macs_per_eval(&self) -> usize {
-        let (d, f, c, l) = (
+        let (d, c, l) = (
             self.joints as usize,
-            self.input_width() as usize,
             self.channels as usize,
             self.blocks as usize,
         );
+        let f = self.features.width(self.joints) as usize
+            + (self.cond - self.components) as usize
+            + usize::from(self.components > 0);
         c * f + c * self.time_dim() as usize + l * c * c + d * c
     }
 }

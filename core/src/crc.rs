@@ -1,7 +1,9 @@
 //! CRC-32 (ISO-HDLC, the one zlib, PNG and Ethernet use), for the weight file's trailer.
 //!
 //! Written out here (a 1 KiB table built at compile time) to keep the core's dependencies to the
-//! few it is allowed; the trainer's tests check it against the `crc32fast` crate.
+//! few it is allowed. It is checked against this CRC's standard check value, 0xCBF43926 for the
+//! ASCII bytes `123456789`, in [`crc32`]'s example and in `core/tests/format.rs` (which also
+//! checks that no bytes give 0).
 
 const fn make_table() -> [u32; 256] {
     let mut table = [0u32; 256];

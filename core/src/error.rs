@@ -87,6 +87,15 @@ pub enum DecodeError {
         /// Its index inside that tensor.
         index: usize,
     },
+    /// The component table is not a probability distribution over usable components: a
+    /// negative weight, weights that do not sum to 1 within `1e-5`, a scale that is not
+    /// positive, a centre outside `[-pi, pi]`, or an empty table.
+    BadComponents {
+        /// What is wrong.
+        what: &'static str,
+        /// The component concerned (0 for the table as a whole).
+        index: usize,
+    },
 }
 
 impl DecodeError {
@@ -109,6 +118,7 @@ impl DecodeError {
             Self::ShapeMismatch { .. } => 8,
             Self::StorageSize { .. } => 9,
             Self::NonFinite { .. } => 10,
+            Self::BadComponents { .. } => 11,
         }
     }
 }
@@ -158,6 +168,12 @@ impl fmt::Display for DecodeError {
                 write!(
                     f,
                     "weight file holds a non-finite value in {tensor}[{index}]"
+                )
+            }
+            Self::BadComponents { what, index } => {
+                write!(
+                    f,
+                    "weight file's component table is invalid: {what} (component {index})"
                 )
             }
         }

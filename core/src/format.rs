@@ -16,6 +16,11 @@ pub const VERSION: u16 = 1;
 /// Extension tags at or above this value may be skipped by a reader that does not know them;
 /// unknown tags below it make the file unreadable.
 pub const OPTIONAL_EXTENSION_TAGS: u32 = 128;
+/// The extension that declares a component table: its payload is the component count `K`
+/// (a `u32` varint, 1 to [`crate::arch::MAX_COMPONENTS`]); the table's three tensors follow
+/// the network's eight. A reader that does not know it must refuse the file (tag below 128),
+/// since sampling such a model from one standard Gaussian would be wrong.
+pub const COMPONENTS_EXTENSION: u32 = 1;
 
 /// What [`read_header`] finds at the front of a weight file, checked against its CRC.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -148,11 +153,7 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
     };
     let joints = r.varint32("joint count")?;
     let cond = r.varint32("conditioning width")?;
-    let features = r.code("feature kind", |c| match c {
-        0 => Some(Features::Raw),
-        1 => Some(Features::Periodic),
-        _ => None,
-    })?;
+    let features = r.code("feature kind", Features::from_code)?;
     let channels = r.varint32("channel count")?;
     let blocks = r.varint32("block count")?;
     let activation = r.code("activation", Activation::from_code)?;
@@ -174,9 +175,10 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
     };
     let solver = r.code("solver", Solver::from_code)?;
     let steps = r.varint32("default step count")?;
-    let arch = Arch {
+    let mut arch = Arch {
         joints,
         cond,
+        components: 0,
         features,
         channels,
         blocks,
@@ -187,23 +189,45 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
         steps,
     };
     let mut skipped_extensions = 0;
+    let mut has_components = false;
     for _ in 0..r.varint32("extension count")? {
         let tag = r.varint32("extension tag")?;
-        if tag < OPTIONAL_EXTENSION_TAGS {
-            return Err(DecodeError::Unsupported {
-                field: "extension tag",
-                value: tag,
-            });
-        }
         let len = r.varint32("extension length")? as usize;
-        if r.at + len > body.len() {
+        let Some(end) = r.at.checked_add(len).filter(|&end| end <= body.len()) else {
             return Err(DecodeError::Malformed {
                 offset: r.at,
                 what: "extension length",
             });
+        };
+        if tag == COMPONENTS_EXTENSION && !has_components {
+            let mut payload = Reader {
+                bytes: &body[..end],
+                at: r.at,
+            };
+            let k = payload.varint32("component count")?;
+            if payload.at != end {
+                return Err(DecodeError::Malformed {
+                    offset: payload.at,
+                    what: "component extension length",
+                });
+            }
+            if k == 0 {
+                return Err(DecodeError::BadComponents {
+                    what: "the table has no components",
+                    index: 0,
+                });
+            }
+            arch.components = k;
+            has_components = true;
+        } else if tag < OPTIONAL_EXTENSION_TAGS {
+            return Err(DecodeError::Unsupported {
+                field: "extension tag",
+                value: tag,
+            });
+        } else {
+            skipped_extensions += 1;
         }
-        r.at += len;
-        skipped_extensions += 1;
+        r.at = end;
     }
     arch.validate()?;
     Ok(Header {
@@ -228,7 +252,7 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
 /// use armflow_core::{format, Arch, Features, Activation, Solver, TimeConditioning, VelocityField};
 /// # #[cfg(feature = "alloc")] {
 /// let arch = Arch {
-///     joints: 2, cond: 0, features: Features::Periodic, channels: 8, blocks: 1,
+///     joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 ///     activation: Activation::Relu, residual: false,
 ///     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
 ///     solver: Solver::Euler, steps: 4,
@@ -250,9 +274,39 @@ where
     let header = read_header(bytes)?;
     let arch = header.arch;
     crate::model::check_shape::<D, F, C, E, L>(&arch)?;
-    let dst = storage.as_mut();
+    read_params(bytes, &header, storage.as_mut())?;
+    Model::new(arch, storage)
+}
+
+/// Reads every tensor of a file whose header `header` came from [`read_header`] on the same
+/// `bytes` into `dst`, in [`Arch::tensors`] order, with no heap and no model type: what
+/// [`decode`] does before checking the values (host tools read tables and sizes with it).
+///
+/// `dst` must hold exactly [`Arch::param_count`] values.
+///
+/// # Example
+/// ```
+/// use armflow_core::{format, Arch, Tensor};
+/// # #[cfg(feature = "alloc")] {
+/// let arch = Arch { channels: 4, ..Arch::seed() };
+/// let bytes = format::encode(&arch, &vec![0.5; arch.param_count()]).unwrap();
+/// let header = format::read_header(&bytes)?;
+/// let mut params = vec![0.0; arch.param_count()];
+/// format::read_params(&bytes, &header, &mut params)?;
+/// let bias = arch.tensor_range(Tensor::InBias).unwrap();
+/// assert_eq!(params[bias], [0.5; 4]);
+/// # }
+/// # Ok::<(), armflow_core::DecodeError>(())
+/// ```
+pub fn read_params(bytes: &[u8], header: &Header, dst: &mut [f32]) -> Result<(), DecodeError> {
+    let arch = header.arch;
     arch.check_storage(dst.len())?;
-    let body = &bytes[..header.file_len - 4];
+    let Some(body) = bytes.get(..header.file_len.saturating_sub(4)) else {
+        return Err(DecodeError::Truncated {
+            expected: header.file_len,
+            found: bytes.len(),
+        });
+    };
     let mut r = Reader {
         bytes: body,
         at: header.tensors_at,
@@ -276,7 +330,7 @@ where
             what: "end of tensors",
         });
     }
-    Model::new(arch, storage)
+    Ok(())
 }
 
 /// Encodes an architecture and its parameters (in [`Arch::tensors`] order) as a weight file.
@@ -296,10 +350,7 @@ pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, Decode
     w.0.extend_from_slice(&[0; 4]);
     w.varint32(arch.joints);
     w.varint32(arch.cond);
-    w.byte(match arch.features {
-        Features::Raw => 0,
-        Features::Periodic => 1,
-    });
+    w.byte(arch.features.code());
     w.varint32(arch.channels);
     w.varint32(arch.blocks);
     w.byte(arch.activation.code());
@@ -317,7 +368,16 @@ pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, Decode
     }
     w.byte(arch.solver.code());
     w.varint32(arch.steps);
-    w.varint32(0); // no extensions in version 1
+    if arch.components > 0 {
+        let mut payload = Writer(Vec::new());
+        payload.varint32(arch.components);
+        w.varint32(1);
+        w.varint32(COMPONENTS_EXTENSION);
+        w.varint32(payload.0.len() as u32);
+        w.0.extend_from_slice(&payload.0);
+    } else {
+        w.varint32(0); // a file without a table has no extensions: version-1 files as before
+    }
     let mut at = 0;
     for (_, len) in arch.tensors() {
         w.floats(&params[at..at + len]);

@@ -13,6 +13,7 @@
 //! | [`arch`] | the architecture a weight file declares |
 //! | [`time`] | the seed's sinusoidal time embedding |
 //! | [`model`] | the velocity field with const-generic shapes |
+//! | [`mixture`] | the component table: drawing a component and its shifted noise |
 //! | [`solver`] | fixed-step ODE schemes and their time grids |
 //! | [`sampler`] | drawing configurations: one, or a batch into a slice |
 //! | [`format`] | the postcard weight file: decode (no heap), encode (`alloc`) |
@@ -25,7 +26,7 @@
 //! use armflow_core::{format, rng::{Prng, SeedableRng}, Arch, Activation, Features, Sampler,
 //!     Solver, TimeConditioning};
 //! # #[cfg(feature = "alloc")] {
-//! # let arch = Arch { joints: 2, cond: 0, features: Features::Periodic, channels: 8, blocks: 1,
+//! # let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 //! #     activation: Activation::Relu, residual: false,
 //! #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
 //! #     solver: Solver::Euler, steps: 4 };
@@ -53,6 +54,7 @@ pub mod crc;
 pub mod error;
 pub mod format;
 pub mod kinematics;
+pub mod mixture;
 pub mod model;
 pub mod rng;
 pub mod sampler;
@@ -60,10 +62,10 @@ pub mod scene;
 pub mod solver;
 pub mod time;
 
-pub use arch::{Activation, Arch, Features, TimeConditioning};
+pub use arch::{Activation, Arch, Features, Tensor, TimeConditioning};
 pub use error::{DecodeError, InferenceError, SceneError};
 pub use kinematics::{Arm, Point};
 pub use model::{Model, VelocityField};
-pub use sampler::Sampler;
+pub use sampler::{Sampler, Start};
 pub use scene::{Circle, Scene};
 pub use solver::Solver;

@@ -1,7 +1,9 @@
 //! The velocity field v(x, t): an MLP with fixed-size weights.
 
-use crate::arch::{Activation, Arch, TimeConditioning};
+use crate::arch::{Activation, Arch, TENSOR_SLOTS, Tensor, TimeConditioning};
 use crate::error::{DecodeError, InferenceError};
+use crate::mixture::Components;
+use crate::solver::Solver;
 use nalgebra::{SMatrixView, SVector, SVectorView};
 
 /// Anything that gives a velocity for a configuration, conditioning inputs and a time: the
@@ -29,6 +31,13 @@ pub trait VelocityField<const D: usize> {
         cond: &[f32],
         t: f32,
     ) -> Result<SVector<f32, D>, InferenceError>;
+
+    /// The mixture the sampler starts from, when the field has one: the sampler then draws a
+    /// component, starts from its shifted noise and passes its one-hot code in front of the
+    /// caller's conditioning inputs. `None` (the default) means one standard Gaussian.
+    fn components(&self) -> Option<Components<'_>> {
+        None
+    }
 }
 
 /// A flow-matching velocity field with shapes fixed at compile time and weights in `S`.
@@ -47,7 +56,7 @@ pub trait VelocityField<const D: usize> {
 /// ```
 /// use armflow_core::{Activation, Arch, Features, Model, Solver, TimeConditioning, VelocityField};
 /// let arch = Arch {
-///     joints: 2, cond: 0, features: Features::Periodic, channels: 8, blocks: 1,
+///     joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 ///     activation: Activation::Relu, residual: false,
 ///     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
 ///     solver: Solver::Euler, steps: 4,
@@ -64,7 +73,7 @@ pub struct Model<S, const D: usize, const F: usize, const C: usize, const E: usi
 {
     arch: Arch,
     params: S,
-    offsets: [usize; 8],
+    offsets: [usize; TENSOR_SLOTS],
     freqs: [f32; E],
 }
 
@@ -106,11 +115,15 @@ where
         arch.validate()?;
         check_shape::<D, F, C, E, L>(&arch)?;
         arch.check_params(params.as_ref())?;
-        let mut offsets = [0; 8];
+        let mut offsets = [0; TENSOR_SLOTS];
         let mut at = 0;
-        for (i, (_, len)) in arch.tensors().into_iter().enumerate() {
-            offsets[i] = at;
+        for (role, len) in arch.tensors() {
+            offsets[role.slot()] = at;
             at += len;
+        }
+        // Absent tensors (a file without a component table) start where the last one ended.
+        for slot in arch.tensors().count()..TENSOR_SLOTS {
+            offsets[slot] = at;
         }
         let mut freqs = [0.0; E];
         if let TimeConditioning::Embedding { dim, scale } = arch.time {
@@ -137,36 +150,55 @@ where
     /// The time points of a baked time table, or `None` for a model that embeds time itself.
     pub fn table_times(&self) -> Option<&[f32]> {
         match self.arch.time {
-            TimeConditioning::Table { points } => Some(&self.tensor(2)[..points as usize]),
+            TimeConditioning::Table { points } => {
+                self.tensor(Tensor::TableTimes).get(..points as usize)
+            }
             TimeConditioning::Embedding { .. } => None,
         }
     }
 
-    /// Checks that every time `sampler` evaluates at is available, so a sampler that does not
-    /// fit a baked table is refused before the first sample rather than during it.
+    /// The component table, when the file has one.
+    pub fn component_table(&self) -> Option<Components<'_>> {
+        let k = self.arch.components as usize;
+        if k == 0 {
+            return None;
+        }
+        let d = self.arch.joints as usize;
+        let w = self.tensor(Tensor::ComponentWeights).get(..k)?;
+        let m = self.tensor(Tensor::ComponentMeans).get(..k * d)?;
+        let s = self.tensor(Tensor::ComponentScales).get(..k * d)?;
+        Components::new(d, w, m, s).ok()
+    }
+
+    /// Checks that every time `solver` evaluates at over `steps` steps is available, so a
+    /// sampler that does not fit a baked table is refused before the first sample rather than
+    /// during it. A model that embeds time accepts every grid.
     ///
     /// # Example
     /// ```
-    /// # use armflow_core::{Activation, Arch, Features, Model, Sampler, Solver, TimeConditioning};
-    /// # let arch = Arch { joints: 2, cond: 0, features: Features::Periodic, channels: 8, blocks: 1,
-    /// #     activation: Activation::Relu, residual: false,
+    /// # use armflow_core::{Activation, Arch, Features, Model, Solver, TimeConditioning};
+    /// # let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic,
+    /// #     channels: 8, blocks: 1, activation: Activation::Relu, residual: false,
     /// #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
     /// #     solver: Solver::Euler, steps: 4 };
     /// # #[cfg(feature = "alloc")] {
     /// let model: Model<_, 2, 4, 8, 4, 1> = Model::new(arch, vec![0.01f32; 170])?;
     /// let (baked_arch, baked) = model.bake_time_table(Solver::Euler, 4).unwrap();
     /// let baked: Model<_, 2, 4, 8, 0, 1> = Model::new(baked_arch, baked)?;
-    /// assert!(baked.check_sampler(&Sampler::new(Solver::Euler, 2).unwrap()).is_ok());
-    /// assert!(baked.check_sampler(&Sampler::new(Solver::Euler, 3).unwrap()).is_err());
+    /// assert!(baked.check_grid(Solver::Euler, 2).is_ok());
+    /// assert!(baked.check_grid(Solver::Euler, 3).is_err());
     /// # }
     /// # Ok::<(), armflow_core::DecodeError>(())
     /// ```
-    pub fn check_sampler(&self, sampler: &crate::Sampler) -> Result<(), InferenceError> {
+    pub fn check_grid(&self, solver: Solver, steps: u32) -> Result<(), InferenceError> {
+        if steps == 0 {
+            return Err(InferenceError::ZeroSteps);
+        }
         let Some(times) = self.table_times() else {
             return Ok(());
         };
         let mut missing = None;
-        sampler.solver().for_each_time(sampler.steps(), |t| {
+        solver.for_each_time(steps, |t| {
             if missing.is_none() && !times.iter().any(|s| s.to_bits() == t.to_bits()) {
                 missing = Some(t);
             }
@@ -184,8 +216,13 @@ where
         self.params
     }
 
-    fn tensor(&self, i: usize) -> &[f32] {
-        &self.params.as_ref()[self.offsets[i]..]
+    /// The storage from the start of tensor `role` to the end (a tensor the file lacks is an
+    /// empty or foreign tail; callers take the length they need).
+    fn tensor(&self, role: Tensor) -> &[f32] {
+        self.params
+            .as_ref()
+            .get(self.offsets[role.slot()]..)
+            .unwrap_or(&[])
     }
 
     /// The time term added to the input projection: `W_t emb(t) + b_t`, or the table's row.
@@ -194,17 +231,27 @@ where
             TimeConditioning::Embedding { scale, .. } => {
                 let mut e = SVector::<f32, E>::zeros();
                 crate::time::embed(t, scale, &self.freqs, e.as_mut_slice());
-                Ok(dense::<E, C>(self.tensor(2), self.tensor(3), &e))
+                Ok(dense::<E, C>(
+                    self.tensor(Tensor::TimeWeight),
+                    self.tensor(Tensor::TimeBias),
+                    &e,
+                ))
             }
             TimeConditioning::Table { points } => {
-                let times = &self.tensor(2)[..points as usize];
+                let times = self
+                    .tensor(Tensor::TableTimes)
+                    .get(..points as usize)
+                    .unwrap_or(&[]);
                 let row = times
                     .iter()
                     .position(|s| s.to_bits() == t.to_bits())
                     .ok_or(InferenceError::TimeNotInTable {
                         t_bits: t.to_bits(),
                     })?;
-                Ok(SVectorView::<f32, C>::from_slice(&self.tensor(3)[row * C..]).into_owned())
+                Ok(
+                    SVectorView::<f32, C>::from_slice(&self.tensor(Tensor::TableRows)[row * C..])
+                        .into_owned(),
+                )
             }
         }
     }
@@ -252,10 +299,10 @@ where
         };
         let p = self.params.as_ref();
         let mut params = Vec::with_capacity(arch.param_count());
-        params.extend_from_slice(&p[..self.offsets[2]]);
+        params.extend_from_slice(&p[..self.offsets[Tensor::TimeWeight.slot()]]);
         params.extend_from_slice(&times);
         params.extend_from_slice(&rows);
-        params.extend_from_slice(&p[self.offsets[4]..]);
+        params.extend_from_slice(&p[self.offsets[Tensor::BlockWeights.slot()]..]);
         Ok((arch, params))
     }
 }
@@ -282,13 +329,22 @@ where
         if !t.is_finite() || x.iter().chain(cond).any(|v| !v.is_finite()) {
             return Err(InferenceError::NonFinite);
         }
-        let mut f = SVector::<f32, F>::zeros();
-        let width = self.arch.features.write(x.as_slice(), f.as_mut_slice());
-        f.as_mut_slice()[width..].copy_from_slice(cond);
-
-        let mut h = dense::<F, C>(self.tensor(0), self.tensor(1), &f);
+        let mut h = if cond.is_empty() {
+            let mut f = SVector::<f32, F>::zeros();
+            self.arch.features.write(x.as_slice(), f.as_mut_slice());
+            dense::<F, C>(
+                self.tensor(Tensor::InWeight),
+                self.tensor(Tensor::InBias),
+                &f,
+            )
+        } else {
+            self.conditioned_input(x, cond)
+        };
         h += self.time_term(t)?;
-        let (weights, biases) = (self.tensor(4), self.tensor(5));
+        let (weights, biases) = (
+            self.tensor(Tensor::BlockWeights),
+            self.tensor(Tensor::BlockBiases),
+        );
         for l in 0..L {
             let mut z = dense::<C, C>(&weights[l * C * C..], &biases[l * C..], &h);
             activate(self.arch.activation, &mut z);
@@ -298,12 +354,53 @@ where
                 h = z;
             }
         }
-        let v = dense::<C, D>(self.tensor(6), self.tensor(7), &h);
+        let v = dense::<C, D>(
+            self.tensor(Tensor::OutWeight),
+            self.tensor(Tensor::OutBias),
+            &h,
+        );
         if v.iter().all(|a| a.is_finite()) {
             Ok(v)
         } else {
             Err(InferenceError::NonFinite)
         }
+    }
+
+    fn components(&self) -> Option<Components<'_>> {
+        self.component_table()
+    }
+}
+
+impl<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>
+    Model<S, D, F, C, E, L>
+where
+    S: AsRef<[f32]>,
+{
+    /// The input projection `W_in [features(x), c] + b_in` of a model with conditioning inputs.
+    ///
+    /// Each output is summed in one fixed order, features first, then the conditioning inputs
+    /// that are not exactly zero (so a component's one-hot code costs one multiply-accumulate
+    /// per channel, not `K`), then the bias: the same bits on every target.
+    fn conditioned_input(&self, x: &SVector<f32, D>, cond: &[f32]) -> SVector<f32, C> {
+        let mut feat = [0.0f32; F];
+        let width = self.arch.features.write(x.as_slice(), &mut feat);
+        let weights = self.tensor(Tensor::InWeight);
+        let biases = self.tensor(Tensor::InBias);
+        let mut h = SVector::<f32, C>::zeros();
+        for ((out, row), &b) in h.iter_mut().zip(weights.chunks_exact(F)).zip(biases) {
+            let (wf, wc) = row.split_at_checked(width).unwrap_or((row, &[]));
+            let mut acc = 0.0f32;
+            for (&w, &v) in wf.iter().zip(&feat[..width]) {
+                acc += w * v;
+            }
+            for (&w, &c) in wc.iter().zip(cond) {
+                if c != 0.0 {
+                    acc += w * c;
+                }
+            }
+            *out = acc + b;
+        }
+        h
     }
 }
 

@@ -1,6 +1,6 @@
 //! Drawing configurations: noise, a fixed-step integration of the learned field, wrapping.
 
-use crate::arch::Arch;
+use crate::arch::{Arch, MAX_COND};
 use crate::error::InferenceError;
 use crate::model::VelocityField;
 use crate::solver::{Solver, grid, half_grid};
@@ -70,7 +70,9 @@ impl Sampler {
         x
     }
 
-    /// Integrates from `x0` at t = 0 to t = 1 and wraps the result into [-pi, pi).
+    /// Integrates from `x0` at t = 0 to t = 1 and wraps the result into [-pi, pi). `cond` is the
+    /// network's whole conditioning input, a component's code included (see
+    /// [`integrate_start`](Self::integrate_start) for the sampler's own assembly of it).
     pub fn integrate<V: VelocityField<D> + ?Sized, const D: usize>(
         &self,
         field: &V,
@@ -119,7 +121,61 @@ impl Sampler {
         Ok(q)
     }
 
-    /// Draws one configuration: noise from `rng`, then [`integrate`](Self::integrate).
+    /// Draws where one sample starts: for a field with a component table, a component `k`
+    /// (one uniform from `rng`) and then `mu_k + sigma_k z`; otherwise `D` standard normals
+    /// `z`, exactly as [`noise`](Self::noise) draws them.
+    pub fn start<V, R, const D: usize>(field: &V, rng: &mut R) -> Start<D>
+    where
+        V: VelocityField<D> + ?Sized,
+        R: Rng + ?Sized,
+    {
+        match field.components() {
+            Some(table) => {
+                let k = table.draw(rng);
+                Start {
+                    x0: table.start(k, rng),
+                    component: Some(k),
+                }
+            }
+            None => Start {
+                x0: Self::noise(rng),
+                component: None,
+            },
+        }
+    }
+
+    /// Integrates from a [`Start`]: the component's one-hot code (if any) goes in front of the
+    /// caller's conditioning inputs `cond`, built on the stack.
+    pub fn integrate_start<V: VelocityField<D> + ?Sized, const D: usize>(
+        &self,
+        field: &V,
+        start: &Start<D>,
+        cond: &[f32],
+        observe: impl FnMut(f32, &[f32; D]),
+    ) -> Result<[f32; D], InferenceError> {
+        let Some(k) = start.component else {
+            return self.integrate_observed(field, start.x0, cond, observe);
+        };
+        let table_len = field.components().map_or(0, |t| t.len());
+        let width = table_len + cond.len();
+        let mut full = [0.0f32; MAX_COND as usize];
+        let Some(slots) = full.get_mut(..width) else {
+            return Err(InferenceError::CondLength {
+                expected: MAX_COND as usize,
+                found: width,
+            });
+        };
+        let (code, rest) = slots.split_at_mut(table_len);
+        if let Some(one) = code.get_mut(k) {
+            *one = 1.0;
+        }
+        rest.copy_from_slice(cond);
+        self.integrate_observed(field, start.x0, &full[..width], observe)
+    }
+
+    /// Draws one configuration: a [`start`](Self::start) from `rng`, then the integration.
+    /// `cond` holds the caller's conditioning inputs only (none for the shipped models); a
+    /// component's code is added by the sampler.
     pub fn sample<V, R, const D: usize>(
         &self,
         field: &V,
@@ -130,8 +186,8 @@ impl Sampler {
         V: VelocityField<D> + ?Sized,
         R: Rng + ?Sized,
     {
-        let x0 = Self::noise(rng);
-        self.integrate(field, x0, cond)
+        let start = Self::start(field, rng);
+        self.integrate_start(field, &start, cond, |_, _| {})
     }
 
     /// Fills `out` with configurations, in the order repeated [`sample`](Self::sample) calls
@@ -152,4 +208,13 @@ impl Sampler {
         }
         Ok(())
     }
+}
+
+/// Where one sample starts: the point at t = 0 and the mixture component it was drawn from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Start<const D: usize> {
+    /// The starting point.
+    pub x0: [f32; D],
+    /// The component drawn, `None` for a field without a component table.
+    pub component: Option<usize>,
 }

@@ -24,6 +24,7 @@ pub fn small_arch() -> Arch {
     Arch {
         joints: 2,
         cond: 0,
+        components: 0,
         features: Features::Periodic,
         channels: 8,
         blocks: 2,

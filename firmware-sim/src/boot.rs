@@ -67,6 +67,29 @@ impl From<DecodeError> for BootError {
     }
 }
 
+/// The model's default sampler, after checking that the firmware can run it as it is: every
+/// time of its grid is in a baked table, and it wants no conditioning inputs besides its own
+/// component code (the loop passes none).
+fn runnable<S, const N: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
+    model: &Model<S, N, F, C, E, L>,
+) -> Result<Sampler, BootError>
+where
+    S: AsRef<[f32]>,
+{
+    let arch = model.arch();
+    let sampler = Sampler::for_model(arch).map_err(BootError::Sampler)?;
+    model
+        .check_grid(sampler.solver(), sampler.steps())
+        .map_err(BootError::Sampler)?;
+    if arch.cond != arch.components {
+        return Err(BootError::Sampler(InferenceError::CondLength {
+            expected: (arch.cond - arch.components) as usize,
+            found: 0,
+        }));
+    }
+    Ok(sampler)
+}
+
 /// Decodes `blob` into `storage`, checks that it drives `N` joints, and returns the model with
 /// the sampler its header names.
 ///
@@ -96,7 +119,7 @@ where
         });
     }
     let model = format::decode(blob, storage)?;
-    let sampler = Sampler::for_model(model.arch()).map_err(BootError::Sampler)?;
+    let sampler = runnable(&model)?;
     Ok((model, sampler))
 }
 
@@ -144,7 +167,7 @@ where
         });
     }
     let model = Model::new(header.arch, params)?;
-    let sampler = Sampler::for_model(model.arch()).map_err(BootError::Sampler)?;
+    let sampler = runnable(&model)?;
     Ok((model, sampler))
 }
 
@@ -156,6 +179,7 @@ mod tests {
     const ARCH: Arch = Arch {
         joints: 2,
         cond: 0,
+        components: 0,
         features: Features::Periodic,
         channels: 8,
         blocks: 1,

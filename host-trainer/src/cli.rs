@@ -3,6 +3,7 @@
 //! Adding a subcommand takes one variant in [`Command`], its `Args` struct, a module with a
 //! `run` function, and one arm in `main.rs`'s match.
 
+use crate::components::Method;
 use crate::weights::parse_solver;
 use armflow_core::Solver;
 use clap::{Args, Parser, Subcommand};
@@ -20,6 +21,44 @@ fn parse_n(s: &str) -> Result<usize, String> {
         return Err(format!("at most {MAX_N} samples, got {n}"));
     }
     Ok(n)
+}
+
+/// What `--components` asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ComponentCount {
+    /// The measured default: [`AUTO_COMPONENTS`] components by [`AUTO_METHOD`].
+    Auto,
+    /// A count from [`crate::shapes::COMPONENT_COUNTS`] (1: one Gaussian, no table).
+    Count(usize),
+}
+
+/// Components `--components auto` trains with.
+pub const AUTO_COMPONENTS: usize = 16;
+/// The method `--components auto` finds them with.
+pub const AUTO_METHOD: Method = Method::PiecesKmeans;
+
+fn parse_components(s: &str) -> Result<ComponentCount, String> {
+    if s == "auto" {
+        return Ok(ComponentCount::Auto);
+    }
+    let counts = crate::shapes::COMPONENT_COUNTS;
+    match s.parse::<usize>() {
+        Ok(k) if counts.contains(&k) => Ok(ComponentCount::Count(k)),
+        _ => {
+            let list: Vec<String> = counts.iter().map(|k| k.to_string()).collect();
+            Err(format!(
+                "`{s}`: expected auto or one of {} (each count is a model shape this build runs)",
+                list.join(", ")
+            ))
+        }
+    }
+}
+
+fn parse_method(s: &str) -> Result<Method, String> {
+    Method::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+        format!("unknown method `{s}`; expected one of {}", names.join(", "))
+    })
 }
 
 /// Flow-matching sampler of collision-free planar-arm configurations.
@@ -115,11 +154,21 @@ pub struct TrainArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Collision-free configurations to rejection-sample as training data.
-    #[arg(long, default_value_t = 5_000, value_parser = parse_n)]
+    #[arg(long, default_value_t = 60_000, value_parser = parse_n)]
     pub data: usize,
     /// Keep only training configurations whose clearance exceeds this (0: every free one).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.02)]
     pub margin: f32,
+    /// Mixture components the sampler starts from: `auto` (connected pieces of the free space,
+    /// split by k-means into 16 in all), or 1 (one Gaussian, no table), 4, 8 or 16.
+    #[arg(long, default_value = "auto", value_parser = parse_components)]
+    pub components: ComponentCount,
+    /// How an explicit `--components K` finds them: pieces, kmeans or pieces+kmeans.
+    #[arg(long, default_value = "pieces+kmeans", value_parser = parse_method)]
+    pub component_method: Method,
+    /// Each component's starting noise is its data's spread times this factor.
+    #[arg(long, default_value_t = 1.0)]
+    pub spread: f32,
     /// Pairs per exact optimal-transport assignment (1: independent pairing, as in the seed).
     #[arg(long, default_value_t = 512, value_parser = parse_n)]
     pub ot_chunk: usize,
@@ -250,4 +299,8 @@ pub struct VelocityArgs {
     /// Configurations CSV (default: stdin).
     #[arg(long, value_name = "X.csv")]
     pub input: Option<PathBuf>,
+    /// For a mixture model: the component whose field to evaluate (default: for each row, the
+    /// component whose centre is nearest on the torus).
+    #[arg(long, value_name = "K")]
+    pub component: Option<usize>,
 }

@@ -13,6 +13,7 @@
 //! | [`weights`] | the shipped default weights, the placeholder generator, weight-file reading |
 //! | [`data`] | rejection sampling of free configurations (for evaluation and training) |
 //! | [`metrics`] | Wilson interval, 2-D histograms, total-variation distance, coverage |
+//! | [`components`] | finding the mixture components of the free space: pieces, k-means |
 //! | [`csv`] | reading and writing configuration CSV files |
 //! | [`io`] | atomic file writes |
 //! | [`progress`] | progress bars on stderr |
@@ -42,6 +43,7 @@
 
 pub mod cli;
 pub mod commands;
+pub mod components;
 pub mod csv;
 pub mod data;
 pub mod error;

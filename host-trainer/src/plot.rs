@@ -413,13 +413,20 @@ fn transport(inp: &Inputs, seed: u64, path: &Path) -> Result<()> {
         .into_iter()
         .find_map(|k| inp.weights.sampler(Some(Solver::Euler), Some(k)).ok())
         .unwrap_or(inp.sampler);
+    let mut labels: Vec<Option<usize>> = Vec::with_capacity(n);
+    let mut x0 = vec![0.0f32; d];
+    let mut end = vec![0.0f32; d];
     for _ in 0..n {
-        let mut x0 = vec![0.0f32; d];
-        armflow_core::rng::fill_normal(&mut rng, &mut x0);
+        let component = inp.weights.field.start(&mut rng, &mut x0);
+        labels.push(component);
         let mut obs: Vec<(f32, Vec<f32>)> = Vec::new();
-        inp.weights
-            .field
-            .integrate_observed(&sampler, &x0, &mut |t, x| obs.push((t, x.to_vec())))?;
+        inp.weights.field.integrate_start(
+            &sampler,
+            &x0,
+            component,
+            &mut |t, x| obs.push((t, x.to_vec())),
+            &mut end,
+        )?;
         for (k, idx) in nearest_snapshots(&obs, &SNAPSHOT_TIMES)
             .into_iter()
             .enumerate()
@@ -430,16 +437,53 @@ fn transport(inp: &Inputs, seed: u64, path: &Path) -> Result<()> {
             snaps[k].extend(q);
         }
     }
+    let components = inp.weights.field.components().map_or(0, |t| t.len());
     render_png(path, (1500, 1000), |root| {
         let panels = root.split_evenly((2, 3));
         for (k, area) in panels.iter().enumerate() {
-            let caption = format!("t = {} (Euler, {} steps)", times[k], sampler.steps());
+            let caption = if components > 0 {
+                format!(
+                    "t = {} (Euler, {} steps), colour = component of {components}",
+                    times[k],
+                    sampler.steps()
+                )
+            } else {
+                format!("t = {} (Euler, {} steps)", times[k], sampler.steps())
+            };
             let mut c = cspace_chart(area, &caption, d)?;
             draw_cspace_background(&mut c, &inp.grid, inp.res)?;
-            draw_points(&mut c, &snaps[k], d, SAMPLE, 1)?;
+            if components > 0 {
+                let pts = snaps[k].chunks_exact(d).zip(&labels).map(|(q, l)| {
+                    let colour = component_colour(l.unwrap_or(0), components);
+                    Circle::new((q[0] as f64, q[1] as f64), 1, colour.mix(0.8).filled())
+                });
+                c.draw_series(pts).map_err(pe)?;
+            } else {
+                draw_points(&mut c, &snaps[k], d, SAMPLE, 1)?;
+            }
         }
         Ok(())
     })
+}
+
+/// A distinct colour for component `k` of `n`: hues spread round the wheel, dark enough to
+/// show on the light free-space background.
+fn component_colour(k: usize, n: usize) -> RGBColor {
+    let h = (k as f64 * 0.618_033_988_75 * n as f64).fract() * 6.0;
+    let (v, s) = (0.8, 0.85);
+    let c = v * s;
+    let x = c * (1.0 - ((h % 2.0) - 1.0).abs());
+    let (r, g, b) = match h as u32 {
+        0 => (c, x, 0.0),
+        1 => (x, c, 0.0),
+        2 => (0.0, c, x),
+        3 => (0.0, x, c),
+        4 => (x, 0.0, c),
+        _ => (c, 0.0, x),
+    };
+    let m = v - c;
+    let byte = |u: f64| ((u + m) * 255.0).round().clamp(0.0, 255.0) as u8;
+    RGBColor(byte(r), byte(g), byte(b))
 }
 
 fn velocity(inp: &Inputs, path: &Path) -> Result<()> {
@@ -469,7 +513,8 @@ fn velocity(inp: &Inputs, path: &Path) -> Result<()> {
                     let y = -PI + (j as f64 + 0.5) * cell;
                     q[0] = x as f32;
                     q[1] = y as f32;
-                    let v = inp.weights.field.velocity(&q, t)?;
+                    let code = inp.weights.component_code(&q, None);
+                    let v = inp.weights.field.velocity(&q, &code, t)?;
                     arrows.push((x, y, v[0] as f64, v[1] as f64));
                 }
             }

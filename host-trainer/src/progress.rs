@@ -14,6 +14,17 @@ pub fn bar(len: u64, what: &str) -> ProgressBar {
     pb
 }
 
+/// A spinner labelled `what` for a step of unknown length, with the elapsed time, on stderr.
+pub fn spinner(what: String) -> ProgressBar {
+    let pb = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+    let style = ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+        .unwrap_or_else(|_| ProgressStyle::default_spinner());
+    pb.set_style(style);
+    pb.set_message(what);
+    pb.enable_steady_tick(std::time::Duration::from_millis(200));
+    pb
+}
+
 /// How many items between two bar updates for a loop of `len` items (keeps the bar cheap).
 pub const fn tick_every(len: usize) -> usize {
     let t = len / 200;

@@ -16,6 +16,8 @@ pub enum Stream {
     Data = 5,
     /// Initialisation, pairing and batches of training.
     Train = 6,
+    /// Finding the mixture components (k-means seeding).
+    Components = 7,
 }
 
 /// `SplitMix64`'s finaliser: a bijection that scatters nearby inputs.
@@ -43,6 +45,7 @@ mod tests {
             Stream::Plot,
             Stream::Data,
             Stream::Train,
+            Stream::Components,
         ];
         for (i, a) in s.iter().enumerate() {
             assert_ne!(derive(7, *a), 7);

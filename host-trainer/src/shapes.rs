@@ -3,9 +3,10 @@
 //! behind the object-safe [`Field`] trait, chosen at run time from a weight file's header.
 
 use anyhow::Result;
+use armflow_core::mixture::Components;
 use armflow_core::rng::Prng;
 use armflow_core::{
-    Arch, DecodeError, InferenceError, Model, Sampler, Solver, VelocityField, format,
+    Arch, DecodeError, InferenceError, Model, Sampler, Solver, Start, VelocityField, format,
 };
 use nalgebra::SVector;
 
@@ -15,6 +16,9 @@ pub const PRESET_CHANNELS: usize = 48;
 pub const PRESET_BLOCKS: usize = 3;
 /// Time-embedding width of the trainer's presets before baking (for debugging unbaked models).
 pub const PRESET_EMBEDDING: usize = 32;
+/// The component counts this build runs for every joint count 2 to 8 (each is a compiled model
+/// shape, `F = 2D + K`); 1 means no table.
+pub const COMPONENT_COUNTS: [usize; 4] = [1, 4, 8, 16];
 
 /// A model shape `(D, F, C, E, L)`: joints, input width, channels, time-embedding width (0 for a
 /// baked time table) and blocks.
@@ -62,8 +66,15 @@ pub trait Field: Send + Sync {
     fn arch(&self) -> &Arch;
     /// The parameters, in the core's tensor order.
     fn params(&self) -> &[f32];
-    /// The core's `v(x, t)` (no conditioning inputs); `x` has exactly `D` values.
-    fn velocity(&self, x: &[f32], t: f32) -> Result<Vec<f32>, InferenceError>;
+    /// The component table, for a mixture model.
+    fn components(&self) -> Option<Components<'_>>;
+    /// The core's [`Model::table_times`]: the time points of a baked table.
+    fn table_times(&self) -> Option<&[f32]>;
+    /// The core's [`Model::check_grid`]: whether the model can run `solver` over `steps`.
+    fn check_grid(&self, solver: Solver, steps: u32) -> Result<(), InferenceError>;
+    /// The core's `v(x, c, t)`; `x` has exactly `D` values and `cond` the model's whole
+    /// conditioning input (a component's one-hot code included).
+    fn velocity(&self, x: &[f32], cond: &[f32], t: f32) -> Result<Vec<f32>, InferenceError>;
     /// Draws one configuration with the core's sampler into `out` (`D` values).
     fn sample(
         &self,
@@ -71,23 +82,19 @@ pub trait Field: Send + Sync {
         rng: &mut Prng,
         out: &mut [f32],
     ) -> Result<(), InferenceError>;
-    /// Draws the starting noise of one sample into `out` (`D` values), as `Sampler::noise` does.
-    fn noise(&self, rng: &mut Prng, out: &mut [f32]);
-    /// Integrates from `x0` with the core's sampler and wraps: `Sampler::integrate`.
-    fn integrate(
+    /// Draws where one sample starts, as `Sampler::start` does: the point (into `x0`, `D`
+    /// values) and the component drawn, if the model has a table.
+    fn start(&self, rng: &mut Prng, x0: &mut [f32]) -> Option<usize>;
+    /// Integrates from a start with the core's sampler, calling `observe(t, x)` with the
+    /// unwrapped state as `Sampler::integrate_start` does; writes the wrapped end point.
+    fn integrate_start(
         &self,
         sampler: &Sampler,
         x0: &[f32],
+        component: Option<usize>,
+        observe: &mut dyn FnMut(f32, &[f32]),
         out: &mut [f32],
     ) -> Result<(), InferenceError>;
-    /// Integrates from `x0` with the core's sampler, calling `observe(t, x)` with the unwrapped
-    /// state as [`Sampler::integrate_observed`] does; returns the wrapped end point.
-    fn integrate_observed(
-        &self,
-        sampler: &Sampler,
-        x0: &[f32],
-        observe: &mut dyn FnMut(f32, &[f32]),
-    ) -> Result<Vec<f32>, InferenceError>;
     /// The core's [`Model::bake_time_table`]: the architecture and parameters of this model with
     /// its time term baked into a table for `solver` and `steps`.
     fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>), InferenceError>;
@@ -102,9 +109,18 @@ impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: us
     fn params(&self) -> &[f32] {
         Self::params(self)
     }
-    fn velocity(&self, x: &[f32], t: f32) -> Result<Vec<f32>, InferenceError> {
+    fn components(&self) -> Option<Components<'_>> {
+        self.component_table()
+    }
+    fn table_times(&self) -> Option<&[f32]> {
+        Self::table_times(self)
+    }
+    fn check_grid(&self, solver: Solver, steps: u32) -> Result<(), InferenceError> {
+        Self::check_grid(self, solver, steps)
+    }
+    fn velocity(&self, x: &[f32], cond: &[f32], t: f32) -> Result<Vec<f32>, InferenceError> {
         let x = SVector::<f32, D>::from_fn(|i, _| x[i]);
-        Ok(VelocityField::velocity(self, &x, &[], t)?
+        Ok(VelocityField::velocity(self, &x, cond, t)?
             .as_slice()
             .to_vec())
     }
@@ -118,29 +134,26 @@ impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: us
         out[..D].copy_from_slice(&q);
         Ok(())
     }
-    fn noise(&self, rng: &mut Prng, out: &mut [f32]) {
-        let x: [f32; D] = Sampler::noise(rng);
-        out[..D].copy_from_slice(&x);
+    fn start(&self, rng: &mut Prng, x0: &mut [f32]) -> Option<usize> {
+        let s: Start<D> = Sampler::start(self, rng);
+        x0[..D].copy_from_slice(&s.x0);
+        s.component
     }
-    fn integrate(
+    fn integrate_start(
         &self,
         sampler: &Sampler,
         x0: &[f32],
+        component: Option<usize>,
+        observe: &mut dyn FnMut(f32, &[f32]),
         out: &mut [f32],
     ) -> Result<(), InferenceError> {
-        let q = sampler.integrate(self, core::array::from_fn(|i| x0[i]), &[])?;
+        let start = Start {
+            x0: core::array::from_fn(|i| x0[i]),
+            component,
+        };
+        let q = sampler.integrate_start(self, &start, &[], |t, x| observe(t, x))?;
         out[..D].copy_from_slice(&q);
         Ok(())
-    }
-    fn integrate_observed(
-        &self,
-        sampler: &Sampler,
-        x0: &[f32],
-        observe: &mut dyn FnMut(f32, &[f32]),
-    ) -> Result<Vec<f32>, InferenceError> {
-        let x0: [f32; D] = core::array::from_fn(|i| x0[i]);
-        let q = sampler.integrate_observed(self, x0, &[], |t, x| observe(t, x))?;
-        Ok(q.to_vec())
     }
     fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>), InferenceError> {
         self.bake_time_table(solver, steps)
@@ -171,7 +184,8 @@ macro_rules! supported_shapes {
     };
 }
 
-// The one list to edit. Presets use periodic features (F = 2D) and, once baked, a time table.
+// The one list to edit. Presets use periodic features (F = 2D, plus K for a component table's
+// one-hot code: see `COMPONENT_COUNTS`) and, once baked, a time table.
 supported_shapes! {
     "the seed's network (import-torch)" => (2, 2, 512, 512, 5),
     "preset, baked" => (2, 4, PRESET_CHANNELS, 0, PRESET_BLOCKS),
@@ -188,6 +202,48 @@ supported_shapes! {
     "preset, embedding" => (7, 14, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
     "preset, baked" => (8, 16, PRESET_CHANNELS, 0, PRESET_BLOCKS),
     "preset, embedding" => (8, 16, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 4 components, baked" => (2, 8, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 4 components, embedding" => (2, 8, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 4 components, baked" => (3, 10, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 4 components, embedding" => (3, 10, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 4 components, baked" => (4, 12, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 4 components, embedding" => (4, 12, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 4 components, baked" => (5, 14, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 4 components, embedding" => (5, 14, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 4 components, baked" => (6, 16, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 4 components, embedding" => (6, 16, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 4 components, baked" => (7, 18, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 4 components, embedding" => (7, 18, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 4 components, baked" => (8, 20, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 4 components, embedding" => (8, 20, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 8 components, baked" => (2, 12, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 8 components, embedding" => (2, 12, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 8 components, baked" => (3, 14, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 8 components, embedding" => (3, 14, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 8 components, baked" => (4, 16, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 8 components, embedding" => (4, 16, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 8 components, baked" => (5, 18, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 8 components, embedding" => (5, 18, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 8 components, baked" => (6, 20, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 8 components, embedding" => (6, 20, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 8 components, baked" => (7, 22, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 8 components, embedding" => (7, 22, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 8 components, baked" => (8, 24, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 8 components, embedding" => (8, 24, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 16 components, baked" => (2, 20, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 16 components, embedding" => (2, 20, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 16 components, baked" => (3, 22, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 16 components, embedding" => (3, 22, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 16 components, baked" => (4, 24, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 16 components, embedding" => (4, 24, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 16 components, baked" => (5, 26, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 16 components, embedding" => (5, 26, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 16 components, baked" => (6, 28, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 16 components, embedding" => (6, 28, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 16 components, baked" => (7, 30, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 16 components, embedding" => (7, 30, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, 16 components, baked" => (8, 32, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, 16 components, embedding" => (8, 32, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
 }
 
 /// Whether this build can run a model of `shape`.
@@ -209,10 +265,10 @@ pub fn decode(bytes: &[u8]) -> Result<Box<dyn Field>> {
     let header = format::read_header(bytes)?;
     let arch = header.arch;
     let shape = Shape::of(&arch);
-    if arch.cond != 0 {
+    if arch.cond != arch.components {
         anyhow::bail!(
-            "the model takes {} conditioning inputs; this CLI supports only models without",
-            arch.cond
+            "the model takes {} conditioning inputs beyond its component code; this CLI passes none",
+            arch.cond - arch.components
         );
     }
     match decode_shape(bytes, shape, arch.param_count())? {
@@ -243,7 +299,7 @@ mod tests {
                 assert!(is_supported(s), "{s}");
             }
         }
-        assert_eq!(SUPPORTED.len(), 15);
+        assert_eq!(SUPPORTED.len(), 15 + 2 * 7 * (COMPONENT_COUNTS.len() - 1));
         // A valid file of another shape is refused with the list, on one line.
         let arch = Arch {
             channels: 16,

@@ -174,6 +174,7 @@ pub fn import(bytes: &[u8], name: &str) -> Result<(Arch, Vec<f32>)> {
     let arch = Arch {
         joints: d as u32,
         cond: 0,
+        components: 0,
         features: Features::Raw,
         channels: c as u32,
         blocks: l as u32,

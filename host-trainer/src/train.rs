@@ -68,6 +68,41 @@ pub struct Recipe {
     pub log_every: usize,
 }
 
+/// The component table a mixture model is trained with: every configuration's component and
+/// the table (padded with zero-weight components up to `k`, the conditioning width).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mixture {
+    /// Components in the exported table (the one-hot width).
+    pub k: usize,
+    /// The component of each training configuration.
+    pub labels: Vec<u32>,
+    /// `k` weights, summing to 1.
+    pub weights: Vec<f32>,
+    /// `k x D` centres.
+    pub means: Vec<f32>,
+    /// `k x D` noise scales.
+    pub scales: Vec<f32>,
+}
+
+impl Mixture {
+    /// The table of `p`, padded to `k` components with zero-weight ones (centre 0, scale 1)
+    /// that the sampler never draws.
+    pub fn padded(p: &crate::components::Partition, d: usize, k: usize) -> Self {
+        let (mut weights, mut means, mut scales) =
+            (p.weights.clone(), p.means.clone(), p.scales.clone());
+        weights.resize(k.max(p.k), 0.0);
+        means.resize(k.max(p.k) * d, 0.0);
+        scales.resize(k.max(p.k) * d, 1.0);
+        Self {
+            k: k.max(p.k),
+            labels: p.labels.clone(),
+            weights,
+            means,
+            scales,
+        }
+    }
+}
+
 impl Default for Recipe {
     /// The recipe of the shipped weights (see the README for the command that made them).
     fn default() -> Self {
@@ -95,11 +130,13 @@ impl Default for Recipe {
 }
 
 impl Recipe {
-    /// The architecture this recipe trains for `joints` joints (time still embedded).
-    pub fn arch(&self, joints: usize) -> Arch {
+    /// The architecture this recipe trains for `joints` joints and `components` mixture
+    /// components (0: one Gaussian), time still embedded.
+    pub fn arch(&self, joints: usize, components: usize) -> Arch {
         Arch {
             joints: joints as u32,
-            cond: 0,
+            cond: components as u32,
+            components: components as u32,
             features: Features::Periodic,
             channels: self.channels,
             blocks: self.blocks,
@@ -160,11 +197,13 @@ fn distance_sq(a: &[f32], b: &[f32], torus: bool) -> f64 {
 
 /// Pairs every configuration of `data` with fresh noise: shuffled, then matched by an exact
 /// minimum-cost assignment within chunks of `chunk`. Returns `(noise, data)` flat, pair by pair.
+/// With `shift = Some((mu, sigma))` the noise is `mu + sigma z` (a component's), before matching.
 pub fn ot_pairs(
     data: &[f32],
     d: usize,
     chunk: usize,
     torus: bool,
+    shift: Option<(&[f32], &[f32])>,
     rng: &mut Prng,
     mut progress: impl FnMut(usize),
 ) -> (Vec<f32>, Vec<f32>) {
@@ -175,6 +214,13 @@ pub fn ot_pairs(
     }
     let (mut x0, mut x1) = (vec![0.0f32; n * d], vec![0.0f32; n * d]);
     normals(rng, &mut x0);
+    if let Some((mu, sigma)) = shift {
+        for z in x0.chunks_exact_mut(d) {
+            for ((v, &m), &s) in z.iter_mut().zip(mu).zip(sigma) {
+                *v = m + s * *v;
+            }
+        }
+    }
     let chunk = chunk.max(1);
     for (c, idx) in order.chunks(chunk).enumerate() {
         let start = c * chunk;
@@ -203,6 +249,48 @@ pub fn ot_pairs(
         progress(start + m);
     }
     (x0, x1)
+}
+
+/// Pairs every configuration with noise from its own component, `mu_k + sigma_k z`: within each
+/// component (in order) the rows are shuffled, given fresh noise and matched by an exact
+/// assignment within chunks of `chunk`. Returns `(noise, data, labels)`, pair by pair.
+pub fn ot_pairs_by_component(
+    data: &[f32],
+    d: usize,
+    mix: &Mixture,
+    chunk: usize,
+    torus: bool,
+    rng: &mut Prng,
+    mut progress: impl FnMut(usize),
+) -> (Vec<f32>, Vec<f32>, Vec<u32>) {
+    let n = data.len() / d;
+    let (mut x0, mut x1, mut labels) = (
+        Vec::with_capacity(n * d),
+        Vec::with_capacity(n * d),
+        Vec::with_capacity(n),
+    );
+    for c in 0..mix.k {
+        let rows: Vec<usize> = (0..n).filter(|&i| mix.labels[i] as usize == c).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let mut own = Vec::with_capacity(rows.len() * d);
+        for &r in &rows {
+            own.extend_from_slice(&data[r * d..(r + 1) * d]);
+        }
+        let done = labels.len();
+        let shift = (
+            &mix.means[c * d..(c + 1) * d],
+            &mix.scales[c * d..(c + 1) * d],
+        );
+        let (noise, matched) = ot_pairs(&own, d, chunk, torus, Some(shift), rng, |k| {
+            progress(done + k)
+        });
+        x0.extend(noise);
+        x1.extend(matched);
+        labels.extend(std::iter::repeat_n(c as u32, rows.len()));
+    }
+    (x0, x1, labels)
 }
 
 /// `PyTorch`'s default initialisation of a Linear: uniform in `+-1/sqrt(fan_in)`.
@@ -263,8 +351,15 @@ impl Net {
 }
 
 /// Evaluates the candle network of trained parameters on a batch, for cross-checks against the
-/// core: `x` flat (`n * D`), one `t` per row; returns the velocities flat.
-pub fn forward_batch(arch: &Arch, params: &[f32], x: &[f32], t: &[f32]) -> Result<Vec<f32>> {
+/// core: `x` flat (`n * D`), `cond` flat (`n * arch.cond`: component codes), one `t` per row;
+/// returns the velocities flat.
+pub fn forward_batch(
+    arch: &Arch,
+    params: &[f32],
+    x: &[f32],
+    cond: &[f32],
+    t: &[f32],
+) -> Result<Vec<f32>> {
     ensure!(
         arch.param_count() == params.len(),
         "parameters do not fit the architecture"
@@ -310,7 +405,7 @@ pub fn forward_batch(arch: &Arch, params: &[f32], x: &[f32], t: &[f32]) -> Resul
         residual: arch.residual,
     };
     let n = t.len();
-    let (feat, emb) = inputs(arch, x, t)?;
+    let (feat, emb) = inputs(arch, x, cond, t)?;
     let feat = Tensor::from_vec(feat, (n, f), &dev)?;
     let emb = Tensor::from_vec(emb, (n, e), &dev)?;
     Ok(net
@@ -319,9 +414,18 @@ pub fn forward_batch(arch: &Arch, params: &[f32], x: &[f32], t: &[f32]) -> Resul
         .to_vec1()?)
 }
 
-/// The network's inputs for a batch, computed by the core: features and time embeddings.
-fn inputs(arch: &Arch, x: &[f32], t: &[f32]) -> Result<(Vec<f32>, Vec<f32>)> {
-    let (d, f) = (arch.joints as usize, arch.input_width() as usize);
+/// The network's inputs for a batch, computed by the core: features followed by the
+/// conditioning inputs (`cond`, `arch.cond` per row), and time embeddings.
+fn inputs(arch: &Arch, x: &[f32], cond: &[f32], t: &[f32]) -> Result<(Vec<f32>, Vec<f32>)> {
+    let (d, f, k) = (
+        arch.joints as usize,
+        arch.input_width() as usize,
+        arch.cond as usize,
+    );
+    ensure!(
+        cond.len() == t.len() * k,
+        "conditioning inputs do not fit the batch"
+    );
     let TimeConditioning::Embedding { dim, scale } = arch.time else {
         anyhow::bail!("training needs a time embedding");
     };
@@ -330,19 +434,33 @@ fn inputs(arch: &Arch, x: &[f32], t: &[f32]) -> Result<(Vec<f32>, Vec<f32>)> {
     armflow_core::time::frequencies(e, scale, &mut freqs);
     let (mut feat, mut emb) = (vec![0.0f32; t.len() * f], vec![0.0f32; t.len() * e]);
     for (i, &ti) in t.iter().enumerate() {
-        arch.features
-            .write(&x[i * d..(i + 1) * d], &mut feat[i * f..(i + 1) * f]);
+        let row = &mut feat[i * f..(i + 1) * f];
+        let width = arch.features.write(&x[i * d..(i + 1) * d], row);
+        row[width..].copy_from_slice(&cond[i * k..(i + 1) * k]);
         armflow_core::time::embed(ti, scale, &freqs, &mut emb[i * e..(i + 1) * e]);
     }
     Ok((feat, emb))
 }
 
-/// Trains on `data` (flat, `joints` angles per configuration), calling `progress(step, loss)`
-/// every `log_every` steps and `pairing(done)` while the OT pairs are computed.
+/// The one-hot codes of `labels` for `k` components, flat (`k` per row; empty when `k` is 0).
+fn one_hot(labels: &[u32], k: usize) -> Vec<f32> {
+    let mut out = vec![0.0f32; labels.len() * k];
+    if k > 0 {
+        for (row, &l) in out.chunks_exact_mut(k).zip(labels) {
+            row[l as usize] = 1.0;
+        }
+    }
+    out
+}
+
+/// Trains on `data` (flat, `joints` angles per configuration), with a mixture of components
+/// when `mixture` is given, calling `progress(step, loss)` every `log_every` steps and
+/// `pairing(done)` while the OT pairs are computed.
 pub fn train(
     data: &[f32],
     joints: usize,
     recipe: &Recipe,
+    mixture: Option<&Mixture>,
     mut pairing: impl FnMut(usize),
     mut progress: impl FnMut(usize, f32),
 ) -> Result<Trained> {
@@ -355,7 +473,14 @@ pub fn train(
         recipe.batch > 0 && recipe.steps > 0,
         "batch and steps must be positive"
     );
-    let arch = recipe.arch(d);
+    if let Some(m) = mixture {
+        ensure!(
+            m.labels.len() * d == data.len(),
+            "one component label per configuration"
+        );
+    }
+    let k = mixture.map_or(0, |m| m.k);
+    let arch = recipe.arch(d, k);
     let dev = Device::Cpu;
     let mut rng = Prng::seed_from_u64(recipe.seed);
     let net = Net::new(&arch, &mut rng, &dev)?;
@@ -375,31 +500,50 @@ pub fn train(
         .map(|v| v.as_tensor().copy())
         .collect::<candle_core::Result<_>>()?;
 
-    let pairs = (recipe.ot_chunk > 1).then(|| {
-        ot_pairs(
+    // (noise, data, component) for every pair, fixed for the whole run; `None`: fresh noise.
+    let pairs: Option<(Vec<f32>, Vec<f32>, Vec<u32>)> = match mixture {
+        Some(m) => Some(ot_pairs_by_component(
             data,
             d,
-            recipe.ot_chunk,
+            m,
+            recipe.ot_chunk.max(1),
             recipe.torus,
             &mut rng,
             &mut pairing,
-        )
-    });
+        )),
+        None if recipe.ot_chunk > 1 => {
+            let (x0, x1) = ot_pairs(
+                data,
+                d,
+                recipe.ot_chunk,
+                recipe.torus,
+                None,
+                &mut rng,
+                &mut pairing,
+            );
+            Some((x0, x1, Vec::new()))
+        }
+        None => None,
+    };
     let n = data.len() / d;
     let b = recipe.batch;
     let (mut x0, mut x1) = (vec![0.0f32; b * d], vec![0.0f32; b * d]);
     let (mut xt, mut target, mut t) = (vec![0.0f32; b * d], vec![0.0f32; b * d], vec![0.0f32; b]);
+    let mut batch_labels = vec![0u32; if k > 0 { b } else { 0 }];
     let mut loss = Vec::new();
     let mut running = 0.0f64;
     for step in 0..recipe.steps {
         opt.set_learning_rate(recipe.lr_at(step));
         for i in 0..b {
-            let k = index(&mut rng, n);
-            let row = k * d..(k + 1) * d;
+            let kidx = index(&mut rng, n);
+            let row = kidx * d..(kidx + 1) * d;
             match &pairs {
-                Some((p0, p1)) => {
+                Some((p0, p1, labels)) => {
                     x0[i * d..(i + 1) * d].copy_from_slice(&p0[row.clone()]);
                     x1[i * d..(i + 1) * d].copy_from_slice(&p1[row]);
+                    if let Some(l) = batch_labels.get_mut(i) {
+                        *l = labels[kidx];
+                    }
                 }
                 None => {
                     x1[i * d..(i + 1) * d].copy_from_slice(&data[row]);
@@ -418,7 +562,7 @@ pub fn train(
                 target[i * d + j] = z - a;
             }
         }
-        let (feat, emb) = inputs(&arch, &xt, &t)?;
+        let (feat, emb) = inputs(&arch, &xt, &one_hot(&batch_labels, k), &t)?;
         let feat = Tensor::from_vec(feat, (b, arch.input_width() as usize), &dev)?;
         let emb = Tensor::from_vec(emb, (b, arch.time_dim() as usize), &dev)?;
         let target_t = Tensor::from_slice(&target, (b, d), &dev)?;
@@ -461,6 +605,11 @@ pub fn train(
     }
     params.extend(flat(&finals[4 + 2 * l])?);
     params.extend(flat(&finals[5 + 2 * l])?);
+    if let Some(m) = mixture {
+        params.extend_from_slice(&m.weights);
+        params.extend_from_slice(&m.means);
+        params.extend_from_slice(&m.scales);
+    }
     ensure!(
         params.len() == arch.param_count(),
         "internal: exported parameter count"
@@ -482,7 +631,7 @@ mod tests {
         let data: Vec<f32> = (0..200)
             .map(|i| ((i * 37) % 100) as f32 * 0.06 - 3.0)
             .collect();
-        let (x0, x1) = ot_pairs(&data, d, 50, true, &mut rng, |_| {});
+        let (x0, x1) = ot_pairs(&data, d, 50, true, None, &mut rng, |_| {});
         let mut a: Vec<u32> = data.iter().map(|v| v.to_bits()).collect();
         let mut b: Vec<u32> = x1.iter().map(|v| v.to_bits()).collect();
         a.sort_unstable();

@@ -54,16 +54,38 @@ impl LoadedWeights {
         self.arch().joints as usize
     }
 
+    /// The conditioning input that selects a component's field at `x`: the one-hot code of
+    /// `component`, or of the component whose centre is nearest `x` on the torus when `None`;
+    /// empty for a model without a component table.
+    pub fn component_code(&self, x: &[f32], component: Option<usize>) -> Vec<f32> {
+        let Some(table) = self.field.components() else {
+            return Vec::new();
+        };
+        let nearest = || {
+            (0..table.len())
+                .map(|k| {
+                    let d2: f32 = table
+                        .mean(k)
+                        .iter()
+                        .zip(x)
+                        .map(|(&m, &q)| armflow_core::angle::diff(m, q).powi(2))
+                        .sum();
+                    (k, d2)
+                })
+                .fold((0, f32::INFINITY), |b, c| if c.1 < b.1 { c } else { b })
+                .0
+        };
+        let k = component.unwrap_or_else(nearest);
+        let mut code = vec![0.0; table.len()];
+        if let Some(c) = code.get_mut(k) {
+            *c = 1.0;
+        }
+        code
+    }
+
     /// The times of a baked time table, or `None` for a model with an embedding.
     pub fn table_times(&self) -> Option<&[f32]> {
-        let arch = self.arch();
-        match arch.time {
-            TimeConditioning::Table { points } => {
-                let at: usize = arch.tensors()[..2].iter().map(|t| t.1).sum();
-                Some(&self.field.params()[at..at + points as usize])
-            }
-            TimeConditioning::Embedding { .. } => None,
-        }
+        self.field.table_times()
     }
 
     /// The sampler for optional `--solver` / `--steps` overrides of the header's defaults.
@@ -75,24 +97,15 @@ impl LoadedWeights {
         let solver = solver.unwrap_or(arch.solver);
         let steps = steps.unwrap_or(arch.steps);
         let sampler = Sampler::new(solver, steps).map_err(|e| input(format!("--steps: {e}")))?;
-        if let Some(times) = self.table_times() {
-            let mut missing = None;
-            solver.for_each_time(steps, |t| {
-                if missing.is_none() && !times.iter().any(|s| s.to_bits() == t.to_bits()) {
-                    missing = Some(t);
-                }
-            });
-            if let Some(t) = missing {
-                return Err(input(format!(
-                    "{}: the time table was baked for {} with {} steps; {} with {} steps needs t = {} which it lacks",
-                    self.name,
-                    arch.solver.name(),
-                    arch.steps,
-                    solver.name(),
-                    steps,
-                    t
-                )));
-            }
+        if let Err(e) = self.field.check_grid(solver, steps) {
+            return Err(input(format!(
+                "{}: the time table was baked for {} with {} steps; {} with {} steps lacks a time it needs ({e})",
+                self.name,
+                arch.solver.name(),
+                arch.steps,
+                solver.name(),
+                steps,
+            )));
         }
         Ok(sampler)
     }
@@ -100,13 +113,10 @@ impl LoadedWeights {
 
 /// Parses a solver name as the command line spells it.
 pub fn parse_solver(s: &str) -> Result<Solver, String> {
-    Solver::ALL
-        .into_iter()
-        .find(|v| v.name() == s)
-        .ok_or_else(|| {
-            let names: Vec<&str> = Solver::ALL.iter().map(|v| v.name()).collect();
-            format!("unknown solver `{s}`; expected one of {}", names.join(", "))
-        })
+    Solver::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = Solver::ALL.iter().map(|v| v.name()).collect();
+        format!("unknown solver `{s}`; expected one of {}", names.join(", "))
+    })
 }
 
 /// The placeholder shipped until trained weights land: the 2-joint preset with random weights,
@@ -123,6 +133,7 @@ pub fn random_preset<const D: usize, const F: usize>(seed: u64, steps: u32) -> R
     let arch = Arch {
         joints: D as u32,
         cond: 0,
+        components: 0,
         features: Features::Periodic,
         channels: PRESET_CHANNELS as u32,
         blocks: PRESET_BLOCKS as u32,
@@ -137,6 +148,7 @@ pub fn random_preset<const D: usize, const F: usize>(seed: u64, steps: u32) -> R
     };
     let c = PRESET_CHANNELS;
     let fan_ins = [F, F, PRESET_EMBEDDING, PRESET_EMBEDDING, c, c, c, c];
+    // A preset without a component table has exactly the eight network tensors.
     let mut rng = Prng::seed_from_u64(seed);
     let mut params = Vec::with_capacity(arch.param_count());
     for ((_, len), fan_in) in arch.tensors().into_iter().zip(fan_ins) {

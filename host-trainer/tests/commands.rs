@@ -145,6 +145,7 @@ fn mismatched_joints_and_bad_input_are_input_errors() {
             weights: None,
             t: 0.3,
             input: Some(input.clone()),
+            component: None,
         },
         &mut Vec::new(),
     )
@@ -156,6 +157,7 @@ fn mismatched_joints_and_bad_input_are_input_errors() {
             weights: None,
             t: 0.5,
             input: Some(input),
+            component: None,
         },
         &mut out,
     )

@@ -5,7 +5,9 @@ use crate::error::input;
 use crate::shapes::{self, Shape};
 use crate::weights::DEFAULT_WEIGHTS;
 use anyhow::Result;
-use armflow_core::{Features, TimeConditioning, format};
+use armflow_core::format::Header;
+use armflow_core::mixture::Components;
+use armflow_core::{Tensor, TimeConditioning, format};
 use std::io::Write;
 
 /// Writes the description of the weights named by `args` to `out`.
@@ -21,10 +23,8 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
     let h = format::read_header(&bytes).map_err(|e| input(format!("{name}: {e}")))?;
     let a = h.arch;
     let shape = Shape::of(&a);
-    let features = match a.features {
-        Features::Raw => "raw",
-        Features::Periodic => "periodic",
-    };
+    let features = a.features.name();
+    let table = component_table(&bytes, &h).map_err(|e| input(format!("{name}: {e}")))?;
     let (time, time_json) = match a.time {
         TimeConditioning::Embedding { dim, scale } => (
             format!("sinusoidal embedding, dim {dim}, scale {scale}"),
@@ -46,6 +46,9 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
             "skipped_extensions": h.skipped_extensions,
             "joints": a.joints,
             "cond": a.cond,
+            "components": table.as_ref().map(|t| t.rows.iter().map(|r| serde_json::json!({
+                "weight": r.0, "mean": r.1, "scale": r.2,
+            })).collect::<Vec<_>>()),
             "features": features,
             "input_width": a.input_width(),
             "channels": a.channels,
@@ -72,6 +75,30 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
     )?;
     writeln!(out, "joints          {}", a.joints)?;
     writeln!(out, "conditioning    {}", a.cond)?;
+    match &table {
+        None => writeln!(out, "components      none (one standard Gaussian)")?,
+        Some(t) => {
+            let drawn = t.rows.iter().filter(|r| r.0 > 0.0).count();
+            writeln!(
+                out,
+                "components      {} ({drawn} with positive weight; one-hot code in the first {} conditioning inputs)",
+                t.rows.len(),
+                t.rows.len()
+            )?;
+            for (k, (w, m, s)) in t.rows.iter().enumerate() {
+                let f = |v: &[f32]| {
+                    let parts: Vec<String> = v.iter().map(|x| format!("{x:+.3}")).collect();
+                    parts.join(" ")
+                };
+                writeln!(
+                    out,
+                    "  {k:>3}  weight {w:.4}  mean [{}]  scale [{}]",
+                    f(m),
+                    f(s)
+                )?;
+            }
+        }
+    }
     writeln!(
         out,
         "features        {features} (input width {})",
@@ -100,6 +127,33 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
         }
     )?;
     Ok(())
+}
+
+/// A component table read from a file: `(weight, mean, scale)` per component.
+struct Table {
+    rows: Vec<(f32, Vec<f32>, Vec<f32>)>,
+}
+
+/// Reads the component table of a file, if it has one, with the core's reader and checks.
+fn component_table(bytes: &[u8], h: &Header) -> Result<Option<Table>> {
+    let a = h.arch;
+    if a.components == 0 {
+        return Ok(None);
+    }
+    let mut params = vec![0.0f32; a.param_count()];
+    format::read_params(bytes, h, &mut params)?;
+    a.check_params(&params)?;
+    let part = |role| a.tensor_range(role).map_or(&[][..], |r| &params[r]);
+    let t = Components::new(
+        a.joints as usize,
+        part(Tensor::ComponentWeights),
+        part(Tensor::ComponentMeans),
+        part(Tensor::ComponentScales),
+    )?;
+    let rows = (0..t.len())
+        .map(|k| (t.weights()[k], t.mean(k).to_vec(), t.scale(k).to_vec()))
+        .collect();
+    Ok(Some(Table { rows }))
 }
 
 /// Runs `armflow info` to stdout.

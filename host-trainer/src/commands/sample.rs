@@ -10,15 +10,28 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// `n` configurations, flat, bit-identical to `n` calls of the core's `Sampler::sample` on one
 /// `Prng::seed_from_u64(seed)` stream.
-///
-/// The noise is drawn sequentially from that stream first (it is all `sample` takes from the
-/// generator), then the integrations, which need no randomness, run on every available core.
 pub fn draw(w: &LoadedWeights, sampler: &Sampler, n: usize, seed: u64) -> Result<Vec<f32>> {
+    Ok(draw_with_components(w, sampler, n, seed)?.0)
+}
+
+/// As [`draw`], with the mixture component each sample came from (`None` for a model without
+/// a component table).
+///
+/// The starts (component and shifted noise) are drawn sequentially from that stream first (they
+/// are all `sample` takes from the generator), then the integrations, which need no randomness,
+/// run on every available core.
+pub fn draw_with_components(
+    w: &LoadedWeights,
+    sampler: &Sampler,
+    n: usize,
+    seed: u64,
+) -> Result<(Vec<f32>, Option<Vec<usize>>)> {
     let d = w.joints();
     let mut rng = Prng::seed_from_u64(seed);
     let mut noise = vec![0.0f32; n * d];
+    let mut labels = Vec::with_capacity(n);
     for x0 in noise.chunks_exact_mut(d) {
-        w.field.noise(&mut rng, x0);
+        labels.push(w.field.start(&mut rng, x0));
     }
     let mut out = vec![0.0f32; n * d];
     let threads = std::thread::available_parallelism()
@@ -33,14 +46,15 @@ pub fn draw(w: &LoadedWeights, sampler: &Sampler, n: usize, seed: u64) -> Result
         let handles: Vec<_> = out
             .chunks_mut(per * d)
             .zip(noise.chunks(per * d))
+            .zip(labels.chunks(per))
             .enumerate()
-            .map(|(c, (dst, src))| {
+            .map(|(c, ((dst, src), ks))| {
                 let (pb, done) = (&pb, &done);
                 scope.spawn(move || -> Result<()> {
-                    for (i, (q, x0)) in dst.chunks_exact_mut(d).zip(src.chunks_exact(d)).enumerate()
-                    {
+                    let rows = dst.chunks_exact_mut(d).zip(src.chunks_exact(d)).zip(ks);
+                    for (i, ((q, x0), &k)) in rows.enumerate() {
                         field
-                            .integrate(sampler, x0, q)
+                            .integrate_start(sampler, x0, k, &mut |_, _| {}, q)
                             .with_context(|| format!("sample {} failed", c * per + i))?;
                         let k = done.fetch_add(1, Ordering::Relaxed) + 1;
                         if k % every == 0 {
@@ -58,7 +72,8 @@ pub fn draw(w: &LoadedWeights, sampler: &Sampler, n: usize, seed: u64) -> Result
         Ok(())
     })?;
     pb.finish_and_clear();
-    Ok(out)
+    let labels = labels.into_iter().collect::<Option<Vec<usize>>>();
+    Ok((out, labels))
 }
 
 /// Writes the samples the arguments ask for to `out` (CSV with a `theta1,...` header).

@@ -1,12 +1,14 @@
 //! `armflow train`: rejection-sample data, train, bake the time table, export.
 
-use crate::cli::TrainArgs;
+use crate::cli::{AUTO_COMPONENTS, AUTO_METHOD, ComponentCount, TrainArgs};
+use crate::components;
 use crate::data::{self, Rejection};
 use crate::error::input;
 use crate::progress;
 use crate::scene::LoadedScene;
 use crate::seeds::{Stream, derive};
 use crate::shapes;
+use crate::train::Mixture;
 use crate::train::{self, Recipe};
 use anyhow::{Context, Result};
 use armflow_core::format;
@@ -34,6 +36,12 @@ pub struct Report {
     pub out: PathBuf,
     /// Where the loss curve went.
     pub loss_csv: PathBuf,
+    /// Components in the exported table (0: none).
+    pub components: usize,
+    /// How they were found.
+    pub component_method: Option<&'static str>,
+    /// Connected pieces the neighbourhood graph showed.
+    pub pieces: Option<usize>,
 }
 
 /// The loss curve's path for a weight file: `<out>.loss.csv`.
@@ -55,6 +63,12 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
         return Err(input(format!(
             "--margin must be zero or positive, got {}",
             args.margin
+        )));
+    }
+    if !(args.spread.is_finite() && args.spread > 0.0) {
+        return Err(input(format!(
+            "--spread must be positive and finite, got {}",
+            args.spread
         )));
     }
     if args.sample_steps == 0 {
@@ -90,12 +104,34 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     .map_err(|e| input(format!("{}: {e}", scene.name)))?;
     bar.finish_and_clear();
 
+    let (k, method) = match args.components {
+        ComponentCount::Auto => (AUTO_COMPONENTS, AUTO_METHOD),
+        ComponentCount::Count(k) => (k, args.component_method),
+    };
+    let partition = (k > 1).then(|| {
+        let spinner = progress::spinner(format!("components ({})", method.name()));
+        let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Components));
+        let p = components::find(&data, d, k, method, &mut rng);
+        spinner.finish_and_clear();
+        p
+    });
+    let mut mixture = partition.as_ref().map(|p| Mixture::padded(p, d, k));
+    if let Some(m) = &mut mixture {
+        let weights = &m.weights;
+        for (i, s) in m.scales.iter_mut().enumerate() {
+            if weights[i / d] > 0.0 {
+                *s *= args.spread;
+            }
+        }
+    }
+
     let pairing = progress::bar(args.data as u64, "OT pairing");
     let steps = progress::bar(recipe.steps as u64, "training");
     let trained = train::train(
         &data,
         d,
         &recipe,
+        mixture.as_ref(),
         |k| pairing.set_position(k as u64),
         |step, loss| {
             steps.set_position(step as u64);
@@ -131,6 +167,9 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         weight_bytes: bytes.len(),
         out: args.out.clone(),
         loss_csv,
+        components: mixture.as_ref().map_or(0, |m| m.k),
+        component_method: partition.as_ref().map(|_| method.name()),
+        pieces: partition.as_ref().map(|p| p.pieces),
     })
 }
 
@@ -143,9 +182,16 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     } else {
         writeln!(
             out,
-            "trained {} steps on {} configurations in {:.1} s: final loss {:.4}\nwrote {} ({} parameters, {} bytes) and {}",
+            "trained {} steps on {} configurations{} in {:.1} s: final loss {:.4}\nwrote {} ({} parameters, {} bytes) and {}",
             r.steps,
             r.data,
+            match (r.component_method, r.pieces) {
+                (Some(m), Some(p)) => format!(
+                    " with {} components ({m}; {p} connected pieces)",
+                    r.components
+                ),
+                _ => String::new(),
+            },
             r.wall_seconds,
             r.final_loss,
             r.out.display(),

@@ -23,10 +23,21 @@ pub fn run_to(args: &VelocityArgs, out: &mut dyn Write) -> Result<()> {
         )));
     }
     let d = w.joints();
+    let k = w.field.components().map_or(0, |t| t.len());
+    if let Some(c) = args.component
+        && c >= k
+    {
+        return Err(input(if k == 0 {
+            format!("--component {c}: {} has no component table", w.name)
+        } else {
+            format!("--component {c}: {} has components 0 to {}", w.name, k - 1)
+        }));
+    }
     let flat = crate::csv::read_configs_from(args.input.as_deref(), d)?;
     let mut v = Vec::with_capacity(flat.len());
     for x in flat.chunks_exact(d) {
-        v.extend(w.field.velocity(x, args.t)?);
+        let code = w.component_code(x, args.component);
+        v.extend(w.field.velocity(x, &code, args.t)?);
     }
     crate::csv::write_rows(out, &crate::csv::header("theta", d), &v, d)
 }
