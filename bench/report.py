@@ -354,7 +354,9 @@ def main():
 
     qrow("`seed.postcard` (shipped)", "shipped", "shipped")
     for s, k in ROWS:
-        qrow("`seed-embedding.postcard`", f"{s}-{k}", f"{s}-{k}")
+        qrow("`seed-embedding.postcard` (mixture)", f"{s}-{k}", f"{s}-{k}")
+    for s, k in ROWS:
+        qrow("`one-gaussian-embedding.postcard` (previous release)", f"single-{s}-{k}", "")
     for label, s, k, free, tv, floor in SEED_RERUN:
         w(f"| seed shape, {label} | {s} | {k} | {k} | {free} | {tv} | {floor} | | | | |")
     w(f"| seed shape, as published | euler | 100 | 100 | 96.2% | | | | | | |")
@@ -373,6 +375,52 @@ def main():
         )
     w("")
 
+    # --- Components per scene ----------------------------------------------------------------
+    sdir = os.path.join(out, "scenes")
+    if os.path.isdir(sdir):
+        sc = {n[:-5]: load_json(os.path.join(sdir, n)) for n in os.listdir(sdir) if n.endswith(".json")}
+        w("## Mixture components: every shipped scene at 1, 2, 4 and 8 evaluations")
+        w("")
+        w(
+            "`armflow eval --json --scene scenes/NAME.toml --weights weights/NAME.postcard "
+            f"--solver euler --steps K --n {n_eval}` (and the file's own default solver) for every "
+            "shipped scene model. Each cell is the collision-free rate, then TV and coverage as "
+            "differences from their floors (an exact sampler of the same size): TV above its floor "
+            "by that much, coverage below (negative) or above its floor. The previous release's "
+            "one-Gaussian models are the rows marked so."
+        )
+        w("")
+        w("| scene | model | components (pieces found) | 1 evaluation | 2 | 4 | 8 | file default (evaluations) | weight bytes |")
+        w("|---|---|---|---|---|---|---|---|---:|")
+
+        def cell(e):
+            if e is None:
+                return "not measured"
+            return (
+                f"{100 * e['free_rate']:.2f}% (TV {e['tv'] - e['tv_floor']:+.3f}, "
+                f"cov {e['coverage'] - e['coverage_floor']:+.4f})"
+            )
+
+        for name in ("seed", "three-link", "four-link", "eight-link", "cluttered"):
+            info = sc.get(f"{name}-info")
+            if info is None:
+                continue
+            comps = info.get("components") or []
+            drawn = sum(1 for c in comps if c["weight"] > 0)
+            label = f"{len(comps)} ({drawn} drawn)" if comps else "1 (no table)"
+            d = sc.get(f"{name}-default")
+            dflt = f"{cell(d)} ({d['nfe']})" if d else "not measured"
+            cells = " | ".join(cell(sc.get(f"{name}-euler-{k}")) for k in (1, 2, 4, 8))
+            w(f"| {name} | `weights/{name}.postcard` | {label} | {cells} | {dflt} | {info['file_bytes']:,} |")
+        for name, key, label in (
+            ("seed", "single-euler-{k}", "`one-gaussian-embedding.postcard`"),
+            ("three-link", "three-link-single-euler-{k}", "`three-link-one-gaussian.postcard`"),
+        ):
+            src = evals if name == "seed" else sc
+            cells = " | ".join(cell(src.get(key.format(k=k))) for k in (1, 2, 4, 8))
+            w(f"| {name} | {label} (previous release) | 1 (no table) | {cells} | | |")
+        w("")
+
     # --- Cortex-M4F ------------------------------------------------------------------------
     w("## Cortex-M4F (QEMU mps2-an386, `-icount shift=0`)")
     w("")
@@ -388,11 +436,13 @@ def main():
     w("")
     w("| blob | solver | steps | network evaluations | instructions per sample | instructions per evaluation | first-try valid rate | flash bytes | stack peak bytes |")
     w("|---|---|---:|---:|---:|---:|---:|---:|---:|")
-    keys = ["shipped"] + [f"{s}-{k}" for s, k in ROWS]
+    keys = ["shipped", "single-shipped"] + [f"{s}-{k}" for s, k in ROWS]
     for key in keys:
         r = m4.get(key)
         if key == "shipped":
-            label, s, k = "`seed.postcard` (shipped)", "midpoint", 4
+            label, s, k = "`seed.postcard` (shipped, mixture)", "midpoint", 4
+        elif key == "single-shipped":
+            label, s, k = "`one-gaussian.postcard` (previous release)", "midpoint", 4
         else:
             s, k = key.split("-")
             label = "baked"

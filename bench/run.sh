@@ -22,6 +22,14 @@ stamp() { echo "== $1 ($(( $(date +%s) - start )) s)" >&2; }
 
 embedding=weights/seed-embedding.postcard
 shipped=weights/seed.postcard
+# The one-Gaussian model of the previous release (no component table), for the component rows.
+single=weights/one-gaussian-embedding.postcard
+# Every shipped scene model, for the per-scene component table: scene:weights.
+scenes=(seed:weights/seed.postcard three-link:weights/three-link.postcard
+        four-link:weights/four-link.postcard eight-link:weights/eight-link.postcard
+        cluttered:weights/cluttered.postcard)
+# Low evaluation counts every baked table allows (midpoint x 4 bakes k/8: Euler 1, 2, 4, 8).
+low=(euler:1 euler:2 euler:4 euler:8)
 # Every (solver, steps) the table offers.
 rows=(euler:1 euler:2 euler:4 euler:8 euler:16 euler:100
       midpoint:2 midpoint:4 midpoint:8 heun:2 heun:4 heun:8)
@@ -50,6 +58,31 @@ for r in "${rows[@]}"; do
     > "$out/eval/$s-$k.json"
 done
 
+for r in "${rows[@]}"; do
+  s="${r%%:*}" k="${r##*:}"
+  "$armflow" eval --json --weights "$single" --solver "$s" --steps "$k" --n "$n" \
+    > "$out/eval/single-$s-$k.json"
+done
+
+stamp "components: every shipped scene model at 1, 2, 4, 8 evaluations (n = $n per row)"
+mkdir -p "$out/scenes"
+for sc in "${scenes[@]}"; do
+  name="${sc%%:*}" w="${sc##*:}"
+  "$armflow" info --json "$w" > "$out/scenes/$name-info.json"
+  "$armflow" eval --json --scene "scenes/$name.toml" --weights "$w" --n "$n" \
+    > "$out/scenes/$name-default.json"
+  for r in "${low[@]}"; do
+    s="${r%%:*}" k="${r##*:}"
+    "$armflow" eval --json --scene "scenes/$name.toml" --weights "$w" --solver "$s" --steps "$k" \
+      --n "$n" > "$out/scenes/$name-$s-$k.json"
+  done
+done
+for r in "${low[@]}"; do
+  s="${r%%:*}" k="${r##*:}"
+  "$armflow" eval --json --scene scenes/three-link.toml --weights weights/three-link-one-gaussian.postcard \
+    --solver "$s" --steps "$k" --n "$n" > "$out/scenes/three-link-single-$s-$k.json"
+done
+
 stamp "Cortex-M4F instructions per sample (QEMU -icount)"
 m4() { # name blob ticks
   local line
@@ -58,6 +91,7 @@ m4() { # name blob ticks
   echo "m4 $1: $(grep -o '"instructions_per_sample":[0-9]*' <<<"$line")" >&2
 }
 m4 shipped "$root/$shipped" 1000
+m4 single-shipped "$root/weights/one-gaussian.postcard" 1000
 for r in "${rows[@]}"; do
   s="${r%%:*}" k="${r##*:}"
   blob="$out/blobs/$s-$k.postcard"

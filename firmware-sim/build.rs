@@ -10,11 +10,15 @@
 //!   a byte-identical round trip is accepted.
 //! * For thumb targets: `memory.x` on the linker path and `-Tlink.x` for the binaries.
 //!
+//! The seed scene is read and checked by `armflow-scene-file`, as the host runner reads
+//! `--scene` and the trainer reads every scene.
+//!
 //! Environment: `ARMFLOW_WEIGHTS` (a weight file, absolute or relative to the workspace root;
 //! default `weights/seed.postcard`), `ARMFLOW_IMAGE_SEED` (default 7), `ARMFLOW_IMAGE_TICKS`
 //! (default 1000), `ARMFLOW_IMAGE_SAMPLES` (samples whose bits the image prints, default 100).
 use armflow_core::format::{self, Header};
 use armflow_core::{Activation, Arch, DecodeError, Features, Solver, TimeConditioning};
+use armflow_scene_file::PlanarSpec;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::{env, fs};
@@ -38,194 +42,261 @@ fn provisional(joints: u32) -> Arch {
     }
 }
 
-#[path = "src/scene_file.rs"]
-mod scene_file;
-
 fn main() {
-    let manifest = PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").unwrap());
-    let root = manifest.parent().unwrap().to_path_buf();
-    let out = PathBuf::from(env::var_os("OUT_DIR").unwrap());
-    for var in [
-        "ARMFLOW_WEIGHTS",
-        "ARMFLOW_IMAGE_SEED",
-        "ARMFLOW_IMAGE_TICKS",
-        "ARMFLOW_IMAGE_SAMPLES",
-    ] {
-        println!("cargo:rerun-if-env-changed={var}");
+    let inputs = Inputs::read();
+    let decoded = Decoded::of(&inputs);
+    fs::write(inputs.out.join("built.rs"), built_rs(&inputs, &decoded)).unwrap();
+    let params = decoded.prebuilt.unwrap_or_default();
+    fs::write(inputs.out.join("weights.rs"), weights_rs(&params)).unwrap();
+    thumb_linker(&inputs.manifest, &inputs.out);
+}
+
+/// A build-time setting of the image: a `u64` or `u32` constant of `built.rs` read from the
+/// environment.
+struct Setting {
+    /// The constant.
+    name: &'static str,
+    /// Its type.
+    ty: &'static str,
+    /// The environment variable that sets it.
+    var: &'static str,
+    /// Its value when the variable is unset.
+    default: u64,
+    /// What it is, for its doc comment.
+    doc: &'static str,
+}
+
+/// The image's settings, in the order `built.rs` declares them.
+const SETTINGS: [Setting; 3] = [
+    Setting {
+        name: "SEED",
+        ty: "u64",
+        var: "ARMFLOW_IMAGE_SEED",
+        default: 7,
+        doc: "The image's generator seed",
+    },
+    Setting {
+        name: "TICKS",
+        ty: "u32",
+        var: "ARMFLOW_IMAGE_TICKS",
+        default: 1000,
+        doc: "Ticks the image runs",
+    },
+    Setting {
+        name: "SAMPLES",
+        ty: "u32",
+        var: "ARMFLOW_IMAGE_SAMPLES",
+        default: 100,
+        doc: "Model draws whose bits the image prints",
+    },
+];
+
+/// Everything the build reads, with cargo told to rerun when any of it changes.
+struct Inputs {
+    /// The crate's directory.
+    manifest: PathBuf,
+    /// Where the generated files go.
+    out: PathBuf,
+    /// The weight file embedded.
+    weights: PathBuf,
+    /// Its bytes.
+    blob: Vec<u8>,
+    /// The seed scene.
+    scene: PlanarSpec,
+    /// The value of each of [`SETTINGS`].
+    settings: [u64; SETTINGS.len()],
+}
+
+impl Inputs {
+    fn read() -> Self {
+        let manifest = PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").unwrap());
+        let root = manifest.parent().unwrap().to_path_buf();
+        let out = PathBuf::from(env::var_os("OUT_DIR").unwrap());
+        println!("cargo:rerun-if-env-changed=ARMFLOW_WEIGHTS");
+        for s in &SETTINGS {
+            println!("cargo:rerun-if-env-changed={}", s.var);
+        }
+        println!("cargo:rerun-if-changed=build.rs");
+        println!("cargo:rerun-if-changed=memory.x");
+
+        let weights = match env::var_os("ARMFLOW_WEIGHTS") {
+            Some(p) => root.join(p),
+            None => root.join("weights/seed.postcard"),
+        };
+        let scene_path = root.join("scenes/seed.toml");
+        println!("cargo:rerun-if-changed={}", weights.display());
+        println!("cargo:rerun-if-changed={}", scene_path.display());
+
+        let blob = fs::read(&weights)
+            .unwrap_or_else(|e| panic!("cannot read weights {}: {e}", weights.display()));
+        let scene = armflow_scene_file::read_planar(&scene_path).unwrap_or_else(|e| panic!("{e}"));
+        let settings = SETTINGS.map(|s| setting(s.var, s.default));
+        Self {
+            manifest,
+            out,
+            weights,
+            blob,
+            scene,
+            settings,
+        }
     }
-    println!("cargo:rerun-if-changed=build.rs");
-    println!("cargo:rerun-if-changed=memory.x");
+}
 
-    let weights = match env::var_os("ARMFLOW_WEIGHTS") {
-        Some(p) => root.join(p),
-        None => root.join("weights/seed.postcard"),
-    };
-    let scene_path = root.join("scenes/seed.toml");
-    println!("cargo:rerun-if-changed={}", weights.display());
-    println!("cargo:rerun-if-changed={}", scene_path.display());
+/// The value of environment variable `var`, or `default` when it is unset.
+fn setting(var: &str, default: u64) -> u64 {
+    env::var(var)
+        .ok()
+        .map(|s| {
+            s.trim()
+                .parse::<u64>()
+                .unwrap_or_else(|e| panic!("{var}: {e}"))
+        })
+        .unwrap_or(default)
+}
 
-    let blob = fs::read(&weights)
-        .unwrap_or_else(|e| panic!("cannot read weights {}: {e}", weights.display()));
-    let (links, obstacles) = seed_scene(&scene_path);
-    let joints = links.len() as u32;
+/// What the build found in the blob.
+struct Decoded {
+    /// The shape the firmware is built for.
+    arch: Arch,
+    /// The blob's parameters, or why they do not decode.
+    prebuilt: Result<Vec<f32>, DecodeError>,
+}
 
-    let header = format::read_header(&blob);
-    // Only a blob for the arm the firmware drives sets the shape; any other is refused at boot
-    // (as a joint mismatch or a decode error) by a build of the provisional shape.
-    let arch = match &header {
-        Ok(h) if h.arch.joints == joints => h.arch,
-        _ => provisional(joints),
-    };
-    let prebuilt = header.and_then(|h| params_of(&blob, &h));
-    if let Err(e) = &prebuilt {
-        println!(
-            "cargo:warning=weights {} do not decode ({e}); the image will refuse them at boot",
-            weights.display()
-        );
+impl Decoded {
+    fn of(inputs: &Inputs) -> Self {
+        let joints = inputs.scene.joints() as u32;
+        let header = format::read_header(&inputs.blob);
+        // Only a blob for the arm the firmware drives sets the shape; any other is refused at
+        // boot (as a joint mismatch or a decode error) by a build of the provisional shape.
+        let arch = match &header {
+            Ok(h) if h.arch.joints == joints => h.arch,
+            _ => provisional(joints),
+        };
+        let prebuilt = header.and_then(|h| params_of(&inputs.blob, &h));
+        if let Err(e) = &prebuilt {
+            println!(
+                "cargo:warning=weights {} do not decode ({e}); the image will refuse them at boot",
+                inputs.weights.display()
+            );
+        }
+        Self { arch, prebuilt }
     }
+}
 
+/// `built.rs`: a table of items, each with its doc comment (one `///` line per line).
+fn built_rs(inputs: &Inputs, decoded: &Decoded) -> String {
     let mut s = String::new();
-    let w = &mut s;
-    writeln!(
-        w,
-        "/// Joints of the arm the firmware drives (the seed scene's link count)."
-    )
-    .unwrap();
-    writeln!(w, "pub const JOINTS: usize = {joints};").unwrap();
-    writeln!(w, "/// Input-projection width `F` of the model type.").unwrap();
-    writeln!(w, "pub const F: usize = {};", arch.input_width()).unwrap();
-    writeln!(w, "/// Channels `C` of the model type.").unwrap();
-    writeln!(w, "pub const C: usize = {};", arch.channels).unwrap();
-    writeln!(
-        w,
-        "/// Time-embedding width `E` of the model type (0: baked time table)."
-    )
-    .unwrap();
-    writeln!(w, "pub const E: usize = {};", arch.time_dim()).unwrap();
-    writeln!(w, "/// Hidden blocks `L` of the model type.").unwrap();
-    writeln!(w, "pub const L: usize = {};", arch.blocks).unwrap();
-    writeln!(
-        w,
-        "/// Parameters of the embedded blob's architecture (the RAM copy's length)."
-    )
-    .unwrap();
-    writeln!(w, "pub const PARAMS: usize = {};", arch.param_count()).unwrap();
-    writeln!(
-        w,
-        "/// The model type the firmware is built for, over parameter storage `S`."
-    )
-    .unwrap();
-    writeln!(
-        w,
-        "pub type FirmwareModel<S> = armflow_core::Model<S, JOINTS, F, C, E, L>;"
-    )
-    .unwrap();
-    writeln!(
-        w,
-        "/// Where the embedded weight blob was read from at build time."
-    )
-    .unwrap();
-    writeln!(
-        w,
-        "pub const BLOB_PATH: &str = {:?};",
-        weights.display().to_string()
-    )
-    .unwrap();
-    writeln!(w, "/// The embedded weight blob.").unwrap();
-    writeln!(
-        w,
-        "pub static BLOB: &[u8] = include_bytes!({:?});",
-        weights.display().to_string()
-    )
-    .unwrap();
-    writeln!(
-        w,
-        "/// What the build found decoding the blob: its CRC-32, or the core's error (then the"
-    )
-    .unwrap();
-    writeln!(
-        w,
-        "/// flash variant's parameters are empty and boot refuses the blob)."
-    )
-    .unwrap();
-    let pre = match &prebuilt {
-        Ok(_) => format!("Ok({:#010x})", header_crc(&blob)),
+    for (doc, item) in built_items(inputs, decoded) {
+        for line in doc.lines() {
+            writeln!(s, "/// {line}").unwrap();
+        }
+        writeln!(s, "{item}").unwrap();
+    }
+    s
+}
+
+/// The items of `built.rs` and their docs.
+fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
+    let arch = &decoded.arch;
+    let joints = inputs.scene.joints();
+    let blob = inputs.weights.display().to_string();
+    let prebuilt = match &decoded.prebuilt {
+        Ok(_) => format!("Ok({:#010x})", header_crc(&inputs.blob)),
         Err(e) => format!("Err(armflow_core::DecodeError::{e:?})"),
     };
-    writeln!(
-        w,
-        "pub const PREBUILT: Result<u32, armflow_core::DecodeError> = {pre};"
-    )
-    .unwrap();
-    writeln!(w, "/// Link lengths of the seed scene's arm, base first.").unwrap();
-    let links_src: Vec<String> = links.iter().map(|v| lit(*v)).collect();
-    writeln!(
-        w,
-        "pub const LINKS: [f32; JOINTS] = [{}];",
-        links_src.join(", ")
-    )
-    .unwrap();
-    writeln!(w, "/// Obstacles of the seed scene.").unwrap();
-    let obs: Vec<String> = obstacles
+    let links: Vec<String> = inputs.scene.links.iter().map(|&v| lit(v)).collect();
+    let obstacles: Vec<String> = inputs
+        .scene
+        .obstacles
         .iter()
-        .map(|[x, y, r]| {
+        .map(|c| {
+            let [x, y] = c.center;
             format!(
                 "armflow_core::Circle::new({}, {}, {})",
-                lit(*x),
-                lit(*y),
-                lit(*r)
+                lit(x),
+                lit(y),
+                lit(c.radius)
             )
         })
         .collect();
-    writeln!(
-        w,
-        "pub const OBSTACLES: [armflow_core::Circle; {}] = [{}];",
-        obs.len(),
-        obs.join(", ")
-    )
-    .unwrap();
-    writeln!(
-        w,
-        "/// Obstacle capacity of the scene type (the seed scene's count, at least 1)."
-    )
-    .unwrap();
-    writeln!(
-        w,
-        "pub const OBSTACLE_CAPACITY: usize = {};",
-        obstacles.len().max(1)
-    )
-    .unwrap();
-    for (name, var, default, doc) in [
+    let mut items = vec![
         (
-            "SEED",
-            "ARMFLOW_IMAGE_SEED",
-            7u64,
-            "The image's generator seed",
+            "Joints of the arm the firmware drives (the seed scene's link count).".into(),
+            format!("pub const JOINTS: usize = {joints};"),
         ),
-        ("TICKS", "ARMFLOW_IMAGE_TICKS", 1000, "Ticks the image runs"),
         (
-            "SAMPLES",
-            "ARMFLOW_IMAGE_SAMPLES",
-            100,
-            "Model draws whose bits the image prints",
+            "Input-projection width `F` of the model type.".into(),
+            format!("pub const F: usize = {};", arch.input_width()),
         ),
-    ] {
-        let v = env::var(var)
-            .ok()
-            .map(|s| {
-                s.trim()
-                    .parse::<u64>()
-                    .unwrap_or_else(|e| panic!("{var}: {e}"))
-            })
-            .unwrap_or(default);
-        let ty = if name == "SEED" { "u64" } else { "u32" };
-        writeln!(w, "/// {doc} (`{var}` at build time, default {default}).").unwrap();
-        writeln!(w, "pub const {name}: {ty} = {v};").unwrap();
+        (
+            "Channels `C` of the model type.".into(),
+            format!("pub const C: usize = {};", arch.channels),
+        ),
+        (
+            "Time-embedding width `E` of the model type (0: baked time table).".into(),
+            format!("pub const E: usize = {};", arch.time_dim()),
+        ),
+        (
+            "Hidden blocks `L` of the model type.".into(),
+            format!("pub const L: usize = {};", arch.blocks),
+        ),
+        (
+            "Parameters of the embedded blob's architecture (the RAM copy's length).".into(),
+            format!("pub const PARAMS: usize = {};", arch.param_count()),
+        ),
+        (
+            "The model type the firmware is built for, over parameter storage `S`.".into(),
+            "pub type FirmwareModel<S> = armflow_core::Model<S, JOINTS, F, C, E, L>;".into(),
+        ),
+        (
+            "Where the embedded weight blob was read from at build time.".into(),
+            format!("pub const BLOB_PATH: &str = {blob:?};"),
+        ),
+        (
+            "The embedded weight blob.".into(),
+            format!("pub static BLOB: &[u8] = include_bytes!({blob:?});"),
+        ),
+        (
+            "What the build found decoding the blob: its CRC-32, or the core's error (then the\n\
+             flash variant's parameters are empty and boot refuses the blob)."
+                .into(),
+            format!("pub const PREBUILT: Result<u32, armflow_core::DecodeError> = {prebuilt};"),
+        ),
+        (
+            "Link lengths of the seed scene's arm, base first.".into(),
+            format!("pub const LINKS: [f32; JOINTS] = [{}];", links.join(", ")),
+        ),
+        (
+            "Obstacles of the seed scene.".into(),
+            format!(
+                "pub const OBSTACLES: [armflow_core::Circle; {}] = [{}];",
+                obstacles.len(),
+                obstacles.join(", ")
+            ),
+        ),
+        (
+            "Obstacle capacity of the scene type (the seed scene's count, at least 1).".into(),
+            format!(
+                "pub const OBSTACLE_CAPACITY: usize = {};",
+                obstacles.len().max(1)
+            ),
+        ),
+    ];
+    for (s, v) in SETTINGS.iter().zip(inputs.settings) {
+        items.push((
+            format!(
+                "{} (`{}` at build time, default {}).",
+                s.doc, s.var, s.default
+            ),
+            format!("pub const {}: {} = {v};", s.name, s.ty),
+        ));
     }
-    fs::write(out.join("built.rs"), s).unwrap();
+    items
+}
 
+/// `weights.rs`: the blob's parameters as one `static`, eight to a line.
+fn weights_rs(params: &[f32]) -> String {
     let mut p = String::new();
-    let params = prebuilt.unwrap_or_default();
     writeln!(
         p,
         "/// The blob's parameters, decoded at build time: `.rodata`, no RAM copy."
@@ -237,15 +308,18 @@ fn main() {
         writeln!(p, "    {},", row.join(", ")).unwrap();
     }
     writeln!(p, "];").unwrap();
-    fs::write(out.join("weights.rs"), p).unwrap();
+    p
+}
 
-    let target = env::var("TARGET").unwrap();
-    if target.starts_with("thumb") {
-        fs::copy(manifest.join("memory.x"), out.join("memory.x")).unwrap();
-        println!("cargo:rustc-link-search={}", out.display());
-        println!("cargo:rustc-link-arg-bins=-Tlink.x");
-        println!("cargo:rustc-link-arg-bins=--nmagic");
+/// For a thumb target: `memory.x` where the linker finds it, and cortex-m-rt's `link.x`.
+fn thumb_linker(manifest: &Path, out: &Path) {
+    if !env::var("TARGET").unwrap().starts_with("thumb") {
+        return;
     }
+    fs::copy(manifest.join("memory.x"), out.join("memory.x")).unwrap();
+    println!("cargo:rustc-link-search={}", out.display());
+    println!("cargo:rustc-link-arg-bins=-Tlink.x");
+    println!("cargo:rustc-link-arg-bins=--nmagic");
 }
 
 /// An `f32` as a literal that reproduces its exact bits.
@@ -272,11 +346,4 @@ fn params_of(blob: &[u8], h: &Header) -> Result<Vec<f32>, DecodeError> {
         }),
         Err(e) => Err(e),
     }
-}
-
-/// The seed scene's link lengths and circles `[x, y, r]`, read by the same module as the host
-/// runner reads `--scene`.
-fn seed_scene(path: &Path) -> (Vec<f32>, Vec<[f32; 3]>) {
-    let text = fs::read_to_string(path).unwrap();
-    scene_file::parse(&text, &path.display().to_string()).unwrap()
 }

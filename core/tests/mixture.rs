@@ -68,7 +68,7 @@ fn fingerprint<V: VelocityField<2>>(field: &V, s: Sampler, rng: &mut Prng, n: us
 fn version_one_files_give_the_bits_they_gave_before_components() {
     // Fingerprints recorded with the core before the component table existed (same weights,
     // seed, solver and steps): a file without a table must sample exactly as it did.
-    let bytes = include_bytes!("../../weights/seed.postcard");
+    let bytes = include_bytes!("../../weights/one-gaussian.postcard");
     let m: Model<_, 2, 4, 48, 0, 3> = format::decode(bytes, vec![0.0f32; 7786]).unwrap();
     assert!(m.component_table().is_none());
     let mut rng = Prng::seed_from_u64(7);
@@ -79,7 +79,7 @@ fn version_one_files_give_the_bits_they_gave_before_components() {
         [0xc049_0714, 0x3fdb_5224]
     );
     assert_eq!(fingerprint(&m, s, &mut rng, 1000), 0x7f54_f964_66c7_1570);
-    let bytes = include_bytes!("../../weights/seed-embedding.postcard");
+    let bytes = include_bytes!("../../weights/one-gaussian-embedding.postcard");
     let e: Model<_, 2, 4, 48, 32, 3> = format::decode(bytes, vec![0.0f32; 8978]).unwrap();
     let heun = Sampler::new(Solver::Heun, 5).unwrap();
     assert_eq!(fingerprint(&e, heun, &mut rng, 1000), 0xc7c7_0854_99cd_b5b0);

@@ -121,16 +121,49 @@ pub enum TickError {
     Exhausted,
 }
 
+/// [`TickError::code`] of the first inference error; the others follow in the core's order.
+pub const INFERENCE_ERROR_BASE: u8 = 64;
+
+/// [`TickError::code`] of an inference error this build has no code for.
+///
+/// The core's `InferenceError` is `#[non_exhaustive]`, so [`inference_code`] needs a final arm:
+/// a variant added to the core reports this until it is given a code of its own there.
+pub const UNKNOWN_INFERENCE_ERROR: u8 = 79;
+
+/// [`TickError::code`] of [`TickError::Exhausted`].
+pub const EXHAUSTED: u8 = 80;
+
+/// The telemetry code of an inference error: [`INFERENCE_ERROR_BASE`] plus its position in the
+/// core's enum, or [`UNKNOWN_INFERENCE_ERROR`].
+///
+/// ```
+/// use armflow_core::InferenceError;
+/// use armflow_firmware_sim::controller::inference_code;
+/// assert_eq!(inference_code(&InferenceError::NonFinite), 67);
+/// ```
+pub const fn inference_code(e: &InferenceError) -> u8 {
+    match e {
+        InferenceError::CondLength { .. } => INFERENCE_ERROR_BASE,
+        InferenceError::TimeNotInTable { .. } => INFERENCE_ERROR_BASE + 1,
+        InferenceError::ZeroSteps => INFERENCE_ERROR_BASE + 2,
+        InferenceError::NonFinite => INFERENCE_ERROR_BASE + 3,
+        // Required by `#[non_exhaustive]`: only a variant newer than this build gets here.
+        _ => UNKNOWN_INFERENCE_ERROR,
+    }
+}
+
 impl TickError {
-    /// A one-byte code for telemetry: 64 + the inference error's position, or 80 when exhausted.
+    /// A one-byte code for telemetry: [`inference_code`] of the inference error, or
+    /// [`EXHAUSTED`].
+    ///
+    /// ```
+    /// use armflow_firmware_sim::controller::TickError;
+    /// assert_eq!(TickError::Exhausted.code(), 80);
+    /// ```
     pub const fn code(&self) -> u8 {
         match self {
-            Self::Inference(InferenceError::CondLength { .. }) => 64,
-            Self::Inference(InferenceError::TimeNotInTable { .. }) => 65,
-            Self::Inference(InferenceError::ZeroSteps) => 66,
-            Self::Inference(InferenceError::NonFinite) => 67,
-            Self::Inference(_) => 79,
-            Self::Exhausted => 80,
+            Self::Inference(e) => inference_code(e),
+            Self::Exhausted => EXHAUSTED,
         }
     }
 }
@@ -273,5 +306,28 @@ where
         self.stats.collision_checks += checks as u64;
         self.stats.max_nfe_per_tick = self.stats.max_nfe_per_tick.max(nfe);
         self.stats.max_checks_per_tick = self.stats.max_checks_per_tick.max(checks);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The codes are telemetry: a receiver decodes them, so they never move.
+    #[test]
+    fn tick_error_codes_are_fixed_and_distinct() {
+        let codes = [
+            TickError::Inference(InferenceError::CondLength {
+                expected: 1,
+                found: 0,
+            }),
+            TickError::Inference(InferenceError::TimeNotInTable { t_bits: 0 }),
+            TickError::Inference(InferenceError::ZeroSteps),
+            TickError::Inference(InferenceError::NonFinite),
+            TickError::Exhausted,
+        ]
+        .map(|e| e.code());
+        assert_eq!(codes, [64, 65, 66, 67, 80]);
+        assert!(!codes.contains(&UNKNOWN_INFERENCE_ERROR));
     }
 }

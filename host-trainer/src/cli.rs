@@ -32,10 +32,10 @@ pub enum ComponentCount {
     Count(usize),
 }
 
-/// Components `--components auto` trains with.
-pub const AUTO_COMPONENTS: usize = 16;
+/// Most components `--components auto` trains with (the widest compiled table).
+pub const AUTO_COMPONENTS: usize = 32;
 /// The method `--components auto` finds them with.
-pub const AUTO_METHOD: Method = Method::PiecesKmeans;
+pub const AUTO_METHOD: Method = Method::Auto;
 
 fn parse_components(s: &str) -> Result<ComponentCount, String> {
     if s == "auto" {
@@ -159,12 +159,13 @@ pub struct TrainArgs {
     /// Keep only training configurations whose clearance exceeds this (0: every free one).
     #[arg(long, default_value_t = 0.02)]
     pub margin: f32,
-    /// Mixture components the sampler starts from: `auto` (connected pieces of the free space,
-    /// split by k-means into 16 in all), or 1 (one Gaussian, no table), 4, 8 or 16.
+    /// Mixture components the sampler starts from: `auto` (one per connected piece of the free
+    /// space, or 16 k-means clusters when it is one piece), or 1 (one Gaussian, no table), 4, 8,
+    /// 16 or 32 found by `--component-method`.
     #[arg(long, default_value = "auto", value_parser = parse_components)]
     pub components: ComponentCount,
-    /// How an explicit `--components K` finds them: pieces, kmeans or pieces+kmeans.
-    #[arg(long, default_value = "pieces+kmeans", value_parser = parse_method)]
+    /// How an explicit `--components K` finds them: auto, pieces, kmeans or pieces+kmeans.
+    #[arg(long, default_value = "auto", value_parser = parse_method)]
     pub component_method: Method,
     /// Each component's starting noise is its data's spread times this factor.
     #[arg(long, default_value_t = 1.0)]

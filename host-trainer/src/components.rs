@@ -21,11 +21,17 @@ pub enum Method {
     /// Connected pieces, then k-means inside each with centres shared out by the pieces'
     /// sizes, so that no component straddles two pieces and there are exactly `K`.
     PiecesKmeans,
+    /// The measured default: one component per connected piece when the graph shows 2 to `K`
+    /// of them, else k-means with [`AUTO_KMEANS`] centres (capped by `K`).
+    Auto,
 }
+
+/// Centres [`Method::Auto`] gives k-means when the free space is one piece (or too many).
+pub const AUTO_KMEANS: usize = 16;
 
 impl Method {
     /// Every method, in the order the CLI lists them.
-    pub const ALL: [Self; 3] = [Self::Pieces, Self::Kmeans, Self::PiecesKmeans];
+    pub const ALL: [Self; 4] = [Self::Auto, Self::Pieces, Self::Kmeans, Self::PiecesKmeans];
 
     /// The name on the command line.
     pub const fn name(self) -> &'static str {
@@ -33,6 +39,7 @@ impl Method {
             Self::Pieces => "pieces",
             Self::Kmeans => "kmeans",
             Self::PiecesKmeans => "pieces+kmeans",
+            Self::Auto => "auto",
         }
     }
 
@@ -343,6 +350,14 @@ pub fn find(data: &[f32], d: usize, k: usize, method: Method, rng: &mut Prng) ->
     let all: Vec<usize> = (0..n).collect();
     let (labels, pieces) = match method {
         Method::Kmeans => (kmeans(data, d, &all, k, rng), 1),
+        Method::Auto => {
+            let (pieces_of, count) = connected_pieces(data, d);
+            if (2..=k).contains(&count) {
+                (pieces_of, count)
+            } else {
+                (kmeans(data, d, &all, AUTO_KMEANS.min(k), rng), count)
+            }
+        }
         Method::Pieces | Method::PiecesKmeans => {
             let (pieces_of, count) = connected_pieces(data, d);
             let mut sizes = vec![0usize; count];
@@ -352,7 +367,7 @@ pub fn find(data: &[f32], d: usize, k: usize, method: Method, rng: &mut Prng) ->
             match (method, apportion(&sizes, k)) {
                 // More pieces than components: k-means over everything instead.
                 (_, None) => (kmeans(data, d, &all, k, rng), count),
-                (Method::Pieces, Some(_)) => (pieces_of, count),
+                (Method::Pieces | Method::Auto, Some(_)) => (pieces_of, count),
                 (_, Some(share)) => {
                     let mut labels = vec![0u32; n];
                     let mut next = 0u32;

@@ -8,6 +8,7 @@
 //! | [`cli`] | the clap argument types of every subcommand |
 //! | [`commands`] | one module per subcommand, each with a `run` function |
 //! | [`error`] | the input-error marker that selects exit code 2 |
+//! | [`evaluation`] | free rate, TV and coverage against a baseline computed once per scene |
 //! | [`scene`] | `SCENE.toml` parsing, validation and dispatch onto the core's `Scene<N, M>` |
 //! | [`shapes`] | the supported model shapes: the one list to edit, and weight loading |
 //! | [`weights`] | the shipped default weights, the placeholder generator, weight-file reading |
@@ -17,6 +18,8 @@
 //! | [`csv`] | reading and writing configuration CSV files |
 //! | [`io`] | atomic file writes |
 //! | [`progress`] | progress bars on stderr |
+//! | [`published`] | the seed write-up's published figures, quoted beside armflow's |
+//! | [`sampling`] | drawing many configurations through the core's sampler, on every core |
 //! | [`torch`] | converting the seed's `PyTorch` `safetensors` into the core's format |
 //! | [`train`] | conditional flow matching on candle: the recipe, OT pairing, the training loop |
 //! | [`plot`] | the PNG figures |
@@ -47,10 +50,13 @@ pub mod components;
 pub mod csv;
 pub mod data;
 pub mod error;
+pub mod evaluation;
 pub mod io;
 pub mod metrics;
 pub mod plot;
 pub mod progress;
+pub mod published;
+pub mod sampling;
 pub mod scene;
 pub mod seeds;
 pub mod shapes;

@@ -1,4 +1,5 @@
-//! `SCENE.toml`: parsing, validation with one-line messages, and dispatch onto the core's
+//! `SCENE.toml` for the trainer: read and checked by [`armflow_scene_file`] (the one owner of
+//! the schema, its limits and its one-line messages), then dispatched onto the core's
 //! const-generic [`Scene<N, M>`](armflow_core::Scene).
 //!
 //! ```toml
@@ -14,39 +15,16 @@ use crate::error::input;
 use anyhow::Result;
 use armflow_core::rng::Prng;
 use armflow_core::{Arm, Circle, Point, Scene};
-use serde::Deserialize;
+use armflow_scene_file::PlanarSpec;
 use std::path::Path;
 
-/// Most obstacles a scene may hold (the capacity `M` of the core's `Scene<N, M>`).
-pub const MAX_OBSTACLES: usize = 32;
-/// Fewest links a scene's arm may have.
-pub const MIN_LINKS: usize = 2;
-/// Most links a scene's arm may have.
-pub const MAX_LINKS: usize = 8;
+/// How many links and obstacles a scene may have, from the scene-file crate that reads and
+/// checks every `SCENE.toml`; [`MAX_OBSTACLES`] is also the capacity `M` of the core's
+/// `Scene<N, M>` here.
+pub use armflow_scene_file::{MAX_LINKS, MAX_OBSTACLES, MIN_LINKS};
 
 /// The seed scene, built into the binary (used when `--scene` is absent).
 pub const SEED_SCENE: &str = include_str!("../../scenes/seed.toml");
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawScene {
-    arm: RawArm,
-    #[serde(default)]
-    obstacles: Vec<RawObstacle>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawArm {
-    links: Vec<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawObstacle {
-    center: [f64; 2],
-    radius: f64,
-}
 
 /// A validated scene description: link lengths and circles, as read from a file.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,88 +35,27 @@ pub struct SceneSpec {
     pub obstacles: Vec<Circle>,
 }
 
-/// A number as a person would write it: `-1`, `0.45`, `1e300`, `NaN`.
-fn num(v: f64) -> String {
-    let s = format!("{v}");
-    if s.len() > 12 { format!("{v:e}") } else { s }
-}
-
-/// 1-based line of byte offset `at` in `text`.
-fn line_of(text: &str, at: usize) -> usize {
-    text[..at.min(text.len())].matches('\n').count() + 1
+impl From<PlanarSpec> for SceneSpec {
+    fn from(spec: PlanarSpec) -> Self {
+        let obstacles = spec
+            .obstacles
+            .iter()
+            .map(|c| Circle::new(c.center[0], c.center[1], c.radius))
+            .collect();
+        Self {
+            links: spec.links,
+            obstacles,
+        }
+    }
 }
 
 impl SceneSpec {
-    /// Parses and validates a scene; `name` (the file) starts every error message, which has
-    /// the form `NAME: FIELD: PROBLEM` on one line.
+    /// Parses and validates a scene with [`armflow_scene_file`]; `name` (the file) starts every
+    /// error message, which has the form `NAME: FIELD: PROBLEM` on one line.
     pub fn parse(text: &str, name: &str) -> Result<Self> {
-        let raw: RawScene = toml::from_str(text).map_err(|e| {
-            let msg = e.message().trim().replace('\n', " ");
-            match e.span() {
-                Some(s) => input(format!("{name}: line {}: {msg}", line_of(text, s.start))),
-                None => input(format!("{name}: {msg}")),
-            }
-        })?;
-        let bad = |field: String, problem: String| input(format!("{name}: {field}: {problem}"));
-        let n = raw.arm.links.len();
-        if !(MIN_LINKS..=MAX_LINKS).contains(&n) {
-            return Err(bad(
-                "arm.links".into(),
-                format!("needs {MIN_LINKS} to {MAX_LINKS} links, got {n}"),
-            ));
-        }
-        let mut links = Vec::with_capacity(n);
-        for (i, &l) in raw.arm.links.iter().enumerate() {
-            let f = l as f32;
-            if !f.is_finite() {
-                return Err(bad(
-                    format!("arm.links[{i}]"),
-                    format!("must be finite, got {}", num(l)),
-                ));
-            }
-            if f <= 0.0 {
-                return Err(bad(
-                    format!("arm.links[{i}]"),
-                    format!("must be positive, got {}", num(l)),
-                ));
-            }
-            links.push(f);
-        }
-        if raw.obstacles.len() > MAX_OBSTACLES {
-            return Err(bad(
-                "obstacles".into(),
-                format!(
-                    "at most {MAX_OBSTACLES} obstacles are supported, got {}",
-                    raw.obstacles.len()
-                ),
-            ));
-        }
-        let mut obstacles = Vec::with_capacity(raw.obstacles.len());
-        for (i, o) in raw.obstacles.iter().enumerate() {
-            for (k, &c) in o.center.iter().enumerate() {
-                if !(c as f32).is_finite() {
-                    return Err(bad(
-                        format!("obstacles[{i}].center[{k}]"),
-                        format!("must be finite, got {}", num(c)),
-                    ));
-                }
-            }
-            let r = o.radius as f32;
-            if !r.is_finite() {
-                return Err(bad(
-                    format!("obstacles[{i}].radius"),
-                    format!("must be finite, got {}", num(o.radius)),
-                ));
-            }
-            if r <= 0.0 {
-                return Err(bad(
-                    format!("obstacles[{i}].radius"),
-                    format!("must be positive, got {}", num(o.radius)),
-                ));
-            }
-            obstacles.push(Circle::new(o.center[0] as f32, o.center[1] as f32, r));
-        }
-        Ok(Self { links, obstacles })
+        armflow_scene_file::parse_planar(text, name)
+            .map(Self::from)
+            .map_err(|e| input(e.to_string()))
     }
 
     /// Number of joints.
@@ -220,13 +137,7 @@ pub struct LoadedScene {
 impl LoadedScene {
     /// Parses a scene from text.
     pub fn from_text(text: &str, name: &str) -> Result<Self> {
-        let spec = SceneSpec::parse(text, name)?;
-        let check = spec.build()?;
-        Ok(Self {
-            name: name.to_string(),
-            spec,
-            check,
-        })
+        Self::new(name.to_string(), SceneSpec::parse(text, name)?)
     }
 
     /// Loads the scene at `path`, or the built-in seed scene when `path` is `None`.
@@ -234,12 +145,16 @@ impl LoadedScene {
         match path {
             None => Self::from_text(SEED_SCENE, "seed scene (built in)"),
             Some(p) => {
-                let name = p.display().to_string();
-                let text = std::fs::read_to_string(p)
-                    .map_err(|e| input(format!("{name}: cannot read: {e}")))?;
-                Self::from_text(&text, &name)
+                let spec = armflow_scene_file::read_planar(p).map_err(|e| input(e.to_string()))?;
+                Self::new(p.display().to_string(), spec.into())
             }
         }
+    }
+
+    /// The core's check for `spec`, under `name`.
+    fn new(name: String, spec: SceneSpec) -> Result<Self> {
+        let check = spec.build()?;
+        Ok(Self { name, spec, check })
     }
 
     /// Number of joints.
@@ -274,73 +189,32 @@ mod tests {
         assert!(no_obstacles.obstacles.is_empty());
     }
 
+    /// The messages are the scene-file crate's (tested there); here they are input errors.
     #[test]
-    fn each_error_names_file_field_and_problem() {
-        let obstacles = "[[obstacles]]\ncenter = [0.0, 1.0]\nradius = 0.5\n".repeat(2);
-        let neg = format!("{ARM}{obstacles}[[obstacles]]\ncenter = [1.0, 1.0]\nradius = -1.0\n");
+    fn refusals_are_input_errors_with_the_scene_file_message() {
+        for text in [
+            format!("{ARM}[[obstacles]]\ncenter = [1.0, 1.0]\nradius = -1.0\n"),
+            "[arm]\nlinks = [1.0]\n".to_string(),
+            "[arm]\nlinks = [1.0, 1.0]\ncolour = 3\n".to_string(),
+        ] {
+            let want = armflow_scene_file::parse_planar(&text, "scenes/bad.toml")
+                .unwrap_err()
+                .to_string();
+            assert_eq!(err(&text), want);
+        }
         assert_eq!(
-            err(&neg),
-            "scenes/bad.toml: obstacles[2].radius: must be positive, got -1"
+            err(&format!(
+                "{ARM}[[obstacles]]\ncenter = [1.0, 1.0]\nradius = -1.0\n"
+            )),
+            "scenes/bad.toml: obstacles[0].radius: must be positive, got -1"
         );
-        let zero = format!("{ARM}[[obstacles]]\ncenter = [1.0, 1.0]\nradius = 0.0\n");
-        assert_eq!(
-            err(&zero),
-            "scenes/bad.toml: obstacles[0].radius: must be positive, got 0"
+        let e = LoadedScene::load(Some(Path::new("/no/such/scene.toml")))
+            .err()
+            .unwrap();
+        assert_eq!(crate::error::exit_code(&e), 2);
+        assert!(
+            crate::error::one_line(&e).starts_with("/no/such/scene.toml: cannot read: "),
+            "{e}"
         );
-        let inf = format!("{ARM}[[obstacles]]\ncenter = [1.0, inf]\nradius = 1.0\n");
-        assert_eq!(
-            err(&inf),
-            "scenes/bad.toml: obstacles[0].center[1]: must be finite, got inf"
-        );
-        let huge = format!("{ARM}[[obstacles]]\ncenter = [1.0, 1.0]\nradius = 1e300\n");
-        assert_eq!(
-            err(&huge),
-            "scenes/bad.toml: obstacles[0].radius: must be finite, got 1e300"
-        );
-        assert_eq!(
-            err("[arm]\nlinks = [1.0, -0.5]\n"),
-            "scenes/bad.toml: arm.links[1]: must be positive, got -0.5"
-        );
-        assert_eq!(
-            err("[arm]\nlinks = [1.0, nan]\n"),
-            "scenes/bad.toml: arm.links[1]: must be finite, got NaN"
-        );
-        assert_eq!(
-            err("[arm]\nlinks = [1.0]\n"),
-            "scenes/bad.toml: arm.links: needs 2 to 8 links, got 1"
-        );
-        assert_eq!(
-            err(&format!("[arm]\nlinks = [{}]\n", ["1.0"; 9].join(", "))),
-            "scenes/bad.toml: arm.links: needs 2 to 8 links, got 9"
-        );
-        let many = format!(
-            "{ARM}{}",
-            "[[obstacles]]\ncenter = [3.0, 3.0]\nradius = 0.1\n".repeat(MAX_OBSTACLES + 1)
-        );
-        assert_eq!(
-            err(&many),
-            "scenes/bad.toml: obstacles: at most 32 obstacles are supported, got 33"
-        );
-    }
-
-    #[test]
-    fn syntax_and_schema_errors_are_one_line_with_a_line_number() {
-        let e = err("[arm]\nlinks = [1.0, 1.0]\ncolour = 3\n");
-        assert!(e.starts_with("scenes/bad.toml: line "), "{e}");
-        assert!(e.contains("colour"), "{e}");
-        let e = err("[arm]\nlinks = [1.0, 1.0\n");
-        assert!(e.starts_with("scenes/bad.toml: line 2"), "{e}");
-        let e = err("[[obstacles]]\ncenter = [1.0, 1.0]\nradius = 1.0\n");
-        assert!(e.contains("missing field `arm`"), "{e}");
-        let e = err(&format!(
-            "{ARM}[[obstacles]]\ncenter = [1.0]\nradius = 1.0\n"
-        ));
-        assert!(e.starts_with("scenes/bad.toml: line 4"), "{e}");
-        let e = err(&format!(
-            "{ARM}[[obstacles]]\ncentre = [1.0, 2.0]\nradius = 1.0\n"
-        ));
-        assert!(e.contains("centre"), "{e}");
-        // Integers are accepted where lengths are expected.
-        assert!(SceneSpec::parse("[arm]\nlinks = [1, 2]\n", "x").is_ok());
     }
 }

@@ -54,6 +54,20 @@ impl LoadedWeights {
         self.arch().joints as usize
     }
 
+    /// Refuses a scene whose joint count differs from the model's.
+    pub fn check_scene(&self, scene: &crate::scene::LoadedScene) -> Result<()> {
+        if scene.joints() != self.joints() {
+            return Err(input(format!(
+                "{} has {} joints but the model {} has {}",
+                scene.name,
+                scene.joints(),
+                self.name,
+                self.joints()
+            )));
+        }
+        Ok(())
+    }
+
     /// The conditioning input that selects a component's field at `x`: the one-hot code of
     /// `component`, or of the component whose centre is nearest `x` on the torus when `None`;
     /// empty for a model without a component table.
@@ -109,6 +123,13 @@ impl LoadedWeights {
         }
         Ok(sampler)
     }
+}
+
+/// The loss curve's path for a weight file: `<weights>.loss.csv`.
+pub fn loss_path(weights: &Path) -> std::path::PathBuf {
+    let mut s = weights.as_os_str().to_owned();
+    s.push(".loss.csv");
+    std::path::PathBuf::from(s)
 }
 
 /// Parses a solver name as the command line spells it.

@@ -92,3 +92,62 @@ fn sample_to_file_then_check_it() {
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(j["supported"], true);
 }
+
+#[test]
+fn component_flags_are_checked_and_info_prints_the_table() {
+    let d = scratch("components");
+    let out = d.join("w.postcard");
+    for (flag, value, says) in [
+        (
+            "--components",
+            "3",
+            "expected auto or one of 1, 4, 8, 16, 32",
+        ),
+        ("--component-method", "dbscan", "unknown method `dbscan`"),
+        ("--spread", "0", "--spread must be positive"),
+    ] {
+        let o = armflow(&["train", flag, value, "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}");
+        let e = stderr(&o);
+        assert!(e.contains(says), "{flag}: {e}");
+        assert!(!out.exists());
+    }
+    // A short mixture training: the table is in the file and `info` shows it.
+    let o = armflow(&[
+        "train",
+        "--steps",
+        "50",
+        "--data",
+        "600",
+        "--components",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["components"], 4);
+    assert_eq!(r["pieces"], 3, "the seed scene's free space is three bands");
+    let o = armflow(&["info", out.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("components      4 ("), "{text}");
+    assert_eq!(text.matches("  weight 0.").count(), 4, "{text}");
+    let o = armflow(&["sample", "--weights", out.to_str().unwrap(), "--n", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = armflow(&[
+        "velocity",
+        "--weights",
+        out.to_str().unwrap(),
+        "--t",
+        "0",
+        "--component",
+        "9",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("has components 0 to 3"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -84,7 +84,7 @@ fn eval_json_has_the_promised_keys_and_is_deterministic() {
     let run = || {
         let r = eval::evaluate(&args).unwrap();
         let mut out = Vec::new();
-        eval::write_report(&r, true, &mut out).unwrap();
+        armflow_trainer::evaluation::write_report(&r, true, &mut out).unwrap();
         serde_json::from_slice::<serde_json::Value>(&out).unwrap()
     };
     let (mut a, mut b) = (run(), run());
@@ -179,7 +179,7 @@ fn plot_writes_every_figure_and_no_temporary_file() {
         n: 200,
         loss: None,
     };
-    let written = armflow_trainer::plot::render_all(&args).unwrap();
+    let written = armflow_trainer::commands::plot::render(&args).unwrap();
     // The default weights carry their loss curve built in, so all six figures are drawn.
     assert_eq!(written.len(), 6);
     let mut names: Vec<String> = std::fs::read_dir(&d)
@@ -233,7 +233,12 @@ fn wider_arms_run_end_to_end() {
         n: 100,
         loss: None,
     };
-    assert_eq!(armflow_trainer::plot::render_all(&args).unwrap().len(), 5);
+    assert_eq!(
+        armflow_trainer::commands::plot::render(&args)
+            .unwrap()
+            .len(),
+        5
+    );
 }
 
 #[test]

@@ -2,25 +2,17 @@
 //! validates every sample with the core's exact check, prints the figures beside the seed's
 //! published ones, and writes the PNG figures and a JSON report.
 
-use crate::cli::{DemoArgs, EvalArgs, ModelArgs, PlotArgs};
-use crate::commands::eval::{EvalReport, evaluate, write_report};
+use crate::cli::DemoArgs;
+use crate::evaluation::{Baseline, EvalReport, evaluate, write_report};
+use crate::plot::{Figures, render_all};
+use crate::published;
+use crate::scene::LoadedScene;
 use crate::weights::LoadedWeights;
 use anyhow::Result;
 use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
-
-/// The seed's figures, as its write-up publishes them.
-pub mod seed {
-    /// Collision-free share of its samples.
-    pub const FREE_RATE: f64 = 0.962;
-    /// Collision-free share of uniform draws.
-    pub const UNIFORM_FREE_RATE: f64 = 0.656;
-    /// Euler steps, one network evaluation each.
-    pub const NFE: u32 = 100;
-    /// Parameters of its MLP.
-    pub const PARAMS: usize = 1_578_498;
-}
+use std::time::Instant;
 
 /// What `demo` reports, also written as `report.json`.
 #[derive(Clone, Debug, Serialize)]
@@ -45,38 +37,56 @@ pub struct DemoReport {
     pub figures: Vec<PathBuf>,
 }
 
+/// Samples the figures show.
+const PLOT_SAMPLES: usize = 2000;
+
 /// Runs the demo and returns its report (also written to `<out-dir>/report.json`).
 pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
-    let model = ModelArgs {
-        weights: args.weights.clone(),
-        seed: args.seed,
-        steps: None,
-        solver: None,
-    };
+    let scene = LoadedScene::load(args.scene.as_deref())?;
     let w = LoadedWeights::load(args.weights.as_deref())?;
+    w.check_scene(&scene)?;
+    if args.n == 0 {
+        return Err(crate::error::input("--n must be at least 1"));
+    }
     let arch = *w.arch();
     let weight_bytes = w.header.file_len;
-    let eval = evaluate(&EvalArgs {
-        scene: args.scene.clone(),
-        model: model.clone(),
-        n: args.n,
-        json: false,
-    })?;
-    let figures = crate::plot::render_all(&PlotArgs {
-        scene: args.scene.clone(),
-        model,
-        out_dir: args.out_dir.clone(),
-        n: 2000,
-        loss: None,
-    })?;
+    let sampler = w.sampler(None, None)?;
+    let start = Instant::now();
+    let samples = crate::sampling::draw(&w, &sampler, args.n, args.seed)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let baseline = Baseline::compute(&scene, args.seed)?;
+    let eval = evaluate(&scene, &w, &sampler, &samples, seconds, &baseline)?;
+    // The figures show the first PLOT_SAMPLES of the same stream (drawn again only when the
+    // evaluation took fewer).
+    let d = scene.joints();
+    let few;
+    let shown: &[f32] = if args.n >= PLOT_SAMPLES {
+        &samples[..PLOT_SAMPLES * d]
+    } else {
+        few = crate::sampling::draw(&w, &sampler, PLOT_SAMPLES, args.seed)?;
+        &few
+    };
+    let loss = super::plot::loss_for(None, args.weights.as_deref())?;
+    let figures = render_all(
+        &Figures {
+            scene: &scene,
+            weights: &w,
+            sampler: &sampler,
+            samples: shown,
+            seed: args.seed,
+            uniform_free_rate: baseline.uniform_free_rate,
+            loss: loss.as_ref().map(|(l, s)| (&l[..], s.as_str())),
+        },
+        &args.out_dir,
+    )?;
     let report = DemoReport {
         params: arch.param_count(),
         weight_bytes,
         macs_per_sample: arch.macs_per_eval() * eval.nfe as usize,
-        seed_free_rate: seed::FREE_RATE,
-        seed_uniform_free_rate: seed::UNIFORM_FREE_RATE,
-        seed_nfe: seed::NFE,
-        seed_params: seed::PARAMS,
+        seed_free_rate: published::FREE_RATE,
+        seed_uniform_free_rate: published::UNIFORM_FREE_RATE,
+        seed_nfe: published::NFE,
+        seed_params: published::PARAMS,
         figures,
         eval,
     };

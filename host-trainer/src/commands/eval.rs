@@ -1,177 +1,26 @@
-//! `armflow eval`: how well a model's samples match a scene's free space.
+//! `armflow eval`: parses, loads the scene and the model once, evaluates, prints.
 
 use crate::cli::EvalArgs;
-use crate::data::{Rejection, rejection_sample, uniform_free_share};
-use crate::metrics::{Histogram2, Z95, wilson};
+use crate::evaluation::{Baseline, EvalReport, write_report};
 use crate::scene::LoadedScene;
-use crate::seeds::{Stream, derive};
 use crate::weights::LoadedWeights;
 use anyhow::Result;
-use armflow_core::rng::{Prng, SeedableRng};
-use serde::Serialize;
-use std::io::Write;
 use std::time::Instant;
 
-/// Uniform draws for the baseline free rate.
-pub const UNIFORM_DRAWS: usize = 200_000;
-/// Size of the rejection sample of the free space the model is compared with.
-pub const REFERENCE_SAMPLES: usize = 200_000;
-
-/// Everything `eval` measures; serialised as the `--json` object.
-#[derive(Clone, Debug, Serialize)]
-pub struct EvalReport {
-    /// Share of model samples that are collision-free.
-    pub free_rate: f64,
-    /// Its 95% Wilson interval `[lo, hi]`.
-    pub free_rate_ci95: [f64; 2],
-    /// Share of uniform draws that are collision-free.
-    pub uniform_free_rate: f64,
-    /// Network evaluations per sample.
-    pub nfe: u32,
-    /// TV distance between the model's and the reference's 32x32 histograms of joints 1-2.
-    pub tv: f64,
-    /// The same for an independent rejection sample of `n` (the noise floor of `tv`).
-    pub tv_floor: f64,
-    /// Share of the reference's occupied cells the model's samples reach.
-    pub coverage: f64,
-    /// The same for the independent rejection sample.
-    pub coverage_floor: f64,
-    /// Wall time of drawing the model's samples.
-    pub sample_seconds: f64,
-    /// Number of model samples.
-    pub n: usize,
-    /// The solver used.
-    pub solver: String,
-    /// The step count used.
-    pub steps: u32,
-    /// The seed.
-    pub seed: u64,
-    /// The scene's name.
-    pub scene: String,
-    /// The weights' name.
-    pub weights: String,
-    /// Uniform draws behind `uniform_free_rate`.
-    pub uniform_draws: usize,
-    /// Size of the reference sample.
-    pub reference_samples: usize,
-}
-
-/// Runs the evaluation the arguments describe.
+/// The evaluation the arguments describe.
 pub fn evaluate(args: &EvalArgs) -> Result<EvalReport> {
     let scene = LoadedScene::load(args.scene.as_deref())?;
     let w = LoadedWeights::load(args.model.weights.as_deref())?;
-    super::check_joints(&scene, &w)?;
+    w.check_scene(&scene)?;
     if args.n == 0 {
         return Err(crate::error::input("--n must be at least 1"));
     }
     let sampler = w.sampler(args.model.solver, args.model.steps)?;
-    let seed = args.model.seed;
-    let d = scene.joints();
-
     let start = Instant::now();
-    let samples = super::sample::draw(&w, &sampler, args.n, seed)?;
-    let sample_seconds = start.elapsed().as_secs_f64();
-    let free = samples
-        .chunks_exact(d)
-        .filter(|q| scene.check.is_free(q))
-        .count();
-    let (lo, hi) = wilson(free as u64, args.n as u64, Z95);
-
-    let pb = crate::progress::bar(UNIFORM_DRAWS as u64, "uniform");
-    let mut rng = Prng::seed_from_u64(derive(seed, Stream::Uniform));
-    let uniform = uniform_free_share(&*scene.check, UNIFORM_DRAWS, &mut rng, |i| {
-        pb.set_position(i as u64)
-    });
-    pb.finish_and_clear();
-
-    let pb = crate::progress::bar(REFERENCE_SAMPLES as u64, "reference");
-    let mut rng = Prng::seed_from_u64(derive(seed, Stream::Reference));
-    let reference = rejection_sample(
-        &*scene.check,
-        REFERENCE_SAMPLES,
-        &mut rng,
-        Rejection::default(),
-        |i| pb.set_position(i as u64),
-    )?;
-    pb.finish_and_clear();
-    let mut rng = Prng::seed_from_u64(derive(seed, Stream::Floor));
-    let floor = rejection_sample(
-        &*scene.check,
-        args.n,
-        &mut rng,
-        Rejection::default(),
-        |_| {},
-    )?;
-
-    let h_ref = Histogram2::of(&reference, d);
-    let h_model = Histogram2::of(&samples, d);
-    let h_floor = Histogram2::of(&floor, d);
-    Ok(EvalReport {
-        free_rate: free as f64 / args.n as f64,
-        free_rate_ci95: [lo, hi],
-        uniform_free_rate: uniform,
-        nfe: sampler.nfe(),
-        tv: h_model.tv(&h_ref),
-        tv_floor: h_floor.tv(&h_ref),
-        coverage: h_model.coverage_of(&h_ref),
-        coverage_floor: h_floor.coverage_of(&h_ref),
-        sample_seconds,
-        n: args.n,
-        solver: sampler.solver().name().to_string(),
-        steps: sampler.steps(),
-        seed,
-        scene: scene.name,
-        weights: w.name,
-        uniform_draws: UNIFORM_DRAWS,
-        reference_samples: REFERENCE_SAMPLES,
-    })
-}
-
-/// Writes a report as a table, or as one JSON object.
-pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<()> {
-    if json {
-        writeln!(out, "{}", serde_json::to_string(r)?)?;
-        return Ok(());
-    }
-    writeln!(out, "scene              {}", r.scene)?;
-    writeln!(out, "weights            {}", r.weights)?;
-    writeln!(
-        out,
-        "sampler            {}, {} steps, {} network evaluations per sample",
-        r.solver, r.steps, r.nfe
-    )?;
-    writeln!(out, "samples            {} (seed {})", r.n, r.seed)?;
-    writeln!(
-        out,
-        "free rate          {:.2}%  (95% CI {:.2}% to {:.2}%)",
-        100.0 * r.free_rate,
-        100.0 * r.free_rate_ci95[0],
-        100.0 * r.free_rate_ci95[1]
-    )?;
-    writeln!(
-        out,
-        "uniform free rate  {:.2}%  ({} draws)",
-        100.0 * r.uniform_free_rate,
-        r.uniform_draws
-    )?;
-    writeln!(
-        out,
-        "TV (joints 1-2)    {:.4}  (floor {:.4}: {} rejection samples vs {} reference)",
-        r.tv, r.tv_floor, r.n, r.reference_samples
-    )?;
-    writeln!(
-        out,
-        "coverage           {:.2}%  (floor {:.2}%)",
-        100.0 * r.coverage,
-        100.0 * r.coverage_floor
-    )?;
-    let per = 1e6 * r.sample_seconds / r.n.max(1) as f64;
-    writeln!(
-        out,
-        "sampling time      {:.3} s  ({per:.1} us per sample)",
-        r.sample_seconds
-    )?;
-    Ok(())
+    let samples = crate::sampling::draw(&w, &sampler, args.n, args.model.seed)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let baseline = Baseline::compute(&scene, args.model.seed)?;
+    crate::evaluation::evaluate(&scene, &w, &sampler, &samples, seconds, &baseline)
 }
 
 /// Runs `armflow eval` to stdout.

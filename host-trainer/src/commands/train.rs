@@ -14,7 +14,7 @@ use anyhow::{Context, Result};
 use armflow_core::format;
 use armflow_core::rng::{Prng, SeedableRng};
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// What a training run reports (the `--json` object).
@@ -42,13 +42,6 @@ pub struct Report {
     pub component_method: Option<&'static str>,
     /// Connected pieces the neighbourhood graph showed.
     pub pieces: Option<usize>,
-}
-
-/// The loss curve's path for a weight file: `<out>.loss.csv`.
-pub fn loss_path(out: &Path) -> PathBuf {
-    let mut s = out.as_os_str().to_owned();
-    s.push(".loss.csv");
-    PathBuf::from(s)
 }
 
 /// The recipe `args` ask for.
@@ -115,7 +108,19 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         spinner.finish_and_clear();
         p
     });
-    let mut mixture = partition.as_ref().map(|p| Mixture::padded(p, d, k));
+    // The table's width must be a compiled shape: the smallest supported count that holds
+    // the components found (pieces may be fewer than asked for), padded with unused ones.
+    let width = |found: usize| {
+        shapes::COMPONENT_COUNTS
+            .into_iter()
+            .find(|&c| c >= found)
+            .unwrap_or(k)
+    };
+    // One component found is no mixture: the model starts from one standard Gaussian.
+    let mut mixture = partition
+        .as_ref()
+        .filter(|p| p.k > 1)
+        .map(|p| Mixture::padded(p, d, width(p.k)));
     if let Some(m) = &mut mixture {
         let weights = &m.weights;
         for (i, s) in m.scales.iter_mut().enumerate() {
@@ -125,6 +130,14 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         }
     }
 
+    // A mixture's component inputs take K x C weights: its preset is narrower, to fit 32 KiB.
+    let recipe = Recipe {
+        channels: match mixture {
+            Some(_) => shapes::MIXTURE_CHANNELS,
+            None => shapes::PRESET_CHANNELS,
+        } as u32,
+        ..recipe
+    };
     let pairing = progress::bar(args.data as u64, "OT pairing");
     let steps = progress::bar(recipe.steps as u64, "training");
     let trained = train::train(
@@ -151,7 +164,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     };
     let params = format::read_header(&bytes)?.arch.param_count();
 
-    let loss_csv = loss_path(&args.out);
+    let loss_csv = crate::weights::loss_path(&args.out);
     let mut curve = String::from("step,loss\n");
     for (s, l) in &trained.loss {
         curve.push_str(&format!("{s},{l}\n"));

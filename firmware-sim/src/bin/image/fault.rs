@@ -1,13 +1,11 @@
 //! HardFault handler: the default one in cortex-m-rt is `loop {}`, which makes
 //! QEMU hang silently. This one prints the stacked registers and the fault
-//! status registers over semihosting, then exits QEMU with code 99.
+//! status registers over semihosting, then exits QEMU with the library's `status::HARD_FAULT`.
+use armflow_firmware_sim::status::HARD_FAULT;
 use core::fmt::Write;
 use cortex_m::peripheral::SCB;
 use cortex_m_rt::{ExceptionFrame, exception};
 use cortex_m_semihosting::hio;
-
-/// Exit status used for a hard fault (panics exit with 1).
-pub const HARDFAULT_EXIT_CODE: u32 = 99;
 
 #[exception]
 unsafe fn HardFault(ef: &ExceptionFrame) -> ! {
@@ -28,5 +26,5 @@ unsafe fn HardFault(ef: &ExceptionFrame) -> ! {
             scb.bfar.read()
         );
     }
-    crate::exit::with_code(HARDFAULT_EXIT_CODE)
+    crate::exit::with_code(u32::from(HARD_FAULT))
 }

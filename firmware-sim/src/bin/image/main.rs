@@ -10,8 +10,10 @@
 //!   counts (SysTick under `qemu-system-arm -icount shift=0`: one tick is 40 instructions) and
 //!   the peak stack found by painting.
 //!
-//! Exit status: 0 after a run; the boot error's code (`BootError::code`) when the weights are
-//! refused, printed with its message first; 1 on a panic; 99 on a hard fault.
+//! Exit status (the library's `status` module): 0 after a run; the boot error's code
+//! (`BootError::code`) when the weights are refused, printed with its message first;
+//! `UNUSABLE_INPUT` (64) when the baked scene is refused; `TELEMETRY_MISMATCH` (70) when the
+//! last telemetry frame disagrees with the loop; 1 on a panic; `HARD_FAULT` (99) on a hard fault.
 //!
 //! On the host this file compiles to a stub, so `cargo test --workspace` builds it.
 //!
@@ -50,6 +52,7 @@ mod firmware {
     use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS, OBSTACLE_CAPACITY};
     use armflow_firmware_sim::controller::{Controller, Handoff, Limits, Probe, TickError};
     use armflow_firmware_sim::run::{self, write_common_fields, write_hex_list, write_json_str};
+    use armflow_firmware_sim::status::{TELEMETRY_MISMATCH, UNUSABLE_INPUT};
     use armflow_firmware_sim::telemetry::{DigestSink, Frame, LastFrame, emit};
     use core::fmt::Write;
     use cortex_m::peripheral::Peripherals;
@@ -158,8 +161,8 @@ mod firmware {
             Err(e) => {
                 say!("scene refused: {e}\n{{\"error\":");
                 let _ = write_json_str(&mut out, &e);
-                say!(",\"error_code\":64}}\n");
-                exit::with_code(64)
+                say!(",\"error_code\":{UNUSABLE_INPUT}}}\n");
+                exit::with_code(u32::from(UNUSABLE_INPUT))
             }
         };
 
@@ -200,12 +203,12 @@ mod firmware {
             Some(Ok(Frame::Stats(s))) => s,
             _ => {
                 say!("telemetry: the last frame is not a statistics report\n");
-                exit::with_code(70)
+                exit::with_code(u32::from(TELEMETRY_MISMATCH))
             }
         };
         if decoded != stats {
             say!("telemetry disagrees with the loop\n");
-            exit::with_code(70)
+            exit::with_code(u32::from(TELEMETRY_MISMATCH))
         }
         let draws = probe.draws.max(1);
         let sample_milli = icount::ticks_to_insns(probe.sample_ticks) * 1000;

@@ -1,0 +1,204 @@
+//! How well a model's samples match a scene's free space: the free rate with its interval, the
+//! distance to uniform-on-free-space samples and the coverage, each beside its noise floor.
+//!
+//! The expensive part that depends only on the scene and the seed, the uniform baseline and the
+//! large rejection sample, is a [`Baseline`] computed once and shared by every evaluation and
+//! figure of one run.
+
+use crate::data::{Rejection, rejection_sample, uniform_free_share};
+use crate::metrics::{Histogram2, Z95, wilson};
+use crate::scene::LoadedScene;
+use crate::seeds::{Stream, derive};
+use crate::weights::LoadedWeights;
+use anyhow::Result;
+use armflow_core::Sampler;
+use armflow_core::rng::{Prng, SeedableRng};
+use serde::Serialize;
+use std::io::Write;
+
+/// Uniform draws for the baseline free rate.
+pub const UNIFORM_DRAWS: usize = 200_000;
+/// Size of the rejection sample of the free space the model is compared with.
+pub const REFERENCE_SAMPLES: usize = 200_000;
+
+/// Everything `eval` measures; serialised as the `--json` object.
+#[derive(Clone, Debug, Serialize)]
+pub struct EvalReport {
+    /// Share of model samples that are collision-free.
+    pub free_rate: f64,
+    /// Its 95% Wilson interval `[lo, hi]`.
+    pub free_rate_ci95: [f64; 2],
+    /// Share of uniform draws that are collision-free.
+    pub uniform_free_rate: f64,
+    /// Network evaluations per sample.
+    pub nfe: u32,
+    /// TV distance between the model's and the reference's 32x32 histograms of joints 1-2.
+    pub tv: f64,
+    /// The same for an independent rejection sample of `n` (the noise floor of `tv`).
+    pub tv_floor: f64,
+    /// Share of the reference's occupied cells the model's samples reach.
+    pub coverage: f64,
+    /// The same for the independent rejection sample.
+    pub coverage_floor: f64,
+    /// Wall time of drawing the model's samples.
+    pub sample_seconds: f64,
+    /// Number of model samples.
+    pub n: usize,
+    /// The solver used.
+    pub solver: String,
+    /// The step count used.
+    pub steps: u32,
+    /// The seed.
+    pub seed: u64,
+    /// The scene's name.
+    pub scene: String,
+    /// The weights' name.
+    pub weights: String,
+    /// Uniform draws behind `uniform_free_rate`.
+    pub uniform_draws: usize,
+    /// Size of the reference sample.
+    pub reference_samples: usize,
+}
+
+/// What every evaluation on one scene with one seed compares against: the uniform sampler's
+/// free rate and the histogram of a large rejection sample of the free space.
+#[derive(Clone, Debug)]
+pub struct Baseline {
+    /// Share of [`UNIFORM_DRAWS`] uniform draws that are collision-free.
+    pub uniform_free_rate: f64,
+    /// Histogram of [`REFERENCE_SAMPLES`] rejection samples.
+    reference: Histogram2,
+    /// The seed it was drawn with.
+    seed: u64,
+}
+
+/// The share of [`UNIFORM_DRAWS`] uniform draws on `scene` that are collision-free, from the
+/// seed's uniform stream (with a progress bar).
+pub fn uniform_free_rate(scene: &LoadedScene, seed: u64) -> f64 {
+    let pb = crate::progress::bar(UNIFORM_DRAWS as u64, "uniform");
+    let mut rng = Prng::seed_from_u64(derive(seed, Stream::Uniform));
+    let share = uniform_free_share(&*scene.check, UNIFORM_DRAWS, &mut rng, |i| {
+        pb.set_position(i as u64)
+    });
+    pb.finish_and_clear();
+    share
+}
+
+impl Baseline {
+    /// Draws the baseline of `scene` for `seed` (with progress bars: a few seconds).
+    pub fn compute(scene: &LoadedScene, seed: u64) -> Result<Self> {
+        let uniform_free_rate = uniform_free_rate(scene, seed);
+
+        let pb = crate::progress::bar(REFERENCE_SAMPLES as u64, "reference");
+        let mut rng = Prng::seed_from_u64(derive(seed, Stream::Reference));
+        let reference = rejection_sample(
+            &*scene.check,
+            REFERENCE_SAMPLES,
+            &mut rng,
+            Rejection::default(),
+            |i| pb.set_position(i as u64),
+        )?;
+        pb.finish_and_clear();
+        Ok(Self {
+            uniform_free_rate,
+            reference: Histogram2::of(&reference, scene.joints()),
+            seed,
+        })
+    }
+}
+
+/// A model's samples on a scene, measured against `baseline` (drawn for the same scene).
+///
+/// `samples` are flat (`n * D`), drawn with `sampler` in `sample_seconds`; the noise floors come
+/// from an independent rejection sample of the same size, seeded from the baseline's seed.
+pub fn evaluate(
+    scene: &LoadedScene,
+    weights: &LoadedWeights,
+    sampler: &Sampler,
+    samples: &[f32],
+    sample_seconds: f64,
+    baseline: &Baseline,
+) -> Result<EvalReport> {
+    let d = scene.joints();
+    let n = samples.len() / d;
+    if n == 0 {
+        return Err(crate::error::input("--n must be at least 1"));
+    }
+    let free = samples
+        .chunks_exact(d)
+        .filter(|q| scene.check.is_free(q))
+        .count();
+    let (lo, hi) = wilson(free as u64, n as u64, Z95);
+    let seed = baseline.seed;
+    let mut rng = Prng::seed_from_u64(derive(seed, Stream::Floor));
+    let floor = rejection_sample(&*scene.check, n, &mut rng, Rejection::default(), |_| {})?;
+    let h_ref = &baseline.reference;
+    let h_model = Histogram2::of(samples, d);
+    let h_floor = Histogram2::of(&floor, d);
+    Ok(EvalReport {
+        free_rate: free as f64 / n as f64,
+        free_rate_ci95: [lo, hi],
+        uniform_free_rate: baseline.uniform_free_rate,
+        nfe: sampler.nfe(),
+        tv: h_model.tv(h_ref),
+        tv_floor: h_floor.tv(h_ref),
+        coverage: h_model.coverage_of(h_ref),
+        coverage_floor: h_floor.coverage_of(h_ref),
+        sample_seconds,
+        n,
+        solver: sampler.solver().name().to_string(),
+        steps: sampler.steps(),
+        seed,
+        scene: scene.name.clone(),
+        weights: weights.name.clone(),
+        uniform_draws: UNIFORM_DRAWS,
+        reference_samples: REFERENCE_SAMPLES,
+    })
+}
+
+/// Writes a report as a table, or as one JSON object.
+pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<()> {
+    if json {
+        writeln!(out, "{}", serde_json::to_string(r)?)?;
+        return Ok(());
+    }
+    writeln!(out, "scene              {}", r.scene)?;
+    writeln!(out, "weights            {}", r.weights)?;
+    writeln!(
+        out,
+        "sampler            {}, {} steps, {} network evaluations per sample",
+        r.solver, r.steps, r.nfe
+    )?;
+    writeln!(out, "samples            {} (seed {})", r.n, r.seed)?;
+    writeln!(
+        out,
+        "free rate          {:.2}%  (95% CI {:.2}% to {:.2}%)",
+        100.0 * r.free_rate,
+        100.0 * r.free_rate_ci95[0],
+        100.0 * r.free_rate_ci95[1]
+    )?;
+    writeln!(
+        out,
+        "uniform free rate  {:.2}%  ({} draws)",
+        100.0 * r.uniform_free_rate,
+        r.uniform_draws
+    )?;
+    writeln!(
+        out,
+        "TV (joints 1-2)    {:.4}  (floor {:.4}: {} rejection samples vs {} reference)",
+        r.tv, r.tv_floor, r.n, r.reference_samples
+    )?;
+    writeln!(
+        out,
+        "coverage           {:.2}%  (floor {:.2}%)",
+        100.0 * r.coverage,
+        100.0 * r.coverage_floor
+    )?;
+    let per = 1e6 * r.sample_seconds / r.n.max(1) as f64;
+    writeln!(
+        out,
+        "sampling time      {:.3} s  ({per:.1} us per sample)",
+        r.sample_seconds
+    )?;
+    Ok(())
+}
