@@ -8,6 +8,7 @@
 
 use crate::error::input;
 use anyhow::Result;
+use armflow_core::Tensor;
 use armflow_core::{Activation, Arch, Features, Solver, TimeConditioning, format};
 use safetensors::{Dtype, SafeTensors};
 use std::collections::BTreeMap;
@@ -190,18 +191,47 @@ pub fn import(bytes: &[u8], name: &str) -> Result<(Arch, Vec<f32>)> {
     arch.validate()
         .map_err(|e| input(format!("{name}: not a model the core can hold: {e}")))?;
     let mut params = Vec::with_capacity(arch.param_count());
-    params.extend(t.get("in_proj.weight", &[c, d], "[channels, joints]")?);
-    params.extend(t.get("in_proj.bias", &[c], "[channels]")?);
-    params.extend(t.get("t_proj.weight", &[c, dim_t], "[channels, dim_t]")?);
-    params.extend(t.get("t_proj.bias", &[c], "[channels]")?);
-    for k in &block_keys {
-        params.extend(t.get(&format!("{k}.weight"), &[c, c], "[channels, channels]")?);
+    for (role, _) in arch.tensors() {
+        match role {
+            Tensor::InWeight => {
+                params.extend(t.get("in_proj.weight", &[c, d], "[channels, joints]")?);
+            }
+            Tensor::InBias => params.extend(t.get("in_proj.bias", &[c], "[channels]")?),
+            Tensor::TimeWeight => {
+                params.extend(t.get("t_proj.weight", &[c, dim_t], "[channels, dim_t]")?);
+            }
+            Tensor::TimeBias => params.extend(t.get("t_proj.bias", &[c], "[channels]")?),
+            Tensor::BlockWeights => {
+                for k in &block_keys {
+                    params.extend(t.get(
+                        &format!("{k}.weight"),
+                        &[c, c],
+                        "[channels, channels]",
+                    )?);
+                }
+            }
+            Tensor::BlockBiases => {
+                for k in &block_keys {
+                    params.extend(t.get(&format!("{k}.bias"), &[c], "[channels]")?);
+                }
+            }
+            Tensor::OutWeight => {
+                params.extend(t.get("out_proj.weight", &[d, c], "[joints, channels]")?);
+            }
+            Tensor::OutBias => params.extend(t.get("out_proj.bias", &[d], "[joints]")?),
+            // The seed's network embeds time and has no component table.
+            Tensor::TableTimes
+            | Tensor::TableRows
+            | Tensor::ComponentWeights
+            | Tensor::ComponentMeans
+            | Tensor::ComponentScales => {
+                anyhow::bail!(
+                    "internal: the seed's architecture has no {} tensor",
+                    role.name()
+                )
+            }
+        }
     }
-    for k in &block_keys {
-        params.extend(t.get(&format!("{k}.bias"), &[c], "[channels]")?);
-    }
-    params.extend(t.get("out_proj.weight", &[d, c], "[joints, channels]")?);
-    params.extend(t.get("out_proj.bias", &[d], "[joints]")?);
     Ok((arch, params))
 }
 

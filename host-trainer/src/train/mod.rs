@@ -1,0 +1,236 @@
+//! Training the velocity field with conditional flow matching, on candle's CPU backend.
+//!
+//! The loss, interpolant and target are the seed's: `x_t = (1 - t) x0 + t x1`, regress
+//! `v(x_t, t)` on `x1 - x0` with a mean squared error, `AdamW`. What this adds, each measured in
+//! the closing notes and `BENCHMARKS.md`:
+//!
+//! - a **torus-aware path**: `x1` is replaced by its periodic image nearest to `x0`
+//!   (`x0 + wrap(x1 - x0)`), so no path crosses the long way round, with periodic input features;
+//! - **minibatch optimal-transport pairing**, computed once: the data set is shuffled, cut into
+//!   chunks, and each chunk is matched to fresh noise by an exact assignment on the torus
+//!   distance; training then draws these fixed pairs, whose straighter paths need fewer steps;
+//! - a **cosine learning-rate schedule** with warm-up, and an optional **EMA** of the weights
+//!   (measured neutral, so off by default);
+//! - **more data** (rejection sampling is cheap) with a small **clearance margin**, chosen by the
+//!   caller (see [`crate::commands::train`]).
+//!
+//! Every random draw comes from the core's [`Prng`], and the network's inputs (features, time
+//! embedding) are computed by the core's own functions, so a seed gives the same bytes on every
+//! run and the trained network is the one the core evaluates.
+
+mod net;
+mod pairing;
+mod recipe;
+
+pub use net::forward_batch;
+pub use pairing::{ot_pairs, ot_pairs_by_component};
+pub use recipe::{Mixture, Recipe};
+
+use anyhow::{Result, ensure};
+use armflow_core::rng::{Prng, SeedableRng, uniform01};
+use armflow_core::{Arch, TimeConditioning, angle};
+use candle_core::{DType, Device, Tensor};
+use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+use net::Net;
+use pairing::{index, normals};
+
+/// A trained model: the architecture (time embedded), its parameters in the core's tensor order,
+/// and the loss curve.
+#[derive(Clone, Debug)]
+pub struct Trained {
+    /// The architecture, with the embedding it was trained with.
+    pub arch: Arch,
+    /// Parameters in [`Arch::tensors`] order.
+    pub params: Vec<f32>,
+    /// `(step, mean loss over the steps since the previous point)`.
+    pub loss: Vec<(usize, f32)>,
+}
+
+/// The network's inputs for a batch, computed by the core: features followed by the
+/// conditioning inputs (`cond`, `arch.cond` per row), and time embeddings.
+pub(crate) fn inputs(
+    arch: &Arch,
+    x: &[f32],
+    cond: &[f32],
+    t: &[f32],
+) -> Result<(Vec<f32>, Vec<f32>)> {
+    let (d, f, k) = (
+        arch.joints as usize,
+        arch.input_width() as usize,
+        arch.cond as usize,
+    );
+    ensure!(
+        cond.len() == t.len() * k,
+        "conditioning inputs do not fit the batch"
+    );
+    let TimeConditioning::Embedding { dim, scale } = arch.time else {
+        anyhow::bail!("training needs a time embedding");
+    };
+    let e = dim as usize;
+    let mut freqs = vec![0.0f32; e];
+    armflow_core::time::frequencies(e, scale, &mut freqs);
+    let (mut feat, mut emb) = (vec![0.0f32; t.len() * f], vec![0.0f32; t.len() * e]);
+    for (i, &ti) in t.iter().enumerate() {
+        let row = &mut feat[i * f..(i + 1) * f];
+        let width = arch.features.write(&x[i * d..(i + 1) * d], row);
+        row[width..].copy_from_slice(&cond[i * k..(i + 1) * k]);
+        armflow_core::time::embed(ti, scale, &freqs, &mut emb[i * e..(i + 1) * e]);
+    }
+    Ok((feat, emb))
+}
+
+/// The one-hot codes of `labels` for `k` components, flat (`k` per row; empty when `k` is 0).
+fn one_hot(labels: &[u32], k: usize) -> Vec<f32> {
+    let mut out = vec![0.0f32; labels.len() * k];
+    if k > 0 {
+        for (row, &l) in out.chunks_exact_mut(k).zip(labels) {
+            row[l as usize] = 1.0;
+        }
+    }
+    out
+}
+
+/// Trains on `data` (flat, `joints` angles per configuration), with a mixture of components
+/// when `mixture` is given, calling `progress(step, loss)` every `log_every` steps and
+/// `pairing(done)` while the OT pairs are computed.
+pub fn train(
+    data: &[f32],
+    joints: usize,
+    recipe: &Recipe,
+    mixture: Option<&Mixture>,
+    mut pairing: impl FnMut(usize),
+    mut progress: impl FnMut(usize, f32),
+) -> Result<Trained> {
+    let d = joints;
+    ensure!(
+        d > 0 && data.len().is_multiple_of(d) && !data.is_empty(),
+        "no training data"
+    );
+    ensure!(
+        recipe.batch > 0 && recipe.steps > 0,
+        "batch and steps must be positive"
+    );
+    if let Some(m) = mixture {
+        ensure!(
+            m.labels.len() * d == data.len(),
+            "one component label per configuration"
+        );
+    }
+    let k = mixture.map_or(0, |m| m.k);
+    let arch = recipe.arch(d, k);
+    let dev = Device::Cpu;
+    let mut rng = Prng::seed_from_u64(recipe.seed);
+    let net = Net::new(&arch, &mut rng, &dev)?;
+    let mut opt = AdamW::new(
+        net.vars.clone(),
+        ParamsAdamW {
+            lr: recipe.lr,
+            beta1: 0.9,
+            beta2: 0.999,
+            eps: 1e-8,
+            weight_decay: recipe.weight_decay,
+        },
+    )?;
+    let mut ema: Vec<Tensor> = net
+        .vars
+        .iter()
+        .map(|v| v.as_tensor().copy())
+        .collect::<candle_core::Result<_>>()?;
+
+    // (noise, data, component) for every pair, fixed for the whole run; `None`: fresh noise.
+    let pairs: Option<(Vec<f32>, Vec<f32>, Vec<u32>)> = match mixture {
+        Some(m) => Some(ot_pairs_by_component(
+            data,
+            d,
+            m,
+            recipe.ot_chunk.max(1),
+            recipe.torus,
+            &mut rng,
+            &mut pairing,
+        )),
+        None if recipe.ot_chunk > 1 => {
+            let (x0, x1) = ot_pairs(
+                data,
+                d,
+                recipe.ot_chunk,
+                recipe.torus,
+                None,
+                &mut rng,
+                &mut pairing,
+            );
+            Some((x0, x1, Vec::new()))
+        }
+        None => None,
+    };
+    let n = data.len() / d;
+    let b = recipe.batch;
+    let (mut x0, mut x1) = (vec![0.0f32; b * d], vec![0.0f32; b * d]);
+    let (mut xt, mut target, mut t) = (vec![0.0f32; b * d], vec![0.0f32; b * d], vec![0.0f32; b]);
+    let mut batch_labels = vec![0u32; if k > 0 { b } else { 0 }];
+    let mut loss = Vec::new();
+    let mut running = 0.0f64;
+    for step in 0..recipe.steps {
+        opt.set_learning_rate(recipe.lr_at(step));
+        for i in 0..b {
+            let kidx = index(&mut rng, n);
+            let row = kidx * d..(kidx + 1) * d;
+            match &pairs {
+                Some((p0, p1, labels)) => {
+                    x0[i * d..(i + 1) * d].copy_from_slice(&p0[row.clone()]);
+                    x1[i * d..(i + 1) * d].copy_from_slice(&p1[row]);
+                    if let Some(l) = batch_labels.get_mut(i) {
+                        *l = labels[kidx];
+                    }
+                }
+                None => {
+                    x1[i * d..(i + 1) * d].copy_from_slice(&data[row]);
+                    normals(&mut rng, &mut x0[i * d..(i + 1) * d]);
+                }
+            }
+            t[i] = uniform01(&mut rng);
+        }
+        for i in 0..b {
+            for j in 0..d {
+                let (a, mut z) = (x0[i * d + j], x1[i * d + j]);
+                if recipe.torus {
+                    z = a + angle::diff(a, z);
+                }
+                xt[i * d + j] = (1.0 - t[i]) * a + t[i] * z;
+                target[i * d + j] = z - a;
+            }
+        }
+        let (feat, emb) = inputs(&arch, &xt, &one_hot(&batch_labels, k), &t)?;
+        let feat = Tensor::from_vec(feat, (b, arch.input_width() as usize), &dev)?;
+        let emb = Tensor::from_vec(emb, (b, arch.time_dim() as usize), &dev)?;
+        let target_t = Tensor::from_slice(&target, (b, d), &dev)?;
+        let p: Vec<Tensor> = net.vars.iter().map(|v| v.as_tensor().clone()).collect();
+        let out = net.forward(&p, &feat, &emb)?;
+        let l = (out - target_t)?.sqr()?.mean_all()?;
+        opt.backward_step(&l)?;
+        if recipe.ema > 0.0 {
+            for (e, v) in ema.iter_mut().zip(&net.vars) {
+                *e = ((&*e * recipe.ema)? + (v.as_tensor().detach() * (1.0 - recipe.ema))?)?;
+            }
+        }
+        running += l.to_scalar::<f32>()? as f64;
+        let every = recipe.log_every.max(1);
+        if (step + 1) % every == 0 || step + 1 == recipe.steps {
+            let count = (step % every + 1) as f64;
+            let mean = (running / count) as f32;
+            loss.push((step + 1, mean));
+            progress(step + 1, mean);
+            running = 0.0;
+        }
+    }
+    let finals: Vec<Tensor> = if recipe.ema > 0.0 {
+        ema
+    } else {
+        net.vars.iter().map(|v| v.as_tensor().clone()).collect()
+    };
+    let table = mixture.map(|m| [&m.weights[..], &m.means[..], &m.scales[..]]);
+    let params = net::export(&arch, &finals, table)?;
+    Ok(Trained { arch, params, loss })
+}
+
+/// Zero-sized check that the tensor type used is f32 throughout.
+const _: DType = DType::F32;

@@ -1,0 +1,157 @@
+//! What decides a training run: the recipe with the shipped defaults, and the mixture table a
+//! run trains with.
+
+use armflow_core::{Activation, Arch, Features, Solver, TimeConditioning};
+
+/// Everything that decides a training run, with the shipped defaults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Recipe {
+    /// Hidden width.
+    pub channels: u32,
+    /// Hidden blocks.
+    pub blocks: u32,
+    /// Time-embedding width used in training (baked into a table at export).
+    pub embedding: u32,
+    /// Hidden nonlinearity.
+    pub activation: Activation,
+    /// Residual blocks.
+    pub residual: bool,
+    /// Optimiser steps.
+    pub steps: usize,
+    /// Pairs per step.
+    pub batch: usize,
+    /// Peak learning rate.
+    pub lr: f64,
+    /// Linear warm-up steps before the cosine decay.
+    pub warmup: usize,
+    /// The learning rate decays to `lr * min_lr_frac`.
+    pub min_lr_frac: f64,
+    /// `AdamW` weight decay.
+    pub weight_decay: f64,
+    /// EMA decay of the exported weights (0 disables the EMA).
+    pub ema: f64,
+    /// Exact OT assignment within chunks of this many pairs (0 or 1: independent pairing).
+    pub ot_chunk: usize,
+    /// Pair noise with the nearest periodic image of each configuration.
+    pub torus: bool,
+    /// Solver the exported time table is baked for.
+    pub solver: Solver,
+    /// Steps the exported time table is baked for.
+    pub solver_steps: u32,
+    /// Seed of every random draw.
+    pub seed: u64,
+    /// Steps between two points of the loss curve.
+    pub log_every: usize,
+}
+
+/// The component table a mixture model is trained with: every configuration's component and
+/// the table (padded with zero-weight components up to `k`, the conditioning width).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mixture {
+    /// Components in the exported table (the one-hot width).
+    pub k: usize,
+    /// The component of each training configuration.
+    pub labels: Vec<u32>,
+    /// `k` weights, summing to 1.
+    pub weights: Vec<f32>,
+    /// `k x D` centres.
+    pub means: Vec<f32>,
+    /// `k x D` noise scales.
+    pub scales: Vec<f32>,
+}
+
+impl Mixture {
+    /// The table of `p`, padded to `k` components with zero-weight ones (centre 0, scale 1)
+    /// that the sampler never draws.
+    pub fn padded(p: &crate::components::Partition, d: usize, k: usize) -> Self {
+        let (mut weights, mut means, mut scales) =
+            (p.weights.clone(), p.means.clone(), p.scales.clone());
+        weights.resize(k.max(p.k), 0.0);
+        means.resize(k.max(p.k) * d, 0.0);
+        scales.resize(k.max(p.k) * d, 1.0);
+        Self {
+            k: k.max(p.k),
+            labels: p.labels.clone(),
+            weights,
+            means,
+            scales,
+        }
+    }
+}
+
+impl Default for Recipe {
+    /// The recipe of the shipped weights (see the README for the command that made them).
+    fn default() -> Self {
+        Self {
+            channels: crate::shapes::PRESET_CHANNELS as u32,
+            blocks: crate::shapes::PRESET_BLOCKS as u32,
+            embedding: crate::shapes::PRESET_EMBEDDING as u32,
+            activation: Activation::Relu,
+            residual: false,
+            steps: 100_000,
+            batch: 256,
+            lr: 3e-3,
+            warmup: 500,
+            min_lr_frac: 0.01,
+            weight_decay: 1e-4,
+            ema: 0.0,
+            ot_chunk: 512,
+            torus: true,
+            solver: Solver::Midpoint,
+            solver_steps: 4,
+            seed: 0,
+            log_every: 100,
+        }
+    }
+}
+
+impl Recipe {
+    /// The architecture this recipe trains for `joints` joints and `components` mixture
+    /// components (0: one Gaussian), time still embedded.
+    pub fn arch(&self, joints: usize, components: usize) -> Arch {
+        Arch {
+            joints: joints as u32,
+            cond: components as u32,
+            components: components as u32,
+            features: Features::Periodic,
+            channels: self.channels,
+            blocks: self.blocks,
+            activation: self.activation,
+            residual: self.residual,
+            time: TimeConditioning::Embedding {
+                dim: self.embedding,
+                scale: 10_000.0,
+            },
+            solver: self.solver,
+            steps: self.solver_steps,
+        }
+    }
+
+    /// The learning rate at `step`: linear warm-up, then cosine decay.
+    pub fn lr_at(&self, step: usize) -> f64 {
+        if step < self.warmup {
+            return self.lr * (step + 1) as f64 / self.warmup as f64;
+        }
+        let span = self.steps.saturating_sub(self.warmup).max(1) as f64;
+        let p = (step - self.warmup) as f64 / span;
+        let cos = 0.5 * (1.0 + (std::f64::consts::PI * p).cos());
+        self.lr * (self.min_lr_frac + (1.0 - self.min_lr_frac) * cos)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn schedule_warms_up_then_decays() {
+        let r = Recipe {
+            steps: 1000,
+            warmup: 100,
+            ..Recipe::default()
+        };
+        assert!(r.lr_at(0) < r.lr_at(99));
+        assert!((r.lr_at(100) - r.lr).abs() < 1e-12);
+        assert!(r.lr_at(999) < r.lr * 0.02);
+    }
+}
