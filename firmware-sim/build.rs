@@ -344,6 +344,6 @@ fn params_of(blob: &[u8], h: &Header) -> Result<Vec<f32>, DecodeError> {
             offset: 0,
             what: "build-time round trip",
         }),
-        Err(e) => Err(e),
+        Err(e) => Err(e.into()),
     }
 }

@@ -54,7 +54,7 @@ fn trainer_forward_matches_the_core_for_2_3_and_4_links_with_and_without_compone
         let scene = scene(name);
         let d = scene.joints();
         let bytes = trained_file(&scene, &short(1), k);
-        let field = shapes::decode(&bytes).unwrap();
+        let (_, field) = shapes::decode(&bytes).unwrap();
         let arch = *field.arch();
         let width = arch.cond as usize;
         assert_eq!(width, if k > 1 { k } else { 0 });
@@ -107,10 +107,10 @@ fn training_twice_with_one_seed_gives_the_same_bytes() {
 fn baking_keeps_every_velocity_on_the_grid_bit_for_bit() {
     let scene = scene("seed");
     let bytes = trained_file(&scene, &short(2), 4);
-    let field = shapes::decode(&bytes).unwrap();
+    let (_, field) = shapes::decode(&bytes).unwrap();
     let (arch, params) = field.bake(armflow_core::Solver::Midpoint, 4).unwrap();
     assert_eq!(arch.components, 4, "the table survives baking");
-    let baked = shapes::decode(&format::encode(&arch, &params).unwrap()).unwrap();
+    let (_, baked) = shapes::decode(&format::encode(&arch, &params).unwrap()).unwrap();
     let mut rng = Prng::seed_from_u64(4);
     for k in 0..8 {
         let t = k as f32 / 8.0;

@@ -1,6 +1,6 @@
 //! The architecture a weight file declares: shapes, options and solver defaults.
 
-use crate::error::DecodeError;
+use crate::error::ArchError;
 use crate::solver::Solver;
 
 /// How joint angles are presented to the network.
@@ -307,12 +307,12 @@ impl Arch {
     /// conditioning inputs, 1 to 4,096 channels, at most 64 blocks, an embedding width that is
     /// even and from 4 to 4,096 with a finite scale above 1, 1 to 4,096 table points, 1 to 100,000
     /// default steps.
-    pub fn validate(&self) -> Result<(), DecodeError> {
+    pub fn validate(&self) -> Result<(), ArchError> {
         let check = |ok: bool, field, value| {
             if ok {
                 Ok(())
             } else {
-                Err(DecodeError::Unsupported { field, value })
+                Err(ArchError::Unsupported { field, value })
             }
         };
         check(
@@ -444,12 +444,12 @@ impl Arch {
     }
 
     /// Checks that storage of `len` values fits this architecture exactly.
-    pub fn check_storage(&self, len: usize) -> Result<(), DecodeError> {
+    pub fn check_storage(&self, len: usize) -> Result<(), ArchError> {
         let expected = self.param_count();
         if len == expected {
             Ok(())
         } else {
-            Err(DecodeError::StorageSize {
+            Err(ArchError::StorageSize {
                 expected,
                 found: len,
             })
@@ -460,18 +460,18 @@ impl Arch {
     ///
     /// # Example
     /// ```
-    /// use armflow_core::{Arch, DecodeError};
+    /// use armflow_core::{Arch, ArchError};
     /// let arch = Arch::seed();
-    /// assert!(matches!(arch.check_params(&[0.0; 3]), Err(DecodeError::StorageSize { .. })));
+    /// assert!(matches!(arch.check_params(&[0.0; 3]), Err(ArchError::StorageSize { .. })));
     /// ```
-    pub fn check_params(&self, params: &[f32]) -> Result<(), DecodeError> {
+    pub fn check_params(&self, params: &[f32]) -> Result<(), ArchError> {
         self.check_storage(params.len())?;
         let mut at = 0;
         let mut table = [&[][..]; 3];
         for (role, len) in self.tensors() {
             let values = &params[at..at + len];
             if let Some(index) = values.iter().position(|v| !v.is_finite()) {
-                return Err(DecodeError::NonFinite {
+                return Err(ArchError::NonFinite {
                     tensor: role.name(),
                     index,
                 });

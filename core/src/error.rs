@@ -182,6 +182,72 @@ impl fmt::Display for DecodeError {
 
 impl core::error::Error for DecodeError {}
 
+/// Why an architecture and its parameters do not make a model: the checks that
+/// [`Arch::validate`](crate::Arch::validate), [`Arch::check_params`](crate::Arch::check_params),
+/// the component table and [`encode`](crate::format::encode) make before any file exists.
+/// Decoding reports each as the [`DecodeError`] variant of the same name.
+///
+/// # Example
+/// ```
+/// use armflow_core::{Arch, ArchError, DecodeError};
+/// let wide = Arch { joints: 9, ..Arch::seed() };
+/// let e = wide.validate().unwrap_err();
+/// assert_eq!(e, ArchError::Unsupported { field: "joint count", value: 9 });
+/// assert_eq!(DecodeError::from(e).code(), 7);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ArchError {
+    /// A field holds a value outside what the core supports.
+    Unsupported {
+        /// The field.
+        field: &'static str,
+        /// The value found.
+        value: u32,
+    },
+    /// The parameters do not have exactly the length the architecture needs.
+    StorageSize {
+        /// Number of `f32` the architecture needs.
+        expected: usize,
+        /// Number given.
+        found: usize,
+    },
+    /// A parameter is NaN or infinite.
+    NonFinite {
+        /// The tensor that holds it.
+        tensor: &'static str,
+        /// Its index inside that tensor.
+        index: usize,
+    },
+    /// The component table is not a probability distribution over usable components.
+    BadComponents {
+        /// What is wrong.
+        what: &'static str,
+        /// The component concerned (0 for the table as a whole).
+        index: usize,
+    },
+}
+
+impl From<ArchError> for DecodeError {
+    fn from(e: ArchError) -> Self {
+        match e {
+            ArchError::Unsupported { field, value } => Self::Unsupported { field, value },
+            ArchError::StorageSize { expected, found } => Self::StorageSize { expected, found },
+            ArchError::NonFinite { tensor, index } => Self::NonFinite { tensor, index },
+            ArchError::BadComponents { what, index } => Self::BadComponents { what, index },
+        }
+    }
+}
+
+impl fmt::Display for ArchError {
+    /// The message decoding would give for the same problem.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(&DecodeError::from(*self), f)
+    }
+}
+
+impl core::error::Error for ArchError {}
+
 /// Why a [`Scene`](crate::scene::Scene) or [`Arm`](crate::kinematics::Arm) could not be built.
 ///
 /// # Example

@@ -63,7 +63,7 @@ pub mod solver;
 pub mod time;
 
 pub use arch::{Activation, Arch, Features, Tensor, TimeConditioning};
-pub use error::{DecodeError, InferenceError, SceneError};
+pub use error::{ArchError, DecodeError, InferenceError, SceneError};
 pub use kinematics::{Arm, Point};
 pub use model::{Model, VelocityField};
 pub use sampler::{Sampler, Start};

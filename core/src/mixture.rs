@@ -7,7 +7,7 @@
 //! with probability `w_k`, the piece's share of the free space, so the samples keep the right
 //! proportions between pieces and no flow has to tear its mass apart across an obstacle.
 
-use crate::error::DecodeError;
+use crate::error::ArchError;
 use core::f32::consts::PI;
 use rand_core::Rng;
 
@@ -24,7 +24,7 @@ pub const WEIGHT_SUM_TOLERANCE: f32 = 1e-5;
 /// let k = table.draw(&mut rng);
 /// let x0: [f32; 2] = table.start(k, &mut rng);
 /// assert!(k < 2 && x0.iter().all(|v| v.is_finite()));
-/// # Ok::<(), armflow_core::DecodeError>(())
+/// # Ok::<(), armflow_core::ArchError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Components<'a> {
@@ -44,8 +44,8 @@ impl<'a> Components<'a> {
         weights: &'a [f32],
         means: &'a [f32],
         scales: &'a [f32],
-    ) -> Result<Self, DecodeError> {
-        let bad = |what, index| Err(DecodeError::BadComponents { what, index });
+    ) -> Result<Self, ArchError> {
+        let bad = |what, index| Err(ArchError::BadComponents { what, index });
         let k = weights.len();
         if k == 0 {
             return bad("the table has no components", 0);
@@ -145,6 +145,7 @@ impl<'a> Components<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::DecodeError;
     use crate::rng::{Prng, SeedableRng};
 
     #[test]
@@ -161,7 +162,7 @@ mod tests {
 
     #[test]
     fn bad_tables_are_typed_errors() {
-        let code = |r: Result<Components<'_>, DecodeError>| r.unwrap_err().code();
+        let code = |r: Result<Components<'_>, ArchError>| DecodeError::from(r.unwrap_err()).code();
         assert_eq!(code(Components::new(1, &[], &[], &[])), 11);
         assert_eq!(
             code(Components::new(1, &[0.5, 0.49], &[0.0; 2], &[1.0; 2])),

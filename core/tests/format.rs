@@ -3,7 +3,7 @@
 mod common;
 
 use armflow_core::{
-    DecodeError, InferenceError, Model, Sampler, Solver, VelocityField, crc, format,
+    ArchError, DecodeError, InferenceError, Model, Sampler, Solver, VelocityField, crc, format,
     rng::{Prng, SeedableRng},
 };
 use common::{random_params, small_arch};
@@ -162,16 +162,26 @@ fn encode_refuses_what_decode_would() {
     let arch = small_arch();
     let mut params = random_params(&arch, 1);
     params[3] = f32::INFINITY;
+    let e = format::encode(&arch, &params).unwrap_err();
     assert_eq!(
-        format::encode(&arch, &params).unwrap_err(),
+        e,
+        ArchError::NonFinite {
+            tensor: "in_proj.weight",
+            index: 3
+        }
+    );
+    // The same problem, met while decoding, is the decode error of the same name and message.
+    assert_eq!(
+        DecodeError::from(e),
         DecodeError::NonFinite {
             tensor: "in_proj.weight",
             index: 3
         }
     );
+    assert_eq!(e.to_string(), DecodeError::from(e).to_string());
     assert!(matches!(
         format::encode(&arch, &params[..5]),
-        Err(DecodeError::StorageSize { .. })
+        Err(ArchError::StorageSize { .. })
     ));
 }
 

@@ -4,7 +4,8 @@
 mod common;
 
 use armflow_core::{
-    Arch, DecodeError, InferenceError, Model, Sampler, Solver, Tensor, VelocityField, crc, format,
+    Arch, ArchError, DecodeError, InferenceError, Model, Sampler, Solver, Tensor, VelocityField,
+    crc, format,
     rng::{Prng, SeedableRng},
 };
 use common::{random_params, small_arch};
@@ -269,7 +270,7 @@ fn bad_tables_are_typed_decode_errors() {
     let code_of = |p: Vec<f32>| format::encode(&arch, &p).unwrap_err();
     // Weights that do not sum to 1.
     let e = code_of(with(&|p| p[table] = 0.4));
-    assert!(matches!(e, DecodeError::BadComponents { .. }), "{e}");
+    assert!(matches!(e, ArchError::BadComponents { .. }), "{e}");
     assert!(e.to_string().contains("sum to 1"), "{e}");
     // A negative weight (the sum still 1).
     let e = code_of(with(&|p| {
@@ -277,21 +278,21 @@ fn bad_tables_are_typed_decode_errors() {
         p[table + 1] = -0.1;
     }));
     assert!(
-        matches!(e, DecodeError::BadComponents { index: 1, .. }),
+        matches!(e, ArchError::BadComponents { index: 1, .. }),
         "{e}"
     );
     // A non-finite centre, a zero scale, a centre out of range.
     let e = code_of(with(&|p| p[table + 4] = f32::NAN));
     assert_eq!(
         e,
-        DecodeError::NonFinite {
+        ArchError::NonFinite {
             tensor: "components.mean",
             index: 1
         }
     );
     let e = code_of(with(&|p| p[table + 12] = 0.0));
     assert!(
-        matches!(e, DecodeError::BadComponents { index: 1, .. }),
+        matches!(e, ArchError::BadComponents { index: 1, .. }),
         "{e}"
     );
     let e = code_of(with(&|p| p[table + 3] = 4.0));
@@ -303,7 +304,7 @@ fn bad_tables_are_typed_decode_errors() {
     };
     assert!(matches!(
         wide.validate(),
-        Err(DecodeError::Unsupported { .. })
+        Err(ArchError::Unsupported { .. })
     ));
 
     // The same checks on decode, reached behind a resealed CRC: write a file with a bad sum by

@@ -464,7 +464,7 @@ mod tests {
     fn pieces_follow_gaps_and_wrap_around() {
         // Three arcs on the circle, one of them across +-pi: three pieces, not four.
         let mut rng = Prng::seed_from_u64(2);
-        let arcs = [(-3.0f32, -2.0f32), (2.9, 3.3), (0.0, 1.0)];
+        let arcs = [(-2.3f32, -1.5f32), (2.6, 3.6), (0.0, 1.0)];
         let data: Vec<f32> = (0..3000)
             .map(|i| {
                 let (lo, hi) = arcs[i % 3];

@@ -1,8 +1,9 @@
 //! The model shapes this CLI can run: **the one list to edit** is the `supported_shapes!`
 //! invocation below. Each entry becomes one monomorphized `Model<Vec<f32>, D, F, C, E, L>`
-//! behind the object-safe [`Field`] trait, chosen at run time from a weight file's header.
+//! behind the object-safe [`DynModel`] trait, chosen at run time from a weight file's header.
 
 use anyhow::Result;
+use armflow_core::format::Header;
 use armflow_core::mixture::Components;
 use armflow_core::rng::Prng;
 use armflow_core::{
@@ -63,9 +64,10 @@ impl std::fmt::Display for Shape {
     }
 }
 
-/// A loaded velocity field of any supported shape, with slice-based entry points that run the
-/// core's monomorphized code.
-pub trait Field: Send + Sync {
+/// A loaded model of any supported shape, with slice-based entry points that run the core's
+/// monomorphized code (the run-time-shaped face of the core's `Model`; the core's
+/// `VelocityField` is the compile-time one).
+pub trait DynModel: Send + Sync {
     /// The architecture from the weight file.
     fn arch(&self) -> &Arch;
     /// The parameters, in the core's tensor order.
@@ -104,7 +106,7 @@ pub trait Field: Send + Sync {
     fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>), InferenceError>;
 }
 
-impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize> Field
+impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize> DynModel
     for Model<Vec<f32>, D, F, C, E, L>
 {
     fn arch(&self) -> &Arch {
@@ -172,14 +174,15 @@ macro_rules! supported_shapes {
             $((Shape { joints: $d, input: $f, channels: $c, time_dim: $e, blocks: $l }, $what)),*
         ];
 
-        /// Decodes `bytes` into the monomorphized model of `shape`; `None` when unsupported.
-        fn decode_shape(bytes: &[u8], shape: Shape, len: usize)
-            -> Result<Option<Box<dyn Field>>, DecodeError>
+        /// The monomorphized model of `arch`'s shape over `params`; `None` when unsupported.
+        fn build_shape(arch: Arch, params: Vec<f32>)
+            -> Result<Option<Box<dyn DynModel>>, DecodeError>
         {
+            let shape = Shape::of(&arch);
             $(
                 if shape == (Shape { joints: $d, input: $f, channels: $c, time_dim: $e, blocks: $l }) {
-                    let m = format::decode::<Vec<f32>, { $d }, { $f }, { $c }, { $e }, { $l }>(
-                        bytes, vec![0.0; len])?;
+                    let m = Model::<Vec<f32>, { $d }, { $f }, { $c }, { $e }, { $l }>::new(
+                        arch, params)?;
                     return Ok(Some(Box::new(m)));
                 }
             )*
@@ -275,27 +278,46 @@ pub fn supported_list() -> String {
     v.join(", ")
 }
 
-/// Decodes a weight file into the model type its header asks for.
-///
-/// Errors: the core's decode error, or an unsupported shape (naming the supported ones), or
-/// conditioning inputs (this CLI passes none).
-pub fn decode(bytes: &[u8]) -> Result<Box<dyn Field>> {
-    let header = format::read_header(bytes)?;
-    let arch = header.arch;
-    let shape = Shape::of(&arch);
+/// Refuses an architecture this CLI cannot run: conditioning inputs beyond a component code (it
+/// passes none), or a shape that is not compiled in (naming the supported ones).
+pub fn check_supported(arch: &Arch) -> Result<()> {
     if arch.cond != arch.components {
         anyhow::bail!(
             "the model takes {} conditioning inputs beyond its component code; this CLI passes none",
             arch.cond - arch.components
         );
     }
-    match decode_shape(bytes, shape, arch.param_count())? {
-        Some(m) => Ok(m),
-        None => anyhow::bail!(
+    let shape = Shape::of(arch);
+    if !is_supported(shape) {
+        anyhow::bail!(
             "model shape {shape} is not supported by this build; supported: {}",
             supported_list()
-        ),
+        );
     }
+    Ok(())
+}
+
+/// The model of `arch` over `params` (checked as the core's `Model::new` checks them), behind
+/// [`DynModel`]: for a model the trainer holds in memory, with no weight file in between.
+pub fn model(arch: Arch, params: Vec<f32>) -> Result<Box<dyn DynModel>> {
+    check_supported(&arch)?;
+    match build_shape(arch, params)? {
+        Some(m) => Ok(m),
+        None => anyhow::bail!("internal: shape {} listed but not built", Shape::of(&arch)),
+    }
+}
+
+/// Decodes a weight file into the model type its header asks for, reading the header (and
+/// checking the CRC) once: the header and the model.
+///
+/// Errors: the core's decode error, or an unsupported shape (naming the supported ones), or
+/// conditioning inputs beyond a component code (this CLI passes none).
+pub fn decode(bytes: &[u8]) -> Result<(Header, Box<dyn DynModel>)> {
+    let header = format::read_header(bytes)?;
+    check_supported(&header.arch)?;
+    let mut params = vec![0.0; header.arch.param_count()];
+    format::read_params(bytes, &header, &mut params)?;
+    Ok((header, model(header.arch, params)?))
 }
 
 #[cfg(test)]

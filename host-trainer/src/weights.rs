@@ -2,7 +2,7 @@
 //! choosing a sampler for a model.
 
 use crate::error::input;
-use crate::shapes::{self, Field, PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING};
+use crate::shapes::{self, DynModel, PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING};
 use anyhow::Result;
 use armflow_core::format::{self, Header};
 use armflow_core::rng::{Prng, SeedableRng, uniform};
@@ -21,14 +21,13 @@ pub struct LoadedWeights {
     /// The checked header.
     pub header: Header,
     /// The model.
-    pub field: Box<dyn Field>,
+    pub field: Box<dyn DynModel>,
 }
 
 impl LoadedWeights {
     /// Decodes `bytes`, naming `name` in every error.
     pub fn from_bytes(bytes: &[u8], name: &str) -> Result<Self> {
-        let header = format::read_header(bytes).map_err(|e| input(format!("{name}: {e}")))?;
-        let field = shapes::decode(bytes).map_err(|e| input(format!("{name}: {e}")))?;
+        let (header, field) = shapes::decode(bytes).map_err(|e| input(format!("{name}: {e}")))?;
         Ok(Self {
             name: name.to_string(),
             header,
@@ -140,8 +139,8 @@ pub fn parse_solver(s: &str) -> Result<Solver, String> {
     })
 }
 
-/// The placeholder shipped until trained weights land: the 2-joint preset with random weights,
-/// time table baked for `steps` Euler steps (see [`random_preset`]).
+/// A random-weight file of the 2-joint preset, its time table baked for `steps` Euler steps (see
+/// [`random_preset`]): for tests, and for trying the toolchain without training.
 pub fn placeholder(seed: u64, steps: u32) -> Result<Vec<u8>> {
     random_preset::<2, 4>(seed, steps)
 }

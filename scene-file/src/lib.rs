@@ -22,7 +22,7 @@
 //! | [`spec`] | the validated scene: [`SceneSpec`], [`PlanarSpec`], [`Circle`] |
 //! | [`limits`] | how many links and obstacles a scene may have |
 //! | [`error`] | [`SceneError`] and its one-line messages |
-//! | [`parse`] | reading text or a file into a [`SceneSpec`] |
+//! | [`parse`](mod@parse) | reading text or a file into a [`SceneSpec`] |
 //!
 //! The TOML schema itself (`raw`) and the checks that turn it into a spec (`validate`) are
 //! private: a new arm schema is a new [`SceneSpec`] variant read by the same parser.

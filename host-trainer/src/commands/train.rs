@@ -154,15 +154,14 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     pairing.finish_and_clear();
     steps.finish_and_clear();
 
-    let embedded = format::encode(&trained.arch, &trained.params)?;
-    let bytes = if args.no_bake {
-        embedded
+    let (arch, values) = if args.no_bake {
+        (trained.arch, trained.params)
     } else {
-        let field = shapes::decode(&embedded).context("the trained model")?;
-        let (arch, params) = field.bake(recipe.solver, recipe.solver_steps)?;
-        format::encode(&arch, &params)?
+        let model = shapes::model(trained.arch, trained.params).context("the trained model")?;
+        model.bake(recipe.solver, recipe.solver_steps)?
     };
-    let params = format::read_header(&bytes)?.arch.param_count();
+    let bytes = format::encode(&arch, &values)?;
+    let params = arch.param_count();
 
     let loss_csv = crate::weights::loss_path(&args.out);
     let mut curve = String::from("step,loss\n");
