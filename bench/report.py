@@ -22,9 +22,9 @@ ROWS = [("euler", k) for k in (1, 2, 4, 8, 16, 100)] + [
 # about 45 minutes, more than the 10 minutes a benchmark run may spend).
 SEED_PUBLISHED = "96.2% free at 100 Euler steps; 1,578,498 parameters (2 -> 512 x 5 -> 2, dim_t 512)"
 SEED_RERUN = [
-    ("seed code re-run elsewhere, 100k steps (45 min)", "seed-euler", 100, "90.7%", "0.180", "0.109"),
-    ("seed code re-run elsewhere", "seed-euler", 10, "88.3%", "", ""),
-    ("seed code re-run elsewhere", "seed-euler", 5, "77.5%", "", ""),
+    ("seed code re-run elsewhere, 100k steps (45 min)", "linspace-euler", 100, "90.7%", "0.180", "0.109"),
+    ("seed code re-run elsewhere", "linspace-euler", 10, "88.3%", "", ""),
+    ("seed code re-run elsewhere", "linspace-euler", 5, "77.5%", "", ""),
 ]
 
 
@@ -146,15 +146,17 @@ def main():
 
     # --- Host sampling -------------------------------------------------------------------
     ship = cnt.get("shipped", {})
+    single = cnt.get("one-gaussian", {})
     seedc = cnt.get("seed-shape", {})
-    ship_eval = get("one network evaluation/shipped 48x3/MACs")
+    ship_eval = get("one network evaluation/shipped mixture 40x3/MACs")
     seed_eval = get("one network evaluation/seed 512x5/MACs")
     w("## Host: the core, one thread")
     w("")
     w(
         "`cargo bench -p armflow-core --bench sampler` (criterion; `core/benches/sampler.rs`). "
-        "The shipped model is `weights/seed.postcard` itself (C = 48, L = 3, periodic features, "
-        "ReLU, time table baked for midpoint x 4); the seed-shaped model is 2 -> 512 x 5 -> 2 "
+        "The shipped model is `weights/two-link.postcard` itself (a mixture of 4 components, 3 drawn; "
+        "C = 40, L = 3, periodic features, ReLU, time table baked for midpoint x 4); the previous release's "
+        "one-Gaussian model (C = 48) is `weights/one-gaussian.postcard`; the seed-shaped model is 2 -> 512 x 5 -> 2 "
         "with a 512-wide time embedding and random weights (its speed does not depend on the "
         "values), run with the seed's solver (Euler on linspace, 100 steps)."
     )
@@ -162,10 +164,11 @@ def main():
     w("| model | solver | network evaluations per sample | MACs per evaluation | batch | time per sample | samples/s | time per sample, `target-cpu=native` build |")
     w("|---|---|---:|---:|---:|---:|---:|---:|")
     sample_rows = [
-        ("shipped 48x3", "midpoint 4", ship, "sample/shipped 48x3, midpoint 4, batch 1", 1),
-        ("shipped 48x3", "midpoint 4", ship, "sample/shipped 48x3, midpoint 4, batch 1000", 1000),
-        ("seed shape 512x5", "seed-euler 100", seedc, "sample seed shape/512x5, seed-euler 100, batch 1", 1),
-        ("seed shape 512x5", "seed-euler 100", seedc, "sample seed shape/512x5, seed-euler 100, batch 1000", 1000),
+        ("shipped mixture 40x3", "midpoint 4", ship, "sample/shipped mixture 40x3, midpoint 4, batch 1", 1),
+        ("one Gaussian 48x3 (previous release)", "midpoint 4", single, "sample/one Gaussian 48x3, midpoint 4, batch 1", 1),
+        ("shipped mixture 40x3", "midpoint 4", ship, "sample/shipped mixture 40x3, midpoint 4, batch 1000", 1000),
+        ("seed shape 512x5", "linspace-euler 100", seedc, "sample seed shape/512x5, linspace-euler 100, batch 1", 1),
+        ("seed shape 512x5", "linspace-euler 100", seedc, "sample seed shape/512x5, linspace-euler 100, batch 1000", 1000),
     ]
     notes = []
     for name, solver, c, bid, batch in sample_rows:
@@ -200,12 +203,13 @@ def main():
     w("")
     w("| model | build | MACs per evaluation | time per evaluation | ns per MAC | GMAC/s | fraction of one core's AVX-512 peak |")
     w("|---|---|---:|---:|---:|---:|---:|")
-    ship_nat = get("one network evaluation/shipped 48x3/MACs", native=True)
+    ship_nat = get("one network evaluation/shipped mixture 40x3/MACs", native=True)
     seed_nat = get("one network evaluation/seed 512x5/MACs", native=True)
     for name, c, r in (
-        ("shipped 48x3 | default target", ship, ship_eval),
+        ("shipped mixture 40x3 | default target", ship, ship_eval),
+        ("one Gaussian 48x3 | default target", single, get("one network evaluation/one Gaussian 48x3/MACs")),
         ("seed shape 512x5 | default target", seedc, seed_eval),
-        ("shipped 48x3 | `-C target-cpu=native`", ship, ship_nat),
+        ("shipped mixture 40x3 | `-C target-cpu=native`", ship, ship_nat),
         ("seed shape 512x5 | `-C target-cpu=native`", seedc, seed_nat),
     ):
         if r is None:
@@ -324,9 +328,9 @@ def main():
     w("## Quality versus cost on the seed scene")
     w("")
     w(
-        f"`armflow eval --json --weights weights/seed-embedding.postcard --solver S --steps K "
+        f"`armflow eval --json --weights weights/two-link-embedding.postcard --solver S --steps K "
         f"--n {n_eval}` per row (the shipped model before baking: its time embedding allows any "
-        f"solver and step count; baking `midpoint 4` from it gives `weights/seed.postcard` byte "
+        f"solver and step count; baking `midpoint 4` from it gives `weights/two-link.postcard` byte "
         f"for byte), and the shipped file itself. Free = collision-free rate (95% Wilson "
         f"interval); TV = total-variation distance to uniform-on-free-space samples, against "
         f"its floor (the TV of an exact sampler of the same size); coverage = share of free "
@@ -352,9 +356,9 @@ def main():
             f"{e['coverage']:.3f} | {e['coverage_floor']:.3f} | {host} | {fmt_int(ins)} |"
         )
 
-    qrow("`seed.postcard` (shipped)", "shipped", "shipped")
+    qrow("`two-link.postcard` (shipped)", "shipped", "shipped")
     for s, k in ROWS:
-        qrow("`seed-embedding.postcard` (mixture)", f"{s}-{k}", f"{s}-{k}")
+        qrow("`two-link-embedding.postcard` (mixture)", f"{s}-{k}", f"{s}-{k}")
     for s, k in ROWS:
         qrow("`one-gaussian-embedding.postcard` (previous release)", f"single-{s}-{k}", "")
     for label, s, k, free, tv, floor in SEED_RERUN:
@@ -427,7 +431,7 @@ def main():
     w(
         "Each blob is embedded with `ARMFLOW_WEIGHTS=<blob> firmware-sim/qemu.sh --icount` "
         "(flash-resident weights, the image's default); the blobs are baked from "
-        "`weights/seed-embedding.postcard` with `armflow bake --solver S --steps K`. SysTick "
+        "`weights/two-link-embedding.postcard` with `armflow bake --solver S --steps K`. SysTick "
         "counts instructions at `-icount shift=0`, quantised to 40 instructions; "
         "`instructions_per_sample` is the image's mean over its ticks' draws, measurement "
         "overhead removed. Ticks run: 1,000 for the shipped blob, 300 for the others, 60 for "
@@ -440,7 +444,7 @@ def main():
     for key in keys:
         r = m4.get(key)
         if key == "shipped":
-            label, s, k = "`seed.postcard` (shipped, mixture)", "midpoint", 4
+            label, s, k = "`two-link.postcard` (shipped, mixture)", "midpoint", 4
         elif key == "single-shipped":
             label, s, k = "`one-gaussian.postcard` (previous release)", "midpoint", 4
         else:

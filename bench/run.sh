@@ -20,12 +20,12 @@ touch "$out/started.stamp"
 start=$(date +%s)
 stamp() { echo "== $1 ($(( $(date +%s) - start )) s)" >&2; }
 
-embedding=weights/seed-embedding.postcard
-shipped=weights/seed.postcard
+embedding=weights/two-link-embedding.postcard
+shipped=weights/two-link.postcard
 # The one-Gaussian model of the previous release (no component table), for the component rows.
 single=weights/one-gaussian-embedding.postcard
 # Every shipped scene model, for the per-scene component table: scene:weights.
-scenes=(seed:weights/seed.postcard three-link:weights/three-link.postcard
+scenes=(seed:weights/two-link.postcard three-link:weights/three-link.postcard
         four-link:weights/four-link.postcard eight-link:weights/eight-link.postcard
         cluttered:weights/cluttered.postcard)
 # Low evaluation counts every baked table allows (midpoint x 4 bakes k/8: Euler 1, 2, 4, 8).

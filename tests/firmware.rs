@@ -205,7 +205,7 @@ fn image_draws_the_host_bits_and_counts_the_same() {
 fn corrupt_blob_is_refused_by_host_and_image() {
     require_qemu();
     let _guard = lock();
-    let mut blob = std::fs::read(root().join("weights/seed.postcard")).unwrap();
+    let mut blob = std::fs::read(root().join("weights/two-link.postcard")).unwrap();
     let mid = blob.len() / 2;
     blob[mid] ^= 0x40;
     std::fs::create_dir_all(target_dir()).unwrap();

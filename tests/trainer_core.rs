@@ -129,7 +129,7 @@ fn baking_keeps_every_velocity_on_the_grid_bit_for_bit() {
 
 #[test]
 fn shipped_weights_are_what_the_readme_promises() {
-    let bytes = include_bytes!("../weights/seed.postcard");
+    let bytes = include_bytes!("../weights/two-link.postcard");
     assert!(bytes.len() <= 32 * 1024, "{} bytes", bytes.len());
     let h = format::read_header(bytes).unwrap();
     assert_eq!(h.arch.joints, 2);
@@ -139,7 +139,7 @@ fn shipped_weights_are_what_the_readme_promises() {
 #[test]
 fn readme_linking_example_runs() {
     use armflow_core::{Model, Sampler};
-    static WEIGHTS: &[u8] = include_bytes!("../weights/seed.postcard");
+    static WEIGHTS: &[u8] = include_bytes!("../weights/two-link.postcard");
     let mut storage = [0.0f32; 7786];
     let model: Model<_, 2, 4, 48, 0, 3> = format::decode(WEIGHTS, &mut storage[..]).unwrap();
     let sampler = Sampler::for_model(model.arch()).unwrap();

@@ -18,8 +18,11 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use nalgebra::{SMatrixView, SVector};
 use std::hint::black_box;
 
-/// The shipped weights: C = 48, L = 3, periodic features, a time table baked for midpoint x 4.
-static SHIPPED: &[u8] = include_bytes!("../../weights/seed.postcard");
+/// The shipped weights: a mixture of 4 components (3 drawn), C = 40, L = 3, periodic features,
+/// a time table baked for midpoint x 4.
+static SHIPPED: &[u8] = include_bytes!("../../weights/two-link.postcard");
+/// The previous release's model: one Gaussian, C = 48, L = 3, the same table.
+static ONE_GAUSSIAN: &[u8] = include_bytes!("../../weights/one-gaussian.postcard");
 static SEED_SCENE: &str = include_str!("../../scenes/seed.toml");
 static CLUTTERED_SCENE: &str = include_str!("../../scenes/cluttered.toml");
 
@@ -29,12 +32,19 @@ const OBSTACLES: usize = 32;
 /// Valid configurations drawn (outside the timed loops) to count collision checks.
 const COUNT_VALID: usize = 20_000;
 
-type Shipped = Model<Vec<f32>, 2, 4, 48, 0, 3>;
+type Shipped = Model<Vec<f32>, 2, 8, 40, 0, 3>;
+type OneGaussian = Model<Vec<f32>, 2, 4, 48, 0, 3>;
 
 fn shipped() -> Shipped {
     let header = format::read_header(SHIPPED).expect("shipped header");
     let storage = vec![0.0f32; header.arch.param_count()];
-    format::decode::<_, 2, 4, 48, 0, 3>(SHIPPED, storage).expect("shipped weights decode")
+    format::decode(SHIPPED, storage).expect("shipped weights decode")
+}
+
+fn one_gaussian() -> OneGaussian {
+    let header = format::read_header(ONE_GAUSSIAN).expect("header");
+    let storage = vec![0.0f32; header.arch.param_count()];
+    format::decode(ONE_GAUSSIAN, storage).expect("one-Gaussian weights decode")
 }
 
 fn params(arch: &Arch) -> Vec<f32> {
@@ -134,20 +144,29 @@ fn bench_sampling(c: &mut Criterion) {
     let ship_sampler = Sampler::for_model(ship.arch()).unwrap();
     ship.check_grid(ship_sampler.solver(), ship_sampler.steps())
         .unwrap();
-    let seed_arch = Arch::seed();
+    let single = one_gaussian();
+    let seed_arch = Arch::published();
     let seed: Model<_, 2, 2, 512, 512, 5> = Model::new(seed_arch, params(&seed_arch)).unwrap();
-    let seed_sampler = Sampler::new(Solver::SeedEuler, 100).unwrap();
+    let seed_sampler = Sampler::new(Solver::LinspaceEuler, 100).unwrap();
     let arch = small_arch();
     let embedded: Model<_, 2, 4, 64, 32, 3> = Model::new(arch, params(&arch)).unwrap();
     let s8 = Sampler::new(Solver::Euler, 8).unwrap();
 
     let mut g = c.benchmark_group("sample");
     g.throughput(Throughput::Elements(1));
-    g.bench_function("shipped 48x3, midpoint 4, batch 1", |b| {
+    g.bench_function("shipped mixture 40x3, midpoint 4, batch 1", |b| {
         let mut rng = Prng::seed_from_u64(2);
         b.iter(|| {
             ship_sampler
                 .sample::<_, _, 2>(&ship, &mut rng, &[])
+                .unwrap()
+        })
+    });
+    g.bench_function("one Gaussian 48x3, midpoint 4, batch 1", |b| {
+        let mut rng = Prng::seed_from_u64(2);
+        b.iter(|| {
+            ship_sampler
+                .sample::<_, _, 2>(&single, &mut rng, &[])
                 .unwrap()
         })
     });
@@ -156,7 +175,7 @@ fn bench_sampling(c: &mut Criterion) {
         b.iter(|| s8.sample::<_, _, 2>(&embedded, &mut rng, &[]).unwrap())
     });
     g.throughput(Throughput::Elements(1000));
-    g.bench_function("shipped 48x3, midpoint 4, batch 1000", |b| {
+    g.bench_function("shipped mixture 40x3, midpoint 4, batch 1000", |b| {
         let mut rng = Prng::seed_from_u64(2);
         let mut out = vec![[0.0f32; 2]; 1000];
         b.iter(|| {
@@ -170,7 +189,7 @@ fn bench_sampling(c: &mut Criterion) {
     let mut g = c.benchmark_group("sample seed shape");
     g.sample_size(10);
     g.throughput(Throughput::Elements(1));
-    g.bench_function("512x5, seed-euler 100, batch 1", |b| {
+    g.bench_function("512x5, linspace-euler 100, batch 1", |b| {
         let mut rng = Prng::seed_from_u64(2);
         b.iter(|| {
             seed_sampler
@@ -183,7 +202,7 @@ fn bench_sampling(c: &mut Criterion) {
     // cost per sample.
     if std::env::var_os("ARMFLOW_BENCH_FULL").is_some_and(|v| v == "1") {
         g.throughput(Throughput::Elements(1000));
-        g.bench_function("512x5, seed-euler 100, batch 1000", |b| {
+        g.bench_function("512x5, linspace-euler 100, batch 1000", |b| {
             let mut rng = Prng::seed_from_u64(2);
             let mut out = vec![[0.0f32; 2]; 1000];
             b.iter(|| {
@@ -198,8 +217,13 @@ fn bench_sampling(c: &mut Criterion) {
     let mut g = c.benchmark_group("one network evaluation");
     let x = SVector::from([0.3f32, -1.2]);
     g.throughput(Throughput::Elements(ship.arch().macs_per_eval() as u64));
-    g.bench_function(BenchmarkId::new("shipped 48x3", "MACs"), |b| {
-        b.iter(|| ship.velocity(black_box(&x), &[], 0.25).unwrap())
+    let code = [0.0, 1.0, 0.0, 0.0];
+    g.bench_function(BenchmarkId::new("shipped mixture 40x3", "MACs"), |b| {
+        b.iter(|| ship.velocity(black_box(&x), &code, 0.25).unwrap())
+    });
+    g.throughput(Throughput::Elements(single.arch().macs_per_eval() as u64));
+    g.bench_function(BenchmarkId::new("one Gaussian 48x3", "MACs"), |b| {
+        b.iter(|| single.velocity(black_box(&x), &[], 0.25).unwrap())
     });
     g.throughput(Throughput::Elements(seed.arch().macs_per_eval() as u64));
     g.bench_function(BenchmarkId::new("seed 512x5", "MACs"), |b| {
@@ -213,6 +237,13 @@ fn bench_sampling(c: &mut Criterion) {
         0,
         1,
         ship.arch().macs_per_eval(),
+    );
+    report(
+        "one-gaussian",
+        ship_sampler.nfe(),
+        0,
+        1,
+        single.arch().macs_per_eval(),
     );
     report(
         "seed-shape",

@@ -6,7 +6,7 @@ use crate::solver::Solver;
 /// How joint angles are presented to the network.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Features {
-    /// The angles themselves (the seed's choice): `D` inputs.
+    /// The angles themselves (the write-up's choice): `D` inputs.
     Raw,
     /// `sin` of every angle, then `cos` of every angle: `2D` inputs, periodic on the torus.
     Periodic,
@@ -80,7 +80,7 @@ impl Features {
 /// The nonlinearity after each hidden block's linear map.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Activation {
-    /// max(0, x), the seed's choice; exact everywhere.
+    /// max(0, x), the write-up's choice; exact everywhere.
     Relu,
     /// x * sigmoid(x), with libm's `expf`.
     Silu,
@@ -206,12 +206,12 @@ impl Tensor {
 /// How the network is told the time `t`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TimeConditioning {
-    /// The seed's sinusoidal embedding of `dim` features of `t * scale` (frequencies
+    /// The write-up's sinusoidal embedding of `dim` features of `t * scale` (frequencies
     /// `exp(-ln(scale) i / (dim/2 - 1))`), then a linear projection to the channels.
     Embedding {
         /// Embedding width, even and at least 4.
         dim: u32,
-        /// `max_positions` in the seed: the time scale and the frequency base (10,000).
+        /// `max_positions` in the write-up: the time scale and the frequency base (10,000).
         scale: f32,
     },
     /// A table of the projected embedding at a fixed set of time points, baked at export so the
@@ -237,9 +237,9 @@ pub enum TimeConditioning {
 /// # Example
 /// ```
 /// use armflow_core::{Arch, Activation, Features, Solver, TimeConditioning};
-/// let seed = Arch::seed();
-/// assert_eq!(seed.param_count(), 1_578_498);
-/// assert_eq!(seed.input_width(), 2);
+/// let published = Arch::published();
+/// assert_eq!(published.param_count(), 1_578_498);
+/// assert_eq!(published.input_width(), 2);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Arch {
@@ -280,9 +280,9 @@ pub const MAX_COND: u32 = 64;
 pub const MAX_COMPONENTS: u32 = 64;
 
 impl Arch {
-    /// The seed's architecture: raw 2-D input, 512 channels, `dim_t` 512, 5 `ReLU` blocks, 100 steps
-    /// on the seed's grid.
-    pub const fn seed() -> Self {
+    /// The architecture the seed write-up publishes (the blog post the method comes from): raw
+    /// 2-D input, 512 channels, `dim_t` 512, 5 `ReLU` blocks, 100 Euler steps on its linspace grid.
+    pub const fn published() -> Self {
         Self {
             joints: 2,
             cond: 0,
@@ -296,7 +296,7 @@ impl Arch {
                 dim: 512,
                 scale: 10_000.0,
             },
-            solver: Solver::SeedEuler,
+            solver: Solver::LinspaceEuler,
             steps: 100,
         }
     }
@@ -385,7 +385,7 @@ impl Arch {
     /// # Example
     /// ```
     /// use armflow_core::{Arch, Tensor};
-    /// let roles: Vec<Tensor> = Arch::seed().tensors().map(|(role, _)| role).collect();
+    /// let roles: Vec<Tensor> = Arch::published().tensors().map(|(role, _)| role).collect();
     /// assert_eq!(roles.first(), Some(&Tensor::InWeight));
     /// assert_eq!(roles.len(), 8);
     /// ```
@@ -461,7 +461,7 @@ impl Arch {
     /// # Example
     /// ```
     /// use armflow_core::{Arch, ArchError};
-    /// let arch = Arch::seed();
+    /// let arch = Arch::published();
     /// assert!(matches!(arch.check_params(&[0.0; 3]), Err(ArchError::StorageSize { .. })));
     /// ```
     pub fn check_params(&self, params: &[f32]) -> Result<(), ArchError> {
@@ -512,7 +512,7 @@ mod tests {
     fn seed_shape_matches_the_seed() {
         // in 2*512+512, t 512*512+512, 5 blocks of 512*512+512, out 512*2+2.
         let expected = 1024 + 512 + 262_144 + 512 + 5 * (262_144 + 512) + 1024 + 2;
-        assert_eq!(Arch::seed().param_count(), expected);
+        assert_eq!(Arch::published().param_count(), expected);
         for code in 0..3 {
             assert_eq!(
                 Activation::from_code(code).map(Activation::code),

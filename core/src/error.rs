@@ -190,7 +190,7 @@ impl core::error::Error for DecodeError {}
 /// # Example
 /// ```
 /// use armflow_core::{Arch, ArchError, DecodeError};
-/// let wide = Arch { joints: 9, ..Arch::seed() };
+/// let wide = Arch { joints: 9, ..Arch::published() };
 /// let e = wide.validate().unwrap_err();
 /// assert_eq!(e, ArchError::Unsupported { field: "joint count", value: 9 });
 /// assert_eq!(DecodeError::from(e).code(), 7);

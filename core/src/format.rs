@@ -244,7 +244,7 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
 ///
 /// `storage` must hold exactly [`Arch::param_count`] values for the file's architecture; the
 /// architecture must fit the const-generic shape `D, F, C, E, L`. No heap is used and the stack
-/// frame does not depend on the model's size, so a seed-sized model (1.58 M parameters) decodes
+/// frame does not depend on the model's size, so a model of the published size (1.58 M parameters) decodes
 /// into a `Vec<f32>` on a host as well as a small one into a `static` array on a device.
 ///
 /// # Example
@@ -288,7 +288,7 @@ where
 /// ```
 /// use armflow_core::{format, Arch, Tensor};
 /// # #[cfg(feature = "alloc")] {
-/// let arch = Arch { channels: 4, ..Arch::seed() };
+/// let arch = Arch { channels: 4, ..Arch::published() };
 /// let bytes = format::encode(&arch, &vec![0.5; arch.param_count()]).unwrap();
 /// let header = format::read_header(&bytes)?;
 /// let mut params = vec![0.0; arch.param_count()];

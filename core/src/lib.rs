@@ -1,9 +1,14 @@
 //! # armflow-core
 //!
 //! A `no_std`, heap-free sampler of collision-free configurations for planar robot arms, learned
-//! by flow matching: a small network `v(x, t)` is integrated from Gaussian noise with a fixed
-//! number of steps, and the result lands in the arm's free configuration space without any
-//! collision geometry at sampling time.
+//! by flow matching: a small network `v(x, c, t)` is integrated from Gaussian noise (or from the
+//! shifted noise of a mixture component, when the weight file carries a component table) with a
+//! fixed number of steps, and the result lands in the arm's free configuration space without
+//! any collision geometry at sampling time.
+//!
+//! The method follows a published write-up (a blog post on flow matching for robot
+//! configurations); [`Arch::published`] and [`Solver::LinspaceEuler`] reproduce its network and
+//! its integrator. In this crate "seed" means a generator's seed and nothing else.
 //!
 //! | module | holds |
 //! |---|---|
@@ -11,7 +16,7 @@
 //! | [`kinematics`] | planar serial arms and forward kinematics |
 //! | [`scene`] | circular obstacles, the exact collision test, signed clearance |
 //! | [`arch`] | the architecture a weight file declares |
-//! | [`time`] | the seed's sinusoidal time embedding |
+//! | [`time`] | the write-up's sinusoidal time embedding |
 //! | [`model`] | the velocity field with const-generic shapes |
 //! | [`mixture`] | the component table: drawing a component and its shifted noise |
 //! | [`solver`] | fixed-step ODE schemes and their time grids |
@@ -31,7 +36,7 @@
 //! #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
 //! #     solver: Solver::Euler, steps: 4 };
 //! # let bytes = format::encode(&arch, &[0.01f32; 170]).unwrap();
-//! // `bytes` is a weight file, e.g. `include_bytes!("seed.postcard")`.
+//! // `bytes` is a weight file, e.g. `include_bytes!("two-link.postcard")`.
 //! let mut storage = [0.0f32; 170];
 //! let model = format::decode::<_, 2, 4, 8, 4, 1>(&bytes, &mut storage[..])?;
 //! let sampler = Sampler::for_model(model.arch())?;

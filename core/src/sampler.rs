@@ -100,7 +100,7 @@ impl Sampler {
             observe(t, &x.into());
             let k1 = field.velocity(&x, cond, t)?;
             match self.solver {
-                Solver::Euler | Solver::SeedEuler => x += k1 * dt,
+                Solver::Euler | Solver::LinspaceEuler => x += k1 * dt,
                 Solver::Midpoint => {
                     let mid = x + k1 * half;
                     x += field.velocity(&mid, cond, half_grid(k, k_max))? * dt;

@@ -7,7 +7,7 @@
 /// | solver | evaluates v at | network evaluations |
 /// |---|---|---|
 /// | `Euler` | `t_k = k/K` | K |
-/// | `SeedEuler` | linspace(0, 1, K), as the seed's notebook does (last step starts at t = 1) | K |
+/// | `LinspaceEuler` | linspace(0, 1, K), as the write-up's notebook does (last step starts at t = 1) | K |
 /// | `Midpoint` | `t_k`, then `t_k + dt/2` | 2K |
 /// | `Heun` | `t_k`, then `t_{k+1}` | 2K |
 ///
@@ -21,8 +21,8 @@
 pub enum Solver {
     /// Forward Euler on `t_k = k/K`.
     Euler,
-    /// Forward Euler evaluated on linspace(0, 1, K) with dt = 1/K, reproducing the seed.
-    SeedEuler,
+    /// Forward Euler evaluated on linspace(0, 1, K) with dt = 1/K, reproducing the write-up's notebook.
+    LinspaceEuler,
     /// The explicit midpoint rule (second order).
     Midpoint,
     /// Heun's method, the explicit trapezoidal rule (second order).
@@ -31,13 +31,13 @@ pub enum Solver {
 
 impl Solver {
     /// Every solver, in code order.
-    pub const ALL: [Self; 4] = [Self::Euler, Self::SeedEuler, Self::Midpoint, Self::Heun];
+    pub const ALL: [Self; 4] = [Self::Euler, Self::LinspaceEuler, Self::Midpoint, Self::Heun];
 
     /// The code stored in a weight file's header.
     pub const fn code(self) -> u8 {
         match self {
             Self::Euler => 0,
-            Self::SeedEuler => 1,
+            Self::LinspaceEuler => 1,
             Self::Midpoint => 2,
             Self::Heun => 3,
         }
@@ -47,18 +47,18 @@ impl Solver {
     pub const fn from_code(code: u8) -> Option<Self> {
         match code {
             0 => Some(Self::Euler),
-            1 => Some(Self::SeedEuler),
+            1 => Some(Self::LinspaceEuler),
             2 => Some(Self::Midpoint),
             3 => Some(Self::Heun),
             _ => None,
         }
     }
 
-    /// The name used on command lines: `euler`, `seed-euler`, `midpoint`, `heun`.
+    /// The name used on command lines: `euler`, `linspace-euler`, `midpoint`, `heun`.
     pub const fn name(self) -> &'static str {
         match self {
             Self::Euler => "euler",
-            Self::SeedEuler => "seed-euler",
+            Self::LinspaceEuler => "linspace-euler",
             Self::Midpoint => "midpoint",
             Self::Heun => "heun",
         }
@@ -71,15 +71,20 @@ impl Solver {
     /// use armflow_core::Solver;
     /// assert_eq!(Solver::from_name("heun"), Some(Solver::Heun));
     /// assert_eq!(Solver::from_name("rk4"), None);
+/// assert_eq!(Solver::from_name("seed-euler"), Some(Solver::LinspaceEuler));
     /// ```
     pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|s| s.name() == name)
+        match name {
+            // The name it had before "seed" was kept for the generator's seed alone.
+            "seed-euler" => Some(Self::LinspaceEuler),
+            _ => Self::ALL.into_iter().find(|s| s.name() == name),
+        }
     }
 
     /// Network evaluations per step.
     pub const fn evals_per_step(self) -> u32 {
         match self {
-            Self::Euler | Self::SeedEuler => 1,
+            Self::Euler | Self::LinspaceEuler => 1,
             Self::Midpoint | Self::Heun => 2,
         }
     }
@@ -93,7 +98,7 @@ impl Solver {
     pub fn time(self, k: u32, steps: u32) -> f32 {
         match self {
             Self::Euler | Self::Midpoint | Self::Heun => grid(k, steps),
-            Self::SeedEuler => linspace(k, steps),
+            Self::LinspaceEuler => linspace(k, steps),
         }
     }
 
@@ -113,7 +118,7 @@ impl Solver {
         for k in 0..steps {
             f(self.time(k, steps));
             match self {
-                Self::Euler | Self::SeedEuler => {}
+                Self::Euler | Self::LinspaceEuler => {}
                 Self::Midpoint => f(half_grid(k, steps)),
                 Self::Heun => f(grid(k + 1, steps)),
             }
@@ -121,7 +126,7 @@ impl Solver {
     }
 }
 
-/// k / K in `f32`, the grid every solver but `SeedEuler` uses.
+/// k / K in `f32`, the grid every solver but `LinspaceEuler` uses.
 pub(crate) fn grid(k: u32, steps: u32) -> f32 {
     k as f32 / steps as f32
 }
@@ -151,10 +156,10 @@ mod tests {
 
     #[test]
     fn grids() {
-        assert_eq!(Solver::SeedEuler.time(0, 5), 0.0);
-        assert_eq!(Solver::SeedEuler.time(4, 5), 1.0);
-        assert_eq!(Solver::SeedEuler.time(2, 5), 0.5);
-        assert_eq!(Solver::SeedEuler.time(0, 1), 0.0);
+        assert_eq!(Solver::LinspaceEuler.time(0, 5), 0.0);
+        assert_eq!(Solver::LinspaceEuler.time(4, 5), 1.0);
+        assert_eq!(Solver::LinspaceEuler.time(2, 5), 0.5);
+        assert_eq!(Solver::LinspaceEuler.time(0, 1), 0.0);
         let mut n = 0;
         Solver::Heun.for_each_time(3, |_| n += 1);
         assert_eq!(n, 6);

@@ -1,6 +1,6 @@
-//! The seed's sinusoidal time embedding.
+//! The write-up's sinusoidal time embedding.
 //!
-//! For an embedding of `dim` features and time scale `s` (the seed's `max_positions`, 10,000):
+//! For an embedding of `dim` features and time scale `s` (the write-up's `max_positions`, 10,000):
 //! `half = dim / 2`, `freq_i = exp(-ln(s) * i / (half - 1))`, `a_i = (t * s) * freq_i`, and the
 //! embedding is `[sin a_0 .. sin a_{half-1}, cos a_0 .. cos a_{half-1}]`. The operations and their
 //! order follow the `PyTorch` reference in `f32`, so the two agree to rounding.

@@ -212,7 +212,7 @@ fn crc_matches_the_standard_check_value() {
 
 #[test]
 fn seed_sized_model_decodes_without_overflowing_the_stack() {
-    let arch = armflow_core::Arch::seed();
+    let arch = armflow_core::Arch::published();
     let params = random_params(&arch, 4);
     let bytes = format::encode(&arch, &params).unwrap();
     assert!(bytes.len() > 6_000_000);

@@ -127,7 +127,7 @@ pub const INFERENCE_ERROR_BASE: u8 = 64;
 /// [`TickError::code`] of an inference error this build has no code for.
 ///
 /// The core's `InferenceError` is `#[non_exhaustive]`, so [`inference_code`] needs a final arm:
-/// a variant added to the core reports this until it is given a code of its own there.
+/// a variant added to the core reports this until it is given a code of its own in that match.
 pub const UNKNOWN_INFERENCE_ERROR: u8 = 79;
 
 /// [`TickError::code`] of [`TickError::Exhausted`].

@@ -365,6 +365,7 @@ struct Timing {
 }
 
 impl Timing {
+    /// The tick percentiles and the mean draw of a run.
     fn of(probe: &HostProbe, stats: &Stats) -> Self {
         let mut ns = probe.tick_ns.clone();
         ns.sort_unstable();
@@ -377,6 +378,7 @@ impl Timing {
     }
 }
 
+/// The `p`-th percentile of `sorted` (nearest rank), 0 when it is empty.
 fn percentile(sorted: &[u64], p: usize) -> u64 {
     if sorted.is_empty() {
         return 0;

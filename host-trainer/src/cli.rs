@@ -107,7 +107,7 @@ pub struct ModelArgs {
     /// ODE steps (default: the weight file's).
     #[arg(long, value_name = "K")]
     pub steps: Option<u32>,
-    /// ODE solver: euler, midpoint, heun or seed-euler (default: the weight file's).
+    /// ODE solver: euler, midpoint, heun or linspace-euler (default: the weight file's).
     #[arg(long, value_parser = parse_solver)]
     pub solver: Option<Solver>,
 }
@@ -173,7 +173,7 @@ pub struct TrainArgs {
     /// Pairs per exact optimal-transport assignment (1: independent pairing, as in the seed).
     #[arg(long, default_value_t = 512, value_parser = parse_n)]
     pub ot_chunk: usize,
-    /// Solver the exported time table is baked for (euler, midpoint, heun, seed-euler).
+    /// Solver the exported time table is baked for (euler, midpoint, heun, linspace-euler).
     #[arg(long, value_parser = parse_solver, default_value = "midpoint")]
     pub solver: Solver,
     /// Solver steps the exported time table is baked for.
@@ -244,7 +244,7 @@ pub struct BakeArgs {
     /// A weight file that embeds time (`armflow train --no-bake`).
     #[arg(long, value_name = "W")]
     pub weights: PathBuf,
-    /// Solver to bake for: euler, midpoint, heun or seed-euler.
+    /// Solver to bake for: euler, midpoint, heun or linspace-euler.
     #[arg(long, value_parser = parse_solver)]
     pub solver: Solver,
     /// Steps to bake for.

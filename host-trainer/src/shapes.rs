@@ -326,7 +326,7 @@ mod tests {
 
     #[test]
     fn list_holds_the_seed_and_every_preset() {
-        assert!(is_supported(Shape::of(&Arch::seed())));
+        assert!(is_supported(Shape::of(&Arch::published())));
         for d in 2..=8 {
             for e in [0, PRESET_EMBEDDING] {
                 let s = Shape {
@@ -343,7 +343,7 @@ mod tests {
         // A valid file of another shape is refused with the list, on one line.
         let arch = Arch {
             channels: 16,
-            ..Arch::seed()
+            ..Arch::published()
         };
         let bytes = format::encode(&arch, &vec![0.0; arch.param_count()]).unwrap();
         let e = decode(&bytes).err().unwrap().to_string();

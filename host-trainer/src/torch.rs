@@ -185,7 +185,7 @@ pub fn import(bytes: &[u8], name: &str) -> Result<(Arch, Vec<f32>)> {
             dim: dim_t as u32,
             scale: SEED_TIME_SCALE,
         },
-        solver: Solver::SeedEuler,
+        solver: Solver::LinspaceEuler,
         steps: SEED_STEPS,
     };
     arch.validate()
@@ -348,7 +348,7 @@ mod tests {
             let ts = tensors(layer);
             let (arch, bytes) = import_to_weights(&file(&ts), "seed.safetensors").unwrap();
             assert_eq!(arch.features, Features::Raw);
-            assert_eq!(arch.solver, Solver::SeedEuler);
+            assert_eq!(arch.solver, Solver::LinspaceEuler);
             assert_eq!(arch.steps, 100);
             assert_eq!(
                 arch.time,

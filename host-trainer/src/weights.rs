@@ -10,9 +10,9 @@ use armflow_core::{Activation, Arch, Features, Model, Sampler, Solver, TimeCondi
 use std::path::Path;
 
 /// The default weights, built into the binary (used when `--weights` is absent).
-pub const DEFAULT_WEIGHTS: &[u8] = include_bytes!("../../weights/seed.postcard");
+pub const DEFAULT_WEIGHTS: &[u8] = include_bytes!("../../weights/two-link.postcard");
 /// The training loss curve of [`DEFAULT_WEIGHTS`] (`step,loss` CSV), built into the binary.
-pub const DEFAULT_LOSS: &str = include_str!("../../weights/seed.postcard.loss.csv");
+pub const DEFAULT_LOSS: &str = include_str!("../../weights/two-link.postcard.loss.csv");
 
 /// A decoded weight file.
 pub struct LoadedWeights {
@@ -212,6 +212,6 @@ mod tests {
         assert!(e.to_string().starts_with("w.postcard: "), "{e}");
         assert_eq!(crate::error::exit_code(&e), 2);
         assert_eq!(parse_solver("heun"), Ok(Solver::Heun));
-        assert!(parse_solver("rk4").unwrap_err().contains("seed-euler"));
+        assert!(parse_solver("rk4").unwrap_err().contains("linspace-euler"));
     }
 }

@@ -278,14 +278,14 @@ fn import_torch_of_the_seed_shape_runs_through_the_cli() {
     let dir = scratch("torch");
     let st = dir.join("seed.safetensors");
     std::fs::write(&st, safetensors::serialize(views, None).unwrap()).unwrap();
-    let out = dir.join("seed.postcard");
+    let out = dir.join("two-link.postcard");
     armflow_trainer::commands::import_torch::run(&armflow_trainer::cli::ImportTorchArgs {
         safetensors: st,
         out: out.clone(),
     })
     .unwrap();
     let w = LoadedWeights::load(Some(&out)).unwrap();
-    assert_eq!(*w.arch(), armflow_core::Arch::seed());
+    assert_eq!(*w.arch(), armflow_core::Arch::published());
     let m = ModelArgs {
         weights: Some(out),
         seed: 0,

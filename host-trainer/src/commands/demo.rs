@@ -150,7 +150,7 @@ fn write_comparison(r: &DemoReport, out: &mut dyn Write) -> Result<()> {
         (
             "multiply-accumulates per sample".to_string(),
             r.macs_per_sample.to_string(),
-            (r.seed_nfe as usize * armflow_core::Arch::seed().macs_per_eval()).to_string(),
+            (r.seed_nfe as usize * armflow_core::Arch::published().macs_per_eval()).to_string(),
         ),
         (
             "TV to free space (floor)".to_string(),

@@ -161,7 +161,10 @@ mod firmware {
             Err(e) => {
                 say!("scene refused: {e}\n{{\"error\":");
                 let _ = write_json_str(&mut out, &e);
-                say!(",\"error_code\":{UNUSABLE_INPUT}}}\n");
+                // Spelled out rather than formatted, so the image's code and flash size stay as
+                // they were; the assertion ties the text to the constant.
+                const _: () = assert!(UNUSABLE_INPUT == 64);
+                say!(",\"error_code\":64}}\n");
                 exit::with_code(u32::from(UNUSABLE_INPUT))
             }
         };
