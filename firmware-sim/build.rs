@@ -14,7 +14,7 @@
 //! `--scene` and the trainer reads every scene.
 //!
 //! Environment: `ARMFLOW_WEIGHTS` (a weight file, absolute or relative to the workspace root;
-//! default `weights/seed.postcard`), `ARMFLOW_IMAGE_SEED` (default 7), `ARMFLOW_IMAGE_TICKS`
+//! default `weights/two-link.postcard`), `ARMFLOW_IMAGE_SEED` (default 7), `ARMFLOW_IMAGE_TICKS`
 //! (default 1000), `ARMFLOW_IMAGE_SAMPLES` (samples whose bits the image prints, default 100).
 use armflow_core::format::{self, Header};
 use armflow_core::{Activation, Arch, DecodeError, Features, Solver, TimeConditioning};
@@ -121,7 +121,7 @@ impl Inputs {
 
         let weights = match env::var_os("ARMFLOW_WEIGHTS") {
             Some(p) => root.join(p),
-            None => root.join("weights/seed.postcard"),
+            None => root.join("weights/two-link.postcard"),
         };
         let scene_path = root.join("scenes/seed.toml");
         println!("cargo:rerun-if-changed={}", weights.display());

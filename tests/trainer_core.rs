@@ -134,14 +134,25 @@ fn shipped_weights_are_what_the_readme_promises() {
     let h = format::read_header(bytes).unwrap();
     assert_eq!(h.arch.joints, 2);
     assert!(h.arch.solver.nfe(h.arch.steps) <= 8);
+    // A mixture of the seed scene's three pieces (padded to the compiled table of four).
+    assert_eq!((h.arch.components, h.arch.cond), (4, 4));
+    for name in ["three-link", "four-link", "eight-link", "cluttered"] {
+        let path = format!("{}/weights/{name}.postcard", env!("CARGO_MANIFEST_DIR"));
+        let bytes = std::fs::read(&path).unwrap();
+        assert!(bytes.len() <= 32 * 1024, "{name}: {} bytes", bytes.len());
+        let (h, model) = shapes::decode(&bytes).unwrap();
+        assert!(h.arch.components > 1, "{name} is a mixture");
+        let t = model.components().unwrap();
+        assert!((t.weights().iter().sum::<f32>() - 1.0).abs() < 1e-5);
+    }
 }
 
 #[test]
 fn readme_linking_example_runs() {
     use armflow_core::{Model, Sampler};
     static WEIGHTS: &[u8] = include_bytes!("../weights/two-link.postcard");
-    let mut storage = [0.0f32; 7786];
-    let model: Model<_, 2, 4, 48, 0, 3> = format::decode(WEIGHTS, &mut storage[..]).unwrap();
+    let mut storage = [0.0f32; 5710];
+    let model: Model<_, 2, 8, 40, 0, 3> = format::decode(WEIGHTS, &mut storage[..]).unwrap();
     let sampler = Sampler::for_model(model.arch()).unwrap();
     let mut rng = Prng::seed_from_u64(7);
     let q: [f32; 2] = sampler.sample(&model, &mut rng, &[]).unwrap();

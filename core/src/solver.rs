@@ -71,7 +71,7 @@ impl Solver {
     /// use armflow_core::Solver;
     /// assert_eq!(Solver::from_name("heun"), Some(Solver::Heun));
     /// assert_eq!(Solver::from_name("rk4"), None);
-/// assert_eq!(Solver::from_name("seed-euler"), Some(Solver::LinspaceEuler));
+    /// assert_eq!(Solver::from_name("seed-euler"), Some(Solver::LinspaceEuler));
     /// ```
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
