@@ -288,11 +288,12 @@ def main():
     chk = get("valid configuration/one collision check, cluttered scene")
     w("")
     w(
-        "There is no model for the cluttered scene (the shipped weights are trained on the seed "
-        "scene), so the model row exists for the seed scene only. Its cost does not depend on "
-        "the scene's clutter except through the checks: one check per draw, "
+        "The timed model row is the seed scene's. The model's cost does not depend on the "
+        "scene's clutter except through the checks: one check per draw, "
         f"{cnt.get('shipped validated seed', {}).get('checks_per_valid', float('nan')):.3f} per valid "
-        "configuration here."
+        "configuration here, and 1 / (its free rate) on another scene: about 1.1 for the "
+        "cluttered scene's model (`weights/cluttered.postcard`, 90% free, see the components "
+        "table below) against 19.9 for uniform rejection there."
         + (f" One collision check on the cluttered scene costs {fmt_ns(chk['ns'])}." if chk else "")
     )
     w("")
@@ -415,7 +416,7 @@ def main():
             d = sc.get(f"{name}-default")
             dflt = f"{cell(d)} ({d['nfe']})" if d else "not measured"
             cells = " | ".join(cell(sc.get(f"{name}-euler-{k}")) for k in (1, 2, 4, 8))
-            w(f"| {name} | `weights/{name}.postcard` | {label} | {cells} | {dflt} | {info['file_bytes']:,} |")
+            w(f"| {name} | `{info['file']}` | {label} | {cells} | {dflt} | {info['file_bytes']:,} |")
         for name, key, label in (
             ("seed", "single-euler-{k}", "`one-gaussian-embedding.postcard`"),
             ("three-link", "three-link-single-euler-{k}", "`three-link-one-gaussian.postcard`"),
