@@ -184,7 +184,7 @@ impl core::error::Error for DecodeError {}
 
 /// Why an architecture and its parameters do not make a model: the checks that
 /// [`Arch::validate`](crate::Arch::validate), [`Arch::check_params`](crate::Arch::check_params),
-/// the component table and [`encode`](crate::format::encode) make before any file exists.
+/// the component table and `format::encode` (feature `alloc`) make before any file exists.
 /// Decoding reports each as the [`DecodeError`] variant of the same name.
 ///
 /// # Example

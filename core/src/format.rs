@@ -5,7 +5,7 @@
 //! a small, fixed stack frame; encoding needs the `alloc` feature.
 
 use crate::arch::{Activation, Arch, Features, TimeConditioning};
-use crate::error::{ArchError, DecodeError};
+use crate::error::DecodeError;
 use crate::model::Model;
 use crate::solver::Solver;
 
@@ -336,10 +336,10 @@ pub fn read_params(bytes: &[u8], header: &Header, dst: &mut [f32]) -> Result<(),
 /// Encodes an architecture and its parameters (in [`Arch::tensors`] order) as a weight file.
 ///
 /// Refuses an architecture that does not validate, parameters of the wrong length, non-finite
-/// weights and a bad component table: the [`ArchError`] whose [`DecodeError`] decoding such a
-/// file would give.
+/// weights and a bad component table: the [`ArchError`](crate::ArchError) whose [`DecodeError`]
+/// decoding such a file would give.
 #[cfg(feature = "alloc")]
-pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, ArchError> {
+pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, crate::error::ArchError> {
     use alloc::vec::Vec;
     arch.validate()?;
     arch.check_params(params)?;

@@ -9,6 +9,7 @@
 
 use crate::error::ArchError;
 use core::f32::consts::PI;
+use core::ops::Not;
 use rand_core::Rng;
 
 /// Largest distance of the summed weights from 1 that a table may show.
@@ -60,7 +61,8 @@ impl<'a> Components<'a> {
             }
             sum += w;
         }
-        if !((sum - 1.0).abs() <= WEIGHT_SUM_TOLERANCE) {
+        // Written so that a NaN sum (impossible after the checks above) is refused too.
+        if ((sum - 1.0).abs() <= WEIGHT_SUM_TOLERANCE).not() {
             return bad("the weights do not sum to 1 within 1e-5", 0);
         }
         for (i, &m) in means.iter().enumerate() {

@@ -122,8 +122,8 @@ where
             at += len;
         }
         // Absent tensors (a file without a component table) start where the last one ended.
-        for slot in arch.tensors().count()..TENSOR_SLOTS {
-            offsets[slot] = at;
+        for offset in &mut offsets[arch.tensors().count()..] {
+            *offset = at;
         }
         let mut freqs = [0.0; E];
         if let TimeConditioning::Embedding { dim, scale } = arch.time {

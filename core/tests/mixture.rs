@@ -58,7 +58,7 @@ fn fingerprint<V: VelocityField<2>>(field: &V, s: Sampler, rng: &mut Prng, n: us
         let q: [f32; 2] = s.sample(field, rng, &[]).unwrap();
         for v in q {
             h = h
-                .wrapping_mul(0x1_0000_0001_b3)
+                .wrapping_mul(0x0100_0000_01b3)
                 .wrapping_add(u64::from(v.to_bits()));
         }
     }

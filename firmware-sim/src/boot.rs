@@ -190,10 +190,30 @@ mod tests {
         steps: 4,
     };
 
+    /// Small weights, and a time table on the Euler 4 grid the header names.
     fn params() -> Vec<f32> {
-        (0..ARCH.param_count())
+        let mut p: Vec<f32> = (0..ARCH.param_count())
             .map(|i| (i % 7) as f32 * 0.01)
-            .collect()
+            .collect();
+        let times = ARCH.tensor_range(armflow_core::Tensor::TableTimes).unwrap();
+        p[times].copy_from_slice(&[0.0, 0.25, 0.5, 0.75]);
+        p
+    }
+
+    #[test]
+    fn a_table_that_misses_its_own_grid_is_refused_at_boot() {
+        let mut p = params();
+        let times = ARCH.tensor_range(armflow_core::Tensor::TableTimes).unwrap();
+        p[times.start + 3] = 0.7;
+        let blob = format::encode(&ARCH, &p).unwrap();
+        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()]).unwrap_err();
+        assert_eq!(
+            e,
+            BootError::Sampler(InferenceError::TimeNotInTable {
+                t_bits: 0.75f32.to_bits()
+            })
+        );
+        assert_eq!(e.code(), 33);
     }
 
     #[test]

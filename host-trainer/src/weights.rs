@@ -171,7 +171,7 @@ pub fn random_preset<const D: usize, const F: usize>(seed: u64, steps: u32) -> R
     // A preset without a component table has exactly the eight network tensors.
     let mut rng = Prng::seed_from_u64(seed);
     let mut params = Vec::with_capacity(arch.param_count());
-    for ((_, len), fan_in) in arch.tensors().into_iter().zip(fan_ins) {
+    for ((_, len), fan_in) in arch.tensors().zip(fan_ins) {
         let bound = 1.0 / (fan_in as f32).sqrt();
         params.extend((0..len).map(|_| uniform(&mut rng, -bound, bound)));
     }

@@ -118,7 +118,7 @@ fn component_flags_are_checked_and_info_prints_the_table() {
         "--steps",
         "50",
         "--data",
-        "600",
+        "4000",
         "--components",
         "4",
         "--out",

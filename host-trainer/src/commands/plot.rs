@@ -8,12 +8,12 @@ use crate::weights::{DEFAULT_LOSS, LoadedWeights, loss_path};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
 
+/// A training loss curve (`(step, loss)` points) and where it came from.
+pub type LossCurve = (Vec<(f64, f64)>, String);
+
 /// The loss curve to draw and its source: `--loss` when given, else `<weights>.loss.csv` when
 /// it exists, else the built-in curve of the built-in weights.
-pub fn loss_for(
-    loss: Option<&Path>,
-    weights: Option<&Path>,
-) -> Result<Option<(Vec<(f64, f64)>, String)>> {
+pub fn loss_for(loss: Option<&Path>, weights: Option<&Path>) -> Result<Option<LossCurve>> {
     Ok(match (loss, weights) {
         (Some(p), _) => Some((read_loss(p)?, p.display().to_string())),
         (None, Some(w)) => {

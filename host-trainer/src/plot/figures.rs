@@ -42,14 +42,14 @@ pub(crate) fn workspace_and_cspace(
     let d = inp.scene.joints();
     render_png(path, (1400, 700), |root| {
         let (left, right) = root.split_horizontally(700);
-        let mut ws = workspace_chart(&left, &inp.scene, &format!("workspace: {}", inp.scene.name))?;
+        let mut ws = workspace_chart(&left, inp.scene, &format!("workspace: {}", inp.scene.name))?;
         let free: Vec<&[f32]> = inp
             .samples
             .chunks_exact(d)
             .filter(|q| inp.scene.check.is_free(q))
             .collect();
         for q in free.iter().take(8) {
-            draw_pose(&mut ws, &inp.scene, q, SAMPLE)?;
+            draw_pose(&mut ws, inp.scene, q, SAMPLE)?;
         }
         let mut cs = cspace_chart(
             &right,
@@ -57,7 +57,7 @@ pub(crate) fn workspace_and_cspace(
             d,
         )?;
         draw_cspace_background(&mut cs, bg.grid, bg.res)?;
-        draw_points(&mut cs, &inp.samples, d, SAMPLE, 2)?;
+        draw_points(&mut cs, inp.samples, d, SAMPLE, 2)?;
         Ok(())
     })
 }
@@ -225,11 +225,11 @@ pub(crate) fn collisions(inp: &Figures<'_>, bg: &Background<'_>, path: &Path) ->
         let shown = n_hit.min(20);
         let mut ws = workspace_chart(
             &right,
-            &inp.scene,
+            inp.scene,
             &format!("{shown} of {n_hit} colliding poses"),
         )?;
         for q in hit.chunks_exact(d).take(shown) {
-            draw_pose(&mut ws, &inp.scene, q, COLLIDING)?;
+            draw_pose(&mut ws, inp.scene, q, COLLIDING)?;
         }
         if n_hit == 0 {
             ws.draw_series(std::iter::once(Text::new(
