@@ -23,22 +23,22 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::{env, fs};
 
-/// The shape used when the blob cannot be read: the trainer's preset as shipped (periodic
-/// features, 48 channels, 3 ReLU blocks, a time table baked for midpoint with 4 steps, whose 8
-/// time points are k/8).
+/// The model type used when the blob cannot be read (or is for another arm): the smallest the
+/// core accepts. Boot refuses such a blob before its shape matters (the header, CRC or joint
+/// check fails first), so no preset shape needs repeating here.
 fn provisional(joints: u32) -> Arch {
     Arch {
         joints,
         cond: 0,
         components: 0,
         features: Features::Periodic,
-        channels: 48,
-        blocks: 3,
+        channels: 1,
+        blocks: 0,
         activation: Activation::Relu,
         residual: false,
-        time: TimeConditioning::Table { points: 8 },
-        solver: Solver::Midpoint,
-        steps: 4,
+        time: TimeConditioning::Table { points: 1 },
+        solver: Solver::Euler,
+        steps: 1,
     }
 }
 
