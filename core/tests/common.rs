@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use armflow_core::{
-    Activation, Arch, Arm, Circle, Features, Scene, Solver, TimeConditioning,
+    Activation, Arch, Arm, Circle, Features, Scene, Solver, TimeConditioning, crc,
     rng::{Prng, SeedableRng, uniform},
 };
 
@@ -45,4 +45,15 @@ pub fn random_params(arch: &Arch, seed: u64) -> Vec<f32> {
     (0..arch.param_count())
         .map(|_| uniform(&mut rng, -0.5, 0.5))
         .collect()
+}
+
+/// Rewrites a weight file's length field and CRC after an edit, so a test reaches the checks
+/// behind them.
+pub fn reseal(mut bytes: Vec<u8>) -> Vec<u8> {
+    bytes.truncate(bytes.len() - 4);
+    let len = (bytes.len() + 4) as u32;
+    bytes[5..9].copy_from_slice(&len.to_le_bytes());
+    let c = crc::crc32(&bytes);
+    bytes.extend_from_slice(&c.to_le_bytes());
+    bytes
 }

@@ -6,7 +6,7 @@ use armflow_core::{
     ArchError, DecodeError, InferenceError, Model, Sampler, Solver, VelocityField, crc, format,
     rng::{Prng, SeedableRng},
 };
-use common::{random_params, small_arch};
+use common::{random_params, reseal, small_arch};
 use proptest::prelude::*;
 
 type Small<S> = Model<S, 2, 4, 8, 4, 2>;
@@ -17,16 +17,6 @@ fn small_file() -> Vec<u8> {
 
 fn decode_small(bytes: &[u8]) -> Result<Small<Vec<f32>>, DecodeError> {
     format::decode(bytes, vec![0.0; small_arch().param_count()])
-}
-
-/// Rewrites the length field and the CRC after an edit, so a test reaches the checks behind them.
-fn reseal(mut bytes: Vec<u8>) -> Vec<u8> {
-    bytes.truncate(bytes.len() - 4);
-    let len = (bytes.len() + 4) as u32;
-    bytes[5..9].copy_from_slice(&len.to_le_bytes());
-    let c = crc::crc32(&bytes);
-    bytes.extend_from_slice(&c.to_le_bytes());
-    bytes
 }
 
 #[test]

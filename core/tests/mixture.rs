@@ -5,10 +5,10 @@ mod common;
 
 use armflow_core::{
     Arch, ArchError, DecodeError, InferenceError, Model, Sampler, Solver, Tensor, VelocityField,
-    crc, format,
+    format,
     rng::{Prng, SeedableRng},
 };
-use common::{random_params, small_arch};
+use common::{random_params, reseal, small_arch};
 use nalgebra::SVector;
 
 /// `small_arch` with a three-component table: `F = 4 + 3`.
@@ -39,16 +39,6 @@ fn mixture_params() -> Vec<f32> {
 
 fn decode_mix(bytes: &[u8]) -> Result<Mix<Vec<f32>>, DecodeError> {
     format::decode(bytes, vec![0.0; mixture_arch().param_count()])
-}
-
-/// Rewrites the length field and the CRC after an edit.
-fn reseal(mut bytes: Vec<u8>) -> Vec<u8> {
-    bytes.truncate(bytes.len() - 4);
-    let len = (bytes.len() + 4) as u32;
-    bytes[5..9].copy_from_slice(&len.to_le_bytes());
-    let c = crc::crc32(&bytes);
-    bytes.extend_from_slice(&c.to_le_bytes());
-    bytes
 }
 
 /// FNV-style fingerprint of the bits of `n` samples.
