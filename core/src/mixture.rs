@@ -83,6 +83,22 @@ impl<'a> Components<'a> {
         })
     }
 
+    /// A view of a table that [`new`](Self::new) has already accepted (a model checks its
+    /// table once, when it is built), without checking it again on every sample.
+    pub(crate) const fn checked(
+        joints: usize,
+        weights: &'a [f32],
+        means: &'a [f32],
+        scales: &'a [f32],
+    ) -> Self {
+        Self {
+            joints,
+            weights,
+            means,
+            scales,
+        }
+    }
+
     /// Number of components `K`.
     pub const fn len(&self) -> usize {
         self.weights.len()

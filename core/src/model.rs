@@ -157,7 +157,7 @@ where
         }
     }
 
-    /// The component table, when the file has one.
+    /// The component table, when the file has one (checked once, by [`Model::new`]).
     pub fn component_table(&self) -> Option<Components<'_>> {
         let k = self.arch.components as usize;
         if k == 0 {
@@ -167,7 +167,7 @@ where
         let w = self.tensor(Tensor::ComponentWeights).get(..k)?;
         let m = self.tensor(Tensor::ComponentMeans).get(..k * d)?;
         let s = self.tensor(Tensor::ComponentScales).get(..k * d)?;
-        Components::new(d, w, m, s).ok()
+        Some(Components::checked(d, w, m, s))
     }
 
     /// Checks that every time `solver` evaluates at over `steps` steps is available, so a
