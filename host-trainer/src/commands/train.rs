@@ -130,14 +130,6 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         }
     }
 
-    // A mixture's component inputs take K x C weights: its preset is narrower, to fit 32 KiB.
-    let recipe = Recipe {
-        channels: match mixture {
-            Some(_) => shapes::MIXTURE_CHANNELS,
-            None => shapes::PRESET_CHANNELS,
-        } as u32,
-        ..recipe
-    };
     let pairing = progress::bar(args.data as u64, "OT pairing");
     let steps = progress::bar(recipe.steps as u64, "training");
     let trained = train::train(

@@ -6,8 +6,11 @@ use armflow_core::{Activation, Arch, Features, Solver, TimeConditioning};
 /// Everything that decides a training run, with the shipped defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recipe {
-    /// Hidden width.
+    /// Hidden width of a model without a component table.
     pub channels: u32,
+    /// Hidden width of a mixture model (its `K x C` component inputs need a narrower network
+    /// to stay within 32 KiB).
+    pub mixture_channels: u32,
     /// Hidden blocks.
     pub blocks: u32,
     /// Time-embedding width used in training (baked into a table at export).
@@ -84,6 +87,7 @@ impl Default for Recipe {
     fn default() -> Self {
         Self {
             channels: crate::shapes::PRESET_CHANNELS as u32,
+            mixture_channels: crate::shapes::MIXTURE_CHANNELS as u32,
             blocks: crate::shapes::PRESET_BLOCKS as u32,
             embedding: crate::shapes::PRESET_EMBEDDING as u32,
             activation: Activation::Relu,
@@ -114,7 +118,11 @@ impl Recipe {
             cond: components as u32,
             components: components as u32,
             features: Features::Periodic,
-            channels: self.channels,
+            channels: if components > 0 {
+                self.mixture_channels
+            } else {
+                self.channels
+            },
             blocks: self.blocks,
             activation: self.activation,
             residual: self.residual,
