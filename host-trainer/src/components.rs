@@ -337,9 +337,13 @@ fn apportion(sizes: &[usize], k: usize) -> Option<Vec<usize>> {
 /// ```
 /// use armflow_core::rng::{Prng, SeedableRng};
 /// use armflow_trainer::components::{find, Method};
-/// // Two blobs on the circle, far apart: two pieces.
-/// let data: Vec<f32> = (0..400).map(|i| if i % 2 == 0 { 0.01 * (i % 7) as f32 }
-///     else { 3.0 - 0.01 * (i % 5) as f32 }).collect();
+/// // Two arcs on the circle, far apart: two pieces.
+/// let data: Vec<f32> = (0..400)
+///     .map(|i| {
+///         let u = (i / 2) as f32 / 200.0;
+///         if i % 2 == 0 { 0.5 * u } else { 2.5 + 0.5 * u }
+///     })
+///     .collect();
 /// let p = find(&data, 1, 4, Method::Pieces, &mut Prng::seed_from_u64(1));
 /// assert_eq!((p.k, p.pieces), (2, 2));
 /// assert!((p.weights[0] - 0.5).abs() < 1e-6);

@@ -110,7 +110,13 @@ fn eval_json_has_the_promised_keys_and_is_deterministic() {
     assert!(ci[0].as_f64().unwrap() <= f && f <= ci[1].as_f64().unwrap());
     let u = a["uniform_free_rate"].as_f64().unwrap();
     assert!((u - 0.655).abs() < 0.01, "{u}");
-    assert!(a["tv_floor"].as_f64().unwrap() < a["tv"].as_f64().unwrap());
+    // At 400 samples both TVs are mostly sampling noise; a model as good as the shipped one sits
+    // near the exact sampler's floor (either side of it).
+    let (tv, floor) = (a["tv"].as_f64().unwrap(), a["tv_floor"].as_f64().unwrap());
+    assert!(
+        (0.0..1.0).contains(&floor) && (tv - floor).abs() < 0.1,
+        "{tv} vs {floor}"
+    );
     a.as_object_mut().unwrap().remove("sample_seconds");
     b.as_object_mut().unwrap().remove("sample_seconds");
     assert_eq!(a, b);
