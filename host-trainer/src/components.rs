@@ -371,7 +371,7 @@ pub fn find(data: &[f32], d: usize, k: usize, method: Method, rng: &mut Prng) ->
             match (method, apportion(&sizes, k)) {
                 // More pieces than components: k-means over everything instead.
                 (_, None) => (kmeans(data, d, &all, k, rng), count),
-                (Method::Pieces | Method::Auto, Some(_)) => (pieces_of, count),
+                (Method::Pieces, Some(_)) => (pieces_of, count),
                 (_, Some(share)) => {
                     let mut labels = vec![0u32; n];
                     let mut next = 0u32;
@@ -416,9 +416,9 @@ pub fn fit(data: &[f32], d: usize, mut labels: Vec<u32>, pieces: usize) -> Parti
     }
     let k = counts.iter().filter(|&&c| c > 0).count().max(1);
     let mut sums = vec![(0.0f64, 0.0f64); k * d];
-    let mut count = vec![0usize; k];
+    // The sizes of the components that remain, in their new order.
+    let count: Vec<usize> = counts.iter().copied().filter(|&c| c > 0).collect();
     for (i, &l) in labels.iter().enumerate() {
-        count[l as usize] += 1;
         for j in 0..d {
             let a = f64::from(data[i * d + j]);
             let s = &mut sums[l as usize * d + j];
@@ -441,7 +441,10 @@ pub fn fit(data: &[f32], d: usize, mut labels: Vec<u32>, pieces: usize) -> Parti
     let scales: Vec<f32> = spread
         .iter()
         .enumerate()
-        .map(|(i, &s)| ((s / count[i / d].max(1) as f64).sqrt() as f32).max(MIN_SCALE))
+        .map(|(i, &s)| {
+            ((s / count.get(i / d).copied().unwrap_or(0).max(1) as f64).sqrt() as f32)
+                .max(MIN_SCALE)
+        })
         .collect();
     let mut weights: Vec<f32> = count.iter().map(|&c| c as f32 / n.max(1) as f32).collect();
     // Put the rounding on the largest weight so the f32 sum is 1 to within an ulp or two.

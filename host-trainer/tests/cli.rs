@@ -105,6 +105,7 @@ fn component_flags_are_checked_and_info_prints_the_table() {
         ),
         ("--component-method", "dbscan", "unknown method `dbscan`"),
         ("--spread", "0", "--spread must be positive"),
+        ("--data", "0", "--data must be at least 1"),
     ] {
         let o = armflow(&["train", flag, value, "--out", out.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2), "{flag} {value}");

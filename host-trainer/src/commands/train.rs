@@ -64,6 +64,9 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
             args.spread
         )));
     }
+    if args.data == 0 {
+        return Err(input("--data must be at least 1"));
+    }
     if args.sample_steps == 0 {
         return Err(input("--sample-steps must be at least 1"));
     }
