@@ -1,9 +1,12 @@
 //! Cross-checks of the firmware loop: the Cortex-M4F image under QEMU against the host runner.
 //!
 //! Both are built by an inner cargo in `target/firmware` (so they never wait for the outer
-//! cargo's lock), the image through `firmware-sim/qemu.sh --icount`. QEMU is required: when it
-//! is missing these tests fail and say to run `.ci/test`, which installs it.
+//! cargo's lock), the image through `firmware-sim/qemu.sh --icount`; the spatial build (the
+//! Panda among the shelf, `ARMFLOW_SCENE=scenes/panda-shelf.toml`) in `target/firmware-spatial`,
+//! so switching scenes rebuilds nothing. QEMU is required: when it is missing these tests fail
+//! and say to run `.ci/test`, which installs it.
 
+use armflow_core::{Activation, Arch, Features, Limits, Solver, Tensor, TimeConditioning};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -24,6 +27,11 @@ fn target_dir() -> PathBuf {
     root().join("target").join("firmware")
 }
 
+/// The target directory of the spatial build.
+fn spatial_dir() -> PathBuf {
+    root().join("target").join("firmware-spatial")
+}
+
 fn require_qemu() {
     let found = Command::new("qemu-system-arm")
         .arg("--version")
@@ -40,12 +48,24 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
-/// The host runner, built in release.
+/// The host runner, built in release for the shipped weights and the seed scene.
 fn host(args: &[&str]) -> Output {
-    let out = Command::new(env!("CARGO"))
+    host_built(None, args)
+}
+
+/// The host runner, built in release for `spatial` (the weights and the scene it embeds), or
+/// for the shipped weights and the seed scene when `None`.
+fn host_built(spatial: Option<&Spatial>, args: &[&str]) -> Output {
+    let mut cmd = Command::new(env!("CARGO"));
+    match spatial {
+        Some(s) => s.env(&mut cmd),
+        None => cmd
+            .env("CARGO_TARGET_DIR", target_dir())
+            .env_remove("ARMFLOW_WEIGHTS")
+            .env_remove("ARMFLOW_SCENE"),
+    };
+    let out = cmd
         .current_dir(root())
-        .env("CARGO_TARGET_DIR", target_dir())
-        .env_remove("ARMFLOW_WEIGHTS")
         .args([
             "run",
             "-q",
@@ -91,6 +111,7 @@ fn image_variant(weights: Option<&Path>, ram: bool) -> Output {
         Some(w) => cmd.env("ARMFLOW_WEIGHTS", w),
         None => cmd.env_remove("ARMFLOW_WEIGHTS"),
     };
+    cmd.env_remove("ARMFLOW_SCENE");
     let out = cmd.output().expect("qemu.sh runs");
     eprintln!("image: {}\n{}", out.status, text(&out.stderr));
     out
@@ -284,5 +305,294 @@ fn ram_copy_variant_computes_the_same_and_moves_the_weights_to_ram() {
         n(&r, "ram_bytes"),
         n(&r, "instructions_per_sample"),
         n(&r, "boot_instructions"),
+    );
+}
+
+/// The spatial scene the Panda tests build for.
+const PANDA_SCENE: &str = "scenes/panda-shelf.toml";
+
+/// The shipped Panda model, once it is trained.
+const PANDA_WEIGHTS: &str = "weights/panda-shelf.postcard";
+
+/// A spatial build: the scene and the weights it embeds.
+struct Spatial {
+    /// The weight file (absolute).
+    weights: PathBuf,
+    /// Whether `weights` is the shipped model (else the stand-in of [`stand_in_weights`]).
+    shipped: bool,
+}
+
+impl Spatial {
+    /// The Panda among the shelf with the shipped model, or, until that model exists, with
+    /// deterministic stand-in weights of the shipped shape and the scene's joint limits.
+    fn panda() -> Self {
+        let shipped = root().join(PANDA_WEIGHTS);
+        if shipped.is_file() {
+            return Self {
+                weights: shipped,
+                shipped: true,
+            };
+        }
+        let limits = scene_limits(&root().join(PANDA_SCENE));
+        std::fs::create_dir_all(spatial_dir()).unwrap();
+        let path = spatial_dir().join("panda-stand-in.postcard");
+        write_if_changed(&path, &stand_in_weights(&limits, 1));
+        Self {
+            weights: path,
+            shipped: false,
+        }
+    }
+
+    /// Sets the build's environment on `cmd`.
+    fn env(&self, cmd: &mut Command) {
+        cmd.env("CARGO_TARGET_DIR", spatial_dir())
+            .env("ARMFLOW_WEIGHTS", &self.weights)
+            .env("ARMFLOW_SCENE", PANDA_SCENE);
+    }
+}
+
+/// The joint limits of the spatial scene at `path`, as the scene-file crate reads them.
+fn scene_limits(path: &Path) -> Limits {
+    let scene = armflow_trainer::scene::LoadedScene::load(Some(path))
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let spec = scene
+        .spatial()
+        .unwrap_or_else(|| panic!("{} is not a spatial scene", path.display()));
+    let ranges: Vec<Option<[f32; 2]>> = spec.joints.iter().map(|j| j.limits).collect();
+    Limits::new(&ranges).unwrap()
+}
+
+/// Stand-in weights for an arm with `limits` (one entry per joint): the shipped models' shape
+/// (periodic features, 40 channels, 3 ReLU blocks, no component table, a time table baked for
+/// midpoint x 4), weights drawn uniformly from [-0.25, 0.25] by a fixed generator (`seed`), so
+/// the same file comes out on every run. They sample no better than chance, which the loop
+/// needs no more than the bits: the draws that miss exercise the retries and the fallback.
+fn stand_in_weights(limits: &[Option<[f32; 2]>], seed: u64) -> Vec<u8> {
+    let arch = Arch {
+        joints: limits.len() as u32,
+        cond: 0,
+        components: 0,
+        features: Features::Periodic,
+        channels: 40,
+        blocks: 3,
+        activation: Activation::Relu,
+        residual: false,
+        time: TimeConditioning::Table { points: 8 },
+        solver: Solver::Midpoint,
+        steps: 4,
+        limits: Limits::new(limits).unwrap(),
+    };
+    // splitmix64: a fixed sequence, no dependency.
+    let mut state = seed;
+    let mut next = move || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    };
+    let mut params: Vec<f32> = (0..arch.param_count())
+        .map(|_| ((next() >> 40) as f32 / (1u64 << 24) as f32 - 0.5) * 0.5)
+        .collect();
+    let mut times = Vec::new();
+    Solver::Midpoint.for_each_time(4, |t| times.push(t));
+    let range = arch.tensor_range(Tensor::TableTimes).unwrap();
+    assert_eq!(range.len(), times.len());
+    params[range].copy_from_slice(&times);
+    armflow_core::format::encode(&arch, &params).unwrap()
+}
+
+/// Writes `bytes` to `path` unless it already holds them (so cargo sees no change to rebuild
+/// for).
+fn write_if_changed(path: &Path, bytes: &[u8]) {
+    if std::fs::read(path).ok().as_deref() != Some(bytes) {
+        std::fs::write(path, bytes).unwrap();
+    }
+}
+
+/// The Panda image under `-icount shift=0`, seed 7, `ticks` ticks.
+fn spatial_image(spatial: &Spatial, ticks: u32) -> Output {
+    require_qemu();
+    let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
+    cmd.arg("--icount")
+        .env("ARMFLOW_IMAGE_SEED", "7")
+        .env("ARMFLOW_IMAGE_TICKS", ticks.to_string())
+        .env("ARMFLOW_IMAGE_SAMPLES", "100");
+    spatial.env(&mut cmd);
+    let out = cmd.output().expect("qemu.sh runs");
+    eprintln!("spatial image: {}\n{}", out.status, text(&out.stderr));
+    out
+}
+
+/// Ticks of the Panda comparison: enough for every path of the loop (first-try draws, retries,
+/// with the stand-in weights the fallback), few enough to keep the test short.
+const PANDA_TICKS: u32 = 300;
+
+#[test]
+fn panda_image_draws_the_host_bits_and_counts_the_same() {
+    require_qemu();
+    let _guard = lock();
+    let panda = Spatial::panda();
+    eprintln!(
+        "weights: {} ({})",
+        panda.weights.display(),
+        if panda.shipped { "shipped" } else { "stand-in" }
+    );
+    let ticks = PANDA_TICKS.to_string();
+    let img = spatial_image(&panda, PANDA_TICKS);
+    assert!(img.status.success(), "image failed:\n{}", text(&img.stdout));
+    let stdout = text(&img.stdout);
+    let samples_line = stdout
+        .lines()
+        .find(|l| l.starts_with("{\"samples_hex\""))
+        .expect("the image prints its first samples");
+    let samples: Value = serde_json::from_str(samples_line).unwrap();
+    let img_samples = hex_list(&samples["samples_hex"]);
+    let img_report = last_json(&img);
+    assert_eq!(img_report["scene_kind"], "spatial", "{img_report}");
+    assert_eq!(img_report["joints"], 7, "{img_report}");
+
+    let args = [
+        "--seed",
+        "7",
+        "--ticks",
+        &ticks,
+        "--samples",
+        "100",
+        "--json",
+    ];
+    let h = host_built(Some(&panda), &args);
+    assert!(h.status.success(), "host runner failed");
+    let host_report = last_json(&h);
+    assert_eq!(host_report["scene_kind"], "spatial", "{host_report}");
+    let host_samples = hex_list(&host_report["first_samples_hex"]);
+
+    assert_eq!(img_samples.len(), 100);
+    for (i, (a, b)) in img_samples.iter().zip(&host_samples).enumerate() {
+        assert_eq!(a, b, "sample {i}: image {a}, host {b}");
+    }
+    assert_eq!(img_samples, host_samples);
+    for key in [
+        "ticks",
+        "samples_drawn",
+        "first_try_valid",
+        "first_try_valid_rate",
+        "valid_rate",
+        "retries_histogram",
+        "fallbacks",
+        "exhausted",
+        "collision_checks",
+        "max_nfe_per_tick",
+        "max_checks_per_tick",
+        "telemetry_frames",
+        "telemetry_bytes",
+        "telemetry_fnv",
+        "heap_allocations",
+    ] {
+        assert_eq!(img_report[key], host_report[key], "{key} differs");
+    }
+    assert_eq!(img_report["ticks"], PANDA_TICKS);
+    assert_eq!(host_report["colliding_handoffs"], 0, "{host_report}");
+    assert_eq!(host_report["handoffs_outside_limits"], 0, "{host_report}");
+    // The scene and weights read from their files at run time are the ones the build baked.
+    let weights = panda.weights.to_str().unwrap();
+    let scene = root().join(PANDA_SCENE);
+    let h = host_built(
+        Some(&panda),
+        &[
+            "--seed",
+            "7",
+            "--ticks",
+            &ticks,
+            "--json",
+            "--weights",
+            weights,
+            "--scene",
+            scene.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(last_json(&h)["telemetry_fnv"], img_report["telemetry_fnv"]);
+
+    let num = |k: &str| {
+        img_report[k]
+            .as_u64()
+            .unwrap_or_else(|| panic!("{k} missing: {img_report}"))
+    };
+    let per_sample = num("instructions_per_sample");
+    let per_check = num("instructions_per_check");
+    let nfe = num("nfe_per_sample");
+    // Budgets, with room, so a change in footprint or cost shows up here.
+    assert!(per_sample > 0 && num("instructions_per_tick_max") >= per_sample);
+    assert!(per_sample < 10 * nfe * num("params"), "{img_report}");
+    assert!(per_check > 0 && per_check < per_sample, "{img_report}");
+    assert!(
+        num("instructions_per_check_max") >= per_check,
+        "{img_report}"
+    );
+    assert!(num("flash_bytes") < 512 * 1024, "{img_report}");
+    assert!(num("ram_bytes") < 4 * 1024, "{img_report}");
+    assert!(num("stack_peak_bytes") < 16 * 1024, "{img_report}");
+    eprintln!("image: {img_report}\nhost: {host_report}");
+}
+
+#[test]
+fn spatial_host_loop_hands_on_only_free_configurations_inside_the_limits() {
+    let _guard = lock();
+    let panda = Spatial::panda();
+    let limits = scene_limits(&root().join(PANDA_SCENE));
+    assert!(
+        (0..7).all(|j| limits.is_limited(j)),
+        "every Panda joint is limited: {limits:?}"
+    );
+    let h = host_built(
+        Some(&panda),
+        &["--ticks", "20000", "--seed", "11", "--json"],
+    );
+    assert!(h.status.success(), "host runner failed");
+    let r = last_json(&h);
+    assert_eq!(r["ticks"], 20_000);
+    assert_eq!(r["heap_allocations"], 0, "{r}");
+    // Every handed-on configuration, decoded back from telemetry, passes the spatial check
+    // and lies inside the model's (and the scene's) joint limits.
+    assert_eq!(r["colliding_handoffs"], 0, "{r}");
+    assert_eq!(r["handoffs_outside_limits"], 0, "{r}");
+    let handoffs = r["handoffs"].as_u64().unwrap();
+    let exhausted = r["exhausted"].as_u64().unwrap();
+    assert_eq!(handoffs + exhausted, 20_000, "{r}");
+    if !panda.shipped {
+        // The stand-in misses often enough that the fallback's own draws are checked too.
+        assert!(r["fallbacks"].as_u64().unwrap() > 0, "{r}");
+    }
+
+    // A model for other limits is refused at boot: periodic joints, and one joint narrowed.
+    let dir = spatial_dir();
+    let mut narrowed: Vec<Option<[f32; 2]>> = (0..7).map(|j| limits.get(j)).collect();
+    narrowed[3] = narrowed[3].map(|[lo, hi]| [lo, 0.5 * (lo + hi)]);
+    for (name, ranges) in [("periodic", vec![None; 7]), ("narrowed", narrowed)] {
+        let path = dir.join(format!("panda-{name}.postcard"));
+        write_if_changed(&path, &stand_in_weights(&ranges, 2));
+        let h = host_built(
+            Some(&panda),
+            &["--weights", path.to_str().unwrap(), "--json"],
+        );
+        assert_eq!(h.status.code(), Some(35), "{name}: host exit status");
+        let stderr = text(&h.stderr);
+        let joint = if name == "periodic" { 0 } else { 3 };
+        assert!(
+            stderr.contains(&format!(
+                "boot failed with error code 35: joint {joint} limits differ"
+            )),
+            "{name}: {stderr}"
+        );
+        assert_eq!(last_json(&h)["error_code"], 35);
+    }
+    // And a scene of another arm is refused before anything runs.
+    let seed = root().join("scenes/seed.toml");
+    let h = host_built(Some(&panda), &["--scene", seed.to_str().unwrap()]);
+    assert_eq!(h.status.code(), Some(64));
+    assert!(
+        text(&h.stderr).contains("the scene's arm has 2 links but this firmware drives 7 joints"),
+        "{}",
+        text(&h.stderr)
     );
 }

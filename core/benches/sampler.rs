@@ -71,6 +71,7 @@ fn small_arch() -> Arch {
         },
         solver: Solver::Euler,
         steps: 8,
+        limits: armflow_core::Limits::NONE,
     }
 }
 

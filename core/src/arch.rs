@@ -1,6 +1,7 @@
 //! The architecture a weight file declares: shapes, options and solver defaults.
 
 use crate::error::ArchError;
+use crate::limits::Limits;
 use crate::solver::Solver;
 
 /// How joint angles are presented to the network.
@@ -268,6 +269,10 @@ pub struct Arch {
     pub solver: Solver,
     /// The step count the model was tuned for.
     pub steps: u32,
+    /// Which joints are limited and their intervals ([`Limits::NONE`] for an arm of periodic
+    /// joints, every planar file): the sampler maps limited joints through `tanh` into their
+    /// limits, and their features are `tanh(y)` and `y` (see [`crate::limits`]).
+    pub limits: Limits,
 }
 
 /// Fewest joints an arch may declare.
@@ -298,7 +303,30 @@ impl Arch {
             },
             solver: Solver::LinspaceEuler,
             steps: 100,
+            limits: Limits::NONE,
         }
+    }
+
+    /// Writes the network's features of configuration (or latent) `x` into the front of `out`
+    /// and returns how many were written: [`Features::write`], then, for periodic features, the
+    /// limited joints' `tanh(y)` and `y` over their `sin` and `cos` slots
+    /// ([`Limits::write_features`]). The model and the trainer both call this.
+    ///
+    /// ```
+    /// use armflow_core::{Arch, Features, Limits};
+    /// let arch = Arch { joints: 2, features: Features::Periodic,
+    ///     limits: Limits::new(&[None, Some([0.0, 1.0])])?, ..Arch::published() };
+    /// let mut f = [0.0f32; 4];
+    /// assert_eq!(arch.write_features(&[0.0, 2.0], &mut f), 4);
+    /// assert_eq!(f, [0.0, libm::tanhf(2.0), 1.0, 2.0]);
+    /// # Ok::<(), armflow_core::ArchError>(())
+    /// ```
+    pub fn write_features(&self, x: &[f32], out: &mut [f32]) -> usize {
+        let width = self.features.write(x, out);
+        if width > 0 && self.features == Features::Periodic {
+            self.limits.write_features(x, out);
+        }
+        width
     }
 
     /// Checks the ranges every architecture must respect, whatever type it is decoded into.
@@ -337,6 +365,7 @@ impl Arch {
             self.channels,
         )?;
         check(self.blocks <= 64, "block count", self.blocks)?;
+        self.limits.validate(self.joints)?;
         match self.time {
             TimeConditioning::Embedding { dim, scale } => {
                 check(

@@ -96,6 +96,14 @@ pub enum DecodeError {
         /// The component concerned (0 for the table as a whole).
         index: usize,
     },
+    /// The joint-limit table is invalid: a bound that is not finite, a lower bound not below
+    /// the upper, a bound outside `[-4 pi, 4 pi]`, or a limit for a joint the arch lacks.
+    BadLimits {
+        /// What is wrong.
+        what: &'static str,
+        /// The joint concerned.
+        joint: usize,
+    },
 }
 
 impl DecodeError {
@@ -119,6 +127,7 @@ impl DecodeError {
             Self::StorageSize { .. } => 9,
             Self::NonFinite { .. } => 10,
             Self::BadComponents { .. } => 11,
+            Self::BadLimits { .. } => 12,
         }
     }
 }
@@ -176,6 +185,12 @@ impl fmt::Display for DecodeError {
                     "weight file's component table is invalid: {what} (component {index})"
                 )
             }
+            Self::BadLimits { what, joint } => {
+                write!(
+                    f,
+                    "weight file's joint limits are invalid: {what} (joint {joint})"
+                )
+            }
         }
     }
 }
@@ -226,6 +241,13 @@ pub enum ArchError {
         /// The component concerned (0 for the table as a whole).
         index: usize,
     },
+    /// The joint-limit table is invalid (see [`Limits::new`](crate::limits::Limits::new)).
+    BadLimits {
+        /// What is wrong.
+        what: &'static str,
+        /// The joint concerned.
+        joint: usize,
+    },
 }
 
 impl From<ArchError> for DecodeError {
@@ -235,6 +257,7 @@ impl From<ArchError> for DecodeError {
             ArchError::StorageSize { expected, found } => Self::StorageSize { expected, found },
             ArchError::NonFinite { tensor, index } => Self::NonFinite { tensor, index },
             ArchError::BadComponents { what, index } => Self::BadComponents { what, index },
+            ArchError::BadLimits { what, joint } => Self::BadLimits { what, joint },
         }
     }
 }
@@ -273,6 +296,36 @@ pub enum SceneError {
         /// The capacity of the scene type.
         capacity: usize,
     },
+    /// A row of a spatial chain's Denavit-Hartenberg table holds a NaN or infinite number.
+    BadJoint {
+        /// Index of the joint (0 is the one at the base).
+        index: usize,
+    },
+    /// A spatial chain's base position or tool point has a NaN or infinite coordinate.
+    BadPoint {
+        /// Which point: `"base"` or `"tool"`.
+        what: &'static str,
+    },
+    /// A spatial link's capsule radius is negative or not finite.
+    BadRadius {
+        /// Index of the link (the joint count for the tool link).
+        link: usize,
+    },
+    /// A joint's limits are not finite, not ordered `lo < hi`, or outside [-2 pi, 2 pi].
+    BadLimits {
+        /// Index of the joint.
+        joint: usize,
+    },
+    /// A box obstacle has a non-finite centre or a half extent that is negative or not finite.
+    BadBox {
+        /// Index of the obstacle.
+        index: usize,
+    },
+    /// A link pair to skip in the self-collision test names a link the arm does not have.
+    BadSkip {
+        /// Index of the pair in the list given.
+        index: usize,
+    },
 }
 
 impl fmt::Display for SceneError {
@@ -288,6 +341,29 @@ impl fmt::Display for SceneError {
             Self::TooManyObstacles { capacity } => {
                 write!(f, "the scene holds at most {capacity} obstacles")
             }
+            Self::BadJoint { index } => write!(
+                f,
+                "joint {index}'s Denavit-Hartenberg row must hold finite numbers"
+            ),
+            Self::BadPoint { what } => {
+                write!(f, "the chain's {what} point must have finite coordinates")
+            }
+            Self::BadRadius { link } => write!(
+                f,
+                "link {link} must have a finite, non-negative capsule radius"
+            ),
+            Self::BadLimits { joint } => write!(
+                f,
+                "joint {joint}'s limits must be finite, with lo < hi, within [-2 pi, 2 pi]"
+            ),
+            Self::BadBox { index } => write!(
+                f,
+                "box {index} must have a finite centre and finite, non-negative half extents"
+            ),
+            Self::BadSkip { index } => write!(
+                f,
+                "skipped pair {index} names a link the arm does not have"
+            ),
         }
     }
 }

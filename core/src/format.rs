@@ -4,8 +4,9 @@
 //! weights one `f32` at a time into storage the caller owns, so a model of any size decodes with
 //! a small, fixed stack frame; encoding needs the `alloc` feature.
 
-use crate::arch::{Activation, Arch, Features, TimeConditioning};
+use crate::arch::{Activation, Arch, Features, MAX_JOINTS, TimeConditioning};
 use crate::error::DecodeError;
+use crate::limits::Limits;
 use crate::model::Model;
 use crate::solver::Solver;
 
@@ -21,6 +22,11 @@ pub const OPTIONAL_EXTENSION_TAGS: u32 = 128;
 /// the network's eight. A reader that does not know it must refuse the file (tag below 128),
 /// since sampling such a model from one standard Gaussian would be wrong.
 pub const COMPONENTS_EXTENSION: u32 = 1;
+/// The extension that declares joint limits: its payload is the mask of limited joints (a
+/// `u32` varint, bit `j` for joint `j`), then `lo` and `hi` (`f32`) of each limited joint in
+/// joint order. A reader that does not know it must refuse the file (tag below 128): it would
+/// wrap limited joints instead of mapping them into their limits.
+pub const LIMITS_EXTENSION: u32 = 2;
 
 /// What [`read_header`] finds at the front of a weight file, checked against its CRC.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -187,9 +193,11 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
         time,
         solver,
         steps,
+        limits: Limits::NONE,
     };
     let mut skipped_extensions = 0;
     let mut has_components = false;
+    let mut has_limits = false;
     for _ in 0..r.varint32("extension count")? {
         let tag = r.varint32("extension tag")?;
         let len = r.varint32("extension length")? as usize;
@@ -219,6 +227,19 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
             }
             arch.components = k;
             has_components = true;
+        } else if tag == LIMITS_EXTENSION && !has_limits {
+            let mut payload = Reader {
+                bytes: &body[..end],
+                at: r.at,
+            };
+            arch.limits = read_limits(&mut payload)?;
+            if payload.at != end {
+                return Err(DecodeError::Malformed {
+                    offset: payload.at,
+                    what: "limits extension length",
+                });
+            }
+            has_limits = true;
         } else if tag < OPTIONAL_EXTENSION_TAGS {
             return Err(DecodeError::Unsupported {
                 field: "extension tag",
@@ -240,6 +261,24 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
     })
 }
 
+/// The payload of a [`LIMITS_EXTENSION`]: the mask, then each limited joint's bounds.
+fn read_limits(r: &mut Reader<'_>) -> Result<Limits, DecodeError> {
+    let mask = r.varint32("limited-joint mask")?;
+    if mask == 0 || mask >= 1 << MAX_JOINTS {
+        return Err(DecodeError::BadLimits {
+            what: "the limited-joint mask is empty or names joints past the core's capacity",
+            joint: 0,
+        });
+    }
+    let mut ranges = [None; MAX_JOINTS as usize];
+    for (joint, range) in ranges.iter_mut().enumerate() {
+        if mask & (1 << joint) != 0 {
+            *range = Some([r.float("lower limit")?, r.float("upper limit")?]);
+        }
+    }
+    Ok(Limits::new(&ranges)?)
+}
+
 /// Decodes a weight file into `storage` and returns the model over it.
 ///
 /// `storage` must hold exactly [`Arch::param_count`] values for the file's architecture; the
@@ -255,7 +294,7 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
 ///     joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 ///     activation: Activation::Relu, residual: false,
 ///     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
-///     solver: Solver::Euler, steps: 4,
+///     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE,
 /// };
 /// let bytes = format::encode(&arch, &[0.01f32; 170]).unwrap();
 /// let mut storage = [0.0f32; 170];
@@ -369,15 +408,29 @@ pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, crate:
     }
     w.byte(arch.solver.code());
     w.varint32(arch.steps);
+    // A file without a table or limits has no extensions: version-1 files as before.
+    let mut extensions = Vec::new();
     if arch.components > 0 {
         let mut payload = Writer(Vec::new());
         payload.varint32(arch.components);
-        w.varint32(1);
-        w.varint32(COMPONENTS_EXTENSION);
-        w.varint32(payload.0.len() as u32);
-        w.0.extend_from_slice(&payload.0);
-    } else {
-        w.varint32(0); // a file without a table has no extensions: version-1 files as before
+        extensions.push((COMPONENTS_EXTENSION, payload.0));
+    }
+    if !arch.limits.is_none() {
+        let mut payload = Writer(Vec::new());
+        payload.varint32(u32::from(arch.limits.mask()));
+        for joint in 0..arch.joints as usize {
+            if let Some([lo, hi]) = arch.limits.get(joint) {
+                payload.float(lo);
+                payload.float(hi);
+            }
+        }
+        extensions.push((LIMITS_EXTENSION, payload.0));
+    }
+    w.varint32(extensions.len() as u32);
+    for (tag, payload) in extensions {
+        w.varint32(tag);
+        w.varint32(payload.len() as u32);
+        w.0.extend_from_slice(&payload);
     }
     let mut at = 0;
     for (_, len) in arch.tensors() {

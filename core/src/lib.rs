@@ -14,7 +14,10 @@
 //! |---|---|
 //! | [`angle`] | wrapping joint angles into [-pi, pi) |
 //! | [`kinematics`] | planar serial arms and forward kinematics |
+//! | [`limits`] | joint limits and the bounded map that keeps samples inside them |
 //! | [`scene`] | circular obstacles, the exact collision test, signed clearance |
+//! | [`spatial`] | spatial arms: DH chains, capsule links, spheres and boxes, limits, self-collision |
+//! | [`collision`] | the check a controller validates with, for the planar and the spatial arm |
 //! | [`arch`] | the architecture a weight file declares |
 //! | [`time`] | the write-up's sinusoidal time embedding |
 //! | [`model`] | the velocity field with const-generic shapes |
@@ -34,7 +37,7 @@
 //! # let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 //! #     activation: Activation::Relu, residual: false,
 //! #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
-//! #     solver: Solver::Euler, steps: 4 };
+//! #     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE, };
 //! # let bytes = format::encode(&arch, &[0.01f32; 170]).unwrap();
 //! // `bytes` is a weight file, e.g. `include_bytes!("two-link.postcard")`.
 //! let mut storage = [0.0f32; 170];
@@ -55,22 +58,28 @@ extern crate alloc;
 
 pub mod angle;
 pub mod arch;
+pub mod collision;
 pub mod crc;
 pub mod error;
 pub mod format;
 pub mod kinematics;
+pub mod limits;
 pub mod mixture;
 pub mod model;
 pub mod rng;
 pub mod sampler;
 pub mod scene;
 pub mod solver;
+pub mod spatial;
 pub mod time;
 
 pub use arch::{Activation, Arch, Features, Tensor, TimeConditioning};
+pub use collision::CollisionCheck;
 pub use error::{ArchError, DecodeError, InferenceError, SceneError};
 pub use kinematics::{Arm, Point};
+pub use limits::Limits;
 pub use model::{Model, VelocityField};
 pub use sampler::{Sampler, Start};
 pub use scene::{Circle, Scene};
 pub use solver::Solver;
+pub use spatial::{Aabb, Chain, Contact, Convention, DhJoint, Obstacle, SpatialScene, Sphere};

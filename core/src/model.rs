@@ -38,6 +38,13 @@ pub trait VelocityField<const D: usize> {
     fn components(&self) -> Option<Components<'_>> {
         None
     }
+
+    /// Which joints are limited: the sampler maps the end state through
+    /// [`Limits::finish`](crate::limits::Limits::finish). [`Limits::NONE`](crate::limits::Limits::NONE)
+    /// (the default) wraps every joint into [-pi, pi).
+    fn limits(&self) -> crate::limits::Limits {
+        crate::limits::Limits::NONE
+    }
 }
 
 /// A flow-matching velocity field with shapes fixed at compile time and weights in `S`.
@@ -59,7 +66,7 @@ pub trait VelocityField<const D: usize> {
 ///     joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 ///     activation: Activation::Relu, residual: false,
 ///     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
-///     solver: Solver::Euler, steps: 4,
+///     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE,
 /// };
 /// let params = [0.01f32; 170];
 /// assert_eq!(arch.param_count(), params.len());
@@ -180,7 +187,7 @@ where
     /// # let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic,
     /// #     channels: 8, blocks: 1, activation: Activation::Relu, residual: false,
     /// #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
-    /// #     solver: Solver::Euler, steps: 4 };
+    /// #     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE, };
     /// # #[cfg(feature = "alloc")] {
     /// let model: Model<_, 2, 4, 8, 4, 1> = Model::new(arch, vec![0.01f32; 170])?;
     /// let (baked_arch, baked) = model.bake_time_table(Solver::Euler, 4).unwrap();
@@ -331,7 +338,7 @@ where
         }
         let mut h = if cond.is_empty() {
             let mut f = SVector::<f32, F>::zeros();
-            self.arch.features.write(x.as_slice(), f.as_mut_slice());
+            self.arch.write_features(x.as_slice(), f.as_mut_slice());
             dense::<F, C>(
                 self.tensor(Tensor::InWeight),
                 self.tensor(Tensor::InBias),
@@ -369,6 +376,10 @@ where
     fn components(&self) -> Option<Components<'_>> {
         self.component_table()
     }
+
+    fn limits(&self) -> crate::limits::Limits {
+        self.arch.limits
+    }
 }
 
 impl<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>
@@ -383,7 +394,7 @@ where
     /// per channel, not `K`), then the bias: the same bits on every target.
     fn conditioned_input(&self, x: &SVector<f32, D>, cond: &[f32]) -> SVector<f32, C> {
         let mut feat = [0.0f32; F];
-        let width = self.arch.features.write(x.as_slice(), &mut feat);
+        let width = self.arch.write_features(x.as_slice(), &mut feat);
         let weights = self.tensor(Tensor::InWeight);
         let biases = self.tensor(Tensor::InBias);
         let mut h = SVector::<f32, C>::zeros();

@@ -70,7 +70,9 @@ impl Sampler {
         x
     }
 
-    /// Integrates from `x0` at t = 0 to t = 1 and wraps the result into [-pi, pi). `cond` is the
+    /// Integrates from `x0` at t = 0 to t = 1 and maps the result to a configuration with the
+    /// field's [`limits`](VelocityField::limits): periodic joints wrapped into [-pi, pi), limited
+    /// ones through `tanh` into their interval. `cond` is the
     /// network's whole conditioning input, a component's code included (see
     /// [`integrate_start`](Self::integrate_start) for the sampler's own assembly of it).
     pub fn integrate<V: VelocityField<D> + ?Sized, const D: usize>(
@@ -117,7 +119,7 @@ impl Sampler {
             return Err(InferenceError::NonFinite);
         }
         let mut q: [f32; D] = x.into();
-        crate::angle::wrap_all(&mut q);
+        field.limits().finish(&mut q);
         Ok(q)
     }
 

@@ -1,10 +1,11 @@
-//! Boot: decode the weight blob once and check it against the arm the firmware drives.
+//! Boot: decode the weight blob once and check it against the arm the firmware drives: its
+//! joint count and its joint limits.
 
-use armflow_core::{DecodeError, InferenceError, Model, Sampler, format};
+use armflow_core::{DecodeError, InferenceError, Limits, Model, Sampler, format};
 use core::fmt;
 
 /// Why the firmware refused to start sampling.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum BootError {
     /// The weight blob did not decode.
@@ -15,6 +16,17 @@ pub enum BootError {
         weights: u32,
         /// Joints the firmware drives.
         arm: u32,
+    },
+    /// The weights were trained for other joint limits than the arm's (a limited joint where
+    /// the arm's is periodic, or another interval): their samples would be mapped into the
+    /// wrong ranges.
+    LimitsMismatch {
+        /// The first joint whose limits differ.
+        joint: u32,
+        /// Its limits in the weights, `None` for a periodic joint.
+        weights: Option<[f32; 2]>,
+        /// Its limits on the arm the firmware drives, `None` for a periodic joint.
+        arm: Option<[f32; 2]>,
     },
     /// The header's default solver settings are unusable.
     Sampler(InferenceError),
@@ -29,15 +41,28 @@ pub enum BootError {
 
 impl BootError {
     /// A one-byte error code for telemetry: 1 to 15 are [`DecodeError::code`], then 32 for a
-    /// joint mismatch, 33 for bad solver settings and 34 for build-time parameters that do not
-    /// belong to the blob.
+    /// joint mismatch, 33 for bad solver settings, 34 for build-time parameters that do not
+    /// belong to the blob and 35 for a joint-limits mismatch.
     pub const fn code(&self) -> u8 {
         match self {
             Self::Decode(e) => e.code(),
             Self::JointMismatch { .. } => 32,
             Self::Sampler(_) => 33,
             Self::PrebuiltMismatch { .. } => 34,
+            Self::LimitsMismatch { .. } => 35,
         }
+    }
+}
+
+/// Equality is reflexive: the only floats are joint limits, finite in every weight file that
+/// decodes and in every scene that builds.
+impl Eq for BootError {}
+
+/// Writes joint limits as `[lo, hi]`, or `none (periodic)`.
+fn write_range(f: &mut fmt::Formatter<'_>, r: Option<[f32; 2]>) -> fmt::Result {
+    match r {
+        Some([lo, hi]) => write!(f, "[{lo}, {hi}]"),
+        None => f.write_str("none (periodic)"),
     }
 }
 
@@ -49,6 +74,16 @@ impl fmt::Display for BootError {
                 f,
                 "weights are for a {weights}-joint arm but this firmware drives {arm} joints"
             ),
+            Self::LimitsMismatch {
+                joint,
+                weights,
+                arm,
+            } => {
+                write!(f, "joint {joint} limits differ: the weights have ")?;
+                write_range(f, *weights)?;
+                f.write_str(", the arm ")?;
+                write_range(f, *arm)
+            }
             Self::Sampler(e) => write!(f, "weights name unusable solver settings: {e}"),
             Self::PrebuiltMismatch { prebuilt, blob } => write!(
                 f,
@@ -65,6 +100,28 @@ impl From<DecodeError> for BootError {
     fn from(e: DecodeError) -> Self {
         Self::Decode(e)
     }
+}
+
+/// Checks the header's arch against the arm the firmware drives: `N` joints with `limits`. The
+/// joint count comes first, so a blob for another arm is reported as such.
+fn fits_arm<const N: usize>(arch: &armflow_core::Arch, limits: &Limits) -> Result<(), BootError> {
+    if arch.joints as usize != N {
+        return Err(BootError::JointMismatch {
+            weights: arch.joints,
+            arm: N as u32,
+        });
+    }
+    if arch.limits != *limits {
+        let joint = (0..N)
+            .find(|&j| arch.limits.get(j) != limits.get(j))
+            .unwrap_or(0);
+        return Err(BootError::LimitsMismatch {
+            joint: joint as u32,
+            weights: arch.limits.get(joint),
+            arm: limits.get(joint),
+        });
+    }
+    Ok(())
 }
 
 /// The model's default sampler, after checking that the firmware can run it as it is: every
@@ -90,50 +147,51 @@ where
     Ok(sampler)
 }
 
-/// Decodes `blob` into `storage`, checks that it drives `N` joints, and returns the model with
-/// the sampler its header names.
+/// Decodes `blob` into `storage`, checks that it drives `N` joints with the arm's joint
+/// `limits` (those of its collision check,
+/// [`CollisionCheck::joint_limits`](armflow_core::CollisionCheck::joint_limits)), and returns
+/// the model with the sampler its header names.
 ///
-/// The joint count is checked before the const-generic shape, so a blob for another arm is
-/// reported as such rather than as a shape mismatch.
+/// The joint count and the limits are checked before the const-generic shape, so a blob for
+/// another arm is reported as such rather than as a shape mismatch.
 ///
 /// # Example
 /// ```
+/// use armflow_core::Limits;
 /// use armflow_firmware_sim::boot::{boot, BootError};
 /// let mut storage = [0.0f32; 8];
-/// let err = boot::<_, 2, 4, 8, 0, 1>(b"not weights", &mut storage[..]).unwrap_err();
+/// let err = boot::<_, 2, 4, 8, 0, 1>(b"not weights", &mut storage[..], &Limits::NONE).unwrap_err();
 /// assert_eq!(err.code(), 1); // bad magic
 /// ```
 #[allow(clippy::type_complexity)]
 pub fn boot<S, const N: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
     blob: &[u8],
     storage: S,
+    limits: &Limits,
 ) -> Result<(Model<S, N, F, C, E, L>, Sampler), BootError>
 where
     S: AsRef<[f32]> + AsMut<[f32]>,
 {
     let header = format::read_header(blob)?;
-    if header.arch.joints as usize != N {
-        return Err(BootError::JointMismatch {
-            weights: header.arch.joints,
-            arm: N as u32,
-        });
-    }
+    fits_arm::<N>(&header.arch, limits)?;
     let model = format::decode(blob, storage)?;
     let sampler = runnable(&model)?;
     Ok((model, sampler))
 }
 
 /// Boots from parameters already decoded (at build time, into flash) without copying them:
-/// checks `blob`'s header and CRC and its joint count exactly as [`boot`] does, then that the
+/// checks `blob`'s header and CRC, its joint count and limits exactly as [`boot`] does, then that the
 /// build-time decode of the same blob succeeded (`prebuilt` holds its CRC-32 or its error),
 /// then builds the model over `params`, which checks the shape, the length and that every
 /// weight is finite.
 ///
 /// # Example
 /// ```
+/// use armflow_core::Limits;
 /// use armflow_firmware_sim::boot::boot_prebuilt;
 /// let params: &[f32] = &[];
-/// let err = boot_prebuilt::<_, 2, 4, 8, 0, 1>(b"not weights", params, Ok(0)).unwrap_err();
+/// let err = boot_prebuilt::<_, 2, 4, 8, 0, 1>(b"not weights", params, Ok(0), &Limits::NONE)
+///     .unwrap_err();
 /// assert_eq!(err.code(), 1); // bad magic, found before anything else
 /// ```
 #[allow(clippy::type_complexity)]
@@ -148,17 +206,13 @@ pub fn boot_prebuilt<
     blob: &[u8],
     params: S,
     prebuilt: Result<u32, DecodeError>,
+    limits: &Limits,
 ) -> Result<(Model<S, N, F, C, E, L>, Sampler), BootError>
 where
     S: AsRef<[f32]>,
 {
     let header = format::read_header(blob)?;
-    if header.arch.joints as usize != N {
-        return Err(BootError::JointMismatch {
-            weights: header.arch.joints,
-            arm: N as u32,
-        });
-    }
+    fits_arm::<N>(&header.arch, limits)?;
     let crc = prebuilt?;
     if crc != header.crc {
         return Err(BootError::PrebuiltMismatch {
@@ -176,6 +230,8 @@ mod tests {
     use super::*;
     use armflow_core::{Activation, Arch, Features, Solver, TimeConditioning};
 
+    const NONE: Limits = Limits::NONE;
+
     const ARCH: Arch = Arch {
         joints: 2,
         cond: 0,
@@ -188,6 +244,7 @@ mod tests {
         time: TimeConditioning::Table { points: 4 },
         solver: Solver::Euler,
         steps: 4,
+        limits: armflow_core::Limits::NONE,
     };
 
     /// Small weights, and a time table on the Euler 4 grid the header names.
@@ -206,7 +263,7 @@ mod tests {
         let times = ARCH.tensor_range(armflow_core::Tensor::TableTimes).unwrap();
         p[times.start + 3] = 0.7;
         let blob = format::encode(&ARCH, &p).unwrap();
-        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()]).unwrap_err();
+        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &NONE).unwrap_err();
         assert_eq!(
             e,
             BootError::Sampler(InferenceError::TimeNotInTable {
@@ -221,12 +278,12 @@ mod tests {
         let p = params();
         let blob = format::encode(&ARCH, &p).unwrap();
         let crc = format::read_header(&blob).unwrap().crc;
-        let (m, s) = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc)).unwrap();
-        let (d, t) = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()]).unwrap();
+        let (m, s) = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc), &NONE).unwrap();
+        let (d, t) = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &NONE).unwrap();
         assert_eq!(m.params(), d.params());
         assert_eq!((m.arch(), s), (d.arch(), t));
         assert_eq!(
-            boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc ^ 1)).unwrap_err(),
+            boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc ^ 1), &NONE).unwrap_err(),
             BootError::PrebuiltMismatch {
                 prebuilt: crc ^ 1,
                 blob: crc
@@ -237,7 +294,7 @@ mod tests {
             found: 2,
         };
         assert_eq!(
-            boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Err(e)).unwrap_err(),
+            boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Err(e), &NONE).unwrap_err(),
             BootError::Decode(e)
         );
     }
@@ -248,14 +305,52 @@ mod tests {
         let mut blob = format::encode(&ARCH, &p).unwrap();
         let mid = blob.len() / 2;
         blob[mid] ^= 0x40;
-        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()]).unwrap_err();
+        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &NONE).unwrap_err();
         assert_eq!(e.code(), 5);
-        let e = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(0)).unwrap_err();
+        let e = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(0), &NONE).unwrap_err();
         assert_eq!(e.code(), 5);
         let three = Arch { joints: 3, ..ARCH };
         let blob = format::encode(&three, &vec![0.0; three.param_count()]).unwrap();
-        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()]).unwrap_err();
+        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &NONE).unwrap_err();
         assert_eq!(e, BootError::JointMismatch { weights: 3, arm: 2 });
         assert_eq!(e.code(), 32);
+    }
+
+    #[test]
+    fn weights_for_other_limits_are_refused() {
+        let p = params();
+        let elbow = Limits::new(&[None, Some([-1.5, 2.0])]).unwrap();
+        let limited = Arch {
+            limits: elbow,
+            ..ARCH
+        };
+        let blob = format::encode(&limited, &p).unwrap();
+        let crc = format::read_header(&blob).unwrap().crc;
+        assert!(boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &elbow).is_ok());
+        assert!(boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc), &elbow).is_ok());
+        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &NONE).unwrap_err();
+        assert_eq!(
+            e,
+            BootError::LimitsMismatch {
+                joint: 1,
+                weights: Some([-1.5, 2.0]),
+                arm: None
+            }
+        );
+        assert_eq!(e.code(), 35);
+        assert_eq!(
+            e.to_string(),
+            "joint 1 limits differ: the weights have [-1.5, 2], the arm none (periodic)"
+        );
+        let other = Limits::new(&[Some([0.0, 1.0]), Some([-1.5, 2.0])]).unwrap();
+        let e = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc), &other).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "joint 0 limits differ: the weights have none (periodic), the arm [0, 1]"
+        );
+        // A planar model on a limited arm is refused the same way.
+        let blob = format::encode(&ARCH, &p).unwrap();
+        let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &elbow).unwrap_err();
+        assert_eq!(e.code(), 35);
     }
 }

@@ -1,6 +1,11 @@
 //! The per-tick loop: sample, validate, retry, fall back, hand on, count.
+//!
+//! The loop validates with any [`CollisionCheck`]: the planar [`Scene`](armflow_core::Scene)
+//! or the spatial [`SpatialScene`](armflow_core::SpatialScene). The fallback draws with the
+//! check's own [`uniform`](CollisionCheck::uniform), so a limited joint's fallback stays inside
+//! its limits and a planar arm's draws are [`uniform_config`](armflow_core::rng::uniform_config)'s.
 
-use armflow_core::{InferenceError, Sampler, Scene, VelocityField, rng::uniform_config};
+use armflow_core::{CollisionCheck, InferenceError, Sampler, VelocityField};
 use core::fmt;
 use rand_core::Rng;
 use serde::{Deserialize, Serialize};
@@ -9,12 +14,18 @@ use serde::{Deserialize, Serialize};
 ///
 /// The controller calls [`now`](Self::now) right before and right after every model draw and
 /// hands both readings to [`sampled`](Self::sampled) with the draw's result, so a probe can sum
-/// the time spent in the sampler and keep the first draws. [`NoProbe`] does nothing.
+/// the time spent in the sampler and keep the first draws; likewise around every collision
+/// check, handed to [`checked`](Self::checked). [`NoProbe`] does nothing (and its readings
+/// compile away).
 pub trait Probe<const N: usize> {
     /// A timestamp in the probe's own unit (nanoseconds, `SysTick` ticks, ...).
     fn now(&mut self) -> u64;
     /// One model draw ran from `start` to `end` and gave `q`.
     fn sampled(&mut self, q: &Result<[f32; N], InferenceError>, start: u64, end: u64);
+    /// One collision check of `q` ran from `start` to `end` and found it `free` (or not).
+    fn checked(&mut self, q: &[f32; N], free: bool, start: u64, end: u64) {
+        let _ = (q, free, start, end);
+    }
     /// Tick number `tick` (from 0) ran from `start` to `end` and gave `result`; called by
     /// [`run`](crate::run::run), not by [`Controller::tick_probed`].
     fn ticked(&mut self, tick: u32, result: &Result<Handoff<N>, TickError>, start: u64, end: u64) {
@@ -182,37 +193,32 @@ impl fmt::Display for TickError {
 
 impl core::error::Error for TickError {}
 
-/// The controller's sampling loop for an `N`-joint arm among at most `M` obstacles.
+/// The controller's sampling loop for an `N`-joint arm, validating with check `C`.
 ///
 /// Each [`tick`](Self::tick) costs at most `tries * nfe` network evaluations and
 /// `tries + fallback_draws` collision checks, uses no heap and a stack frame independent of
 /// the tick's history, and is deterministic given the generator's state.
-pub struct Controller<'a, V: ?Sized, R, const N: usize, const M: usize> {
+pub struct Controller<'a, V: ?Sized, C: ?Sized, R, const N: usize> {
     field: &'a V,
-    scene: &'a Scene<N, M>,
+    check: &'a C,
     sampler: Sampler,
     rng: R,
     limits: Limits,
     stats: Stats,
 }
 
-impl<'a, V, R, const N: usize, const M: usize> Controller<'a, V, R, N, M>
+impl<'a, V, C, R, const N: usize> Controller<'a, V, C, R, N>
 where
     V: VelocityField<N> + ?Sized,
+    C: CollisionCheck<N> + ?Sized,
     R: Rng,
 {
-    /// A controller sampling `field` with `sampler`, validating against `scene`.
-    pub fn new(
-        field: &'a V,
-        scene: &'a Scene<N, M>,
-        sampler: Sampler,
-        rng: R,
-        limits: Limits,
-    ) -> Self {
+    /// A controller sampling `field` with `sampler`, validating with `check`.
+    pub fn new(field: &'a V, check: &'a C, sampler: Sampler, rng: R, limits: Limits) -> Self {
         let tries = limits.tries.clamp(1, MAX_TRIES as u8);
         Self {
             field,
-            scene,
+            check,
             sampler,
             rng,
             limits: Limits { tries, ..limits },
@@ -235,7 +241,8 @@ where
         self.tick_probed(&mut NoProbe)
     }
 
-    /// As [`tick`](Self::tick), reporting every model draw to `probe`.
+    /// As [`tick`](Self::tick), reporting every model draw and every collision check to
+    /// `probe`.
     pub fn tick_probed<P: Probe<N> + ?Sized>(
         &mut self,
         probe: &mut P,
@@ -261,7 +268,7 @@ where
                 }
             };
             checks += 1;
-            if self.scene.is_free(&q) {
+            if Self::validate(self.check, &q, probe) {
                 found = Some(q);
                 break;
             }
@@ -283,9 +290,9 @@ where
         }
         self.stats.fallbacks += 1;
         for _ in 0..self.limits.fallback_draws {
-            let q: [f32; N] = uniform_config(&mut self.rng);
+            let q: [f32; N] = self.check.uniform(&mut self.rng);
             checks += 1;
-            if self.scene.is_free(&q) {
+            if Self::validate(self.check, &q, probe) {
                 self.stats.valid += 1;
                 self.finish(nfe, checks);
                 return Ok(Handoff {
@@ -300,6 +307,16 @@ where
         self.stats.exhausted += 1;
         self.finish(nfe, checks);
         Err(TickError::Exhausted)
+    }
+
+    /// One collision check, timed by `probe`.
+    #[inline(always)]
+    fn validate<P: Probe<N> + ?Sized>(check: &C, q: &[f32; N], probe: &mut P) -> bool {
+        let start = probe.now();
+        let free = check.is_free(q);
+        let end = probe.now();
+        probe.checked(q, free, start, end);
+        free
     }
 
     fn finish(&mut self, nfe: u32, checks: u32) {

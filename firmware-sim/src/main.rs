@@ -1,6 +1,7 @@
-//! The host runner: the firmware loop on the host, with the shipped weights and seed scene
-//! unless told otherwise. It decodes its own telemetry, re-checks every configuration it
-//! handed on, counts heap allocations around the loop, and prints the statistics.
+//! The host runner: the firmware loop on the host, with the weights and the scene the build
+//! embeds (the shipped weights and the seed scene by default) unless told otherwise. It decodes
+//! its own telemetry, re-checks every configuration it handed on (against the collision check
+//! and the joint limits), counts heap allocations around the loop, and prints the statistics.
 //!
 //! ```text
 //! cargo run --release -p armflow-firmware-sim -- [--weights W] [--scene SCENE.toml]
@@ -8,23 +9,30 @@
 //! ```
 //!
 //! A `--scene` file is read and checked by `armflow-scene-file`, so it is refused with the same
-//! one-line message the trainer gives.
+//! one-line message the trainer gives. It may be planar or spatial, whichever the build's
+//! scene is, as long as its arm has the build's joint count; weights trained for other joint
+//! limits than the scene's are refused at boot (code 35).
 //!
 //! Exit status (the library's `status` module): 0 after a run, the boot error's code (see
 //! `BootError::code`) when the weights are refused, [`UNUSABLE_INPUT`] (64) for an unusable
 //! scene or argument, [`TELEMETRY_MISMATCH`] (70) when the telemetry disagrees with the loop.
 #![deny(unsafe_code)]
 
+use armflow_core::limits::Limits as JointLimits;
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_core::{Arm, Circle, InferenceError, Sampler, Scene, format};
+use armflow_core::spatial::SpatialScene;
+use armflow_core::{
+    Arm, Circle, CollisionCheck, InferenceError, Sampler, Scene, SceneError, format,
+};
 use armflow_firmware_sim::boot::boot;
 use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS};
 use armflow_firmware_sim::controller::{Controller, Handoff, Limits, Probe, Stats, TickError};
 use armflow_firmware_sim::run::{self, write_common_fields, write_json_str};
 use armflow_firmware_sim::status::{TELEMETRY_MISMATCH, UNUSABLE_INPUT};
 use armflow_firmware_sim::telemetry::{DigestSink, Frame, FrameDecoder, emit};
-use armflow_scene_file::MAX_OBSTACLES;
+use armflow_scene_file::{MAX_OBSTACLES, SceneSpec};
 use clap::Parser;
+use rand_core::Rng;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -105,6 +113,8 @@ struct HostProbe {
     keep: usize,
     tick_ns: Vec<u64>,
     sample_ns: u64,
+    check_ns: u64,
+    checks: u64,
 }
 
 impl HostProbe {
@@ -116,6 +126,8 @@ impl HostProbe {
             keep,
             tick_ns: Vec::with_capacity(ticks as usize),
             sample_ns: 0,
+            check_ns: 0,
+            checks: 0,
         }
     }
 }
@@ -132,6 +144,10 @@ impl Probe<JOINTS> for HostProbe {
             self.first.push(*q);
         }
     }
+    fn checked(&mut self, _: &[f32; JOINTS], _: bool, start: u64, end: u64) {
+        self.check_ns += end - start;
+        self.checks += 1;
+    }
     fn ticked(&mut self, _: u32, _: &Result<Handoff<JOINTS>, TickError>, start: u64, end: u64) {
         if self.tick_ns.len() < self.tick_ns.capacity() {
             self.tick_ns.push(end - start);
@@ -144,20 +160,30 @@ impl Probe<JOINTS> for HostProbe {
 struct Received {
     handoffs: u64,
     colliding: u64,
+    outside_limits: u64,
     tick_failures: u64,
     bad_frames: u64,
     last_stats: Option<Stats>,
 }
 
 impl Received {
-    /// Counts one decoded frame; a handed-on configuration is checked against `scene` again.
-    fn take(&mut self, frame: Result<Frame, postcard::Error>, scene: &HostScene) {
+    /// Counts one decoded frame; a handed-on configuration is checked against `scene` and its
+    /// joint limits again.
+    fn take(
+        &mut self,
+        frame: Result<Frame, postcard::Error>,
+        scene: &HostScene,
+        limits: &JointLimits,
+    ) {
         match frame {
             Ok(Frame::Handoff { q, .. }) => {
                 self.handoffs += 1;
                 let q: [f32; JOINTS] = core::array::from_fn(|i| q[i]);
                 if !scene.is_free(&q) {
                     self.colliding += 1;
+                }
+                if !limits.contains(&q) {
+                    self.outside_limits += 1;
                 }
             }
             Ok(Frame::TickFailed { .. }) => self.tick_failures += 1,
@@ -171,9 +197,58 @@ impl Received {
 /// An error that ends the run, with its exit status.
 struct Fail(u8, String);
 
-/// The scene type of the host runner: the build's arm, up to as many obstacles as any scene
-/// file may hold.
-type HostScene = Scene<JOINTS, MAX_OBSTACLES>;
+/// The collision check of the host runner: an arm of the build's joint count, planar or
+/// spatial, among up to as many obstacles as any scene file may hold.
+#[derive(Clone, Debug, PartialEq)]
+enum HostScene {
+    /// A planar arm among circles.
+    Planar(Scene<JOINTS, MAX_OBSTACLES>),
+    /// A spatial arm among spheres and boxes.
+    Spatial(Box<SpatialScene<JOINTS, MAX_OBSTACLES>>),
+}
+
+impl HostScene {
+    /// `"planar"` or `"spatial"`, as the report names the kind.
+    fn kind(&self) -> &'static str {
+        match self {
+            Self::Planar(_) => "planar",
+            Self::Spatial(_) => "spatial",
+        }
+    }
+}
+
+impl From<Scene<JOINTS, MAX_OBSTACLES>> for HostScene {
+    fn from(s: Scene<JOINTS, MAX_OBSTACLES>) -> Self {
+        Self::Planar(s)
+    }
+}
+
+impl From<SpatialScene<JOINTS, MAX_OBSTACLES>> for HostScene {
+    fn from(s: SpatialScene<JOINTS, MAX_OBSTACLES>) -> Self {
+        Self::Spatial(Box::new(s))
+    }
+}
+
+impl CollisionCheck<JOINTS> for HostScene {
+    fn is_free(&self, q: &[f32; JOINTS]) -> bool {
+        match self {
+            Self::Planar(s) => CollisionCheck::is_free(s, q),
+            Self::Spatial(s) => CollisionCheck::is_free(&**s, q),
+        }
+    }
+    fn uniform<R: Rng + ?Sized>(&self, rng: &mut R) -> [f32; JOINTS] {
+        match self {
+            Self::Planar(s) => CollisionCheck::uniform(s, rng),
+            Self::Spatial(s) => CollisionCheck::uniform(&**s, rng),
+        }
+    }
+    fn joint_limits(&self) -> JointLimits {
+        match self {
+            Self::Planar(s) => s.joint_limits(),
+            Self::Spatial(s) => s.joint_limits(),
+        }
+    }
+}
 
 /// What a run starts from.
 struct Inputs {
@@ -208,34 +283,63 @@ fn load_weights(path: Option<&Path>) -> Result<(Vec<u8>, String), Fail> {
     }
 }
 
-/// The scene at `path`, read and checked by the scene-file crate, or the seed scene the build
-/// baked in; refused when its arm is not the one the firmware drives.
+/// The scene at `path`, read and checked by the scene-file crate, or the scene the build baked
+/// in; refused when its arm does not have the joint count the firmware drives.
 fn load_scene(path: Option<&Path>) -> Result<HostScene, Fail> {
-    let (links, obstacles): (Vec<f32>, Vec<Circle>) = match path {
-        None => (built::LINKS.to_vec(), built::OBSTACLES.to_vec()),
-        Some(p) => {
-            let spec = armflow_scene_file::read_planar(p)
-                .map_err(|e| Fail(UNUSABLE_INPUT, e.to_string()))?;
-            let obstacles = spec
-                .obstacles
-                .iter()
-                .map(|c| Circle::new(c.center[0], c.center[1], c.radius))
-                .collect();
-            (spec.links, obstacles)
+    let Some(p) = path else {
+        return built::check::<MAX_OBSTACLES>()
+            .map(HostScene::from)
+            .map_err(|e| Fail(UNUSABLE_INPUT, format!("{}: {e}", built::SCENE_PATH)));
+    };
+    let name = p.display().to_string();
+    let spec = armflow_scene_file::read(p).map_err(|e| Fail(UNUSABLE_INPUT, e.to_string()))?;
+    let scene = match spec {
+        SceneSpec::Planar(spec) => {
+            let links: [f32; JOINTS] = spec
+                .links
+                .as_slice()
+                .try_into()
+                .map_err(|_| joint_count(spec.links.len(), "links"))?;
+            planar_scene(links, &spec.obstacles).map(HostScene::from)
+        }
+        SceneSpec::Spatial(spec) => {
+            if spec.joints() != JOINTS {
+                return Err(joint_count(spec.joints(), "joints"));
+            }
+            // The scene-file crate's own conversion, as the trainer builds its check.
+            return spec
+                .build::<JOINTS, MAX_OBSTACLES>()
+                .map(HostScene::from)
+                .map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: {e}")));
+        }
+        _ => {
+            return Err(Fail(
+                UNUSABLE_INPUT,
+                format!("{name}: a kind of arm this firmware does not drive"),
+            ));
         }
     };
-    let links: [f32; JOINTS] = links.as_slice().try_into().map_err(|_| {
-        Fail(
-            UNUSABLE_INPUT,
-            format!(
-                "the scene's arm has {} links but this firmware drives {JOINTS} joints",
-                links.len()
-            ),
-        )
-    })?;
-    let name = path.map_or("seed scene".to_string(), |p| p.display().to_string());
-    let arm = Arm::new(links).map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: {e}")))?;
-    Scene::new(arm, &obstacles).map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: {e}")))
+    scene.map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: {e}")))
+}
+
+/// The refusal of an arm with `found` links or joints.
+fn joint_count(found: usize, what: &str) -> Fail {
+    Fail(
+        UNUSABLE_INPUT,
+        format!("the scene's arm has {found} {what} but this firmware drives {JOINTS} joints"),
+    )
+}
+
+/// The planar check of a scene file's arm and circles.
+fn planar_scene(
+    links: [f32; JOINTS],
+    circles: &[armflow_scene_file::Circle],
+) -> Result<Scene<JOINTS, MAX_OBSTACLES>, SceneError> {
+    let obstacles: Vec<Circle> = circles
+        .iter()
+        .map(|c| Circle::new(c.center[0], c.center[1], c.radius))
+        .collect();
+    Scene::new(Arm::new(links)?, &obstacles)
 }
 
 /// What the loop did.
@@ -261,11 +365,12 @@ fn run_loop(args: &Args, inputs: &Inputs) -> Result<Outcome, Fail> {
     let mut digest = DigestSink::default();
     let mut received = Received::default();
     let params = format::read_header(&inputs.bytes).map_or(0, |h| h.arch.param_count());
-    let (model, sampler) = boot_model(&inputs.bytes, &inputs.name, params, &mut digest)?;
+    let limits = inputs.scene.joint_limits();
+    let (model, sampler) = boot_model(&inputs.bytes, &inputs.name, params, &limits, &mut digest)?;
     let crc = format::read_header(&inputs.bytes).map_or(0, |h| h.crc);
     let mut sink = (
         &mut digest,
-        FrameDecoder::new(|f| received.take(f, &inputs.scene)),
+        FrameDecoder::new(|f| received.take(f, &inputs.scene, &limits)),
     );
     emit(
         &mut sink,
@@ -302,11 +407,13 @@ fn boot_model(
     bytes: &[u8],
     name: &str,
     params: usize,
+    limits: &JointLimits,
     digest: &mut DigestSink,
 ) -> Result<(FirmwareModel<Vec<f32>>, Sampler), Fail> {
     let booted = boot::<_, JOINTS, { built::F }, { built::C }, { built::E }, { built::L }>(
         bytes,
         vec![0.0f32; params],
+        limits,
     );
     booted.map_err(|e| {
         let mut code = None;
@@ -362,6 +469,8 @@ struct Timing {
     max: u64,
     /// Mean time of one model draw.
     per_sample: u64,
+    /// Mean time of one collision check.
+    per_check: u64,
 }
 
 impl Timing {
@@ -374,6 +483,7 @@ impl Timing {
             p99: percentile(&ns, 99),
             max: ns.last().copied().unwrap_or(0),
             per_sample: probe.sample_ns / u64::from(stats.samples_drawn.max(1)),
+            per_check: probe.check_ns / probe.checks.max(1),
         }
     }
 }
@@ -388,22 +498,25 @@ fn percentile(sorted: &[u64], p: usize) -> u64 {
 }
 
 /// The report as one JSON object: the fields both runners share, then the host's own.
-fn report_json(args: &Args, o: &Outcome, t: &Timing) -> String {
+fn report_json(args: &Args, kind: &str, o: &Outcome, t: &Timing) -> String {
     let mut out = String::from("{");
     let _ = write_common_fields(&mut out, &o.stats, &o.probe.first, &o.digest);
     let _ = write!(
         out,
         ",\"ns_per_tick_p50\":{},\"ns_per_tick_p99\":{},\"ns_per_tick_max\":{},\
-         \"ns_per_sample_mean\":{},\"heap_allocations\":{},\
-         \"handoffs\":{},\"colliding_handoffs\":{},\"seed\":{},\"params\":{},\
-         \"nfe_per_sample\":{}}}",
+         \"ns_per_sample_mean\":{},\"ns_per_check_mean\":{},\"heap_allocations\":{},\
+         \"handoffs\":{},\"colliding_handoffs\":{},\"handoffs_outside_limits\":{},\
+         \"seed\":{},\"params\":{},\"nfe_per_sample\":{},\"scene_kind\":\"{kind}\",\
+         \"joints\":{JOINTS}}}",
         t.p50,
         t.p99,
         t.max,
         t.per_sample,
+        t.per_check,
         o.heap_allocations,
         o.received.handoffs,
         o.received.colliding,
+        o.received.outside_limits,
         args.seed,
         o.params,
         o.sampler.nfe()
@@ -444,17 +557,19 @@ fn report_text(args: &Args, name: &str, o: &Outcome, t: &Timing) -> String {
     );
     let _ = writeln!(
         out,
-        "ns per tick: p50 {}  p99 {}  max {}  (mean per draw {})",
-        t.p50, t.p99, t.max, t.per_sample
+        "ns per tick: p50 {}  p99 {}  max {}  (mean per draw {}, per collision check {})",
+        t.p50, t.p99, t.max, t.per_sample, t.per_check
     );
     let _ = writeln!(
         out,
-        "telemetry: {} frames, {} bytes, fnv {:016x}; {} handoffs, {} colliding",
+        "telemetry: {} frames, {} bytes, fnv {:016x}; {} handoffs, {} colliding, {} outside \
+         the joint limits",
         o.digest.count.frames,
         o.digest.count.bytes,
         o.digest.fnv,
         o.received.handoffs,
-        o.received.colliding
+        o.received.colliding,
+        o.received.outside_limits
     );
     let _ = write!(out, "heap allocations in the loop: {}", o.heap_allocations);
     out
@@ -467,7 +582,7 @@ fn run_host(args: &Args) -> Result<String, Fail> {
     check_telemetry(&outcome, args.ticks)?;
     let timing = Timing::of(&outcome.probe, &outcome.stats);
     Ok(if args.json {
-        report_json(args, &outcome, &timing)
+        report_json(args, inputs.scene.kind(), &outcome, &timing)
     } else {
         report_text(args, &inputs.name, &outcome, &timing)
     })
@@ -537,6 +652,44 @@ mod tests {
             msg,
             format!("the scene's arm has 3 links but this firmware drives {JOINTS} joints")
         );
+    }
+
+    #[test]
+    fn spatial_scenes_of_the_firmware_arm_are_taken_others_refused() {
+        let dir = std::env::temp_dir().join(format!("armflow-spatial-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("two.toml");
+        let text = format!(
+            "[arm]\nconvention = \"dh\"\n{joint}{joint}limits = [-1.0, 2.0]\n\
+             [[obstacles]]\ntype = \"sphere\"\ncenter = [1.0, 0.0, 0.0]\nradius = 0.1\n",
+            joint = "[[arm.joints]]\na = 0.5\nalpha = 0.0\nd = 0.0\nradius = 0.05\n"
+        );
+        std::fs::write(&path, text).unwrap();
+        if JOINTS == 2 {
+            let scene = load_scene(Some(&path)).ok().unwrap();
+            assert_eq!(scene.kind(), "spatial");
+            assert_eq!(
+                scene.joint_limits(),
+                JointLimits::new(&[None, Some([-1.0, 2.0])]).unwrap()
+            );
+            let mut q = [0.0; JOINTS];
+            q[0] = 1.0;
+            assert!(scene.is_free(&q));
+            q[0] = 0.0;
+            assert!(!scene.is_free(&q)); // straight along +x, through the sphere
+            q[1] = 2.5;
+            assert!(!scene.is_free(&q)); // past the elbow's limit
+        }
+        let ur5 = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/ur5-cell.toml");
+        if ur5.is_file() && JOINTS != 6 {
+            let (code, msg) = scene_error(&ur5);
+            assert_eq!(code, UNUSABLE_INPUT);
+            assert_eq!(
+                msg,
+                format!("the scene's arm has 6 joints but this firmware drives {JOINTS} joints")
+            );
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

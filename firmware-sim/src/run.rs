@@ -3,7 +3,7 @@
 
 use crate::controller::{Controller, Probe, Stats};
 use crate::telemetry::{DigestSink, Frame, Sink, emit};
-use armflow_core::{Arch, VelocityField};
+use armflow_core::{Arch, CollisionCheck, VelocityField};
 use core::fmt::{self, Write};
 use rand_core::Rng;
 
@@ -12,15 +12,17 @@ pub const REPORT_EVERY: u32 = 100;
 
 /// Runs `ticks` ticks of `controller`: each tick's result goes to `sink` as one
 /// [`Frame::Handoff`] or [`Frame::TickFailed`], the statistics as a [`Frame::Stats`] every
-/// [`REPORT_EVERY`] ticks and after the last one. `probe` sees every model draw and every tick
-/// (the tick's span covers [`Controller::tick_probed`] only, not the telemetry).
-pub fn run<V, R, K, P, const N: usize, const M: usize>(
-    controller: &mut Controller<'_, V, R, N, M>,
+/// [`REPORT_EVERY`] ticks and after the last one. `probe` sees every model draw, every
+/// collision check and every tick (the tick's span covers [`Controller::tick_probed`] only, not
+/// the telemetry).
+pub fn run<V, C, R, K, P, const N: usize>(
+    controller: &mut Controller<'_, V, C, R, N>,
     ticks: u32,
     sink: &mut K,
     probe: &mut P,
 ) where
     V: VelocityField<N> + ?Sized,
+    C: CollisionCheck<N> + ?Sized,
     R: Rng,
     K: Sink + ?Sized,
     P: Probe<N> + ?Sized,

@@ -3,7 +3,7 @@
 //! | status | meaning |
 //! |---|---|
 //! | 0 | a run |
-//! | 1 to 34 | the weights were refused: [`BootError::code`](crate::boot::BootError::code) |
+//! | 1 to 35 | the weights were refused: [`BootError::code`](crate::boot::BootError::code) |
 //! | 1 | the image panicked (`panic-semihosting` exits with QEMU's failure status) |
 //! | [`UNUSABLE_INPUT`] | a scene or argument the firmware cannot use |
 //! | [`TELEMETRY_MISMATCH`] | the telemetry decoded back disagrees with the loop |
@@ -47,10 +47,15 @@ mod tests {
                 prebuilt: 0,
                 blob: 1,
             },
+            BootError::LimitsMismatch {
+                joint: 0,
+                weights: None,
+                arm: Some([0.0, 1.0]),
+            },
         ];
-        // `BootError::code` documents 1 to 15 (`DecodeError::code`) and 32 to 34.
+        // `BootError::code` documents 1 to 15 (`DecodeError::code`) and 32 to 35.
         for status in [UNUSABLE_INPUT, TELEMETRY_MISMATCH, HARD_FAULT] {
-            assert!(status > 34, "{status}");
+            assert!(status > 35, "{status}");
             assert!(boot.iter().all(|e| e.code() != status), "{status}");
         }
     }

@@ -394,7 +394,20 @@ pub fn find(data: &[f32], d: usize, k: usize, method: Method, rng: &mut Prng) ->
 
 /// The table of a labelling: shares, circular means and spreads; empty components are dropped
 /// and the labels renumbered densely.
-pub fn fit(data: &[f32], d: usize, mut labels: Vec<u32>, pieces: usize) -> Partition {
+pub fn fit(data: &[f32], d: usize, labels: Vec<u32>, pieces: usize) -> Partition {
+    fit_on(data, d, labels, pieces, &vec![true; d])
+}
+
+/// As [`fit`], with the joints `periodic` marks on the circle and the others (limited joints'
+/// latents) on the line: a plain mean (held inside [-pi, pi], where a component table's centres
+/// must lie) and standard deviation.
+pub fn fit_on(
+    data: &[f32],
+    d: usize,
+    mut labels: Vec<u32>,
+    pieces: usize,
+    periodic: &[bool],
+) -> Partition {
     let n = labels.len();
     let kmax = labels.iter().map(|&l| l as usize + 1).max().unwrap_or(1);
     let mut counts = vec![0usize; kmax];
@@ -418,23 +431,36 @@ pub fn fit(data: &[f32], d: usize, mut labels: Vec<u32>, pieces: usize) -> Parti
     let mut sums = vec![(0.0f64, 0.0f64); k * d];
     // The sizes of the components that remain, in their new order.
     let count: Vec<usize> = counts.iter().copied().filter(|&c| c > 0).collect();
+    // Periodic joints sum (sin, cos); the others sum (value, 1).
     for (i, &l) in labels.iter().enumerate() {
         for j in 0..d {
             let a = f64::from(data[i * d + j]);
             let s = &mut sums[l as usize * d + j];
-            s.0 += a.sin();
-            s.1 += a.cos();
+            if periodic[j] {
+                s.0 += a.sin();
+                s.1 += a.cos();
+            } else {
+                s.0 += a;
+                s.1 += 1.0;
+            }
         }
     }
     let means: Vec<f32> = sums
         .iter()
-        .map(|&(s, c)| angle::wrap(s.atan2(c) as f32))
+        .enumerate()
+        .map(|(i, &(s, c))| {
+            if periodic[i % d] {
+                angle::wrap(s.atan2(c) as f32)
+            } else {
+                ((s / c.max(1.0)) as f32).clamp(-std::f32::consts::PI, std::f32::consts::PI)
+            }
+        })
         .collect();
     let mut spread = vec![0.0f64; k * d];
     for (i, &l) in labels.iter().enumerate() {
         for j in 0..d {
             let m = means[l as usize * d + j];
-            let dev = f64::from(angle::diff(m, data[i * d + j]));
+            let dev = f64::from(crate::train::joint_diff(m, data[i * d + j], periodic[j]));
             spread[l as usize * d + j] += dev * dev;
         }
     }

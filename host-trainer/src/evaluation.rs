@@ -7,6 +7,7 @@
 
 use crate::data::{Rejection, rejection_sample, uniform_free_share};
 use crate::metrics::{Histogram2, Z95, wilson};
+use crate::pairs::{PairHistograms, PairSummary, Range, summarize};
 use crate::scene::LoadedScene;
 use crate::seeds::{Stream, derive};
 use crate::weights::LoadedWeights;
@@ -44,6 +45,8 @@ pub struct EvalReport {
     pub sample_seconds: f64,
     /// Number of model samples.
     pub n: usize,
+    /// Joints of the arm.
+    pub joints: usize,
     /// The solver used.
     pub solver: String,
     /// The step count used.
@@ -58,6 +61,32 @@ pub struct EvalReport {
     pub uniform_draws: usize,
     /// Size of the reference sample.
     pub reference_samples: usize,
+    /// Samples outside a joint limit (0 by construction: the sampler maps limited joints
+    /// through `tanh`).
+    pub outside_limits: usize,
+    /// The pair-histogram figures, for arms of more than two joints.
+    pub pairs: Option<PairReport>,
+    /// What the colliding samples hit first, for arms whose check names it (spatial arms).
+    pub contacts: Option<Vec<ContactCount>>,
+}
+
+/// The 16 x 16 pair-histogram figures of `eval` (each joint over its own range), each beside its
+/// floor: the same figure for a fresh rejection sample of the model's sample count.
+#[derive(Clone, Debug, Serialize)]
+pub struct PairReport {
+    /// The model's samples against the reference.
+    pub model: PairSummary,
+    /// A fresh exact sample of the same size against the reference.
+    pub floor: PairSummary,
+}
+
+/// How many colliding samples hit one thing first.
+#[derive(Clone, Debug, Serialize)]
+pub struct ContactCount {
+    /// What was hit: `limit q3`, `obstacle 2 (box)`, `self links 1-4`.
+    pub what: String,
+    /// Samples that hit it first.
+    pub count: usize,
 }
 
 /// What every evaluation on one scene with one seed compares against: the uniform sampler's
@@ -68,6 +97,12 @@ pub struct Baseline {
     pub uniform_free_rate: f64,
     /// Histogram of [`REFERENCE_SAMPLES`] rejection samples.
     reference: Histogram2,
+    /// Their pair histograms, for arms of more than two joints.
+    reference_pairs: Option<PairHistograms>,
+    /// The rejection samples themselves, flat (the pair-marginal figure draws them).
+    pub reference_samples: Vec<f32>,
+    /// The axis range of each joint: its limits, or [-pi, pi).
+    pub ranges: Vec<Range>,
     /// The seed it was drawn with.
     seed: u64,
 }
@@ -99,9 +134,14 @@ impl Baseline {
             |i| pb.set_position(i as u64),
         )?;
         pb.finish_and_clear();
+        let d = scene.joints();
+        let ranges = ranges(scene);
         Ok(Self {
             uniform_free_rate,
-            reference: Histogram2::of(&reference, scene.joints()),
+            reference: Histogram2::of(&reference, d),
+            reference_pairs: (d > 2).then(|| PairHistograms::of(&reference, d, &ranges)),
+            reference_samples: reference,
+            ranges,
             seed,
         })
     }
@@ -135,6 +175,19 @@ pub fn evaluate(
     let h_ref = &baseline.reference;
     let h_model = Histogram2::of(samples, d);
     let h_floor = Histogram2::of(&floor, d);
+    let pairs = baseline.reference_pairs.as_ref().map(|reference| PairReport {
+        model: summarize(
+            &PairHistograms::of(samples, d, &baseline.ranges),
+            reference,
+        ),
+        floor: summarize(&PairHistograms::of(&floor, d, &baseline.ranges), reference),
+    });
+    let limits = scene.check.limits();
+    let outside_limits = samples
+        .chunks_exact(d)
+        .filter(|q| !limits.contains(q))
+        .count();
+    let contacts = contact_counts(scene, samples);
     Ok(EvalReport {
         free_rate: free as f64 / n as f64,
         free_rate_ci95: [lo, hi],
@@ -146,6 +199,7 @@ pub fn evaluate(
         coverage_floor: h_floor.coverage_of(h_ref),
         sample_seconds,
         n,
+        joints: d,
         solver: sampler.solver().name().to_string(),
         steps: sampler.steps(),
         seed,
@@ -153,7 +207,44 @@ pub fn evaluate(
         weights: weights.name.clone(),
         uniform_draws: UNIFORM_DRAWS,
         reference_samples: REFERENCE_SAMPLES,
+        outside_limits,
+        pairs,
+        contacts,
     })
+}
+
+/// The axis range of each of the scene's joints: its limits, or [-pi, pi) when periodic.
+pub fn ranges(scene: &LoadedScene) -> Vec<Range> {
+    let limits = scene.check.limits();
+    (0..scene.joints())
+        .map(|j| match limits.get(j) {
+            Some([lo, hi]) => Range::new(lo, hi),
+            None => Range::PERIODIC,
+        })
+        .collect()
+}
+
+/// What the colliding samples hit first, most frequent first; `None` when the scene's check
+/// does not name contacts.
+fn contact_counts(scene: &LoadedScene, samples: &[f32]) -> Option<Vec<ContactCount>> {
+    let d = scene.joints();
+    let mut counts: std::collections::BTreeMap<String, usize> = Default::default();
+    let mut named = false;
+    for q in samples.chunks_exact(d) {
+        if let Some(hit) = scene.check.contact(q) {
+            named = true;
+            *counts.entry(hit.to_string()).or_default() += 1;
+        }
+    }
+    if !named && samples.chunks_exact(d).any(|q| !scene.check.is_free(q)) {
+        return None;
+    }
+    let mut list: Vec<ContactCount> = counts
+        .into_iter()
+        .map(|(what, count)| ContactCount { what, count })
+        .collect();
+    list.sort_by(|a, b| b.count.cmp(&a.count).then(a.what.cmp(&b.what)));
+    Some(list)
 }
 
 /// Writes a report as a table, or as one JSON object.
@@ -194,6 +285,39 @@ pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<(
         100.0 * r.coverage,
         100.0 * r.coverage_floor
     )?;
+    if let Some(p) = &r.pairs {
+        writeln!(
+            out,
+            "pair TV, mean      {:.4}  (floor {:.4}; 16x16 histograms of all {} joint pairs)",
+            p.model.mean_tv,
+            p.floor.mean_tv,
+            r.joints * (r.joints - 1) / 2
+        )?;
+        writeln!(
+            out,
+            "pair TV, worst     {:.4}  (q{}-q{}; floor {:.4})",
+            p.model.worst_tv,
+            p.model.worst_pair[0] + 1,
+            p.model.worst_pair[1] + 1,
+            p.floor.worst_tv
+        )?;
+        writeln!(
+            out,
+            "pair coverage      {:.2}%  (floor {:.2}%)",
+            100.0 * p.model.coverage,
+            100.0 * p.floor.coverage
+        )?;
+    }
+    if r.outside_limits > 0 {
+        writeln!(out, "outside limits     {} samples", r.outside_limits)?;
+    }
+    if let Some(c) = r.contacts.as_ref().filter(|c| !c.is_empty()) {
+        let list: Vec<String> = c
+            .iter()
+            .map(|c| format!("{} {:.2}%", c.what, 100.0 * c.count as f64 / r.n.max(1) as f64))
+            .collect();
+        writeln!(out, "collisions         {}", list.join(", "))?;
+    }
     let per = 1e6 * r.sample_seconds / r.n.max(1) as f64;
     writeln!(
         out,

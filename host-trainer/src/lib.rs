@@ -53,6 +53,7 @@ pub mod error;
 pub mod evaluation;
 pub mod io;
 pub mod metrics;
+pub mod pairs;
 pub mod plot;
 pub mod progress;
 pub mod published;

@@ -14,8 +14,9 @@
 use crate::error::input;
 use anyhow::Result;
 use armflow_core::rng::Prng;
-use armflow_core::{Arm, Circle, Point, Scene};
-use armflow_scene_file::PlanarSpec;
+use armflow_core::{Arm, Circle, Limits, Point, Scene};
+use armflow_core::spatial::{Contact, Obstacle, SpatialScene};
+use armflow_scene_file::{PlanarSpec, SpatialSpec};
 use std::path::Path;
 
 /// How many links and obstacles a scene may have, from the scene-file crate that reads and
@@ -101,8 +102,51 @@ pub trait SceneCheck: Send + Sync {
     fn clearance(&self, q: &[f32]) -> f32;
     /// Forward kinematics: every link's end point, tip last.
     fn forward(&self, q: &[f32]) -> Vec<Point>;
-    /// A configuration drawn uniformly from [-pi, pi)^N with the core's draw, into `out`.
+    /// A configuration drawn uniformly from [-pi, pi)^N with the core's draw, into `out`
+    /// (limited joints uniformly over their limits).
     fn uniform(&self, rng: &mut Prng, out: &mut [f32]);
+    /// The arm's joint limits ([`Limits::NONE`] for a planar arm).
+    fn limits(&self) -> Limits {
+        Limits::NONE
+    }
+    /// What `q` hits first in the check's order, for checks that name it (`None` when free,
+    /// and always for the planar check).
+    fn contact(&self, _q: &[f32]) -> Option<Hit> {
+        None
+    }
+    /// The arm's points in 3-D, base first: the base, each frame origin, the tool point (a
+    /// planar arm lies in z = 0).
+    fn points3(&self, q: &[f32]) -> Vec<[f32; 3]> {
+        std::iter::once([0.0; 3])
+            .chain(self.forward(q).iter().map(|p| [p.x, p.y, 0.0]))
+            .collect()
+    }
+}
+
+/// What a colliding configuration hits first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Hit {
+    /// Joint `0` (0-based) is outside its limits.
+    Limit(usize),
+    /// A link reaches obstacle `index`, of the given kind.
+    Obstacle {
+        /// Index of the obstacle in the scene file.
+        index: usize,
+        /// `sphere` or `box`.
+        kind: &'static str,
+    },
+    /// Two links reach each other.
+    SelfPair(usize, usize),
+}
+
+impl std::fmt::Display for Hit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Limit(j) => write!(f, "limit q{}", j + 1),
+            Self::Obstacle { index, kind } => write!(f, "obstacle {index} ({kind})"),
+            Self::SelfPair(a, b) => write!(f, "self links {a}-{b}"),
+        }
+    }
 }
 
 impl<const N: usize> SceneCheck for Scene<N, MAX_OBSTACLES> {
@@ -124,12 +168,89 @@ impl<const N: usize> SceneCheck for Scene<N, MAX_OBSTACLES> {
     }
 }
 
+/// A spatial scene's check: the core's [`SpatialScene`] for its joint count, built by
+/// [`armflow_scene_file`] from the validated description.
+pub fn build_spatial(spec: &SpatialSpec) -> Result<Box<dyn SceneCheck>> {
+    macro_rules! dispatch {
+        ($($n:literal)*) => {
+            match spec.joints() {
+                $($n => {
+                    let s: SpatialScene<$n, MAX_OBSTACLES> =
+                        spec.build().map_err(|e| input(e.to_string()))?;
+                    Ok(Box::new(s) as Box<dyn SceneCheck>)
+                })*
+                n => Err(input(format!("a scene needs {MIN_LINKS} to {MAX_LINKS} joints, got {n}"))),
+            }
+        };
+    }
+    dispatch!(2 3 4 5 6 7 8)
+}
+
+impl<const N: usize> SceneCheck for SpatialScene<N, MAX_OBSTACLES> {
+    fn joints(&self) -> usize {
+        N
+    }
+    fn is_free(&self, q: &[f32]) -> bool {
+        Self::is_free(self, &core::array::from_fn(|i| q[i]))
+    }
+    fn clearance(&self, q: &[f32]) -> f32 {
+        Self::clearance(self, &core::array::from_fn(|i| q[i]))
+    }
+    /// The frame origins after the base, then the tool point, projected onto the x-y plane
+    /// (the 3-D figures use [`points3`](SceneCheck::points3)).
+    fn forward(&self, q: &[f32]) -> Vec<Point> {
+        self.points3(q)
+            .iter()
+            .skip(1)
+            .map(|p| Point::new(p[0], p[1]))
+            .collect()
+    }
+    fn uniform(&self, rng: &mut Prng, out: &mut [f32]) {
+        let q: [f32; N] = Self::uniform(self, rng);
+        out[..N].copy_from_slice(&q);
+    }
+    fn limits(&self) -> Limits {
+        // The scene file's limits were checked by the same rules as a weight file's.
+        Limits::new(Self::limits(self)).unwrap_or(Limits::NONE)
+    }
+    fn contact(&self, q: &[f32]) -> Option<Hit> {
+        let hit = self.first_contact(&core::array::from_fn(|i| q[i]))?;
+        Some(match hit {
+            Contact::Limit { joint } => Hit::Limit(joint),
+            Contact::Obstacle { obstacle, .. } => Hit::Obstacle {
+                index: obstacle,
+                kind: match self.obstacles().get(obstacle) {
+                    Some(Obstacle::Sphere(_)) => "sphere",
+                    _ => "box",
+                },
+            },
+            Contact::SelfPair { a, b } => Hit::SelfPair(a, b),
+        })
+    }
+    fn points3(&self, q: &[f32]) -> Vec<[f32; 3]> {
+        self.chain()
+            .points(&core::array::from_fn(|i| q[i]))
+            .as_slice()
+            .to_vec()
+    }
+}
+
+/// What a scene file describes: a planar arm among circles or a spatial arm among spheres and
+/// boxes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Geometry {
+    /// A planar arm; the 2-D figures draw it.
+    Planar(SceneSpec),
+    /// A spatial arm; the 3-D figures draw it.
+    Spatial(SpatialSpec),
+}
+
 /// A scene ready for use: its description, its display name and the core's check.
 pub struct LoadedScene {
     /// The file name (or `seed (built in)`).
     pub name: String,
     /// The validated description.
-    pub spec: SceneSpec,
+    pub geometry: Geometry,
     /// The core's scene.
     pub check: Box<dyn SceneCheck>,
 }
@@ -137,7 +258,8 @@ pub struct LoadedScene {
 impl LoadedScene {
     /// Parses a scene from text.
     pub fn from_text(text: &str, name: &str) -> Result<Self> {
-        Self::new(name.to_string(), SceneSpec::parse(text, name)?)
+        let spec = armflow_scene_file::parse(text, name).map_err(|e| input(e.to_string()))?;
+        Self::new(name.to_string(), spec)
     }
 
     /// Loads the scene at `path`, or the built-in seed scene when `path` is `None`.
@@ -145,21 +267,52 @@ impl LoadedScene {
         match path {
             None => Self::from_text(SEED_SCENE, "seed scene (built in)"),
             Some(p) => {
-                let spec = armflow_scene_file::read_planar(p).map_err(|e| input(e.to_string()))?;
-                Self::new(p.display().to_string(), spec.into())
+                let spec = armflow_scene_file::read(p).map_err(|e| input(e.to_string()))?;
+                Self::new(p.display().to_string(), spec)
             }
         }
     }
 
     /// The core's check for `spec`, under `name`.
-    fn new(name: String, spec: SceneSpec) -> Result<Self> {
-        let check = spec.build()?;
-        Ok(Self { name, spec, check })
+    fn new(name: String, spec: armflow_scene_file::SceneSpec) -> Result<Self> {
+        let (geometry, check) = match spec {
+            armflow_scene_file::SceneSpec::Planar(p) => {
+                let planar = SceneSpec::from(p);
+                let check = planar.build()?;
+                (Geometry::Planar(planar), check)
+            }
+            armflow_scene_file::SceneSpec::Spatial(s) => {
+                let check = build_spatial(&s)?;
+                (Geometry::Spatial(s), check)
+            }
+            _ => return Err(input(format!("{name}: this arm schema is not supported"))),
+        };
+        Ok(Self {
+            name,
+            geometry,
+            check,
+        })
     }
 
     /// Number of joints.
     pub fn joints(&self) -> usize {
-        self.spec.joints()
+        self.check.joints()
+    }
+
+    /// The planar description, for the 2-D figures; `None` for a spatial scene.
+    pub fn planar(&self) -> Option<&SceneSpec> {
+        match &self.geometry {
+            Geometry::Planar(p) => Some(p),
+            Geometry::Spatial(_) => None,
+        }
+    }
+
+    /// The spatial description, for the 3-D figures; `None` for a planar scene.
+    pub fn spatial(&self) -> Option<&SpatialSpec> {
+        match &self.geometry {
+            Geometry::Spatial(s) => Some(s),
+            Geometry::Planar(_) => None,
+        }
     }
 }
 

@@ -187,6 +187,7 @@ pub fn import(bytes: &[u8], name: &str) -> Result<(Arch, Vec<f32>)> {
         },
         solver: Solver::LinspaceEuler,
         steps: SEED_STEPS,
+        limits: armflow_core::Limits::NONE,
     };
     arch.validate()
         .map_err(|e| input(format!("{name}: not a model the core can hold: {e}")))?;

@@ -64,6 +64,12 @@ impl LoadedWeights {
                 self.joints()
             )));
         }
+        if scene.check.limits() != self.arch().limits {
+            return Err(input(format!(
+                "{} and the model {} declare different joint limits (train the model on this scene)",
+                scene.name, self.name
+            )));
+        }
         Ok(())
     }
 
@@ -165,6 +171,7 @@ pub fn random_preset<const D: usize, const F: usize>(seed: u64, steps: u32) -> R
         },
         solver: Solver::Euler,
         steps,
+        limits: armflow_core::Limits::NONE,
     };
     let c = PRESET_CHANNELS;
     let fan_ins = [F, F, PRESET_EMBEDDING, PRESET_EMBEDDING, c, c, c, c];

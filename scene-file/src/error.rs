@@ -39,6 +39,17 @@ pub enum SceneError {
         /// What is wrong with it.
         problem: Problem,
     },
+    /// [`SpatialSpec::build`](crate::SpatialSpec::build) was asked for a check of another
+    /// joint count than the scene's.
+    JointMismatch {
+        /// Joints in the scene.
+        found: usize,
+        /// Joints the check was asked for.
+        expected: usize,
+    },
+    /// The core refused to build the check of a scene this crate accepted: more obstacles
+    /// than the check's capacity, or a disagreement between the two crates' rules.
+    Core(armflow_core::SceneError),
 }
 
 impl fmt::Display for SceneError {
@@ -60,6 +71,11 @@ impl fmt::Display for SceneError {
                 field,
                 problem,
             } => write!(f, "{file}: {field}: {problem}"),
+            Self::JointMismatch { found, expected } => write!(
+                f,
+                "the scene has {found} joints but the check is built for {expected}"
+            ),
+            Self::Core(e) => write!(f, "the core refused the scene: {e}"),
         }
     }
 }
@@ -96,6 +112,81 @@ pub enum Problem {
         /// The number as written.
         value: f64,
     },
+    /// A spatial arm has fewer than [`MIN_LINKS`] or more than [`MAX_LINKS`] joints.
+    JointCount {
+        /// Joints in the file.
+        found: usize,
+    },
+    /// An array with the wrong number of values (a point needs 3, limits and a skipped pair
+    /// 2).
+    Length {
+        /// Values the key takes.
+        expected: usize,
+        /// Values in the file.
+        found: usize,
+    },
+    /// A key the schema needs is absent (`arm.convention`, a joint's `a`, `alpha` or `d`, an
+    /// obstacle's `type` or the keys its shape needs).
+    Missing,
+    /// The name is none of the ones the schema knows (`arm.convention`, an obstacle's `type`).
+    UnknownName {
+        /// The names that are accepted.
+        expected: &'static [&'static str],
+    },
+    /// The number is negative (a radius or half extent, where zero is allowed).
+    Negative {
+        /// The number as written.
+        value: f64,
+    },
+    /// A joint's limits `[lo, hi]` do not have `lo < hi`.
+    LimitsOrder {
+        /// The lower bound as written.
+        lo: f64,
+        /// The upper bound as written.
+        hi: f64,
+    },
+    /// A joint's limits reach past two pi on either side.
+    LimitsRange {
+        /// The lower bound as written.
+        lo: f64,
+        /// The upper bound as written.
+        hi: f64,
+    },
+    /// A key of one arm schema beside a key of the other: a file is planar (`arm.links`) or
+    /// spatial (`arm.convention`, `arm.joints`), not both.
+    MixedSchema,
+    /// A tool that drives planar arms was given a spatial one.
+    NotPlanar,
+    /// A tool that drives spatial arms was given a planar one.
+    NotSpatial,
+    /// A key that the obstacle's shape does not take (a sphere's `half_extents`, a box's
+    /// `radius`).
+    NotForShape {
+        /// The obstacle's `type`.
+        shape: &'static str,
+    },
+    /// `arm.radius_tool` without `arm.tool`.
+    NeedsTool,
+    /// A link index in `self_collision.skip` that the arm does not have.
+    LinkIndex {
+        /// The index as written.
+        found: i64,
+        /// Links (capsules) the arm has: its joints, plus one with a tool.
+        links: usize,
+    },
+    /// A `self_collision.skip` pair naming the same link twice.
+    SameLink {
+        /// The link.
+        link: usize,
+    },
+    /// Not one of the uniform draws the scene is checked with at parse time is free: no
+    /// sampler could be trained or validated on it.
+    NoFreeConfiguration {
+        /// Uniform draws made (all of them in collision).
+        draws: u32,
+        /// The share of those draws in which what the error's field names collides.
+        share: f32,
+    },
 }
 
 impl fmt::Display for Problem {
@@ -110,6 +201,66 @@ impl fmt::Display for Problem {
             ),
             Self::NotFinite { value } => write!(f, "must be finite, got {}", Num(*value)),
             Self::NotPositive { value } => write!(f, "must be positive, got {}", Num(*value)),
+            Self::JointCount { found } => {
+                write!(f, "needs {MIN_LINKS} to {MAX_LINKS} joints, got {found}")
+            }
+            Self::Length { expected, found } => {
+                write!(f, "needs {expected} values, got {found}")
+            }
+            Self::Missing => f.write_str("is required"),
+            Self::UnknownName { expected } => {
+                f.write_str("must be ")?;
+                for (i, name) in expected.iter().enumerate() {
+                    match i {
+                        0 => {}
+                        _ if i + 1 == expected.len() => f.write_str(" or ")?,
+                        _ => f.write_str(", ")?,
+                    }
+                    write!(f, "\"{name}\"")?;
+                }
+                Ok(())
+            }
+            Self::Negative { value } => write!(f, "must not be negative, got {}", Num(*value)),
+            Self::LimitsOrder { lo, hi } => write!(
+                f,
+                "lower bound must be below the upper, got [{}, {}]",
+                Num(*lo),
+                Num(*hi)
+            ),
+            Self::LimitsRange { lo, hi } => write!(
+                f,
+                "must lie within [-2pi, 2pi], got [{}, {}]",
+                Num(*lo),
+                Num(*hi)
+            ),
+            Self::MixedSchema => f.write_str(
+                "is a spatial-arm key beside arm.links; a scene is planar (arm.links) or \
+                 spatial (arm.convention and arm.joints), not both",
+            ),
+            Self::NotPlanar => f.write_str(
+                "is a spatial arm (arm.convention and arm.joints); this tool drives planar arms \
+                 (arm.links)",
+            ),
+            Self::NotSpatial => f.write_str(
+                "is a planar arm (arm.links); this tool drives spatial arms (arm.convention and \
+                 arm.joints)",
+            ),
+            Self::NotForShape { shape } => write!(f, "a {shape} does not take this key"),
+            Self::NeedsTool => f.write_str("needs arm.tool, the point whose link it sizes"),
+            Self::LinkIndex { found, links } => write!(
+                f,
+                "link index must be 0 to {} (the arm has {links} links), got {found}",
+                links.saturating_sub(1)
+            ),
+            Self::SameLink { link } => {
+                write!(f, "a pair needs two different links, got [{link}, {link}]")
+            }
+            Self::NoFreeConfiguration { draws, share } => write!(
+                f,
+                "no configuration is collision-free in {draws} uniform draws; this collides in \
+                 {:.1}% of them",
+                100.0 * share
+            ),
         }
     }
 }

@@ -4,6 +4,9 @@
 //! host runner and the firmware's build script all parse and check a scene with this crate, so
 //! a file is accepted or refused, and its numbers rounded, the same way everywhere.
 //!
+//! A scene is one of two schemas, told apart by the keys of `[arm]`. A planar arm among
+//! circles ([`PlanarSpec`]):
+//!
 //! ```toml
 //! [arm]
 //! links = [1.5, 1.0]          # MIN_LINKS to MAX_LINKS positive lengths, base first
@@ -13,16 +16,58 @@
 //! radius = 0.45
 //! ```
 //!
+//! A spatial arm of revolute joints with capsule links among spheres and boxes
+//! ([`SpatialSpec`]):
+//!
+//! ```toml
+//! [arm]
+//! convention = "dh"            # "dh": standard Denavit-Hartenberg,
+//!                              #   T_i = Rz(q_i + offset_i) Tz(d_i) Tx(a_i) Rx(alpha_i)
+//!                              # "mdh": modified (Craig),
+//!                              #   T_i = Rx(alpha_i) Tx(a_i) Rz(q_i + offset_i) Tz(d_i)
+//! base = [0.0, 0.0, 0.0]       # optional translation of the base frame
+//! tool = [0.0, 0.0, 0.107]     # optional tool point in the last frame
+//! radius_tool = 0.04           # optional (needs `tool`), default the last joint's radius
+//!
+//! [[arm.joints]]               # MIN_LINKS to MAX_LINKS revolute joints, base first
+//! a = 0.0
+//! alpha = 1.5707963267948966
+//! d = 0.089159
+//! offset = 0.0                 # optional, default 0
+//! radius = 0.06                # capsule radius of this link, zero or more, default 0
+//! limits = [-2.8973, 2.8973]   # optional, lo < hi within [-2pi, 2pi];
+//!                              #   absent means periodic, wrapped into [-pi, pi)
+//!
+//! [[obstacles]]                # any number up to MAX_OBSTACLES
+//! type = "sphere"
+//! center = [0.5, 0.0, 0.3]
+//! radius = 0.1                 # positive
+//!
+//! [[obstacles]]
+//! type = "box"                 # axis-aligned
+//! center = [0.0, 0.0, -0.2]
+//! half_extents = [0.5, 0.5, 0.2]   # zero or more
+//!
+//! [self_collision]
+//! skip = [[0, 2], [2, 4]]      # link pairs not checked (adjacent pairs never are)
+//! ```
+//!
+//! Link `i` (from 0) runs from frame origin `o_i` to `o_{i+1}` (`o_0` is the base); with a tool
+//! there is one more link, `n`, from `o_n` to the tool point, so a skipped pair names links
+//! below `n` (`n + 1` with a tool). A spatial scene is also refused when none of
+//! [`FREE_CHECK_DRAWS`] seeded uniform draws is collision-free ([`SpatialSpec::check_free`]).
+//!
 //! Numbers are read as `f64` and rounded once to `f32`; a value that is finite in the file but
 //! not as an `f32` (`1e300`) is refused. Every error is one line, `FILE: FIELD: PROBLEM` or
 //! `FILE: line N: PROBLEM`.
 //!
 //! | module | holds |
 //! |---|---|
-//! | [`spec`] | the validated scene: [`SceneSpec`], [`PlanarSpec`], [`Circle`] |
-//! | [`limits`] | how many links and obstacles a scene may have |
-//! | [`error`] | [`SceneError`] and its one-line messages |
-//! | [`parse`](mod@parse) | reading text or a file into a [`SceneSpec`] |
+//! | [`spec`] | the validated scene: [`SceneSpec`]; [`PlanarSpec`], [`Circle`]; [`SpatialSpec`], [`Convention`], [`Joint`], [`Tool`], [`Obstacle`] |
+//! | [`limits`] | how many links, joints and obstacles a scene may have |
+//! | [`error`] | [`SceneError`], [`Problem`] and their one-line messages |
+//! | [`parse`](mod@parse) | reading text or a file into a [`SceneSpec`], a [`PlanarSpec`] or a [`SpatialSpec`] |
+//! | [`check`] | the core's spatial check built from a [`SpatialSpec`] ([`SpatialSpec::build`], [`SpatialCheck`]), the parse-time free check, [`Census`] of uniform draws |
 //!
 //! The TOML schema itself (`raw`) and the checks that turn it into a spec (`validate`) are
 //! private: a new arm schema is a new [`SceneSpec`] variant read by the same parser.
@@ -37,12 +82,26 @@
 //!
 //! let err = parse_planar("[arm]\nlinks = [1.0, -2]\n", "bad.toml").unwrap_err();
 //! assert_eq!(err.to_string(), "bad.toml: arm.links[1]: must be positive, got -2");
+//!
+//! let text = "[arm]\nconvention = \"dh\"\n\
+//!     [[arm.joints]]\na = 0.5\nalpha = 0.0\nd = 0.0\nlimits = [1.0, 0.5]\n\
+//!     [[arm.joints]]\na = 0.5\nalpha = 0.0\nd = 0.0\n";
+//! let err = armflow_scene_file::parse(text, "bad.toml").unwrap_err();
+//! assert_eq!(
+//!     err.to_string(),
+//!     "bad.toml: arm.joints[0].limits: lower bound must be below the upper, got [1, 0.5]"
+//! );
 //! # Ok::<(), armflow_scene_file::SceneError>(())
 //! ```
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![warn(clippy::use_self, clippy::doc_markdown)]
 
+/// The core's spatial types a [`SpatialCheck`] reports in ([`Contact`](spatial::Contact)) and
+/// [`SpatialSpec::build`] hands back ([`SpatialScene`](spatial::SpatialScene)).
+pub use armflow_core::spatial;
+
+pub mod check;
 pub mod error;
 pub mod limits;
 pub mod parse;
@@ -50,7 +109,8 @@ mod raw;
 pub mod spec;
 mod validate;
 
+pub use check::{Census, FREE_CHECK_DRAWS, FREE_CHECK_SEED, SpatialCheck};
 pub use error::{Problem, SceneError};
 pub use limits::{MAX_LINKS, MAX_OBSTACLES, MIN_LINKS};
-pub use parse::{parse, parse_planar, read_planar};
-pub use spec::{Circle, PlanarSpec, SceneSpec};
+pub use parse::{parse, parse_planar, parse_spatial, read, read_planar, read_spatial};
+pub use spec::{Circle, Convention, Joint, Obstacle, PlanarSpec, SceneSpec, SpatialSpec, Tool};

@@ -1,7 +1,8 @@
-//! How many links and obstacles a scene may have.
+//! How many links, joints and obstacles a scene may have.
 //!
 //! The link range is the core's joint range, so any scene this crate accepts is one a weight
-//! file can be trained for.
+//! file can be trained for. A spatial arm's joints take the same range ([`MIN_LINKS`] to
+//! [`MAX_LINKS`] joints; a tool adds one capsule, not a joint).
 
 use armflow_core::arch::{MAX_JOINTS, MIN_JOINTS};
 
@@ -19,8 +20,8 @@ pub const MIN_LINKS: usize = MIN_JOINTS as usize;
 /// ```
 pub const MAX_LINKS: usize = MAX_JOINTS as usize;
 
-/// Most obstacles a scene may hold: the obstacle capacity `M` of the core's `Scene<N, M>` in
-/// every tool that reads scene files.
+/// Most obstacles a scene may hold: the obstacle capacity `M` of the core's `Scene<N, M>` (and
+/// of its `SpatialScene<N, M>`) in every tool that reads scene files.
 ///
 /// ```
 /// let scene: armflow_core::Scene<2, { armflow_scene_file::MAX_OBSTACLES }> =

@@ -1,10 +1,18 @@
 //! Reading a scene from text or from a file.
+//!
+//! [`parse`] reads either schema, told apart by the keys of `[arm]`: `links` makes a planar
+//! scene, `convention` or `[[arm.joints]]` a spatial one, both is refused. A spatial scene is
+//! also refused when not one configuration of [`FREE_CHECK_DRAWS`] uniform draws is
+//! collision-free ([`SpatialSpec::check_free`]).
 
-use crate::error::SceneError;
-use crate::raw::RawScene;
-use crate::spec::{PlanarSpec, SceneSpec};
+use crate::error::{Problem, SceneError};
+use crate::raw::{Probe, RawScene, RawSpatialScene};
+use crate::spec::{PlanarSpec, SceneSpec, SpatialSpec};
 use crate::validate;
+use serde::de::DeserializeOwned;
 use std::path::Path;
+
+pub use crate::check::FREE_CHECK_DRAWS;
 
 /// Parses and checks scene text; `name` (the file, as the user gave it) starts every error
 /// message.
@@ -18,26 +26,58 @@ use std::path::Path;
 /// # Ok::<(), armflow_scene_file::SceneError>(())
 /// ```
 pub fn parse(text: &str, name: &str) -> Result<SceneSpec, SceneError> {
-    let raw: RawScene = toml::from_str(text).map_err(|e| SceneError::Syntax {
-        file: name.to_string(),
-        line: e.span().map(|s| line_of(text, s.start)),
-        message: e.message().trim().replace('\n', " "),
-    })?;
-    validate::scene(&raw, name)
+    match schema(text, name)? {
+        Schema::Spatial => spatial(text, name).map(SceneSpec::Spatial),
+        Schema::Planar | Schema::Unknown => planar(text, name).map(SceneSpec::Planar),
+    }
 }
 
-/// As [`parse`], for a tool that drives the planar arm: the scene's [`PlanarSpec`].
+/// As [`parse`], for a tool that drives the planar arm: the scene's [`PlanarSpec`]. A spatial
+/// scene is refused with a line naming `arm`.
 ///
 /// ```
 /// let s = armflow_scene_file::parse_planar("[arm]\nlinks = [1.5, 1.0]\n", "seed.toml")?;
 /// assert_eq!(s.links, [1.5, 1.0]);
+/// let e = armflow_scene_file::parse_planar("[arm]\nconvention = \"dh\"\n", "arm.toml");
+/// assert!(e.unwrap_err().to_string().starts_with("arm.toml: arm: is a spatial arm"));
 /// # Ok::<(), armflow_scene_file::SceneError>(())
 /// ```
 pub fn parse_planar(text: &str, name: &str) -> Result<PlanarSpec, SceneError> {
-    // Irrefutable while the planar arm is the only schema; a new one makes this a compile
-    // error, to be answered with an error naming `[arm]`.
-    let SceneSpec::Planar(spec) = parse(text, name)?;
-    Ok(spec)
+    match schema(text, name)? {
+        Schema::Spatial => Err(wrong_arm(name, Problem::NotPlanar)),
+        Schema::Planar | Schema::Unknown => planar(text, name),
+    }
+}
+
+/// As [`parse`], for a tool that drives a spatial arm: the scene's [`SpatialSpec`], checked to
+/// have free configurations. A planar scene is refused with a line naming `arm`.
+///
+/// ```
+/// let text = "[arm]\nconvention = \"mdh\"\n\
+///             [[arm.joints]]\na = 0.0\nalpha = 0.0\nd = 0.3\n\
+///             [[arm.joints]]\na = 0.0\nalpha = 1.5707964\nd = 0.0\n";
+/// let s = armflow_scene_file::parse_spatial(text, "two.toml")?;
+/// assert_eq!(s.joints[0].d, 0.3);
+/// let e = armflow_scene_file::parse_spatial("[arm]\nlinks = [1, 1]\n", "flat.toml");
+/// assert!(e.unwrap_err().to_string().starts_with("flat.toml: arm: is a planar arm"));
+/// # Ok::<(), armflow_scene_file::SceneError>(())
+/// ```
+pub fn parse_spatial(text: &str, name: &str) -> Result<SpatialSpec, SceneError> {
+    match schema(text, name)? {
+        Schema::Planar => Err(wrong_arm(name, Problem::NotSpatial)),
+        Schema::Spatial | Schema::Unknown => spatial(text, name),
+    }
+}
+
+/// Reads and checks the scene at `path`, of either schema; its display form names the file in
+/// errors.
+///
+/// ```
+/// let err = armflow_scene_file::read("missing.toml".as_ref()).unwrap_err();
+/// assert!(err.to_string().starts_with("missing.toml: cannot read: "));
+/// ```
+pub fn read(path: &Path) -> Result<SceneSpec, SceneError> {
+    read_with(path, parse)
 }
 
 /// Reads and checks the planar scene at `path`; its display form names the file in errors.
@@ -47,14 +87,97 @@ pub fn parse_planar(text: &str, name: &str) -> Result<PlanarSpec, SceneError> {
 /// assert!(err.to_string().starts_with("missing.toml: cannot read: "));
 /// ```
 pub fn read_planar(path: &Path) -> Result<PlanarSpec, SceneError> {
+    read_with(path, parse_planar)
+}
+
+/// Reads and checks the spatial scene at `path`; its display form names the file in errors.
+///
+/// ```
+/// let err = armflow_scene_file::read_spatial("missing.toml".as_ref()).unwrap_err();
+/// assert!(err.to_string().starts_with("missing.toml: cannot read: "));
+/// ```
+pub fn read_spatial(path: &Path) -> Result<SpatialSpec, SceneError> {
+    read_with(path, parse_spatial)
+}
+
+/// `parse` applied to the text at `path`, named by its display form.
+fn read_with<T>(
+    path: &Path,
+    parse: fn(&str, &str) -> Result<T, SceneError>,
+) -> Result<T, SceneError> {
     let name = path.display().to_string();
     match std::fs::read_to_string(path) {
-        Ok(text) => parse_planar(&text, &name),
+        Ok(text) => parse(&text, &name),
         Err(e) => Err(SceneError::Read {
             file: name,
             reason: e.to_string(),
         }),
     }
+}
+
+/// Which schema a file's `[arm]` keys choose.
+enum Schema {
+    /// `arm.links`.
+    Planar,
+    /// `arm.convention` or `arm.joints`.
+    Spatial,
+    /// Neither (or no `[arm]`, or text that is not TOML): the schema the caller expects
+    /// reports what is missing.
+    Unknown,
+}
+
+/// The schema of `text`, refusing a file with keys of both.
+fn schema(text: &str, name: &str) -> Result<Schema, SceneError> {
+    let Ok(Probe { arm: Some(arm) }) = toml::from_str::<Probe>(text) else {
+        return Ok(Schema::Unknown);
+    };
+    let spatial_key = if arm.convention.is_some() {
+        Some("arm.convention")
+    } else if arm.joints.is_some() {
+        Some("arm.joints")
+    } else {
+        None
+    };
+    match (arm.links.is_some(), spatial_key) {
+        (true, Some(key)) => Err(SceneError::Invalid {
+            file: name.to_string(),
+            field: key.to_string(),
+            problem: Problem::MixedSchema,
+        }),
+        (true, None) => Ok(Schema::Planar),
+        (false, Some(_)) => Ok(Schema::Spatial),
+        (false, None) => Ok(Schema::Unknown),
+    }
+}
+
+/// The refusal of an arm of the other schema.
+fn wrong_arm(name: &str, problem: Problem) -> SceneError {
+    SceneError::Invalid {
+        file: name.to_string(),
+        field: "arm".to_string(),
+        problem,
+    }
+}
+
+/// Planar text, read and checked.
+fn planar(text: &str, name: &str) -> Result<PlanarSpec, SceneError> {
+    validate::planar(&from_toml::<RawScene>(text, name)?, name)
+}
+
+/// Spatial text, read, checked, and checked to have a free configuration.
+fn spatial(text: &str, name: &str) -> Result<SpatialSpec, SceneError> {
+    let spec = validate::spatial(&from_toml::<RawSpatialScene>(text, name)?, name)?;
+    spec.check_free(name)?;
+    Ok(spec)
+}
+
+/// `text` read by serde as `T`, a syntax or schema error as one line.
+fn from_toml<T: DeserializeOwned>(text: &str, name: &str) -> Result<T, SceneError> {
+    toml::from_str(text).map_err(|e| SceneError::Syntax {
+        file: name.to_string(),
+        line: e.span().map(|s| line_of(text, s.start)),
+        message: e.message().trim().replace('\n', " "),
+    })
 }
 
 /// 1-based line of byte offset `at` in `text`.

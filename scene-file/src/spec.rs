@@ -1,16 +1,16 @@
 //! The validated scene: plain numbers, already rounded to `f32` and checked.
 
 /// A scene as read and checked by [`parse`](crate::parse()), for each arm schema the crate
-/// knows.
+/// knows: the planar arm and the spatial one.
 ///
-/// Today that is the planar arm only; the enum is `#[non_exhaustive]` so that another schema
-/// (a spatial arm, say) can be added beside it without a second parser. Tools that drive the
-/// planar arm call [`parse_planar`](crate::parse_planar) and get a [`PlanarSpec`] directly.
+/// The enum is `#[non_exhaustive]` so that another schema can be added beside these without a
+/// second parser. Tools that drive one kind of arm call [`parse_planar`](crate::parse_planar)
+/// or [`parse_spatial`](crate::parse_spatial) and get its spec directly.
 ///
 /// ```
 /// use armflow_scene_file::{parse, SceneSpec};
 /// let SceneSpec::Planar(arm) = parse("[arm]\nlinks = [1.0, 1.0]\n", "two.toml")? else {
-///     unreachable!("only planar scenes exist yet")
+///     unreachable!("`arm.links` makes a planar scene")
 /// };
 /// assert_eq!(arm.joints(), 2);
 /// # Ok::<(), armflow_scene_file::SceneError>(())
@@ -20,6 +20,9 @@
 pub enum SceneSpec {
     /// `[arm] links = [...]` among circles: the planar serial arm the core drives.
     Planar(PlanarSpec),
+    /// `[arm] convention = ...` with `[[arm.joints]]`, among spheres and boxes: a spatial arm
+    /// of revolute joints with capsule links.
+    Spatial(SpatialSpec),
 }
 
 /// A planar arm among circles: every link positive and finite, every circle finite with a
@@ -78,4 +81,159 @@ pub struct Circle {
     pub center: [f32; 2],
     /// Radius; positive.
     pub radius: f32,
+}
+
+/// How a spatial arm's joint parameters chain its frames.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Convention {
+    /// `"dh"`, standard Denavit-Hartenberg:
+    /// `T_i = Rz(q_i + offset_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`.
+    Dh,
+    /// `"mdh"`, modified (Craig): `T_i = Rx(alpha_i) Tx(a_i) Rz(q_i + offset_i) Tz(d_i)`.
+    Mdh,
+}
+
+/// One revolute joint of a spatial arm and the capsule of the link it ends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Joint {
+    /// Link length, along x.
+    pub a: f32,
+    /// Link twist, about x.
+    pub alpha: f32,
+    /// Link offset, along z.
+    pub d: f32,
+    /// Added to the joint angle (0 when absent).
+    pub offset: f32,
+    /// Radius of the link's capsule; zero or more (0 when absent).
+    pub radius: f32,
+    /// `Some([lo, hi])` with `lo < hi`, both within two pi of zero; `None` for a periodic
+    /// joint, wrapped into [-pi, pi).
+    pub limits: Option<[f32; 2]>,
+}
+
+/// The tool: a point in the last joint's frame, and the capsule from that frame's origin to it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tool {
+    /// The point, in the last frame.
+    pub point: [f32; 3],
+    /// The capsule's radius: `arm.radius_tool`, or the last joint's radius when absent.
+    pub radius: f32,
+}
+
+/// An obstacle of a spatial scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Obstacle {
+    /// `type = "sphere"`.
+    Sphere {
+        /// Centre, `[x, y, z]`.
+        center: [f32; 3],
+        /// Radius; positive.
+        radius: f32,
+    },
+    /// `type = "box"`, axis-aligned.
+    Box {
+        /// Centre, `[x, y, z]`.
+        center: [f32; 3],
+        /// Half the box's size along each axis; zero or more.
+        half_extents: [f32; 3],
+    },
+}
+
+/// A spatial arm among spheres and boxes: every number finite as an `f32`, radii and half
+/// extents not negative (sphere radii positive), limits ordered and within two pi, at most
+/// [`MAX_OBSTACLES`](crate::MAX_OBSTACLES) obstacles, every skipped pair a pair of links the
+/// arm has.
+///
+/// Links, for capsules and for [`skip`](Self::skip): link `i` (from 0) runs from frame origin
+/// `o_i` to `o_{i+1}` (`o_0` is the base); with a tool there is one more, link `n`, from `o_n`
+/// to the tool point. Adjacent links are never checked against each other.
+///
+/// ```
+/// use armflow_scene_file::{parse_spatial, Convention};
+/// let text = "[arm]\nconvention = \"dh\"\n\
+///             [[arm.joints]]\na = 0.5\nalpha = 0.0\nd = 0.1\n\
+///             [[arm.joints]]\na = 0.4\nalpha = 0.0\nd = 0.0\nlimits = [-1.0, 1.0]\n";
+/// let s = parse_spatial(text, "two.toml")?;
+/// assert_eq!((s.convention, s.joints(), s.links()), (Convention::Dh, 2, 2));
+/// assert_eq!(s.joints[1].limits, Some([-1.0, 1.0]));
+/// # Ok::<(), armflow_scene_file::SceneError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpatialSpec {
+    /// How the joint parameters chain the frames.
+    pub convention: Convention,
+    /// Translation of the base frame (`[0, 0, 0]` when absent).
+    pub base: [f32; 3],
+    /// The tool, if any.
+    pub tool: Option<Tool>,
+    /// The joints, base first.
+    pub joints: Vec<Joint>,
+    /// The obstacles, in file order.
+    pub obstacles: Vec<Obstacle>,
+    /// Link pairs not checked against each other, in file order, each `[i, j]` with `i != j`.
+    pub skip: Vec<[usize; 2]>,
+}
+
+impl SpatialSpec {
+    /// Number of joints.
+    pub fn joints(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Number of links (capsules): one per joint, plus one with a tool.
+    pub fn links(&self) -> usize {
+        self.joints.len() + usize::from(self.tool.is_some())
+    }
+
+    /// The planar scene as a spatial one, for checking the spatial collision test against the
+    /// planar one: the arm lies in the `z = 0` plane (convention `dh`, joint `i` with
+    /// `a = links[i]` and `alpha = d = offset = 0`, radius 0, no limits, no tool, base at the
+    /// origin), each circle becomes a sphere of the same radius centred at `z = 0`, and every
+    /// pair of non-adjacent links is skipped: planar links are zero-width segments that may
+    /// cross each other freely (the planar check has no self-collision), and adjacent pairs
+    /// are never checked anyway.
+    ///
+    /// ```
+    /// use armflow_scene_file::{parse_planar, Obstacle, SpatialSpec};
+    /// let text = "[arm]\nlinks = [1, 1, 1]\n[[obstacles]]\ncenter = [2, 0]\nradius = 0.5\n";
+    /// let s = SpatialSpec::from_planar(&parse_planar(text, "three.toml")?);
+    /// assert_eq!(s.joints[2].a, 1.0);
+    /// assert_eq!(s.obstacles, [Obstacle::Sphere { center: [2.0, 0.0, 0.0], radius: 0.5 }]);
+    /// assert_eq!(s.skip, [[0, 2]]);
+    /// # Ok::<(), armflow_scene_file::SceneError>(())
+    /// ```
+    pub fn from_planar(planar: &PlanarSpec) -> Self {
+        let n = planar.links.len();
+        let joints = planar
+            .links
+            .iter()
+            .map(|&a| Joint {
+                a,
+                alpha: 0.0,
+                d: 0.0,
+                offset: 0.0,
+                radius: 0.0,
+                limits: None,
+            })
+            .collect();
+        let obstacles = planar
+            .obstacles
+            .iter()
+            .map(|c| Obstacle::Sphere {
+                center: [c.center[0], c.center[1], 0.0],
+                radius: c.radius,
+            })
+            .collect();
+        let skip = (0..n)
+            .flat_map(|i| (i + 2..n).map(move |j| [i, j]))
+            .collect();
+        Self {
+            convention: Convention::Dh,
+            base: [0.0; 3],
+            tool: None,
+            joints,
+            obstacles,
+            skip,
+        }
+    }
 }

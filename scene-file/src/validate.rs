@@ -1,25 +1,37 @@
-//! From the raw schema to a [`SceneSpec`]: every number rounded once to `f32`, then checked, in
-//! file order, so the first bad value is the one reported.
+//! From the raw schema to a spec: every number rounded once to `f32`, then checked, in file
+//! order, so the first bad value is the one reported. The planar schema is checked here, the
+//! spatial one in [`spatial`].
+
+mod spatial;
 
 use crate::error::{Problem, SceneError};
 use crate::limits::{MAX_LINKS, MAX_OBSTACLES, MIN_LINKS};
-use crate::raw::{RawObstacle, RawScene};
-use crate::spec::{Circle, PlanarSpec, SceneSpec};
+use crate::raw::{RawObstacle, RawScene, RawSpatialScene};
+use crate::spec::{Circle, PlanarSpec, SpatialSpec};
 
-/// Checks a file read by serde; `file` starts every error message.
-pub(crate) fn scene(raw: &RawScene, file: &str) -> Result<SceneSpec, SceneError> {
-    let bad = |field: String, problem: Problem| SceneError::Invalid {
-        file: file.to_string(),
-        field,
-        problem,
-    };
-    let links = links(&raw.arm.links).map_err(|(field, p)| bad(field, p))?;
-    let obstacles = circles(&raw.obstacles).map_err(|(field, p)| bad(field, p))?;
-    Ok(SceneSpec::Planar(PlanarSpec { links, obstacles }))
+/// Checks a planar file read by serde; `file` starts every error message.
+pub(crate) fn planar(raw: &RawScene, file: &str) -> Result<PlanarSpec, SceneError> {
+    let links = links(&raw.arm.links).map_err(|found| invalid(file, found))?;
+    let obstacles = circles(&raw.obstacles).map_err(|found| invalid(file, found))?;
+    Ok(PlanarSpec { links, obstacles })
+}
+
+/// Checks a spatial file read by serde; `file` starts every error message.
+pub(crate) fn spatial(raw: &RawSpatialScene, file: &str) -> Result<SpatialSpec, SceneError> {
+    spatial::scene(raw).map_err(|found| invalid(file, found))
 }
 
 /// A problem and the field it is in.
 type Found = (String, Problem);
+
+/// The error for `found` in `file`.
+pub(crate) fn invalid(file: &str, (field, problem): Found) -> SceneError {
+    SceneError::Invalid {
+        file: file.to_string(),
+        field,
+        problem,
+    }
+}
 
 /// `[arm] links`: a count in range, each one positive and finite as an `f32`.
 fn links(raw: &[f64]) -> Result<Vec<f32>, Found> {

@@ -2,7 +2,8 @@
 //! problem: the messages the trainer and the firmware's host runner both print.
 
 use armflow_scene_file::{
-    Circle, MAX_OBSTACLES, PlanarSpec, Problem, SceneError, parse_planar, read_planar,
+    Circle, MAX_OBSTACLES, PlanarSpec, Problem, SceneError, SceneSpec, parse_planar, read,
+    read_planar, read_spatial,
 };
 use std::path::Path;
 
@@ -49,16 +50,26 @@ fn parses_the_seed_scene_rounding_once_to_f32() {
 
 #[test]
 fn every_shipped_scene_parses() {
-    let mut n = 0;
+    let (mut planar, mut spatial) = (0, 0);
     for entry in std::fs::read_dir(scenes()).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
-            let s: PlanarSpec = read_planar(&path).unwrap_or_else(|e| panic!("{e}"));
-            assert!(s.joints() >= 2, "{}", path.display());
-            n += 1;
+            match read(&path).unwrap_or_else(|e| panic!("{e}")) {
+                SceneSpec::Planar(_) => {
+                    let s: PlanarSpec = read_planar(&path).unwrap_or_else(|e| panic!("{e}"));
+                    assert!(s.joints() >= 2, "{}", path.display());
+                    planar += 1;
+                }
+                SceneSpec::Spatial(s) => {
+                    assert_eq!(read_spatial(&path), Ok(s), "{}", path.display());
+                    spatial += 1;
+                }
+                other => panic!("{}: {other:?}", path.display()),
+            }
         }
     }
-    assert!(n >= 5, "{n} scenes");
+    assert!(planar >= 5, "{planar} planar scenes");
+    assert!(spatial >= 3, "{spatial} spatial scenes");
 }
 
 #[test]

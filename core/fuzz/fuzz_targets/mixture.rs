@@ -24,7 +24,7 @@ fn arch() -> Arch {
         residual: false,
         time: TimeConditioning::Table { points: 2 },
         solver: Solver::Euler,
-        steps: 2,
+        steps: 2, limits, limits: armflow_core::Limits::NONE,: armflow_core::Limits::NONE,
     }
 }
 

@@ -5,12 +5,19 @@ use crate::scene::LoadedScene;
 use anyhow::Result;
 use std::io::Write;
 
-/// Writes `free,clearance` and one line per configuration of `flat`.
+/// Writes `free,clearance` and one line per configuration of `flat`; a spatial scene adds a
+/// `contact` column naming what a colliding configuration hits first (empty when free).
 pub fn write_checks(scene: &LoadedScene, flat: &[f32], out: &mut dyn Write) -> Result<()> {
-    writeln!(out, "free,clearance")?;
+    let spatial = scene.spatial().is_some();
+    writeln!(out, "free,clearance{}", if spatial { ",contact" } else { "" })?;
     for q in flat.chunks_exact(scene.joints()) {
         let free = u8::from(scene.check.is_free(q));
-        writeln!(out, "{free},{:e}", scene.check.clearance(q))?;
+        write!(out, "{free},{:e}", scene.check.clearance(q))?;
+        if spatial {
+            let hit = scene.check.contact(q).map(|h| h.to_string());
+            write!(out, ",{}", hit.unwrap_or_default())?;
+        }
+        writeln!(out)?;
     }
     Ok(())
 }

@@ -104,10 +104,22 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         ComponentCount::Auto => (AUTO_COMPONENTS, AUTO_METHOD),
         ComponentCount::Count(k) => (k, args.component_method),
     };
+    // Limited joints train on their latent; components are found on the angles and fitted on
+    // what the flow sees.
+    let limits = scene.check.limits();
+    let recipe = Recipe { limits, ..recipe };
+    let mut latent = data.clone();
+    for q in latent.chunks_exact_mut(d) {
+        limits.to_latent(q);
+    }
     let partition = (k > 1).then(|| {
         let spinner = progress::spinner(format!("components ({})", method.name()));
         let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Components));
-        let p = components::find(&data, d, k, method, &mut rng);
+        let mut p = components::find(&data, d, k, method, &mut rng);
+        if !limits.is_none() {
+            let periodic = recipe.periodic(d);
+            p = components::fit_on(&latent, d, p.labels, p.pieces, &periodic);
+        }
         spinner.finish_and_clear();
         p
     });
@@ -136,7 +148,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     let pairing = progress::bar(args.data as u64, "OT pairing");
     let steps = progress::bar(recipe.steps as u64, "training");
     let trained = train::train(
-        &data,
+        &latent,
         d,
         &recipe,
         mixture.as_ref(),

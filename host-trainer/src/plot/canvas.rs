@@ -147,11 +147,16 @@ pub(crate) fn workspace_chart<'a, 'b>(
     scene: &LoadedScene,
     caption: &str,
 ) -> Result<Chart<'a, 'b>> {
-    let r = scene
-        .spec
+    let Some(spec) = scene.planar() else {
+        return Err(anyhow!(
+            "{}: the workspace chart draws planar arms only",
+            scene.name
+        ));
+    };
+    let r = spec
         .obstacles
         .iter()
-        .fold(scene.spec.reach() as f64, |m, o| {
+        .fold(spec.reach() as f64, |m, o| {
             m.max(((o.center.x as f64).hypot(o.center.y as f64)) + o.radius as f64)
         })
         * 1.08;
@@ -172,7 +177,7 @@ pub(crate) fn workspace_chart<'a, 'b>(
         .draw()
         .map_err(pe)?;
     // The reachable disc, then the obstacles as true circles in data units.
-    let reach = scene.spec.reach() as f64;
+    let reach = spec.reach() as f64;
     let ring: Vec<(f64, f64)> = (0..=180)
         .map(|k| {
             let a = k as f64 * 2.0 * PI / 180.0;
@@ -185,7 +190,7 @@ pub(crate) fn workspace_chart<'a, 'b>(
             RGBColor(180, 180, 180),
         )))
         .map_err(pe)?;
-    for o in &scene.spec.obstacles {
+    for o in &spec.obstacles {
         let (cx, cy, rr) = (o.center.x as f64, o.center.y as f64, o.radius as f64);
         let poly: Vec<(f64, f64)> = (0..96)
             .map(|k| {

@@ -9,6 +9,7 @@
 //! | `4-loss.png` | the training loss (when a loss CSV is found) |
 //! | `5-collisions.png` | free and colliding samples in C-space, colliding poses in the workspace |
 //! | `6-free-rate.png` | uniform versus model free rate, beside the seed's published figures |
+//! | [`spatial`] figures | spatial arms: poses in 3-D from two views; joint-pair marginals, model against reference |
 //!
 //! For arms of more than two joints the C-space panels show joints 1 and 2; the free/obstacle
 //! background is the slice with every other joint at 0.
@@ -16,6 +17,7 @@
 mod canvas;
 mod figures;
 mod loss;
+mod spatial;
 
 pub use figures::{FIELD_TIMES, SNAPSHOT_TIMES};
 pub use loss::{parse_loss, read_loss};
@@ -52,6 +54,9 @@ const GRID: usize = 256;
 pub fn render_all(f: &Figures<'_>, dir: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir)
         .map_err(|e| input(format!("{}: cannot create directory: {e}", dir.display())))?;
+    if let Some(spec) = f.scene.spatial() {
+        return render_spatial(f, spec, dir);
+    }
     let grid = cspace_grid(f.scene, GRID);
     let bg = Background {
         grid: &grid,
@@ -81,3 +86,103 @@ pub fn render_all(f: &Figures<'_>, dir: &Path) -> Result<Vec<PathBuf>> {
 }
 
 use canvas::{Background, cspace_grid};
+
+/// Rejection samples the pair-marginal figure compares the model's with.
+const SPATIAL_REFERENCE: usize = 20_000;
+/// Model samples the 3-D pose figure picks its poses from, in draw order.
+const POSE_CANDIDATES: usize = 200;
+
+/// The figures of a spatial arm: poses in 3-D, pair marginals, loss, free rate.
+fn render_spatial(
+    f: &Figures<'_>,
+    spec: &armflow_scene_file::SpatialSpec,
+    dir: &Path,
+) -> Result<Vec<PathBuf>> {
+    use armflow_core::rng::{Prng, SeedableRng};
+    let d = f.scene.joints();
+    let check = &*f.scene.check;
+    let mut written = Vec::new();
+    let mut out = |name: &str| {
+        let p = dir.join(name);
+        written.push(p.clone());
+        p
+    };
+    let mut radii: Vec<f32> = spec.joints.iter().map(|j| j.radius).collect();
+    if let Some(tool) = spec.tool {
+        radii.push(tool.radius);
+    }
+    let solids: Vec<spatial::Solid> = spec
+        .obstacles
+        .iter()
+        .map(|o| match *o {
+            armflow_scene_file::Obstacle::Sphere { center, radius } => {
+                spatial::Solid::Sphere { center, radius }
+            }
+            armflow_scene_file::Obstacle::Box {
+                center,
+                half_extents,
+            } => spatial::Solid::Box {
+                center,
+                half_extents,
+            },
+        })
+        .collect();
+    // The first free and colliding samples, in draw order: what the model gives, unpicked.
+    let (mut free, mut colliding) = (Vec::new(), Vec::new());
+    for q in f.samples.chunks_exact(d).take(POSE_CANDIDATES) {
+        let pose = |c| spatial::Pose {
+            points: check.points3(q),
+            colliding: c,
+        };
+        if check.is_free(q) {
+            if free.len() < 6 {
+                free.push(pose(false));
+            }
+        } else if colliding.len() < 2 {
+            colliding.push(pose(true));
+        }
+    }
+    free.extend(colliding);
+    spatial::arm_poses(
+        &out("1-arm-poses.png"),
+        &format!("{}: model samples (blue free, red colliding)", f.scene.name),
+        &free,
+        &radii,
+        &solids,
+    )?;
+    let pb = crate::progress::bar(SPATIAL_REFERENCE as u64, "reference");
+    let mut rng = Prng::seed_from_u64(crate::seeds::derive(
+        f.seed,
+        crate::seeds::Stream::Reference,
+    ));
+    let reference = crate::data::rejection_sample(
+        check,
+        SPATIAL_REFERENCE,
+        &mut rng,
+        crate::data::Rejection::default(),
+        |i| pb.set_position(i as u64),
+    )?;
+    pb.finish_and_clear();
+    spatial::pair_marginals(
+        &out("2-pair-marginals.png"),
+        &format!(
+            "{}: pair marginals, model (upper) vs {} rejection samples (lower)",
+            f.scene.name, SPATIAL_REFERENCE
+        ),
+        f.samples,
+        &reference,
+        d,
+        &crate::evaluation::ranges(f.scene),
+    )?;
+    match f.loss {
+        Some((l, source)) => loss::loss_curve(l, source, &out("4-loss.png"))?,
+        None => eprintln!(
+            "note: no loss CSV (give --loss, or put <weights>.loss.csv beside --weights); 4-loss.png skipped"
+        ),
+    }
+    figures::free_rate_bars(f, &out("6-free-rate.png"))?;
+    for p in &written {
+        eprintln!("wrote {}", p.display());
+    }
+    Ok(written)
+}

@@ -6,6 +6,8 @@
 //!
 //! - a **torus-aware path**: `x1` is replaced by its periodic image nearest to `x0`
 //!   (`x0 + wrap(x1 - x0)`), so no path crosses the long way round, with periodic input features;
+//!   a limited joint instead runs on the unbounded latent of `q = mid + half tanh(y)` with a
+//!   straight path (see [`armflow_core::limits`]), so no sample can leave its limits;
 //! - **minibatch optimal-transport pairing**, computed once: the data set is shuffled, cut into
 //!   chunks, and each chunk is matched to fresh noise by an exact assignment on the torus
 //!   distance; training then draws these fixed pairs, whose straighter paths need fewer steps;
@@ -23,12 +25,12 @@ mod pairing;
 mod recipe;
 
 pub use net::forward_batch;
-pub use pairing::{ot_pairs, ot_pairs_by_component};
+pub use pairing::{joint_diff, ot_pairs, ot_pairs_by_component};
 pub use recipe::{Mixture, Recipe};
 
 use anyhow::{Result, ensure};
 use armflow_core::rng::{Prng, SeedableRng, uniform01};
-use armflow_core::{Arch, TimeConditioning, angle};
+use armflow_core::{Arch, TimeConditioning};
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW};
 use net::Net;
@@ -72,7 +74,7 @@ pub(crate) fn inputs(
     let (mut feat, mut emb) = (vec![0.0f32; t.len() * f], vec![0.0f32; t.len() * e]);
     for (i, &ti) in t.iter().enumerate() {
         let row = &mut feat[i * f..(i + 1) * f];
-        let width = arch.features.write(&x[i * d..(i + 1) * d], row);
+        let width = arch.write_features(&x[i * d..(i + 1) * d], row);
         row[width..].copy_from_slice(&cond[i * k..(i + 1) * k]);
         armflow_core::time::embed(ti, scale, &freqs, &mut emb[i * e..(i + 1) * e]);
     }
@@ -90,7 +92,9 @@ fn one_hot(labels: &[u32], k: usize) -> Vec<f32> {
     out
 }
 
-/// Trains on `data` (flat, `joints` angles per configuration), with a mixture of components
+/// Trains on `data` (flat, `joints` values per configuration: the angle of a periodic joint, the
+/// latent [`Limits::to_latent`](armflow_core::Limits::to_latent) of a limited one, for the
+/// recipe's [`limits`](Recipe::limits)), with a mixture of components
 /// when `mixture` is given, calling `progress(step, loss)` every `log_every` steps and
 /// `pairing(done)` while the OT pairs are computed.
 pub fn train(
@@ -118,6 +122,7 @@ pub fn train(
     }
     let k = mixture.map_or(0, |m| m.k);
     let arch = recipe.arch(d, k);
+    let periodic = recipe.periodic(d);
     let dev = Device::Cpu;
     let mut rng = Prng::seed_from_u64(recipe.seed);
     let net = Net::new(&arch, &mut rng, &dev)?;
@@ -144,7 +149,7 @@ pub fn train(
             d,
             m,
             recipe.ot_chunk.max(1),
-            recipe.torus,
+            &periodic,
             &mut rng,
             &mut pairing,
         )),
@@ -153,7 +158,7 @@ pub fn train(
                 data,
                 d,
                 recipe.ot_chunk,
-                recipe.torus,
+                &periodic,
                 None,
                 &mut rng,
                 &mut pairing,
@@ -191,10 +196,8 @@ pub fn train(
         }
         for i in 0..b {
             for j in 0..d {
-                let (a, mut z) = (x0[i * d + j], x1[i * d + j]);
-                if recipe.torus {
-                    z = a + angle::diff(a, z);
-                }
+                let a = x0[i * d + j];
+                let z = a + pairing::joint_diff(a, x1[i * d + j], periodic[j]);
                 xt[i * d + j] = (1.0 - t[i]) * a + t[i] * z;
                 target[i * d + j] = z - a;
             }

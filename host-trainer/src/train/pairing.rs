@@ -1,5 +1,6 @@
 //! Optimal-transport pairing of noise and data, computed once before training: exact
-//! assignments within chunks, on the torus, per mixture component.
+//! assignments within chunks, on the torus (periodic joints) and the plane (limited joints'
+//! latents), per mixture component.
 
 use super::Mixture;
 use armflow_core::angle;
@@ -17,12 +18,19 @@ pub(crate) fn normals(rng: &mut Prng, out: &mut [f32]) {
     armflow_core::rng::fill_normal(rng, out);
 }
 
-/// Squared torus (or plain) distance between two configurations.
-fn distance_sq(a: &[f32], b: &[f32], torus: bool) -> f64 {
+/// The difference `b - a` of one coordinate: wrapped into [-pi, pi) on a periodic joint, plain
+/// on a limited joint's latent (or everywhere without the torus path).
+pub fn joint_diff(a: f32, b: f32, periodic: bool) -> f32 {
+    if periodic { angle::diff(a, b) } else { b - a }
+}
+
+/// Squared distance between two configurations, wrapped on the joints `periodic` marks.
+fn distance_sq(a: &[f32], b: &[f32], periodic: &[bool]) -> f64 {
     a.iter()
         .zip(b)
-        .map(|(&x, &y)| {
-            let d = if torus { angle::diff(x, y) } else { y - x };
+        .zip(periodic)
+        .map(|((&x, &y), &p)| {
+            let d = joint_diff(x, y, p);
             (d as f64) * (d as f64)
         })
         .sum()
@@ -35,7 +43,7 @@ pub fn ot_pairs(
     data: &[f32],
     d: usize,
     chunk: usize,
-    torus: bool,
+    periodic: &[bool],
     shift: Option<(&[f32], &[f32])>,
     rng: &mut Prng,
     mut progress: impl FnMut(usize),
@@ -64,7 +72,7 @@ pub fn ot_pairs(
             .map(|k| {
                 let (i, j) = (k / m, k % m);
                 let q = &data[idx[j] * d..(idx[j] + 1) * d];
-                (distance_sq(&noise[i * d..(i + 1) * d], q, torus) * 1e6).round() as i64
+                (distance_sq(&noise[i * d..(i + 1) * d], q, periodic) * 1e6).round() as i64
             })
             .collect();
         let assignment = if m > 1 {
@@ -92,7 +100,7 @@ pub fn ot_pairs_by_component(
     d: usize,
     mix: &Mixture,
     chunk: usize,
-    torus: bool,
+    periodic: &[bool],
     rng: &mut Prng,
     mut progress: impl FnMut(usize),
 ) -> (Vec<f32>, Vec<f32>, Vec<u32>) {
@@ -116,7 +124,7 @@ pub fn ot_pairs_by_component(
             &mix.means[c * d..(c + 1) * d],
             &mix.scales[c * d..(c + 1) * d],
         );
-        let (noise, matched) = ot_pairs(&own, d, chunk, torus, Some(shift), rng, |k| {
+        let (noise, matched) = ot_pairs(&own, d, chunk, periodic, Some(shift), rng, |k| {
             progress(done + k)
         });
         x0.extend(noise);
@@ -138,7 +146,7 @@ mod tests {
         let data: Vec<f32> = (0..200)
             .map(|i| ((i * 37) % 100) as f32 * 0.06 - 3.0)
             .collect();
-        let (x0, x1) = ot_pairs(&data, d, 50, true, None, &mut rng, |_| {});
+        let (x0, x1) = ot_pairs(&data, d, 50, &[true; 2], None, &mut rng, |_| {});
         let mut a: Vec<u32> = data.iter().map(|v| v.to_bits()).collect();
         let mut b: Vec<u32> = x1.iter().map(|v| v.to_bits()).collect();
         a.sort_unstable();
@@ -146,7 +154,7 @@ mod tests {
         assert_eq!(a, b, "every configuration is used once");
         let cost = |x: &[f32]| -> f64 {
             (0..100)
-                .map(|i| distance_sq(&x0[i * d..(i + 1) * d], &x[i * d..(i + 1) * d], true))
+                .map(|i| distance_sq(&x0[i * d..(i + 1) * d], &x[i * d..(i + 1) * d], &[true; 2]))
                 .sum()
         };
         assert!(cost(&x1) < cost(&data) * 0.8);

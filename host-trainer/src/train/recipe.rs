@@ -1,7 +1,7 @@
 //! What decides a training run: the recipe with the shipped defaults, and the mixture table a
 //! run trains with.
 
-use armflow_core::{Activation, Arch, Features, Solver, TimeConditioning};
+use armflow_core::{Activation, Arch, Features, Limits, Solver, TimeConditioning};
 
 /// Everything that decides a training run, with the shipped defaults.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,8 +35,11 @@ pub struct Recipe {
     pub ema: f64,
     /// Exact OT assignment within chunks of this many pairs (0 or 1: independent pairing).
     pub ot_chunk: usize,
-    /// Pair noise with the nearest periodic image of each configuration.
+    /// Pair noise with the nearest periodic image of each configuration (on periodic joints).
     pub torus: bool,
+    /// The arm's joint limits: limited joints train on their `tanh` latent, with a straight
+    /// path, and the exported file declares them.
+    pub limits: Limits,
     /// Solver the exported time table is baked for.
     pub solver: Solver,
     /// Steps the exported time table is baked for.
@@ -101,6 +104,7 @@ impl Default for Recipe {
             ema: 0.0,
             ot_chunk: 512,
             torus: true,
+            limits: Limits::NONE,
             solver: Solver::Midpoint,
             solver_steps: 4,
             seed: 0,
@@ -132,7 +136,16 @@ impl Recipe {
             },
             solver: self.solver,
             steps: self.solver_steps,
+            limits: self.limits,
         }
+    }
+
+    /// Which of `joints` joints take the torus path: every joint without a limit, when
+    /// [`torus`](Self::torus) is on.
+    pub fn periodic(&self, joints: usize) -> Vec<bool> {
+        (0..joints)
+            .map(|j| self.torus && !self.limits.is_limited(j))
+            .collect()
     }
 
     /// The learning rate at `step`: linear warm-up, then cosine decay.

@@ -1,17 +1,26 @@
 //! The firmware loop as a Cortex-M4F image for QEMU `mps2-an386` (`thumbv7em-none-eabihf`).
 //!
-//! Boots from the weights embedded at build time (by default the parameters decoded by
-//! `build.rs` into a `static` in flash; with feature `ram-weights`, decoded at boot into a RAM
-//! copy), runs [`TICKS`] ticks of the same loop as the host runner with seed [`SEED`], and
-//! reports over semihosting:
+//! Builds the scene's collision check baked in at build time (`ARMFLOW_SCENE`: the planar seed
+//! scene by default, or a spatial arm such as `scenes/panda-shelf.toml`), boots from the
+//! weights embedded at build time (by default the parameters decoded by `build.rs` into a
+//! `static` in flash; with feature `ram-weights`, decoded at boot into a RAM copy), checked
+//! against the scene's joint count and joint limits, runs [`TICKS`] ticks of the same loop as
+//! the host runner with seed [`SEED`], and reports over semihosting:
 //!
 //! * a line `{"samples_hex":[...]}` with the first [`SAMPLES`] model draws' bits,
 //! * as its last line, one JSON object with the host runner's statistics plus the instruction
 //!   counts (SysTick under `qemu-system-arm -icount shift=0`: one tick is 40 instructions) and
 //!   the peak stack found by painting.
 //!
+//! Instructions are counted by the probe the controller reads around every model draw
+//! (`instructions_per_sample`: the mean draw) and around every collision check of the run, the
+//! model's draws' and the fallback's alike (`instructions_per_check`: their mean;
+//! `instructions_per_check_max`: the slowest); each span has the cost of an empty pair of
+//! readings (`measure_overhead_instructions`) taken off.
+//!
 //! Exit status (the library's `status` module): 0 after a run; the boot error's code
-//! (`BootError::code`) when the weights are refused, printed with its message first;
+//! (`BootError::code`; 35 for weights trained for other joint limits than the scene's) when the
+//! weights are refused, printed with its message first;
 //! `UNUSABLE_INPUT` (64) when the baked scene is refused; `TELEMETRY_MISMATCH` (70) when the
 //! last telemetry frame disagrees with the loop; 1 on a panic; `HARD_FAULT` (99) on a hard fault.
 //!
@@ -46,8 +55,9 @@ mod stack;
 #[cfg(target_os = "none")]
 mod firmware {
     use crate::{exit, icount, stack};
+    use armflow_core::limits::Limits as JointLimits;
     use armflow_core::rng::{Prng, SeedableRng};
-    use armflow_core::{Arm, InferenceError, Sampler, Scene};
+    use armflow_core::{CollisionCheck, InferenceError, Sampler};
     use armflow_firmware_sim::boot::BootError;
     use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS, OBSTACLE_CAPACITY};
     use armflow_firmware_sim::controller::{Controller, Handoff, Limits, Probe, TickError};
@@ -74,25 +84,37 @@ mod firmware {
 
     /// The flash variant: no copy; the build decoded the blob, boot checks it again.
     #[cfg(not(feature = "ram-weights"))]
-    fn boot_model() -> Result<(FirmwareModel<&'static [f32]>, Sampler), BootError> {
-        armflow_firmware_sim::boot::boot_prebuilt(built::BLOB, &WEIGHTS[..], built::PREBUILT)
+    fn boot_model(
+        limits: &JointLimits,
+    ) -> Result<(FirmwareModel<&'static [f32]>, Sampler), BootError> {
+        armflow_firmware_sim::boot::boot_prebuilt(
+            built::BLOB,
+            &WEIGHTS[..],
+            built::PREBUILT,
+            limits,
+        )
     }
 
     /// The RAM variant: decoded at boot into a zero-initialised static (`.bss`).
     #[cfg(feature = "ram-weights")]
-    fn boot_model() -> Result<(FirmwareModel<&'static mut [f32; built::PARAMS]>, Sampler), BootError>
-    {
+    fn boot_model(
+        limits: &JointLimits,
+    ) -> Result<(FirmwareModel<&'static mut [f32; built::PARAMS]>, Sampler), BootError> {
         let Some(storage) = cortex_m::singleton!(: [f32; built::PARAMS] = [0.0; built::PARAMS])
         else {
             exit::failure()
         };
-        armflow_firmware_sim::boot::boot(built::BLOB, storage)
+        armflow_firmware_sim::boot::boot(built::BLOB, storage, limits)
     }
 
-    /// `SysTick` timestamps; sums the draws' spans, keeps the worst tick and the first draws.
+    /// `SysTick` timestamps; sums the draws' and the checks' spans, keeps the worst tick and
+    /// check and the first draws.
     struct ImageProbe {
         sample_ticks: u64,
         draws: u64,
+        check_ticks: u64,
+        checks: u64,
+        check_max: u64,
         tick_max: u64,
         tick_total: u64,
         first: [[f32; JOINTS]; KEEP],
@@ -111,6 +133,11 @@ mod firmware {
                 *slot = *q;
                 self.kept += 1;
             }
+        }
+        fn checked(&mut self, _: &[f32; JOINTS], _: bool, start: u64, end: u64) {
+            self.check_ticks += end - start;
+            self.checks += 1;
+            self.check_max = self.check_max.max(end - start);
         }
         fn ticked(&mut self, _: u32, _: &Result<Handoff<JOINTS>, TickError>, start: u64, end: u64) {
             self.tick_max = self.tick_max.max(end - start);
@@ -131,8 +158,23 @@ mod firmware {
         icount::init(p.SYST);
         let mut sink = (DigestSink::default(), LastFrame::default());
 
+        let scene = match built::check::<OBSTACLE_CAPACITY>() {
+            Ok(s) => s,
+            Err(e) => {
+                say!("scene refused: {e}\n{{\"error\":");
+                let _ = write_json_str(&mut out, &e);
+                // Spelled out rather than formatted, so the image's code and flash size stay as
+                // they were; the assertion ties the text to the constant.
+                const _: () = assert!(UNUSABLE_INPUT == 64);
+                say!(",\"error_code\":64}}\n");
+                exit::with_code(u32::from(UNUSABLE_INPUT))
+            }
+        };
+        // The weights must be for this arm's joint limits; the planar arm has none.
+        let limits = scene.joint_limits();
+
         let boot_start = icount::now();
-        let booted = boot_model();
+        let booted = boot_model(&limits);
         let boot_insns = icount::ticks_to_insns(icount::now() - boot_start);
         let (model, sampler) = match booted {
             Ok(m) => m,
@@ -154,24 +196,12 @@ mod firmware {
             &mut sink,
             &run::booted(model.arch(), params, sampler.nfe(), crc),
         );
-        let scene = match Arm::new(built::LINKS)
-            .and_then(|arm| Scene::<JOINTS, OBSTACLE_CAPACITY>::new(arm, &built::OBSTACLES))
-        {
-            Ok(s) => s,
-            Err(e) => {
-                say!("scene refused: {e}\n{{\"error\":");
-                let _ = write_json_str(&mut out, &e);
-                // Spelled out rather than formatted, so the image's code and flash size stay as
-                // they were; the assertion ties the text to the constant.
-                const _: () = assert!(UNUSABLE_INPUT == 64);
-                say!(",\"error_code\":64}}\n");
-                exit::with_code(u32::from(UNUSABLE_INPUT))
-            }
-        };
-
         let mut probe = ImageProbe {
             sample_ticks: 0,
             draws: 0,
+            check_ticks: 0,
+            checks: 0,
+            check_max: 0,
             tick_max: 0,
             tick_total: 0,
             first: [[0.0; JOINTS]; KEEP],
@@ -218,6 +248,11 @@ mod firmware {
         let per_sample_milli = sample_milli.saturating_sub(probe.draws * overhead_milli) / draws;
         let tick_max = icount::ticks_to_insns(probe.tick_max).saturating_sub(overhead_milli / 1000);
         let tick_mean = icount::ticks_to_insns(probe.tick_total) / u64::from(stats.ticks.max(1));
+        let check_milli = icount::ticks_to_insns(probe.check_ticks) * 1000;
+        let per_check_milli =
+            check_milli.saturating_sub(probe.checks * overhead_milli) / probe.checks.max(1);
+        let check_max =
+            icount::ticks_to_insns(probe.check_max).saturating_sub(overhead_milli / 1000);
 
         say!("{{");
         let _ = write_hex_list(&mut out, "samples_hex", &probe.first[..probe.kept]);
@@ -225,16 +260,19 @@ mod firmware {
         let first = &probe.first[..probe.kept.min(8)];
         let _ = write_common_fields(&mut out, &decoded, first, &sink.0);
         say!(
-            ",\"instructions_per_sample\":{},\"instructions_per_tick_max\":{tick_max},\
+            ",\"instructions_per_sample\":{},\"instructions_per_check\":{},\
+             \"instructions_per_check_max\":{check_max},\"instructions_per_tick_max\":{tick_max},\
              \"instructions_per_tick_mean\":{tick_mean},\"measure_overhead_instructions\":{}.{:03},\
              \"boot_instructions\":{boot_insns},\"stack_peak_bytes\":{stack_peak},\"loop_stack_bytes\":{loop_stack},\
              \"heap_allocations\":0,\"weights_in\":\"{WEIGHTS_IN}\",\"params\":{params},\
-             \"nfe_per_sample\":{},\"seed\":{}}}\n",
+             \"nfe_per_sample\":{},\"seed\":{},\"scene_kind\":\"{}\",\"joints\":{JOINTS}}}\n",
             per_sample_milli / 1000,
+            per_check_milli / 1000,
             overhead_milli / 1000,
             overhead_milli % 1000,
             sampler.nfe(),
-            built::SEED
+            built::SEED,
+            built::SCENE_KIND
         );
         exit::success()
     }

@@ -1,0 +1,490 @@
+//! Serial chains in space: Denavit-Hartenberg parameters and forward kinematics.
+
+use super::vec3::{V3, axpy, finite, lin};
+use crate::error::SceneError;
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+
+/// The most links a spatial arm has: one per joint, plus an optional tool link.
+///
+/// # Example
+/// ```
+/// use armflow_core::spatial::MAX_LINKS;
+/// assert_eq!(MAX_LINKS, armflow_core::arch::MAX_JOINTS as usize + 1);
+/// ```
+pub const MAX_LINKS: usize = crate::arch::MAX_JOINTS as usize + 1;
+
+/// The most points [`Chain::points`] returns: the base, one frame origin per joint, the tool.
+///
+/// # Example
+/// ```
+/// use armflow_core::spatial::{MAX_LINKS, MAX_POINTS};
+/// assert_eq!(MAX_POINTS, MAX_LINKS + 1);
+/// ```
+pub const MAX_POINTS: usize = MAX_LINKS + 1;
+
+/// Which of the two Denavit-Hartenberg conventions a chain's table is written in.
+///
+/// With `theta_i = q_i + offset_i`, the transform from frame `i - 1` to frame `i` is
+/// - [`Dh`](Self::Dh) (standard): `Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`;
+/// - [`Mdh`](Self::Mdh) (modified, Craig's): `Rx(alpha_i) Tx(a_i) Rz(theta_i) Tz(d_i)`.
+///
+/// # Example
+/// ```
+/// use armflow_core::spatial::Convention;
+/// assert_ne!(Convention::Dh, Convention::Mdh);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Convention {
+    /// Standard DH: `Rz(theta) Tz(d) Tx(a) Rx(alpha)`.
+    Dh,
+    /// Modified DH (Craig): `Rx(alpha) Tx(a) Rz(theta) Tz(d)`.
+    Mdh,
+}
+
+/// One row of a Denavit-Hartenberg table (lengths in the scene's unit, angles in radians).
+///
+/// # Example
+/// ```
+/// use armflow_core::spatial::DhJoint;
+/// let elbow = DhJoint { a: 0.425, ..DhJoint::default() };
+/// assert_eq!((elbow.alpha, elbow.d, elbow.offset), (0.0, 0.0, 0.0));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct DhJoint {
+    /// Link length: the translation along x.
+    pub a: f32,
+    /// Link twist: the rotation about x.
+    pub alpha: f32,
+    /// Link offset: the translation along z.
+    pub d: f32,
+    /// Added to the joint angle before it turns the frame about z.
+    pub offset: f32,
+}
+
+/// The world positions of a chain's frame origins and tool point, at most [`MAX_POINTS`].
+///
+/// # Example
+/// ```
+/// use armflow_core::spatial::{Chain, Convention, DhJoint};
+/// let chain = Chain::new(Convention::Dh, [DhJoint { a: 1.0, ..DhJoint::default() }], [0.0; 3], None)?;
+/// let points = chain.points(&[0.0]);
+/// assert_eq!(points.as_slice(), &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]);
+/// assert_eq!((points.len(), points.is_empty()), (2, false));
+/// # Ok::<(), armflow_core::SceneError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Points {
+    points: [V3; MAX_POINTS],
+    len: usize,
+}
+
+impl Points {
+    const EMPTY: Self = Self {
+        points: [[0.0; 3]; MAX_POINTS],
+        len: 0,
+    };
+
+    /// The points, base first.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// let chain = Chain::new(Convention::Dh, [DhJoint::default(); 2], [0.0, 0.0, 1.0], None)?;
+    /// assert!(chain.points(&[0.3, 0.4]).as_slice().iter().all(|p| *p == [0.0, 0.0, 1.0]));
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn as_slice(&self) -> &[[f32; 3]] {
+        self.points.get(..self.len).unwrap_or(&[])
+    }
+
+    /// How many points there are: joints + 1, and one more with a tool.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// let chain = Chain::new(Convention::Dh, [DhJoint::default(); 3], [0.0; 3], Some([0.0; 3]))?;
+    /// assert_eq!(chain.points(&[0.0; 3]).len(), 5);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are no points (never the case for points a chain returns: the base is
+    /// always there).
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention};
+    /// let chain = Chain::<0>::new(Convention::Mdh, [], [0.0; 3], None)?;
+    /// assert!(!chain.points(&[]).is_empty());
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    fn push(&mut self, p: V3) {
+        if let Some(slot) = self.points.get_mut(self.len) {
+            *slot = p;
+            self.len += 1;
+        }
+    }
+}
+
+/// A serial chain of `N` revolute joints: a Denavit-Hartenberg table, a base position and an
+/// optional tool point.
+///
+/// Frame 0 is the base frame: the world axes, moved to `base`. Frame `i` (1 to `N`) is frame
+/// `i - 1` carried by joint `i - 1`'s transform (see [`Convention`]). The tool point is given in
+/// frame `N`. `N` is at most [`MAX_JOINTS`](crate::arch::MAX_JOINTS); a larger `N` does not
+/// compile.
+///
+/// # Example
+/// ```
+/// use armflow_core::spatial::{Chain, Convention, DhJoint};
+/// use core::f32::consts::FRAC_PI_2;
+/// // Two unit links in the xy plane.
+/// let link = DhJoint { a: 1.0, ..DhJoint::default() };
+/// let chain = Chain::new(Convention::Dh, [link; 2], [0.0; 3], None)?;
+/// let tip = chain.points(&[FRAC_PI_2, -FRAC_PI_2]).as_slice()[2];
+/// assert!((tip[0] - 1.0).abs() < 1e-6 && (tip[1] - 1.0).abs() < 1e-6 && tip[2] == 0.0);
+/// # Ok::<(), armflow_core::SceneError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Chain<const N: usize> {
+    convention: Convention,
+    joints: [DhJoint; N],
+    base: V3,
+    tool: Option<V3>,
+    /// `[sin alpha, cos alpha]` per joint, for the hand-written kinematics.
+    twist_trig: [[f32; 2]; N],
+    /// `Rx(alpha)` per joint, for the nalgebra kinematics.
+    twist: [UnitQuaternion<f32>; N],
+}
+
+impl<const N: usize> Chain<N> {
+    /// A chain from its convention, its table (base joint first), the base position and the
+    /// tool point in the last frame; every number must be finite.
+    ///
+    /// # Errors
+    /// [`SceneError::BadJoint`] for a row with a non-finite entry, [`SceneError::BadPoint`] for
+    /// a non-finite base or tool coordinate.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::{spatial::{Chain, Convention, DhJoint}, SceneError};
+    /// let bad = DhJoint { d: f32::NAN, ..DhJoint::default() };
+    /// let err = Chain::new(Convention::Dh, [DhJoint::default(), bad], [0.0; 3], None);
+    /// assert_eq!(err, Err(SceneError::BadJoint { index: 1 }));
+    /// ```
+    pub fn new(
+        convention: Convention,
+        joints: [DhJoint; N],
+        base: [f32; 3],
+        tool: Option<[f32; 3]>,
+    ) -> Result<Self, SceneError> {
+        for (index, j) in joints.iter().enumerate() {
+            if !finite([j.a, j.alpha, j.d]) || !j.offset.is_finite() {
+                return Err(SceneError::BadJoint { index });
+            }
+        }
+        if !finite(base) {
+            return Err(SceneError::BadPoint { what: "base" });
+        }
+        if tool.is_some_and(|t| !finite(t)) {
+            return Err(SceneError::BadPoint { what: "tool" });
+        }
+        Ok(Self::build(convention, joints, base, tool))
+    }
+
+    /// A chain from checked parts: precomputes what does not depend on the joint angles.
+    pub(crate) fn build(
+        convention: Convention,
+        joints: [DhJoint; N],
+        base: V3,
+        tool: Option<V3>,
+    ) -> Self {
+        const {
+            assert!(
+                N <= crate::arch::MAX_JOINTS as usize,
+                "a spatial chain has at most MAX_JOINTS joints"
+            )
+        };
+        let mut twist_trig = [[0.0, 1.0]; N];
+        let mut twist = [UnitQuaternion::identity(); N];
+        for ((trig, rx), j) in twist_trig.iter_mut().zip(&mut twist).zip(&joints) {
+            let (s, c) = libm::sincosf(j.alpha);
+            *trig = [s, c];
+            *rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), j.alpha);
+        }
+        Self {
+            convention,
+            joints,
+            base,
+            tool,
+            twist_trig,
+            twist,
+        }
+    }
+
+    /// The convention the table is written in.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// let chain = Chain::new(Convention::Mdh, [DhJoint::default()], [0.0; 3], None)?;
+    /// assert_eq!(chain.convention(), Convention::Mdh);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn convention(&self) -> Convention {
+        self.convention
+    }
+
+    /// The Denavit-Hartenberg table, base joint first.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// let row = DhJoint { a: 0.5, ..DhJoint::default() };
+    /// assert_eq!(Chain::new(Convention::Dh, [row], [0.0; 3], None)?.joints(), &[row]);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn joints(&self) -> &[DhJoint; N] {
+        &self.joints
+    }
+
+    /// Where the base frame's origin is in the world.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// let chain = Chain::new(Convention::Dh, [DhJoint::default()], [1.0, 2.0, 3.0], None)?;
+    /// assert_eq!(chain.base(), [1.0, 2.0, 3.0]);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn base(&self) -> [f32; 3] {
+        self.base
+    }
+
+    /// The tool point in the last frame, if the chain has one.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// let chain = Chain::new(Convention::Dh, [DhJoint::default()], [0.0; 3], Some([0.0, 0.0, 0.1]))?;
+    /// assert_eq!(chain.tool(), Some([0.0, 0.0, 0.1]));
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn tool(&self) -> Option<[f32; 3]> {
+        self.tool
+    }
+
+    /// Forward kinematics: the frame origins `o_0` (the base) to `o_N`, then the tool point
+    /// mapped to the world, if the chain has one.
+    ///
+    /// This is the hand-written product: each step multiplies the running 3x4 frame by the
+    /// joint's transform written out with its zeros dropped (the rotation about z touches two
+    /// axes, the twist about x the other two), with `sin alpha` and `cos alpha` computed once in
+    /// [`Chain::new`]. It won against [`Chain::points_nalgebra`] (isometry products with
+    /// precomputed twist quaternions) in `cargo bench -p armflow-core --bench spatial`: 59 ns
+    /// against 115 ns for the 7-joint Panda chain with its tool, and 19 ns against 38 ns for a
+    /// planar 2-link chain (one run on the project's 2-core host), about twice as fast. The two
+    /// agree to 1e-5 (`tests/spatial.rs`).
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// use core::f32::consts::FRAC_PI_2;
+    /// // A vertical first joint, then a link turned up by the twist.
+    /// let joints = [
+    ///     DhJoint { d: 1.0, alpha: FRAC_PI_2, ..DhJoint::default() },
+    ///     DhJoint { a: 2.0, ..DhJoint::default() },
+    /// ];
+    /// let chain = Chain::new(Convention::Dh, joints, [0.0; 3], None)?;
+    /// let p = chain.points(&[0.0, FRAC_PI_2]);
+    /// let tip = p.as_slice()[2]; // along frame 1's y axis, which is the world z axis
+    /// assert!(tip[0].abs() < 1e-6 && tip[1].abs() < 1e-6 && (tip[2] - 3.0).abs() < 1e-6);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn points(&self, q: &[f32; N]) -> Points {
+        let mut out = Points::EMPTY;
+        out.push(self.base);
+        // The running frame: its origin and its axes (the rotation's columns).
+        let mut p = self.base;
+        let [mut x, mut y, mut z] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        for ((joint, &[sa, ca]), &qi) in self.joints.iter().zip(&self.twist_trig).zip(q) {
+            let (st, ct) = libm::sincosf(qi + joint.offset);
+            match self.convention {
+                Convention::Dh => {
+                    // Rz(theta), then Tz(d) along the unchanged z and Tx(a) along the new x,
+                    // then Rx(alpha).
+                    let xr = lin(ct, x, st, y);
+                    let yr = lin(-st, x, ct, y);
+                    p = axpy(axpy(p, joint.d, z), joint.a, xr);
+                    x = xr;
+                    (y, z) = (lin(ca, yr, sa, z), lin(-sa, yr, ca, z));
+                }
+                Convention::Mdh => {
+                    // Rx(alpha), Tx(a) along the unchanged x, Rz(theta), Tz(d) along the z
+                    // that Rz leaves alone.
+                    let yt = lin(ca, y, sa, z);
+                    z = lin(-sa, y, ca, z);
+                    p = axpy(axpy(p, joint.a, x), joint.d, z);
+                    (x, y) = (lin(ct, x, st, yt), lin(-st, x, ct, yt));
+                }
+            }
+            out.push(p);
+        }
+        if let Some([tx, ty, tz]) = self.tool {
+            out.push(axpy(axpy(axpy(p, tx, x), ty, y), tz, z));
+        }
+        out
+    }
+
+    /// The same points as [`Chain::points`], computed through nalgebra's isometry products (the
+    /// reference the hand-written kinematics is tested and measured against).
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// let row = DhJoint { a: 0.3, alpha: 0.7, d: 0.2, offset: 0.1 };
+    /// let chain = Chain::new(Convention::Mdh, [row; 3], [0.1, 0.0, 0.0], Some([0.0, 0.0, 0.1]))?;
+    /// let q = [0.4, -1.0, 2.0];
+    /// for (a, b) in chain.points(&q).as_slice().iter().zip(chain.points_nalgebra(&q).as_slice()) {
+    ///     assert!(a.iter().zip(b).all(|(u, v)| (u - v).abs() < 1e-5));
+    /// }
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn points_nalgebra(&self, q: &[f32; N]) -> Points {
+        let mut out = Points::EMPTY;
+        let mut world = self.base_isometry();
+        out.push(self.base);
+        for (i, &qi) in q.iter().enumerate() {
+            world *= self.joint_isometry(i, qi);
+            out.push(world.translation.vector.into());
+        }
+        if let Some(t) = self.tool {
+            out.push(world.transform_point(&Point3::from(t)).coords.into());
+        }
+        out
+    }
+
+    /// The world pose of frames 1 to `N` (frame 0 is the base: the world axes at
+    /// [`Chain::base`]), through nalgebra's isometry products.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// use core::f32::consts::FRAC_PI_2;
+    /// let row = DhJoint { a: 1.0, ..DhJoint::default() };
+    /// let chain = Chain::new(Convention::Dh, [row], [0.0; 3], None)?;
+    /// let [frame] = chain.frames(&[FRAC_PI_2]);
+    /// let t = frame.translation.vector;
+    /// assert!(t.x.abs() < 1e-6 && (t.y - 1.0).abs() < 1e-6);
+    /// assert!((frame.rotation.angle() - FRAC_PI_2).abs() < 1e-6);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn frames(&self, q: &[f32; N]) -> [Isometry3<f32>; N] {
+        let mut out = [Isometry3::identity(); N];
+        let mut world = self.base_isometry();
+        for (i, (slot, &qi)) in out.iter_mut().zip(q).enumerate() {
+            world *= self.joint_isometry(i, qi);
+            *slot = world;
+        }
+        out
+    }
+
+    fn base_isometry(&self) -> Isometry3<f32> {
+        let [x, y, z] = self.base;
+        Isometry3::translation(x, y, z)
+    }
+
+    /// The transform from frame `i` to frame `i + 1` at joint angle `qi`.
+    fn joint_isometry(&self, i: usize, qi: f32) -> Isometry3<f32> {
+        let (Some(joint), Some(&[sa, ca]), Some(twist)) = (
+            self.joints.get(i),
+            self.twist_trig.get(i),
+            self.twist.get(i),
+        ) else {
+            return Isometry3::identity();
+        };
+        let theta = qi + joint.offset;
+        let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
+        match self.convention {
+            Convention::Dh => {
+                let (st, ct) = libm::sincosf(theta);
+                Isometry3::from_parts(
+                    Translation3::new(joint.a * ct, joint.a * st, joint.d),
+                    turn * twist,
+                )
+            }
+            Convention::Mdh => Isometry3::from_parts(
+                Translation3::new(joint.a, -sa * joint.d, ca * joint.d),
+                twist * turn,
+            ),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f32::consts::FRAC_PI_2;
+
+    fn close(a: V3, b: V3, tol: f32) -> bool {
+        a.iter().zip(&b).all(|(u, v)| (u - v).abs() <= tol)
+    }
+
+    #[test]
+    fn mdh_hand_worked() {
+        // Craig's convention: the twist of row i acts before its joint turns.
+        let joints = [
+            DhJoint {
+                d: 1.0,
+                ..DhJoint::default()
+            },
+            DhJoint {
+                alpha: FRAC_PI_2,
+                a: 0.5,
+                d: 2.0,
+                offset: 0.0,
+            },
+        ];
+        let chain = Chain::new(Convention::Mdh, joints, [0.0; 3], Some([1.0, 0.0, 0.0])).unwrap();
+        // q = 0: o1 = (0, 0, 1); row 2 twists about x by 90 deg, so its z is the world -y:
+        // o2 = o1 + 0.5 x + 2 (-y) = (0.5, -2, 1); the tool lies along the unchanged x.
+        let p = chain.points(&[0.0, 0.0]);
+        let want = [
+            [0.0; 3],
+            [0.0, 0.0, 1.0],
+            [0.5, -2.0, 1.0],
+            [1.5, -2.0, 1.0],
+        ];
+        assert_eq!(p.len(), 4);
+        for (a, b) in p.as_slice().iter().zip(&want) {
+            assert!(close(*a, *b, 1e-6), "{a:?} vs {b:?}");
+        }
+        // Turning joint 2 by 90 deg swings the tool from x to the twisted y (the world z).
+        let p = chain.points(&[0.0, FRAC_PI_2]);
+        assert!(close(p.as_slice()[3], [0.5, -2.0, 2.0], 1e-6));
+    }
+
+    #[test]
+    fn frames_match_points() {
+        let row = DhJoint {
+            a: 0.3,
+            alpha: -0.9,
+            d: 0.25,
+            offset: 0.2,
+        };
+        for conv in [Convention::Dh, Convention::Mdh] {
+            let chain = Chain::new(conv, [row; 4], [0.5, -0.2, 0.1], None).unwrap();
+            let q = [0.3, -2.0, 1.1, 2.9];
+            let pts = chain.points(&q);
+            for (f, p) in chain.frames(&q).iter().zip(&pts.as_slice()[1..]) {
+                assert!(close(f.translation.vector.into(), *p, 1e-5));
+            }
+        }
+    }
+}

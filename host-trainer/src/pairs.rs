@@ -1,0 +1,384 @@
+//! Pair histograms: how well samples of an arm of more than two joints match the free space,
+//! judged on every joint pair instead of joints 1-2 alone.
+//!
+//! Each of the `D (D - 1) / 2` pairs `(i, j)`, `i < j`, gets a [`PAIR_BINS`] x [`PAIR_BINS`]
+//! histogram with each joint binned over its own [`Range`]. [`summarize`] reduces the pairs to the
+//! mean and the worst total-variation distance against a reference (the large rejection sample)
+//! and the coverage pooled over all pairs. The noise floor of each figure is the same
+//! [`PairSummary`] for a fresh exact (rejection) sample of as many configurations as the model's:
+//! the caller draws it and calls [`summarize`] on it against the same reference.
+//!
+//! ```
+//! use armflow_trainer::pairs::{PairHistograms, Range, summarize};
+//! let r = [Range::PERIODIC; 3];
+//! let a = PairHistograms::of(&[0.0, 0.0, 0.0, 1.0, 1.0, 1.0], 3, &r);
+//! let s = summarize(&a, &a);
+//! assert_eq!((s.mean_tv, s.worst_tv, s.coverage), (0.0, 0.0, 1.0));
+//! ```
+
+use serde::Serialize;
+use std::f32::consts::PI;
+
+/// Bins per axis of each pair histogram.
+pub const PAIR_BINS: usize = 16;
+
+/// Per-joint range a histogram axis spans: [-pi, pi) for periodic joints, [lo, hi] for limited
+/// ones.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    /// Lower end (radians), the left edge of the first bin.
+    pub lo: f32,
+    /// Upper end (radians), the right edge of the last bin.
+    pub hi: f32,
+}
+
+impl Range {
+    /// The range of a periodic (unlimited) joint, [-pi, pi).
+    pub const PERIODIC: Self = Self { lo: -PI, hi: PI };
+
+    /// The range [`lo`, `hi`] of a limited joint.
+    pub const fn new(lo: f32, hi: f32) -> Self {
+        Self { lo, hi }
+    }
+
+    /// The bin of `PAIR_BINS` that `a` falls in: `hi` goes to the last bin, values outside the
+    /// range (and NaN) clamp into the edge bins.
+    pub fn bin(&self, a: f32) -> usize {
+        self.bin_of(a, PAIR_BINS)
+    }
+
+    /// The bin of `bins` equal bins over the range that `a` falls in, clamped like [`Self::bin`].
+    pub fn bin_of(&self, a: f32, bins: usize) -> usize {
+        let b = ((a - self.lo) / (self.hi - self.lo) * bins as f32).floor();
+        // NaN.max(0.0) is 0.0: a NaN lands in the first bin rather than panicking.
+        (b.max(0.0) as usize).min(bins - 1)
+    }
+
+    /// Width of the range.
+    pub fn width(&self) -> f32 {
+        self.hi - self.lo
+    }
+}
+
+/// The joint pairs `(i, j)`, `i < j`, of `d` joints (0-based) in histogram order:
+/// `(0, 1), (0, 2), ..., (0, d-1), (1, 2), ..., (d-2, d-1)`.
+pub fn pair_list(d: usize) -> Vec<[usize; 2]> {
+    (0..d)
+        .flat_map(|i| (i + 1..d).map(move |j| [i, j]))
+        .collect()
+}
+
+/// The position of pair `(i, j)` (0-based, `i < j < d`) in [`pair_list`] order.
+pub fn pair_index(d: usize, i: usize, j: usize) -> usize {
+    debug_assert!(i < j && j < d, "pair ({i}, {j}) of {d} joints");
+    i * d - i * (i + 1) / 2 + (j - i - 1)
+}
+
+/// The label of a 0-based pair as people read it: `[0, 1]` is `"q1-q2"`.
+pub fn pair_label(pair: [usize; 2]) -> String {
+    format!("q{}-q{}", pair[0] + 1, pair[1] + 1)
+}
+
+/// All `D (D - 1) / 2` pair histograms of a flat sample set (`n * d` values).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairHistograms {
+    /// `PAIR_BINS^2` counts per pair, pairs in [`pair_list`] order; within a pair row-major,
+    /// `counts[p * PAIR_BINS^2 + a * PAIR_BINS + b]` for bin `a` of joint `i` and `b` of joint `j`.
+    counts: Vec<u64>,
+    /// Configurations counted.
+    total: u64,
+    /// Joints.
+    d: usize,
+    /// Each joint's range.
+    ranges: Vec<Range>,
+}
+
+const CELLS: usize = PAIR_BINS * PAIR_BINS;
+
+impl PairHistograms {
+    /// The pair histograms of flat configurations of `d` joints, joint `k` binned over
+    /// `ranges[k]`. Values at `hi` go to the last bin, values out of range clamp into the edge
+    /// bins; a trailing partial configuration is ignored.
+    ///
+    /// # Panics
+    /// If `d < 2`, `ranges.len() != d` or a range is empty or not finite (caller bugs: the ranges
+    /// come from a validated scene).
+    pub fn of(flat: &[f32], d: usize, ranges: &[Range]) -> Self {
+        assert!(d >= 2, "pair histograms need at least two joints, got {d}");
+        assert_eq!(ranges.len(), d, "one range per joint");
+        assert!(
+            ranges
+                .iter()
+                .all(|r| r.lo.is_finite() && r.hi.is_finite() && r.hi > r.lo),
+            "every range needs finite lo < hi: {ranges:?}"
+        );
+        let pairs = pair_list(d);
+        let mut counts = vec![0u64; pairs.len() * CELLS];
+        let mut bins = vec![0usize; d];
+        let mut total = 0u64;
+        for q in flat.chunks_exact(d) {
+            for ((b, &a), r) in bins.iter_mut().zip(q).zip(ranges) {
+                *b = r.bin(a);
+            }
+            for (p, &[i, j]) in pairs.iter().enumerate() {
+                counts[p * CELLS + bins[i] * PAIR_BINS + bins[j]] += 1;
+            }
+            total += 1;
+        }
+        Self {
+            counts,
+            total,
+            d,
+            ranges: ranges.to_vec(),
+        }
+    }
+
+    /// Number of joint pairs, `d (d - 1) / 2`.
+    pub fn pairs(&self) -> usize {
+        self.counts.len() / CELLS
+    }
+
+    /// Joints.
+    pub fn joints(&self) -> usize {
+        self.d
+    }
+
+    /// Configurations counted.
+    pub fn total(&self) -> u64 {
+        self.total
+    }
+
+    /// Each joint's range.
+    pub fn ranges(&self) -> &[Range] {
+        &self.ranges
+    }
+
+    /// The `PAIR_BINS^2` counts of pair number `p` (in [`pair_list`] order), row-major with the
+    /// pair's first joint along rows.
+    pub fn counts(&self, p: usize) -> &[u64] {
+        &self.counts[p * CELLS..(p + 1) * CELLS]
+    }
+
+    /// Total-variation distance `0.5 * sum |p - q|` between the normalised histograms of each
+    /// pair, in [`pair_list`] order.
+    ///
+    /// # Panics
+    /// If `reference` has a different number of joints.
+    pub fn tv_per_pair(&self, reference: &Self) -> Vec<f64> {
+        assert_eq!(self.d, reference.d, "pair histograms of different arms");
+        let (n, m) = (self.total.max(1) as f64, reference.total.max(1) as f64);
+        (0..self.pairs())
+            .map(|p| {
+                0.5 * self
+                    .counts(p)
+                    .iter()
+                    .zip(reference.counts(p))
+                    .map(|(&a, &b)| (a as f64 / n - b as f64 / m).abs())
+                    .sum::<f64>()
+            })
+            .collect()
+    }
+
+    /// Share of `reference`'s occupied cells, pooled over all pairs, that this one also occupies
+    /// (1 when the reference occupies none).
+    ///
+    /// # Panics
+    /// If `reference` has a different number of joints.
+    pub fn coverage_of(&self, reference: &Self) -> f64 {
+        assert_eq!(self.d, reference.d, "pair histograms of different arms");
+        let (mut occupied, mut reached) = (0usize, 0usize);
+        for (&r, &s) in reference.counts.iter().zip(&self.counts) {
+            if r > 0 {
+                occupied += 1;
+                reached += usize::from(s > 0);
+            }
+        }
+        if occupied == 0 {
+            return 1.0;
+        }
+        reached as f64 / occupied as f64
+    }
+}
+
+/// The pair-histogram figures of one sample set against a reference.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct PairSummary {
+    /// Mean over all pairs of the TV distance.
+    pub mean_tv: f64,
+    /// The largest TV distance of any pair.
+    pub worst_tv: f64,
+    /// The pair with the largest TV distance, 0-based joint indices (the first on ties).
+    pub worst_pair: [usize; 2],
+    /// Share of the reference's occupied cells, pooled over all pairs, that the samples reach.
+    pub coverage: f64,
+}
+
+/// Mean and worst pair TV distance and pooled coverage of `samples` against `reference`.
+///
+/// # Panics
+/// If the two were counted for arms of different joint counts.
+pub fn summarize(samples: &PairHistograms, reference: &PairHistograms) -> PairSummary {
+    let tv = samples.tv_per_pair(reference);
+    let pairs = pair_list(samples.d);
+    let mut worst = 0;
+    for (p, &t) in tv.iter().enumerate() {
+        if t > tv[worst] {
+            worst = p;
+        }
+    }
+    PairSummary {
+        mean_tv: tv.iter().sum::<f64>() / tv.len() as f64,
+        worst_tv: tv[worst],
+        worst_pair: pairs[worst],
+        coverage: samples.coverage_of(reference),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const P: Range = Range::PERIODIC;
+
+    #[test]
+    fn pairs_are_listed_in_order() {
+        assert_eq!(pair_list(2), vec![[0, 1]]);
+        assert_eq!(
+            pair_list(4),
+            vec![[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]]
+        );
+        assert_eq!(pair_list(7).len(), 21);
+        assert_eq!(pair_label([0, 5]), "q1-q6");
+        for d in 2..9 {
+            for (p, [i, j]) in pair_list(d).into_iter().enumerate() {
+                assert_eq!(pair_index(d, i, j), p);
+            }
+        }
+        let h = PairHistograms::of(&[], 6, &[P; 6]);
+        assert_eq!((h.pairs(), h.joints(), h.total()), (15, 6, 0));
+    }
+
+    #[test]
+    fn bin_edges_of_periodic_and_limited_ranges() {
+        assert_eq!(P.bin(-PI), 0);
+        assert_eq!(P.bin(0.0), PAIR_BINS / 2);
+        assert_eq!(P.bin(PI - 1e-6), PAIR_BINS - 1);
+        assert_eq!(P.bin(PI), PAIR_BINS - 1);
+        assert_eq!(P.bin(-9.0), 0);
+        assert_eq!(P.bin(9.0), PAIR_BINS - 1);
+        assert_eq!(P.bin(f32::NAN), 0);
+        // A limited joint (a typical elbow): width 3.8223, bins of 0.2389.
+        let r = Range::new(-0.0698, 3.7525);
+        let w = r.width() / PAIR_BINS as f32;
+        assert_eq!(r.bin(-0.0698), 0);
+        assert_eq!(r.bin(-0.0698 + 0.5 * w), 0);
+        assert_eq!(r.bin(-0.0698 + 1.5 * w), 1);
+        assert_eq!(r.bin(0.0), 0);
+        assert_eq!(r.bin(1.8), 7); // (1.8 + 0.0698) / 0.2389 = 7.83
+        assert_eq!(r.bin(3.7525), PAIR_BINS - 1);
+        assert_eq!(r.bin(-1.0), 0);
+        assert_eq!(r.bin(4.0), PAIR_BINS - 1);
+        assert_eq!(r.bin_of(3.7525, 32), 31);
+    }
+
+    #[test]
+    fn counts_land_in_each_pairs_cells() {
+        let ranges = [P, Range::new(0.0, 1.6), P];
+        // One configuration: joint 0 in bin 0, joint 1 at 0.5 -> bin 5, joint 2 at 0 -> bin 8.
+        let h = PairHistograms::of(&[-PI, 0.5, 0.0, 7.0], 3, &ranges);
+        assert_eq!(h.total(), 1);
+        assert_eq!(h.ranges(), &ranges);
+        let cell = |p: usize| h.counts(p).iter().position(|&c| c == 1).unwrap();
+        assert_eq!(cell(0), 5); // (0, 1): row 0, column 5
+        assert_eq!(cell(1), 8); // (0, 2): row 0, column 8
+        assert_eq!(cell(2), 5 * PAIR_BINS + 8); // (1, 2)
+        assert!((0..3).all(|p| h.counts(p).iter().sum::<u64>() == 1));
+    }
+
+    #[test]
+    fn tv_of_identical_is_0_and_of_disjoint_is_1() {
+        let r = [P; 3];
+        let a = PairHistograms::of(&[0.0, 0.0, 0.0, 1.0, -1.0, 2.0], 3, &r);
+        assert_eq!(a.tv_per_pair(&a), vec![0.0; 3]);
+        // The same shares at a different sample size are still at distance 0.
+        let a2 = PairHistograms::of(&[0.0, 0.0, 0.0, 1.0, -1.0, 2.0].repeat(5), 3, &r);
+        assert!(a.tv_per_pair(&a2).iter().all(|&t| t.abs() < 1e-12));
+        // Every joint in different bins: every pair disjoint.
+        let b = PairHistograms::of(&[-3.0, -3.0, -3.0], 3, &r);
+        assert!(a.tv_per_pair(&b).iter().all(|&t| (t - 1.0).abs() < 1e-12));
+        // Only joint 2 differs: the pair (0, 1) agrees, (0, 2) and (1, 2) are disjoint.
+        let c = PairHistograms::of(&[0.0, 0.0, 3.0], 3, &r);
+        let d = PairHistograms::of(&[0.0, 0.0, -3.0], 3, &r);
+        assert_eq!(c.tv_per_pair(&d), vec![0.0, 1.0, 1.0]);
+        let s = summarize(&c, &d);
+        assert_eq!(s.worst_pair, [0, 2]); // the first of the tied worst
+        assert!((s.mean_tv - 2.0 / 3.0).abs() < 1e-12 && s.worst_tv == 1.0);
+        assert_eq!(s.coverage, 1.0 / 3.0);
+    }
+
+    #[test]
+    fn tv_by_hand_on_two_joints() {
+        let r = [P; 2];
+        // a: half in cell (8, 8), half in (0, 0); b: all in (8, 8). TV = 0.5.
+        let a = PairHistograms::of(&[0.0, 0.0, -PI, -PI], 2, &r);
+        let b = PairHistograms::of(&[0.1, 0.1, 0.2, 0.2, 0.0, 0.3], 2, &r);
+        assert!((a.tv_per_pair(&b)[0] - 0.5).abs() < 1e-12);
+        let s = summarize(&a, &b);
+        assert_eq!(s.worst_pair, [0, 1]);
+        assert!((s.mean_tv - 0.5).abs() < 1e-12 && (s.worst_tv - 0.5).abs() < 1e-12);
+        // a reaches b's one cell; b reaches half of a's.
+        assert_eq!(a.coverage_of(&b), 1.0);
+        assert_eq!(b.coverage_of(&a), 0.5);
+    }
+
+    #[test]
+    fn coverage_pools_cells_over_pairs() {
+        let r = [P; 3];
+        // The reference occupies 2 cells in each of the 3 pairs (6 in all).
+        let reference = PairHistograms::of(&[0.0, 0.0, 0.0, 2.0, 2.0, 2.0], 3, &r);
+        // Samples in (0, 0, 2): pair (0, 1) reaches 1 cell, (0, 2) and (1, 2) none. 1 of 6.
+        let s = PairHistograms::of(&[0.0, 0.0, 2.0], 3, &r);
+        assert!((s.coverage_of(&reference) - 1.0 / 6.0).abs() < 1e-12);
+        assert_eq!(reference.coverage_of(&reference), 1.0);
+        // Empty samples reach nothing; an empty reference is covered by anything.
+        let empty = PairHistograms::of(&[], 3, &r);
+        assert_eq!(empty.coverage_of(&reference), 0.0);
+        assert_eq!(s.coverage_of(&empty), 1.0);
+        // TV against an empty set treats its shares as 0.
+        assert_eq!(s.tv_per_pair(&empty), vec![0.5; 3]);
+    }
+
+    #[test]
+    fn limited_ranges_change_the_cells() {
+        // On [-pi, pi) bins are 0.393 wide; on [-0.0698, 3.7525] they are 0.239 wide.
+        let lim = [P, Range::new(-0.0698, 3.7525)];
+        let per = [P, P];
+        let tv = |x: &[f32], y: &[f32], r: &[Range]| {
+            PairHistograms::of(x, 2, r).tv_per_pair(&PairHistograms::of(y, 2, r))[0]
+        };
+        // 0 and 0.2: periodic bins 8.0 and 8.5 (one bin), limited 0.29 and 1.13 (two).
+        // 1.0 and 1.1: periodic 10.55 and 10.80, limited 4.48 and 4.90 (one bin each).
+        let (a, b) = ([0.0, 0.0, 0.0, 1.0], [0.0, 0.2, 0.0, 1.1]);
+        assert!(tv(&a, &b, &per).abs() < 1e-12);
+        assert!((tv(&a, &b, &lim) - 0.5).abs() < 1e-12);
+        // 3.0 and 3.1: periodic 15.64 and 15.89, limited 12.85 and 13.27.
+        let (c, e) = ([0.0, 3.0], [0.0, 3.1]);
+        assert!(tv(&c, &e, &per).abs() < 1e-12);
+        assert!((tv(&c, &e, &lim) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_floor_is_near_zero_for_two_samples_of_one_distribution() {
+        use armflow_core::rng::{Prng, SeedableRng, uniform};
+        let d = 6;
+        let r = [P; 6];
+        let mut rng = Prng::seed_from_u64(3);
+        let mut draw =
+            |n: usize| -> Vec<f32> { (0..n * d).map(|_| uniform(&mut rng, -PI, PI)).collect() };
+        let reference = PairHistograms::of(&draw(100_000), d, &r);
+        let s = summarize(&PairHistograms::of(&draw(10_000), d, &r), &reference);
+        // 256 cells, 10,000 draws: TV about sqrt(256 / (2 pi 10,000)) = 0.064.
+        assert!(s.mean_tv < 0.09 && s.worst_tv < 0.1, "{s:?}");
+        assert_eq!(s.coverage, 1.0);
+    }
+}

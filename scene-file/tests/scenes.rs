@@ -1,0 +1,96 @@
+//! The shipped spatial scenes: they parse, hold the arms their headers describe, and keep the
+//! share of free uniform configurations their headers quote, in [0.30, 0.60].
+
+use armflow_scene_file::spatial::Contact;
+use armflow_scene_file::{Convention, SpatialSpec, read_spatial};
+use std::path::{Path, PathBuf};
+
+fn scene(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenes")
+        .join(format!("{name}.toml"))
+}
+
+fn read(name: &str) -> SpatialSpec {
+    read_spatial(&scene(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn the_ur5_cell_parses() {
+    let s = read("ur5-cell");
+    assert_eq!(s.convention, Convention::Dh);
+    assert_eq!((s.joints(), s.links(), s.obstacles.len()), (6, 6, 3));
+    let d: Vec<f32> = s.joints.iter().map(|j| j.d).collect();
+    assert_eq!(d, [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823]);
+    let a: Vec<f32> = s.joints.iter().map(|j| j.a).collect();
+    assert_eq!(a, [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0]);
+    assert!(s.joints.iter().all(|j| j.limits.is_none()));
+    assert!(s.skip.is_empty());
+}
+
+#[test]
+fn the_panda_shelf_parses() {
+    let s = read("panda-shelf");
+    assert_eq!(s.convention, Convention::Mdh);
+    assert_eq!((s.joints(), s.links(), s.obstacles.len()), (7, 8, 9));
+    assert_eq!(s.tool.unwrap().point, [0.0, 0.0, 0.107]);
+    assert_eq!(s.joints[3].limits, Some([-3.0718, -0.0698]));
+    assert_eq!(s.joints[5].limits, Some([-0.0175, 3.7525]));
+    assert_eq!(s.skip, [[0, 2], [2, 4], [4, 6], [4, 7], [5, 7]]);
+}
+
+#[test]
+fn the_iiwa_cell_parses() {
+    let s = read("iiwa-cell");
+    assert_eq!(s.convention, Convention::Dh);
+    assert_eq!((s.joints(), s.links(), s.obstacles.len()), (7, 8, 7));
+    let d: Vec<f32> = s.joints.iter().map(|j| j.d).collect();
+    assert_eq!(d, [0.34, 0.0, 0.40, 0.0, 0.40, 0.0, 0.126]);
+    let deg: Vec<f32> = s
+        .joints
+        .iter()
+        .map(|j| j.limits.unwrap()[1].to_degrees().round())
+        .collect();
+    assert_eq!(deg, [170.0, 120.0, 170.0, 120.0, 170.0, 120.0, 175.0]);
+    assert_eq!(s.skip, [[0, 2], [2, 4], [4, 6]]);
+}
+
+/// 20,000 seeded draws: the standard error of the share is under 0.0035, so a scene at its
+/// quoted figure (0.345, 0.494, 0.461 over 100,000 draws) sits well inside the band.
+#[test]
+fn every_shipped_spatial_scene_is_30_to_60_percent_free() {
+    for name in ["ur5-cell", "panda-shelf", "iiwa-cell"] {
+        let census = read(name).census(20_000, 1).unwrap();
+        let free = census.free_fraction();
+        println!("{name}: {:.2}% free", 100.0 * free);
+        assert!((0.30..=0.60).contains(&free), "{name}: {free}");
+        // Uniform draws stay inside the limits.
+        assert!(
+            census
+                .first_contacts
+                .iter()
+                .all(|(c, _)| !matches!(c, Contact::Limit { .. })),
+            "{name}"
+        );
+    }
+}
+
+/// The pairs the files skip are the ones that touch everywhere: with them checked, not one
+/// configuration is free, and the refusal names one of them.
+#[test]
+fn the_skipped_pairs_are_needed() {
+    for name in ["panda-shelf", "iiwa-cell"] {
+        let text = std::fs::read_to_string(scene(name)).unwrap();
+        let start = text.find("skip = ").unwrap();
+        let end = start + text[start..].find('\n').unwrap();
+        let unskipped = format!("{}skip = []{}", &text[..start], &text[end..]);
+        let e = armflow_scene_file::parse_spatial(&unskipped, name)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!("{name}: self_collision (links ")),
+            "{e}"
+        );
+        assert!(e.ends_with("this collides in 100.0% of them"), "{e}");
+    }
+}
