@@ -83,6 +83,24 @@ for r in "${low[@]}"; do
     --solver "$s" --steps "$k" --n "$n" > "$out/scenes/three-link-single-$s-$k.json"
 done
 
+stamp "spatial arms: one check, rejection vs the model per valid configuration (criterion)"
+cargo bench -j 2 -p armflow-trainer --bench spatial -- \
+  --warm-up-time 0.5 --measurement-time 1 --noplot 2>&1 | tee "$out/spatial.log"
+
+stamp "spatial arms: quality against evaluations (n = $n per row)"
+mkdir -p "$out/spatial"
+for name in ur5-cell panda-shelf iiwa-cell; do
+  w="weights/$name.postcard"
+  [[ -f "$w" ]] || continue
+  "$armflow" eval --json --scene "scenes/$name.toml" --weights "$w" --n "$n" \
+    > "$out/spatial/$name-default.json"
+  for r in "${low[@]}"; do
+    s="${r%%:*}" k="${r##*:}"
+    "$armflow" eval --json --scene "scenes/$name.toml" --weights "$w" --solver "$s" --steps "$k" \
+      --n "$n" > "$out/spatial/$name-$s-$k.json"
+  done
+done
+
 stamp "Cortex-M4F instructions per sample (QEMU -icount)"
 m4() { # name blob ticks
   local line

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the firmware image (thumbv7em-none-eabihf, release) and runs it in QEMU on mps2-an386
 # with a Cortex-M4, capturing its semihosting output. The last line printed is one JSON object:
-# the image's report plus `flash_bytes` and `ram_bytes` from llvm-size.
+# the image's report (instructions per sample and per collision check among it) plus
+# `flash_bytes` and `ram_bytes` from llvm-size.
 #
 # Usage: firmware-sim/qemu.sh [--icount | --no-icount] [--ram-weights] [--timeout SECS]
 #   --icount       run under `-icount shift=0` (the default): SysTick counts instructions, so
@@ -9,9 +10,11 @@
 #   --no-icount    run on QEMU's real-time clock (faster); instruction figures become null
 #   --ram-weights  build the variant that decodes the weights into a RAM copy at boot
 #   --timeout S    give up after S seconds (default 600)
-# Env: ARMFLOW_WEIGHTS (blob to embed, relative to the workspace root), ARMFLOW_IMAGE_SEED,
-#      ARMFLOW_IMAGE_TICKS, ARMFLOW_IMAGE_SAMPLES (see build.rs), CARGO_TARGET_DIR,
-#      CARGO_BUILD_JOBS (default 2), QEMU (default qemu-system-arm).
+# Env: ARMFLOW_WEIGHTS (blob to embed), ARMFLOW_SCENE (scene to build for, default the seed
+#      scene; e.g. ARMFLOW_WEIGHTS=weights/panda-shelf.postcard
+#      ARMFLOW_SCENE=scenes/panda-shelf.toml for the Panda), both relative to the workspace root,
+#      ARMFLOW_IMAGE_SEED, ARMFLOW_IMAGE_TICKS, ARMFLOW_IMAGE_SAMPLES (see build.rs),
+#      CARGO_TARGET_DIR, CARGO_BUILD_JOBS (default 2), QEMU (default qemu-system-arm).
 # Exit status: the image's (0 after a run, the boot error's code on refused weights, 1 on a
 # panic, 99 on a hard fault), 124 on a timeout, 2 when the build fails.
 set -euo pipefail

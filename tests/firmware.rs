@@ -1,10 +1,11 @@
 //! Cross-checks of the firmware loop: the Cortex-M4F image under QEMU against the host runner.
 //!
 //! Both are built by an inner cargo in `target/firmware` (so they never wait for the outer
-//! cargo's lock), the image through `firmware-sim/qemu.sh --icount`; the spatial build (the
-//! Panda among the shelf, `ARMFLOW_SCENE=scenes/panda-shelf.toml`) in `target/firmware-spatial`,
-//! so switching scenes rebuilds nothing. QEMU is required: when it is missing these tests fail
-//! and say to run `.ci/test`, which installs it.
+//! cargo's lock), the image through `firmware-sim/qemu.sh --icount`, for the seed scene or for
+//! the Panda among the shelf (`ARMFLOW_SCENE=scenes/panda-shelf.toml`). Switching between the
+//! two rebuilds only the firmware crate (about 10 s), far less than a second target directory
+//! would cost to build from nothing. QEMU is required: when it is missing these tests fail and
+//! say to run `.ci/test`, which installs it.
 
 use armflow_core::{Activation, Arch, Features, Limits, Solver, Tensor, TimeConditioning};
 use serde_json::Value;
@@ -25,11 +26,6 @@ fn root() -> PathBuf {
 
 fn target_dir() -> PathBuf {
     root().join("target").join("firmware")
-}
-
-/// The target directory of the spatial build.
-fn spatial_dir() -> PathBuf {
-    root().join("target").join("firmware-spatial")
 }
 
 fn require_qemu() {
@@ -58,11 +54,14 @@ fn host(args: &[&str]) -> Output {
 fn host_built(spatial: Option<&Spatial>, args: &[&str]) -> Output {
     let mut cmd = Command::new(env!("CARGO"));
     match spatial {
-        Some(s) => s.env(&mut cmd),
-        None => cmd
-            .env("CARGO_TARGET_DIR", target_dir())
-            .env_remove("ARMFLOW_WEIGHTS")
-            .env_remove("ARMFLOW_SCENE"),
+        Some(s) => {
+            s.env(&mut cmd);
+        }
+        None => {
+            cmd.env("CARGO_TARGET_DIR", target_dir())
+                .env_remove("ARMFLOW_WEIGHTS")
+                .env_remove("ARMFLOW_SCENE");
+        }
     };
     let out = cmd
         .current_dir(root())
@@ -333,9 +332,9 @@ impl Spatial {
                 shipped: true,
             };
         }
-        let limits = scene_limits(&root().join(PANDA_SCENE));
-        std::fs::create_dir_all(spatial_dir()).unwrap();
-        let path = spatial_dir().join("panda-stand-in.postcard");
+        let limits = scene_ranges(&root().join(PANDA_SCENE));
+        std::fs::create_dir_all(target_dir()).unwrap();
+        let path = target_dir().join("panda-stand-in.postcard");
         write_if_changed(&path, &stand_in_weights(&limits, 1));
         Self {
             weights: path,
@@ -345,21 +344,21 @@ impl Spatial {
 
     /// Sets the build's environment on `cmd`.
     fn env(&self, cmd: &mut Command) {
-        cmd.env("CARGO_TARGET_DIR", spatial_dir())
+        cmd.env("CARGO_TARGET_DIR", target_dir())
             .env("ARMFLOW_WEIGHTS", &self.weights)
             .env("ARMFLOW_SCENE", PANDA_SCENE);
     }
 }
 
-/// The joint limits of the spatial scene at `path`, as the scene-file crate reads them.
-fn scene_limits(path: &Path) -> Limits {
+/// The joint limits of the spatial scene at `path`, one entry per joint, as the scene-file
+/// crate reads them.
+fn scene_ranges(path: &Path) -> Vec<Option<[f32; 2]>> {
     let scene = armflow_trainer::scene::LoadedScene::load(Some(path))
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let spec = scene
         .spatial()
         .unwrap_or_else(|| panic!("{} is not a spatial scene", path.display()));
-    let ranges: Vec<Option<[f32; 2]>> = spec.joints.iter().map(|j| j.limits).collect();
-    Limits::new(&ranges).unwrap()
+    spec.joints.iter().map(|j| j.limits).collect()
 }
 
 /// Stand-in weights for an arm with `limits` (one entry per joint): the shipped models' shape
@@ -524,9 +523,14 @@ fn panda_image_draws_the_host_bits_and_counts_the_same() {
     // Budgets, with room, so a change in footprint or cost shows up here.
     assert!(per_sample > 0 && num("instructions_per_tick_max") >= per_sample);
     assert!(per_sample < 10 * nfe * num("params"), "{img_report}");
+    let per_free_check = num("instructions_per_free_check");
     assert!(per_check > 0 && per_check < per_sample, "{img_report}");
     assert!(
-        num("instructions_per_check_max") >= per_check,
+        per_free_check >= per_check,
+        "a free check runs the whole test, so on average it costs the most: {img_report}"
+    );
+    assert!(
+        num("instructions_per_check_max") >= per_free_check,
         "{img_report}"
     );
     assert!(num("flash_bytes") < 512 * 1024, "{img_report}");
@@ -539,18 +543,18 @@ fn panda_image_draws_the_host_bits_and_counts_the_same() {
 fn spatial_host_loop_hands_on_only_free_configurations_inside_the_limits() {
     let _guard = lock();
     let panda = Spatial::panda();
-    let limits = scene_limits(&root().join(PANDA_SCENE));
+    let ranges = scene_ranges(&root().join(PANDA_SCENE));
     assert!(
-        (0..7).all(|j| limits.is_limited(j)),
-        "every Panda joint is limited: {limits:?}"
+        ranges.len() == 7 && ranges.iter().all(Option::is_some),
+        "every Panda joint is limited: {ranges:?}"
     );
     let h = host_built(
         Some(&panda),
-        &["--ticks", "20000", "--seed", "11", "--json"],
+        &["--ticks", "50000", "--seed", "11", "--json"],
     );
     assert!(h.status.success(), "host runner failed");
     let r = last_json(&h);
-    assert_eq!(r["ticks"], 20_000);
+    assert_eq!(r["ticks"], 50_000);
     assert_eq!(r["heap_allocations"], 0, "{r}");
     // Every handed-on configuration, decoded back from telemetry, passes the spatial check
     // and lies inside the model's (and the scene's) joint limits.
@@ -558,15 +562,15 @@ fn spatial_host_loop_hands_on_only_free_configurations_inside_the_limits() {
     assert_eq!(r["handoffs_outside_limits"], 0, "{r}");
     let handoffs = r["handoffs"].as_u64().unwrap();
     let exhausted = r["exhausted"].as_u64().unwrap();
-    assert_eq!(handoffs + exhausted, 20_000, "{r}");
+    assert_eq!(handoffs + exhausted, 50_000, "{r}");
     if !panda.shipped {
         // The stand-in misses often enough that the fallback's own draws are checked too.
         assert!(r["fallbacks"].as_u64().unwrap() > 0, "{r}");
     }
 
     // A model for other limits is refused at boot: periodic joints, and one joint narrowed.
-    let dir = spatial_dir();
-    let mut narrowed: Vec<Option<[f32; 2]>> = (0..7).map(|j| limits.get(j)).collect();
+    let dir = target_dir();
+    let mut narrowed = ranges.clone();
     narrowed[3] = narrowed[3].map(|[lo, hi]| [lo, 0.5 * (lo + hi)]);
     for (name, ranges) in [("periodic", vec![None; 7]), ("narrowed", narrowed)] {
         let path = dir.join(format!("panda-{name}.postcard"));

@@ -45,7 +45,8 @@ fn panda() -> Chain<7> {
 }
 
 /// The Panda-like scene of `tests/spatial.rs`: Franka's limits, a table, a wall, a shelf and
-/// three spheres; 24 self pairs checked (the 4 that touch in every pose skipped).
+/// three spheres; 17 self pairs checked (of the 21 non-adjacent ones, the 4 that touch in
+/// every pose are skipped).
 fn panda_scene() -> SpatialScene<7, 8> {
     let obstacles = [
         Obstacle::Box(Aabb::from_corners([-1.0, -1.0, -0.17], [1.0, 1.0, -0.07])),

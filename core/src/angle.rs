@@ -29,6 +29,18 @@ pub fn wrap(a: f32) -> f32 {
     if r < -PI {
         r += TAU;
     }
+    // Far from the interval (|a| beyond about 2^22) the product above has lost the result;
+    // `fmodf` is exact, so fold its remainder instead. Values the formula above handles keep
+    // their bits.
+    if !(-PI..PI).contains(&r) {
+        r = libm::fmodf(a, TAU);
+        if r >= PI {
+            r -= TAU;
+        }
+        if r < -PI {
+            r += TAU;
+        }
+    }
     r
 }
 
@@ -60,6 +72,14 @@ pub fn wrap_all(q: &mut [f32]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wraps_far_values_into_the_interval() {
+        for a in [1e7f32, -3e8, 1.5e12, -7.7e20, f32::MAX, f32::MIN] {
+            let w = wrap(a);
+            assert!((-PI..PI).contains(&w), "{a} -> {w}");
+        }
+    }
 
     #[test]
     fn wraps_into_half_open_interval() {

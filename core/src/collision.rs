@@ -1,12 +1,11 @@
 //! The exact collision check as a controller sees it: is a configuration free, and where does a
 //! uniform fallback draw from.
 //!
-//! [`CollisionCheck`] is implemented for the planar [`Scene`] and the spatial
-//! [`SpatialScene`](crate::spatial::SpatialScene), so a firmware loop written against the trait
-//! validates either arm with the same code. The trait is small on purpose: a loop needs the
-//! verdict, a uniform draw over the arm's configuration space (for a fallback search that does
-//! not trust the model), and the joint limits that space has (to refuse weights trained for
-//! other limits before sampling).
+//! [`CollisionCheck`] is implemented for the planar [`Scene`] and the spatial [`SpatialScene`],
+//! so a firmware loop written against the trait validates either arm with the same code. The
+//! trait is small on purpose: a loop needs the verdict, a uniform draw over the arm's
+//! configuration space (for a fallback search that does not trust the model), and the joint
+//! limits that space has (to refuse weights trained for other limits before sampling).
 //!
 //! # Example
 //! ```

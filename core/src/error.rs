@@ -104,6 +104,22 @@ pub enum DecodeError {
         /// The joint concerned.
         joint: usize,
     },
+    /// A quantised file's scale is not positive, a periodic feature's scale is off its fixed
+    /// grid, or a layer's scales make a requantisation multiplier of 1/2 or more.
+    BadScale {
+        /// The tensor that holds it.
+        tensor: &'static str,
+        /// Its index inside that tensor.
+        index: usize,
+    },
+    /// A quantised file's integer value lies outside what its kernels accept: a weight of -128,
+    /// or a bias or table entry beyond `2^28` in magnitude.
+    OutOfRange {
+        /// The tensor that holds it.
+        tensor: &'static str,
+        /// Its index inside that tensor.
+        index: usize,
+    },
 }
 
 impl DecodeError {
@@ -128,6 +144,8 @@ impl DecodeError {
             Self::NonFinite { .. } => 10,
             Self::BadComponents { .. } => 11,
             Self::BadLimits { .. } => 12,
+            Self::BadScale { .. } => 13,
+            Self::OutOfRange { .. } => 14,
         }
     }
 }
@@ -191,6 +209,16 @@ impl fmt::Display for DecodeError {
                     "weight file's joint limits are invalid: {what} (joint {joint})"
                 )
             }
+            Self::BadScale { tensor, index } => write!(
+                f,
+                "weight file's quantisation scale {tensor}[{index}] is not positive, off its \
+                 fixed grid, or makes a requantisation multiplier of 1/2 or more"
+            ),
+            Self::OutOfRange { tensor, index } => write!(
+                f,
+                "weight file's integer value {tensor}[{index}] is out of range (a weight of \
+                 -128, or a bias or table entry beyond 2^28)"
+            ),
         }
     }
 }

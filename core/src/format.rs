@@ -14,6 +14,11 @@ use crate::solver::Solver;
 pub const MAGIC: [u8; 4] = *b"ARMF";
 /// The format version this build reads and writes.
 pub const VERSION: u16 = 1;
+/// The format version of a quantised model's file: the same header, then a quantisation
+/// section and integer tensors (see [`crate::quant::format`]). [`read_quantized_header`] reads
+/// its header; [`read_header`], [`read_params`] and [`decode`] refuse it as they refuse any
+/// version but 1.
+pub const QUANTIZED_VERSION: u16 = 2;
 /// Extension tags at or above this value may be skipped by a reader that does not know them;
 /// unknown tags below it make the file unreadable.
 pub const OPTIONAL_EXTENSION_TAGS: u32 = 128;
@@ -105,6 +110,17 @@ impl Reader<'_> {
 /// assert!(matches!(format::read_header(b"\x7fELF...."), Err(DecodeError::BadMagic { .. })));
 /// ```
 pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
+    read_header_of(bytes, VERSION)
+}
+
+/// [`read_header`] for a quantised file (format version 2): the same checks and header fields.
+/// A file of any other version is refused as [`DecodeError::UnsupportedVersion`].
+pub fn read_quantized_header(bytes: &[u8]) -> Result<Header, DecodeError> {
+    read_header_of(bytes, QUANTIZED_VERSION)
+}
+
+/// [`read_header`] for files of format version `expected`.
+fn read_header_of(bytes: &[u8], expected: u16) -> Result<Header, DecodeError> {
     const PREAMBLE: usize = 4 + 1 + 4; // magic, one-byte version varint, length
     let mut found = [0u8; 4];
     let n = bytes.len().min(4);
@@ -121,10 +137,10 @@ pub fn read_header(bytes: &[u8]) -> Result<Header, DecodeError> {
     }
     let mut r = Reader { bytes, at: 4 };
     let version = r.varint16("version")?;
-    if version != VERSION {
+    if version != expected {
         return Err(DecodeError::UnsupportedVersion {
             found: version,
-            supported: VERSION,
+            supported: expected,
         });
     }
     let file_len = u32::from_le_bytes(r.quad("file length").map_err(|_| truncated)?) as usize;
@@ -338,6 +354,12 @@ where
 /// # Ok::<(), armflow_core::DecodeError>(())
 /// ```
 pub fn read_params(bytes: &[u8], header: &Header, dst: &mut [f32]) -> Result<(), DecodeError> {
+    if header.version != VERSION {
+        return Err(DecodeError::UnsupportedVersion {
+            found: header.version,
+            supported: VERSION,
+        });
+    }
     let arch = header.arch;
     arch.check_storage(dst.len())?;
     let Some(body) = bytes.get(..header.file_len.saturating_sub(4)) else {

@@ -25,6 +25,7 @@
 //! | [`solver`] | fixed-step ODE schemes and their time grids |
 //! | [`sampler`] | drawing configurations: one, or a batch into a slice |
 //! | [`format`] | the postcard weight file: decode (no heap), encode (`alloc`) |
+//! | [`quant`] | the quantised model: `i8` weights, integer layers, run in place from its file (version 2) |
 //! | [`crc`] | the weight file's CRC-32 |
 //! | [`rng`] | the shipped PRNG, normal and uniform draws |
 //! | [`error`] | one error enum per boundary |
@@ -66,6 +67,7 @@ pub mod kinematics;
 pub mod limits;
 pub mod mixture;
 pub mod model;
+pub mod quant;
 pub mod rng;
 pub mod sampler;
 pub mod scene;

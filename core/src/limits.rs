@@ -225,7 +225,9 @@ mod tests {
             Limits::new(&[Some([-3.0718, -0.0698]), None, Some([-0.0175, 3.7525])]).unwrap();
         for i in 0..=1000 {
             let u = -1.0 + 2.0 * i as f32 / 1000.0;
-            let q0 = -1.5708 + 1.501 * u;
+            // The interval's centre and half-width: -1.5708 and 1.501.
+            let (mid, half) = mid_half(-3.0718, -0.0698);
+            let q0 = mid + half * u;
             let q2 = 1.8675 + 1.885 * u;
             let mut q = [q0.clamp(-3.0718, -0.0698), 0.3, q2.clamp(-0.0175, 3.7525)];
             let orig = q;

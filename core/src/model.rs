@@ -6,6 +6,9 @@ use crate::mixture::Components;
 use crate::solver::Solver;
 use nalgebra::{SMatrixView, SVector, SVectorView};
 
+mod batch;
+pub use batch::{LANES, Lanes};
+
 /// Anything that gives a velocity for a configuration, conditioning inputs and a time: the
 /// sampler's view of a model.
 ///

@@ -2,7 +2,7 @@
 
 use crate::arch::{Arch, MAX_COND};
 use crate::error::InferenceError;
-use crate::model::VelocityField;
+use crate::model::{Lanes, Model, VelocityField};
 use crate::solver::{Solver, grid, half_grid};
 use nalgebra::SVector;
 use rand_core::Rng;
@@ -209,6 +209,197 @@ impl Sampler {
             *q = self.sample(field, rng, cond)?;
         }
         Ok(())
+    }
+}
+
+/// Batches: the network evaluated on blocks of samples ([`Model::velocity_lanes`]), giving the
+/// single-sample path's configurations bit for bit.
+impl Sampler {
+    /// As [`sample_into`](Self::sample_into), with the same generator draws and the same
+    /// configurations bit for bit, but each block of `N` samples integrated together: the starts
+    /// of a block are drawn first, in sample order (integration draws nothing, so the generator
+    /// sees exactly the draws of repeated [`sample`](Self::sample) calls), then the block is
+    /// integrated with every weight row read once per step for all its lanes. No heap; the
+    /// stack holds a few `[[f32; N]; C]` blocks.
+    ///
+    /// Stops at the first block with an error (the generator has then drawn that whole block's
+    /// starts, and `out` from that block on is unspecified).
+    ///
+    /// # Example
+    /// ```
+    /// # use armflow_core::{Activation, Arch, Features, Model, Solver, TimeConditioning, Limits};
+    /// use armflow_core::{model::Lanes, rng::{Prng, SeedableRng}, Sampler};
+    /// # let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic,
+    /// #     channels: 8, blocks: 1, activation: Activation::Relu, residual: false,
+    /// #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
+    /// #     solver: Solver::Midpoint, steps: 4, limits: Limits::NONE };
+    /// # let params: Vec<f32> = (0..170).map(|i| (i as f32 * 0.37).sin() * 0.3).collect();
+    /// let model: Model<_, 2, 4, 8, 4, 1> = Model::new(arch, params)?;
+    /// let sampler = Sampler::for_model(model.arch())?;
+    /// let (mut one, mut many) = ([[0.0f32; 2]; 20], [[0.0f32; 2]; 20]);
+    /// sampler.sample_into(&model, &mut Prng::seed_from_u64(5), &[], &mut one)?;
+    /// sampler.sample_batch(&model, &mut Prng::seed_from_u64(5), &[], &mut many, Lanes::DEFAULT)?;
+    /// assert_eq!(one, many);
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    #[inline(always)]
+    pub fn sample_batch<
+        S,
+        R,
+        const D: usize,
+        const F: usize,
+        const C: usize,
+        const E: usize,
+        const L: usize,
+        const N: usize,
+    >(
+        &self,
+        model: &Model<S, D, F, C, E, L>,
+        rng: &mut R,
+        cond: &[f32],
+        out: &mut [[f32; D]],
+        lanes: Lanes<N>,
+    ) -> Result<(), InferenceError>
+    where
+        S: AsRef<[f32]>,
+        R: Rng + ?Sized,
+    {
+        for chunk in out.chunks_mut(N.max(1)) {
+            let mut starts = [Start {
+                x0: [0.0; D],
+                component: None,
+            }; N];
+            for st in starts.iter_mut().take(chunk.len()) {
+                *st = Self::start(model, rng);
+            }
+            self.integrate_batch(model, &starts[..chunk.len()], cond, chunk, lanes)?;
+        }
+        Ok(())
+    }
+
+    /// Integrates `starts` into `out` (one configuration per start, up to the shorter of the
+    /// two), blocks of `N` at a time: bit for bit what
+    /// [`integrate_start`](Self::integrate_start) gives for each start. For callers that draw the
+    /// starts themselves, e.g. to integrate them on several threads.
+    ///
+    /// Stops at the first block with an error (`out` from that block on is unspecified).
+    #[inline(always)]
+    pub fn integrate_batch<
+        S,
+        const D: usize,
+        const F: usize,
+        const C: usize,
+        const E: usize,
+        const L: usize,
+        const N: usize,
+    >(
+        &self,
+        model: &Model<S, D, F, C, E, L>,
+        starts: &[Start<D>],
+        cond: &[f32],
+        out: &mut [[f32; D]],
+        _lanes: Lanes<N>,
+    ) -> Result<(), InferenceError>
+    where
+        S: AsRef<[f32]>,
+    {
+        for (block, dst) in starts.chunks(N.max(1)).zip(out.chunks_mut(N.max(1))) {
+            self.integrate_block::<S, D, F, C, E, L, N>(model, block, cond, dst)?;
+        }
+        Ok(())
+    }
+
+    /// One block of at most `N` starts; lanes past the end repeat the first start (their results
+    /// are dropped, and they fail only when it does).
+    #[inline(always)]
+    fn integrate_block<
+        S,
+        const D: usize,
+        const F: usize,
+        const C: usize,
+        const E: usize,
+        const L: usize,
+        const N: usize,
+    >(
+        &self,
+        model: &Model<S, D, F, C, E, L>,
+        block: &[Start<D>],
+        cond: &[f32],
+        dst: &mut [[f32; D]],
+    ) -> Result<(), InferenceError>
+    where
+        S: AsRef<[f32]>,
+    {
+        let Some(first) = block.first() else {
+            return Ok(());
+        };
+        let mixed = block
+            .iter()
+            .any(|s| s.component.is_some() != first.component.is_some());
+        // A block a quarter full or less costs more than its samples one by one (the same bits);
+        // lanes with and without a component see inputs of different widths.
+        if mixed || block.len() * 4 <= N {
+            for (q, start) in dst.iter_mut().zip(block) {
+                *q = self.integrate_start(model, start, cond, |_, _| {})?;
+            }
+            return Ok(());
+        }
+        let lane = |s: usize| block.get(s).unwrap_or(first);
+        let mut x: [[f32; N]; D] =
+            core::array::from_fn(|j| core::array::from_fn(|s| lane(s).x0[j]));
+        let ks: [usize; N] = core::array::from_fn(|s| lane(s).component.unwrap_or(0));
+        let code = first.component.map(|_| &ks);
+        let columns = code.and_then(|ks| model.code_columns(ks));
+        let columns = columns.as_ref();
+
+        let k_max = self.steps;
+        let dt = 1.0 / k_max as f32;
+        let half = 0.5 * dt;
+        for k in 0..k_max {
+            let t = self.solver.time(k, k_max);
+            let k1 = model.velocity_coded(&x, code, columns, cond, t)?;
+            match self.solver {
+                Solver::Euler | Solver::LinspaceEuler => axpy(&mut x, &k1, dt),
+                Solver::Midpoint => {
+                    let mut mid = x;
+                    axpy(&mut mid, &k1, half);
+                    let k2 =
+                        model.velocity_coded(&mid, code, columns, cond, half_grid(k, k_max))?;
+                    axpy(&mut x, &k2, dt);
+                }
+                Solver::Heun => {
+                    let mut end = x;
+                    axpy(&mut end, &k1, dt);
+                    let mut k2 =
+                        model.velocity_coded(&end, code, columns, cond, grid(k + 1, k_max))?;
+                    for (b, a) in k2.iter_mut().zip(&k1) {
+                        for (v, &u) in b.iter_mut().zip(a) {
+                            *v = u + *v;
+                        }
+                    }
+                    axpy(&mut x, &k2, half);
+                }
+            }
+        }
+        if x.iter().flatten().any(|a| !a.is_finite()) {
+            return Err(InferenceError::NonFinite);
+        }
+        let limits = model.limits();
+        for (s, q) in dst.iter_mut().enumerate().take(N) {
+            *q = core::array::from_fn(|j| x[j][s]);
+            limits.finish(q);
+        }
+        Ok(())
+    }
+}
+
+/// `x += v * a` on every lane (the single-sample path's `x += v * a`).
+#[inline(always)]
+fn axpy<const D: usize, const N: usize>(x: &mut [[f32; N]; D], v: &[[f32; N]; D], a: f32) {
+    for (xj, vj) in x.iter_mut().zip(v) {
+        for (p, &q) in xj.iter_mut().zip(vj) {
+            *p += q * a;
+        }
     }
 }
 

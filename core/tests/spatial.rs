@@ -115,6 +115,25 @@ fn segment_segment_f64(p0: [f32; 3], p1: [f32; 3], q0: [f32; 3], q1: [f32; 3]) -
 }
 
 #[test]
+fn segment_point_in_the_plane_is_the_planar_distance() {
+    use armflow_core::{Point, scene::segment_distance_sq};
+    let mut rng = Prng::seed_from_u64(12);
+    for case in 0..CASES {
+        let [ax, ay, _] = point(&mut rng, 2.0);
+        let [bx, by, _] = if case % 7 == 0 {
+            [ax, ay, 0.0]
+        } else {
+            point(&mut rng, 2.0)
+        };
+        let [px, py, _] = point(&mut rng, 3.0);
+        let planar =
+            segment_distance_sq(Point::new(ax, ay), Point::new(bx, by), Point::new(px, py));
+        let spatial = segment_point_sq([ax, ay, 0.0], [bx, by, 0.0], [px, py, 0.0]);
+        assert_eq!(planar.to_bits(), spatial.to_bits(), "case {case}");
+    }
+}
+
+#[test]
 fn segment_segment_matches_parry() {
     let mut rng = Prng::seed_from_u64(2);
     let id = Pose::IDENTITY;
@@ -687,6 +706,11 @@ fn boxes() {
 fn panda_scene_checks() {
     let scene = panda_scene();
     assert_eq!(scene.links(), 8);
+    let checked = (0..8)
+        .flat_map(|a| (a + 1..8).map(move |b| (a, b)))
+        .filter(|&(a, b)| !scene.is_skipped(a, b))
+        .count();
+    assert_eq!(checked, 21 - 4);
     assert!(
         scene.is_free(&PANDA_READY),
         "{:?}",

@@ -347,4 +347,94 @@ mod tests {
         assert_eq!(codes, [64, 65, 66, 67, 80]);
         assert!(!codes.contains(&UNKNOWN_INFERENCE_ERROR));
     }
+
+    /// A field that leaves the noise where it is, for an arm whose second joint is limited to
+    /// `[0.5, 1.0]`: its draws land in the limits through the tanh map.
+    struct Still(armflow_core::Limits);
+
+    impl VelocityField<2> for Still {
+        fn velocity(
+            &self,
+            _: &nalgebra::SVector<f32, 2>,
+            _: &[f32],
+            _: f32,
+        ) -> Result<nalgebra::SVector<f32, 2>, InferenceError> {
+            Ok(nalgebra::SVector::zeros())
+        }
+        fn limits(&self) -> armflow_core::Limits {
+            self.0
+        }
+    }
+
+    /// A two-joint spatial arm along +x with a sphere that blocks every configuration whose
+    /// first joint is near 0, so some model draws miss and the fallback runs.
+    fn spatial() -> armflow_core::SpatialScene<2, 1> {
+        use armflow_core::spatial::{Chain, Convention, DhJoint, Obstacle, Sphere};
+        let link = DhJoint {
+            a: 0.5,
+            ..DhJoint::default()
+        };
+        let chain = Chain::new(Convention::Dh, [link; 2], [0.0; 3], None).unwrap();
+        let ball = Obstacle::Sphere(Sphere::new([0.6, 0.0, 0.0], 0.5));
+        armflow_core::SpatialScene::new(
+            chain,
+            [0.02; 2],
+            None,
+            [None, Some([0.5, 1.0])],
+            &[ball],
+            &[],
+        )
+        .unwrap()
+    }
+
+    /// Counts the probe's view of the checks.
+    #[derive(Default)]
+    struct Count {
+        checks: u64,
+        free: u64,
+        clock: u64,
+    }
+
+    impl Probe<2> for Count {
+        fn now(&mut self) -> u64 {
+            self.clock += 1;
+            self.clock
+        }
+        fn sampled(&mut self, _: &Result<[f32; 2], InferenceError>, _: u64, _: u64) {}
+        fn checked(&mut self, _: &[f32; 2], free: bool, start: u64, end: u64) {
+            assert_eq!(
+                end,
+                start + 1,
+                "nothing else runs between a check's readings"
+            );
+            self.checks += 1;
+            self.free += u64::from(free);
+        }
+    }
+
+    #[test]
+    fn spatial_loop_hands_on_free_configurations_inside_the_limits_and_probes_every_check() {
+        use armflow_core::rng::{Prng, SeedableRng};
+        let scene = spatial();
+        let field = Still(CollisionCheck::joint_limits(&scene));
+        let sampler = Sampler::new(armflow_core::Solver::Euler, 2).unwrap();
+        let bounds = Limits {
+            tries: 1,
+            fallback_draws: 64,
+        };
+        let mut c = Controller::new(&field, &scene, sampler, Prng::seed_from_u64(5), bounds);
+        let mut probe = Count::default();
+        for _ in 0..500 {
+            let h = c.tick_probed(&mut probe).unwrap();
+            assert!(scene.is_free(&h.q), "{h:?}");
+            assert!((0.5..=1.0).contains(&h.q[1]), "{h:?}");
+        }
+        let stats = *c.stats();
+        assert!(
+            stats.fallbacks > 0 && stats.first_try_valid > 0,
+            "{stats:?}"
+        );
+        assert_eq!(probe.checks, stats.collision_checks);
+        assert_eq!(probe.free, u64::from(stats.valid));
+    }
 }

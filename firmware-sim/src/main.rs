@@ -198,11 +198,12 @@ impl Received {
 struct Fail(u8, String);
 
 /// The collision check of the host runner: an arm of the build's joint count, planar or
-/// spatial, among up to as many obstacles as any scene file may hold.
+/// spatial, among up to as many obstacles as any scene file may hold (boxed: the two differ
+/// widely in size).
 #[derive(Clone, Debug, PartialEq)]
 enum HostScene {
     /// A planar arm among circles.
-    Planar(Scene<JOINTS, MAX_OBSTACLES>),
+    Planar(Box<Scene<JOINTS, MAX_OBSTACLES>>),
     /// A spatial arm among spheres and boxes.
     Spatial(Box<SpatialScene<JOINTS, MAX_OBSTACLES>>),
 }
@@ -219,7 +220,7 @@ impl HostScene {
 
 impl From<Scene<JOINTS, MAX_OBSTACLES>> for HostScene {
     fn from(s: Scene<JOINTS, MAX_OBSTACLES>) -> Self {
-        Self::Planar(s)
+        Self::Planar(Box::new(s))
     }
 }
 
@@ -232,13 +233,13 @@ impl From<SpatialScene<JOINTS, MAX_OBSTACLES>> for HostScene {
 impl CollisionCheck<JOINTS> for HostScene {
     fn is_free(&self, q: &[f32; JOINTS]) -> bool {
         match self {
-            Self::Planar(s) => CollisionCheck::is_free(s, q),
+            Self::Planar(s) => CollisionCheck::is_free(&**s, q),
             Self::Spatial(s) => CollisionCheck::is_free(&**s, q),
         }
     }
     fn uniform<R: Rng + ?Sized>(&self, rng: &mut R) -> [f32; JOINTS] {
         match self {
-            Self::Planar(s) => CollisionCheck::uniform(s, rng),
+            Self::Planar(s) => CollisionCheck::uniform(&**s, rng),
             Self::Spatial(s) => CollisionCheck::uniform(&**s, rng),
         }
     }

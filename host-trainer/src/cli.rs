@@ -93,6 +93,8 @@ pub enum Command {
     Info(InfoArgs),
     /// Print the model's velocity v(x, t) at configurations.
     Velocity(VelocityArgs),
+    /// Quantise a model: int8 weights, integer layers (weight format version 2).
+    Quantize(QuantizeArgs),
 }
 
 /// Which model and how to integrate it: shared by the sampling commands.
@@ -156,9 +158,11 @@ pub struct TrainArgs {
     /// Collision-free configurations to rejection-sample as training data.
     #[arg(long, default_value_t = 60_000, value_parser = parse_n)]
     pub data: usize,
-    /// Keep only training configurations whose clearance exceeds this (0: every free one).
-    #[arg(long, default_value_t = 0.02)]
-    pub margin: f32,
+    /// Keep only training configurations whose clearance exceeds this (0: every free one);
+    /// default 0.02 on a planar scene and 0.05 (metres, between moving links and obstacles) on
+    /// a spatial one.
+    #[arg(long)]
+    pub margin: Option<f32>,
     /// Mixture components the sampler starts from: `auto` (one per connected piece of the free
     /// space, or 16 k-means clusters when it is one piece), or 1 (one Gaussian, no table), 4, 8,
     /// 16 or 32 found by `--component-method`.
@@ -304,4 +308,42 @@ pub struct VelocityArgs {
     /// component whose centre is nearest on the torus).
     #[arg(long, value_name = "K")]
     pub component: Option<usize>,
+}
+
+/// `armflow quantize`.
+#[derive(Debug, Clone, Args)]
+pub struct QuantizeArgs {
+    /// The f32 weight file (default: the weights built into this binary).
+    #[arg(long, value_name = "W")]
+    pub weights: Option<PathBuf>,
+    /// The quantised weight file to write.
+    #[arg(long, value_name = "W8.postcard")]
+    pub out: PathBuf,
+    /// Activation width in bits: 16 or 8.
+    #[arg(long, default_value_t = 16, value_parser = parse_act_bits)]
+    pub act_bits: u8,
+    /// Samples whose network evaluations calibrate the activation scales.
+    #[arg(long, default_value_t = 2_000, value_parser = parse_n)]
+    pub calibration: usize,
+    /// Seed of the calibration draws.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Each activation scale maps the largest calibrated value times this to its grid's top.
+    #[arg(long, default_value_t = 1.25)]
+    pub headroom: f64,
+    /// Keep the first hidden block instead of folding it into the input layer.
+    #[arg(long)]
+    pub no_fold: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses an activation width: 8 or 16.
+fn parse_act_bits(s: &str) -> Result<u8, String> {
+    match s {
+        "8" => Ok(8),
+        "16" => Ok(16),
+        _ => Err(format!("`{s}`: expected 8 or 16")),
+    }
 }

@@ -8,6 +8,7 @@ pub mod eval;
 pub mod import_torch;
 pub mod info;
 pub mod plot;
+pub mod quantize;
 pub mod sample;
 pub mod train;
 pub mod velocity;

@@ -13,7 +13,9 @@ const EARLY_VERDICT_DRAWS: u64 = 20_000;
 /// What a rejection sampler keeps.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Rejection {
-    /// Keep only configurations whose signed clearance exceeds this margin (none: free ones).
+    /// Keep only collision-free configurations whose
+    /// [`margin_clearance`](SceneCheck::margin_clearance) exceeds this margin (none: every
+    /// free one).
     pub margin: Option<f32>,
 }
 
@@ -50,7 +52,8 @@ pub fn rejection_sample(
         draws += 1;
         let ok = match opts.margin {
             None => scene.is_free(&q),
-            Some(m) => scene.clearance(&q) > m,
+            // The exact check too: a margin clearance may leave pairs out.
+            Some(m) => scene.margin_clearance(&q) > m && scene.is_free(&q),
         };
         if ok {
             out[kept * d..(kept + 1) * d].copy_from_slice(&q);

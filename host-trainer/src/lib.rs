@@ -5,6 +5,7 @@
 //!
 //! | module | holds |
 //! |---|---|
+//! | [`batch`] | batched sampling: the core's block integrator on the CPU's widest vectors |
 //! | [`cli`] | the clap argument types of every subcommand |
 //! | [`commands`] | one module per subcommand, each with a `run` function |
 //! | [`error`] | the input-error marker that selects exit code 2 |
@@ -19,6 +20,7 @@
 //! | [`io`] | atomic file writes |
 //! | [`progress`] | progress bars on stderr |
 //! | [`published`] | the seed write-up's published figures, quoted beside armflow's |
+//! | [`quantize`] | post-training quantisation into the core's integer model, and loading it |
 //! | [`sampling`] | drawing many configurations through the core's sampler, on every core |
 //! | [`torch`] | converting the seed's `PyTorch` `safetensors` into the core's format |
 //! | [`train`] | conditional flow matching on candle: the recipe, OT pairing, the training loop |
@@ -44,6 +46,7 @@
 #![deny(missing_docs)]
 #![warn(clippy::use_self, clippy::doc_markdown)]
 
+pub mod batch;
 pub mod cli;
 pub mod commands;
 pub mod components;
@@ -57,6 +60,7 @@ pub mod pairs;
 pub mod plot;
 pub mod progress;
 pub mod published;
+pub mod quantize;
 pub mod sampling;
 pub mod scene;
 pub mod seeds;

@@ -23,6 +23,7 @@ fn main() {
         Command::Check(a) => commands::check::run(&a),
         Command::Info(a) => commands::info::run(&a),
         Command::Velocity(a) => commands::velocity::run(&a),
+        Command::Quantize(a) => commands::quantize::run(&a),
     };
     if let Err(e) = result {
         if error::is_broken_pipe(&e) {

@@ -36,7 +36,7 @@ impl Range {
     /// The range of a periodic (unlimited) joint, [-pi, pi).
     pub const PERIODIC: Self = Self { lo: -PI, hi: PI };
 
-    /// The range [`lo`, `hi`] of a limited joint.
+    /// The range of a limited joint, from `lo` to `hi` (both reachable).
     pub const fn new(lo: f32, hi: f32) -> Self {
         Self { lo, hi }
     }

@@ -109,6 +109,11 @@ pub trait SceneCheck: Send + Sync {
     fn limits(&self) -> Limits {
         Limits::NONE
     }
+    /// The clearance a training margin is measured with (the signed clearance, unless a check
+    /// says otherwise): data keeps configurations whose figure exceeds the margin.
+    fn margin_clearance(&self, q: &[f32]) -> f32 {
+        self.clearance(q)
+    }
     /// What `q` hits first in the check's order, for checks that name it (`None` when free,
     /// and always for the planar check).
     fn contact(&self, _q: &[f32]) -> Option<Hit> {
@@ -177,7 +182,7 @@ pub fn build_spatial(spec: &SpatialSpec) -> Result<Box<dyn SceneCheck>> {
                 $($n => {
                     let s: SpatialScene<$n, MAX_OBSTACLES> =
                         spec.build().map_err(|e| input(e.to_string()))?;
-                    Ok(Box::new(s) as Box<dyn SceneCheck>)
+                    Ok(Box::new(SpatialCheck::new(s)) as Box<dyn SceneCheck>)
                 })*
                 n => Err(input(format!("a scene needs {MIN_LINKS} to {MAX_LINKS} joints, got {n}"))),
             }
@@ -186,15 +191,61 @@ pub fn build_spatial(spec: &SpatialSpec) -> Result<Box<dyn SceneCheck>> {
     dispatch!(2 3 4 5 6 7 8)
 }
 
-impl<const N: usize> SceneCheck for SpatialScene<N, MAX_OBSTACLES> {
+/// The core's spatial scene, and which of its links move: a link whose two ends stay put
+/// whatever the joints do (the one from the base to the first frame, as a rule) keeps the same
+/// distance to every obstacle, so a clearance margin must not count it.
+pub struct SpatialCheck<const N: usize> {
+    scene: SpatialScene<N, MAX_OBSTACLES>,
+    moving: Vec<bool>,
+}
+
+impl<const N: usize> SpatialCheck<N> {
+    /// Wraps `scene`, finding its moving links by comparing their end points over a few
+    /// configurations (a link is fixed when no end moves by more than 1e-6).
+    pub fn new(scene: SpatialScene<N, MAX_OBSTACLES>) -> Self {
+        let links = scene.links();
+        let probes: Vec<[f32; N]> = (0..8)
+            .map(|k| core::array::from_fn(|j| (0.37 * (k * N + j + 1) as f32).sin() * 2.5))
+            .collect();
+        let rest = scene.chain().points(&[0.0; N]);
+        let mut moving = vec![false; links];
+        for q in &probes {
+            let p = scene.chain().points(q);
+            for (link, m) in moving.iter_mut().enumerate() {
+                let end_moved = |i: usize| {
+                    let (a, b) = (p.as_slice()[i], rest.as_slice()[i]);
+                    (0..3).any(|c| (a[c] - b[c]).abs() > 1e-6)
+                };
+                *m |= end_moved(link) || end_moved(link + 1);
+            }
+        }
+        Self { scene, moving }
+    }
+}
+
+impl<const N: usize> SceneCheck for SpatialCheck<N> {
     fn joints(&self) -> usize {
         N
     }
     fn is_free(&self, q: &[f32]) -> bool {
-        Self::is_free(self, &core::array::from_fn(|i| q[i]))
+        self.scene.is_free(&core::array::from_fn(|i| q[i]))
     }
     fn clearance(&self, q: &[f32]) -> f32 {
-        Self::clearance(self, &core::array::from_fn(|i| q[i]))
+        self.scene.clearance(&core::array::from_fn(|i| q[i]))
+    }
+    /// The smallest gap between a moving link and an obstacle: the margin keeps training data
+    /// away from the environment, while self-contacts (some links sit closer to each other
+    /// than any margin by design, at the wrist) and links that never move are checked exactly.
+    fn margin_clearance(&self, q: &[f32]) -> f32 {
+        let points = self.scene.chain().points(&core::array::from_fn(|i| q[i]));
+        let p = points.as_slice();
+        let mut best = f32::INFINITY;
+        for (link, _) in self.moving.iter().enumerate().filter(|(_, m)| **m) {
+            for o in self.scene.obstacles() {
+                best = best.min(o.capsule_clearance(p[link], p[link + 1], self.scene.radius(link)));
+            }
+        }
+        best
     }
     /// The frame origins after the base, then the tool point, projected onto the x-y plane
     /// (the 3-D figures use [`points3`](SceneCheck::points3)).
@@ -206,20 +257,20 @@ impl<const N: usize> SceneCheck for SpatialScene<N, MAX_OBSTACLES> {
             .collect()
     }
     fn uniform(&self, rng: &mut Prng, out: &mut [f32]) {
-        let q: [f32; N] = Self::uniform(self, rng);
+        let q: [f32; N] = self.scene.uniform(rng);
         out[..N].copy_from_slice(&q);
     }
     fn limits(&self) -> Limits {
         // The scene file's limits were checked by the same rules as a weight file's.
-        Limits::new(Self::limits(self)).unwrap_or(Limits::NONE)
+        Limits::new(self.scene.limits()).unwrap_or(Limits::NONE)
     }
     fn contact(&self, q: &[f32]) -> Option<Hit> {
-        let hit = self.first_contact(&core::array::from_fn(|i| q[i]))?;
+        let hit = self.scene.first_contact(&core::array::from_fn(|i| q[i]))?;
         Some(match hit {
             Contact::Limit { joint } => Hit::Limit(joint),
             Contact::Obstacle { obstacle, .. } => Hit::Obstacle {
                 index: obstacle,
-                kind: match self.obstacles().get(obstacle) {
+                kind: match self.scene.obstacles().get(obstacle) {
                     Some(Obstacle::Sphere(_)) => "sphere",
                     _ => "box",
                 },
@@ -228,7 +279,8 @@ impl<const N: usize> SceneCheck for SpatialScene<N, MAX_OBSTACLES> {
         })
     }
     fn points3(&self, q: &[f32]) -> Vec<[f32; 3]> {
-        self.chain()
+        self.scene
+            .chain()
             .points(&core::array::from_fn(|i| q[i]))
             .as_slice()
             .to_vec()

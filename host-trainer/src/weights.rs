@@ -27,7 +27,12 @@ pub struct LoadedWeights {
 impl LoadedWeights {
     /// Decodes `bytes`, naming `name` in every error.
     pub fn from_bytes(bytes: &[u8], name: &str) -> Result<Self> {
-        let (header, field) = shapes::decode(bytes).map_err(|e| input(format!("{name}: {e}")))?;
+        let decoded = if crate::quantize::is_quantized(bytes) {
+            crate::quantize::decode(bytes)
+        } else {
+            shapes::decode(bytes)
+        };
+        let (header, field) = decoded.map_err(|e| input(format!("{name}: {e}")))?;
         Ok(Self {
             name: name.to_string(),
             header,

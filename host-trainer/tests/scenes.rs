@@ -2,7 +2,7 @@
 
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_trainer::data::uniform_free_share;
-use armflow_trainer::scene::LoadedScene;
+use armflow_trainer::scene::{Geometry, LoadedScene};
 use std::path::Path;
 
 fn share(name: &str) -> f64 {
@@ -11,11 +11,13 @@ fn share(name: &str) -> f64 {
         .join(name);
     let scene = LoadedScene::load(Some(&path)).unwrap();
     let s = uniform_free_share(&*scene.check, 200_000, &mut Prng::seed_from_u64(1), |_| {});
+    let obstacles = match &scene.geometry {
+        Geometry::Planar(p) => p.obstacles.len(),
+        Geometry::Spatial(p) => p.obstacles.len(),
+    };
     println!(
-        "{name}: {} joints, {} obstacles, uniform free share {:.4}",
+        "{name}: {} joints, {obstacles} obstacles, uniform free share {s:.4}",
         scene.joints(),
-        scene.spec.obstacles.len(),
-        s
     );
     s
 }

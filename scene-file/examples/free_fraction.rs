@@ -11,9 +11,9 @@
 //! of draws, or at q = 0, is a candidate for `self_collision.skip` (two links that share a
 //! joint point through a zero-length link always touch).
 
+use armflow_core::rng::{Prng, SeedableRng};
 use armflow_scene_file::spatial::Contact;
 use armflow_scene_file::{SpatialSpec, read_spatial};
-use armflow_core::rng::{Prng, SeedableRng};
 use std::path::{Path, PathBuf};
 
 fn main() {
@@ -25,10 +25,7 @@ fn main() {
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let draws: u32 = args
-        .iter()
-        .find_map(|a| a.parse().ok())
-        .unwrap_or(100_000);
+    let draws: u32 = args.iter().find_map(|a| a.parse().ok()).unwrap_or(100_000);
     let mut files: Vec<PathBuf> = args
         .iter()
         .filter(|a| a.parse::<u32>().is_err())
@@ -105,12 +102,19 @@ fn report(file: &Path, spec: &SpatialSpec, draws: u32) -> Result<(), Box<dyn std
     println!("  self pairs with nothing skipped (share of draws in contact; at q = 0):");
     for a in 0..links {
         for b in a + 2..links {
-            let skipped = spec.skip.iter().any(|&[i, j]| (i, j) == (a, b) || (j, i) == (a, b));
+            let skipped = spec
+                .skip
+                .iter()
+                .any(|&[i, j]| (i, j) == (a, b) || (j, i) == (a, b));
             println!(
                 "    [{a}, {b}] {:6.2}%{}{}",
                 pct(hits[a][b]),
                 if at_zero[a][b] { "  at q = 0" } else { "" },
-                if skipped { "  (skipped in the file)" } else { "" }
+                if skipped {
+                    "  (skipped in the file)"
+                } else {
+                    ""
+                }
             );
         }
     }

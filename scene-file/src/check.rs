@@ -23,7 +23,7 @@
 //! assert_eq!(
 //!     err.to_string(),
 //!     format!("boxed.toml: obstacles[1]: no configuration is collision-free in {FREE_CHECK_DRAWS} \
-//!              uniform draws; this is the first contact in 100.0% of them"),
+//!              uniform draws; this collides in 100.0% of them"),
 //! );
 //! # Ok::<(), armflow_scene_file::SceneError>(())
 //! ```

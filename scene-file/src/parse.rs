@@ -2,7 +2,7 @@
 //!
 //! [`parse`] reads either schema, told apart by the keys of `[arm]`: `links` makes a planar
 //! scene, `convention` or `[[arm.joints]]` a spatial one, both is refused. A spatial scene is
-//! also refused when not one configuration of [`FREE_CHECK_DRAWS`] uniform draws is
+//! also refused when not one of [`FREE_CHECK_DRAWS`](crate::FREE_CHECK_DRAWS) uniform draws is
 //! collision-free ([`SpatialSpec::check_free`]).
 
 use crate::error::{Problem, SceneError};
@@ -11,8 +11,6 @@ use crate::spec::{PlanarSpec, SceneSpec, SpatialSpec};
 use crate::validate;
 use serde::de::DeserializeOwned;
 use std::path::Path;
-
-pub use crate::check::FREE_CHECK_DRAWS;
 
 /// Parses and checks scene text; `name` (the file, as the user gave it) starts every error
 /// message.

@@ -408,3 +408,82 @@ fn a_planar_scene_maps_to_the_z0_plane() {
     );
     assert_eq!(s.skip, [[0, 2], [0, 3], [1, 3]]);
 }
+
+#[test]
+fn a_scene_with_no_free_configuration_is_refused() {
+    let boxed = two(
+        "",
+        "[[obstacles]]\ntype = \"box\"\ncenter = [0, 0, 0]\nhalf_extents = [0.01, 0.01, 0.01]\n",
+    );
+    assert_eq!(
+        err(&boxed),
+        "scenes/x.toml: obstacles[0]: no configuration is collision-free in 100000 uniform \
+         draws; this collides in 100.0% of them"
+    );
+    // A pair that always collides is named even though an obstacle is the first contact in
+    // half the draws: links 0 and 2 (the tool) share the elbow, a zero-length link 1 between.
+    let folded = format!(
+        "{ARM}tool = [0.3, 0, 0]\n{J0}[[arm.joints]]\na = 0\nalpha = 0\nd = 0\nradius = 0.04\n\
+         [[obstacles]]\ntype = \"box\"\ncenter = [0, 0.8, 0]\nhalf_extents = [1, 0.5, 1]\n"
+    );
+    let e = err(&folded);
+    assert_eq!(
+        e,
+        "scenes/x.toml: self_collision (links 0 and 2 (the tool)): no configuration is \
+         collision-free in 100000 uniform draws; this collides in 100.0% of them"
+    );
+    let skipped = format!("{folded}[self_collision]\nskip = [[0, 2]]\n");
+    assert!(parse_spatial(&skipped, "x").is_ok());
+    let e = parse(&boxed, "f.toml").unwrap_err();
+    assert!(matches!(
+        e,
+        SceneError::Invalid { problem: Problem::NoFreeConfiguration { draws: 100_000, share }, .. }
+            if share == 1.0
+    ));
+}
+
+#[test]
+fn build_gives_the_cores_check() {
+    let s = parse_spatial(
+        &two(
+            "",
+            "[[obstacles]]\ntype = \"sphere\"\ncenter = [0.8, 0, 0.1]\nradius = 0.1\n",
+        ),
+        "x",
+    )
+    .unwrap();
+    let scene = s.build::<2, 1>().unwrap();
+    assert_eq!(scene.links(), 2);
+    assert!(!scene.is_free(&[0.0, 0.0]) && scene.is_free(&[1.5, 0.0]));
+    assert_eq!(
+        s.build::<3, 1>().unwrap_err(),
+        SceneError::JointMismatch {
+            found: 2,
+            expected: 3
+        }
+    );
+    assert_eq!(
+        s.build::<2, 0>().unwrap_err().to_string(),
+        "the core refused the scene: the scene holds at most 0 obstacles"
+    );
+    let check = s.build_check().unwrap();
+    assert_eq!((check.joints(), check.links()), (2, 2));
+    assert_eq!(check.is_free(&[1.5, 0.0]), scene.is_free(&[1.5, 0.0]));
+    assert_eq!(
+        check.first_contact(&[0.0, 0.0]),
+        scene.first_contact(&[0.0, 0.0])
+    );
+    assert_eq!(check.clearance(&[1.5, 0.0]), scene.clearance(&[1.5, 0.0]));
+    // Every joint count a scene may have builds.
+    for n in 2..=8 {
+        let text = format!("{ARM}{}", J1.repeat(n));
+        assert_eq!(
+            parse_spatial(&text, "x")
+                .unwrap()
+                .build_check()
+                .unwrap()
+                .joints(),
+            n
+        );
+    }
+}

@@ -151,6 +151,12 @@ impl Points {
 /// assert!((tip[0] - 1.0).abs() < 1e-6 && (tip[1] - 1.0).abs() < 1e-6 && tip[2] == 0.0);
 /// # Ok::<(), armflow_core::SceneError>(())
 /// ```
+///
+/// More joints than [`MAX_JOINTS`](crate::arch::MAX_JOINTS) is a build error, not a runtime one:
+/// ```compile_fail
+/// use armflow_core::spatial::{Chain, Convention, DhJoint};
+/// let nine = Chain::new(Convention::Dh, [DhJoint::default(); 9], [0.0; 3], None);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Chain<const N: usize> {
     convention: Convention,
@@ -286,11 +292,11 @@ impl<const N: usize> Chain<N> {
     /// This is the hand-written product: each step multiplies the running 3x4 frame by the
     /// joint's transform written out with its zeros dropped (the rotation about z touches two
     /// axes, the twist about x the other two), with `sin alpha` and `cos alpha` computed once in
-    /// [`Chain::new`]. It won against [`Chain::points_nalgebra`] (isometry products with
-    /// precomputed twist quaternions) in `cargo bench -p armflow-core --bench spatial`: 59 ns
-    /// against 115 ns for the 7-joint Panda chain with its tool, and 19 ns against 38 ns for a
-    /// planar 2-link chain (one run on the project's 2-core host), about twice as fast. The two
-    /// agree to 1e-5 (`tests/spatial.rs`).
+    /// [`Chain::new`]. It won against [`Chain::points_nalgebra`] (isometry products with the
+    /// twist quaternions precomputed) in `cargo bench -p armflow-core --bench spatial`, one
+    /// criterion run on the project's shared 2-core host: 89 ns against 163 ns for the 7-joint
+    /// Panda chain with its tool (1.8x), 38 ns against 84 ns for a planar 2-link chain (2.2x).
+    /// The two agree to 1e-5 (`tests/spatial.rs`).
     ///
     /// # Example
     /// ```

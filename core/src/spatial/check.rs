@@ -15,6 +15,9 @@ use rand_core::Rng;
 /// The most link pairs a scene can check for self-collision.
 const MAX_PAIRS: usize = MAX_LINKS * (MAX_LINKS - 1) / 2;
 
+// The skip rows are `u16` bit sets and pair indices are stored as `u8`.
+const _: () = assert!(MAX_LINKS <= 16);
+
 /// One reason a configuration is not free, as [`SpatialScene::first_contact`] and
 /// [`SpatialScene::for_each_contact`] report it.
 ///
@@ -497,21 +500,22 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
                 *slot = bounds(a, b);
             }
         }
+        let pts = points.as_slice();
         for pair in &self.pairs {
-            let (Some((a0, a1)), Some((b0, b1))) =
-                (segment(&points, pair.a), segment(&points, pair.b))
-            else {
-                continue;
-            };
-            let (Some(&(lo_a, hi_a)), Some(&(lo_b, hi_b))) = (
-                boxes.get(usize::from(pair.a)),
-                boxes.get(usize::from(pair.b)),
-            ) else {
+            let (i, j) = (usize::from(pair.a), usize::from(pair.b));
+            let (Some(&(lo_a, hi_a)), Some(&(lo_b, hi_b))) = (boxes.get(i), boxes.get(j)) else {
                 continue;
             };
             if box_gap_sq(lo_a, hi_a, lo_b, hi_b) >= pair.reach_sq {
                 continue;
             }
+            // Element by element: copying the segments out as pairs of arrays made the
+            // compiler shuffle them through the stack in pieces that stall on reload.
+            let (Some(&a0), Some(&a1), Some(&b0), Some(&b1)) =
+                (pts.get(i), pts.get(i + 1), pts.get(j), pts.get(j + 1))
+            else {
+                continue;
+            };
             if closer(segment_segment_sq(a0, a1, b0, b1), pair.reach_sq) {
                 f(Contact::SelfPair {
                     a: pair.a.into(),
@@ -571,6 +575,5 @@ mod tests {
         // Pairs (a, b) with b >= a + 2 among MAX_LINKS links.
         let n = MAX_LINKS;
         assert!((n - 1) * (n - 2) / 2 <= MAX_PAIRS);
-        assert!(MAX_LINKS <= 16, "skip rows are u16 bit sets");
     }
 }

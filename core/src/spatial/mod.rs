@@ -23,7 +23,7 @@
 //! ];
 //! let chain = Chain::new(Convention::Dh, joints, [0.0; 3], Some([0.1, 0.0, 0.0]))?;
 //! let obstacles = [
-//!     Obstacle::Box(Aabb::from_corners([-1.0, -1.0, -0.1], [1.0, 1.0, 0.0])), // the table
+//!     Obstacle::Box(Aabb::from_corners([-1.0, -1.0, -0.1], [1.0, 1.0, -0.06])), // the table
 //!     Obstacle::Sphere(Sphere::new([0.6, 0.0, 0.35], 0.05)),
 //! ];
 //! let limits = [None, Some([-0.5, 2.5]), Some([-2.5, 2.5])];

@@ -206,6 +206,7 @@ impl Obstacle {
 /// [`Obstacle::hits_capsule`] for a box: first the gap between the box and the segment's
 /// bounding box, a lower bound on their distance that settles most far-apart pairs without the
 /// exact distance.
+#[inline]
 fn box_hit(a: [f32; 3], b: [f32; 3], radius: f32, aabb: &Aabb) -> bool {
     let (lo, hi) = bounds(a, b);
     let (box_lo, box_hi) = corners(aabb);

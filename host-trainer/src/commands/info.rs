@@ -20,6 +20,9 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
             "default weights (built in)".to_string(),
         ),
     };
+    if crate::quantize::is_quantized(&bytes) {
+        return crate::commands::quantize::info_to(&bytes, &name, args.json, out);
+    }
     let h = format::read_header(&bytes).map_err(|e| input(format!("{name}: {e}")))?;
     let a = h.arch;
     let shape = Shape::of(&a);
@@ -36,6 +39,8 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
         ),
     };
     let nfe = a.solver.nfe(a.steps);
+    // One entry per joint: `null` for a periodic joint, `[lo, hi]` for a limited one.
+    let limits: Vec<Option<[f32; 2]>> = (0..a.joints as usize).map(|j| a.limits.get(j)).collect();
     if args.json {
         let j = serde_json::json!({
             "file": name,
@@ -50,6 +55,7 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
                 "weight": r.0, "mean": r.1, "scale": r.2,
             })).collect::<Vec<_>>()),
             "features": features,
+            "limits": limits,
             "input_width": a.input_width(),
             "channels": a.channels,
             "blocks": a.blocks,
@@ -74,6 +80,19 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
         h.version, h.crc, h.skipped_extensions
     )?;
     writeln!(out, "joints          {}", a.joints)?;
+    if a.limits.is_none() {
+        writeln!(out, "limits          none (every joint periodic)")?;
+    } else {
+        let list: Vec<String> = limits
+            .iter()
+            .enumerate()
+            .map(|(j, l)| match l {
+                Some([lo, hi]) => format!("q{} [{lo:+.4}, {hi:+.4}]", j + 1),
+                None => format!("q{} periodic", j + 1),
+            })
+            .collect();
+        writeln!(out, "limits          {} (tanh-mapped)", list.join(", "))?;
+    }
     writeln!(out, "conditioning    {}", a.cond)?;
     match &table {
         None => writeln!(out, "components      none (one standard Gaussian)")?,

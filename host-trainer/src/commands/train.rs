@@ -44,6 +44,13 @@ pub struct Report {
     pub pieces: Option<usize>,
 }
 
+/// The default clearance margin of a planar scene's training data.
+pub const PLANAR_MARGIN: f32 = 0.02;
+/// The default clearance margin of a spatial scene's training data, in metres between a moving
+/// link and an obstacle: measured on the Panda scene, 0.05 gives 80.1% free at 8 evaluations
+/// against 77.3% for 0.02, with the pair TV still within 0.03 of its floor.
+pub const SPATIAL_MARGIN: f32 = 0.05;
+
 /// The recipe `args` ask for.
 pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
     if !(args.lr.is_finite() && args.lr > 0.0) {
@@ -52,11 +59,8 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
             args.lr
         )));
     }
-    if !(args.margin.is_finite() && args.margin >= 0.0) {
-        return Err(input(format!(
-            "--margin must be zero or positive, got {}",
-            args.margin
-        )));
+    if let Some(m) = args.margin.filter(|m| !(m.is_finite() && *m >= 0.0)) {
+        return Err(input(format!("--margin must be zero or positive, got {m}")));
     }
     if !(args.spread.is_finite() && args.spread > 0.0) {
         return Err(input(format!(
@@ -91,8 +95,12 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
 
     let bar = progress::bar(args.data as u64, "data");
     let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Data));
+    let margin = args.margin.unwrap_or(match scene.spatial() {
+        Some(_) => SPATIAL_MARGIN,
+        None => PLANAR_MARGIN,
+    });
     let opts = Rejection {
-        margin: (args.margin > 0.0).then_some(args.margin),
+        margin: (margin > 0.0).then_some(margin),
     };
     let data = data::rejection_sample(&*scene.check, args.data, &mut rng, opts, |k| {
         bar.set_position(k as u64)

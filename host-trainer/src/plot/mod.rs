@@ -9,7 +9,7 @@
 //! | `4-loss.png` | the training loss (when a loss CSV is found) |
 //! | `5-collisions.png` | free and colliding samples in C-space, colliding poses in the workspace |
 //! | `6-free-rate.png` | uniform versus model free rate, beside the seed's published figures |
-//! | [`spatial`] figures | spatial arms: poses in 3-D from two views; joint-pair marginals, model against reference |
+//! | `spatial.rs` figures | spatial arms: poses in 3-D from two views; joint-pair marginals, model against reference |
 //!
 //! For arms of more than two joints the C-space panels show joints 1 and 2; the free/obstacle
 //! background is the slice with every other joint at 0.

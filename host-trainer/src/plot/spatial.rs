@@ -5,8 +5,6 @@
 //! represents a spatial scene. The 3-D drawing is orthographic with painter's order (far to
 //! near), rendered at twice the resolution and averaged down so edges are smooth; text is drawn
 //! afterwards at full resolution.
-// Wired by the spatial eval/plot; until then only the tests call these.
-#![allow(dead_code)]
 
 use super::canvas::{Area, COLLIDING, FONT, OBSTACLE, SAMPLE, pe, render_png};
 use crate::pairs::{PAIR_BINS, PairHistograms, Range, pair_index, pair_label, summarize};
@@ -69,7 +67,9 @@ const AXIS: RGBColor = RGBColor(110, 110, 118);
 
 /// `path`: the arm drawn in 3-D among the obstacles, up to 8 of `poses` (at most 2 colliding
 /// ones, in red; free ones in shades of blue), from two views side by side: an oblique view
-/// from azimuth -60 degrees, elevation 25 degrees, and the top view.
+/// at 25 degrees elevation and the top view. The oblique view's azimuth is the one of eight
+/// (30 degrees off each axis, -60 preferred) that hides the fewest joints behind obstacles, so a
+/// wall in front of the arm does not stand between it and the reader.
 ///
 /// Links are drawn as their capsules (link `i`, from `points[i]` to `points[i + 1]`, of radius
 /// `radii[i]`), joints as dots, spheres as shaded discs, boxes as translucent faces with their
@@ -104,23 +104,24 @@ pub(crate) fn arm_poses(
         .map_err(pe)?;
         let body = root.margin(top, bottom, 0, 0);
         let (left, right) = body.split_horizontally(w / 2);
+        let az = least_occluded_azimuth(&shown, solids);
         let views = [
             (
                 &left,
-                Camera::orbit(-60.0, 25.0),
-                "oblique view (azimuth -60°, elevation 25°)",
+                Camera::orbit(az, ELEVATION),
+                format!("oblique view (azimuth {az}°, elevation {ELEVATION}°)"),
                 false,
             ),
             (
                 &right,
                 Camera::orbit(-90.0, 90.0),
-                "top view (looking down z)",
+                "top view (looking down z)".to_string(),
                 true,
             ),
         ];
         for (area, cam, caption, is_top) in views {
             area.draw(&Text::new(
-                caption.to_string(),
+                caption,
                 (w as i32 / 4, 4),
                 text_style(18, RGBColor(60, 60, 60), HPos::Center, VPos::Top),
             ))
@@ -131,6 +132,79 @@ pub(crate) fn arm_poses(
         let legend = root.margin(h - bottom, 0, 0, 0);
         world.draw_legend(&legend, poses)
     })
+}
+
+/// Elevation of the oblique view, degrees.
+const ELEVATION: f64 = 25.0;
+/// Azimuths the oblique view is chosen from, degrees, the preferred first: from the front
+/// right of an arm facing +x, then round; each 30 degrees off an axis, so no wall or ground edge
+/// is seen edge-on.
+const AZIMUTHS: [f64; 8] = [-60.0, -30.0, -120.0, -150.0, 150.0, 120.0, 60.0, 30.0];
+
+/// The azimuth of [`AZIMUTHS`] (at [`ELEVATION`]) from which the fewest of the poses' joints
+/// and link midpoints are behind an obstacle; the first on ties.
+fn least_occluded_azimuth(poses: &[(&Pose, RGBColor)], solids: &[Solid]) -> f64 {
+    let probes: Vec<V3> = poses
+        .iter()
+        .flat_map(|(p, _)| {
+            let pts: Vec<V3> = p.points.iter().map(|&q| v3(q)).collect();
+            let mids: Vec<V3> = pts
+                .windows(2)
+                .map(|s| std::array::from_fn(|i| 0.5 * (s[0][i] + s[1][i])))
+                .collect();
+            pts.into_iter().chain(mids)
+        })
+        .collect();
+    let hidden = |az: f64| {
+        let toward = Camera::orbit(az, ELEVATION).toward;
+        probes
+            .iter()
+            .filter(|&&p| solids.iter().any(|o| ray_hits(o, p, toward)))
+            .count()
+    };
+    let mut best = (AZIMUTHS[0], hidden(AZIMUTHS[0]));
+    for &az in &AZIMUTHS[1..] {
+        let h = hidden(az);
+        if h < best.1 {
+            best = (az, h);
+        }
+    }
+    best.0
+}
+
+/// Whether the ray from `p` along the unit direction `d` meets the solid (a point inside it
+/// counts).
+fn ray_hits(o: &Solid, p: V3, d: V3) -> bool {
+    match *o {
+        Solid::Sphere { center, radius } => {
+            let (c, r) = (v3(center), radius as f64);
+            let m: V3 = std::array::from_fn(|i| p[i] - c[i]);
+            let (b, cc) = (dot(m, d), dot(m, m) - r * r);
+            // Inside, or in front with the closest approach within the radius.
+            cc <= 0.0 || (b < 0.0 && b * b - cc >= 0.0)
+        }
+        Solid::Box {
+            center,
+            half_extents,
+        } => {
+            // Slabs: the ray's parameter interval inside each axis' pair of planes.
+            let (c, h) = (v3(center), v3(half_extents));
+            let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+            for i in 0..3 {
+                let (lo, hi) = (c[i] - h[i] - p[i], c[i] + h[i] - p[i]);
+                if d[i].abs() < 1e-12 {
+                    if lo > 0.0 || hi < 0.0 {
+                        return false;
+                    }
+                } else {
+                    let (a, b) = (lo / d[i], hi / d[i]);
+                    t0 = t0.max(a.min(b));
+                    t1 = t1.min(a.max(b));
+                }
+            }
+            t0 <= t1
+        }
+    }
 }
 
 /// The poses drawn: up to [`MAX_COLLIDING`] colliding ones, then free ones up to
@@ -354,6 +428,8 @@ struct World {
     prims: Vec<Prim>,
     /// Shadows of the links on the ground: `(a, b, radius, colour)`.
     shadows: Vec<(V3, V3, f64, RGBColor)>,
+    /// Shadows of the obstacles on the ground, as polygons.
+    footprints: Vec<Vec<V3>>,
     /// Points with the radius around them that must be in view.
     extent: Vec<(V3, f64)>,
     ground: Ground,
@@ -465,6 +541,7 @@ impl World {
         Self {
             prims,
             shadows,
+            footprints: solids.iter().map(|o| footprint(o, z0)).collect(),
             extent,
             ground,
             base: poses.first().map(|(p, _)| {
@@ -494,7 +571,8 @@ impl World {
         let g = &self.ground;
         let mut extent = self.extent.clone();
         extent.extend(g.corners().map(|p| (p, 0.0)));
-        extent.push(([g.x.0, g.y.0, g.top], 0.0));
+        let c = z_corner(&cam, g);
+        extent.push(([c[0], c[1], g.top], 0.0));
         let screen = Screen::fit(cam, &extent, rect);
         let big = screen.times(SS as f64);
         supersampled(panel, (w, h), |area| {
@@ -545,12 +623,17 @@ impl World {
         }
         if shadows {
             // The z axis stands on the leftmost ground corner, behind everything.
-            let c = z_corner(s, g);
+            let c = z_corner(&s.cam, g);
             line(
                 [c[0], c[1], g.z],
                 [c[0], c[1], g.top],
                 AXIS.stroke_width(SS),
             )?;
+            for f in &self.footprints {
+                let pts: Vec<(i32, i32)> = f.iter().map(|&p| ip(s.px(p))).collect();
+                area.draw(&Polygon::new(pts, mix(SHADOW, WHITE, 0.55).filled()))
+                    .map_err(pe)?;
+            }
             for &(a, b, r, colour) in &self.shadows {
                 let shade = mix(mix(SHADOW, colour, 0.1), WHITE, 0.55);
                 let (pa, pb) = (s.px(a), s.px(b));
@@ -647,7 +730,7 @@ impl World {
                 .map_err(pe)?;
         }
         if !top_view {
-            let c = z_corner(s, g);
+            let c = z_corner(&s.cam, g);
             for zt in ticks(z, g.top, g.step) {
                 let at = s.px([c[0], c[1], zt]);
                 panel
@@ -706,7 +789,9 @@ impl World {
                 shown(self.colliding_shown, n_hit, "colliding"),
             ));
         }
-        items.push((Swatch::Joint, "joints".to_string()));
+        if !poses.is_empty() {
+            items.push((Swatch::Joint, "joints".to_string()));
+        }
         if self.spheres > 0 {
             items.push((Swatch::Ball, plural(self.spheres, "sphere")));
         }
@@ -720,10 +805,12 @@ impl World {
                 tick_label(self.ground.z, self.ground.step / 10.0)
             ),
         ));
-        items.push((
-            Swatch::None,
-            "links drawn at their capsule radius".to_string(),
-        ));
+        if !poses.is_empty() {
+            items.push((
+                Swatch::None,
+                "links drawn at their capsule radius".to_string(),
+            ));
+        }
         let widths: Vec<i32> = items
             .iter()
             .map(|(_, t)| {
@@ -732,16 +819,18 @@ impl World {
                     .unwrap_or(8 * t.len() as i32)
             })
             .collect();
-        let (swatch, gap) = (34, 28);
-        let total: i32 = widths.iter().map(|tw| tw + swatch + gap).sum::<i32>() - gap;
+        let gap = 28;
+        let swatch = |kind: &Swatch| if matches!(kind, Swatch::None) { 0 } else { 34 };
+        let total: i32 = items
+            .iter()
+            .zip(&widths)
+            .map(|((kind, _), tw)| swatch(kind) + tw + gap)
+            .sum::<i32>()
+            - gap;
         let mut x = (w as i32 - total) / 2;
         for ((kind, text), tw) in items.iter().zip(widths) {
             kind.draw(area, (x, y))?;
-            let sw = if matches!(kind, Swatch::None) {
-                0
-            } else {
-                swatch
-            };
+            let sw = swatch(kind);
             area.draw(&Text::new(text.clone(), (x + sw, y), style.clone()))
                 .map_err(pe)?;
             x += sw + tw + gap;
@@ -758,11 +847,36 @@ fn plural(n: usize, what: &str) -> String {
     }
 }
 
+/// The shadow of an obstacle straight down on the ground at height `z`.
+fn footprint(o: &Solid, z: f64) -> Vec<V3> {
+    match *o {
+        Solid::Sphere { center, radius } => {
+            let (c, r) = (v3(center), radius as f64);
+            (0..48)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / 48.0;
+                    [c[0] + r * a.cos(), c[1] + r * a.sin(), z]
+                })
+                .collect()
+        }
+        Solid::Box {
+            center,
+            half_extents,
+        } => {
+            let (c, h) = (v3(center), v3(half_extents));
+            [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                .into_iter()
+                .map(|(sx, sy)| [c[0] + sx * h[0], c[1] + sy * h[1], z])
+                .collect()
+        }
+    }
+}
+
 /// The ground corner the z axis stands on: the leftmost one on screen.
-fn z_corner(s: &Screen, g: &Ground) -> V3 {
+fn z_corner(cam: &Camera, g: &Ground) -> V3 {
     g.corners()
         .into_iter()
-        .min_by(|&a, &b| s.px(a).0.total_cmp(&s.px(b).0))
+        .min_by(|&a, &b| dot(a, cam.right).total_cmp(&dot(b, cam.right)))
         .unwrap_or([0.0; 3])
 }
 
@@ -916,9 +1030,9 @@ fn draw_prim(area: &Area, s: &Screen, p: &Prim, k: f64) -> Result<()> {
                     .max(0.0);
             let fill = mix(mix(OBSTACLE, WHITE, 0.35), BLACK, 0.25 * (1.0 - lit));
             let (alpha, edge, width) = if facing > 1e-9 {
-                (0.55, mix(OBSTACLE, BLACK, 0.4), 2.0)
+                (0.3, mix(OBSTACLE, BLACK, 0.4), 2.0)
             } else {
-                (0.25, mix(OBSTACLE, WHITE, 0.3), 1.0)
+                (0.15, mix(OBSTACLE, WHITE, 0.3), 1.0)
             };
             area.draw(&Polygon::new(pts.clone(), fill.mix(alpha).filled()))
                 .map_err(pe)?;
@@ -1091,8 +1205,9 @@ fn range_label(r: &Range, hi: bool) -> String {
 /// [`PAIR_BINS`] x [`PAIR_BINS`] histogram of each joint pair, below it the reference's
 /// (rejection samples') of the same pair, mirrored (cell at row `r`, column `c` has joint `c`
 /// across and joint `r` up, each over its own range); on the diagonal the two 1-D marginals
-/// overlaid. Each pair's two cells share one colour scale (0 to the larger of their highest
-/// shares; empty cells white) and are titled with the pair's TV distance, the worst in red.
+/// overlaid. Each pair's two cells share one colour scale (share per cell, 0 to the reference's
+/// highest share, the model's higher shares clipped to the top colour; empty cells white) and
+/// are titled with the pair's TV distance, the worst in red.
 ///
 /// `samples` and `reference` are flat (`n * d`). Errors when `d < 2`, `ranges.len() != d`, a
 /// range is empty, or on a drawing failure.
@@ -1210,16 +1325,21 @@ pub(crate) fn pair_marginals(
                 }
                 let (i, j) = (r.min(c), r.max(c));
                 let p = pair_index(d, i, j);
-                let (counts, other, total) = if r < c {
-                    (hm.counts(p), hr.counts(p), hm.total())
+                let (counts, total) = if r < c {
+                    (hm.counts(p), hm.total())
                 } else {
-                    (hr.counts(p), hm.counts(p), hr.total())
+                    (hr.counts(p), hr.total())
                 };
-                let other_total = if r < c { hr.total() } else { hm.total() };
-                let peak = |h: &[u64], n: u64| {
-                    h.iter().copied().max().unwrap_or(0) as f64 / n.max(1) as f64
+                let peak = |h: &PairHistograms| {
+                    h.counts(p).iter().copied().max().unwrap_or(0) as f64 / h.total().max(1) as f64
                 };
-                let vmax = peak(counts, total).max(peak(other, other_total)).max(1e-12);
+                // The reference's peak: a small model sample's noisy highs clip instead of
+                // dimming both cells.
+                let vmax = if peak(&hr) > 0.0 {
+                    peak(&hr)
+                } else {
+                    peak(&hm).max(1e-12)
+                };
                 // Cell (a, b) of the pair: a bins joint i, b joint j. Across is joint c.
                 let (bw, bh) = (
                     (img[2] - img[0]) as f64 / PAIR_BINS as f64,
@@ -1389,8 +1509,10 @@ fn colour_bar(root: &Area, (x, y): (i32, i32), height: i32) -> Result<()> {
             .map_err(pe)
     };
     label("share:", (x, y - 22), VPos::Bottom)?;
-    label("pair's", (x + w + 5, y), VPos::Top)?;
+    label("ref.'s", (x + w + 5, y), VPos::Top)?;
     label("peak", (x + w + 5, y + 15), VPos::Top)?;
+    label("(model", (x + w + 5, y + 36), VPos::Top)?;
+    label("clips)", (x + w + 5, y + 51), VPos::Top)?;
     label("0", (x + w + 5, y + height), VPos::Bottom)?;
     let ey = y + height + 18;
     root.draw(&Rectangle::new([(x, ey), (x + w, ey + 16)], WHITE.filled()))
@@ -1613,8 +1735,10 @@ mod tests {
             colliding: false,
         }];
         assert!(arm_poses(&path, "bad", &short, &RADII, &solids).is_err());
-        arm_poses(&path, "empty", &[], &RADII, &solids).unwrap();
-        check_png(&path);
+        let empty = dir.join("arm-poses-empty.png");
+        arm_poses(&empty, "no poses", &[], &RADII, &solids).unwrap();
+        check_png(&empty);
+        keep(&empty);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -1661,6 +1785,20 @@ mod tests {
         .unwrap();
         check_png(&path);
         keep(&path);
+        // Two joints: one pair, one cell on each side of the diagonal.
+        let two =
+            |flat: &[f32]| -> Vec<f32> { flat.chunks(d).flat_map(|q| [q[1], q[2]]).collect() };
+        let small = dir.join("two-joints.png");
+        pair_marginals(
+            &small,
+            "two joints",
+            &two(&samples),
+            &two(&reference),
+            2,
+            &ranges[1..3],
+        )
+        .unwrap();
+        check_png(&small);
         assert!(pair_marginals(&path, "bad", &samples, &reference, d, &ranges[..5]).is_err());
         let empty = [Range::new(1.0, 1.0); 6];
         assert!(pair_marginals(&path, "bad", &samples, &reference, d, &empty).is_err());
@@ -1694,5 +1832,51 @@ mod tests {
         );
         assert_eq!(ip(fitted.px([0.0, 0.0, 0.0])), (100, 50));
         assert_eq!(ip(fitted.px([1.0, 1.0, 0.0])), (150, 0));
+    }
+
+    #[test]
+    fn rays_meet_solids_and_the_view_avoids_a_wall() {
+        let ball = Solid::Sphere {
+            center: [1.0, 0.0, 0.0],
+            radius: 0.5,
+        };
+        assert!(ray_hits(&ball, [0.0; 3], [1.0, 0.0, 0.0]));
+        assert!(!ray_hits(&ball, [0.0; 3], [-1.0, 0.0, 0.0]));
+        assert!(!ray_hits(&ball, [0.0; 3], [0.0, 1.0, 0.0]));
+        assert!(ray_hits(&ball, [1.2, 0.0, 0.0], [0.0, 1.0, 0.0])); // from inside
+        let wall = Solid::Box {
+            center: [0.0, -1.0, 0.5],
+            half_extents: [2.0, 0.05, 2.0],
+        };
+        assert!(ray_hits(&wall, [0.0, 0.0, 0.5], [0.0, -1.0, 0.0]));
+        assert!(!ray_hits(&wall, [0.0, 0.0, 0.5], [0.0, 1.0, 0.0]));
+        assert!(!ray_hits(&wall, [0.0, 0.0, 0.5], [1.0, 0.0, 0.0]));
+        // A wall on the -y side hides the arm from the preferred view (azimuth -60, camera on
+        // the -y side); the chosen one looks from +y.
+        let pose = Pose {
+            points: vec![[0.0, 0.0, 0.0], [0.0, 0.0, 0.5], [0.3, 0.0, 0.8]],
+            colliding: false,
+        };
+        let shown = [(&pose, SAMPLE)];
+        assert_eq!(least_occluded_azimuth(&shown, &[]), -60.0);
+        let az = least_occluded_azimuth(&shown, &[wall]);
+        assert!(Camera::orbit(az, ELEVATION).toward[1] > 0.0, "{az}");
+    }
+
+    #[test]
+    fn at_most_eight_poses_two_colliding_are_drawn() {
+        let pose = |colliding| Pose {
+            points: vec![[0.0; 3]; 2],
+            colliding,
+        };
+        let poses: Vec<Pose> = (0..20).map(|k| pose(k % 3 == 0)).collect();
+        let shown = choose_poses(&poses);
+        assert_eq!(shown.len(), MAX_POSES);
+        assert_eq!(
+            shown.iter().filter(|(p, _)| p.colliding).count(),
+            MAX_COLLIDING
+        );
+        let free_only: Vec<Pose> = (0..3).map(|_| pose(false)).collect();
+        assert_eq!(choose_poses(&free_only).len(), 3);
     }
 }

@@ -15,8 +15,10 @@
 //! Instructions are counted by the probe the controller reads around every model draw
 //! (`instructions_per_sample`: the mean draw) and around every collision check of the run, the
 //! model's draws' and the fallback's alike (`instructions_per_check`: their mean;
-//! `instructions_per_check_max`: the slowest); each span has the cost of an empty pair of
-//! readings (`measure_overhead_instructions`) taken off.
+//! `instructions_per_free_check`: the mean of those that found the configuration free, which
+//! run the whole test rather than stop at the first contact; `instructions_per_check_max`: the
+//! slowest); each span has the cost of an empty pair of readings
+//! (`measure_overhead_instructions`) taken off.
 //!
 //! Exit status (the library's `status` module): 0 after a run; the boot error's code
 //! (`BootError::code`; 35 for weights trained for other joint limits than the scene's) when the
@@ -115,6 +117,8 @@ mod firmware {
         check_ticks: u64,
         checks: u64,
         check_max: u64,
+        free_ticks: u64,
+        free_checks: u64,
         tick_max: u64,
         tick_total: u64,
         first: [[f32; JOINTS]; KEEP],
@@ -134,10 +138,14 @@ mod firmware {
                 self.kept += 1;
             }
         }
-        fn checked(&mut self, _: &[f32; JOINTS], _: bool, start: u64, end: u64) {
+        fn checked(&mut self, _: &[f32; JOINTS], free: bool, start: u64, end: u64) {
             self.check_ticks += end - start;
             self.checks += 1;
             self.check_max = self.check_max.max(end - start);
+            if free {
+                self.free_ticks += end - start;
+                self.free_checks += 1;
+            }
         }
         fn ticked(&mut self, _: u32, _: &Result<Handoff<JOINTS>, TickError>, start: u64, end: u64) {
             self.tick_max = self.tick_max.max(end - start);
@@ -202,6 +210,8 @@ mod firmware {
             check_ticks: 0,
             checks: 0,
             check_max: 0,
+            free_ticks: 0,
+            free_checks: 0,
             tick_max: 0,
             tick_total: 0,
             first: [[0.0; JOINTS]; KEEP],
@@ -251,6 +261,9 @@ mod firmware {
         let check_milli = icount::ticks_to_insns(probe.check_ticks) * 1000;
         let per_check_milli =
             check_milli.saturating_sub(probe.checks * overhead_milli) / probe.checks.max(1);
+        let free_milli = icount::ticks_to_insns(probe.free_ticks) * 1000;
+        let per_free_milli = free_milli.saturating_sub(probe.free_checks * overhead_milli)
+            / probe.free_checks.max(1);
         let check_max =
             icount::ticks_to_insns(probe.check_max).saturating_sub(overhead_milli / 1000);
 
@@ -261,13 +274,14 @@ mod firmware {
         let _ = write_common_fields(&mut out, &decoded, first, &sink.0);
         say!(
             ",\"instructions_per_sample\":{},\"instructions_per_check\":{},\
-             \"instructions_per_check_max\":{check_max},\"instructions_per_tick_max\":{tick_max},\
+             \"instructions_per_free_check\":{},\"instructions_per_check_max\":{check_max},\"instructions_per_tick_max\":{tick_max},\
              \"instructions_per_tick_mean\":{tick_mean},\"measure_overhead_instructions\":{}.{:03},\
              \"boot_instructions\":{boot_insns},\"stack_peak_bytes\":{stack_peak},\"loop_stack_bytes\":{loop_stack},\
              \"heap_allocations\":0,\"weights_in\":\"{WEIGHTS_IN}\",\"params\":{params},\
              \"nfe_per_sample\":{},\"seed\":{},\"scene_kind\":\"{}\",\"joints\":{JOINTS}}}\n",
             per_sample_milli / 1000,
             per_check_milli / 1000,
+            per_free_milli / 1000,
             overhead_milli / 1000,
             overhead_milli % 1000,
             sampler.nfe(),

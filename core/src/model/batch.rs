@@ -1,0 +1,353 @@
+//! The velocity field on a block of samples at once: every weight row is read once per block
+//! and the innermost loops run across the block's lanes, so the compiler turns them into vector
+//! instructions (SSE2 on a baseline x86-64 build, AVX-512 where a caller compiles them for it).
+//!
+//! Each lane computes exactly what [`VelocityField::velocity`](super::VelocityField::velocity)
+//! computes for its sample, in the same order: nalgebra's dot product (eight partial sums,
+//! combined as `(0 + (a0 + a4)) + (a1 + a5) ...`, then the tail; the special cases of length 2,
+//! 3 and 4), the conditioned projection's fixed order, separate multiplies and adds (Rust never
+//! fuses them). So a block gives the single-sample path's bits, lane for lane, whatever the
+//! vector width it was compiled for.
+//!
+//! A block is stored channel-major, `[[f32; N]; K]`: `x[j][s]` is channel (or joint) `j` of
+//! lane `s`. Stack use per evaluation is about `(F + 3C + 4D) x N x 4` bytes.
+
+use super::Model;
+use crate::arch::Activation;
+use crate::arch::{MAX_COND, Tensor};
+use crate::error::InferenceError;
+
+/// The block width the core's own batch entry points use: 8 lanes (two SSE registers per
+/// channel on a baseline x86-64 build, one AVX register).
+pub const LANES: usize = 8;
+
+/// A block width `N`, passed by value to choose it: `Lanes::<16>` for AVX-512, [`Lanes::DEFAULT`]
+/// otherwise. Results do not depend on it, only speed does.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Lanes<const N: usize>;
+
+impl Lanes<LANES> {
+    /// The core's default block width, [`LANES`].
+    pub const DEFAULT: Self = Self;
+}
+
+/// One value through the activation, as the model's `activate` does it.
+#[inline(always)]
+fn activate_value(act: Activation, v: f32) -> f32 {
+    match act {
+        Activation::Relu => {
+            if v < 0.0 {
+                0.0
+            } else {
+                v
+            }
+        }
+        Activation::Silu => v / (1.0 + libm::expf(-v)),
+        Activation::SiluFast => v / (1.0 + super::fast_exp(-v)),
+    }
+}
+
+/// `(0..N).map(f)` as an array.
+#[inline(always)]
+fn lanes<const N: usize>(f: impl FnMut(usize) -> f32) -> [f32; N] {
+    core::array::from_fn(f)
+}
+
+/// `y += a` on every lane.
+#[inline(always)]
+fn add_all<const N: usize>(y: &mut [f32; N], a: f32) {
+    for v in y.iter_mut() {
+        *v += a;
+    }
+}
+
+/// `acc += w x` on every lane.
+#[inline(always)]
+fn mul_acc<const N: usize>(acc: &mut [f32; N], w: f32, x: &[f32; N]) {
+    for (a, &v) in acc.iter_mut().zip(x) {
+        *a += w * v;
+    }
+}
+
+/// One output of `W x` for every lane: `row` (length `I`) against `x` (`I` channels), summed in
+/// the order of nalgebra's `dot` for a column of length `I`.
+#[inline(always)]
+fn dot_lanes<const I: usize, const N: usize>(row: &[f32], x: &[[f32; N]; I]) -> [f32; N] {
+    let row = &row[..I];
+    match I {
+        2 => lanes(|s| row[0] * x[0][s] + row[1] * x[1][s]),
+        3 => lanes(|s| row[0] * x[0][s] + row[1] * x[1][s] + row[2] * x[2][s]),
+        4 => lanes(|s| {
+            let mut a = row[0] * x[0][s];
+            let mut b = row[1] * x[1][s];
+            let c = row[2] * x[2][s];
+            let d = row[3] * x[3][s];
+            a += c;
+            b += d;
+            a + b
+        }),
+        _ => {
+            // Eight named partial sums, each updated by a loop over the lanes only: the
+            // compiler then vectorises across lanes (with a loop over the eight it may
+            // vectorise across them instead, gathering every lane).
+            let [
+                mut a0,
+                mut a1,
+                mut a2,
+                mut a3,
+                mut a4,
+                mut a5,
+                mut a6,
+                mut a7,
+            ] = [[0.0f32; N]; 8];
+            let full = I - I % 8;
+            for (w8, x8) in row[..full].chunks_exact(8).zip(x[..full].chunks_exact(8)) {
+                mul_acc(&mut a0, w8[0], &x8[0]);
+                mul_acc(&mut a1, w8[1], &x8[1]);
+                mul_acc(&mut a2, w8[2], &x8[2]);
+                mul_acc(&mut a3, w8[3], &x8[3]);
+                mul_acc(&mut a4, w8[4], &x8[4]);
+                mul_acc(&mut a5, w8[5], &x8[5]);
+                mul_acc(&mut a6, w8[6], &x8[6]);
+                mul_acc(&mut a7, w8[7], &x8[7]);
+            }
+            let acc = [a0, a1, a2, a3, a4, a5, a6, a7];
+            let mut res = [0.0f32; N];
+            for (s, r) in res.iter_mut().enumerate() {
+                *r += acc[0][s] + acc[4][s];
+                *r += acc[1][s] + acc[5][s];
+                *r += acc[2][s] + acc[6][s];
+                *r += acc[3][s] + acc[7][s];
+            }
+            for (&w, xk) in row[full..].iter().zip(&x[full..]) {
+                mul_acc(&mut res, w, xk);
+            }
+            res
+        }
+    }
+}
+
+/// `W x + b` for every lane, `W` row-major (`O` rows of `I`), as the model's `dense` does it.
+#[inline(always)]
+fn dense_lanes<const I: usize, const O: usize, const N: usize>(
+    w: &[f32],
+    b: &[f32],
+    x: &[[f32; N]; I],
+    out: &mut [[f32; N]; O],
+) {
+    for ((y, row), &bias) in out.iter_mut().zip(w[..I * O].chunks_exact(I)).zip(&b[..O]) {
+        *y = dot_lanes::<I, N>(row, x);
+        add_all(y, bias);
+    }
+}
+
+impl<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>
+    Model<S, D, F, C, E, L>
+where
+    S: AsRef<[f32]>,
+{
+    /// The velocity of `N` samples at time `t`: lane `s` of the result is, bit for bit, what
+    /// [`velocity`](super::VelocityField::velocity) gives for lane `s` of `x` (`x[j][s]` is joint
+    /// `j` of sample `s`).
+    ///
+    /// `code` carries each lane's mixture component, as [`Sampler`](crate::Sampler) passes it:
+    /// with `Some(ks)` lane `s` is conditioned on `[one-hot(ks[s]), cond]` (the code is `K` wide,
+    /// `K` the table's size; an index past it sets no bit), with `None` on `cond` alone. Errors
+    /// are the single-sample path's, for the first lane that has one (they do not say which).
+    ///
+    /// # Example
+    /// ```
+    /// # use armflow_core::{Activation, Arch, Features, Model, Solver, TimeConditioning,
+    /// #     VelocityField, Limits};
+    /// let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic,
+    ///     channels: 8, blocks: 1, activation: Activation::Relu, residual: false,
+    ///     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
+    ///     solver: Solver::Euler, steps: 4, limits: Limits::NONE };
+    /// let params: Vec<f32> = (0..170).map(|i| (i as f32 * 0.37).sin() * 0.3).collect();
+    /// let model: Model<_, 2, 4, 8, 4, 1> = Model::new(arch, params)?;
+    /// let x = [[0.5, -1.0, 2.0, 0.0], [-0.5, 0.25, 1.0, 3.0]];
+    /// let v = model.velocity_lanes(&x, None, &[], 0.25)?;
+    /// for s in 0..4 {
+    ///     let one = model.velocity(&[x[0][s], x[1][s]].into(), &[], 0.25)?;
+    ///     assert_eq!([v[0][s], v[1][s]], [one[0], one[1]]);
+    /// }
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    #[inline(always)]
+    pub fn velocity_lanes<const N: usize>(
+        &self,
+        x: &[[f32; N]; D],
+        code: Option<&[usize; N]>,
+        cond: &[f32],
+        t: f32,
+    ) -> Result<[[f32; N]; D], InferenceError> {
+        let columns = code.and_then(|ks| self.code_columns(ks));
+        self.velocity_coded(x, code, columns.as_ref(), cond, t)
+    }
+
+    /// The input weight of each lane's own code bit, `columns[o][s] = W_in[o][w + ks[s]]` (`w`
+    /// the feature width), when every lane's index is inside the table: what the one-hot code
+    /// adds to each output, gathered once per block rather than once per evaluation. `None`
+    /// without a table or with an index past it (those lanes take the general path).
+    #[inline(always)]
+    pub(crate) fn code_columns<const N: usize>(&self, ks: &[usize; N]) -> Option<[[f32; N]; C]> {
+        let table = self.arch.components as usize;
+        if table == 0 || ks.iter().any(|&k| k >= table) {
+            return None;
+        }
+        let width = self.arch.features.width(self.arch.joints) as usize;
+        let weights = self.tensor(Tensor::InWeight);
+        let mut columns = [[0.0f32; N]; C];
+        for (col, row) in columns.iter_mut().zip(weights.chunks_exact(F)) {
+            for (c, &k) in col.iter_mut().zip(ks) {
+                *c = row.get(width + k).copied().unwrap_or(0.0);
+            }
+        }
+        Some(columns)
+    }
+
+    /// [`velocity_lanes`](Self::velocity_lanes) with the code's columns gathered already
+    /// (`columns` from [`code_columns`](Self::code_columns) of `code`, or `None`).
+    #[inline(always)]
+    pub(crate) fn velocity_coded<const N: usize>(
+        &self,
+        x: &[[f32; N]; D],
+        code: Option<&[usize; N]>,
+        columns: Option<&[[f32; N]; C]>,
+        cond: &[f32],
+        t: f32,
+    ) -> Result<[[f32; N]; D], InferenceError> {
+        let table = match code {
+            Some(_) => self.arch.components as usize,
+            None => 0,
+        };
+        let width = table + cond.len();
+        // `Sampler::integrate_start` builds the code on the stack, refusing what does not fit.
+        if code.is_some() && width > MAX_COND as usize {
+            return Err(InferenceError::CondLength {
+                expected: MAX_COND as usize,
+                found: width,
+            });
+        }
+        let want = self.arch.cond as usize;
+        if width != want {
+            return Err(InferenceError::CondLength {
+                expected: want,
+                found: width,
+            });
+        }
+        if !t.is_finite() || x.iter().flatten().chain(cond).any(|v| !v.is_finite()) {
+            return Err(InferenceError::NonFinite);
+        }
+        let tt = self.time_term(t)?;
+        let mut bufs = ([[0.0f32; N]; C], [[0.0f32; N]; C]);
+        // Two blocks used in turn, swapped by reference: a layer without a residual writes the
+        // other one and no block is copied.
+        let (mut h, mut z) = (&mut bufs.0, &mut bufs.1);
+        let code = code.filter(|_| table > 0);
+        self.input_lanes(x, code, columns.filter(|_| code.is_some()), cond, width, h);
+        for (hc, &a) in h.iter_mut().zip(tt.iter()) {
+            add_all(hc, a);
+        }
+        let (weights, biases) = (
+            self.tensor(Tensor::BlockWeights),
+            self.tensor(Tensor::BlockBiases),
+        );
+        let act = self.arch.activation;
+        for l in 0..L {
+            dense_lanes::<C, C, N>(&weights[l * C * C..], &biases[l * C..], h, z);
+            // Flat loops over every value of the block: one contiguous run to vectorise.
+            for v in z.as_flattened_mut() {
+                *v = activate_value(act, *v);
+            }
+            if self.arch.residual {
+                for (a, &b) in h.as_flattened_mut().iter_mut().zip(z.as_flattened()) {
+                    *a += b;
+                }
+            } else {
+                core::mem::swap(&mut h, &mut z);
+            }
+        }
+        let mut v = [[0.0f32; N]; D];
+        dense_lanes::<C, D, N>(
+            self.tensor(Tensor::OutWeight),
+            self.tensor(Tensor::OutBias),
+            h,
+            &mut v,
+        );
+        if v.iter().flatten().all(|a| a.is_finite()) {
+            Ok(v)
+        } else {
+            Err(InferenceError::NonFinite)
+        }
+    }
+
+    /// The input projection of every lane into `h`: `dense` of the features without a
+    /// conditioning input, the conditioned projection's order (features, non-zero inputs,
+    /// bias) with one. `width` is the whole conditioning width (code and `cond`).
+    #[inline(always)]
+    fn input_lanes<const N: usize>(
+        &self,
+        x: &[[f32; N]; D],
+        code: Option<&[usize; N]>,
+        columns: Option<&[[f32; N]; C]>,
+        cond: &[f32],
+        width: usize,
+        h: &mut [[f32; N]; C],
+    ) {
+        let mut feat = [[0.0f32; N]; F];
+        let mut used = 0;
+        for s in 0..N {
+            let xs: [f32; D] = core::array::from_fn(|j| x[j][s]);
+            let mut fs = [0.0f32; F];
+            used = self.arch.write_features(&xs, &mut fs);
+            for (fc, &v) in feat.iter_mut().zip(&fs) {
+                fc[s] = v;
+            }
+        }
+        let weights = self.tensor(Tensor::InWeight);
+        let biases = self.tensor(Tensor::InBias);
+        if width == 0 {
+            dense_lanes::<F, C, N>(weights, biases, &feat, h);
+            return;
+        }
+        let table = code.map_or(0, |_| self.arch.components as usize);
+        for (o, ((out, row), &b)) in h
+            .iter_mut()
+            .zip(weights.chunks_exact(F))
+            .zip(biases)
+            .enumerate()
+        {
+            let (wf, wc) = row.split_at_checked(used).unwrap_or((row, &[]));
+            let mut acc = [0.0f32; N];
+            for (&w, fc) in wf.iter().zip(&feat[..used]) {
+                mul_acc(&mut acc, w, fc);
+            }
+            if let Some(col) = columns.and_then(|c| c.get(o)) {
+                // Every lane's bit is inside the table: its weight times 1, gathered already.
+                for (a, &w) in acc.iter_mut().zip(col) {
+                    *a += w * 1.0;
+                }
+            } else if let Some(ks) = code {
+                // The one-hot code: only lane s's own bit is non-zero, and w * 1 is w.
+                for (a, &k) in acc.iter_mut().zip(ks) {
+                    if k < table {
+                        if let Some(&w) = wc.get(k) {
+                            *a += w * 1.0;
+                        }
+                    }
+                }
+            }
+            for (&w, &c) in wc.iter().skip(table).zip(cond) {
+                if c != 0.0 {
+                    for a in acc.iter_mut() {
+                        *a += w * c;
+                    }
+                }
+            }
+            for (o, &a) in out.iter_mut().zip(&acc) {
+                *o = a + b;
+            }
+        }
+    }
+}

@@ -1,0 +1,360 @@
+//! Batched sampling on the host, one thread: samples per second for the shipped seed-scene
+//! model and a synthetic 7-joint mixture model at batch sizes 1, 16, 64, 256 and 1,024, five
+//! ways:
+//!
+//! - `single`: `Sampler::sample_into`, one sample at a time (matrix-vector products): today's
+//!   path and the firmware's;
+//! - `core baseline`: `Sampler::sample_batch` as the core builds it for baseline x86-64 (SSE2);
+//! - `dispatch avx2`, `dispatch avx512`: the same code through `armflow_trainer::batch`'s
+//!   run-time dispatch (`armflow sample` and `eval` take the best one this CPU has); all three
+//!   give `single`'s bits;
+//! - `matrixmultiply`, `gemm`: the same network and midpoint integration with every layer one
+//!   `sgemm` call of those crates over the whole batch (row-major `[B][C]`; they fuse
+//!   multiply-adds and sum in their own order, so their results differ from `single` by
+//!   rounding; the bench prints the largest difference it saw).
+//!
+//! Every path draws its starts from the generator in sample order, as `sample` does.
+//!
+//! `cargo bench -p armflow-trainer --bench batch` (add `-- --warm-up-time 0.5
+//! --measurement-time 1` for a short run). One `armflow-bench {json}` line per model gives its
+//! multiply-accumulates per sample, the instruction set detected and the GEMM paths' deviation.
+
+use armflow_core::model::Lanes;
+use armflow_core::rng::{Prng, SeedableRng, uniform};
+use armflow_core::{Arch, Model, Sampler, Solver, Start, Tensor, TimeConditioning, format};
+use armflow_trainer::batch::{Isa, integrate_with};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+
+static SHIPPED: &[u8] = include_bytes!("../../weights/two-link.postcard");
+static EIGHT_LINK: &[u8] = include_bytes!("../../weights/eight-link.postcard");
+
+const BATCHES: [usize; 5] = [1, 16, 64, 256, 1024];
+
+type Shipped = Model<Vec<f32>, 2, 8, 40, 0, 3>;
+/// 7 joints, 16 components: periodic features (14) and the code (16), 40 channels, 3 blocks,
+/// a table baked for midpoint x 4 (the trainer's mixture preset for 7 joints).
+type Seven = Model<Vec<f32>, 7, 30, 40, 0, 3>;
+
+fn shipped() -> Shipped {
+    let header = format::read_header(SHIPPED).expect("shipped header");
+    format::decode(SHIPPED, vec![0.0f32; header.arch.param_count()]).expect("shipped weights")
+}
+
+/// The eight-link model's architecture on 7 joints, random weights (the speed does not depend
+/// on them) with a valid 16-component table, embedded and then baked for midpoint x 4.
+fn seven() -> Seven {
+    let eight = format::read_header(EIGHT_LINK).expect("header").arch;
+    let arch = Arch {
+        joints: 7,
+        time: TimeConditioning::Embedding {
+            dim: 32,
+            scale: 10_000.0,
+        },
+        ..eight
+    };
+    let mut rng = Prng::seed_from_u64(1);
+    let scale = 1.0 / (arch.channels as f32).sqrt();
+    let mut p: Vec<f32> = (0..arch.param_count())
+        .map(|_| uniform(&mut rng, -scale, scale))
+        .collect();
+    let (k, d) = (arch.components as usize, 7);
+    let table = p.len() - k * (1 + 2 * d);
+    p[table..table + k].fill(1.0 / k as f32);
+    for m in &mut p[table + k..table + k + k * d] {
+        *m = uniform(&mut rng, -3.0, 3.0);
+    }
+    p[table + k + k * d..].fill(1.0);
+    let embedded: Model<_, 7, 30, 40, 32, 3> = Model::new(arch, p).expect("synthetic model");
+    let (baked_arch, baked) = embedded.bake_time_table(Solver::Midpoint, 4).expect("bake");
+    Model::new(baked_arch, baked).expect("baked model")
+}
+
+/// `C = A B` for row-major `A` (`m x k`) and `B` given by its strides (`k x n`), `C` row-major
+/// `m x n`: one GEMM crate's call.
+type Gemm = fn(usize, usize, usize, &[f32], &[f32], isize, isize, &mut [f32]);
+
+fn mm_sgemm(
+    m: usize,
+    k: usize,
+    n: usize,
+    a: &[f32],
+    b: &[f32],
+    rsb: isize,
+    csb: isize,
+    c: &mut [f32],
+) {
+    assert!(a.len() >= m * k && c.len() >= m * n);
+    // SAFETY: `a` holds m x k values (row stride k), `c` m x n (row stride n), and the caller's
+    // strides keep `b`'s k x n reads inside it (weights of a layer).
+    unsafe {
+        matrixmultiply::sgemm(
+            m,
+            k,
+            n,
+            1.0,
+            a.as_ptr(),
+            k as isize,
+            1,
+            b.as_ptr(),
+            rsb,
+            csb,
+            0.0,
+            c.as_mut_ptr(),
+            n as isize,
+            1,
+        );
+    }
+}
+
+fn gemm_crate(
+    m: usize,
+    k: usize,
+    n: usize,
+    a: &[f32],
+    b: &[f32],
+    rsb: isize,
+    csb: isize,
+    c: &mut [f32],
+) {
+    assert!(a.len() >= m * k && c.len() >= m * n);
+    // SAFETY: as for `mm_sgemm`; `read_dst` is false, so `c` is only written.
+    unsafe {
+        gemm::gemm(
+            m,
+            n,
+            k,
+            c.as_mut_ptr(),
+            1,
+            n as isize,
+            false,
+            a.as_ptr(),
+            1,
+            k as isize,
+            b.as_ptr(),
+            csb,
+            rsb,
+            0.0,
+            1.0,
+            false,
+            false,
+            false,
+            gemm::Parallelism::None,
+        );
+    }
+}
+
+/// The network and the midpoint rule over a whole batch with one GEMM per layer: the same
+/// operations as the core's, but every product summed by the GEMM crate.
+struct GemmPath<'a, const D: usize, const F: usize, const C: usize, const L: usize> {
+    model: &'a Model<Vec<f32>, D, F, C, 0, L>,
+    gemm: Gemm,
+    feat: Vec<f32>,
+    h: Vec<f32>,
+    z: Vec<f32>,
+    v: Vec<f32>,
+}
+
+impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPath<'a, D, F, C, L> {
+    fn new(model: &'a Model<Vec<f32>, D, F, C, 0, L>, gemm: Gemm, n: usize) -> Self {
+        Self {
+            model,
+            gemm,
+            feat: vec![0.0; n * F],
+            h: vec![0.0; n * C],
+            z: vec![0.0; n * C],
+            v: vec![0.0; n * D],
+        }
+    }
+
+    fn tensor(&self, role: Tensor) -> &'a [f32] {
+        let r = self.model.arch().tensor_range(role).expect("tensor");
+        &self.model.params()[r]
+    }
+
+    /// `v = velocity(x)` for the `n` rows of `x` (`[n][D]`), components `ks`.
+    fn velocity(&mut self, x: &[[f32; D]], ks: &[usize], t: f32) {
+        let n = x.len();
+        let arch = *self.model.arch();
+        let width = arch.features.width(arch.joints) as usize;
+        for ((f, xs), &k) in self.feat.chunks_exact_mut(F).zip(x).zip(ks) {
+            f.fill(0.0);
+            arch.write_features(xs, f);
+            if arch.components > 0 {
+                f[width + k] = 1.0;
+            }
+        }
+        let tt = self.model.time_term(t).expect("time on the grid");
+        let (w_in, b_in) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
+        (self.gemm)(n, F, C, &self.feat, w_in, 1, F as isize, &mut self.h);
+        for row in self.h[..n * C].chunks_exact_mut(C) {
+            for ((a, &b), &t) in row.iter_mut().zip(b_in).zip(tt.iter()) {
+                *a = *a + b + t;
+            }
+        }
+        let (w, b) = (
+            self.tensor(Tensor::BlockWeights),
+            self.tensor(Tensor::BlockBiases),
+        );
+        for l in 0..L {
+            (self.gemm)(
+                n,
+                C,
+                C,
+                &self.h,
+                &w[l * C * C..],
+                1,
+                C as isize,
+                &mut self.z,
+            );
+            for (zr, hr) in self.z[..n * C]
+                .chunks_exact(C)
+                .zip(self.h.chunks_exact_mut(C))
+            {
+                for ((hv, &zv), &bv) in hr.iter_mut().zip(zr).zip(&b[l * C..]) {
+                    let a = (zv + bv).max(0.0);
+                    *hv = if arch.residual { *hv + a } else { a };
+                }
+            }
+        }
+        let (w_out, b_out) = (self.tensor(Tensor::OutWeight), self.tensor(Tensor::OutBias));
+        (self.gemm)(n, C, D, &self.h, w_out, 1, C as isize, &mut self.v);
+        for row in self.v[..n * D].chunks_exact_mut(D) {
+            for (a, &b) in row.iter_mut().zip(b_out) {
+                *a += b;
+            }
+        }
+    }
+
+    /// Midpoint integration of `starts` into `out`.
+    fn integrate(&mut self, sampler: &Sampler, starts: &[Start<D>], out: &mut [[f32; D]]) {
+        assert_eq!(sampler.solver(), Solver::Midpoint);
+        let n = starts.len();
+        let ks: Vec<usize> = starts.iter().map(|s| s.component.unwrap_or(0)).collect();
+        let mut x: Vec<[f32; D]> = starts.iter().map(|s| s.x0).collect();
+        let mut mid = x.clone();
+        let steps = sampler.steps();
+        let dt = 1.0 / steps as f32;
+        let half = 0.5 * dt;
+        for k in 0..steps {
+            self.velocity(&x, &ks, k as f32 / steps as f32);
+            for ((m, xs), v) in mid.iter_mut().zip(&x).zip(self.v.chunks_exact(D)) {
+                for j in 0..D {
+                    m[j] = xs[j] + v[j] * half;
+                }
+            }
+            self.velocity(&mid, &ks, (2 * k + 1) as f32 / (2 * steps) as f32);
+            for (xs, v) in x.iter_mut().zip(self.v.chunks_exact(D)) {
+                for j in 0..D {
+                    xs[j] += v[j] * dt;
+                }
+            }
+        }
+        let limits = self.model.arch().limits;
+        for (q, xs) in out.iter_mut().zip(&x).take(n) {
+            *q = *xs;
+            limits.finish(q);
+        }
+    }
+}
+
+fn starts<V: armflow_core::VelocityField<D>, const D: usize>(
+    model: &V,
+    rng: &mut Prng,
+    buf: &mut Vec<Start<D>>,
+    n: usize,
+) {
+    buf.clear();
+    buf.extend((0..n).map(|_| Sampler::start(model, rng)));
+}
+
+/// Largest difference on the circle between two sets of samples.
+fn max_deviation<const D: usize>(a: &[[f32; D]], b: &[[f32; D]]) -> f32 {
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .map(|(&p, &q)| armflow_core::angle::wrap(p - q).abs())
+        .fold(0.0, f32::max)
+}
+
+fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
+    c: &mut Criterion,
+    name: &str,
+    model: &Model<Vec<f32>, D, F, C, 0, L>,
+) {
+    let sampler = Sampler::for_model(model.arch()).expect("sampler");
+    let macs = model.arch().macs_per_eval() * sampler.nfe() as usize;
+    // The GEMM paths' largest deviation from the single-sample path, on 4,096 samples.
+    let check = 4096;
+    let mut single = vec![[0.0f32; D]; check];
+    sampler
+        .sample_into(model, &mut Prng::seed_from_u64(3), &[], &mut single)
+        .unwrap();
+    let mut buf = Vec::new();
+    starts(model, &mut Prng::seed_from_u64(3), &mut buf, check);
+    let mut dev = [0.0f32; 2];
+    for (d, g) in dev.iter_mut().zip([mm_sgemm as Gemm, gemm_crate]) {
+        let mut out = vec![[0.0f32; D]; check];
+        GemmPath::new(model, g, check).integrate(&sampler, &buf, &mut out);
+        *d = max_deviation(&out, &single);
+    }
+    println!(
+        "armflow-bench {{\"model\":\"{name}\",\"macs_per_sample\":{macs},\"nfe\":{},\"isa\":\"{}\",\
+         \"max_dev_matrixmultiply\":{:e},\"max_dev_gemm\":{:e}}}",
+        sampler.nfe(),
+        Isa::detect().name(),
+        dev[0],
+        dev[1]
+    );
+
+    let mut g = c.benchmark_group(format!("host batch {name}"));
+    for n in BATCHES {
+        g.throughput(Throughput::Elements(n as u64));
+        let mut out = vec![[0.0f32; D]; n];
+        g.bench_with_input(BenchmarkId::new("single", n), &n, |b, _| {
+            let mut rng = Prng::seed_from_u64(2);
+            b.iter(|| sampler.sample_into(model, &mut rng, &[], &mut out).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("core baseline", n), &n, |b, _| {
+            let mut rng = Prng::seed_from_u64(2);
+            b.iter(|| {
+                sampler
+                    .sample_batch(model, &mut rng, &[], &mut out, Lanes::<8>)
+                    .unwrap()
+            })
+        });
+        for isa in Isa::available().into_iter().filter(|&i| i != Isa::Baseline) {
+            g.bench_with_input(
+                BenchmarkId::new(format!("dispatch {}", isa.name()), n),
+                &n,
+                |b, _| {
+                    let mut rng = Prng::seed_from_u64(2);
+                    let mut buf = Vec::with_capacity(n);
+                    b.iter(|| {
+                        starts(model, &mut rng, &mut buf, n);
+                        integrate_with(isa, model, &sampler, &buf, &mut out).unwrap()
+                    })
+                },
+            );
+        }
+        for (gname, gemm) in [("matrixmultiply", mm_sgemm as Gemm), ("gemm", gemm_crate)] {
+            g.bench_with_input(BenchmarkId::new(gname, n), &n, |b, _| {
+                let mut rng = Prng::seed_from_u64(2);
+                let mut buf = Vec::with_capacity(n);
+                let mut path = GemmPath::new(model, gemm, n);
+                b.iter(|| {
+                    starts(model, &mut rng, &mut buf, n);
+                    path.integrate(&sampler, &buf, &mut out)
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+fn bench_batch(c: &mut Criterion) {
+    run(c, "shipped two-link", &shipped());
+    run(c, "synthetic seven-joint", &seven());
+}
+
+criterion_group!(benches, bench_batch);
+criterion_main!(benches);

@@ -1,0 +1,669 @@
+//! Post-training quantisation: an `f32` model into the core's integer model (format version 2),
+//! and loading such files behind [`DynModel`] so every sampling command runs them.
+//!
+//! The recipe (what TensorFlow Lite's converter does for a fully connected network):
+//!
+//! 1. **Fold** the first hidden block into the input layer: with no nonlinearity between them,
+//!    `W_0 (W_in [f, c] + b_in + T_p) + b_0` is `W' f + U_p + V_k`: one `C x 2D` map of the
+//!    features, a row per time point and a column per component (in `f64`). This takes a
+//!    `C x C` product out of every evaluation.
+//! 2. **Calibrate** on the model's own evaluations: the `f32` sampler draws
+//!    [`Options::calibration`] samples and every network input it evaluates (configuration,
+//!    component code, time) is run through the folded network in `f64`; each activation
+//!    tensor's scale is its largest value times [`Options::headroom`] over the grid's top.
+//! 3. **Round**: weights per output channel symmetric onto `[-127, 127]`, biases, time rows
+//!    and component columns onto the `i32` accumulator grid of their channel, output bias in
+//!    `f32`.
+
+use crate::error::input;
+use crate::shapes::DynModel;
+use crate::weights::LoadedWeights;
+use anyhow::{Result, bail};
+use armflow_core::format::Header;
+use armflow_core::mixture::Components;
+use armflow_core::quant::{self, QuantArch, QuantModel, QuantParams};
+use armflow_core::rng::{Prng, SeedableRng};
+use armflow_core::{
+    Activation, Arch, DecodeError, Features, InferenceError, Sampler, Solver, Start, Tensor,
+    TimeConditioning, VelocityField, format,
+};
+use nalgebra::SVector;
+use std::cell::RefCell;
+
+/// How to quantise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Activation width: 8 or 16 bits.
+    pub act_bits: u8,
+    /// Fold the first hidden block into the input layer.
+    pub fold: bool,
+    /// Samples whose evaluations calibrate the activation scales.
+    pub calibration: usize,
+    /// Seed of the calibration draws.
+    pub seed: u64,
+    /// Each activation tensor's scale maps its largest calibrated value times this factor to
+    /// the top of its grid (1: the largest value seen is the top; above 1 leaves room).
+    pub headroom: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            act_bits: 16,
+            fold: true,
+            calibration: 2_000,
+            seed: 1,
+            headroom: 1.25,
+        }
+    }
+}
+
+/// What a quantisation run measured.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Report {
+    /// Bytes of the quantised file.
+    pub bytes: usize,
+    /// Bytes of the `f32` file it came from.
+    pub f32_bytes: usize,
+    /// Activation width.
+    pub act_bits: u8,
+    /// Whether the first block was folded into the input layer.
+    pub folded: bool,
+    /// Multiply-accumulates per evaluation, quantised.
+    pub macs_per_eval: usize,
+    /// Multiply-accumulates per evaluation of the `f32` model.
+    pub f32_macs_per_eval: usize,
+    /// Network evaluations the calibration ran.
+    pub calibration_evals: usize,
+    /// Each activation tensor's scale (`act.scale`).
+    pub act_scales: Vec<f32>,
+    /// RMS over the calibration evaluations of `v_q - v_f32`, per velocity component.
+    pub velocity_rms_error: f64,
+    /// RMS of the `f32` velocity on the same evaluations.
+    pub velocity_rms: f64,
+    /// Largest `|v_q - v_f32|` on a calibration evaluation.
+    pub velocity_max_error: f64,
+}
+
+/// One network evaluation the sampler made: the state, the whole conditioning input, the time.
+#[derive(Clone, Debug)]
+struct Eval {
+    x: Vec<f32>,
+    cond: Vec<f32>,
+    t: f32,
+}
+
+/// A field that records every evaluation the sampler asks of the model it wraps.
+struct Recorder<'a, const D: usize> {
+    model: &'a dyn DynModel,
+    log: RefCell<Vec<Eval>>,
+}
+
+impl<const D: usize> VelocityField<D> for Recorder<'_, D> {
+    fn velocity(
+        &self,
+        x: &SVector<f32, D>,
+        cond: &[f32],
+        t: f32,
+    ) -> Result<SVector<f32, D>, InferenceError> {
+        self.log.borrow_mut().push(Eval {
+            x: x.as_slice().to_vec(),
+            cond: cond.to_vec(),
+            t,
+        });
+        let v = self.model.velocity(x.as_slice(), cond, t)?;
+        Ok(SVector::from_fn(|i, _| v[i]))
+    }
+    fn components(&self) -> Option<Components<'_>> {
+        self.model.components()
+    }
+    fn limits(&self) -> armflow_core::Limits {
+        self.model.arch().limits
+    }
+}
+
+fn record<const D: usize>(
+    model: &dyn DynModel,
+    sampler: &Sampler,
+    n: usize,
+    seed: u64,
+) -> Result<Vec<Eval>> {
+    let rec = Recorder::<D> {
+        model,
+        log: RefCell::new(Vec::new()),
+    };
+    let mut rng = Prng::seed_from_u64(seed);
+    for _ in 0..n {
+        let _: [f32; D] = sampler.sample(&rec, &mut rng, &[])?;
+    }
+    Ok(rec.log.into_inner())
+}
+
+/// The evaluations `n` samples of `model` make with its default sampler.
+fn calibration_evals(model: &dyn DynModel, n: usize, seed: u64) -> Result<Vec<Eval>> {
+    let arch = model.arch();
+    let sampler = Sampler::for_model(arch)?;
+    match arch.joints {
+        2 => record::<2>(model, &sampler, n, seed),
+        3 => record::<3>(model, &sampler, n, seed),
+        4 => record::<4>(model, &sampler, n, seed),
+        5 => record::<5>(model, &sampler, n, seed),
+        6 => record::<6>(model, &sampler, n, seed),
+        7 => record::<7>(model, &sampler, n, seed),
+        8 => record::<8>(model, &sampler, n, seed),
+        d => bail!("internal: {d} joints"),
+    }
+}
+
+/// The network a quantised file describes, in `f64` before rounding.
+struct RealNet {
+    /// `C x F`: the input layer per real feature.
+    input: Vec<f64>,
+    /// `P x C`.
+    table: Vec<f64>,
+    /// `K x C`.
+    columns: Vec<f64>,
+    /// Each hidden layer: `C x C` weights and `C` biases.
+    hidden: Vec<(Vec<f64>, Vec<f64>)>,
+    /// `D x C`, `D`.
+    output: (Vec<f64>, Vec<f64>),
+    /// The time points.
+    times: Vec<f32>,
+}
+
+/// Refuses a model the quantised core cannot run, naming why.
+pub fn check_quantizable(arch: &Arch) -> Result<()> {
+    let why = if arch.features != Features::Periodic {
+        Some("raw angle features (quantised models need periodic features)")
+    } else if arch.activation != Activation::Relu {
+        Some("a SiLU activation (quantised models need ReLU)")
+    } else if arch.residual {
+        Some("residual blocks")
+    } else if !matches!(arch.time, TimeConditioning::Table { .. }) {
+        Some("a time embedding (bake it first: armflow bake)")
+    } else if arch.cond != arch.components {
+        Some("conditioning inputs beyond the component code")
+    } else {
+        None
+    };
+    match why {
+        Some(w) => Err(input(format!("cannot quantise a model with {w}"))),
+        None => Ok(()),
+    }
+}
+
+impl RealNet {
+    fn of(arch: &Arch, params: &[f32], fold: bool) -> Self {
+        let part = |role| -> Vec<f64> {
+            arch.tensor_range(role)
+                .map_or(Vec::new(), |r| params[r].iter().map(|&v| v as f64).collect())
+        };
+        let (c, l, k) = (
+            arch.channels as usize,
+            arch.blocks as usize,
+            arch.components as usize,
+        );
+        let f = arch.features.width(arch.joints) as usize;
+        let fin = arch.input_width() as usize;
+        let w_in = part(Tensor::InWeight);
+        let b_in = part(Tensor::InBias);
+        let rows = part(Tensor::TableRows);
+        let blocks = part(Tensor::BlockWeights);
+        let biases = part(Tensor::BlockBiases);
+        let times: Vec<f32> = arch
+            .tensor_range(Tensor::TableTimes)
+            .map_or(Vec::new(), |r| params[r].to_vec());
+        let p = times.len();
+        // The linear input layer: features, time rows (with the bias), component columns.
+        let mut input = vec![0.0; c * f];
+        let mut table = vec![0.0; p * c];
+        let mut columns = vec![0.0; k * c];
+        for r in 0..c {
+            for i in 0..f {
+                input[r * f + i] = w_in[r * fin + i];
+            }
+            for pi in 0..p {
+                table[pi * c + r] = b_in[r] + rows[pi * c + r];
+            }
+            for ki in 0..k {
+                columns[ki * c + r] = w_in[r * fin + f + ki];
+            }
+        }
+        let layer = |i: usize| {
+            (
+                blocks[i * c * c..(i + 1) * c * c].to_vec(),
+                biases[i * c..(i + 1) * c].to_vec(),
+            )
+        };
+        let fold = fold && l >= 1;
+        if fold {
+            let (w0, b0) = layer(0);
+            let compose = |v: &[f64], stride: usize, count: usize, bias: Option<&[f64]>| {
+                // out[n][r] = sum_j w0[r][j] v[n][j] (+ b0[r])
+                let mut out = vec![0.0; count * c];
+                for n in 0..count {
+                    for r in 0..c {
+                        let mut s: f64 = (0..c).map(|j| w0[r * c + j] * v[n * stride + j]).sum();
+                        if let Some(b) = bias {
+                            s += b[r];
+                        }
+                        out[n * c + r] = s;
+                    }
+                }
+                out
+            };
+            // The input layer is stored [r][i]: transpose to columns, compose, transpose back.
+            let mut cols = vec![0.0; f * c];
+            for r in 0..c {
+                for i in 0..f {
+                    cols[i * c + r] = input[r * f + i];
+                }
+            }
+            let composed = compose(&cols, c, f, None);
+            for r in 0..c {
+                for i in 0..f {
+                    input[r * f + i] = composed[i * c + r];
+                }
+            }
+            table = compose(&table, c, p, Some(&b0));
+            columns = compose(&columns, c, k, None);
+        }
+        let hidden = (usize::from(fold)..l).map(layer).collect();
+        Self {
+            input,
+            table,
+            columns,
+            hidden,
+            output: (part(Tensor::OutWeight), part(Tensor::OutBias)),
+            times,
+        }
+    }
+
+    /// The real features of `x` (periodic `sin`, `cos`; limited `tanh y`, `y`), in `f64`.
+    fn features(arch: &Arch, x: &[f32]) -> Vec<f64> {
+        let d = x.len();
+        let mut f = vec![0.0; 2 * d];
+        for (j, &a) in x.iter().enumerate() {
+            let a = a as f64;
+            if arch.limits.is_limited(j) {
+                f[j] = a.tanh();
+                f[d + j] = a;
+            } else {
+                f[j] = a.sin();
+                f[d + j] = a.cos();
+            }
+        }
+        f
+    }
+
+    /// The activations of every layer (the input layer's, then each hidden layer's) and the
+    /// velocity for one evaluation; the input layer goes through the `ReLU` when `relu0`.
+    fn forward(&self, arch: &Arch, e: &Eval, relu0: bool) -> (Vec<Vec<f64>>, Vec<f64>) {
+        let c = arch.channels as usize;
+        let feat = Self::features(arch, &e.x);
+        let f = feat.len();
+        let p = self
+            .times
+            .iter()
+            .position(|s| s.to_bits() == e.t.to_bits())
+            .unwrap_or(0);
+        let mut h: Vec<f64> = (0..c)
+            .map(|r| {
+                let mut s = self.table[p * c + r];
+                for (i, &v) in feat.iter().enumerate() {
+                    s += self.input[r * f + i] * v;
+                }
+                for (k, &code) in e.cond.iter().enumerate() {
+                    if code != 0.0 {
+                        s += self.columns[k * c + r] * code as f64;
+                    }
+                }
+                if relu0 { s.max(0.0) } else { s }
+            })
+            .collect();
+        let mut layers = vec![h.clone()];
+        for (w, b) in &self.hidden {
+            h = (0..c)
+                .map(|r| {
+                    let s: f64 = b[r] + (0..c).map(|j| w[r * c + j] * h[j]).sum::<f64>();
+                    s.max(0.0)
+                })
+                .collect();
+            layers.push(h.clone());
+        }
+        let (w, b) = &self.output;
+        let d = b.len();
+        let v = (0..d)
+            .map(|o| b[o] + (0..c).map(|j| w[o * c + j] * h[j]).sum::<f64>())
+            .collect();
+        (layers, v)
+    }
+}
+
+/// Symmetric per-row rounding of `rows x cols` weights onto `[-127, 127]`: the weights and
+/// each row's scale (the largest magnitude over 127, at least `floor`).
+fn quantize_rows(w: &[f64], cols: usize, floor: &[f64]) -> (Vec<i8>, Vec<f32>) {
+    let mut q = Vec::with_capacity(w.len());
+    let mut scales = Vec::new();
+    for (r, row) in w.chunks_exact(cols).enumerate() {
+        let max = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut s = (max / 127.0).max(floor.get(r).copied().unwrap_or(0.0));
+        if s == 0.0 {
+            s = 1.0 / 127.0; // an all-zero row: any scale rounds it to zeros
+        }
+        let s32 = s as f32;
+        let s = s32 as f64;
+        scales.push(s32);
+        q.extend(
+            row.iter()
+                .map(|v| (v / s).round().clamp(-127.0, 127.0) as i8),
+        );
+    }
+    (q, scales)
+}
+
+/// Rounds `v` onto the grid `step` as an `i32`.
+fn round_i32(v: f64, step: f64) -> i32 {
+    (v / step)
+        .round()
+        .clamp(-(quant::kernel::MAX_TABLE as f64), quant::kernel::MAX_TABLE as f64) as i32
+}
+
+/// Quantises the model `w` (an `f32` file) as `opts` asks: the parameters and what the
+/// calibration measured of the result.
+pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Report)> {
+    if w.header.version != format::VERSION {
+        return Err(input(format!("{}: already quantised", w.name)));
+    }
+    if !matches!(opts.act_bits, 8 | 16) {
+        return Err(input("--act-bits must be 8 or 16"));
+    }
+    if opts.calibration == 0 || !(opts.headroom.is_finite() && opts.headroom >= 1.0) {
+        return Err(input(
+            "--calibration must be at least 1 and --headroom at least 1",
+        ));
+    }
+    let arch = *w.arch();
+    check_quantizable(&arch)?;
+    let params = w.field.params();
+    let fold = opts.fold && arch.blocks >= 1;
+    let net = RealNet::of(&arch, params, fold);
+    let evals = calibration_evals(&*w.field, opts.calibration, opts.seed)?;
+
+    let q = QuantArch {
+        arch,
+        act_bits: opts.act_bits,
+        folded: fold,
+    };
+    let (d, c) = (arch.joints as usize, arch.channels as usize);
+    let fmax = q.feature_max() as f64;
+    let relu_top = q.relu_range().1 as f64;
+    let signed_top = q.signed_range().1 as f64;
+    // Largest value of every activation tensor, and of every limited joint's latent.
+    let mut max_act = vec![0.0f64; net.hidden.len() + 1];
+    let mut max_latent = vec![0.0f64; d];
+    for e in &evals {
+        let (layers, _) = net.forward(&arch, e, fold);
+        for (m, layer) in max_act.iter_mut().zip(&layers) {
+            *m = layer.iter().fold(*m, |m, v| m.max(v.abs()));
+        }
+        for (m, &x) in max_latent.iter_mut().zip(&e.x) {
+            *m = m.max((x as f64).abs());
+        }
+    }
+    let act_scale: Vec<f32> = max_act
+        .iter()
+        .enumerate()
+        .map(|(i, &m)| {
+            let top = if i == 0 && !fold { signed_top } else { relu_top };
+            let s = (m * opts.headroom / top) as f32;
+            if s > 0.0 { s } else { 1.0 }
+        })
+        .collect();
+
+    // Features: the fixed grid, or a limited joint's latent grid.
+    let step = q.feature_step();
+    let mut input_scale = vec![step; 2 * d];
+    for j in 0..d {
+        if arch.limits.is_limited(j) {
+            let s = (max_latent[j] * opts.headroom / fmax) as f32;
+            input_scale[d + j] = if s > 0.0 { s } else { 1.0 };
+        }
+    }
+    // The input layer per quantised feature unit; its tables must fit the accumulator grid.
+    let f = 2 * d;
+    let (p, k) = (net.times.len(), arch.components as usize);
+    let per_unit: Vec<f64> = net
+        .input
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| v * input_scale[i % f] as f64)
+        .collect();
+    let floor: Vec<f64> = (0..c)
+        .map(|r| {
+            let t = (0..p).map(|pi| net.table[pi * c + r].abs());
+            let u = (0..k).map(|ki| net.columns[ki * c + r].abs());
+            t.chain(u).fold(0.0, f64::max) / (quant::kernel::MAX_TABLE as f64 / 2.0)
+        })
+        .collect();
+    let (input_weight, input_weight_scale) = quantize_rows(&per_unit, f, &floor);
+    let acc_step = |r: usize| input_weight_scale[r] as f64;
+    let input_table = (0..p * c)
+        .map(|i| round_i32(net.table[i], acc_step(i % c)))
+        .collect();
+    let input_components = (0..k * c)
+        .map(|i| round_i32(net.columns[i], acc_step(i % c)))
+        .collect();
+
+    let mut hidden_weight = Vec::new();
+    let mut hidden_weight_scale = Vec::new();
+    let mut hidden_bias = Vec::new();
+    for (l, (wl, bl)) in net.hidden.iter().enumerate() {
+        let (wq, ws) = quantize_rows(wl, c, &[]);
+        let s_in = act_scale[l] as f64;
+        hidden_bias.extend((0..c).map(|r| round_i32(bl[r], ws[r] as f64 * s_in)));
+        hidden_weight.extend(wq);
+        hidden_weight_scale.extend(ws);
+    }
+    let (output_weight, output_weight_scale) = quantize_rows(&net.output.0, c, &[]);
+    let part = |role| {
+        arch.tensor_range(role)
+            .map_or(Vec::new(), |r| params[r].to_vec())
+    };
+    let qp = QuantParams {
+        quant: q,
+        times: net.times.clone(),
+        input_scale,
+        input_weight,
+        input_weight_scale,
+        input_table,
+        input_components,
+        hidden_weight,
+        hidden_weight_scale,
+        hidden_bias,
+        act_scale: act_scale.clone(),
+        output_weight,
+        output_weight_scale,
+        output_bias: net.output.1.iter().map(|&v| v as f32).collect(),
+        component_weights: part(Tensor::ComponentWeights),
+        component_means: part(Tensor::ComponentMeans),
+        component_scales: part(Tensor::ComponentScales),
+    };
+    let bytes = quant::encode(&qp).map_err(|e| {
+        anyhow::anyhow!(
+            "{}: the quantised parameters are refused: {e} (try another --headroom)",
+            w.name
+        )
+    })?;
+
+    // How far the integer velocity is from the f32 one on the calibration evaluations.
+    let (_, qm) = decode(&bytes)?;
+    let (mut se, mut sv, mut max_err, mut n) = (0.0f64, 0.0f64, 0.0f64, 0usize);
+    for e in &evals {
+        let vq = qm.velocity(&e.x, &e.cond, e.t)?;
+        let vf = w.field.velocity(&e.x, &e.cond, e.t)?;
+        for (a, b) in vq.iter().zip(&vf) {
+            let err = (*a as f64 - *b as f64).abs();
+            se += err * err;
+            sv += (*b as f64) * (*b as f64);
+            max_err = max_err.max(err);
+            n += 1;
+        }
+    }
+    let n = n.max(1) as f64;
+    let report = Report {
+        bytes: bytes.len(),
+        f32_bytes: w.header.file_len,
+        act_bits: opts.act_bits,
+        folded: fold,
+        macs_per_eval: q.macs_per_eval(),
+        f32_macs_per_eval: arch.macs_per_eval(),
+        calibration_evals: evals.len(),
+        act_scales: act_scale,
+        velocity_rms_error: (se / n).sqrt(),
+        velocity_rms: (sv / n).sqrt(),
+        velocity_max_error: max_err,
+    };
+    Ok((qp, report))
+}
+
+/// Whether `bytes` claim to be a quantised weight file (magic and format version 2; the rest
+/// is checked when it is decoded).
+pub fn is_quantized(bytes: &[u8]) -> bool {
+    bytes.len() > 4 && bytes[..4] == format::MAGIC && bytes[4] as u16 == format::QUANTIZED_VERSION
+}
+
+/// A quantised model behind [`DynModel`], with its time points as `f32` for `table_times`.
+struct Quantized<const D: usize, const F: usize, const C: usize, const H: usize, const K: usize> {
+    model: QuantModel<Vec<u8>, D, F, C, H, K>,
+    times: Vec<f32>,
+}
+
+impl<const D: usize, const F: usize, const C: usize, const H: usize, const K: usize> DynModel
+    for Quantized<D, F, C, H, K>
+{
+    fn arch(&self) -> &Arch {
+        self.model.arch()
+    }
+    /// A quantised model has no `f32` parameters.
+    fn params(&self) -> &[f32] {
+        &[]
+    }
+    fn components(&self) -> Option<Components<'_>> {
+        self.model.component_table()
+    }
+    fn table_times(&self) -> Option<&[f32]> {
+        Some(&self.times)
+    }
+    fn check_grid(&self, solver: Solver, steps: u32) -> Result<(), InferenceError> {
+        self.model.check_grid(solver, steps)
+    }
+    fn velocity(&self, x: &[f32], cond: &[f32], t: f32) -> Result<Vec<f32>, InferenceError> {
+        let x = SVector::<f32, D>::from_fn(|i, _| x[i]);
+        Ok(VelocityField::velocity(&self.model, &x, cond, t)?
+            .as_slice()
+            .to_vec())
+    }
+    fn sample(
+        &self,
+        sampler: &Sampler,
+        rng: &mut Prng,
+        out: &mut [f32],
+    ) -> Result<(), InferenceError> {
+        let q: [f32; D] = sampler.sample(&self.model, rng, &[])?;
+        out[..D].copy_from_slice(&q);
+        Ok(())
+    }
+    fn start(&self, rng: &mut Prng, x0: &mut [f32]) -> Option<usize> {
+        let s: Start<D> = Sampler::start(&self.model, rng);
+        x0[..D].copy_from_slice(&s.x0);
+        s.component
+    }
+    fn integrate_start(
+        &self,
+        sampler: &Sampler,
+        x0: &[f32],
+        component: Option<usize>,
+        observe: &mut dyn FnMut(f32, &[f32]),
+        out: &mut [f32],
+    ) -> Result<(), InferenceError> {
+        let start = Start {
+            x0: core::array::from_fn(|i| x0[i]),
+            component,
+        };
+        let q = sampler.integrate_start(&self.model, &start, &[], |t, x| observe(t, x))?;
+        out[..D].copy_from_slice(&q);
+        Ok(())
+    }
+    /// Never reached: `armflow bake` refuses a model whose time is already a table.
+    fn bake(&self, _: Solver, _: u32) -> Result<(Arch, Vec<f32>), InferenceError> {
+        Err(InferenceError::TimeNotInTable { t_bits: 0 })
+    }
+}
+
+/// Declares the quantised shapes this build runs: `(D, F, C, H, K)`.
+macro_rules! quantized_shapes {
+    ($( ($d:expr, $c:expr, $h:expr, $k:expr) ),* $(,)?) => {
+        /// Every quantised shape this build runs, `(D, F, C, H, K)`.
+        pub const QUANTIZED_SHAPES: &[(usize, usize, usize, usize, usize)] =
+            &[$(($d, 2 * $d, $c, $h, $k)),*];
+
+        fn build(bytes: Vec<u8>) -> Result<Option<Box<dyn DynModel>>, DecodeError> {
+            let l = quant::validate(&bytes)?;
+            let q = l.quant;
+            let shape = (
+                q.arch.joints as usize,
+                q.features() as usize,
+                q.arch.channels as usize,
+                q.hidden() as usize,
+                q.arch.components as usize,
+            );
+            let times: Vec<f32> = (0..q.points() as usize)
+                .map(|i| l.f32_at(&bytes, quant::QTensor::TableTimes, i))
+                .collect();
+            $(
+                if shape == ($d, 2 * $d, $c, $h, $k) {
+                    let model = quant::decode::<_, { $d }, { 2 * $d }, { $c }, { $h }, { $k }>(bytes)?;
+                    return Ok(Some(Box::new(Quantized { model, times })));
+                }
+            )*
+            Ok(None)
+        }
+    };
+}
+
+// The trainer's presets, quantised with the first block folded (H = 2) or not (H = 3): the
+// mixture presets (40 channels, 4 to 32 components) and the one-Gaussian ones (48, none).
+quantized_shapes! {
+    (2, 40, 2, 4), (3, 40, 2, 4), (4, 40, 2, 4), (5, 40, 2, 4), (6, 40, 2, 4), (7, 40, 2, 4), (8, 40, 2, 4),
+    (2, 40, 2, 8), (3, 40, 2, 8), (4, 40, 2, 8), (5, 40, 2, 8), (6, 40, 2, 8), (7, 40, 2, 8), (8, 40, 2, 8),
+    (2, 40, 2, 16), (3, 40, 2, 16), (4, 40, 2, 16), (5, 40, 2, 16), (6, 40, 2, 16), (7, 40, 2, 16), (8, 40, 2, 16),
+    (2, 40, 2, 32), (3, 40, 2, 32), (4, 40, 2, 32), (5, 40, 2, 32), (6, 40, 2, 32), (7, 40, 2, 32), (8, 40, 2, 32),
+    (2, 48, 2, 0), (3, 48, 2, 0), (4, 48, 2, 0), (8, 48, 2, 0),
+    (2, 40, 3, 4), (2, 48, 3, 0),
+}
+
+/// Decodes a quantised weight file into the model type of its shape, behind [`DynModel`].
+pub fn decode(bytes: &[u8]) -> Result<(Header, Box<dyn DynModel>)> {
+    let layout = quant::validate(bytes)?;
+    match build(bytes.to_vec())? {
+        Some(m) => Ok((layout.header, m)),
+        None => {
+            let q = layout.quant;
+            let list: Vec<String> = QUANTIZED_SHAPES
+                .iter()
+                .map(|s| format!("{s:?}"))
+                .collect();
+            bail!(
+                "quantised model shape (D, F, C, H, K) = ({}, {}, {}, {}, {}) is not supported by \
+                 this build; supported: {}",
+                q.arch.joints,
+                q.features(),
+                q.arch.channels,
+                q.hidden(),
+                q.arch.components,
+                list.join(", ")
+            )
+        }
+    }
+}
