@@ -18,16 +18,28 @@
 //! convention, base, tool, capsule radii, joint limits, spheres and boxes, skipped pairs), `M`
 //! the scene's obstacle count (at least 1).
 //!
+//! A quantised blob (format version 2, `armflow quantize`) makes the model type
+//! `armflow_core::quant::QuantModel` and sets cfg `armflow_quantized`: that model runs from the
+//! blob's bytes in place, so `weights.rs` is empty and the word-aligned `BLOB` is the one copy
+//! of the weights in flash, checked against its own CRC at boot.
+//!
 //! Environment: `ARMFLOW_WEIGHTS` (a weight file, absolute or relative to the workspace root;
-//! default `weights/two-link.postcard`), `ARMFLOW_SCENE` (a scene file, the same way; default
+//! default `weights/two-link.int8.postcard`, the quantised seed-scene model), `ARMFLOW_SCENE` (a scene file, the same way; default
 //! `scenes/seed.toml`), `ARMFLOW_IMAGE_SEED` (default 7), `ARMFLOW_IMAGE_TICKS` (default
-//! 1000), `ARMFLOW_IMAGE_SAMPLES` (samples whose bits the image prints, default 100).
+//! 1000), `ARMFLOW_IMAGE_SAMPLES` (samples whose bits the image prints, default 100),
+//! `ARMFLOW_IMAGE_BASELINE` (free configurations of the rejection baseline, default 1000).
 use armflow_core::format::{self, Header};
+use armflow_core::quant::QuantArch;
 use armflow_core::{Activation, Arch, DecodeError, Features, Solver, TimeConditioning};
 use armflow_scene_file::{Obstacle, PlanarSpec, SceneSpec, SpatialSpec};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::{env, fs};
+
+/// The weight file the firmware embeds unless `ARMFLOW_WEIGHTS` names another: the shipped
+/// seed-scene model, quantised (`armflow quantize`; the `f32` one is
+/// `weights/two-link.postcard`).
+const DEFAULT_WEIGHTS: &str = "weights/two-link.int8.postcard";
 
 /// The model type used when the blob cannot be read (or is for another arm): the smallest the
 /// core accepts. Boot refuses such a blob before its shape matters (the header, CRC or joint
@@ -52,6 +64,11 @@ fn provisional(joints: u32) -> Arch {
 fn main() {
     let inputs = Inputs::read();
     let decoded = Decoded::of(&inputs);
+    println!("cargo:rustc-check-cfg=cfg(armflow_quantized)");
+    println!("cargo:rustc-check-cfg=cfg(armflow_m0)");
+    if decoded.quant.is_some() {
+        println!("cargo:rustc-cfg=armflow_quantized");
+    }
     fs::write(inputs.out.join("built.rs"), built_rs(&inputs, &decoded)).unwrap();
     let params = decoded.prebuilt.unwrap_or_default();
     fs::write(inputs.out.join("weights.rs"), weights_rs(&params)).unwrap();
@@ -74,7 +91,7 @@ struct Setting {
 }
 
 /// The image's settings, in the order `built.rs` declares them.
-const SETTINGS: [Setting; 3] = [
+const SETTINGS: [Setting; 4] = [
     Setting {
         name: "SEED",
         ty: "u64",
@@ -88,6 +105,13 @@ const SETTINGS: [Setting; 3] = [
         var: "ARMFLOW_IMAGE_TICKS",
         default: 1000,
         doc: "Ticks the image runs",
+    },
+    Setting {
+        name: "BASELINE",
+        ty: "u32",
+        var: "ARMFLOW_IMAGE_BASELINE",
+        default: 1000,
+        doc: "Free configurations the image's rejection baseline draws after the loop (0: none)",
     },
     Setting {
         name: "SAMPLES",
@@ -131,7 +155,7 @@ impl Inputs {
 
         let weights = match env::var_os("ARMFLOW_WEIGHTS") {
             Some(p) => root.join(p),
-            None => root.join("weights/two-link.postcard"),
+            None => root.join(DEFAULT_WEIGHTS),
         };
         let scene_path = match env::var_os("ARMFLOW_SCENE") {
             Some(p) => root.join(p),
@@ -172,13 +196,45 @@ fn setting(var: &str, default: u64) -> u64 {
 struct Decoded {
     /// The shape the firmware is built for.
     arch: Arch,
-    /// The blob's parameters, or why they do not decode.
+    /// The blob's parameters, or why they do not decode (none for a quantised blob: its
+    /// model runs from the blob's bytes in place).
     prebuilt: Result<Vec<f32>, DecodeError>,
+    /// For a quantised blob (format version 2), its architecture: the firmware is built for
+    /// `armflow_core::quant::QuantModel` (cfg `armflow_quantized`). A version-2 blob that does
+    /// not check gets the smallest quantised shape, so boot refuses it with the decoder's error.
+    quant: Option<QuantArch>,
+}
+
+/// Whether `blob` claims to be a quantised weight file: the magic, then format version 2.
+fn claims_quantized(blob: &[u8]) -> bool {
+    blob.len() > 4 && blob[..4] == format::MAGIC && blob[4] as u16 == format::QUANTIZED_VERSION
 }
 
 impl Decoded {
     fn of(inputs: &Inputs) -> Self {
         let joints = joints_of(&inputs.scene) as u32;
+        if claims_quantized(&inputs.blob) {
+            let checked = armflow_core::quant::validate(&inputs.blob);
+            let quant = match &checked {
+                Ok(l) if l.quant.arch.joints == joints => l.quant,
+                _ => QuantArch {
+                    arch: provisional(joints),
+                    act_bits: 16,
+                    folded: false,
+                },
+            };
+            if let Err(e) = &checked {
+                println!(
+                    "cargo:warning=weights {} do not decode ({e}); the image will refuse them at boot",
+                    inputs.weights.display()
+                );
+            }
+            return Self {
+                arch: quant.arch,
+                prebuilt: checked.map(|_| Vec::new()),
+                quant: Some(quant),
+            };
+        }
         let header = format::read_header(&inputs.blob);
         // Only a blob for the arm the firmware drives sets the shape; any other is refused at
         // boot (as a joint mismatch or a decode error) by a build of the provisional shape.
@@ -193,7 +249,11 @@ impl Decoded {
                 inputs.weights.display()
             );
         }
-        Self { arch, prebuilt }
+        Self {
+            arch,
+            prebuilt,
+            quant: None,
+        }
     }
 }
 
@@ -224,8 +284,13 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
             format!("pub const JOINTS: usize = {joints};"),
         ),
         (
-            "Input-projection width `F` of the model type.".into(),
-            format!("pub const F: usize = {};", arch.input_width()),
+            "Input-projection width `F` of the model type (a quantised model's: its features).".into(),
+            format!(
+                "pub const F: usize = {};",
+                decoded
+                    .quant
+                    .map_or(arch.input_width(), |q| q.features())
+            ),
         ),
         (
             "Channels `C` of the model type.".into(),
@@ -244,16 +309,53 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
             format!("pub const PARAMS: usize = {};", arch.param_count()),
         ),
         (
-            "The model type the firmware is built for, over parameter storage `S`.".into(),
-            "pub type FirmwareModel<S> = armflow_core::Model<S, JOINTS, F, C, E, L>;".into(),
+            "Whether the blob is a quantised model (format version 2; cfg `armflow_quantized`).".into(),
+            format!("pub const QUANTIZED: bool = {};", decoded.quant.is_some()),
         ),
+        (
+            "Hidden `C x C` layers of a quantised model type (0 for an `f32` one).".into(),
+            format!("pub const H: usize = {};", decoded.quant.map_or(0, |q| q.hidden())),
+        ),
+        (
+            "Mixture components of a quantised model type (0 for an `f32` one).".into(),
+            format!("pub const K: usize = {};", decoded.quant.map_or(0, |q| q.arch.components)),
+        ),
+        match decoded.quant {
+            None => (
+                "The model type the firmware is built for, over parameter storage `S`.".into(),
+                "pub type FirmwareModel<S> = armflow_core::Model<S, JOINTS, F, C, E, L>;".into(),
+            ),
+            Some(_) => (
+                "The model type the firmware is built for, over the blob's bytes `S` (the\n\
+                 quantised model runs from them in place)."
+                    .into(),
+                "pub type FirmwareModel<S> = armflow_core::quant::QuantModel<S, JOINTS, F, C, H, K>;"
+                    .into(),
+            ),
+        },
         (
             "Where the embedded weight blob was read from at build time.".into(),
             format!("pub const BLOB_PATH: &str = {blob:?};"),
         ),
         (
+            "Bytes of the embedded weight blob.".into(),
+            format!("pub const BLOB_LEN: usize = {};", inputs.blob.len()),
+        ),
+        (
+            "Word-aligned bytes, so a quantised model's kernels can load its tensors by words.".into(),
+            "#[repr(C, align(4))]\npub struct Aligned<const N: usize>(pub [u8; N]);".into(),
+        ),
+        (
+            "The embedded weight blob, word-aligned: the one copy of the weights in flash for a\n\
+             quantised model, and the bytes its CRC is checked over at boot."
+                .into(),
+            format!(
+                "pub static BLOB_WORDS: Aligned<BLOB_LEN> = Aligned(*include_bytes!({blob:?}));"
+            ),
+        ),
+        (
             "The embedded weight blob.".into(),
-            format!("pub static BLOB: &[u8] = include_bytes!({blob:?});"),
+            "pub static BLOB: &[u8] = &BLOB_WORDS.0;".into(),
         ),
         (
             "What the build found decoding the blob: its CRC-32, or the core's error (then the\n\
@@ -521,10 +623,23 @@ fn weights_rs(params: &[f32]) -> String {
 
 /// For a thumb target: `memory.x` where the linker finds it, and cortex-m-rt's `link.x`.
 fn thumb_linker(manifest: &Path, out: &Path) {
-    if !env::var("TARGET").unwrap().starts_with("thumb") {
+    let target = env::var("TARGET").unwrap();
+    if !target.starts_with("thumb") {
         return;
     }
-    fs::copy(manifest.join("memory.x"), out.join("memory.x")).unwrap();
+    // ARMv6-M runs on QEMU's micro:bit (nRF51822: 256 KiB flash, 16 KiB RAM, a 16 MHz core
+    // clock): cfg `armflow_m0` tells the image.
+    println!("cargo:rustc-check-cfg=cfg(armflow_m0)");
+    if target.starts_with("thumbv6m") {
+        println!("cargo:rustc-cfg=armflow_m0");
+    }
+    let memory = if target.starts_with("thumbv6m") {
+        "memory-microbit.x"
+    } else {
+        "memory.x"
+    };
+    println!("cargo:rerun-if-changed=memory-microbit.x");
+    fs::copy(manifest.join(memory), out.join("memory.x")).unwrap();
     println!("cargo:rustc-link-search={}", out.display());
     println!("cargo:rustc-link-arg-bins=-Tlink.x");
     println!("cargo:rustc-link-arg-bins=--nmagic");

@@ -4,16 +4,19 @@
 # the image's report (instructions per sample and per collision check among it) plus
 # `flash_bytes` and `ram_bytes` from llvm-size.
 #
-# Usage: firmware-sim/qemu.sh [--icount | --no-icount] [--ram-weights] [--timeout SECS]
+# Usage: firmware-sim/qemu.sh [--icount | --no-icount] [--ram-weights] [--m0] [--timeout SECS]
 #   --icount       run under `-icount shift=0` (the default): SysTick counts instructions, so
 #                  the instruction figures are exact (to the 40-instruction SysTick quantum)
 #   --no-icount    run on QEMU's real-time clock (faster); instruction figures become null
 #   --ram-weights  build the variant that decodes the weights into a RAM copy at boot
+#   --m0           build for ARMv6-M (thumbv6m-none-eabi) and run on QEMU's `microbit` machine
+#                  (nRF51822, Cortex-M0, 16 MHz: one SysTick tick is 62.5 instructions)
 #   --timeout S    give up after S seconds (default 600)
 # Env: ARMFLOW_WEIGHTS (blob to embed), ARMFLOW_SCENE (scene to build for, default the seed
 #      scene; e.g. ARMFLOW_WEIGHTS=weights/panda-shelf.postcard
 #      ARMFLOW_SCENE=scenes/panda-shelf.toml for the Panda), both relative to the workspace root,
-#      ARMFLOW_IMAGE_SEED, ARMFLOW_IMAGE_TICKS, ARMFLOW_IMAGE_SAMPLES (see build.rs),
+#      ARMFLOW_IMAGE_SEED, ARMFLOW_IMAGE_TICKS, ARMFLOW_IMAGE_SAMPLES, ARMFLOW_IMAGE_BASELINE
+#      (see build.rs),
 #      CARGO_TARGET_DIR, CARGO_BUILD_JOBS (default 2), QEMU (default qemu-system-arm).
 # Exit status: the image's (0 after a run, the boot error's code on refused weights, 1 on a
 # panic, 99 on a hard fault), 124 on a timeout, 2 when the build fails.
@@ -21,6 +24,7 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 target=thumbv7em-none-eabihf
+machine=(-M mps2-an386 -cpu cortex-m4)
 icount=(-icount shift=0)
 features=()
 timeout_s=600
@@ -30,6 +34,7 @@ while [[ $# -gt 0 ]]; do
     --icount) icount=(-icount shift=0); shift ;;
     --no-icount) icount=(); shift ;;
     --ram-weights) features=(--features ram-weights); shift ;;
+    --m0) target=thumbv6m-none-eabi; machine=(-M microbit -cpu cortex-m0); shift ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     *) echo "qemu.sh: unknown option $1" >&2; exit 2 ;;
   esac
@@ -56,7 +61,7 @@ echo "llvm-size: text $text data $data bss $bss ($(basename "$elf"))"
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 set +e
-timeout "$timeout_s" "${QEMU:-qemu-system-arm}" -M mps2-an386 -cpu cortex-m4 -nographic \
+timeout "$timeout_s" "${QEMU:-qemu-system-arm}" "${machine[@]}" -nographic \
   -monitor none -serial none -semihosting-config enable=on,target=native "${icount[@]}" \
   -kernel "$elf" > "$log"
 rc=$?

@@ -1,4 +1,9 @@
-//! Cross-checks of the firmware loop: the Cortex-M4F image under QEMU against the host runner.
+//! Cross-checks of the firmware loop: the Cortex-M4F image under QEMU against the host runner,
+//! and the Cortex-M0 image (QEMU's `microbit`) against both.
+//!
+//! The seed-scene image runs the shipped quantised model (`weights/two-link.int8.postcard`,
+//! the build's default), the Panda image an `f32` one, so both model kinds are checked bit for
+//! bit on the target.
 //!
 //! Both are built by an inner cargo in `target/firmware` (so they never wait for the outer
 //! cargo's lock), the image through `firmware-sim/qemu.sh --icount`, for the seed scene or for
@@ -91,11 +96,19 @@ fn image(weights: Option<&Path>) -> Output {
 /// As [`image`]; `ram` builds the variant that copies the weights into RAM at boot (in a
 /// target directory of its own, so switching variants rebuilds nothing).
 fn image_variant(weights: Option<&Path>, ram: bool) -> Output {
+    image_on(weights, ram, false)
+}
+
+/// As [`image_variant`]; `m0` builds for ARMv6-M and runs on QEMU's `microbit` (Cortex-M0).
+fn image_on(weights: Option<&Path>, ram: bool, m0: bool) -> Output {
     require_qemu();
     let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
     cmd.arg("--icount");
     if ram {
         cmd.arg("--ram-weights");
+    }
+    if m0 {
+        cmd.arg("--m0");
     }
     let dir = if ram {
         root().join("target").join("firmware-ram")
@@ -183,11 +196,20 @@ fn image_draws_the_host_bits_and_counts_the_same() {
         "telemetry_bytes",
         "telemetry_fnv",
         "heap_allocations",
+        "quantized",
+        "rejection_valid",
+        "rejection_draws",
+        "rejection_fnv",
     ] {
         assert_eq!(img_report[key], host_report[key], "{key} differs");
     }
     assert_eq!(img_report["ticks"], 1000);
     assert_eq!(host_report["heap_allocations"], 0);
+    assert_eq!(
+        img_report["quantized"], true,
+        "the default blob is the int8 model"
+    );
+    assert_eq!(img_report["cpu"], "cortex-m4f");
     // The seed scene read from its TOML by the trainer's parser is the one build.rs baked.
     let seed_scene = root().join("scenes/seed.toml");
     let h = host(&[
@@ -208,16 +230,20 @@ fn image_draws_the_host_bits_and_counts_the_same() {
     };
     let per_sample = num("instructions_per_sample");
     let per_tick_max = num("instructions_per_tick_max");
-    let nfe = num("nfe_per_sample");
-    // Budgets, with room, so a change in footprint or cost shows up here.
+    // The quantised model's promises on the Cortex-M4F (seed 7, 1,000 ticks): at most 50,000
+    // instructions per sample at its 8 evaluations, static RAM and peak stack within 8 KiB.
+    // Flash is budgeted at 128 KiB: the image's weights are 6.4 KiB, the rest is the loop,
+    // the check, libm, telemetry and the report's formatting (the 64 KiB target is not met).
     assert!(per_sample > 0 && per_tick_max >= per_sample, "{img_report}");
-    assert!(per_sample < 10 * nfe * num("params"), "{img_report}");
-    assert!(num("flash_bytes") < 512 * 1024, "{img_report}");
+    assert_eq!(num("nfe_per_sample"), 8);
+    assert!(per_sample <= 50_000, "{img_report}");
     assert!(
-        num("ram_bytes") < 4 * 1024,
-        "flash variant is the default: {img_report}"
+        num("ram_bytes") + num("stack_peak_bytes") <= 8 * 1024,
+        "{img_report}"
     );
-    assert!(num("stack_peak_bytes") < 16 * 1024, "{img_report}");
+    assert!(num("flash_bytes") < 128 * 1024, "{img_report}");
+    // The classical baseline beside it, measured the same way.
+    assert!(num("rejection_instructions_per_valid") > 0, "{img_report}");
     eprintln!("image: {img_report}\nhost: {host_report}");
 }
 
@@ -225,7 +251,7 @@ fn image_draws_the_host_bits_and_counts_the_same() {
 fn corrupt_blob_is_refused_by_host_and_image() {
     require_qemu();
     let _guard = lock();
-    let mut blob = std::fs::read(root().join("weights/two-link.postcard")).unwrap();
+    let mut blob = std::fs::read(root().join("weights/two-link.int8.postcard")).unwrap();
     let mid = blob.len() / 2;
     blob[mid] ^= 0x40;
     std::fs::create_dir_all(target_dir()).unwrap();
@@ -284,15 +310,15 @@ fn ram_copy_variant_computes_the_same_and_moves_the_weights_to_ram() {
         (f["weights_in"].as_str(), r["weights_in"].as_str()),
         (Some("flash"), Some("ram"))
     );
-    let params = r["params"].as_u64().unwrap();
     let n = |v: &Value, k: &str| v[k].as_u64().unwrap();
-    // The RAM copy costs 4 bytes per parameter of RAM; the flash variant costs them in flash
-    // (less the decoder's code, which only the RAM variant carries).
-    assert!(n(&r, "ram_bytes") >= 4 * params, "{r}");
-    assert!(
-        n(&f, "flash_bytes") + 8 * 1024 >= n(&r, "flash_bytes") + 4 * params,
-        "{f}\n{r}"
-    );
+    // The quantised model runs from its blob's bytes: the RAM variant copies the blob into
+    // RAM at boot (the flash variant keeps it once, in flash, and nothing in RAM).
+    let blob = std::fs::metadata(root().join("weights/two-link.int8.postcard"))
+        .unwrap()
+        .len();
+    assert_eq!(r["quantized"], true, "{r}");
+    assert!(n(&r, "ram_bytes") >= blob, "{r}");
+    assert!(n(&f, "ram_bytes") < 1024, "{f}");
     eprintln!(
         "flash variant: flash {} B, RAM {} B, {} instructions per sample, boot {}\n\
          RAM variant:   flash {} B, RAM {} B, {} instructions per sample, boot {}",
@@ -305,6 +331,56 @@ fn ram_copy_variant_computes_the_same_and_moves_the_weights_to_ram() {
         n(&r, "instructions_per_sample"),
         n(&r, "boot_instructions"),
     );
+}
+
+#[test]
+fn m0_image_draws_the_host_bits() {
+    require_qemu();
+    let _guard = lock();
+    let img = image_on(None, false, true);
+    assert!(
+        img.status.success(),
+        "M0 image failed:\n{}",
+        text(&img.stdout)
+    );
+    let stdout = text(&img.stdout);
+    let samples_line = stdout
+        .lines()
+        .find(|l| l.starts_with("{\"samples_hex\""))
+        .expect("the image prints its first samples");
+    let samples: Value = serde_json::from_str(samples_line).unwrap();
+    let img_samples = hex_list(&samples["samples_hex"]);
+    let r = last_json(&img);
+    assert_eq!(r["cpu"], "cortex-m0", "{r}");
+    let h = host(&[
+        "--seed",
+        "7",
+        "--ticks",
+        "1000",
+        "--samples",
+        "100",
+        "--json",
+    ]);
+    assert!(h.status.success(), "host runner failed");
+    let host_report = last_json(&h);
+    assert_eq!(img_samples, hex_list(&host_report["first_samples_hex"]));
+    for key in [
+        "samples_drawn",
+        "retries_histogram",
+        "telemetry_fnv",
+        "rejection_draws",
+        "rejection_fnv",
+    ] {
+        assert_eq!(r[key], host_report[key], "{key} differs");
+    }
+    let n = |k: &str| r[k].as_u64().unwrap_or_else(|| panic!("{k} missing: {r}"));
+    // A figure, not a target: the Cortex-M0 has no FPU (soft-float sampler and check) and
+    // no DSP instructions (the portable kernel). The micro:bit has 256 KiB of flash and 16 KiB
+    // of RAM.
+    assert!(n("instructions_per_sample") > 0, "{r}");
+    assert!(n("flash_bytes") < 256 * 1024, "{r}");
+    assert!(n("ram_bytes") + n("stack_peak_bytes") < 16 * 1024, "{r}");
+    eprintln!("M0 image: {r}");
 }
 
 /// The spatial scene the Panda tests build for.

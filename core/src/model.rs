@@ -7,7 +7,7 @@ use crate::solver::Solver;
 use nalgebra::{SMatrixView, SVector, SVectorView};
 
 mod batch;
-pub use batch::{LANES, Lanes};
+pub use batch::{Accumulate, Exact, LANES, Lanes};
 
 /// Anything that gives a velocity for a configuration, conditioning inputs and a time: the
 /// sampler's view of a model.

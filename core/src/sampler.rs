@@ -2,7 +2,7 @@
 
 use crate::arch::{Arch, MAX_COND};
 use crate::error::InferenceError;
-use crate::model::{Lanes, Model, VelocityField};
+use crate::model::{Accumulate, Exact, Lanes, Model, VelocityField};
 use crate::solver::{Solver, grid, half_grid};
 use nalgebra::SVector;
 use rand_core::Rng;
@@ -298,13 +298,43 @@ impl Sampler {
         starts: &[Start<D>],
         cond: &[f32],
         out: &mut [[f32; D]],
+        lanes: Lanes<N>,
+    ) -> Result<(), InferenceError>
+    where
+        S: AsRef<[f32]>,
+    {
+        self.integrate_batch_with(model, starts, cond, out, lanes, Exact)
+    }
+
+    /// As [`integrate_batch`](Self::integrate_batch), multiplying and accumulating with `m`:
+    /// with [`Exact`] this is `integrate_batch`; with another [`Accumulate`] (a fused
+    /// multiply-add on a host) the same operations in the same order, rounded its way. Blocks a
+    /// quarter full or less, and blocks mixing starts with and without a component, are
+    /// integrated one by one with the single-sample path whatever `m` is.
+    #[inline(always)]
+    pub fn integrate_batch_with<
+        S,
+        A: Accumulate,
+        const D: usize,
+        const F: usize,
+        const C: usize,
+        const E: usize,
+        const L: usize,
+        const N: usize,
+    >(
+        &self,
+        model: &Model<S, D, F, C, E, L>,
+        starts: &[Start<D>],
+        cond: &[f32],
+        out: &mut [[f32; D]],
         _lanes: Lanes<N>,
+        m: A,
     ) -> Result<(), InferenceError>
     where
         S: AsRef<[f32]>,
     {
         for (block, dst) in starts.chunks(N.max(1)).zip(out.chunks_mut(N.max(1))) {
-            self.integrate_block::<S, D, F, C, E, L, N>(model, block, cond, dst)?;
+            self.integrate_block::<S, A, D, F, C, E, L, N>(m, model, block, cond, dst)?;
         }
         Ok(())
     }
@@ -314,6 +344,7 @@ impl Sampler {
     #[inline(always)]
     fn integrate_block<
         S,
+        A: Accumulate,
         const D: usize,
         const F: usize,
         const C: usize,
@@ -322,6 +353,7 @@ impl Sampler {
         const N: usize,
     >(
         &self,
+        m: A,
         model: &Model<S, D, F, C, E, L>,
         block: &[Start<D>],
         cond: &[f32],
@@ -357,24 +389,24 @@ impl Sampler {
         let half = 0.5 * dt;
         for k in 0..k_max {
             let t = self.solver.time(k, k_max);
-            let k1 = model.velocity_coded(&x, code, columns, cond, t)?;
+            let k1 = model.velocity_coded(m, &x, code, columns, cond, t)?;
             match self.solver {
                 Solver::Euler | Solver::LinspaceEuler => axpy(&mut x, &k1, dt),
                 Solver::Midpoint => {
                     let mut mid = x;
                     axpy(&mut mid, &k1, half);
                     let k2 =
-                        model.velocity_coded(&mid, code, columns, cond, half_grid(k, k_max))?;
+                        model.velocity_coded(m, &mid, code, columns, cond, half_grid(k, k_max))?;
                     axpy(&mut x, &k2, dt);
                 }
                 Solver::Heun => {
                     let mut end = x;
                     axpy(&mut end, &k1, dt);
                     let mut k2 =
-                        model.velocity_coded(&end, code, columns, cond, grid(k + 1, k_max))?;
+                        model.velocity_coded(m, &end, code, columns, cond, grid(k + 1, k_max))?;
                     for (b, a) in k2.iter_mut().zip(&k1) {
                         for (v, &u) in b.iter_mut().zip(a) {
-                            *v = u + *v;
+                            *v += u; // k1 + k2: addition commutes exactly
                         }
                     }
                     axpy(&mut x, &k2, half);

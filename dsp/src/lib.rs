@@ -58,6 +58,18 @@ pub enum Init<'a, const O: usize> {
     Bytes(&'a [u8]),
     /// `O` values.
     Words(&'a [i32; O]),
+    /// The wrapping sum of two byte sources like [`Bytes`](Self::Bytes): a time row and a
+    /// component column.
+    Sum(&'a [u8], &'a [u8]),
+}
+
+/// `i32` number `r` of little-endian bytes `b` (0 past the end).
+#[inline(always)]
+fn word(b: &[u8], r: usize) -> i32 {
+    match b.get(4 * r..4 * r + 4) {
+        Some(&[a, b, c, d]) => i32::from_le_bytes([a, b, c, d]),
+        _ => 0,
+    }
 }
 
 impl<const O: usize> Init<'_, O> {
@@ -65,11 +77,9 @@ impl<const O: usize> Init<'_, O> {
     #[inline(always)]
     pub fn get(&self, r: usize) -> i32 {
         match self {
-            Self::Bytes(b) => match b.get(4 * r..4 * r + 4) {
-                Some(&[a, b, c, d]) => i32::from_le_bytes([a, b, c, d]),
-                _ => 0,
-            },
+            Self::Bytes(b) => word(b, r),
             Self::Words(w) => w[r],
+            Self::Sum(a, b) => word(a, r).wrapping_add(word(b, r)),
         }
     }
 }
@@ -105,19 +115,26 @@ pub fn dense<const I: usize, const O: usize, const LO: i32, const HI: i32>(
 ) {
     #[cfg(armflow_dsp_asm)]
     {
-        let bias_ok = match init {
-            Init::Bytes(b) => b.len() >= 4 * O && (b.as_ptr() as usize) & 3 == 0,
-            Init::Words(_) => true,
+        let fits = |b: &[u8]| b.len() >= 4 * O && (b.as_ptr() as usize) & 3 == 0;
+        let (bias, extra, init_ok) = match init {
+            Init::Bytes(b) => (b.as_ptr().cast::<i32>(), None, fits(b)),
+            Init::Words(v) => (v.as_ptr(), None, true),
+            Init::Sum(a, b) => (
+                a.as_ptr().cast::<i32>(),
+                Some(b.as_ptr().cast::<i32>()),
+                fits(a) && fits(b),
+            ),
         };
         let aligned = (w.as_ptr() as usize | x.as_ptr() as usize | out.as_ptr() as usize) & 3 == 0;
-        if bias_ok && aligned && I % 4 == 0 && w.len() >= I * O && arm::saturation(LO, HI).is_some()
+        if init_ok && aligned && I % 4 == 0 && w.len() >= I * O && arm::saturation(LO, HI).is_some()
         {
-            let bias = match init {
-                Init::Bytes(b) => b.as_ptr().cast::<i32>(),
-                Init::Words(v) => v.as_ptr(),
-            };
             // SAFETY: checked just above: alignment, lengths, a saturating instruction exists.
-            unsafe { arm::dense::<I, O, LO, HI>(w, bias, mult, x, out) };
+            unsafe {
+                match extra {
+                    None => arm::dense::<I, O, LO, HI, false>(w, bias, bias, mult, x, out),
+                    Some(e) => arm::dense::<I, O, LO, HI, true>(w, bias, e, mult, x, out),
+                }
+            }
             return;
         }
     }
@@ -166,6 +183,7 @@ pub mod model {
 
     /// [`dense`](super::dense) as the assembly computes it: [`matvec`] from the bias, then
     /// [`requantize`](super::requantize) of every row into its slot of the kernel layout.
+    #[inline]
     pub fn dense<const I: usize, const O: usize, const LO: i32, const HI: i32>(
         w: &[u8],
         init: super::Init<'_, O>,
@@ -173,19 +191,40 @@ pub mod model {
         x: &[i16; I],
         out: &mut [i16; O],
     ) {
-        let mut acc = [0i32; O];
-        for (r, a) in acc.iter_mut().enumerate() {
-            *a = init.get(r);
-        }
-        matvec(w, x, &mut acc);
-        for (r, (&a, &m)) in acc.iter().zip(mult).enumerate() {
+        dense_dyn(w, &|r| init.get(r), mult, x, out, LO, HI);
+    }
+
+    /// [`dense`] with run-time shapes (`x.len()` columns, `out.len()` rows) and range: one copy
+    /// in flash however many layer shapes use it.
+    pub fn dense_dyn(
+        w: &[u8],
+        init: &dyn Fn(usize) -> i32,
+        mult: &[i32],
+        x: &[i16],
+        out: &mut [i16],
+        lo: i32,
+        hi: i32,
+    ) {
+        let (cols, rows) = (x.len(), out.len());
+        let full = cols & !3;
+        for (r, (row, &m)) in w.chunks_exact(cols.max(1)).zip(mult).enumerate().take(rows) {
+            let mut s = init(r);
+            for (wq, xq) in row[..full].chunks_exact(4).zip(x[..full].chunks_exact(4)) {
+                let word = u32::from_le_bytes([wq[0], wq[1], wq[2], wq[3]]);
+                s = smlad(s, sxtb16(word), pair(xq[0], xq[1]));
+                s = smlad(s, sxtb16(word.rotate_right(8)), pair(xq[2], xq[3]));
+            }
+            for (&wv, &xv) in row[full..].iter().zip(&x[full..]) {
+                s = s.wrapping_add((wv as i8 as i32) * xv as i32);
+            }
             let group = r & !3;
-            let slot = if group + 4 <= O {
+            let slot = if group + 4 <= rows {
                 group + [0, 2, 1, 3][r & 3]
             } else {
                 r
             };
-            out[slot] = super::requantize::<LO, HI>(a, m) as i16;
+            let v = ((s as i64 * m as i64 + (1 << 31)) >> 32) as i32;
+            out[slot] = v.clamp(lo, hi) as i16;
         }
     }
 }
@@ -207,6 +246,10 @@ mod arm {
             n += 1;
         }
         None
+    }
+
+    const fn is_unsigned(lo: i32, hi: i32) -> bool {
+        matches!(saturation(lo, hi), Some((true, _)))
     }
 
     const fn sat_bits(lo: i32, hi: i32) -> u32 {
@@ -411,101 +454,306 @@ mod arm {
         }
     }
 
-    /// The fused layer.
+    /// The products of one group of four rows with eight activations, as assembly text for
+    /// `.rept`: `ldm` of four activation words, then per row one `ldrd` of eight weights, four
+    /// `sxtb16` and four `smlad`.
+    macro_rules! chunk8 {
+        ($wa:literal, $wb:literal, $t:literal) => {
+            concat!(
+                "ldm {xp}!, {{r0, r1, r2, r3}}\n",
+                "ldrd {",
+                $wa,
+                "}, {",
+                $wb,
+                "}, [{wp}, #(armflow_dsp_at)]\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wa,
+                "}\n",
+                "smlad {a0}, {",
+                $t,
+                "}, r0, {a0}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wa,
+                "}, ror #8\n",
+                "smlad {a0}, {",
+                $t,
+                "}, r1, {a0}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wb,
+                "}\n",
+                "smlad {a0}, {",
+                $t,
+                "}, r2, {a0}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wb,
+                "}, ror #8\n",
+                "smlad {a0}, {",
+                $t,
+                "}, r3, {a0}\n",
+                "ldrd {",
+                $wa,
+                "}, {",
+                $wb,
+                "}, [{wp}, #(armflow_dsp_at + {s1})]\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wa,
+                "}\n",
+                "smlad {a1}, {",
+                $t,
+                "}, r0, {a1}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wa,
+                "}, ror #8\n",
+                "smlad {a1}, {",
+                $t,
+                "}, r1, {a1}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wb,
+                "}\n",
+                "smlad {a1}, {",
+                $t,
+                "}, r2, {a1}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wb,
+                "}, ror #8\n",
+                "smlad {a1}, {",
+                $t,
+                "}, r3, {a1}\n",
+                "ldrd {",
+                $wa,
+                "}, {",
+                $wb,
+                "}, [{wp}, #(armflow_dsp_at + {s2})]\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wa,
+                "}\n",
+                "smlad {a2}, {",
+                $t,
+                "}, r0, {a2}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wa,
+                "}, ror #8\n",
+                "smlad {a2}, {",
+                $t,
+                "}, r1, {a2}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wb,
+                "}\n",
+                "smlad {a2}, {",
+                $t,
+                "}, r2, {a2}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wb,
+                "}, ror #8\n",
+                "smlad {a2}, {",
+                $t,
+                "}, r3, {a2}\n",
+                "ldrd {",
+                $wa,
+                "}, {",
+                $wb,
+                "}, [{wp}, #(armflow_dsp_at + {s3})]\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wa,
+                "}\n",
+                "smlad {a3}, {",
+                $t,
+                "}, r0, {a3}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wa,
+                "}, ror #8\n",
+                "smlad {a3}, {",
+                $t,
+                "}, r1, {a3}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wb,
+                "}\n",
+                "smlad {a3}, {",
+                $t,
+                "}, r2, {a3}\n",
+                "sxtb16 {",
+                $t,
+                "}, {",
+                $wb,
+                "}, ror #8\n",
+                "smlad {a3}, {",
+                $t,
+                "}, r3, {a3}\n",
+                ".set armflow_dsp_at, armflow_dsp_at + 8\n",
+            )
+        };
+    }
+
+    /// The fused layer: per group of four rows one block of assembly from the bias load to the
+    /// store, its accumulators in registers throughout.
     ///
     /// # Safety
-    /// `I % 4 == 0`, `w.len() >= I * O`; `w`, `x` and `out` are word-aligned; `bias` points to
-    /// `O` aligned `i32`s; [`saturation`]`(LO, HI)` is `Some`.
+    /// `I % 4 == 0`, `w.len() >= I * O`; `w`, `x` and `out` are word-aligned; `bias` (and
+    /// `extra`, when given) points to `O` aligned `i32`s; [`saturation`]`(LO, HI)` is `Some`.
     #[inline(always)]
-    pub(super) unsafe fn dense<const I: usize, const O: usize, const LO: i32, const HI: i32>(
+    pub(super) unsafe fn dense<
+        const I: usize,
+        const O: usize,
+        const LO: i32,
+        const HI: i32,
+        const TWO: bool,
+    >(
         w: &[u8],
         bias: *const i32,
+        extra: *const i32,
         mult: &[i32; O],
         x: &[i16; I],
         out: &mut [i16; O],
     ) {
-        let unsigned = matches!(saturation(LO, HI), Some((true, _)));
-        let mut r = 0;
-        while r + 4 <= O {
-            let mut a = [0i32; 4];
-            // SAFETY: rows r..r + 4 are inside w, bias and mult; out + r is 8-byte aligned
-            // (out word-aligned, r a multiple of 4), so STRD and the LDMs are aligned.
+        // One copy of the block in a loop: unrolled for 40 rows it took 8 KiB of flash per
+        // layer type. Every pointer is carried from one group to the next in registers (the
+        // block advances them itself), and the group count is hidden from the optimiser so it
+        // does not unroll the loop again.
+        let groups = core::hint::black_box(O / 4);
+        let (mut mp, mut op) = (mult.as_ptr(), out.as_mut_ptr());
+        let (mut bp, mut ep) = (bias, extra);
+        let (mut wp, mut xp) = (w.as_ptr(), x.as_ptr());
+        for _ in 0..groups {
+            // SAFETY: the group's four rows are inside w, bias, extra and mult (groups * 4 <= O
+            // and w.len() >= I * O); op is 8-byte aligned (out word-aligned, 4 rows of i16 per
+            // group), so STRD, LDRD and LDM are aligned. The block keeps four words below sp
+            // and frees them before it ends.
             unsafe {
                 asm!(
-                    "ldm {bp}, {{r0, r1, r2, r3}}",
-                    bp = in(reg) bias.add(r),
-                    out("r0") a[0],
-                    out("r1") a[1],
-                    out("r2") a[2],
-                    out("r3") a[3],
-                    options(nostack, readonly),
+                    // Accumulators from the bias (plus the extra source); park the four
+                    // pointers the products need the registers of.
+                    "ldrd {a0}, {a1}, [{bp}], #8",
+                    "ldrd {a2}, {a3}, [{bp}], #8",
+                    ".if {two}",
+                    "ldrd r2, r3, [{ep}], #8",
+                    "add {a0}, r2",
+                    "add {a1}, r3",
+                    "ldrd r2, r3, [{ep}], #8",
+                    "add {a2}, r2",
+                    "add {a3}, r3",
+                    ".endif",
+                    "strd {bp}, {ep}, [sp, #-8]!",
+                    "strd r0, r1, [sp, #-8]!",
+                    // Weights at immediate offsets from the group's first row: chunk c of row
+                    // i at 8 c + i I (I <= 256, so at most 1,020: LDRD's reach).
+                    ".set armflow_dsp_at, 0",
+                    ".rept {chunks}",
+                    chunk8!("ep", "wb", "bp"),
+                    ".endr",
+                    ".if {tail}",
+                    "ldrd r0, r1, [{xp}]",
+                    "ldr {ep}, [{wp}, #(armflow_dsp_at)]",
+                    "sxtb16 {bp}, {ep}",
+                    "smlad {a0}, {bp}, r0, {a0}",
+                    "sxtb16 {bp}, {ep}, ror #8",
+                    "smlad {a0}, {bp}, r1, {a0}",
+                    "ldr {ep}, [{wp}, #(armflow_dsp_at + {s1})]",
+                    "sxtb16 {bp}, {ep}",
+                    "smlad {a1}, {bp}, r0, {a1}",
+                    "sxtb16 {bp}, {ep}, ror #8",
+                    "smlad {a1}, {bp}, r1, {a1}",
+                    "ldr {ep}, [{wp}, #(armflow_dsp_at + {s2})]",
+                    "sxtb16 {bp}, {ep}",
+                    "smlad {a2}, {bp}, r0, {a2}",
+                    "sxtb16 {bp}, {ep}, ror #8",
+                    "smlad {a2}, {bp}, r1, {a2}",
+                    "ldr {ep}, [{wp}, #(armflow_dsp_at + {s3})]",
+                    "sxtb16 {bp}, {ep}",
+                    "smlad {a3}, {bp}, r0, {a3}",
+                    "sxtb16 {bp}, {ep}, ror #8",
+                    "smlad {a3}, {bp}, r1, {a3}",
+                    ".endif",
+                    // Requantise and saturate, pack the kernel layout's two words, store; then
+                    // every pointer moves on to the next group.
+                    "ldrd {wb}, {bp}, [sp], #8",
+                    "ldm {wb}!, {{r0, r1, r2, r3}}",
+                    "smmulr {a0}, {a0}, r0",
+                    "smmulr {a1}, {a1}, r1",
+                    "smmulr {a2}, {a2}, r2",
+                    "smmulr {a3}, {a3}, r3",
+                    ".if {unsigned}",
+                    "usat {a0}, #{n}, {a0}",
+                    "usat {a1}, #{n}, {a1}",
+                    "usat {a2}, #{n}, {a2}",
+                    "usat {a3}, #{n}, {a3}",
+                    ".else",
+                    "ssat {a0}, #{n}, {a0}",
+                    "ssat {a1}, #{n}, {a1}",
+                    "ssat {a2}, #{n}, {a2}",
+                    "ssat {a3}, #{n}, {a3}",
+                    ".endif",
+                    "pkhbt {a0}, {a0}, {a2}, lsl #16",
+                    "pkhbt {a1}, {a1}, {a3}, lsl #16",
+                    "strd {a0}, {a1}, [{bp}], #8",
+                    "mov r1, {bp}",
+                    "mov r0, {wb}",
+                    "ldrd {bp}, {ep}, [sp], #8",
+                    "add {wp}, {wp}, #{s4}",
+                    ".if {xstep}",
+                    "sub {xp}, {xp}, #{xstep}",
+                    ".endif",
+                    inout("r0") mp,
+                    inout("r1") op,
+                    out("r2") _,
+                    out("r3") _,
+                    bp = inout(reg) bp,
+                    ep = inout(reg) ep,
+                    wb = out(reg) _,
+                    wp = inout(reg) wp,
+                    xp = inout(reg) xp,
+                    a0 = out(reg) _,
+                    a1 = out(reg) _,
+                    a2 = out(reg) _,
+                    a3 = out(reg) _,
+                    two = const TWO as u32,
+                    chunks = const I / 8,
+                    tail = const (I % 8 == 4) as u32,
+                    unsigned = const is_unsigned(LO, HI) as u32,
+                    n = const sat_bits(LO, HI),
+                    s1 = const I,
+                    s2 = const 2 * I,
+                    s3 = const 3 * I,
+                    s4 = const 4 * I,
+                    xstep = const 2 * (I - I % 8),
                 );
-                four_rows::<I>(w.as_ptr().add(r * I), x.as_ptr(), &mut a);
-                let [a0, a1, a2, a3] = a;
-                let op = out.as_mut_ptr().add(r);
-                if unsigned {
-                    asm!(
-                        "ldm {mp}, {{r0, r1, r2, r3}}",
-                        "smmulr {a0}, {a0}, r0",
-                        "smmulr {a1}, {a1}, r1",
-                        "smmulr {a2}, {a2}, r2",
-                        "smmulr {a3}, {a3}, r3",
-                        "usat {a0}, #{n}, {a0}",
-                        "usat {a1}, #{n}, {a1}",
-                        "usat {a2}, #{n}, {a2}",
-                        "usat {a3}, #{n}, {a3}",
-                        "pkhbt {a0}, {a0}, {a2}, lsl #16",
-                        "pkhbt {a1}, {a1}, {a3}, lsl #16",
-                        "strd {a0}, {a1}, [{op}]",
-                        mp = in(reg) mult.as_ptr().add(r),
-                        op = in(reg) op,
-                        a0 = inout(reg) a0 => _,
-                        a1 = inout(reg) a1 => _,
-                        a2 = inout(reg) a2 => _,
-                        a3 = inout(reg) a3 => _,
-                        out("r0") _,
-                        out("r1") _,
-                        out("r2") _,
-                        out("r3") _,
-                        n = const sat_bits(LO, HI),
-                        options(nostack),
-                    );
-                } else {
-                    asm!(
-                        "ldm {mp}, {{r0, r1, r2, r3}}",
-                        "smmulr {a0}, {a0}, r0",
-                        "smmulr {a1}, {a1}, r1",
-                        "smmulr {a2}, {a2}, r2",
-                        "smmulr {a3}, {a3}, r3",
-                        "ssat {a0}, #{n}, {a0}",
-                        "ssat {a1}, #{n}, {a1}",
-                        "ssat {a2}, #{n}, {a2}",
-                        "ssat {a3}, #{n}, {a3}",
-                        "pkhbt {a0}, {a0}, {a2}, lsl #16",
-                        "pkhbt {a1}, {a1}, {a3}, lsl #16",
-                        "strd {a0}, {a1}, [{op}]",
-                        mp = in(reg) mult.as_ptr().add(r),
-                        op = in(reg) op,
-                        a0 = inout(reg) a0 => _,
-                        a1 = inout(reg) a1 => _,
-                        a2 = inout(reg) a2 => _,
-                        a3 = inout(reg) a3 => _,
-                        out("r0") _,
-                        out("r1") _,
-                        out("r2") _,
-                        out("r3") _,
-                        n = const sat_bits(LO, HI),
-                        options(nostack),
-                    );
-                }
             }
-            r += 4;
         }
+        let mut r = 4 * groups;
         while r < O {
             // A last row outside a group of four: its slot is its index.
             let mut acc = [0i32; 1];
-            // SAFETY: row r is inside bias.
-            acc[0] = unsafe { *bias.add(r) };
+            // SAFETY: row r is inside bias and extra.
+            acc[0] = unsafe { (*bias.add(r)).wrapping_add(if TWO { *extra.add(r) } else { 0 }) };
             let row = &w[r * I..(r + 1) * I];
             super::model::matvec::<I, 1>(row, x, &mut acc);
             out[r] = super::requantize::<LO, HI>(acc[0], mult[r]) as i16;

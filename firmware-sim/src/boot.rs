@@ -1,6 +1,8 @@
 //! Boot: decode the weight blob once and check it against the arm the firmware drives: its
 //! joint count and its joint limits.
 
+use armflow_core::format::Header;
+use armflow_core::quant::{self, QuantModel};
 use armflow_core::{DecodeError, InferenceError, Limits, Model, Sampler, format};
 use core::fmt;
 
@@ -222,6 +224,61 @@ where
     }
     let model = Model::new(header.arch, params)?;
     let sampler = runnable(&model)?;
+    Ok((model, sampler))
+}
+
+/// The header of a weight blob of either kind, `f32` (format version 1) or quantised
+/// (version 2), checked against its CRC: what boot reports (`Booted` telemetry) of any blob.
+pub fn read_any_header(blob: &[u8]) -> Result<Header, DecodeError> {
+    match format::read_header(blob) {
+        Err(DecodeError::UnsupportedVersion { found, .. })
+            if found == format::QUANTIZED_VERSION =>
+        {
+            format::read_quantized_header(blob)
+        }
+        other => other,
+    }
+}
+
+/// Boots a quantised model (format version 2) from the blob's own bytes, without copying them:
+/// checks the header and the CRC over those very bytes, the joint count and the limits as
+/// [`boot`] does, then every tensor ([`quant::decode`]), and returns the model over the bytes
+/// with the sampler its header names.
+///
+/// # Example
+/// ```
+/// use armflow_core::Limits;
+/// use armflow_firmware_sim::boot::boot_quantized;
+/// let blob = include_bytes!("../../weights/two-link.int8.postcard");
+/// let (model, sampler) = boot_quantized::<_, 2, 4, 40, 2, 4>(&blob[..], &Limits::NONE)?;
+/// assert_eq!(sampler.nfe(), 8);
+/// assert!(boot_quantized::<_, 2, 4, 40, 2, 4>(&blob[1..], &Limits::NONE).is_err());
+/// # Ok::<(), armflow_firmware_sim::boot::BootError>(())
+/// ```
+#[allow(clippy::type_complexity)]
+pub fn boot_quantized<
+    S,
+    const N: usize,
+    const F: usize,
+    const C: usize,
+    const H: usize,
+    const K: usize,
+>(
+    blob: S,
+    limits: &Limits,
+) -> Result<(QuantModel<S, N, F, C, H, K>, Sampler), BootError>
+where
+    S: AsRef<[u8]>,
+{
+    let header = format::read_quantized_header(blob.as_ref())?;
+    fits_arm::<N>(&header.arch, limits)?;
+    let model = quant::decode(blob)?;
+    let sampler = Sampler::for_model(model.arch()).map_err(BootError::Sampler)?;
+    model
+        .check_grid(sampler.solver(), sampler.steps())
+        .map_err(BootError::Sampler)?;
+    // A quantised file's conditioning is its component code and nothing else (the decoder
+    // refuses any other), so the loop, which passes none, can run it.
     Ok((model, sampler))
 }
 

@@ -21,10 +21,8 @@
 use armflow_core::limits::Limits as JointLimits;
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::spatial::SpatialScene;
-use armflow_core::{
-    Arm, Circle, CollisionCheck, InferenceError, Sampler, Scene, SceneError, format,
-};
-use armflow_firmware_sim::boot::boot;
+use armflow_core::{Arm, Circle, CollisionCheck, InferenceError, Sampler, Scene, SceneError};
+use armflow_firmware_sim::boot::{self, read_any_header};
 use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS};
 use armflow_firmware_sim::controller::{Controller, Handoff, Limits, Probe, Stats, TickError};
 use armflow_firmware_sim::run::{self, write_common_fields, write_json_str};
@@ -101,6 +99,9 @@ struct Args {
     /// Model draws whose f32 bits are reported as `first_samples_hex`.
     #[arg(long, default_value_t = 8)]
     samples: usize,
+    /// Free configurations the rejection baseline draws after the loop (as the image does).
+    #[arg(long, default_value_t = built::BASELINE)]
+    baseline: u32,
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -359,16 +360,20 @@ struct Outcome {
     probe: HostProbe,
     /// Heap allocations made while the loop ran.
     heap_allocations: u64,
+    /// The rejection baseline's draws and the digest of its free configurations.
+    rejection: (u64, u64),
+    /// Its wall time.
+    rejection_ns: u64,
 }
 
 /// Boots from the weights and runs `args.ticks` ticks, decoding the telemetry as it goes.
 fn run_loop(args: &Args, inputs: &Inputs) -> Result<Outcome, Fail> {
     let mut digest = DigestSink::default();
     let mut received = Received::default();
-    let params = format::read_header(&inputs.bytes).map_or(0, |h| h.arch.param_count());
+    let params = read_any_header(&inputs.bytes).map_or(0, |h| h.arch.param_count());
     let limits = inputs.scene.joint_limits();
     let (model, sampler) = boot_model(&inputs.bytes, &inputs.name, params, &limits, &mut digest)?;
-    let crc = format::read_header(&inputs.bytes).map_or(0, |h| h.crc);
+    let crc = read_any_header(&inputs.bytes).map_or(0, |h| h.crc);
     let mut sink = (
         &mut digest,
         FrameDecoder::new(|f| received.take(f, &inputs.scene, &limits)),
@@ -389,6 +394,11 @@ fn run_loop(args: &Args, inputs: &Inputs) -> Result<Outcome, Fail> {
     let before = counting::count();
     run::run(&mut controller, args.ticks, &mut sink, &mut probe);
     let heap_allocations = counting::count() - before;
+    // The classical baseline, as the image runs it after the loop.
+    let mut rng = Prng::seed_from_u64(run::rejection_seed(args.seed));
+    let start = Instant::now();
+    let rejection = run::rejection::<_, _, JOINTS>(&inputs.scene, &mut rng, args.baseline);
+    let rejection_ns = start.elapsed().as_nanos() as u64;
 
     let stats = *controller.stats();
     Ok(Outcome {
@@ -399,8 +409,17 @@ fn run_loop(args: &Args, inputs: &Inputs) -> Result<Outcome, Fail> {
         digest,
         probe,
         heap_allocations,
+        rejection,
+        rejection_ns,
     })
 }
+
+/// The storage the host runner boots the model over: the decoded parameters of an `f32`
+/// blob, or a quantised blob's own bytes.
+#[cfg(not(armflow_quantized))]
+type HostStorage = Vec<f32>;
+#[cfg(armflow_quantized)]
+type HostStorage = Vec<u8>;
 
 /// The model and sampler of the weights, or the boot error with the code a telemetry receiver
 /// decodes from the `BootFailed` frame the refusal sends.
@@ -410,12 +429,21 @@ fn boot_model(
     params: usize,
     limits: &JointLimits,
     digest: &mut DigestSink,
-) -> Result<(FirmwareModel<Vec<f32>>, Sampler), Fail> {
-    let booted = boot::<_, JOINTS, { built::F }, { built::C }, { built::E }, { built::L }>(
+) -> Result<(FirmwareModel<HostStorage>, Sampler), Fail> {
+    #[cfg(not(armflow_quantized))]
+    let booted = boot::boot::<_, JOINTS, { built::F }, { built::C }, { built::E }, { built::L }>(
         bytes,
         vec![0.0f32; params],
         limits,
     );
+    #[cfg(armflow_quantized)]
+    let booted = {
+        let _ = params;
+        boot::boot_quantized::<_, JOINTS, { built::F }, { built::C }, { built::H }, { built::K }>(
+            bytes.to_vec(),
+            limits,
+        )
+    };
     booted.map_err(|e| {
         let mut code = None;
         let mut sink = (
@@ -508,7 +536,8 @@ fn report_json(args: &Args, kind: &str, o: &Outcome, t: &Timing) -> String {
          \"ns_per_sample_mean\":{},\"ns_per_check_mean\":{},\"heap_allocations\":{},\
          \"handoffs\":{},\"colliding_handoffs\":{},\"handoffs_outside_limits\":{},\
          \"seed\":{},\"params\":{},\"nfe_per_sample\":{},\"scene_kind\":\"{kind}\",\
-         \"joints\":{JOINTS}}}",
+         \"joints\":{JOINTS},\"quantized\":{},\"rejection_valid\":{},\"rejection_draws\":{},\
+         \"rejection_fnv\":\"{:016x}\",\"ns_per_rejection_valid\":{}}}",
         t.p50,
         t.p99,
         t.max,
@@ -520,7 +549,12 @@ fn report_json(args: &Args, kind: &str, o: &Outcome, t: &Timing) -> String {
         o.received.outside_limits,
         args.seed,
         o.params,
-        o.sampler.nfe()
+        o.sampler.nfe(),
+        built::QUANTIZED,
+        args.baseline,
+        o.rejection.0,
+        o.rejection.1,
+        o.rejection_ns / u64::from(args.baseline.max(1)),
     );
     out
 }

@@ -46,6 +46,39 @@ pub fn run<V, C, R, K, P, const N: usize>(
     }
 }
 
+/// The classical baseline the model is measured against: uniform rejection sampling with the
+/// same exact check, drawing with the check's own [`uniform`](CollisionCheck::uniform) (as the
+/// loop's fallback does) until `valid` draws were free. Returns the number of draws it took
+/// and an FNV-1a digest of the free configurations' bits, so both runners can show they drew
+/// the same ones.
+pub fn rejection<C, R, const N: usize>(check: &C, rng: &mut R, valid: u32) -> (u64, u64)
+where
+    C: CollisionCheck<N> + ?Sized,
+    R: Rng,
+{
+    let (mut draws, mut found) = (0u64, 0u32);
+    let mut digest = 0xcbf2_9ce4_8422_2325u64;
+    while found < valid {
+        let q = check.uniform(rng);
+        draws += 1;
+        if check.is_free(&q) {
+            found += 1;
+            for v in q {
+                for b in v.to_bits().to_le_bytes() {
+                    digest = (digest ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+    }
+    (draws, digest)
+}
+
+/// The seed of the rejection baseline's generator for a run of seed `seed` (its own stream,
+/// so the baseline never shares draws with the loop).
+pub const fn rejection_seed(seed: u64) -> u64 {
+    seed ^ 0x5eed_0f0b_a5e1_19e0
+}
+
 /// The frame announcing a successful boot.
 pub fn booted(arch: &Arch, params: usize, nfe: u32, crc: u32) -> Frame {
     Frame::Booted {

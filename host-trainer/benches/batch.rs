@@ -22,7 +22,7 @@
 use armflow_core::model::Lanes;
 use armflow_core::rng::{Prng, SeedableRng, uniform};
 use armflow_core::{Arch, Model, Sampler, Solver, Start, Tensor, TimeConditioning, format};
-use armflow_trainer::batch::{Isa, integrate_with};
+use armflow_trainer::batch::{Arithmetic, Isa, integrate_with};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
 static SHIPPED: &[u8] = include_bytes!("../../weights/two-link.postcard");
@@ -73,6 +73,7 @@ fn seven() -> Seven {
 /// `m x n`: one GEMM crate's call.
 type Gemm = fn(usize, usize, usize, &[f32], &[f32], isize, isize, &mut [f32]);
 
+#[allow(clippy::too_many_arguments)] // a GEMM's shape, operands and strides
 fn mm_sgemm(
     m: usize,
     k: usize,
@@ -106,6 +107,7 @@ fn mm_sgemm(
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn gemm_crate(
     m: usize,
     k: usize,
@@ -291,6 +293,17 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
         .unwrap();
     let mut buf = Vec::new();
     starts(model, &mut Prng::seed_from_u64(3), &mut buf, check);
+    let mut fused = vec![[0.0f32; D]; check];
+    integrate_with(
+        Isa::detect(),
+        Arithmetic::Fused,
+        model,
+        &sampler,
+        &buf,
+        &mut fused,
+    )
+    .unwrap();
+    let dev_fused = max_deviation(&fused, &single);
     let mut dev = [0.0f32; 2];
     for (d, g) in dev.iter_mut().zip([mm_sgemm as Gemm, gemm_crate]) {
         let mut out = vec![[0.0f32; D]; check];
@@ -299,9 +312,10 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
     }
     println!(
         "armflow-bench {{\"model\":\"{name}\",\"macs_per_sample\":{macs},\"nfe\":{},\"isa\":\"{}\",\
-         \"max_dev_matrixmultiply\":{:e},\"max_dev_gemm\":{:e}}}",
+         \"max_dev_fused\":{:e},\"max_dev_matrixmultiply\":{:e},\"max_dev_gemm\":{:e}}}",
         sampler.nfe(),
         Isa::detect().name(),
+        dev_fused,
         dev[0],
         dev[1]
     );
@@ -323,18 +337,17 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
             })
         });
         for isa in Isa::available().into_iter().filter(|&i| i != Isa::Baseline) {
-            g.bench_with_input(
-                BenchmarkId::new(format!("dispatch {}", isa.name()), n),
-                &n,
-                |b, _| {
+            for (aname, arith) in [("exact", Arithmetic::Exact), ("fused", Arithmetic::Fused)] {
+                let id = BenchmarkId::new(format!("dispatch {} {aname}", isa.name()), n);
+                g.bench_with_input(id, &n, |b, _| {
                     let mut rng = Prng::seed_from_u64(2);
                     let mut buf = Vec::with_capacity(n);
                     b.iter(|| {
                         starts(model, &mut rng, &mut buf, n);
-                        integrate_with(isa, model, &sampler, &buf, &mut out).unwrap()
+                        integrate_with(isa, arith, model, &sampler, &buf, &mut out).unwrap()
                     })
-                },
-            );
+                });
+            }
         }
         for (gname, gemm) in [("matrixmultiply", mm_sgemm as Gemm), ("gemm", gemm_crate)] {
             g.bench_with_input(BenchmarkId::new(gname, n), &n, |b, _| {

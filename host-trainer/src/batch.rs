@@ -8,7 +8,7 @@
 //! the single-sample path's order, so every path gives the core's `Sampler::sample` bits on
 //! every CPU (the tests check it against the single-sample path for each one this CPU has).
 
-use armflow_core::model::Lanes;
+use armflow_core::model::{Accumulate, Exact, Lanes};
 use armflow_core::{InferenceError, Model, Sampler, Start};
 
 /// The instruction set a batch runs with.
@@ -61,6 +61,35 @@ impl Isa {
     }
 }
 
+/// How a batch multiplies and accumulates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arithmetic {
+    /// A rounded product, then a rounded sum, in the single-sample path's order: its bits.
+    Exact,
+    /// One fused multiply-add per product (one rounding), in the same order: fewer operations;
+    /// the results differ from the single-sample path by rounding (within
+    /// [`FUSED_TOLERANCE`] on the shipped models). The same on every CPU (a fused multiply-add
+    /// is correctly rounded everywhere), but slow without FMA hardware.
+    Fused,
+}
+
+/// The largest difference between [`Arithmetic::Fused`] and the single-sample path the tests
+/// accept, per joint: on the circle for a periodic joint (radians), relative to `max(1, |q|)`
+/// for a limited one.
+pub const FUSED_TOLERANCE: f32 = 1e-5;
+
+/// A fused multiply-add, `w x + acc` with one rounding (`f32::mul_add`: one instruction where
+/// the code is compiled for FMA).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Fused;
+
+impl Accumulate for Fused {
+    #[inline(always)]
+    fn mul_add(self, acc: f32, w: f32, x: f32) -> f32 {
+        w.mul_add(x, acc)
+    }
+}
+
 /// Integrates `starts` into `out` with the core's block integrator on the best instruction set
 /// of this CPU: bit for bit what [`Sampler::integrate_start`] gives for each start.
 pub fn integrate<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
@@ -69,10 +98,18 @@ pub fn integrate<const D: usize, const F: usize, const C: usize, const E: usize,
     starts: &[Start<D>],
     out: &mut [[f32; D]],
 ) -> Result<(), InferenceError> {
-    integrate_with(Isa::detect(), model, sampler, starts, out)
+    integrate_with(
+        Isa::detect(),
+        Arithmetic::Exact,
+        model,
+        sampler,
+        starts,
+        out,
+    )
 }
 
-/// As [`integrate`], on instruction set `isa`; one this CPU lacks falls back to the baseline.
+/// As [`integrate`], on instruction set `isa` (one this CPU lacks falls back to the baseline)
+/// with `arithmetic`.
 pub fn integrate_with<
     const D: usize,
     const F: usize,
@@ -81,6 +118,28 @@ pub fn integrate_with<
     const L: usize,
 >(
     isa: Isa,
+    arithmetic: Arithmetic,
+    model: &Model<Vec<f32>, D, F, C, E, L>,
+    sampler: &Sampler,
+    starts: &[Start<D>],
+    out: &mut [[f32; D]],
+) -> Result<(), InferenceError> {
+    match arithmetic {
+        Arithmetic::Exact => dispatch(isa, Exact, model, sampler, starts, out),
+        Arithmetic::Fused => dispatch(isa, Fused, model, sampler, starts, out),
+    }
+}
+
+fn dispatch<
+    A: Accumulate,
+    const D: usize,
+    const F: usize,
+    const C: usize,
+    const E: usize,
+    const L: usize,
+>(
+    isa: Isa,
+    m: A,
     model: &Model<Vec<f32>, D, F, C, E, L>,
     sampler: &Sampler,
     starts: &[Start<D>],
@@ -90,33 +149,31 @@ pub fn integrate_with<
     match isa {
         Isa::Avx512 => {
             if let Some(simd) = pulp::x86::V4::try_new() {
-                return pulp::Simd::vectorize(
-                    simd,
-                    Job::<_, D, F, C, E, L, 16> {
-                        model,
-                        sampler,
-                        starts,
-                        out,
-                    },
-                );
+                let job = Job::<_, A, D, F, C, E, L, 16> {
+                    m,
+                    model,
+                    sampler,
+                    starts,
+                    out,
+                };
+                return pulp::Simd::vectorize(simd, job);
             }
         }
         Isa::Avx2 => {
             if let Some(simd) = pulp::x86::V3::try_new() {
-                return pulp::Simd::vectorize(
-                    simd,
-                    Job::<_, D, F, C, E, L, 8> {
-                        model,
-                        sampler,
-                        starts,
-                        out,
-                    },
-                );
+                let job = Job::<_, A, D, F, C, E, L, 8> {
+                    m,
+                    model,
+                    sampler,
+                    starts,
+                    out,
+                };
+                return pulp::Simd::vectorize(simd, job);
             }
         }
         Isa::Baseline => {}
     }
-    sampler.integrate_batch(model, starts, &[], out, Lanes::<8>)
+    sampler.integrate_batch_with(model, starts, &[], out, Lanes::<8>, m)
 }
 
 /// One call of the block integrator, for `pulp` to run inside a function compiled for an
@@ -125,6 +182,7 @@ pub fn integrate_with<
 struct Job<
     'a,
     S,
+    A,
     const D: usize,
     const F: usize,
     const C: usize,
@@ -132,6 +190,7 @@ struct Job<
     const L: usize,
     const N: usize,
 > {
+    m: A,
     model: &'a Model<S, D, F, C, E, L>,
     sampler: &'a Sampler,
     starts: &'a [Start<D>],
@@ -140,19 +199,109 @@ struct Job<
 
 impl<
     S: AsRef<[f32]>,
+    A: Accumulate,
     const D: usize,
     const F: usize,
     const C: usize,
     const E: usize,
     const L: usize,
     const N: usize,
-> pulp::WithSimd for Job<'_, S, D, F, C, E, L, N>
+> pulp::WithSimd for Job<'_, S, A, D, F, C, E, L, N>
 {
     type Output = Result<(), InferenceError>;
 
     #[inline(always)]
     fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) -> Self::Output {
-        self.sampler
-            .integrate_batch(self.model, self.starts, &[], self.out, Lanes::<N>)
+        self.sampler.integrate_batch_with(
+            self.model,
+            self.starts,
+            &[],
+            self.out,
+            Lanes::<N>,
+            self.m,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use armflow_core::format;
+    use armflow_core::rng::{Prng, SeedableRng};
+    use armflow_core::{Arch, Solver, TimeConditioning};
+
+    fn decode<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
+        bytes: &[u8],
+    ) -> Model<Vec<f32>, D, F, C, E, L> {
+        let arch = format::read_header(bytes).unwrap().arch;
+        format::decode(bytes, vec![0.0; arch.param_count()]).unwrap()
+    }
+
+    /// Every instruction set this CPU has gives `integrate_start`'s bits for `n` starts.
+    fn check<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
+        model: &Model<Vec<f32>, D, F, C, E, L>,
+        sampler: Sampler,
+        n: usize,
+    ) {
+        let mut rng = Prng::seed_from_u64(21);
+        let starts: Vec<Start<D>> = (0..n).map(|_| Sampler::start(model, &mut rng)).collect();
+        let single: Vec<[f32; D]> = starts
+            .iter()
+            .map(|s| sampler.integrate_start(model, s, &[], |_, _| {}).unwrap())
+            .collect();
+        let bits = |v: &[[f32; D]]| v.iter().flatten().map(|a| a.to_bits()).collect::<Vec<_>>();
+        let limits = model.arch().limits;
+        let mut fused_first: Option<Vec<[f32; D]>> = None;
+        for isa in Isa::available() {
+            let mut out = vec![[0.0f32; D]; n];
+            integrate_with(isa, Arithmetic::Exact, model, &sampler, &starts, &mut out).unwrap();
+            assert_eq!(bits(&out), bits(&single), "{} {sampler:?}", isa.name());
+            integrate_with(isa, Arithmetic::Fused, model, &sampler, &starts, &mut out).unwrap();
+            for (a, b) in out.iter().zip(&single) {
+                for j in 0..D {
+                    let err = if limits.is_limited(j) {
+                        (a[j] - b[j]).abs() / b[j].abs().max(1.0)
+                    } else {
+                        armflow_core::angle::wrap(a[j] - b[j]).abs()
+                    };
+                    assert!(err <= FUSED_TOLERANCE, "{} {a:?} {b:?}", isa.name());
+                }
+            }
+            // Fused arithmetic gives the same bits on every instruction set.
+            match &fused_first {
+                Some(f) => assert_eq!(bits(&out), bits(f), "fused, {}", isa.name()),
+                None => fused_first = Some(out),
+            }
+        }
+    }
+
+    #[test]
+    fn every_instruction_set_gives_the_single_sample_bits() {
+        let shipped = decode::<2, 8, 40, 0, 3>(include_bytes!("../../weights/two-link.postcard"));
+        check(&shipped, Sampler::for_model(shipped.arch()).unwrap(), 1000);
+        let embedded =
+            decode::<2, 8, 40, 32, 3>(include_bytes!("../../weights/two-link-embedding.postcard"));
+        for solver in Solver::ALL {
+            check(&embedded, Sampler::new(solver, 3).unwrap(), 203);
+        }
+        let eight = decode::<8, 32, 40, 0, 3>(include_bytes!("../../weights/eight-link.postcard"));
+        check(&eight, Sampler::for_model(eight.arch()).unwrap(), 301);
+        // 7 joints and a time embedding, random weights (the one-Gaussian shape of the presets).
+        let arch = Arch {
+            joints: 7,
+            cond: 0,
+            components: 0,
+            time: TimeConditioning::Embedding {
+                dim: 32,
+                scale: 10_000.0,
+            },
+            ..*eight.arch()
+        };
+        let mut rng = Prng::seed_from_u64(4);
+        let params = (0..arch.param_count())
+            .map(|_| armflow_core::rng::uniform(&mut rng, -0.3, 0.3))
+            .collect();
+        let seven: Model<Vec<f32>, 7, 14, 40, 32, 3> = Model::new(arch, params).unwrap();
+        check(&seven, Sampler::new(Solver::Heun, 2).unwrap(), 77);
     }
 }

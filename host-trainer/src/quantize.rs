@@ -195,8 +195,9 @@ pub fn check_quantizable(arch: &Arch) -> Result<()> {
 impl RealNet {
     fn of(arch: &Arch, params: &[f32], fold: bool) -> Self {
         let part = |role| -> Vec<f64> {
-            arch.tensor_range(role)
-                .map_or(Vec::new(), |r| params[r].iter().map(|&v| v as f64).collect())
+            arch.tensor_range(role).map_or(Vec::new(), |r| {
+                params[r].iter().map(|&v| v as f64).collect()
+            })
         };
         let (c, l, k) = (
             arch.channels as usize,
@@ -364,9 +365,10 @@ fn quantize_rows(w: &[f64], cols: usize, floor: &[f64]) -> (Vec<i8>, Vec<f32>) {
 
 /// Rounds `v` onto the grid `step` as an `i32`.
 fn round_i32(v: f64, step: f64) -> i32 {
-    (v / step)
-        .round()
-        .clamp(-(quant::kernel::MAX_TABLE as f64), quant::kernel::MAX_TABLE as f64) as i32
+    (v / step).round().clamp(
+        -(quant::kernel::MAX_TABLE as f64),
+        quant::kernel::MAX_TABLE as f64,
+    ) as i32
 }
 
 /// Quantises the model `w` (an `f32` file) as `opts` asks: the parameters and what the
@@ -415,7 +417,11 @@ pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Repor
         .iter()
         .enumerate()
         .map(|(i, &m)| {
-            let top = if i == 0 && !fold { signed_top } else { relu_top };
+            let top = if i == 0 && !fold {
+                signed_top
+            } else {
+                relu_top
+            };
             let s = (m * opts.headroom / top) as f32;
             if s > 0.0 { s } else { 1.0 }
         })
@@ -650,10 +656,7 @@ pub fn decode(bytes: &[u8]) -> Result<(Header, Box<dyn DynModel>)> {
         Some(m) => Ok((layout.header, m)),
         None => {
             let q = layout.quant;
-            let list: Vec<String> = QUANTIZED_SHAPES
-                .iter()
-                .map(|s| format!("{s:?}"))
-                .collect();
+            let list: Vec<String> = QUANTIZED_SHAPES.iter().map(|s| format!("{s:?}")).collect();
             bail!(
                 "quantised model shape (D, F, C, H, K) = ({}, {}, {}, {}, {}) is not supported by \
                  this build; supported: {}",

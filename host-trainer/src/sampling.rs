@@ -1,5 +1,7 @@
 //! Drawing many configurations through the core's sampler: the starts sequentially from one
-//! generator stream, the integrations on every core.
+//! generator stream, the integrations in batches ([`crate::batch`]: blocks of samples through
+//! matrix-matrix products on the CPU's widest vectors, the single-sample path's bits) on every
+//! core.
 
 use crate::weights::LoadedWeights;
 use anyhow::{Context, Result};
@@ -18,7 +20,8 @@ pub fn draw(w: &LoadedWeights, sampler: &Sampler, n: usize, seed: u64) -> Result
 ///
 /// The starts (component and shifted noise) are drawn sequentially from that stream first (they
 /// are all `sample` takes from the generator), then the integrations, which need no randomness,
-/// run on every available core.
+/// run in batches of [`BATCH`] on every available core, with a progress bar from
+/// [`PROGRESS_FROM`] samples on.
 pub fn draw_with_components(
     w: &LoadedWeights,
     sampler: &Sampler,
@@ -37,8 +40,11 @@ pub fn draw_with_components(
         .map_or(1, |t| t.get())
         .clamp(1, 16);
     let per = n.div_ceil(threads).max(1);
-    let pb = crate::progress::bar(n as u64, "sampling");
-    let every = crate::progress::tick_every(n) as u64;
+    let pb = if n >= PROGRESS_FROM {
+        crate::progress::bar(n as u64, "sampling")
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
     let done = AtomicU64::new(0);
     let field = &*w.field;
     std::thread::scope(|scope| -> Result<()> {
@@ -50,15 +56,17 @@ pub fn draw_with_components(
             .map(|(c, ((dst, src), ks))| {
                 let (pb, done) = (&pb, &done);
                 scope.spawn(move || -> Result<()> {
-                    let rows = dst.chunks_exact_mut(d).zip(src.chunks_exact(d)).zip(ks);
-                    for (i, ((q, x0), &k)) in rows.enumerate() {
-                        field
-                            .integrate_start(sampler, x0, k, &mut |_, _| {}, q)
-                            .with_context(|| format!("sample {} failed", c * per + i))?;
-                        let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-                        if k % every == 0 {
-                            pb.set_position(k);
-                        }
+                    let batches = dst
+                        .chunks_mut(BATCH * d)
+                        .zip(src.chunks(BATCH * d))
+                        .zip(ks.chunks(BATCH));
+                    for (i, ((q, x0), ks)) in batches.enumerate() {
+                        field.integrate_batch(sampler, x0, ks, q).with_context(|| {
+                            let first = c * per + i * BATCH;
+                            format!("a sample among {first}..{} failed", first + ks.len())
+                        })?;
+                        let k = done.fetch_add(ks.len() as u64, Ordering::Relaxed);
+                        pb.set_position(k + ks.len() as u64);
                     }
                     Ok(())
                 })
@@ -73,4 +81,33 @@ pub fn draw_with_components(
     pb.finish_and_clear();
     let labels = labels.into_iter().collect::<Option<Vec<usize>>>();
     Ok((out, labels))
+}
+
+/// Samples integrated in one call of the batch integrator (a multiple of every block width).
+pub const BATCH: usize = 1024;
+
+/// The smallest sample count that shows a progress bar (about a tenth of a second of work on
+/// one core; below it a bar would only flicker).
+pub const PROGRESS_FROM: usize = 50_000;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn draw_is_repeated_sample_bit_for_bit() {
+        let w = LoadedWeights::load(None).unwrap();
+        let s = w.sampler(None, None).unwrap();
+        // Not a multiple of a batch, a block or the thread split.
+        let n = BATCH + 37;
+        let (flat, labels) = draw_with_components(&w, &s, n, 5).unwrap();
+        let mut rng = Prng::seed_from_u64(5);
+        let mut q = vec![0.0f32; w.joints()];
+        for got in flat.chunks_exact(w.joints()) {
+            w.field.sample(&s, &mut rng, &mut q).unwrap();
+            let bits = |v: &[f32]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(got), bits(&q));
+        }
+        assert_eq!(labels.map(|l| l.len()), Some(n));
+    }
 }

@@ -104,6 +104,27 @@ pub trait DynModel: Send + Sync {
     /// The core's [`Model::bake_time_table`]: the architecture and parameters of this model with
     /// its time term baked into a table for `solver` and `steps`.
     fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>), InferenceError>;
+    /// Integrates many starts at once (`x0`: one start of `D` values per entry of `components`;
+    /// `out`: `D` values per start): bit for bit what [`integrate_start`](Self::integrate_start)
+    /// gives for each start. The core's models run the block integrator on this CPU's widest
+    /// vectors ([`crate::batch`]); the default integrates the starts one by one.
+    fn integrate_batch(
+        &self,
+        sampler: &Sampler,
+        x0: &[f32],
+        components: &[Option<usize>],
+        out: &mut [f32],
+    ) -> Result<(), InferenceError> {
+        let d = self.arch().joints as usize;
+        let rows = x0
+            .chunks_exact(d)
+            .zip(components)
+            .zip(out.chunks_exact_mut(d));
+        for ((x, &k), q) in rows {
+            self.integrate_start(sampler, x, k, &mut |_, _| {}, q)?;
+        }
+        Ok(())
+    }
 }
 
 impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize> DynModel
@@ -163,6 +184,28 @@ impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: us
     }
     fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>), InferenceError> {
         self.bake_time_table(solver, steps)
+    }
+    fn integrate_batch(
+        &self,
+        sampler: &Sampler,
+        x0: &[f32],
+        components: &[Option<usize>],
+        out: &mut [f32],
+    ) -> Result<(), InferenceError> {
+        let starts: Vec<Start<D>> = x0
+            .chunks_exact(D)
+            .zip(components)
+            .map(|(x, &component)| Start {
+                x0: core::array::from_fn(|i| x[i]),
+                component,
+            })
+            .collect();
+        let mut q = vec![[0.0f32; D]; starts.len()];
+        crate::batch::integrate(self, sampler, &starts, &mut q)?;
+        for (dst, src) in out.chunks_exact_mut(D).zip(&q) {
+            dst.copy_from_slice(src);
+        }
+        Ok(())
     }
 }
 

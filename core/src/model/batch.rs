@@ -53,6 +53,29 @@ fn lanes<const N: usize>(f: impl FnMut(usize) -> f32) -> [f32; N] {
     core::array::from_fn(f)
 }
 
+/// How a block multiplies and accumulates: `acc + w x`.
+///
+/// [`Exact`] (what every core entry point uses) rounds the product and then the sum, as the
+/// single-sample path does, so a block gives its bits. A host may pass another, e.g. one fused
+/// multiply-add (`w.mul_add(x, acc)`, one rounding) in code it compiles for FMA: the same sums in
+/// the same order with fewer operations, and results that differ from the single-sample path
+/// by rounding.
+pub trait Accumulate: Copy {
+    /// `acc + w x`.
+    fn mul_add(self, acc: f32, w: f32, x: f32) -> f32;
+}
+
+/// The single-sample path's arithmetic: `acc + (w * x)`, two roundings.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Exact;
+
+impl Accumulate for Exact {
+    #[inline(always)]
+    fn mul_add(self, acc: f32, w: f32, x: f32) -> f32 {
+        acc + w * x
+    }
+}
+
 /// `y += a` on every lane.
 #[inline(always)]
 fn add_all<const N: usize>(y: &mut [f32; N], a: f32) {
@@ -63,28 +86,32 @@ fn add_all<const N: usize>(y: &mut [f32; N], a: f32) {
 
 /// `acc += w x` on every lane.
 #[inline(always)]
-fn mul_acc<const N: usize>(acc: &mut [f32; N], w: f32, x: &[f32; N]) {
+fn mul_acc<const N: usize, A: Accumulate>(m: A, acc: &mut [f32; N], w: f32, x: &[f32; N]) {
     for (a, &v) in acc.iter_mut().zip(x) {
-        *a += w * v;
+        *a = m.mul_add(*a, w, v);
     }
 }
 
 /// One output of `W x` for every lane: `row` (length `I`) against `x` (`I` channels), summed in
 /// the order of nalgebra's `dot` for a column of length `I`.
 #[inline(always)]
-fn dot_lanes<const I: usize, const N: usize>(row: &[f32], x: &[[f32; N]; I]) -> [f32; N] {
+fn dot_lanes<const I: usize, const N: usize, A: Accumulate>(
+    m: A,
+    row: &[f32],
+    x: &[[f32; N]; I],
+) -> [f32; N] {
     let row = &row[..I];
     match I {
-        2 => lanes(|s| row[0] * x[0][s] + row[1] * x[1][s]),
-        3 => lanes(|s| row[0] * x[0][s] + row[1] * x[1][s] + row[2] * x[2][s]),
+        2 => lanes(|s| m.mul_add(row[0] * x[0][s], row[1], x[1][s])),
+        3 => lanes(|s| {
+            let ab = m.mul_add(row[0] * x[0][s], row[1], x[1][s]);
+            m.mul_add(ab, row[2], x[2][s])
+        }),
+        // (a + c) + (b + d), each product rounded (with `Exact`).
         4 => lanes(|s| {
-            let mut a = row[0] * x[0][s];
-            let mut b = row[1] * x[1][s];
-            let c = row[2] * x[2][s];
-            let d = row[3] * x[3][s];
-            a += c;
-            b += d;
-            a + b
+            let ac = m.mul_add(row[0] * x[0][s], row[2], x[2][s]);
+            let bd = m.mul_add(row[1] * x[1][s], row[3], x[3][s]);
+            ac + bd
         }),
         _ => {
             // Eight named partial sums, each updated by a loop over the lanes only: the
@@ -102,14 +129,14 @@ fn dot_lanes<const I: usize, const N: usize>(row: &[f32], x: &[[f32; N]; I]) -> 
             ] = [[0.0f32; N]; 8];
             let full = I - I % 8;
             for (w8, x8) in row[..full].chunks_exact(8).zip(x[..full].chunks_exact(8)) {
-                mul_acc(&mut a0, w8[0], &x8[0]);
-                mul_acc(&mut a1, w8[1], &x8[1]);
-                mul_acc(&mut a2, w8[2], &x8[2]);
-                mul_acc(&mut a3, w8[3], &x8[3]);
-                mul_acc(&mut a4, w8[4], &x8[4]);
-                mul_acc(&mut a5, w8[5], &x8[5]);
-                mul_acc(&mut a6, w8[6], &x8[6]);
-                mul_acc(&mut a7, w8[7], &x8[7]);
+                mul_acc(m, &mut a0, w8[0], &x8[0]);
+                mul_acc(m, &mut a1, w8[1], &x8[1]);
+                mul_acc(m, &mut a2, w8[2], &x8[2]);
+                mul_acc(m, &mut a3, w8[3], &x8[3]);
+                mul_acc(m, &mut a4, w8[4], &x8[4]);
+                mul_acc(m, &mut a5, w8[5], &x8[5]);
+                mul_acc(m, &mut a6, w8[6], &x8[6]);
+                mul_acc(m, &mut a7, w8[7], &x8[7]);
             }
             let acc = [a0, a1, a2, a3, a4, a5, a6, a7];
             let mut res = [0.0f32; N];
@@ -120,7 +147,7 @@ fn dot_lanes<const I: usize, const N: usize>(row: &[f32], x: &[[f32; N]; I]) -> 
                 *r += acc[3][s] + acc[7][s];
             }
             for (&w, xk) in row[full..].iter().zip(&x[full..]) {
-                mul_acc(&mut res, w, xk);
+                mul_acc(m, &mut res, w, xk);
             }
             res
         }
@@ -129,14 +156,15 @@ fn dot_lanes<const I: usize, const N: usize>(row: &[f32], x: &[[f32; N]; I]) -> 
 
 /// `W x + b` for every lane, `W` row-major (`O` rows of `I`), as the model's `dense` does it.
 #[inline(always)]
-fn dense_lanes<const I: usize, const O: usize, const N: usize>(
+fn dense_lanes<const I: usize, const O: usize, const N: usize, A: Accumulate>(
+    m: A,
     w: &[f32],
     b: &[f32],
     x: &[[f32; N]; I],
     out: &mut [[f32; N]; O],
 ) {
     for ((y, row), &bias) in out.iter_mut().zip(w[..I * O].chunks_exact(I)).zip(&b[..O]) {
-        *y = dot_lanes::<I, N>(row, x);
+        *y = dot_lanes::<I, N, A>(m, row, x);
         add_all(y, bias);
     }
 }
@@ -182,7 +210,7 @@ where
         t: f32,
     ) -> Result<[[f32; N]; D], InferenceError> {
         let columns = code.and_then(|ks| self.code_columns(ks));
-        self.velocity_coded(x, code, columns.as_ref(), cond, t)
+        self.velocity_coded(Exact, x, code, columns.as_ref(), cond, t)
     }
 
     /// The input weight of each lane's own code bit, `columns[o][s] = W_in[o][w + ks[s]]` (`w`
@@ -209,8 +237,9 @@ where
     /// [`velocity_lanes`](Self::velocity_lanes) with the code's columns gathered already
     /// (`columns` from [`code_columns`](Self::code_columns) of `code`, or `None`).
     #[inline(always)]
-    pub(crate) fn velocity_coded<const N: usize>(
+    pub(crate) fn velocity_coded<const N: usize, A: Accumulate>(
         &self,
+        m: A,
         x: &[[f32; N]; D],
         code: Option<&[usize; N]>,
         columns: Option<&[[f32; N]; C]>,
@@ -245,7 +274,15 @@ where
         // other one and no block is copied.
         let (mut h, mut z) = (&mut bufs.0, &mut bufs.1);
         let code = code.filter(|_| table > 0);
-        self.input_lanes(x, code, columns.filter(|_| code.is_some()), cond, width, h);
+        self.input_lanes(
+            m,
+            x,
+            code,
+            columns.filter(|_| code.is_some()),
+            cond,
+            width,
+            h,
+        );
         for (hc, &a) in h.iter_mut().zip(tt.iter()) {
             add_all(hc, a);
         }
@@ -255,7 +292,7 @@ where
         );
         let act = self.arch.activation;
         for l in 0..L {
-            dense_lanes::<C, C, N>(&weights[l * C * C..], &biases[l * C..], h, z);
+            dense_lanes::<C, C, N, A>(m, &weights[l * C * C..], &biases[l * C..], h, z);
             // Flat loops over every value of the block: one contiguous run to vectorise.
             for v in z.as_flattened_mut() {
                 *v = activate_value(act, *v);
@@ -269,7 +306,8 @@ where
             }
         }
         let mut v = [[0.0f32; N]; D];
-        dense_lanes::<C, D, N>(
+        dense_lanes::<C, D, N, A>(
+            m,
             self.tensor(Tensor::OutWeight),
             self.tensor(Tensor::OutBias),
             h,
@@ -286,8 +324,9 @@ where
     /// conditioning input, the conditioned projection's order (features, non-zero inputs,
     /// bias) with one. `width` is the whole conditioning width (code and `cond`).
     #[inline(always)]
-    fn input_lanes<const N: usize>(
+    fn input_lanes<const N: usize, A: Accumulate>(
         &self,
+        m: A,
         x: &[[f32; N]; D],
         code: Option<&[usize; N]>,
         columns: Option<&[[f32; N]; C]>,
@@ -308,7 +347,7 @@ where
         let weights = self.tensor(Tensor::InWeight);
         let biases = self.tensor(Tensor::InBias);
         if width == 0 {
-            dense_lanes::<F, C, N>(weights, biases, &feat, h);
+            dense_lanes::<F, C, N, A>(m, weights, biases, &feat, h);
             return;
         }
         let table = code.map_or(0, |_| self.arch.components as usize);
@@ -321,7 +360,7 @@ where
             let (wf, wc) = row.split_at_checked(used).unwrap_or((row, &[]));
             let mut acc = [0.0f32; N];
             for (&w, fc) in wf.iter().zip(&feat[..used]) {
-                mul_acc(&mut acc, w, fc);
+                mul_acc(m, &mut acc, w, fc);
             }
             if let Some(col) = columns.and_then(|c| c.get(o)) {
                 // Every lane's bit is inside the table: its weight times 1, gathered already.
@@ -329,19 +368,20 @@ where
                     *a += w * 1.0;
                 }
             } else if let Some(ks) = code {
-                // The one-hot code: only lane s's own bit is non-zero, and w * 1 is w.
+                // The one-hot code: only lane s's own bit is non-zero (an index past the table sets
+                // none).
                 for (a, &k) in acc.iter_mut().zip(ks) {
-                    if k < table {
-                        if let Some(&w) = wc.get(k) {
-                            *a += w * 1.0;
-                        }
+                    if k < table
+                        && let Some(&w) = wc.get(k)
+                    {
+                        *a += w * 1.0;
                     }
                 }
             }
             for (&w, &c) in wc.iter().skip(table).zip(cond) {
                 if c != 0.0 {
                     for a in acc.iter_mut() {
-                        *a += w * c;
+                        *a = m.mul_add(*a, w, c);
                     }
                 }
             }

@@ -135,9 +135,9 @@ impl QTensor {
 pub struct QuantArch {
     /// The header's architecture: the `f32` network the file was quantised from.
     pub arch: Arch,
-    /// Activation width: 8 (features in `[-127, 127]`, `ReLU` outputs in `[0, 255]`, the input
-    /// layer's signed output in `[-128, 127]`) or 16 (`[-32767, 32767]`, `[0, 32767]`,
-    /// `[-32768, 32767]`). Activations are stored as `i16` either way.
+    /// Activation width: 8 (symmetric `i8`: features in `[-127, 127]`, `ReLU` outputs in
+    /// `[0, 127]`, the input layer's signed output in `[-128, 127]`) or 16 (`[-32767, 32767]`,
+    /// `[0, 32767]`, `[-32768, 32767]`). Activations are stored as `i16` either way.
     pub act_bits: u8,
     /// Whether the first hidden block is folded into the input layer: then the input layer's
     /// output goes through the `ReLU` and `H = L - 1` hidden layers follow; otherwise it is
@@ -180,7 +180,11 @@ impl QuantArch {
 
     /// The range `[lo, hi]` of a `ReLU` output.
     pub const fn relu_range(&self) -> (i32, i32) {
-        if self.act_bits == 8 { (0, 255) } else { (0, 32767) }
+        if self.act_bits == 8 {
+            (0, 127)
+        } else {
+            (0, 32767)
+        }
     }
 
     /// The range of a signed activation (the input layer's output when it is not folded).
@@ -280,7 +284,11 @@ impl QuantArch {
             "feature count (quantised)",
             self.features(),
         )?;
-        check(!self.folded || a.blocks >= 1, "folded flag without a block", 1)
+        check(
+            !self.folded || a.blocks >= 1,
+            "folded flag without a block",
+            1,
+        )
     }
 }
 

@@ -132,6 +132,18 @@ pub enum Init<'a, const O: usize> {
     Bytes(&'a [u8]),
     /// `O` values.
     Words(&'a [i32; O]),
+    /// The wrapping sum of two byte sources like [`Bytes`](Self::Bytes): a time row and a
+    /// component column.
+    Sum(&'a [u8], &'a [u8]),
+}
+
+/// `i32` number `r` of little-endian bytes `b` (0 past the end).
+#[inline(always)]
+fn word(b: &[u8], r: usize) -> i32 {
+    match b.get(4 * r..4 * r + 4) {
+        Some(&[a, b, c, d]) => i32::from_le_bytes([a, b, c, d]),
+        _ => 0,
+    }
 }
 
 impl<const O: usize> Init<'_, O> {
@@ -139,11 +151,9 @@ impl<const O: usize> Init<'_, O> {
     #[inline(always)]
     pub fn get(&self, r: usize) -> i32 {
         match self {
-            Self::Bytes(b) => match b.get(4 * r..4 * r + 4) {
-                Some(&[a, b, c, d]) => i32::from_le_bytes([a, b, c, d]),
-                _ => 0,
-            },
+            Self::Bytes(b) => word(b, r),
             Self::Words(w) => w[r],
+            Self::Sum(a, b) => word(a, r).wrapping_add(word(b, r)),
         }
     }
 }
@@ -166,6 +176,7 @@ pub fn dense<const I: usize, const O: usize, const LO: i32, const HI: i32>(
         let init = match init {
             Init::Bytes(b) => armflow_dsp::Init::Bytes(b),
             Init::Words(v) => armflow_dsp::Init::Words(v),
+            Init::Sum(a, b) => armflow_dsp::Init::Sum(a, b),
         };
         armflow_dsp::dense::<I, O, LO, HI>(w, init, mult, &x.0, &mut out.0);
     }
@@ -195,7 +206,11 @@ pub fn dense_portable<const I: usize, const O: usize, const LO: i32, const HI: i
         o[1] = requantize(a[2], m[2], LO, HI) as i16;
         o[3] = requantize(a[3], m[3], LO, HI) as i16;
     }
-    for ((a, m), o) in acc[full..].iter().zip(&mult[full..]).zip(&mut out.0[full..]) {
+    for ((a, m), o) in acc[full..]
+        .iter()
+        .zip(&mult[full..])
+        .zip(&mut out.0[full..])
+    {
         *o = requantize(*a, *m, LO, HI) as i16;
     }
 }
@@ -239,6 +254,6 @@ mod tests {
         assert_eq!(requantize(-3, half, -10, 10), -1);
         assert_eq!(requantize(1 << 30, half, -10, 10), 10);
         assert_eq!(requantize(-(1 << 30), half, 0, 10), 0);
-        assert_eq!(requantize(i32::MIN, half, i32::MIN, i32::MAX), -(1 << 30));
+        assert_eq!(requantize(i32::MIN, half, i32::MIN, i32::MAX), -(1 << 30) + 1);
     }
 }

@@ -38,7 +38,7 @@ pub mod kernel;
 mod model;
 pub mod trig;
 
+pub use format::{Layout, QTensor, QuantArch, multiplier, validate};
 #[cfg(feature = "alloc")]
 pub use format::{QuantParams, encode};
-pub use format::{Layout, QTensor, QuantArch, multiplier, validate};
 pub use model::{QuantModel, decode};

@@ -259,6 +259,19 @@ where
         self.run(x, cond, t, Some(&mut layer))
     }
 
+    /// The input layer from accumulators starting at `init`, into `h`.
+    fn input_layer(&self, init: Init<'_, C>, feat: &Activations<F>, h: &mut Activations<C>) {
+        let q = &self.layout.quant;
+        let w = self.tensor(QTensor::InputWeight);
+        let m = &self.input_mult;
+        match (q.act_bits, q.folded) {
+            (8, true) => dense::<F, C, 0, 127>(w, init, m, feat, h),
+            (8, false) => dense::<F, C, -128, 127>(w, init, m, feat, h),
+            (_, true) => dense::<F, C, 0, 32767>(w, init, m, feat, h),
+            (_, false) => dense::<F, C, -32768, 32767>(w, init, m, feat, h),
+        }
+    }
+
     fn run(
         &self,
         x: &[f32; D],
@@ -281,40 +294,41 @@ where
 
         let table = self.tensor(QTensor::InputTable);
         let row = table.get(4 * p * C..4 * (p + 1) * C).unwrap_or(&[]);
-        let mut init = [0i32; C];
-        for (a, w) in init.iter_mut().zip(row.chunks_exact(4)) {
-            *a = i32::from_le_bytes([w[0], w[1], w[2], w[3]]);
-        }
         let columns = self.tensor(QTensor::InputComponents);
-        for (k, &c) in cond.iter().enumerate() {
-            if c == 0.0 {
-                continue;
-            }
-            let col = columns.get(4 * k * C..4 * (k + 1) * C).unwrap_or(&[]);
-            for (a, w) in init.iter_mut().zip(col.chunks_exact(4)) {
-                let v = i32::from_le_bytes([w[0], w[1], w[2], w[3]]);
-                // A one-hot code adds the column exactly; any other weight scales it in f32.
-                let add = if c == 1.0 {
-                    v
-                } else {
-                    ((v as f32 * c) as i32).clamp(-MAX_TABLE, MAX_TABLE)
-                };
-                *a = a.wrapping_add(add);
-            }
-        }
-        let mut h = Activations::<C>::ZERO;
-        let w_in = self.tensor(QTensor::InputWeight);
-        let init = Init::Words(&init);
-        match (q.act_bits, q.folded) {
-            (8, true) => dense::<F, C, 0, 255>(w_in, init, &self.input_mult, &feat, &mut h),
-            (8, false) => dense::<F, C, -128, 127>(w_in, init, &self.input_mult, &feat, &mut h),
-            (_, true) => dense::<F, C, 0, 32767>(w_in, init, &self.input_mult, &feat, &mut h),
-            (_, false) => {
-                dense::<F, C, -32768, 32767>(w_in, init, &self.input_mult, &feat, &mut h)
+        let column = |k: usize| columns.get(4 * k * C..4 * (k + 1) * C).unwrap_or(&[]);
+        // A one-hot code (what the sampler passes) adds its component's column exactly, in the
+        // kernel; any other code is summed here, each nonzero entry scaling its column in f32.
+        let one_hot = match cond.iter().position(|&c| c != 0.0) {
+            None => Some(None),
+            Some(k) if cond[k] == 1.0 && cond[k + 1..].iter().all(|&c| c == 0.0) => Some(Some(k)),
+            Some(_) => None,
+        };
+        let mut ping = Activations::<C>::ZERO;
+        let mut pong = Activations::<C>::ZERO;
+        let (mut h, mut next) = (&mut ping, &mut pong);
+        match one_hot {
+            Some(None) => self.input_layer(Init::Bytes(row), &feat, h),
+            Some(Some(k)) => self.input_layer(Init::Sum(row, column(k)), &feat, h),
+            None => {
+                let mut words = [0i32; C];
+                for (r, a) in words.iter_mut().enumerate() {
+                    *a = Init::<C>::Bytes(row).get(r);
+                }
+                for (k, &c) in cond.iter().enumerate() {
+                    if c == 0.0 {
+                        continue;
+                    }
+                    for (r, a) in words.iter_mut().enumerate() {
+                        let v = Init::<C>::Bytes(column(k)).get(r);
+                        let add = ((v as f32 * c) as i32).clamp(-MAX_TABLE, MAX_TABLE);
+                        *a = a.wrapping_add(add);
+                    }
+                }
+                self.input_layer(Init::Words(&words), &feat, h);
             }
         }
         if let Some(f) = layer.as_mut() {
-            report(*f, 0, &h);
+            report(*f, 0, h);
         }
 
         let weights = self.tensor(QTensor::HiddenWeight);
@@ -322,19 +336,19 @@ where
         for (l, mult) in self.hidden_mult.iter().enumerate() {
             let bias = Init::Bytes(biases.get(4 * l * C..4 * (l + 1) * C).unwrap_or(&[]));
             let w = weights.get(l * C * C..(l + 1) * C * C).unwrap_or(&[]);
-            let x = h;
             if q.act_bits == 8 {
-                dense::<C, C, 0, 255>(w, bias, mult, &x, &mut h);
+                dense::<C, C, 0, 127>(w, bias, mult, h, next);
             } else {
-                dense::<C, C, 0, 32767>(w, bias, mult, &x, &mut h);
+                dense::<C, C, 0, 32767>(w, bias, mult, h, next);
             }
+            core::mem::swap(&mut h, &mut next);
             if let Some(f) = layer.as_mut() {
-                report(*f, l + 1, &h);
+                report(*f, l + 1, h);
             }
         }
 
         let mut out = [0i32; D];
-        kernel::matvec::<C, D>(self.tensor(QTensor::OutWeight), &h, &mut out);
+        kernel::matvec::<C, D>(self.tensor(QTensor::OutWeight), h, &mut out);
         let bias = self.tensor(QTensor::OutBias);
         let mut v = SVector::<f32, D>::zeros();
         for (d, (vd, &o)) in v.iter_mut().zip(&out).enumerate() {

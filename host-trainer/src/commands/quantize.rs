@@ -41,7 +41,11 @@ pub fn run(args: &QuantizeArgs) -> Result<()> {
     println!(
         "int8 weights, {}-bit activations, first block {}; {} MACs per evaluation (f32: {})",
         r.act_bits,
-        if r.folded { "folded into the input layer" } else { "kept" },
+        if r.folded {
+            "folded into the input layer"
+        } else {
+            "kept"
+        },
         r.macs_per_eval,
         r.f32_macs_per_eval
     );
@@ -76,13 +80,23 @@ pub fn info_to(bytes: &[u8], name: &str, json: bool, out: &mut dyn Write) -> Res
         );
         let d = a.joints as usize;
         (0..w.len())
-            .map(|k| (w[k], m[k * d..(k + 1) * d].to_vec(), s[k * d..(k + 1) * d].to_vec()))
+            .map(|k| {
+                (
+                    w[k],
+                    m[k * d..(k + 1) * d].to_vec(),
+                    s[k * d..(k + 1) * d].to_vec(),
+                )
+            })
             .collect()
     };
-    let weight_bytes = [QTensor::InputWeight, QTensor::HiddenWeight, QTensor::OutWeight]
-        .iter()
-        .map(|t| l.lens[t.index()])
-        .sum::<usize>();
+    let weight_bytes = [
+        QTensor::InputWeight,
+        QTensor::HiddenWeight,
+        QTensor::OutWeight,
+    ]
+    .iter()
+    .map(|t| l.lens[t.index()])
+    .sum::<usize>();
     let supported = crate::quantize::QUANTIZED_SHAPES.contains(&(
         a.joints as usize,
         q.features() as usize,
@@ -129,7 +143,11 @@ pub fn info_to(bytes: &[u8], name: &str, json: bool, out: &mut dyn Write) -> Res
         let hi = v.iter().copied().fold(0.0f32, f32::max);
         format!("{lo:.3e} .. {hi:.3e}")
     };
-    writeln!(out, "file            {} ({} bytes)", name, l.header.file_len)?;
+    writeln!(
+        out,
+        "file            {} ({} bytes)",
+        name, l.header.file_len
+    )?;
     writeln!(
         out,
         "format          version {} (quantised), CRC-32 {:#010x} verified",

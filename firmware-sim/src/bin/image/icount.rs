@@ -15,17 +15,20 @@
 //! Without -icount the virtual clock follows host time: counts are meaningless.
 
 /// QEMU mps2 boards clock the CPU (and so SysTick "core" clock) at 25 MHz.
+#[cfg(not(armflow_m0))]
 pub const CPU_HZ: u64 = 25_000_000;
 
-/// Instructions represented by one SysTick tick under `-icount shift=SHIFT`.
-/// With shift=0 one instruction is 1 ns, so 1e9 / 25e6 = 40 insn/tick.
-/// For shift=N, one instruction takes 2^N ns: insn/tick = 40 / 2^N
-/// (not an integer for N >= 4, so prefer shift=0).
-pub const INSNS_PER_TICK_SHIFT0: u64 = 1_000_000_000 / CPU_HZ;
+/// QEMU's micro:bit (nRF51822) clocks its Cortex-M0 at 16 MHz: one SysTick tick is 62.5
+/// instructions under `-icount shift=0`.
+#[cfg(armflow_m0)]
+pub const CPU_HZ: u64 = 16_000_000;
 
-/// Convert SysTick ticks (measured at `-icount shift=0`) to instructions.
+/// Instructions per SysTick tick: with `-icount shift=0` one instruction is 1 ns, so 1e9 /
+/// 25e6 = 40 on mps2 and 62.5 on the micro:bit (which [`ticks_to_insns`] keeps exact to the
+/// instruction). For shift=N, one instruction takes 2^N ns: divide by 2^N (prefer shift=0).
+/// Convert SysTick ticks (measured at `-icount shift=0`) to instructions (rounded down).
 pub const fn ticks_to_insns(ticks: u64) -> u64 {
-    ticks * INSNS_PER_TICK_SHIFT0
+    ticks * 1000 / (CPU_HZ / 1_000_000)
 }
 
 /// Combine a wrap count and a SysTick current-value reading into a monotonic tick
@@ -52,7 +55,12 @@ mod hw {
 
     #[exception]
     fn SysTick() {
-        WRAPS.fetch_add(1, Ordering::Relaxed);
+        // ARMv6-M has no atomic read-modify-write; the handler is the only writer, so a load
+        // and a store are enough on one core.
+        WRAPS.store(
+            WRAPS.load(Ordering::Relaxed).wrapping_add(1),
+            Ordering::Relaxed,
+        );
     }
 
     /// Start SysTick free-running from the core clock with the wrap interrupt on.
@@ -98,7 +106,6 @@ mod tests {
     }
     #[test]
     fn tick_conversion() {
-        assert_eq!(INSNS_PER_TICK_SHIFT0, 40);
         assert_eq!(ticks_to_insns(25), 1000);
     }
 }

@@ -75,17 +75,47 @@ mod firmware {
     /// Draws whose bits are kept.
     const KEEP: usize = built::SAMPLES as usize;
 
+    /// The core the image is built for, as the report names it.
+    #[cfg(not(armflow_m0))]
+    const CPU: &str = "cortex-m4f";
+    #[cfg(armflow_m0)]
+    const CPU: &str = "cortex-m0";
+
     /// Where the model's parameters live, as the report names it.
     #[cfg(not(feature = "ram-weights"))]
     const WEIGHTS_IN: &str = "flash";
     #[cfg(feature = "ram-weights")]
     const WEIGHTS_IN: &str = "ram";
 
-    #[cfg(not(feature = "ram-weights"))]
+    #[cfg(all(not(feature = "ram-weights"), not(armflow_quantized)))]
     include!(concat!(env!("OUT_DIR"), "/weights.rs"));
 
+    /// The quantised flash variant: the model runs from the embedded blob itself, the one copy
+    /// of the weights in flash; boot checks the CRC over those bytes.
+    #[cfg(all(not(feature = "ram-weights"), armflow_quantized))]
+    fn boot_model(
+        limits: &JointLimits,
+    ) -> Result<(FirmwareModel<&'static [u8]>, Sampler), BootError> {
+        armflow_firmware_sim::boot::boot_quantized(built::BLOB, limits)
+    }
+
+    /// The quantised RAM variant: the blob copied at boot into a word-aligned static (`.bss`).
+    #[cfg(all(feature = "ram-weights", armflow_quantized))]
+    fn boot_model(
+        limits: &JointLimits,
+    ) -> Result<(FirmwareModel<&'static [u8]>, Sampler), BootError> {
+        let Some(copy) = cortex_m::singleton!(
+            : built::Aligned<{ built::BLOB_LEN }> = built::Aligned([0; built::BLOB_LEN])
+        ) else {
+            exit::failure()
+        };
+        copy.0.copy_from_slice(built::BLOB);
+        let bytes: &'static [u8] = &copy.0;
+        armflow_firmware_sim::boot::boot_quantized(bytes, limits)
+    }
+
     /// The flash variant: no copy; the build decoded the blob, boot checks it again.
-    #[cfg(not(feature = "ram-weights"))]
+    #[cfg(all(not(feature = "ram-weights"), not(armflow_quantized)))]
     fn boot_model(
         limits: &JointLimits,
     ) -> Result<(FirmwareModel<&'static [f32]>, Sampler), BootError> {
@@ -98,7 +128,7 @@ mod firmware {
     }
 
     /// The RAM variant: decoded at boot into a zero-initialised static (`.bss`).
-    #[cfg(feature = "ram-weights")]
+    #[cfg(all(feature = "ram-weights", not(armflow_quantized)))]
     fn boot_model(
         limits: &JointLimits,
     ) -> Result<(FirmwareModel<&'static mut [f32; built::PARAMS]>, Sampler), BootError> {
@@ -198,8 +228,9 @@ mod firmware {
                 exit::with_code(u32::from(code))
             }
         };
-        let crc = armflow_core::format::read_header(built::BLOB).map_or(0, |h| h.crc);
-        let params = model.params().len();
+        let header = armflow_firmware_sim::boot::read_any_header(built::BLOB);
+        let crc = header.map_or(0, |h| h.crc);
+        let params = header.map_or(0, |h| h.arch.param_count());
         emit(
             &mut sink,
             &run::booted(model.arch(), params, sampler.nfe(), crc),
@@ -240,6 +271,16 @@ mod firmware {
         let loop_stack = stack::high_water_bytes().saturating_sub(base);
         let stack_peak = stack::high_water_bytes();
 
+        // The classical baseline, measured the same way: uniform rejection sampling with the
+        // same exact check until BASELINE draws are free.
+        let mut rng = Prng::seed_from_u64(run::rejection_seed(built::SEED));
+        let base_start = icount::now();
+        let (rejection_draws, rejection_fnv) =
+            run::rejection::<_, _, JOINTS>(&scene, &mut rng, built::BASELINE);
+        let rejection_ticks = icount::now() - base_start;
+        let rejection_milli = icount::ticks_to_insns(rejection_ticks) * 1000;
+        let rejection_per_valid = rejection_milli / u64::from(built::BASELINE.max(1)) / 1000;
+
         let stats = *controller.stats();
         // The report's statistics are the ones decoded from the last telemetry frame.
         let decoded = match sink.1.decode() {
@@ -278,7 +319,10 @@ mod firmware {
              \"instructions_per_tick_mean\":{tick_mean},\"measure_overhead_instructions\":{}.{:03},\
              \"boot_instructions\":{boot_insns},\"stack_peak_bytes\":{stack_peak},\"loop_stack_bytes\":{loop_stack},\
              \"heap_allocations\":0,\"weights_in\":\"{WEIGHTS_IN}\",\"params\":{params},\
-             \"nfe_per_sample\":{},\"seed\":{},\"scene_kind\":\"{}\",\"joints\":{JOINTS}}}\n",
+             \"nfe_per_sample\":{},\"seed\":{},\"scene_kind\":\"{}\",\"joints\":{JOINTS},\
+             \"quantized\":{},\"cpu\":\"{}\",\"rejection_valid\":{},\"rejection_draws\":{rejection_draws},\
+             \"rejection_fnv\":\"{rejection_fnv:016x}\",\
+             \"rejection_instructions_per_valid\":{rejection_per_valid}}}\n",
             per_sample_milli / 1000,
             per_check_milli / 1000,
             per_free_milli / 1000,
@@ -286,7 +330,10 @@ mod firmware {
             overhead_milli % 1000,
             sampler.nfe(),
             built::SEED,
-            built::SCENE_KIND
+            built::SCENE_KIND,
+            built::QUANTIZED,
+            CPU,
+            built::BASELINE,
         );
         exit::success()
     }
