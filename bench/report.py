@@ -90,6 +90,87 @@ def fmt_int(v):
     return f"{v:,}" if v is not None else "n/a"
 
 
+def spatial_section(out, get):
+    """The spatial-arm section's lines: criterion results through `get`, the counted lines of
+    OUT/spatial.log and the evals in OUT/spatial/."""
+    p = []
+    w = p.append
+    # --- spatial arms ----------------------------------------------------------------------
+    spatial_counted = {}
+    spatial_log = os.path.join(out, "spatial.log")
+    if os.path.exists(spatial_log):
+        with open(spatial_log) as f:
+            for line in f:
+                if line.startswith("armflow-bench "):
+                    d = json.loads(line[len("armflow-bench "):])
+                    spatial_counted[(d["sampler"], d["scene"])] = d
+    sdir = os.path.join(out, "spatial")
+    sev = {}
+    if os.path.isdir(sdir):
+        for fn in os.listdir(sdir):
+            if fn.endswith(".json"):
+                sev[fn[:-5]] = load_json(os.path.join(sdir, fn))
+    if spatial_counted or sev:
+        w("## Spatial arms: the shipped UR5 and Panda models against uniform rejection")
+        w("")
+        w(
+            "`cargo bench -p armflow-trainer --bench spatial` (one thread, the CLI's own loaded "
+            "scene and model): one exact check (capsules, boxes, self pairs, limits; the mean over "
+            "1,024 uniform draws, colliding ones stop early), a valid configuration by uniform "
+            "rejection with that check, and one from the shipped model validated the same way "
+            "(redrawn until free). Checks and network evaluations per valid configuration are "
+            "counted over 5,000 valid configurations outside the timed loops."
+        )
+        w("")
+        w("| scene | sampler | checks per valid | ns per check | network evaluations per valid | time per valid | vs rejection |")
+        w("|---|---|---:|---:|---:|---:|---:|")
+        for scene in ("ur5-cell", "panda-shelf"):
+            check = get(f"spatial/one collision check, {scene}")
+            rej = get(f"spatial/uniform rejection per valid, {scene}")
+            mod = get(f"spatial/model + validation per valid, {scene}")
+            for label, key, r in (
+                ("uniform rejection", "uniform rejection", rej),
+                ("shipped model + validation", "model + validation", mod),
+            ):
+                c = spatial_counted.get((key, scene), {})
+                t = fmt_ns(r["ns"]) if r else "not measured"
+                ratio = f"{r['ns'] / rej['ns']:.1f}x" if (r and rej) else ""
+                w(
+                    f"| {scene} | {label} | {c.get('checks_per_valid', float('nan')):.3f} | "
+                    f"{check['ns']:.0f} | {c.get('nfe_per_valid', 0):.2f} | {t} | {ratio} |"
+                    if check
+                    else f"| {scene} | {label} | | | | {t} | |"
+                )
+        w("")
+        w(
+            "Quality against evaluations (`armflow eval --scene S --weights W [--solver euler "
+            "--steps K]`, 10,000 samples): free rate, then the pair figures as distances from "
+            "their floors (mean and worst TV of the 16 x 16 pair histograms, pooled coverage); "
+            "samples outside a limit are counted too (0 by construction). `iiwa-cell` is the "
+            "held-out arm: scene built once from KUKA's published parameters and trained with "
+            "the defaults, untuned."
+        )
+        w("")
+        w("| scene (uniform free) | evaluations | free | mean pair TV | worst pair TV | pair coverage | outside limits |")
+        w("|---|---|---:|---:|---:|---:|---:|")
+        for scene in ("ur5-cell", "panda-shelf", "iiwa-cell"):
+            for key, label in [(f"{scene}-euler-{k}", f"{k} (Euler)") for k in (1, 2, 4, 8)] + [
+                (f"{scene}-default", "8 (shipped, midpoint 4)")
+            ]:
+                r = sev.get(key)
+                if not r:
+                    continue
+                pr = r.get("pairs") or {}
+                mo, fl = pr.get("model", {}), pr.get("floor", {})
+                w(
+                    f"| {scene} ({100 * r['uniform_free_rate']:.1f}%) | {label} | {100 * r['free_rate']:.2f}% | "
+                    f"{mo.get('mean_tv', 0) - fl.get('mean_tv', 0):+.4f} | {mo.get('worst_tv', 0) - fl.get('worst_tv', 0):+.4f} | "
+                    f"{mo.get('coverage', 0) - fl.get('coverage', 0):+.4f} | {r.get('outside_limits', 0)} |"
+                )
+        w("")
+    return p
+
+
 def main():
     out = sys.argv[1]
     m = machine(out)
@@ -426,79 +507,7 @@ def main():
             w(f"| {name} | {label} (previous release) | 1 (no table) | {cells} | | |")
         w("")
 
-    # --- spatial arms ----------------------------------------------------------------------
-    spatial_counted = {}
-    spatial_log = os.path.join(out, "spatial.log")
-    if os.path.exists(spatial_log):
-        with open(spatial_log) as f:
-            for line in f:
-                if line.startswith("armflow-bench "):
-                    d = json.loads(line[len("armflow-bench "):])
-                    spatial_counted[(d["sampler"], d["scene"])] = d
-    sdir = os.path.join(out, "spatial")
-    sev = {}
-    if os.path.isdir(sdir):
-        for fn in os.listdir(sdir):
-            if fn.endswith(".json"):
-                sev[fn[:-5]] = load_json(os.path.join(sdir, fn))
-    if spatial_counted or sev:
-        w("## Spatial arms: the shipped UR5 and Panda models against uniform rejection")
-        w("")
-        w(
-            "`cargo bench -p armflow-trainer --bench spatial` (one thread, the CLI's own loaded "
-            "scene and model): one exact check (capsules, boxes, self pairs, limits; the mean over "
-            "1,024 uniform draws, colliding ones stop early), a valid configuration by uniform "
-            "rejection with that check, and one from the shipped model validated the same way "
-            "(redrawn until free). Checks and network evaluations per valid configuration are "
-            "counted over 5,000 valid configurations outside the timed loops."
-        )
-        w("")
-        w("| scene | sampler | checks per valid | ns per check | network evaluations per valid | time per valid | vs rejection |")
-        w("|---|---|---:|---:|---:|---:|---:|")
-        for scene in ("ur5-cell", "panda-shelf"):
-            check = get(f"spatial/one collision check, {scene}")
-            rej = get(f"spatial/uniform rejection per valid, {scene}")
-            mod = get(f"spatial/model + validation per valid, {scene}")
-            for label, key, r in (
-                ("uniform rejection", "uniform rejection", rej),
-                ("shipped model + validation", "model + validation", mod),
-            ):
-                c = spatial_counted.get((key, scene), {})
-                t = fmt_ns(r["ns"]) if r else "not measured"
-                ratio = f"{r['ns'] / rej['ns']:.1f}x" if (r and rej) else ""
-                w(
-                    f"| {scene} | {label} | {c.get('checks_per_valid', float('nan')):.3f} | "
-                    f"{check['ns']:.0f} | {c.get('nfe_per_valid', 0):.2f} | {t} | {ratio} |"
-                    if check
-                    else f"| {scene} | {label} | | | | {t} | |"
-                )
-        w("")
-        w(
-            "Quality against evaluations (`armflow eval --scene S --weights W [--solver euler "
-            "--steps K]`, 10,000 samples): free rate, then the pair figures as distances from "
-            "their floors (mean and worst TV of the 16 x 16 pair histograms, pooled coverage); "
-            "samples outside a limit are counted too (0 by construction). `iiwa-cell` is the "
-            "held-out arm: scene built once from KUKA's published parameters and trained with "
-            "the defaults, untuned."
-        )
-        w("")
-        w("| scene (uniform free) | evaluations | free | mean pair TV | worst pair TV | pair coverage | outside limits |")
-        w("|---|---|---:|---:|---:|---:|---:|")
-        for scene in ("ur5-cell", "panda-shelf", "iiwa-cell"):
-            for key, label in [(f"{scene}-euler-{k}", f"{k} (Euler)") for k in (1, 2, 4, 8)] + [
-                (f"{scene}-default", "8 (shipped, midpoint 4)")
-            ]:
-                r = sev.get(key)
-                if not r:
-                    continue
-                pr = r.get("pairs") or {}
-                mo, fl = pr.get("model", {}), pr.get("floor", {})
-                w(
-                    f"| {scene} ({100 * r['uniform_free_rate']:.1f}%) | {label} | {100 * r['free_rate']:.2f}% | "
-                    f"{mo.get('mean_tv', 0) - fl.get('mean_tv', 0):+.4f} | {mo.get('worst_tv', 0) - fl.get('worst_tv', 0):+.4f} | "
-                    f"{mo.get('coverage', 0) - fl.get('coverage', 0):+.4f} | {r.get('outside_limits', 0)} |"
-                )
-        w("")
+    p.extend(spatial_section(out, get))
 
     # --- Cortex-M4F ------------------------------------------------------------------------
     w("## Cortex-M4F (QEMU mps2-an386, `-icount shift=0`)")

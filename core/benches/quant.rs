@@ -58,8 +58,13 @@ fn sample(c: &mut Criterion) {
 }
 
 fn kernels(c: &mut Criterion) {
-    let w: Vec<u8> = (0..1600u32).map(|i| ((i * 37 + 11) % 255) as u8 ^ 0x7f).collect();
-    let w: Vec<u8> = w.into_iter().map(|b| if b == 0x80 { 0x81 } else { b }).collect();
+    let w: Vec<u8> = (0..1600u32)
+        .map(|i| ((i * 37 + 11) % 255) as u8 ^ 0x7f)
+        .collect();
+    let w: Vec<u8> = w
+        .into_iter()
+        .map(|b| if b == 0x80 { 0x81 } else { b })
+        .collect();
     let x = Activations::<40>::from_natural(&core::array::from_fn(|i| (i as i16) * 811 - 15000));
     let bias: Vec<u8> = (0..160u32).map(|i| (i * 7) as u8).collect();
     let mult = [1i32 << 20; 40];

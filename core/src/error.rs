@@ -388,10 +388,9 @@ impl fmt::Display for SceneError {
                 f,
                 "box {index} must have a finite centre and finite, non-negative half extents"
             ),
-            Self::BadSkip { index } => write!(
-                f,
-                "skipped pair {index} names a link the arm does not have"
-            ),
+            Self::BadSkip { index } => {
+                write!(f, "skipped pair {index} names a link the arm does not have")
+            }
         }
     }
 }

@@ -32,8 +32,8 @@ struct Case {
 
 fn case(name: &'static str) -> Case {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let scene = LoadedScene::load(Some(&root.join(format!("scenes/{name}.toml"))))
-        .expect("shipped scene");
+    let scene =
+        LoadedScene::load(Some(&root.join(format!("scenes/{name}.toml")))).expect("shipped scene");
     let bytes = std::fs::read(root.join(format!("weights/{name}.postcard"))).expect("weights");
     let (_, model) = shapes::decode(&bytes).expect("shipped weights decode");
     let sampler = Sampler::for_model(model.arch()).expect("sampler");

@@ -186,6 +186,11 @@ pub struct TrainArgs {
     /// Export the time embedding itself instead of a baked table (any solver, more work).
     #[arg(long)]
     pub no_bake: bool,
+    /// Also write the model quantised (int8 weights, `armflow quantize`'s defaults) beside it,
+    /// as `<out>` with `.int8` before its extension. Post-training quantisation: it measured
+    /// within the free-rate and TV bounds on the seed scene, so no quantisation-aware training.
+    #[arg(long)]
+    pub int8: bool,
     /// Print one JSON object at the end.
     #[arg(long)]
     pub json: bool,

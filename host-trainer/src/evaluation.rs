@@ -175,13 +175,13 @@ pub fn evaluate(
     let h_ref = &baseline.reference;
     let h_model = Histogram2::of(samples, d);
     let h_floor = Histogram2::of(&floor, d);
-    let pairs = baseline.reference_pairs.as_ref().map(|reference| PairReport {
-        model: summarize(
-            &PairHistograms::of(samples, d, &baseline.ranges),
-            reference,
-        ),
-        floor: summarize(&PairHistograms::of(&floor, d, &baseline.ranges), reference),
-    });
+    let pairs = baseline
+        .reference_pairs
+        .as_ref()
+        .map(|reference| PairReport {
+            model: summarize(&PairHistograms::of(samples, d, &baseline.ranges), reference),
+            floor: summarize(&PairHistograms::of(&floor, d, &baseline.ranges), reference),
+        });
     let limits = scene.check.limits();
     let outside_limits = samples
         .chunks_exact(d)
@@ -314,7 +314,13 @@ pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<(
     if let Some(c) = r.contacts.as_ref().filter(|c| !c.is_empty()) {
         let list: Vec<String> = c
             .iter()
-            .map(|c| format!("{} {:.2}%", c.what, 100.0 * c.count as f64 / r.n.max(1) as f64))
+            .map(|c| {
+                format!(
+                    "{} {:.2}%",
+                    c.what,
+                    100.0 * c.count as f64 / r.n.max(1) as f64
+                )
+            })
             .collect();
         writeln!(out, "collisions         {}", list.join(", "))?;
     }

@@ -670,3 +670,18 @@ pub fn decode(bytes: &[u8]) -> Result<(Header, Box<dyn DynModel>)> {
         }
     }
 }
+
+/// Where `armflow train --int8` writes the quantised model of `out`: `.int8` before the
+/// extension (`w.postcard` gives `w.int8.postcard`).
+pub fn int8_path(out: &std::path::Path) -> std::path::PathBuf {
+    let stem = out
+        .file_stem()
+        .map_or_else(Default::default, |s| s.to_os_string());
+    let mut name = stem;
+    name.push(".int8");
+    if let Some(ext) = out.extension() {
+        name.push(".");
+        name.push(ext);
+    }
+    out.with_file_name(name)
+}

@@ -14,8 +14,8 @@
 use crate::error::input;
 use anyhow::Result;
 use armflow_core::rng::Prng;
-use armflow_core::{Arm, Circle, Limits, Point, Scene};
 use armflow_core::spatial::{Contact, Obstacle, SpatialScene};
+use armflow_core::{Arm, Circle, Limits, Point, Scene};
 use armflow_scene_file::{PlanarSpec, SpatialSpec};
 use std::path::Path;
 

@@ -1,8 +1,8 @@
 //! `armflow quantize` and the quantised model in every command that loads weights.
 
+use armflow_core::format;
 use armflow_core::quant::{self, QuantModel};
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_core::{Sampler, format};
 use armflow_trainer::cli::{EvalArgs, InfoArgs, ModelArgs, QuantizeArgs};
 use armflow_trainer::commands;
 use armflow_trainer::weights::LoadedWeights;
@@ -38,7 +38,11 @@ fn the_shipped_int8_file_is_what_quantize_writes() {
     let out = d.join("w8.postcard");
     let report = commands::quantize::run_quantize(&args(None, &out)).unwrap();
     let shipped = std::fs::read(root().join("weights/two-link.int8.postcard")).unwrap();
-    assert_eq!(std::fs::read(&out).unwrap(), shipped, "quantize is reproducible");
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        shipped,
+        "quantize is reproducible"
+    );
     assert_eq!(report.bytes, shipped.len());
     assert!(report.bytes <= 8 * 1024);
     assert!(report.folded && report.macs_per_eval == 3440);
@@ -73,7 +77,10 @@ fn the_trainer_samples_the_quantised_model_with_the_cores_bits() {
         );
     }
     // A baked table only knows its own grid, as for an f32 model.
-    assert!(w.sampler(Some(armflow_core::Solver::Euler), Some(3)).is_err());
+    assert!(
+        w.sampler(Some(armflow_core::Solver::Euler), Some(3))
+            .is_err()
+    );
 }
 
 #[test]

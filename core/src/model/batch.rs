@@ -324,6 +324,7 @@ where
     /// conditioning input, the conditioned projection's order (features, non-zero inputs,
     /// bias) with one. `width` is the whole conditioning width (code and `cond`).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)] // one per input of the fused projection; a struct would only rename them
     fn input_lanes<const N: usize, A: Accumulate>(
         &self,
         m: A,

@@ -400,7 +400,7 @@ fn read_layout(bytes: &[u8], header: Header) -> Result<Layout, DecodeError> {
         if r.varint32("tensor length")? as usize != len {
             return Err(r.malformed("tensor length"));
         }
-        while r.at % 4 != 0 {
+        while !r.at.is_multiple_of(4) {
             if r.byte("tensor padding")? != 0 {
                 return Err(DecodeError::Malformed {
                     offset: r.at - 1,
@@ -734,7 +734,7 @@ pub fn encode(params: &QuantParams) -> Result<alloc::vec::Vec<u8>, DecodeError> 
             offset: 0,
             what: "tensor length",
         })?;
-        while out.len() % 4 != 0 {
+        while !out.len().is_multiple_of(4) {
             out.push(0);
         }
         words(&raw, &mut out);

@@ -254,6 +254,9 @@ mod tests {
         assert_eq!(requantize(-3, half, -10, 10), -1);
         assert_eq!(requantize(1 << 30, half, -10, 10), 10);
         assert_eq!(requantize(-(1 << 30), half, 0, 10), 0);
-        assert_eq!(requantize(i32::MIN, half, i32::MIN, i32::MAX), -(1 << 30) + 1);
+        assert_eq!(
+            requantize(i32::MIN, half, i32::MIN, i32::MAX),
+            -(1 << 30) + 1
+        );
     }
 }

@@ -10,6 +10,9 @@ use crate::model::VelocityField;
 use crate::solver::Solver;
 use nalgebra::SVector;
 
+/// A callback shown each hidden layer's activations: the layer index and its `C` values.
+type LayerObserver<'a, const C: usize> = &'a mut dyn FnMut(usize, &[i16; C]);
+
 /// A quantised flow-matching velocity field with shapes fixed at compile time, running from the
 /// bytes of its weight file `S` in place (a `&'static [u8]` in flash, a `Vec<u8>` on a host):
 /// no copy of the weights is made.
@@ -277,7 +280,7 @@ where
         x: &[f32; D],
         cond: &[f32],
         t: f32,
-        mut layer: Option<&mut dyn FnMut(usize, &[i16; C])>,
+        mut layer: Option<LayerObserver<'_, C>>,
     ) -> Result<SVector<f32, D>, InferenceError> {
         if cond.len() != K {
             return Err(InferenceError::CondLength {

@@ -9,7 +9,11 @@ use std::io::Write;
 /// `contact` column naming what a colliding configuration hits first (empty when free).
 pub fn write_checks(scene: &LoadedScene, flat: &[f32], out: &mut dyn Write) -> Result<()> {
     let spatial = scene.spatial().is_some();
-    writeln!(out, "free,clearance{}", if spatial { ",contact" } else { "" })?;
+    writeln!(
+        out,
+        "free,clearance{}",
+        if spatial { ",contact" } else { "" }
+    )?;
     for q in flat.chunks_exact(scene.joints()) {
         let free = u8::from(scene.check.is_free(q));
         write!(out, "{free},{:e}", scene.check.clearance(q))?;

@@ -42,6 +42,8 @@ pub struct Report {
     pub component_method: Option<&'static str>,
     /// Connected pieces the neighbourhood graph showed.
     pub pieces: Option<usize>,
+    /// Where the quantised model went (`--int8`).
+    pub int8: Option<PathBuf>,
 }
 
 /// The default clearance margin of a planar scene's training data.
@@ -185,6 +187,16 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     }
     crate::io::write_atomic(&loss_csv, curve.as_bytes())?;
     crate::io::write_atomic(&args.out, &bytes)?;
+    let int8 = if args.int8 {
+        let name = args.out.display().to_string();
+        let w = crate::weights::LoadedWeights::from_bytes(&bytes, &name)?;
+        let (q, _) = crate::quantize::quantize(&w, &crate::quantize::Options::default())?;
+        let path = crate::quantize::int8_path(&args.out);
+        crate::io::write_atomic(&path, &armflow_core::quant::encode(&q)?)?;
+        Some(path)
+    } else {
+        None
+    };
     Ok(Report {
         steps: recipe.steps,
         final_loss: trained.loss.last().map_or(f32::NAN, |l| l.1),
@@ -197,6 +209,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         components: mixture.as_ref().map_or(0, |m| m.k),
         component_method: partition.as_ref().map(|_| method.name()),
         pieces: partition.as_ref().map(|p| p.pieces),
+        int8,
     })
 }
 
@@ -226,6 +239,9 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             r.weight_bytes,
             r.loss_csv.display()
         )?;
+        if let Some(p) = &r.int8 {
+            writeln!(out, "wrote {} (quantised)", p.display())?;
+        }
     }
     Ok(())
 }

@@ -153,13 +153,9 @@ pub(crate) fn workspace_chart<'a, 'b>(
             scene.name
         ));
     };
-    let r = spec
-        .obstacles
-        .iter()
-        .fold(spec.reach() as f64, |m, o| {
-            m.max(((o.center.x as f64).hypot(o.center.y as f64)) + o.radius as f64)
-        })
-        * 1.08;
+    let r = spec.obstacles.iter().fold(spec.reach() as f64, |m, o| {
+        m.max(((o.center.x as f64).hypot(o.center.y as f64)) + o.radius as f64)
+    }) * 1.08;
     let mut chart = ChartBuilder::on(area)
         .caption(caption, (FONT, 20))
         .margin(12)
