@@ -277,6 +277,10 @@ fn integrate_batch_takes_the_starts_of_sample_and_mixed_blocks() {
     s.integrate_batch(&m, &starts, &[], &mut out, Lanes::DEFAULT)
         .unwrap();
     assert_eq!(out, single);
+    // A block a quarter full or less goes one by one: the same bits.
+    s.integrate_batch(&m, &starts[..3], &[], &mut out[..3], Lanes::<16>)
+        .unwrap();
+    assert_eq!(out, single);
     // A start without a component among ones with: the model then needs the caller to pass
     // the whole conditioning input, so this block fails exactly as `integrate_start` does.
     starts[3].component = None;

@@ -42,7 +42,7 @@ pub fn matvec<const I: usize, const O: usize>(w: &[u8], x: &[i16; I], acc: &mut 
     #[cfg(armflow_dsp_asm)]
     {
         let aligned = (w.as_ptr() as usize | x.as_ptr() as usize) & 3 == 0;
-        if aligned && I % 4 == 0 && w.len() >= I * O {
+        if aligned && I.is_multiple_of(4) && w.len() >= I * O {
             arm::matvec(w, x, acc);
             return;
         }
@@ -126,7 +126,11 @@ pub fn dense<const I: usize, const O: usize, const LO: i32, const HI: i32>(
             ),
         };
         let aligned = (w.as_ptr() as usize | x.as_ptr() as usize | out.as_ptr() as usize) & 3 == 0;
-        if init_ok && aligned && I % 4 == 0 && w.len() >= I * O && arm::saturation(LO, HI).is_some()
+        if init_ok
+            && aligned
+            && I.is_multiple_of(4)
+            && w.len() >= I * O
+            && arm::saturation(LO, HI).is_some()
         {
             // SAFETY: checked just above: alignment, lengths, a saturating instruction exists.
             unsafe {

@@ -149,7 +149,7 @@ fn dispatch<
     match isa {
         Isa::Avx512 => {
             if let Some(simd) = pulp::x86::V4::try_new() {
-                let job = Job::<_, A, D, F, C, E, L, 32> {
+                let job = Job::<_, A, D, F, C, E, L, 16> {
                     m,
                     model,
                     sampler,

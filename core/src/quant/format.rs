@@ -431,7 +431,7 @@ fn read_layout(bytes: &[u8], header: Header) -> Result<Layout, DecodeError> {
 /// CRC), the quantisation section, every tensor's length and padding, and every value: `f32`
 /// tensors finite, scales positive (and a periodic feature's on its grid), requantisation
 /// multipliers below one half (see [`multiplier`]), integer tables within
-/// [`MAX_TABLE`](super::kernel::MAX_TABLE), the component table a distribution.
+/// [`MAX_TABLE`], the component table a distribution.
 ///
 /// A version-1 (`f32`) file is refused as [`DecodeError::UnsupportedVersion`].
 ///
