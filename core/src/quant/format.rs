@@ -9,6 +9,7 @@ use super::kernel::{MAX_TABLE, MAX_WIDTH};
 use crate::arch::{Activation, Arch, Features, TimeConditioning};
 use crate::error::DecodeError;
 use crate::format::{self, Header};
+use core::ops::Not;
 
 /// What a [`QuantArch`]'s tensors hold, one `f32`, `i32` or `i8` each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -559,18 +560,39 @@ fn check_values(bytes: &[u8], l: &Layout) -> Result<(), DecodeError> {
     }
     let k = q.arch.components as usize;
     if k > 0 {
-        let f = |t: QTensor| l.bytes(bytes, t);
-        let mut w = [0.0f32; crate::arch::MAX_COMPONENTS as usize];
-        let mut m = [0.0f32; (crate::arch::MAX_COMPONENTS * crate::arch::MAX_JOINTS) as usize];
-        let mut s = m;
-        for (i, v) in w.iter_mut().enumerate().take(k) {
-            *v = f32::from_bits(word(f(QTensor::ComponentWeights), i));
+        check_table(bytes, l, k, d)?;
+    }
+    Ok(())
+}
+
+/// The checks [`Components::new`](crate::mixture::Components::new) makes of a component table,
+/// in its order and with its errors, made on the file's bytes in place (no copy of the table
+/// on the stack, which a Cortex-M0's 16 KiB of RAM would feel).
+fn check_table(bytes: &[u8], l: &Layout, k: usize, d: usize) -> Result<(), DecodeError> {
+    use core::f32::consts::PI;
+    let bad = |what, index| Err(DecodeError::BadComponents { what, index });
+    let mut sum = 0.0f32;
+    for i in 0..k {
+        let w = l.f32_at(bytes, QTensor::ComponentWeights, i);
+        if !(w.is_finite() && w >= 0.0) {
+            return bad("a weight is negative or not finite", i);
         }
-        for i in 0..k * d {
-            m[i] = f32::from_bits(word(f(QTensor::ComponentMeans), i));
-            s[i] = f32::from_bits(word(f(QTensor::ComponentScales), i));
+        sum += w;
+    }
+    if ((sum - 1.0).abs() <= crate::mixture::WEIGHT_SUM_TOLERANCE).not() {
+        return bad("the weights do not sum to 1 within 1e-5", 0);
+    }
+    for i in 0..k * d {
+        let m = l.f32_at(bytes, QTensor::ComponentMeans, i);
+        if !(m.is_finite() && (-PI..=PI).contains(&m)) {
+            return bad("a centre is outside [-pi, pi]", i / d.max(1));
         }
-        crate::mixture::Components::new(d, &w[..k], &m[..k * d], &s[..k * d])?;
+    }
+    for i in 0..k * d {
+        let s = l.f32_at(bytes, QTensor::ComponentScales, i);
+        if !(s.is_finite() && s > 0.0) {
+            return bad("a scale is not positive and finite", i / d.max(1));
+        }
     }
     Ok(())
 }
