@@ -99,8 +99,6 @@ pub struct Baseline {
     reference: Histogram2,
     /// Their pair histograms, for arms of more than two joints.
     reference_pairs: Option<PairHistograms>,
-    /// The rejection samples themselves, flat (the pair-marginal figure draws them).
-    pub reference_samples: Vec<f32>,
     /// The axis range of each joint: its limits, or [-pi, pi).
     pub ranges: Vec<Range>,
     /// The seed it was drawn with.
@@ -140,7 +138,6 @@ impl Baseline {
             uniform_free_rate,
             reference: Histogram2::of(&reference, d),
             reference_pairs: (d > 2).then(|| PairHistograms::of(&reference, d, &ranges)),
-            reference_samples: reference,
             ranges,
             seed,
         })

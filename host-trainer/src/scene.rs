@@ -261,8 +261,7 @@ impl<const N: usize> SceneCheck for SpatialCheck<N> {
         out[..N].copy_from_slice(&q);
     }
     fn limits(&self) -> Limits {
-        // The scene file's limits were checked by the same rules as a weight file's.
-        Limits::new(self.scene.limits()).unwrap_or(Limits::NONE)
+        armflow_core::CollisionCheck::joint_limits(&self.scene)
     }
     fn contact(&self, q: &[f32]) -> Option<Hit> {
         let hit = self.scene.first_contact(&core::array::from_fn(|i| q[i]))?;
