@@ -4,13 +4,16 @@
 # the image's report (instructions per sample and per collision check among it) plus
 # `flash_bytes` and `ram_bytes` from llvm-size.
 #
-# Usage: firmware-sim/qemu.sh [--icount | --no-icount] [--ram-weights] [--m0] [--timeout SECS]
+# Usage: firmware-sim/qemu.sh [--icount | --no-icount] [--ram-weights] [--m0] [--speed] [--timeout SECS]
 #   --icount       run under `-icount shift=0` (the default): SysTick counts instructions, so
 #                  the instruction figures are exact (to the 40-instruction SysTick quantum)
 #   --no-icount    run on QEMU's real-time clock (faster); instruction figures become null
 #   --ram-weights  build the variant that decodes the weights into a RAM copy at boot
 #   --m0           build for ARMv6-M (thumbv6m-none-eabi) and run on QEMU's `microbit` machine
-#                  (nRF51822, Cortex-M0, 16 MHz: one SysTick tick is 62.5 instructions)
+#                  (nRF51822, Cortex-M0, 16 MHz: one SysTick tick is 62.5 instructions); implies
+#                  --speed
+#   --speed        build with the `firmware-speed` profile (opt-level 3) instead of `firmware`
+#                  (optimised for size; see the workspace Cargo.toml for the measured trade)
 #   --timeout S    give up after S seconds (default 600)
 # Env: ARMFLOW_WEIGHTS (blob to embed), ARMFLOW_SCENE (scene to build for, default the seed
 #      scene; e.g. ARMFLOW_WEIGHTS=weights/panda-shelf.postcard
@@ -27,6 +30,7 @@ target=thumbv7em-none-eabihf
 machine=(-M mps2-an386 -cpu cortex-m4)
 icount=(-icount shift=0)
 features=()
+profile=firmware
 timeout_s=600
 
 while [[ $# -gt 0 ]]; do
@@ -34,7 +38,8 @@ while [[ $# -gt 0 ]]; do
     --icount) icount=(-icount shift=0); shift ;;
     --no-icount) icount=(); shift ;;
     --ram-weights) features=(--features ram-weights); shift ;;
-    --m0) target=thumbv6m-none-eabi; machine=(-M microbit -cpu cortex-m0); shift ;;
+    --m0) target=thumbv6m-none-eabi; machine=(-M microbit -cpu cortex-m0); profile=firmware-speed; shift ;;
+    --speed) profile=firmware-speed; shift ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     *) echo "qemu.sh: unknown option $1" >&2; exit 2 ;;
   esac
@@ -46,7 +51,7 @@ command -v "${QEMU:-qemu-system-arm}" >/dev/null 2>&1 || {
 }
 
 elf="$(cargo build --manifest-path "$here/../Cargo.toml" -p armflow-firmware-sim --bin image \
-        --release --target "$target" -j "${CARGO_BUILD_JOBS:-2}" "${features[@]}" \
+        --profile "$profile" --target "$target" -j "${CARGO_BUILD_JOBS:-2}" "${features[@]}" \
         --message-format=json-render-diagnostics \
       | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)" || true
 [[ -n "$elf" && -f "$elf" ]] || { echo "qemu.sh: the image did not build" >&2; exit 2; }

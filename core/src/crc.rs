@@ -5,13 +5,15 @@
 //! ASCII bytes `123456789`, in [`crc32`]'s example and in `core/tests/format.rs` (which also
 //! checks that no bytes give 0).
 
-const fn make_table() -> [u32; 256] {
-    let mut table = [0u32; 256];
+/// The CRC of every 4-bit value: a byte takes two lookups, and the table 64 bytes of flash
+/// rather than the 1 KiB of a byte-wide one (this runs once per boot on a controller).
+const fn make_table() -> [u32; 16] {
+    let mut table = [0u32; 16];
     let mut i = 0;
-    while i < 256 {
+    while i < 16 {
         let mut c = i as u32;
         let mut k = 0;
-        while k < 8 {
+        while k < 4 {
             c = if c & 1 != 0 {
                 0xEDB8_8320 ^ (c >> 1)
             } else {
@@ -25,7 +27,7 @@ const fn make_table() -> [u32; 256] {
     table
 }
 
-static TABLE: [u32; 256] = make_table();
+static TABLE: [u32; 16] = make_table();
 
 /// The CRC-32 of `bytes`.
 ///
@@ -36,7 +38,8 @@ static TABLE: [u32; 256] = make_table();
 pub fn crc32(bytes: &[u8]) -> u32 {
     let mut c = !0u32;
     for &b in bytes {
-        c = TABLE[((c ^ b as u32) & 0xFF) as usize] ^ (c >> 8);
+        c = TABLE[((c ^ b as u32) & 0xF) as usize] ^ (c >> 4);
+        c = TABLE[((c ^ (b >> 4) as u32) & 0xF) as usize] ^ (c >> 4);
     }
     !c
 }

@@ -436,7 +436,7 @@ impl fmt::Display for InferenceError {
             Self::TimeNotInTable { t_bits } => write!(
                 f,
                 "t = {} is not on the step grid this model's time table was baked for",
-                f32::from_bits(*t_bits)
+                crate::decimal::Decimal(f32::from_bits(*t_bits))
             ),
             Self::ZeroSteps => write!(f, "a sampler needs at least one step"),
             Self::NonFinite => write!(f, "a non-finite number reached the model"),

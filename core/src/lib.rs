@@ -61,6 +61,7 @@ pub mod angle;
 pub mod arch;
 pub mod collision;
 pub mod crc;
+pub mod decimal;
 pub mod error;
 pub mod format;
 pub mod kinematics;

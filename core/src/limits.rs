@@ -151,7 +151,16 @@ impl Limits {
                 None => crate::angle::wrap(*a),
                 Some([lo, hi]) => {
                     let (mid, half) = mid_half(lo, hi);
-                    (mid + half * libm::tanhf(*a)).clamp(lo, hi)
+                    // `f32::clamp`'s result, without its panic path for `lo > hi` (the
+                    // limits were validated when they were built).
+                    let q = mid + half * libm::tanhf(*a);
+                    if q < lo {
+                        lo
+                    } else if q > hi {
+                        hi
+                    } else {
+                        q
+                    }
                 }
             };
         }

@@ -45,8 +45,11 @@ pub fn normal_pair<R: Rng + ?Sized>(rng: &mut R) -> (f32, f32) {
     let u1 = ((rng.next_u32() >> 8) + 1) as f32 * (1.0 / 16_777_216.0);
     let u2 = uniform01(rng);
     let r = libm::sqrtf(-2.0 * libm::logf(u1));
-    let a = TAU * u2;
-    (r * libm::cosf(a), r * libm::sinf(a))
+    // One range reduction for both: `sincosf` gives `cosf`'s and `sinf`'s bits for every angle
+    // drawn here (the test below tries all 2^24 of them), at about two thirds of their cost on a
+    // Cortex-M4F, where their `f64` kernels run in software.
+    let (sin, cos) = libm::sincosf(TAU * u2);
+    (r * cos, r * sin)
 }
 
 /// Fills `out` with independent standard normal draws, two per Box-Muller transform (an odd
@@ -81,6 +84,17 @@ pub fn uniform_config<R: Rng + ?Sized, const N: usize>(rng: &mut R) -> [f32; N] 
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn sincos_gives_the_separate_functions_bits_on_every_drawn_angle() {
+        for i in 0u32..1 << 24 {
+            let a = TAU * (i as f32 * (1.0 / 16_777_216.0));
+            let (sin, cos) = libm::sincosf(a);
+            assert_eq!(sin.to_bits(), libm::sinf(a).to_bits(), "{a}");
+            assert_eq!(cos.to_bits(), libm::cosf(a).to_bits(), "{a}");
+        }
+    }
+
     use super::*;
 
     #[test]

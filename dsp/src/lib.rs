@@ -228,7 +228,8 @@ pub mod model {
                 r
             };
             let v = ((s as i64 * m as i64 + (1 << 31)) >> 32) as i32;
-            out[slot] = v.clamp(lo, hi) as i16;
+            // `max(lo).min(hi)`: `Ord::clamp` would link a panic for `lo > hi`.
+            out[slot] = v.max(lo).min(hi) as i16;
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Boot: decode the weight blob once and check it against the arm the firmware drives: its
 //! joint count and its joint limits.
 
+use armflow_core::decimal::Decimal;
 use armflow_core::format::Header;
 use armflow_core::quant::{self, QuantModel};
 use armflow_core::{DecodeError, InferenceError, Limits, Model, Sampler, format};
@@ -63,7 +64,7 @@ impl Eq for BootError {}
 /// Writes joint limits as `[lo, hi]`, or `none (periodic)`.
 fn write_range(f: &mut fmt::Formatter<'_>, r: Option<[f32; 2]>) -> fmt::Result {
     match r {
-        Some([lo, hi]) => write!(f, "[{lo}, {hi}]"),
+        Some([lo, hi]) => write!(f, "[{}, {}]", Decimal(lo), Decimal(hi)),
         None => f.write_str("none (periodic)"),
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::controller::{Controller, Probe, Stats};
 use crate::telemetry::{DigestSink, Frame, Sink, emit};
+use armflow_core::decimal::Ratio;
 use armflow_core::{Arch, CollisionCheck, VelocityField};
 use core::fmt::{self, Write};
 use rand_core::Rng;
@@ -133,8 +134,8 @@ pub fn write_common_fields<W: Write + ?Sized, const N: usize>(
         stats.ticks,
         stats.samples_drawn,
         stats.first_try_valid,
-        stats.first_try_valid_rate(),
-        stats.valid_rate(),
+        Ratio(stats.first_try_valid, stats.ticks),
+        Ratio(stats.valid, stats.ticks),
     )?;
     for (i, n) in stats.retries_histogram.iter().enumerate() {
         if i > 0 {

@@ -98,14 +98,9 @@ pub fn integrate<const D: usize, const F: usize, const C: usize, const E: usize,
     starts: &[Start<D>],
     out: &mut [[f32; D]],
 ) -> Result<(), InferenceError> {
-    integrate_with(
-        Isa::detect(),
-        Arithmetic::Exact,
-        model,
-        sampler,
-        starts,
-        out,
-    )
+    // Straight to the exact kernels: going through `integrate_with` would compile the fused
+    // ones too, for every supported shape, though only benchmarks and tests ask for them.
+    dispatch(Isa::detect(), Exact, model, sampler, starts, out)
 }
 
 /// As [`integrate`], on instruction set `isa` (one this CPU lacks falls back to the baseline)

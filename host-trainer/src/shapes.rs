@@ -185,6 +185,63 @@ impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: us
     fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>), InferenceError> {
         self.bake_time_table(solver, steps)
     }
+}
+
+/// A model whose [`DynModel::integrate_batch`] runs the core's block integrator on this CPU's
+/// widest vectors ([`crate::batch`]); every other method is the model's own.
+///
+/// Only the shapes the CLI samples in bulk (baked time tables) are wrapped: each wrapped shape
+/// compiles the block integrator once per instruction set, which is most of this crate's build
+/// time. The others integrate their starts one by one, with the same bits.
+struct Batched<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
+    Model<Vec<f32>, D, F, C, E, L>,
+);
+
+impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize> DynModel
+    for Batched<D, F, C, E, L>
+{
+    fn arch(&self) -> &Arch {
+        DynModel::arch(&self.0)
+    }
+    fn params(&self) -> &[f32] {
+        DynModel::params(&self.0)
+    }
+    fn components(&self) -> Option<Components<'_>> {
+        DynModel::components(&self.0)
+    }
+    fn table_times(&self) -> Option<&[f32]> {
+        DynModel::table_times(&self.0)
+    }
+    fn check_grid(&self, solver: Solver, steps: u32) -> Result<(), InferenceError> {
+        DynModel::check_grid(&self.0, solver, steps)
+    }
+    fn velocity(&self, x: &[f32], cond: &[f32], t: f32) -> Result<Vec<f32>, InferenceError> {
+        DynModel::velocity(&self.0, x, cond, t)
+    }
+    fn sample(
+        &self,
+        sampler: &Sampler,
+        rng: &mut Prng,
+        out: &mut [f32],
+    ) -> Result<(), InferenceError> {
+        DynModel::sample(&self.0, sampler, rng, out)
+    }
+    fn start(&self, rng: &mut Prng, x0: &mut [f32]) -> Option<usize> {
+        DynModel::start(&self.0, rng, x0)
+    }
+    fn integrate_start(
+        &self,
+        sampler: &Sampler,
+        x0: &[f32],
+        component: Option<usize>,
+        observe: &mut dyn FnMut(f32, &[f32]),
+        out: &mut [f32],
+    ) -> Result<(), InferenceError> {
+        DynModel::integrate_start(&self.0, sampler, x0, component, observe, out)
+    }
+    fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>), InferenceError> {
+        DynModel::bake(&self.0, solver, steps)
+    }
     fn integrate_batch(
         &self,
         sampler: &Sampler,
@@ -201,7 +258,7 @@ impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: us
             })
             .collect();
         let mut q = vec![[0.0f32; D]; starts.len()];
-        crate::batch::integrate(self, sampler, &starts, &mut q)?;
+        crate::batch::integrate(&self.0, sampler, &starts, &mut q)?;
         for (dst, src) in out.chunks_exact_mut(D).zip(&q) {
             dst.copy_from_slice(src);
         }
@@ -209,9 +266,19 @@ impl<const D: usize, const F: usize, const C: usize, const E: usize, const L: us
     }
 }
 
+/// `m` behind [`DynModel`]: `batched` with the block integrator, `single` without.
+macro_rules! boxed {
+    (batched, $m:expr) => {
+        Box::new(Batched($m))
+    };
+    (single, $m:expr) => {
+        Box::new($m)
+    };
+}
+
 /// Declares the supported shapes: generates [`SUPPORTED`] and the decoder that dispatches on them.
 macro_rules! supported_shapes {
-    ($( $what:literal => ($d:expr, $f:expr, $c:expr, $e:expr, $l:expr) ),* $(,)?) => {
+    ($( $what:literal => $kind:ident ($d:expr, $f:expr, $c:expr, $e:expr, $l:expr) ),* $(,)?) => {
         /// Every supported shape, with what it is for.
         pub const SUPPORTED: &[(Shape, &str)] = &[
             $((Shape { joints: $d, input: $f, channels: $c, time_dim: $e, blocks: $l }, $what)),*
@@ -226,7 +293,7 @@ macro_rules! supported_shapes {
                 if shape == (Shape { joints: $d, input: $f, channels: $c, time_dim: $e, blocks: $l }) {
                     let m = Model::<Vec<f32>, { $d }, { $f }, { $c }, { $e }, { $l }>::new(
                         arch, params)?;
-                    return Ok(Some(Box::new(m)));
+                    return Ok(Some(boxed!($kind, m)));
                 }
             )*
             Ok(None)
@@ -234,80 +301,81 @@ macro_rules! supported_shapes {
     };
 }
 
-// The one list to edit. Presets use periodic features (F = 2D, plus K for a component table's
+// The one list to edit (`batched`: sampled in bulk through the block integrator, see
+// [`Batched`]). Presets use periodic features (F = 2D, plus K for a component table's
 // one-hot code: see `COMPONENT_COUNTS`) and, once baked, a time table.
 supported_shapes! {
-    "the seed's network (import-torch)" => (2, 2, 512, 512, 5),
-    "preset, baked" => (2, 4, PRESET_CHANNELS, 0, PRESET_BLOCKS),
-    "preset, embedding" => (2, 4, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "preset, baked" => (3, 6, PRESET_CHANNELS, 0, PRESET_BLOCKS),
-    "preset, embedding" => (3, 6, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "preset, baked" => (4, 8, PRESET_CHANNELS, 0, PRESET_BLOCKS),
-    "preset, embedding" => (4, 8, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "preset, baked" => (5, 10, PRESET_CHANNELS, 0, PRESET_BLOCKS),
-    "preset, embedding" => (5, 10, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "preset, baked" => (6, 12, PRESET_CHANNELS, 0, PRESET_BLOCKS),
-    "preset, embedding" => (6, 12, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "preset, baked" => (7, 14, PRESET_CHANNELS, 0, PRESET_BLOCKS),
-    "preset, embedding" => (7, 14, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "preset, baked" => (8, 16, PRESET_CHANNELS, 0, PRESET_BLOCKS),
-    "preset, embedding" => (8, 16, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 4 components, baked" => (2, 8, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 4 components, embedding" => (2, 8, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 4 components, baked" => (3, 10, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 4 components, embedding" => (3, 10, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 4 components, baked" => (4, 12, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 4 components, embedding" => (4, 12, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 4 components, baked" => (5, 14, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 4 components, embedding" => (5, 14, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 4 components, baked" => (6, 16, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 4 components, embedding" => (6, 16, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 4 components, baked" => (7, 18, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 4 components, embedding" => (7, 18, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 4 components, baked" => (8, 20, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 4 components, embedding" => (8, 20, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 8 components, baked" => (2, 12, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 8 components, embedding" => (2, 12, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 8 components, baked" => (3, 14, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 8 components, embedding" => (3, 14, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 8 components, baked" => (4, 16, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 8 components, embedding" => (4, 16, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 8 components, baked" => (5, 18, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 8 components, embedding" => (5, 18, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 8 components, baked" => (6, 20, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 8 components, embedding" => (6, 20, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 8 components, baked" => (7, 22, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 8 components, embedding" => (7, 22, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 8 components, baked" => (8, 24, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 8 components, embedding" => (8, 24, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 16 components, baked" => (2, 20, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 16 components, embedding" => (2, 20, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 16 components, baked" => (3, 22, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 16 components, embedding" => (3, 22, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 16 components, baked" => (4, 24, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 16 components, embedding" => (4, 24, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 16 components, baked" => (5, 26, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 16 components, embedding" => (5, 26, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 16 components, baked" => (6, 28, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 16 components, embedding" => (6, 28, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 16 components, baked" => (7, 30, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 16 components, embedding" => (7, 30, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 16 components, baked" => (8, 32, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 16 components, embedding" => (8, 32, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 32 components, baked" => (2, 36, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 32 components, embedding" => (2, 36, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 32 components, baked" => (3, 38, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 32 components, embedding" => (3, 38, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 32 components, baked" => (4, 40, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 32 components, embedding" => (4, 40, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 32 components, baked" => (5, 42, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 32 components, embedding" => (5, 42, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 32 components, baked" => (6, 44, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 32 components, embedding" => (6, 44, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 32 components, baked" => (7, 46, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 32 components, embedding" => (7, 46, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
-    "mixture preset, 32 components, baked" => (8, 48, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
-    "mixture preset, 32 components, embedding" => (8, 48, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "the seed's network (import-torch)" => single (2, 2, 512, 512, 5),
+    "preset, baked" => batched (2, 4, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => single (2, 4, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => batched (3, 6, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => single (3, 6, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => batched (4, 8, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => single (4, 8, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => batched (5, 10, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => single (5, 10, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => batched (6, 12, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => single (6, 12, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => batched (7, 14, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => single (7, 14, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "preset, baked" => batched (8, 16, PRESET_CHANNELS, 0, PRESET_BLOCKS),
+    "preset, embedding" => single (8, 16, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 4 components, baked" => batched (2, 8, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 4 components, embedding" => single (2, 8, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 4 components, baked" => batched (3, 10, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 4 components, embedding" => single (3, 10, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 4 components, baked" => batched (4, 12, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 4 components, embedding" => single (4, 12, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 4 components, baked" => batched (5, 14, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 4 components, embedding" => single (5, 14, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 4 components, baked" => batched (6, 16, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 4 components, embedding" => single (6, 16, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 4 components, baked" => batched (7, 18, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 4 components, embedding" => single (7, 18, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 4 components, baked" => batched (8, 20, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 4 components, embedding" => single (8, 20, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 8 components, baked" => batched (2, 12, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 8 components, embedding" => single (2, 12, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 8 components, baked" => batched (3, 14, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 8 components, embedding" => single (3, 14, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 8 components, baked" => batched (4, 16, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 8 components, embedding" => single (4, 16, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 8 components, baked" => batched (5, 18, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 8 components, embedding" => single (5, 18, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 8 components, baked" => batched (6, 20, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 8 components, embedding" => single (6, 20, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 8 components, baked" => batched (7, 22, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 8 components, embedding" => single (7, 22, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 8 components, baked" => batched (8, 24, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 8 components, embedding" => single (8, 24, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 16 components, baked" => batched (2, 20, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 16 components, embedding" => single (2, 20, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 16 components, baked" => batched (3, 22, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 16 components, embedding" => single (3, 22, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 16 components, baked" => batched (4, 24, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 16 components, embedding" => single (4, 24, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 16 components, baked" => batched (5, 26, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 16 components, embedding" => single (5, 26, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 16 components, baked" => batched (6, 28, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 16 components, embedding" => single (6, 28, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 16 components, baked" => batched (7, 30, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 16 components, embedding" => single (7, 30, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 16 components, baked" => batched (8, 32, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 16 components, embedding" => single (8, 32, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 32 components, baked" => batched (2, 36, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 32 components, embedding" => single (2, 36, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 32 components, baked" => batched (3, 38, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 32 components, embedding" => single (3, 38, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 32 components, baked" => batched (4, 40, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 32 components, embedding" => single (4, 40, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 32 components, baked" => batched (5, 42, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 32 components, embedding" => single (5, 42, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 32 components, baked" => batched (6, 44, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 32 components, embedding" => single (6, 44, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 32 components, baked" => batched (7, 46, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 32 components, embedding" => single (7, 46, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
+    "mixture preset, 32 components, baked" => batched (8, 48, MIXTURE_CHANNELS, 0, PRESET_BLOCKS),
+    "mixture preset, 32 components, embedding" => single (8, 48, MIXTURE_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS),
 }
 
 /// Whether this build can run a model of `shape`.

@@ -250,8 +250,8 @@ impl QuantArch {
             }
         };
         check(
-            matches!(self.act_bits, 8 | 16),
-            "activation width (bits)",
+            self.act_bits == 16 || (cfg!(feature = "act8") && self.act_bits == 8),
+            "activation width (bits; 8 needs the act8 feature)",
             self.act_bits as u32,
         )?;
         check(

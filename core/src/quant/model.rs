@@ -229,7 +229,8 @@ where
         let q = &self.layout.quant;
         let eight = q.act_bits == 8;
         let max = q.feature_max();
-        let round = |v: f32| (libm::roundf(v) as i32).clamp(-max, max) as i16;
+        // `max(-max).min(max)`: `Ord::clamp` would link a panic for `-max > max`.
+        let round = |v: f32| (libm::roundf(v) as i32).max(-max).min(max) as i16;
         let mut out = Activations::ZERO;
         for (j, &a) in x.iter().enumerate() {
             let (s, c) = if q.arch.limits.is_limited(j) {
@@ -268,8 +269,11 @@ where
         let w = self.tensor(QTensor::InputWeight);
         let m = &self.input_mult;
         match (q.act_bits, q.folded) {
+            #[cfg(feature = "act8")]
             (8, true) => dense::<F, C, 0, 127>(w, init, m, feat, h),
+            #[cfg(feature = "act8")]
             (8, false) => dense::<F, C, -128, 127>(w, init, m, feat, h),
+            // 16-bit activations (without feature `act8` the only width that decodes).
             (_, true) => dense::<F, C, 0, 32767>(w, init, m, feat, h),
             (_, false) => dense::<F, C, -32768, 32767>(w, init, m, feat, h),
         }
@@ -339,7 +343,7 @@ where
         for (l, mult) in self.hidden_mult.iter().enumerate() {
             let bias = Init::Bytes(biases.get(4 * l * C..4 * (l + 1) * C).unwrap_or(&[]));
             let w = weights.get(l * C * C..(l + 1) * C * C).unwrap_or(&[]);
-            if q.act_bits == 8 {
+            if cfg!(feature = "act8") && q.act_bits == 8 {
                 dense::<C, C, 0, 127>(w, bias, mult, h, next);
             } else {
                 dense::<C, C, 0, 32767>(w, bias, mult, h, next);
