@@ -171,6 +171,110 @@ def spatial_section(out, get):
     return p
 
 
+def int8_section(out, get, peak_gmac):
+    """The integer-inference section's lines: the QEMU reports and evals in OUT/int8/, the
+    batch bench's criterion results through `get` and its `armflow-bench` lines in
+    OUT/batch.log."""
+    p = []
+    w = p.append
+    idir = os.path.join(out, "int8")
+    if not os.path.isdir(idir):
+        return p
+    rep = {}
+    for fn in os.listdir(idir):
+        if fn.endswith(".json"):
+            rep[fn[:-5]] = load_json(os.path.join(idir, fn))
+    w("## Integer inference and batched host sampling")
+    w("")
+    e8, e32 = rep.get("eval-int8"), rep.get("eval-f32")
+    if e8 and e32:
+        w(
+            "Quality on the seed scene (`armflow eval`, "
+            f"{e8.get('n', 10000):,} samples, 8 evaluations): int8 (`weights/two-link.int8.postcard`) "
+            f"{100 * e8['free_rate']:.2f}% free, TV {e8['tv']:.4f}; the f32 model it was quantised from "
+            f"{100 * e32['free_rate']:.2f}%, TV {e32['tv']:.4f}."
+        )
+        w("")
+    w(
+        "Images under QEMU (`firmware-sim/qemu.sh --icount`, seed 7, 1,000 ticks; SysTick counts "
+        "instructions): the model's draw, one exact check, and uniform rejection with the same "
+        "check per valid configuration, measured in the same image. The model's cost per valid "
+        "configuration is (draw + check) / first-try valid rate."
+    )
+    w("")
+    w("| image | build | instructions per sample | per check | model per valid | rejection per valid | flash bytes | static RAM + peak stack |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|")
+    for key, label, build in (
+        ("seed-m4", "seed, Cortex-M4F", "`firmware` (size)"),
+        ("seed-m4-speed", "seed, Cortex-M4F", "`firmware-speed` (`--speed`)"),
+        ("cluttered-m4", "cluttered, Cortex-M4F", "`firmware` (size)"),
+        ("seed-m0", "seed, Cortex-M0", "`firmware-speed` (`--m0`)"),
+        ("cluttered-m0", "cluttered, Cortex-M0", "`firmware-speed` (`--m0`)"),
+    ):
+        r = rep.get(key)
+        if not r or "instructions_per_sample" not in r:
+            continue
+        s_, c_ = r["instructions_per_sample"], r["instructions_per_check"]
+        rate = r.get("first_try_valid_rate") or 1
+        w(
+            f"| {label} | {build} | {s_:,} | {c_:,} | {round((s_ + c_) / rate):,} | "
+            f"{r['rejection_instructions_per_valid']:,} | {r['flash_bytes']:,} | "
+            f"{r['ram_bytes']:,} + {r['stack_peak_bytes']:,} |"
+        )
+    w("")
+    dev = {}
+    batch_log = os.path.join(out, "batch.log")
+    if os.path.exists(batch_log):
+        with open(batch_log) as f:
+            for line in f:
+                if line.startswith("armflow-bench "):
+                    d = json.loads(line[len("armflow-bench "):])
+                    dev[d["model"]] = d
+    d = dev.get("shipped two-link")
+    if d:
+        w(
+            "Host, one thread (`cargo bench -p armflow-trainer --bench batch`): samples per second "
+            f"of the shipped seed-scene model ({d['macs_per_sample']:,} multiply-accumulates per "
+            f"sample, {d['nfe']} evaluations; instruction set detected: {d['isa']}). `exact` paths "
+            "give `Sampler::sample`'s bits; `fused` (one FMA per product) and the GEMM crates "
+            f"differ by rounding (largest deviation seen: fused {d['max_dev_fused']:.2e}, "
+            f"matrixmultiply {d['max_dev_matrixmultiply']:.2e}, gemm {d['max_dev_gemm']:.2e}). "
+            "The share of the FMA peak counts 2 flops a multiply-accumulate against the "
+            "machine section's AVX-512 peak."
+        )
+        w("")
+        w("| path | batch 16 | 64 | 256 | 1,024 | vs single at 256 | share of FMA peak at 256 |")
+        w("|---|---:|---:|---:|---:|---:|---:|")
+        single = get("host batch shipped two-link/single/256")
+        for path in ("single", "core baseline", "dispatch avx2 exact", "dispatch avx512 exact",
+                     "dispatch avx2 fused", "dispatch avx512 fused", "matrixmultiply", "gemm"):
+            cells, at256 = [], None
+            for n in (16, 64, 256, 1024):
+                r = get(f"host batch shipped two-link/{path}/{n}")
+                if r:
+                    rate = n / (r["ns"] * 1e-9)
+                    cells.append(f"{rate:,.0f}")
+                    if n == 256:
+                        at256 = rate
+                else:
+                    cells.append("")
+            if at256 is None:
+                continue
+            ratio = f"{at256 * single['ns'] * 1e-9 / 256:.1f}x" if single else ""
+            share = f"{100 * at256 * d['macs_per_sample'] / (peak_gmac * 1e9):.1f}%" if peak_gmac else ""
+            w(f"| {path} | {' | '.join(cells)} | {ratio} | {share} |")
+        w("")
+        q8, q32 = get("sample/int8"), get("sample/f32")
+        if q8 and q32:
+            w(
+                "The int8 model on the host, one sample at a time (`cargo bench -p armflow-core "
+                f"--bench quant`): {1e9 / q8['ns']:,.0f} samples/s, against {1e9 / q32['ns']:,.0f} "
+                "for the f32 model through the same single-sample path."
+            )
+            w("")
+    return p
+
+
 def main():
     out = sys.argv[1]
     m = machine(out)
@@ -508,6 +612,7 @@ def main():
         w("")
 
     p.extend(spatial_section(out, get))
+    p.extend(int8_section(out, get, peak_gmac))
 
     # --- Cortex-M4F ------------------------------------------------------------------------
     w("## Cortex-M4F (QEMU mps2-an386, `-icount shift=0`)")

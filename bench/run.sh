@@ -101,6 +101,27 @@ for name in ur5-cell panda-shelf iiwa-cell; do
   done
 done
 
+stamp "int8 and batched sampling: host rates, quality, Cortex-M4F and M0 images"
+mkdir -p "$out/int8"
+cargo bench -j 2 -p armflow-core --bench quant -- \
+  --warm-up-time 0.5 --measurement-time 1 --noplot 2>&1 | tee "$out/quant.log"
+cargo bench -j 2 -p armflow-trainer --bench batch -- \
+  --warm-up-time 0.5 --measurement-time 1 --noplot 2>&1 | tee "$out/batch.log"
+"$armflow" eval --json --weights weights/two-link.int8.postcard --n "$n" > "$out/int8/eval-int8.json"
+"$armflow" eval --json --weights "$shipped" --n "$n" > "$out/int8/eval-f32.json"
+image() { # name scene blob qemu.sh-options...
+  local name="$1" scene="$2" blob="$3"
+  shift 3
+  ARMFLOW_SCENE="$scene" ARMFLOW_WEIGHTS="$blob" firmware-sim/qemu.sh --icount "$@" \
+    | tail -n 1 > "$out/int8/$name.json"
+  echo "int8 $name: $(grep -o '"instructions_per_sample":[0-9]*' "$out/int8/$name.json")" >&2
+}
+image seed-m4 scenes/seed.toml weights/two-link.int8.postcard
+image seed-m4-speed scenes/seed.toml weights/two-link.int8.postcard --speed
+image seed-m0 scenes/seed.toml weights/two-link.int8.postcard --m0
+image cluttered-m4 scenes/cluttered.toml weights/cluttered.int8.postcard
+image cluttered-m0 scenes/cluttered.toml weights/cluttered.int8.postcard --m0
+
 stamp "Cortex-M4F instructions per sample (QEMU -icount)"
 m4() { # name blob ticks
   local line

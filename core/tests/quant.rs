@@ -166,7 +166,7 @@ fn resealed_corruptions_are_typed_errors() {
     assert_eq!(
         decode(&with(0, 9)),
         DecodeError::Unsupported {
-            field: "activation width (bits)",
+            field: "activation width (bits; 8 needs the act8 feature)",
             value: 9
         }
     );
