@@ -90,20 +90,27 @@ def fmt_int(v):
     return f"{v:,}" if v is not None else "n/a"
 
 
+def bench_lines(path):
+    """The JSON objects of a bench log's `armflow-bench {json}` lines (none when it is missing)."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return [
+            json.loads(line[len("armflow-bench "):])
+            for line in f
+            if line.startswith("armflow-bench ")
+        ]
+
+
 def spatial_section(out, get):
     """The spatial-arm section's lines: criterion results through `get`, the counted lines of
     OUT/spatial.log and the evals in OUT/spatial/."""
     p = []
     w = p.append
     # --- spatial arms ----------------------------------------------------------------------
-    spatial_counted = {}
-    spatial_log = os.path.join(out, "spatial.log")
-    if os.path.exists(spatial_log):
-        with open(spatial_log) as f:
-            for line in f:
-                if line.startswith("armflow-bench "):
-                    d = json.loads(line[len("armflow-bench "):])
-                    spatial_counted[(d["sampler"], d["scene"])] = d
+    spatial_counted = {
+        (d["sampler"], d["scene"]): d for d in bench_lines(os.path.join(out, "spatial.log"))
+    }
     sdir = os.path.join(out, "spatial")
     sev = {}
     if os.path.isdir(sdir):
@@ -222,14 +229,7 @@ def int8_section(out, get, peak_gmac):
             f"{r['ram_bytes']:,} + {r['stack_peak_bytes']:,} |"
         )
     w("")
-    dev = {}
-    batch_log = os.path.join(out, "batch.log")
-    if os.path.exists(batch_log):
-        with open(batch_log) as f:
-            for line in f:
-                if line.startswith("armflow-bench "):
-                    d = json.loads(line[len("armflow-bench "):])
-                    dev[d["model"]] = d
+    dev = {d["model"]: d for d in bench_lines(os.path.join(out, "batch.log"))}
     d = dev.get("shipped two-link")
     if d:
         w(

@@ -54,27 +54,7 @@ impl<'a> Components<'a> {
         if means.len() != k * joints || scales.len() != k * joints {
             return bad("centres and scales need K x D values", 0);
         }
-        let mut sum = 0.0f32;
-        for (i, &w) in weights.iter().enumerate() {
-            if !(w.is_finite() && w >= 0.0) {
-                return bad("a weight is negative or not finite", i);
-            }
-            sum += w;
-        }
-        // Written so that a NaN sum (impossible after the checks above) is refused too.
-        if ((sum - 1.0).abs() <= WEIGHT_SUM_TOLERANCE).not() {
-            return bad("the weights do not sum to 1 within 1e-5", 0);
-        }
-        for (i, &m) in means.iter().enumerate() {
-            if !(m.is_finite() && (-PI..=PI).contains(&m)) {
-                return bad("a centre is outside [-pi, pi]", i / joints.max(1));
-            }
-        }
-        for (i, &s) in scales.iter().enumerate() {
-            if !(s.is_finite() && s > 0.0) {
-                return bad("a scale is not positive and finite", i / joints.max(1));
-            }
-        }
+        check_values(joints, k, |i| weights[i], |i| means[i], |i| scales[i])?;
         Ok(Self {
             joints,
             weights,
@@ -158,6 +138,44 @@ impl<'a> Components<'a> {
         }
         x
     }
+}
+
+/// The value checks of [`Components::new`], in its order and with its errors, over `k`
+/// components of `joints` values each read through accessors: the quantised decoder runs them
+/// on a file's bytes in place, with no copy of the table on the stack.
+pub(crate) fn check_values(
+    joints: usize,
+    k: usize,
+    weight: impl Fn(usize) -> f32,
+    mean: impl Fn(usize) -> f32,
+    scale: impl Fn(usize) -> f32,
+) -> Result<(), ArchError> {
+    let bad = |what, index| Err(ArchError::BadComponents { what, index });
+    let mut sum = 0.0f32;
+    for i in 0..k {
+        let w = weight(i);
+        if !(w.is_finite() && w >= 0.0) {
+            return bad("a weight is negative or not finite", i);
+        }
+        sum += w;
+    }
+    // Written so that a NaN sum (impossible after the checks above) is refused too.
+    if ((sum - 1.0).abs() <= WEIGHT_SUM_TOLERANCE).not() {
+        return bad("the weights do not sum to 1 within 1e-5", 0);
+    }
+    for i in 0..k * joints {
+        let m = mean(i);
+        if !(m.is_finite() && (-PI..=PI).contains(&m)) {
+            return bad("a centre is outside [-pi, pi]", i / joints.max(1));
+        }
+    }
+    for i in 0..k * joints {
+        let s = scale(i);
+        if !(s.is_finite() && s > 0.0) {
+            return bad("a scale is not positive and finite", i / joints.max(1));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

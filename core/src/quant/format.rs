@@ -9,7 +9,6 @@ use super::kernel::{MAX_TABLE, MAX_WIDTH};
 use crate::arch::{Activation, Arch, Features, TimeConditioning};
 use crate::error::DecodeError;
 use crate::format::{self, Header};
-use core::ops::Not;
 
 /// What a [`QuantArch`]'s tensors hold, one `f32`, `i32` or `i8` each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -566,34 +565,17 @@ fn check_values(bytes: &[u8], l: &Layout) -> Result<(), DecodeError> {
 }
 
 /// The checks [`Components::new`](crate::mixture::Components::new) makes of a component table,
-/// in its order and with its errors, made on the file's bytes in place (no copy of the table
-/// on the stack, which a Cortex-M0's 16 KiB of RAM would feel).
+/// made on the file's bytes in place (no copy of the table on the stack, which a Cortex-M0's
+/// 16 KiB of RAM would feel).
 fn check_table(bytes: &[u8], l: &Layout, k: usize, d: usize) -> Result<(), DecodeError> {
-    use core::f32::consts::PI;
-    let bad = |what, index| Err(DecodeError::BadComponents { what, index });
-    let mut sum = 0.0f32;
-    for i in 0..k {
-        let w = l.f32_at(bytes, QTensor::ComponentWeights, i);
-        if !(w.is_finite() && w >= 0.0) {
-            return bad("a weight is negative or not finite", i);
-        }
-        sum += w;
-    }
-    if ((sum - 1.0).abs() <= crate::mixture::WEIGHT_SUM_TOLERANCE).not() {
-        return bad("the weights do not sum to 1 within 1e-5", 0);
-    }
-    for i in 0..k * d {
-        let m = l.f32_at(bytes, QTensor::ComponentMeans, i);
-        if !(m.is_finite() && (-PI..=PI).contains(&m)) {
-            return bad("a centre is outside [-pi, pi]", i / d.max(1));
-        }
-    }
-    for i in 0..k * d {
-        let s = l.f32_at(bytes, QTensor::ComponentScales, i);
-        if !(s.is_finite() && s > 0.0) {
-            return bad("a scale is not positive and finite", i / d.max(1));
-        }
-    }
+    let at = |t| move |i| l.f32_at(bytes, t, i);
+    crate::mixture::check_values(
+        d,
+        k,
+        at(QTensor::ComponentWeights),
+        at(QTensor::ComponentMeans),
+        at(QTensor::ComponentScales),
+    )?;
     Ok(())
 }
 
