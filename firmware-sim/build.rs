@@ -3,9 +3,9 @@
 //! * `built.rs` (the library's `built` module): the model shape read from the weight blob's
 //!   header with the core's own `read_header`, the blob itself (`include_bytes!`), the scene
 //!   as constants with `Check`, the type of its collision check, and `check()`, which builds
-//!   it at boot, and the image's seed and tick count. When the blob is unreadable (or is for
-//!   an arm of another joint count) the provisional shape is used, so it still builds and is
-//!   refused at boot.
+//!   it at boot, and the image's seed and tick count. A blob that does not decode, or is for
+//!   an arm of another joint count, fails the build with the decoder's message: no image is
+//!   built around weights it would refuse.
 //! * `weights.rs` (included by the flash variant of the image): the blob's parameters as one
 //!   immutable `static [f32; P]`, which lands in `.rodata` (flash) with no RAM copy. They are
 //!   read tensor by tensor and then checked by re-encoding them with the core's `encode`: only
@@ -23,6 +23,9 @@
 //! blob's bytes in place, so `weights.rs` is empty and the word-aligned `BLOB` is the one copy
 //! of the weights in flash, checked against its own CRC at boot.
 //!
+//! Everything generated is data (sizes, the blob's CRC, the parameters as `f32` literals of
+//! their exact bits): the conversion from the file is the core's decoder, run here.
+//!
 //! Environment: `ARMFLOW_WEIGHTS` (a weight file, absolute or relative to the workspace root;
 //! default `weights/two-link.int8.postcard`, the quantised seed-scene model), `ARMFLOW_SCENE` (a scene file, the same way; default
 //! `scenes/seed.toml`), `ARMFLOW_IMAGE_SEED` (default 7), `ARMFLOW_IMAGE_TICKS` (default
@@ -30,7 +33,7 @@
 //! `ARMFLOW_IMAGE_BASELINE` (free configurations of the rejection baseline, default 1000).
 use armflow_core::format::{self, Header};
 use armflow_core::quant::QuantArch;
-use armflow_core::{Activation, Arch, DecodeError, Features, Solver, TimeConditioning};
+use armflow_core::{Arch, DecodeError};
 use armflow_scene_file::{Obstacle, PlanarSpec, SceneSpec, SpatialSpec};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -41,37 +44,20 @@ use std::{env, fs};
 /// `weights/two-link.postcard`).
 const DEFAULT_WEIGHTS: &str = "weights/two-link.int8.postcard";
 
-/// The model type used when the blob cannot be read (or is for another arm): the smallest the
-/// core accepts. Boot refuses such a blob before its shape matters (the header, CRC or joint
-/// check fails first), so no preset shape needs repeating here.
-fn provisional(joints: u32) -> Arch {
-    Arch {
-        joints,
-        cond: 0,
-        components: 0,
-        features: Features::Periodic,
-        channels: 1,
-        blocks: 0,
-        activation: Activation::Relu,
-        residual: false,
-        time: TimeConditioning::Table { points: 1 },
-        solver: Solver::Euler,
-        steps: 1,
-        limits: armflow_core::Limits::NONE,
-    }
-}
-
 fn main() {
     let inputs = Inputs::read();
-    let decoded = Decoded::of(&inputs);
+    let decoded = Decoded::of(&inputs).unwrap_or_else(|why| {
+        // One line naming the file and the decoder's reason, and no image.
+        eprintln!("error: weights {}: {why}", inputs.weights.display());
+        std::process::exit(1)
+    });
     println!("cargo:rustc-check-cfg=cfg(armflow_quantized)");
     println!("cargo:rustc-check-cfg=cfg(armflow_m0)");
     if decoded.quant.is_some() {
         println!("cargo:rustc-cfg=armflow_quantized");
     }
     fs::write(inputs.out.join("built.rs"), built_rs(&inputs, &decoded)).unwrap();
-    let params = decoded.prebuilt.unwrap_or_default();
-    fs::write(inputs.out.join("weights.rs"), weights_rs(&params)).unwrap();
+    fs::write(inputs.out.join("weights.rs"), weights_rs(&decoded.params)).unwrap();
     thumb_linker(&inputs.manifest, &inputs.out);
 }
 
@@ -196,12 +182,11 @@ fn setting(var: &str, default: u64) -> u64 {
 struct Decoded {
     /// The shape the firmware is built for.
     arch: Arch,
-    /// The blob's parameters, or why they do not decode (none for a quantised blob: its
-    /// model runs from the blob's bytes in place).
-    prebuilt: Result<Vec<f32>, DecodeError>,
+    /// The blob's parameters (none for a quantised blob: its model runs from the blob's bytes
+    /// in place).
+    params: Vec<f32>,
     /// For a quantised blob (format version 2), its architecture: the firmware is built for
-    /// `armflow_core::quant::QuantModel` (cfg `armflow_quantized`). A version-2 blob that does
-    /// not check gets the smallest quantised shape, so boot refuses it with the decoder's error.
+    /// `armflow_core::quant::QuantModel` (cfg `armflow_quantized`).
     quant: Option<QuantArch>,
 }
 
@@ -211,49 +196,37 @@ fn claims_quantized(blob: &[u8]) -> bool {
 }
 
 impl Decoded {
-    fn of(inputs: &Inputs) -> Self {
+    /// The blob decoded by the core, checked for the scene's arm; why not, as one line.
+    fn of(inputs: &Inputs) -> Result<Self, String> {
         let joints = joints_of(&inputs.scene) as u32;
-        if claims_quantized(&inputs.blob) {
-            let checked = armflow_core::quant::validate(&inputs.blob);
-            let quant = match &checked {
-                Ok(l) if l.quant.arch.joints == joints => l.quant,
-                _ => QuantArch {
-                    arch: provisional(joints),
-                    act_bits: 16,
-                    folded: false,
-                },
-            };
-            if let Err(e) = &checked {
-                println!(
-                    "cargo:warning=weights {} do not decode ({e}); the image will refuse them at boot",
-                    inputs.weights.display()
-                );
+        let arm = |arch: &Arch| {
+            if arch.joints == joints {
+                Ok(())
+            } else {
+                Err(format!(
+                    "the model has {} joints but the scene {} has {joints}",
+                    arch.joints,
+                    inputs.scene_path.display()
+                ))
             }
-            return Self {
-                arch: quant.arch,
-                prebuilt: checked.map(|_| Vec::new()),
-                quant: Some(quant),
-            };
-        }
-        let header = format::read_header(&inputs.blob);
-        // Only a blob for the arm the firmware drives sets the shape; any other is refused at
-        // boot (as a joint mismatch or a decode error) by a build of the provisional shape.
-        let arch = match &header {
-            Ok(h) if h.arch.joints == joints => h.arch,
-            _ => provisional(joints),
         };
-        let prebuilt = header.and_then(|h| params_of(&inputs.blob, &h));
-        if let Err(e) = &prebuilt {
-            println!(
-                "cargo:warning=weights {} do not decode ({e}); the image will refuse them at boot",
-                inputs.weights.display()
-            );
+        if claims_quantized(&inputs.blob) {
+            let layout = armflow_core::quant::validate(&inputs.blob).map_err(|e| e.to_string())?;
+            arm(&layout.quant.arch)?;
+            return Ok(Self {
+                arch: layout.quant.arch,
+                params: Vec::new(),
+                quant: Some(layout.quant),
+            });
         }
-        Self {
-            arch,
-            prebuilt,
+        let header = format::read_header(&inputs.blob).map_err(|e| e.to_string())?;
+        arm(&header.arch)?;
+        let params = params_of(&inputs.blob, &header).map_err(|e| e.to_string())?;
+        Ok(Self {
+            arch: header.arch,
+            params,
             quant: None,
-        }
+        })
     }
 }
 
@@ -274,10 +247,6 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
     let arch = &decoded.arch;
     let joints = joints_of(&inputs.scene);
     let blob = inputs.weights.display().to_string();
-    let prebuilt = match &decoded.prebuilt {
-        Ok(_) => format!("Ok({:#010x})", header_crc(&inputs.blob)),
-        Err(e) => format!("Err(armflow_core::DecodeError::{e:?})"),
-    };
     let mut items = vec![
         (
             "Joints of the arm the firmware drives (the scene's joint count).".into(),
@@ -358,10 +327,10 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
             "pub static BLOB: &[u8] = &BLOB_WORDS.0;".into(),
         ),
         (
-            "What the build found decoding the blob: its CRC-32, or the core's error (then the\n\
-             flash variant's parameters are empty and boot refuses the blob)."
+            "CRC-32 of the blob the build decoded (the flash variant's parameters are that\n\
+             blob's; boot checks the embedded blob against it)."
                 .into(),
-            format!("pub const PREBUILT: Result<u32, armflow_core::DecodeError> = {prebuilt};"),
+            format!("pub const PREBUILT_CRC: u32 = {:#010x};", header_crc(&inputs.blob)),
         ),
     ];
     items.push((

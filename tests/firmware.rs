@@ -249,7 +249,7 @@ fn image_draws_the_host_bits_and_counts_the_same() {
 }
 
 #[test]
-fn corrupt_blob_is_refused_by_host_and_image() {
+fn corrupt_blob_is_refused_by_the_host_and_builds_no_image() {
     require_qemu();
     let _guard = lock();
     let mut blob = std::fs::read(root().join("weights/two-link.int8.postcard")).unwrap();
@@ -264,16 +264,15 @@ fn corrupt_blob_is_refused_by_host_and_image() {
     assert!(text(&h.stderr).contains("weight file is corrupt"));
     assert_eq!(last_json(&h)["error_code"], 5);
 
+    // The build decodes the blob with the core's decoder and stops on its error: no image is
+    // built around weights its boot would refuse.
     let img = image(Some(&path));
-    let stdout = text(&img.stdout);
-    assert_eq!(img.status.code(), Some(5), "image exit status:\n{stdout}");
+    assert_eq!(img.status.code(), Some(2), "the image must not build");
+    let stderr = text(&img.stderr);
     assert!(
-        stdout.contains("boot failed: error code 5: weights refused: weight file is corrupt"),
-        "{stdout}"
+        stderr.contains("corrupt.postcard: weight file is corrupt"),
+        "{stderr}"
     );
-    let report = last_json(&img);
-    assert_eq!(report["error_code"], 5);
-    assert!(report.get("ticks").is_none(), "no tick ran: {report}");
 }
 
 #[test]

@@ -6,8 +6,8 @@ use armflow_core::format;
 use armflow_core::rng::{Prng, SeedableRng, uniform};
 use armflow_trainer::components::{self, Method};
 use armflow_trainer::data::{Rejection, rejection_sample};
+use armflow_trainer::model;
 use armflow_trainer::scene::LoadedScene;
-use armflow_trainer::shapes;
 use armflow_trainer::train::{Mixture, Recipe, forward_batch, train};
 use core::f32::consts::PI;
 
@@ -36,7 +36,7 @@ fn trained_file(scene: &LoadedScene, recipe: &Recipe, k: usize) -> Vec<u8> {
     let d = scene.joints();
     let mixture = (k > 1).then(|| {
         let p = components::find(&data, d, k, Method::PiecesKmeans, &mut rng);
-        Mixture::padded(&p, d, k)
+        Mixture::of(&p)
     });
     let t = train(&data, d, recipe, mixture.as_ref(), |_| {}, |_, _| {}).unwrap();
     format::encode(&t.arch, &t.params).unwrap()
@@ -54,10 +54,10 @@ fn trainer_forward_matches_the_core_for_2_3_and_4_links_with_and_without_compone
         let scene = scene(name);
         let d = scene.joints();
         let bytes = trained_file(&scene, &short(1), k);
-        let (_, field) = shapes::decode(&bytes).unwrap();
+        let (_, field) = model::decode(&bytes).unwrap();
         let arch = *field.arch();
         let width = arch.cond as usize;
-        assert_eq!(width, if k > 1 { k } else { 0 });
+        assert_eq!(width > 0, k > 1, "{name}, {k}: {width} conditioning inputs");
         let mut rng = Prng::seed_from_u64(9);
         let n = 200;
         // Angles beyond [-pi, pi) too: the periodic features must agree there as well.
@@ -107,16 +107,22 @@ fn training_twice_with_one_seed_gives_the_same_bytes() {
 fn baking_keeps_every_velocity_on_the_grid_bit_for_bit() {
     let scene = scene("seed");
     let bytes = trained_file(&scene, &short(2), 4);
-    let (_, field) = shapes::decode(&bytes).unwrap();
+    let (_, field) = model::decode(&bytes).unwrap();
     let (arch, params) = field.bake(armflow_core::Solver::Midpoint, 4).unwrap();
-    assert_eq!(arch.components, 4, "the table survives baking");
-    let (_, baked) = shapes::decode(&format::encode(&arch, &params).unwrap()).unwrap();
+    assert_eq!(
+        arch.components,
+        field.arch().components,
+        "the table survives baking"
+    );
+    assert!(arch.components > 1);
+    let (_, baked) = model::decode(&format::encode(&arch, &params).unwrap()).unwrap();
     let mut rng = Prng::seed_from_u64(4);
     for k in 0..8 {
         let t = k as f32 / 8.0;
         for _ in 0..20 {
             let x = [uniform(&mut rng, -PI, PI), uniform(&mut rng, -PI, PI)];
-            let code = [0.0, 0.0, 1.0, 0.0];
+            let mut code = vec![0.0; arch.components as usize];
+            code[1] = 1.0;
             let a = field.velocity(&x, &code, t).unwrap();
             let b = baked.velocity(&x, &code, t).unwrap();
             assert_eq!(
@@ -140,7 +146,7 @@ fn shipped_weights_are_what_the_readme_promises() {
         let path = format!("{}/weights/{name}.postcard", env!("CARGO_MANIFEST_DIR"));
         let bytes = std::fs::read(&path).unwrap();
         assert!(bytes.len() <= 32 * 1024, "{name}: {} bytes", bytes.len());
-        let (h, model) = shapes::decode(&bytes).unwrap();
+        let (h, model) = model::decode(&bytes).unwrap();
         assert!(h.arch.components > 1, "{name} is a mixture");
         let t = model.components().unwrap();
         assert!((t.weights().iter().sum::<f32>() - 1.0).abs() < 1e-5);

@@ -1,7 +1,7 @@
 //! The quantised model on the host, one thread, beside the `f32` model it came from: one network
-//! evaluation and one sample of the shipped seed-scene model, and the integer kernels (the
-//! portable one and `armflow-dsp`'s, which on a host runs its instruction model) on a 40 x 40
-//! layer. The Cortex-M figures come from the QEMU image (`firmware-sim/qemu.sh`), not from here.
+//! evaluation and one sample of the shipped seed-scene model, and the integer kernel on a
+//! 40 x 40 layer through its fixed-size entry and its run-time-sized one (on a host both run
+//! the portable kernel; the Cortex-M4's assembly is measured on the target). The Cortex-M figures come from the QEMU image (`firmware-sim/qemu.sh`), not from here.
 //!
 //! Run with `cargo bench -p armflow-core --bench quant`.
 
@@ -70,28 +70,30 @@ fn kernels(c: &mut Criterion) {
     let mult = [1i32 << 20; 40];
     let mut g = c.benchmark_group("dense 40x40");
     g.throughput(Throughput::Elements(1600));
-    g.bench_function("portable", |b| {
+    g.bench_function("fixed size", |b| {
         b.iter(|| {
             let mut out = Activations::<40>::ZERO;
-            kernel::dense_portable::<40, 40, 0, 32767>(
+            kernel::dense_fixed::<40, 40, 0, 32767>(
                 black_box(&w),
                 Init::Bytes(&bias),
                 &mult,
-                &x,
-                &mut out,
+                &x.0,
+                &mut out.0,
             );
             out
         })
     });
-    g.bench_function("dsp model", |b| {
+    g.bench_function("run-time size", |b| {
         b.iter(|| {
-            let mut out = [0i16; 40];
-            armflow_dsp::dense::<40, 40, 0, 32767>(
+            let mut out = Activations::<40>::ZERO;
+            kernel::dense(
                 black_box(&w),
-                armflow_dsp::Init::Bytes(&bias),
+                Init::Bytes(&bias),
                 &mult,
                 &x.0,
-                &mut out,
+                &mut out.0,
+                0,
+                32767,
             );
             out
         })

@@ -283,6 +283,14 @@ pub const MAX_JOINTS: u32 = 8;
 pub const MAX_COND: u32 = 64;
 /// Most mixture components a component table may hold.
 pub const MAX_COMPONENTS: u32 = 64;
+/// Most channels an arch may declare (the seed's published network has 512).
+pub const MAX_CHANNELS: u32 = 1024;
+/// Widest time embedding an arch may declare (the seed's published network has 512).
+pub const MAX_EMBEDDING: u32 = 1024;
+/// Most hidden blocks an arch may declare.
+pub const MAX_BLOCKS: u32 = 64;
+/// Most time points a baked time table may hold.
+pub const MAX_TABLE_POINTS: u32 = 4096;
 
 impl Arch {
     /// The architecture the seed write-up publishes (the blog post the method comes from): raw
@@ -331,9 +339,12 @@ impl Arch {
 
     /// Checks the ranges every architecture must respect, whatever type it is decoded into.
     ///
-    /// Limits (they keep every size product inside 32 bits): joints 2 to 8, at most 64
-    /// conditioning inputs, 1 to 4,096 channels, at most 64 blocks, an embedding width that is
-    /// even and from 4 to 4,096 with a finite scale above 1, 1 to 4,096 table points, 1 to 100,000
+    /// Limits (they keep every size product inside 32 bits, and bound the buffers a
+    /// run-time-shaped model keeps on the stack, see [`crate::model::Dyn`]): joints
+    /// [`MIN_JOINTS`] to [`MAX_JOINTS`], at most [`MAX_COND`] conditioning inputs of which at
+    /// most [`MAX_COMPONENTS`] are a component code, 1 to [`MAX_CHANNELS`] channels, at most
+    /// [`MAX_BLOCKS`] blocks, an embedding width that is even and from 4 to [`MAX_EMBEDDING`]
+    /// with a finite scale above 1, 1 to [`MAX_TABLE_POINTS`] table points, 1 to 100,000
     /// default steps.
     pub fn validate(&self) -> Result<(), ArchError> {
         let check = |ok: bool, field, value| {
@@ -360,16 +371,16 @@ impl Arch {
             self.components,
         )?;
         check(
-            (1..=4096).contains(&self.channels),
+            (1..=MAX_CHANNELS).contains(&self.channels),
             "channel count",
             self.channels,
         )?;
-        check(self.blocks <= 64, "block count", self.blocks)?;
+        check(self.blocks <= MAX_BLOCKS, "block count", self.blocks)?;
         self.limits.validate(self.joints)?;
         match self.time {
             TimeConditioning::Embedding { dim, scale } => {
                 check(
-                    dim % 2 == 0 && (4..=4096).contains(&dim),
+                    dim % 2 == 0 && (4..=MAX_EMBEDDING).contains(&dim),
                     "time embedding width",
                     dim,
                 )?;
@@ -380,7 +391,11 @@ impl Arch {
                 )?;
             }
             TimeConditioning::Table { points } => {
-                check((1..=4096).contains(&points), "time table size", points)?;
+                check(
+                    (1..=MAX_TABLE_POINTS).contains(&points),
+                    "time table size",
+                    points,
+                )?;
             }
         }
         check(

@@ -11,7 +11,7 @@ use core::fmt;
 /// ```
 /// use armflow_core::{format, DecodeError};
 /// let mut params = [0.0f32; 16];
-/// let err = format::decode::<_, 2, 4, 8, 0, 1>(b"nope", &mut params[..]).unwrap_err();
+/// let err = format::decode::<_, 2, armflow_core::model::Fixed<4, 8, 0, 1>>(b"nope", &mut params[..]).unwrap_err();
 /// assert!(matches!(err, DecodeError::Truncated { .. } | DecodeError::BadMagic { .. }));
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

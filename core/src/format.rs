@@ -7,7 +7,7 @@
 use crate::arch::{Activation, Arch, Features, MAX_JOINTS, TimeConditioning};
 use crate::error::DecodeError;
 use crate::limits::Limits;
-use crate::model::Model;
+use crate::model::{ModelInner, Shape};
 use crate::solver::Solver;
 
 /// The four bytes every weight file starts with.
@@ -298,13 +298,15 @@ fn read_limits(r: &mut Reader<'_>) -> Result<Limits, DecodeError> {
 /// Decodes a weight file into `storage` and returns the model over it.
 ///
 /// `storage` must hold exactly [`Arch::param_count`] values for the file's architecture; the
-/// architecture must fit the const-generic shape `D, F, C, E, L`. No heap is used and the stack
-/// frame does not depend on the model's size, so a model of the published size (1.58 M parameters) decodes
-/// into a `Vec<f32>` on a host as well as a small one into a `static` array on a device.
+/// architecture must have `D` joints and fit the shape type `Z` (any architecture fits
+/// [`Dyn`](crate::model::Dyn); a [`Fixed`](crate::model::Fixed) one only its own sizes, checked
+/// before a weight is read). No heap is used and the stack frame does not depend on the model's
+/// size, so a model of the published size (1.58 M parameters) decodes into a `Vec<f32>` on a
+/// host as well as a small one into a `static` array on a device.
 ///
 /// # Example
 /// ```
-/// use armflow_core::{format, Arch, Features, Activation, Solver, TimeConditioning, VelocityField};
+/// use armflow_core::{format, Arch, Features, Activation, Model, Solver, TimeConditioning};
 /// # #[cfg(feature = "alloc")] {
 /// let arch = Arch {
 ///     joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
@@ -314,23 +316,23 @@ fn read_limits(r: &mut Reader<'_>) -> Result<Limits, DecodeError> {
 /// };
 /// let bytes = format::encode(&arch, &[0.01f32; 170]).unwrap();
 /// let mut storage = [0.0f32; 170];
-/// let model = format::decode::<_, 2, 4, 8, 4, 1>(&bytes, &mut storage[..])?;
+/// let model: Model<_, 2, 4, 8, 4, 1> = format::decode(&bytes, &mut storage[..])?;
 /// assert_eq!(model.arch(), &arch);
 /// # }
 /// # Ok::<(), armflow_core::DecodeError>(())
 /// ```
-pub fn decode<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
+pub fn decode<S, const D: usize, Z: Shape>(
     bytes: &[u8],
     mut storage: S,
-) -> Result<Model<S, D, F, C, E, L>, DecodeError>
+) -> Result<ModelInner<S, D, Z>, DecodeError>
 where
     S: AsRef<[f32]> + AsMut<[f32]>,
 {
     let header = read_header(bytes)?;
     let arch = header.arch;
-    crate::model::check_shape::<D, F, C, E, L>(&arch)?;
+    ModelInner::<S, D, Z>::check_arch(&arch)?;
     read_params(bytes, &header, storage.as_mut())?;
-    Model::new(arch, storage)
+    ModelInner::new(arch, storage)
 }
 
 /// Reads every tensor of a file whose header `header` came from [`read_header`] on the same

@@ -20,7 +20,7 @@
 //! | [`collision`] | the check a controller validates with, for the planar and the spatial arm |
 //! | [`arch`] | the architecture a weight file declares |
 //! | [`time`] | the write-up's sinusoidal time embedding |
-//! | [`model`] | the velocity field with const-generic shapes |
+//! | [`model`] | the velocity field, its sizes fixed at compile time or read at run time |
 //! | [`mixture`] | the component table: drawing a component and its shifted noise |
 //! | [`solver`] | fixed-step ODE schemes and their time grids |
 //! | [`sampler`] | drawing configurations: one, or a batch into a slice |
@@ -32,8 +32,8 @@
 //!
 //! ## Example
 //! ```
-//! use armflow_core::{format, rng::{Prng, SeedableRng}, Arch, Activation, Features, Sampler,
-//!     Solver, TimeConditioning};
+//! use armflow_core::{format, rng::{Prng, SeedableRng}, Arch, Activation, Features, Model,
+//!     Sampler, Solver, TimeConditioning};
 //! # #[cfg(feature = "alloc")] {
 //! # let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 //! #     activation: Activation::Relu, residual: false,
@@ -42,7 +42,7 @@
 //! # let bytes = format::encode(&arch, &[0.01f32; 170]).unwrap();
 //! // `bytes` is a weight file, e.g. `include_bytes!("two-link.postcard")`.
 //! let mut storage = [0.0f32; 170];
-//! let model = format::decode::<_, 2, 4, 8, 4, 1>(&bytes, &mut storage[..])?;
+//! let model: Model<_, 2, 4, 8, 4, 1> = format::decode(&bytes, &mut storage[..])?;
 //! let sampler = Sampler::for_model(model.arch())?;
 //! let q: [f32; 2] = sampler.sample(&model, &mut Prng::seed_from_u64(7), &[])?;
 //! assert!(q.iter().all(|a| (-3.1416..3.1416).contains(a)));
@@ -81,7 +81,7 @@ pub use collision::CollisionCheck;
 pub use error::{ArchError, DecodeError, InferenceError, SceneError};
 pub use kinematics::{Arm, Point};
 pub use limits::Limits;
-pub use model::{Model, VelocityField};
+pub use model::{DynModel, Model, ModelInner, VelocityField};
 pub use sampler::{Sampler, Start};
 pub use scene::{Circle, Scene};
 pub use solver::Solver;

@@ -2,7 +2,7 @@
 
 use crate::arch::{Arch, MAX_COND};
 use crate::error::InferenceError;
-use crate::model::{Accumulate, Exact, Lanes, Model, VelocityField};
+use crate::model::{Accumulate, Exact, Lanes, ModelInner, Shape, VelocityField};
 use crate::solver::{Solver, grid, half_grid};
 use nalgebra::SVector;
 use rand_core::Rng;
@@ -243,18 +243,9 @@ impl Sampler {
     /// # Ok::<(), Box<dyn core::error::Error>>(())
     /// ```
     #[inline(always)]
-    pub fn sample_batch<
-        S,
-        R,
-        const D: usize,
-        const F: usize,
-        const C: usize,
-        const E: usize,
-        const L: usize,
-        const N: usize,
-    >(
+    pub fn sample_batch<S, R, Z: Shape, const D: usize, const N: usize>(
         &self,
-        model: &Model<S, D, F, C, E, L>,
+        model: &ModelInner<S, D, Z>,
         rng: &mut R,
         cond: &[f32],
         out: &mut [[f32; D]],
@@ -284,17 +275,9 @@ impl Sampler {
     ///
     /// Stops at the first block with an error (`out` from that block on is unspecified).
     #[inline(always)]
-    pub fn integrate_batch<
-        S,
-        const D: usize,
-        const F: usize,
-        const C: usize,
-        const E: usize,
-        const L: usize,
-        const N: usize,
-    >(
+    pub fn integrate_batch<S, Z: Shape, const D: usize, const N: usize>(
         &self,
-        model: &Model<S, D, F, C, E, L>,
+        model: &ModelInner<S, D, Z>,
         starts: &[Start<D>],
         cond: &[f32],
         out: &mut [[f32; D]],
@@ -312,18 +295,9 @@ impl Sampler {
     /// quarter full or less, and blocks mixing starts with and without a component, are
     /// integrated one by one with the single-sample path whatever `m` is.
     #[inline(always)]
-    pub fn integrate_batch_with<
-        S,
-        A: Accumulate,
-        const D: usize,
-        const F: usize,
-        const C: usize,
-        const E: usize,
-        const L: usize,
-        const N: usize,
-    >(
+    pub fn integrate_batch_with<S, A: Accumulate, Z: Shape, const D: usize, const N: usize>(
         &self,
-        model: &Model<S, D, F, C, E, L>,
+        model: &ModelInner<S, D, Z>,
         starts: &[Start<D>],
         cond: &[f32],
         out: &mut [[f32; D]],
@@ -334,7 +308,7 @@ impl Sampler {
         S: AsRef<[f32]>,
     {
         for (block, dst) in starts.chunks(N.max(1)).zip(out.chunks_mut(N.max(1))) {
-            self.integrate_block::<S, A, D, F, C, E, L, N>(m, model, block, cond, dst)?;
+            self.integrate_block::<S, A, Z, D, N>(m, model, block, cond, dst)?;
         }
         Ok(())
     }
@@ -342,19 +316,10 @@ impl Sampler {
     /// One block of at most `N` starts; lanes past the end repeat the first start (their results
     /// are dropped, and they fail only when it does).
     #[inline(always)]
-    fn integrate_block<
-        S,
-        A: Accumulate,
-        const D: usize,
-        const F: usize,
-        const C: usize,
-        const E: usize,
-        const L: usize,
-        const N: usize,
-    >(
+    fn integrate_block<S, A: Accumulate, Z: Shape, const D: usize, const N: usize>(
         &self,
         m: A,
-        model: &Model<S, D, F, C, E, L>,
+        model: &ModelInner<S, D, Z>,
         block: &[Start<D>],
         cond: &[f32],
         dst: &mut [[f32; D]],

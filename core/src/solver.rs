@@ -124,6 +124,43 @@ impl Solver {
             }
         }
     }
+
+    /// Checks that `has(t)` holds for every time the solver evaluates at over `steps` steps
+    /// (a baked time table holds them all), so a sampler that does not fit a model is refused
+    /// before its first sample: [`InferenceError::ZeroSteps`] for no steps, else
+    /// [`InferenceError::TimeNotInTable`] naming the first missing time.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::{InferenceError, Solver};
+    /// let table = [0.0f32, 0.5];
+    /// let has = |t: f32| table.iter().any(|s| s.to_bits() == t.to_bits());
+    /// assert!(Solver::Euler.check_times(2, has).is_ok());
+    /// assert_eq!(Solver::Midpoint.check_times(1, has), Ok(()));
+    /// assert_eq!(Solver::Euler.check_times(4, has),
+    ///     Err(InferenceError::TimeNotInTable { t_bits: 0.25f32.to_bits() }));
+    /// ```
+    pub fn check_times(
+        self,
+        steps: u32,
+        has: impl Fn(f32) -> bool,
+    ) -> Result<(), crate::InferenceError> {
+        if steps == 0 {
+            return Err(crate::InferenceError::ZeroSteps);
+        }
+        let mut missing = None;
+        self.for_each_time(steps, |t| {
+            if missing.is_none() && !has(t) {
+                missing = Some(t);
+            }
+        });
+        match missing {
+            Some(t) => Err(crate::InferenceError::TimeNotInTable {
+                t_bits: t.to_bits(),
+            }),
+            None => Ok(()),
+        }
+    }
 }
 
 /// k / K in `f32`, the grid every solver but `LinspaceEuler` uses.

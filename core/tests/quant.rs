@@ -37,7 +37,8 @@ fn shipped_file_is_small_and_describes_the_f32_model() {
     assert_eq!(format::read_header(INT8).unwrap_err(), v2);
     let mut storage = vec![0.0f32; 5710];
     assert_eq!(
-        format::decode::<_, 2, 8, 40, 0, 3>(INT8, &mut storage[..]).unwrap_err(),
+        format::decode::<_, 2, armflow_core::model::Fixed<8, 40, 0, 3>>(INT8, &mut storage[..])
+            .unwrap_err(),
         v2
     );
     assert_eq!(
@@ -48,7 +49,7 @@ fn shipped_file_is_small_and_describes_the_f32_model() {
         }
     );
     assert!(matches!(
-        quant::decode::<_, 2, 4, 40, 3, 4>(INT8),
+        quant::decode::<_, 2, quant::Fixed<4, 40, 3, 4>>(INT8),
         Err(DecodeError::ShapeMismatch {
             field: "hidden layers",
             ..
@@ -60,7 +61,7 @@ fn shipped_file_is_small_and_describes_the_f32_model() {
 fn every_truncation_and_every_bit_flip_is_an_error() {
     for n in 0..INT8.len() {
         assert!(
-            quant::decode::<_, 2, 4, 40, 2, 4>(&INT8[..n]).is_err(),
+            quant::decode::<_, 2, quant::Fixed<4, 40, 2, 4>>(&INT8[..n]).is_err(),
             "{n}"
         );
     }
@@ -94,7 +95,7 @@ fn edited(t: QTensor, at: usize, edit: &[u8]) -> Vec<u8> {
 #[test]
 fn resealed_corruptions_are_typed_errors() {
     let decode = |b: &[u8]| {
-        quant::decode::<_, 2, 4, 40, 2, 4>(b)
+        quant::decode::<_, 2, quant::Fixed<4, 40, 2, 4>>(b)
             .map(|_| ())
             .unwrap_err()
     };
@@ -311,35 +312,58 @@ fn random_case<const I: usize, const O: usize>(rng: &mut Prng, w: &mut [u8]) -> 
     x
 }
 
+/// `acc_r + sum_j w[r][j] x_j` in natural order and `i64`, wrapped to `i32` at the end: an
+/// independent reference for the kernels (wrapping addition is associative, so every order
+/// gives these bits).
+fn reference(w: &[u8], natural: &[i16], acc: &mut [i32]) {
+    let cols = natural.len();
+    for (r, a) in acc.iter_mut().enumerate() {
+        let mut s = *a as i64;
+        for (j, &v) in natural.iter().enumerate() {
+            s += (w[r * cols + j] as i8 as i64) * v as i64;
+        }
+        *a = s as i32;
+    }
+}
+
 fn kernels_agree<const I: usize, const O: usize>(rng: &mut Prng) {
     let mut w = Aligned::<4096>([0; 4096]);
     let mut bias = Aligned::<1024>([0; 1024]);
     let w = &mut w.0[..I * O];
     for _ in 0..50 {
         let x = random_case::<I, O>(rng, w);
+        let natural: Vec<i16> = (0..I).map(|j| x.get(j)).collect();
         for b in bias.0.iter_mut() {
             *b = rng.next_u32() as u8;
         }
         let b = &bias.0[..4 * O];
         let mut a = [0i32; O];
-        let mut d = [0i32; O];
-        for (r, (a, d)) in a.iter_mut().zip(&mut d).enumerate() {
-            *a = Init::<O>::Bytes(b).get(r) >> 3;
-            *d = *a;
+        for (r, a) in a.iter_mut().enumerate() {
+            *a = Init::Bytes(b).get(r) >> 3;
         }
-        kernel::matvec_portable(w, &x, &mut a);
-        armflow_dsp::matvec(w, &x.0, &mut d);
+        let (mut d, mut f) = (a, a);
+        reference(w, &natural, &mut a);
+        kernel::matvec(w, &x.0, &mut d);
+        kernel::matvec_fixed::<I, O>(w, &x.0, &mut f);
         assert_eq!(a, d, "matvec {I}x{O}");
+        assert_eq!(a, f, "matvec_fixed {I}x{O}");
         let mult: [i32; O] = core::array::from_fn(|_| (rng.next_u32() >> 1) as i32);
         macro_rules! both {
             ($lo:expr, $hi:expr) => {{
+                let init = Init::Sum(b, &bias.0[4 * O..8 * O]);
+                let mut acc: [i32; O] = core::array::from_fn(|r| init.get(r));
+                reference(w, &natural, &mut acc);
+                let mut natural_out = [0i16; O];
+                for (r, o) in natural_out.iter_mut().enumerate() {
+                    *o = kernel::requantize(acc[r], mult[r], $lo, $hi) as i16;
+                }
+                let expected = Activations::<O>::from_natural(&natural_out);
                 let mut p = Activations::<O>::ZERO;
                 let mut q = Activations::<O>::ZERO;
-                let init = Init::<O>::Sum(b, &bias.0[4 * O..8 * O]);
-                kernel::dense_portable::<I, O, { $lo }, { $hi }>(w, init, &mult, &x, &mut p);
-                let init = armflow_dsp::Init::<O>::Sum(b, &bias.0[4 * O..8 * O]);
-                armflow_dsp::dense::<I, O, { $lo }, { $hi }>(w, init, &mult, &x.0, &mut q.0);
-                assert_eq!(p, q, "dense {I}x{O} [{}, {}]", $lo, $hi);
+                kernel::dense(w, init, &mult, &x.0, &mut p.0, $lo, $hi);
+                kernel::dense_fixed::<I, O, { $lo }, { $hi }>(w, init, &mult, &x.0, &mut q.0);
+                assert_eq!(p, expected, "dense {I}x{O} [{}, {}]", $lo, $hi);
+                assert_eq!(q, expected, "dense_fixed {I}x{O} [{}, {}]", $lo, $hi);
             }};
         }
         both!(0, 32767);
@@ -350,7 +374,7 @@ fn kernels_agree<const I: usize, const O: usize>(rng: &mut Prng) {
 }
 
 #[test]
-fn the_portable_kernel_equals_the_dsp_kernel_bit_for_bit() {
+fn the_kernels_equal_an_independent_reference_bit_for_bit() {
     let mut rng = Prng::seed_from_u64(11);
     kernels_agree::<40, 40>(&mut rng);
     kernels_agree::<4, 40>(&mut rng);
@@ -364,7 +388,9 @@ fn the_portable_kernel_equals_the_dsp_kernel_bit_for_bit() {
     let mut h = [[0i16; 40]; 3];
     let x = [0.4f32, -2.0];
     let v = m
-        .activations(&x, &[0.0, 1.0, 0.0, 0.0], 0.625, |l, a| h[l] = *a)
+        .activations(&x, &[0.0, 1.0, 0.0, 0.0], 0.625, |l, a| {
+            h[l].copy_from_slice(a)
+        })
         .unwrap();
     assert!(v.iter().all(|a| a.is_finite()));
     assert!(h[2].iter().any(|&a| a > 0));

@@ -183,9 +183,9 @@ where
 }
 
 /// Boots from parameters already decoded (at build time, into flash) without copying them:
-/// checks `blob`'s header and CRC, its joint count and limits exactly as [`boot`] does, then that the
-/// build-time decode of the same blob succeeded (`prebuilt` holds its CRC-32 or its error),
-/// then builds the model over `params`, which checks the shape, the length and that every
+/// checks `blob`'s header and CRC, its joint count and limits exactly as [`boot`] does, then that
+/// the parameters were decoded from this very blob (`prebuilt` is the CRC-32 of the blob the build
+/// decoded), then builds the model over `params`, which checks the shape, the length and that every
 /// weight is finite.
 ///
 /// # Example
@@ -193,7 +193,7 @@ where
 /// use armflow_core::Limits;
 /// use armflow_firmware_sim::boot::boot_prebuilt;
 /// let params: &[f32] = &[];
-/// let err = boot_prebuilt::<_, 2, 4, 8, 0, 1>(b"not weights", params, Ok(0), &Limits::NONE)
+/// let err = boot_prebuilt::<_, 2, 4, 8, 0, 1>(b"not weights", params, 0, &Limits::NONE)
 ///     .unwrap_err();
 /// assert_eq!(err.code(), 1); // bad magic, found before anything else
 /// ```
@@ -208,7 +208,7 @@ pub fn boot_prebuilt<
 >(
     blob: &[u8],
     params: S,
-    prebuilt: Result<u32, DecodeError>,
+    prebuilt: u32,
     limits: &Limits,
 ) -> Result<(Model<S, N, F, C, E, L>, Sampler), BootError>
 where
@@ -216,10 +216,9 @@ where
 {
     let header = format::read_header(blob)?;
     fits_arm::<N>(&header.arch, limits)?;
-    let crc = prebuilt?;
-    if crc != header.crc {
+    if prebuilt != header.crc {
         return Err(BootError::PrebuiltMismatch {
-            prebuilt: crc,
+            prebuilt,
             blob: header.crc,
         });
     }

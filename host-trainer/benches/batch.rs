@@ -6,8 +6,10 @@
 //!   path and the firmware's;
 //! - `core baseline`: `Sampler::sample_batch` as the core builds it for baseline x86-64 (SSE2);
 //! - `dispatch avx2`, `dispatch avx512`: the same code through `armflow_trainer::batch`'s
-//!   run-time dispatch (`armflow sample` and `eval` take the best one this CPU has); all three
-//!   give `single`'s bits;
+//!   run-time dispatch, on the fixed-size model type; all three give `single`'s bits;
+//! - `run-time single`, `run-time dispatch ...`: the same two on the model with its shape read
+//!   from the file (`DynModel`), which is what `armflow sample` and `eval` run (the best
+//!   instruction set this CPU has); the same bits again;
 //! - `matrixmultiply`, `gemm`: the same network and midpoint integration with every layer one
 //!   `sgemm` call of those crates over the whole batch (row-major `[B][C]`; they fuse
 //!   multiply-adds and sum in their own order, so their results differ from `single` by
@@ -21,7 +23,9 @@
 
 use armflow_core::model::Lanes;
 use armflow_core::rng::{Prng, SeedableRng, uniform};
-use armflow_core::{Arch, Model, Sampler, Solver, Start, Tensor, TimeConditioning, format};
+use armflow_core::{
+    Arch, DynModel, Model, Sampler, Solver, Start, Tensor, TimeConditioning, format,
+};
 use armflow_trainer::batch::{Arithmetic, Isa, integrate_with};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
@@ -283,6 +287,8 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
     name: &str,
     model: &Model<Vec<f32>, D, F, C, 0, L>,
 ) {
+    let dynamic: DynModel<Vec<f32>, D> =
+        DynModel::new(*model.arch(), model.params().to_vec()).expect("the same model");
     let sampler = Sampler::for_model(model.arch()).expect("sampler");
     let macs = model.arch().macs_per_eval() * sampler.nfe() as usize;
     // The GEMM paths' largest deviation from the single-sample path, on 4,096 samples.
@@ -300,6 +306,7 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
         model,
         &sampler,
         &buf,
+        &[],
         &mut fused,
     )
     .unwrap();
@@ -344,10 +351,30 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
                     let mut buf = Vec::with_capacity(n);
                     b.iter(|| {
                         starts(model, &mut rng, &mut buf, n);
-                        integrate_with(isa, arith, model, &sampler, &buf, &mut out).unwrap()
+                        integrate_with(isa, arith, model, &sampler, &buf, &[], &mut out).unwrap()
                     })
                 });
             }
+        }
+        g.bench_with_input(BenchmarkId::new("run-time single", n), &n, |b, _| {
+            let mut rng = Prng::seed_from_u64(2);
+            b.iter(|| {
+                sampler
+                    .sample_into(&dynamic, &mut rng, &[], &mut out)
+                    .unwrap()
+            })
+        });
+        for isa in Isa::available().into_iter().filter(|&i| i != Isa::Baseline) {
+            let id = BenchmarkId::new(format!("run-time dispatch {} exact", isa.name()), n);
+            g.bench_with_input(id, &n, |b, _| {
+                let mut rng = Prng::seed_from_u64(2);
+                let mut buf = Vec::with_capacity(n);
+                b.iter(|| {
+                    starts(&dynamic, &mut rng, &mut buf, n);
+                    let exact = Arithmetic::Exact;
+                    integrate_with(isa, exact, &dynamic, &sampler, &buf, &[], &mut out).unwrap()
+                })
+            });
         }
         for (gname, gemm) in [("matrixmultiply", mm_sgemm as Gemm), ("gemm", gemm_crate)] {
             g.bench_with_input(BenchmarkId::new(gname, n), &n, |b, _| {

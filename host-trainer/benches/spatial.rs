@@ -11,8 +11,8 @@
 
 use armflow_core::Sampler;
 use armflow_core::rng::{Prng, SeedableRng};
+use armflow_trainer::model::{self, HostModel};
 use armflow_trainer::scene::{LoadedScene, SceneCheck};
-use armflow_trainer::shapes::{self, DynModel};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
@@ -26,7 +26,7 @@ const DRAWS: usize = 1024;
 struct Case {
     name: &'static str,
     scene: LoadedScene,
-    model: Box<dyn DynModel>,
+    model: Box<dyn HostModel>,
     sampler: Sampler,
 }
 
@@ -35,7 +35,7 @@ fn case(name: &'static str) -> Case {
     let scene =
         LoadedScene::load(Some(&root.join(format!("scenes/{name}.toml")))).expect("shipped scene");
     let bytes = std::fs::read(root.join(format!("weights/{name}.postcard"))).expect("weights");
-    let (_, model) = shapes::decode(&bytes).expect("shipped weights decode");
+    let (_, model) = model::decode(&bytes).expect("shipped weights decode");
     let sampler = Sampler::for_model(model.arch()).expect("sampler");
     Case {
         name,
@@ -60,7 +60,7 @@ fn reject(check: &dyn SceneCheck, rng: &mut Prng, q: &mut [f32], checks: &mut u6
 /// and the draws.
 fn model_validated(c: &Case, rng: &mut Prng, q: &mut [f32], checks: &mut u64, draws: &mut u64) {
     loop {
-        c.model.sample(&c.sampler, rng, q).expect("sample");
+        c.model.sample(&c.sampler, rng, &[], q).expect("sample");
         *draws += 1;
         *checks += 1;
         if c.scene.check.is_free(q) {
@@ -124,7 +124,7 @@ fn bench_spatial(c: &mut Criterion) {
         g.bench_function(format!("one model sample, {}", k.name), |b| {
             let mut rng = Prng::seed_from_u64(4);
             let mut q = vec![0.0f32; d];
-            b.iter(|| k.model.sample(&k.sampler, &mut rng, &mut q))
+            b.iter(|| k.model.sample(&k.sampler, &mut rng, &[], &mut q))
         });
         g.bench_function(format!("model + validation per valid, {}", k.name), |b| {
             let mut rng = Prng::seed_from_u64(4);

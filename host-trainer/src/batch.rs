@@ -8,8 +8,9 @@
 //! the single-sample path's order, so every path gives the core's `Sampler::sample` bits on
 //! every CPU (the tests check it against the single-sample path for each one this CPU has).
 
+use armflow_core::model::Shape;
 use armflow_core::model::{Accumulate, Exact, Lanes};
-use armflow_core::{InferenceError, Model, Sampler, Start};
+use armflow_core::{InferenceError, ModelInner, Sampler, Start};
 
 /// The instruction set a batch runs with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -92,63 +93,56 @@ impl Accumulate for Fused {
 
 /// Integrates `starts` into `out` with the core's block integrator on the best instruction set
 /// of this CPU: bit for bit what [`Sampler::integrate_start`] gives for each start.
-pub fn integrate<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
-    model: &Model<Vec<f32>, D, F, C, E, L>,
+pub fn integrate<S: AsRef<[f32]>, Z: Shape, const D: usize>(
+    model: &ModelInner<S, D, Z>,
     sampler: &Sampler,
     starts: &[Start<D>],
+    cond: &[f32],
     out: &mut [[f32; D]],
 ) -> Result<(), InferenceError> {
     // Straight to the exact kernels: going through `integrate_with` would compile the fused
-    // ones too, for every supported shape, though only benchmarks and tests ask for them.
-    dispatch(Isa::detect(), Exact, model, sampler, starts, out)
+    // ones too, though only benchmarks and tests ask for them.
+    dispatch(Isa::detect(), Exact, model, sampler, starts, cond, out)
 }
 
 /// As [`integrate`], on instruction set `isa` (one this CPU lacks falls back to the baseline)
 /// with `arithmetic`.
-pub fn integrate_with<
-    const D: usize,
-    const F: usize,
-    const C: usize,
-    const E: usize,
-    const L: usize,
->(
+#[allow(clippy::too_many_arguments)] // the integrator's inputs plus the two choices it is run with
+pub fn integrate_with<S: AsRef<[f32]>, Z: Shape, const D: usize>(
     isa: Isa,
     arithmetic: Arithmetic,
-    model: &Model<Vec<f32>, D, F, C, E, L>,
+    model: &ModelInner<S, D, Z>,
     sampler: &Sampler,
     starts: &[Start<D>],
+    cond: &[f32],
     out: &mut [[f32; D]],
 ) -> Result<(), InferenceError> {
     match arithmetic {
-        Arithmetic::Exact => dispatch(isa, Exact, model, sampler, starts, out),
-        Arithmetic::Fused => dispatch(isa, Fused, model, sampler, starts, out),
+        Arithmetic::Exact => dispatch(isa, Exact, model, sampler, starts, cond, out),
+        Arithmetic::Fused => dispatch(isa, Fused, model, sampler, starts, cond, out),
     }
 }
 
-fn dispatch<
-    A: Accumulate,
-    const D: usize,
-    const F: usize,
-    const C: usize,
-    const E: usize,
-    const L: usize,
->(
+#[allow(clippy::too_many_arguments)] // as `integrate_with`
+fn dispatch<S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize>(
     isa: Isa,
     m: A,
-    model: &Model<Vec<f32>, D, F, C, E, L>,
+    model: &ModelInner<S, D, Z>,
     sampler: &Sampler,
     starts: &[Start<D>],
+    cond: &[f32],
     out: &mut [[f32; D]],
 ) -> Result<(), InferenceError> {
     #[cfg(target_arch = "x86_64")]
     match isa {
         Isa::Avx512 => {
             if let Some(simd) = pulp::x86::V4::try_new() {
-                let job = Job::<_, A, D, F, C, E, L, 16> {
+                let job = Job::<_, A, Z, D, 16> {
                     m,
                     model,
                     sampler,
                     starts,
+                    cond,
                     out,
                 };
                 return pulp::Simd::vectorize(simd, job);
@@ -156,11 +150,12 @@ fn dispatch<
         }
         Isa::Avx2 => {
             if let Some(simd) = pulp::x86::V3::try_new() {
-                let job = Job::<_, A, D, F, C, E, L, 8> {
+                let job = Job::<_, A, Z, D, 8> {
                     m,
                     model,
                     sampler,
                     starts,
+                    cond,
                     out,
                 };
                 return pulp::Simd::vectorize(simd, job);
@@ -168,40 +163,23 @@ fn dispatch<
         }
         Isa::Baseline => {}
     }
-    sampler.integrate_batch_with(model, starts, &[], out, Lanes::<8>, m)
+    sampler.integrate_batch_with(model, starts, cond, out, Lanes::<8>, m)
 }
 
 /// One call of the block integrator, for `pulp` to run inside a function compiled for an
 /// instruction set: everything it calls is `#[inline(always)]`, so all of it is compiled for
 /// that set (a closure would be compiled once, for the baseline, and called from there).
-struct Job<
-    'a,
-    S,
-    A,
-    const D: usize,
-    const F: usize,
-    const C: usize,
-    const E: usize,
-    const L: usize,
-    const N: usize,
-> {
+struct Job<'a, S, A, Z: Shape, const D: usize, const N: usize> {
     m: A,
-    model: &'a Model<S, D, F, C, E, L>,
+    model: &'a ModelInner<S, D, Z>,
     sampler: &'a Sampler,
     starts: &'a [Start<D>],
+    cond: &'a [f32],
     out: &'a mut [[f32; D]],
 }
 
-impl<
-    S: AsRef<[f32]>,
-    A: Accumulate,
-    const D: usize,
-    const F: usize,
-    const C: usize,
-    const E: usize,
-    const L: usize,
-    const N: usize,
-> pulp::WithSimd for Job<'_, S, A, D, F, C, E, L, N>
+impl<S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize, const N: usize> pulp::WithSimd
+    for Job<'_, S, A, Z, D, N>
 {
     type Output = Result<(), InferenceError>;
 
@@ -210,7 +188,7 @@ impl<
         self.sampler.integrate_batch_with(
             self.model,
             self.starts,
-            &[],
+            self.cond,
             self.out,
             Lanes::<N>,
             self.m,
@@ -221,37 +199,53 @@ impl<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use armflow_core::format;
     use armflow_core::rng::{Prng, SeedableRng};
-    use armflow_core::{Arch, Solver, TimeConditioning};
+    use armflow_core::{Arch, DynModel, Solver, TimeConditioning, format};
 
-    fn decode<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
-        bytes: &[u8],
-    ) -> Model<Vec<f32>, D, F, C, E, L> {
+    fn decode<const D: usize>(bytes: &[u8]) -> DynModel<Vec<f32>, D> {
         let arch = format::read_header(bytes).unwrap().arch;
         format::decode(bytes, vec![0.0; arch.param_count()]).unwrap()
     }
 
     /// Every instruction set this CPU has gives `integrate_start`'s bits for `n` starts.
-    fn check<const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
-        model: &Model<Vec<f32>, D, F, C, E, L>,
+    fn check<const D: usize>(
+        model: &DynModel<Vec<f32>, D>,
         sampler: Sampler,
+        cond: &[f32],
         n: usize,
     ) {
         let mut rng = Prng::seed_from_u64(21);
         let starts: Vec<Start<D>> = (0..n).map(|_| Sampler::start(model, &mut rng)).collect();
         let single: Vec<[f32; D]> = starts
             .iter()
-            .map(|s| sampler.integrate_start(model, s, &[], |_, _| {}).unwrap())
+            .map(|s| sampler.integrate_start(model, s, cond, |_, _| {}).unwrap())
             .collect();
         let bits = |v: &[[f32; D]]| v.iter().flatten().map(|a| a.to_bits()).collect::<Vec<_>>();
         let limits = model.arch().limits;
         let mut fused_first: Option<Vec<[f32; D]>> = None;
         for isa in Isa::available() {
             let mut out = vec![[0.0f32; D]; n];
-            integrate_with(isa, Arithmetic::Exact, model, &sampler, &starts, &mut out).unwrap();
+            integrate_with(
+                isa,
+                Arithmetic::Exact,
+                model,
+                &sampler,
+                &starts,
+                cond,
+                &mut out,
+            )
+            .unwrap();
             assert_eq!(bits(&out), bits(&single), "{} {sampler:?}", isa.name());
-            integrate_with(isa, Arithmetic::Fused, model, &sampler, &starts, &mut out).unwrap();
+            integrate_with(
+                isa,
+                Arithmetic::Fused,
+                model,
+                &sampler,
+                &starts,
+                cond,
+                &mut out,
+            )
+            .unwrap();
             for (a, b) in out.iter().zip(&single) {
                 for j in 0..D {
                     let err = if limits.is_limited(j) {
@@ -272,19 +266,23 @@ mod tests {
 
     #[test]
     fn every_instruction_set_gives_the_single_sample_bits() {
-        let shipped = decode::<2, 8, 40, 0, 3>(include_bytes!("../../weights/two-link.postcard"));
-        check(&shipped, Sampler::for_model(shipped.arch()).unwrap(), 1000);
-        let embedded =
-            decode::<2, 8, 40, 32, 3>(include_bytes!("../../weights/two-link-embedding.postcard"));
+        let shipped = decode::<2>(include_bytes!("../../weights/two-link.postcard"));
+        check(
+            &shipped,
+            Sampler::for_model(shipped.arch()).unwrap(),
+            &[],
+            1000,
+        );
+        let embedded = decode::<2>(include_bytes!("../../weights/two-link-embedding.postcard"));
         for solver in Solver::ALL {
-            check(&embedded, Sampler::new(solver, 3).unwrap(), 203);
+            check(&embedded, Sampler::new(solver, 3).unwrap(), &[], 203);
         }
-        let eight = decode::<8, 32, 40, 0, 3>(include_bytes!("../../weights/eight-link.postcard"));
-        check(&eight, Sampler::for_model(eight.arch()).unwrap(), 301);
-        // 7 joints and a time embedding, random weights (the one-Gaussian shape of the presets).
+        let eight = decode::<8>(include_bytes!("../../weights/eight-link.postcard"));
+        check(&eight, Sampler::for_model(eight.arch()).unwrap(), &[], 301);
+        // 7 joints, a time embedding, 3 conditioning inputs of the caller's, random weights.
         let arch = Arch {
             joints: 7,
-            cond: 0,
+            cond: 3,
             components: 0,
             time: TimeConditioning::Embedding {
                 dim: 32,
@@ -296,7 +294,12 @@ mod tests {
         let params = (0..arch.param_count())
             .map(|_| armflow_core::rng::uniform(&mut rng, -0.3, 0.3))
             .collect();
-        let seven: Model<Vec<f32>, 7, 14, 40, 32, 3> = Model::new(arch, params).unwrap();
-        check(&seven, Sampler::new(Solver::Heun, 2).unwrap(), 77);
+        let seven: DynModel<Vec<f32>, 7> = DynModel::new(arch, params).unwrap();
+        check(
+            &seven,
+            Sampler::new(Solver::Heun, 2).unwrap(),
+            &[0.5, 0.0, -1.0],
+            77,
+        );
     }
 }

@@ -6,6 +6,7 @@
 use crate::components::Method;
 use crate::weights::parse_solver;
 use armflow_core::Solver;
+use armflow_core::arch::{MAX_BLOCKS, MAX_CHANNELS, MAX_COMPONENTS};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -23,16 +24,50 @@ fn parse_n(s: &str) -> Result<usize, String> {
     Ok(n)
 }
 
+/// Parses a count from 1 to [`MAX_N`] (an optimiser's steps: zero would train nothing).
+fn parse_positive(s: &str) -> Result<usize, String> {
+    match parse_n(s)? {
+        0 => Err("must be at least 1".into()),
+        n => Ok(n),
+    }
+}
+
+/// Parses a count in `lo..=hi`, naming the range in the error.
+fn parse_in(s: &str, lo: u32, hi: u32) -> Result<u32, String> {
+    match s.parse::<u32>() {
+        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
+        _ => Err(format!("`{s}`: expected a whole number from {lo} to {hi}")),
+    }
+}
+
+fn parse_channels(s: &str) -> Result<u32, String> {
+    parse_in(s, 1, MAX_CHANNELS)
+}
+
+fn parse_blocks(s: &str) -> Result<u32, String> {
+    parse_in(s, 0, MAX_BLOCKS)
+}
+
+/// Parses the caller's conditioning inputs: comma-separated finite numbers.
+fn parse_cond(s: &str) -> Result<Vec<f32>, String> {
+    s.split(',')
+        .map(|v| match v.trim().parse::<f32>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => Err(format!("`{v}` is not a finite number")),
+        })
+        .collect()
+}
+
 /// What `--components` asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ComponentCount {
     /// The measured default: [`AUTO_COMPONENTS`] components by [`AUTO_METHOD`].
     Auto,
-    /// A count from [`crate::shapes::COMPONENT_COUNTS`] (1: one Gaussian, no table).
+    /// A count from 1 (one Gaussian, no table) to [`MAX_COMPONENTS`].
     Count(usize),
 }
 
-/// Most components `--components auto` trains with (the widest compiled table).
+/// Most components `--components auto` trains with.
 pub const AUTO_COMPONENTS: usize = 32;
 /// The method `--components auto` finds them with.
 pub const AUTO_METHOD: Method = Method::Auto;
@@ -41,16 +76,11 @@ fn parse_components(s: &str) -> Result<ComponentCount, String> {
     if s == "auto" {
         return Ok(ComponentCount::Auto);
     }
-    let counts = crate::shapes::COMPONENT_COUNTS;
     match s.parse::<usize>() {
-        Ok(k) if counts.contains(&k) => Ok(ComponentCount::Count(k)),
-        _ => {
-            let list: Vec<String> = counts.iter().map(|k| k.to_string()).collect();
-            Err(format!(
-                "`{s}`: expected auto or one of {} (each count is a model shape this build runs)",
-                list.join(", ")
-            ))
-        }
+        Ok(k) if (1..=MAX_COMPONENTS as usize).contains(&k) => Ok(ComponentCount::Count(k)),
+        _ => Err(format!(
+            "`{s}`: expected auto or a count from 1 (one Gaussian) to {MAX_COMPONENTS}"
+        )),
     }
 }
 
@@ -61,7 +91,7 @@ fn parse_method(s: &str) -> Result<Method, String> {
     })
 }
 
-/// Flow-matching sampler of collision-free planar-arm configurations.
+/// Flow-matching sampler of collision-free robot-arm configurations.
 #[derive(Debug, Parser)]
 #[command(name = "armflow", version, about)]
 pub struct Cli {
@@ -112,6 +142,10 @@ pub struct ModelArgs {
     /// ODE solver: euler, midpoint, heun or linspace-euler (default: the weight file's).
     #[arg(long, value_parser = parse_solver)]
     pub solver: Option<Solver>,
+    /// The model's conditioning inputs beyond its component code, comma-separated (for a
+    /// model that takes some; the shipped ones take none).
+    #[arg(long, value_name = "C1,C2,...", value_parser = parse_cond, allow_negative_numbers = true)]
+    pub cond: Option<Vec<f32>>,
 }
 
 /// `armflow demo`.
@@ -144,11 +178,17 @@ pub struct TrainArgs {
     #[arg(long, value_name = "W.postcard", default_value = "armflow.postcard")]
     pub out: PathBuf,
     /// Optimiser steps.
-    #[arg(long, default_value_t = 100_000, value_parser = parse_n)]
+    #[arg(long, default_value_t = 100_000, value_parser = parse_positive)]
     pub steps: usize,
     /// Noise-data pairs per step.
-    #[arg(long, default_value_t = 256, value_parser = parse_n)]
+    #[arg(long, default_value_t = 256, value_parser = parse_positive)]
     pub batch: usize,
+    /// Hidden width, 1 to 1024 (default: 40 with a component table, 48 without).
+    #[arg(long, value_parser = parse_channels)]
+    pub channels: Option<u32>,
+    /// Hidden blocks, 0 to 64.
+    #[arg(long, default_value_t = 3, value_parser = parse_blocks)]
+    pub blocks: u32,
     /// Peak learning rate (warm-up, then cosine decay).
     #[arg(long, default_value_t = 3e-3)]
     pub lr: f64,
@@ -164,8 +204,9 @@ pub struct TrainArgs {
     #[arg(long)]
     pub margin: Option<f32>,
     /// Mixture components the sampler starts from: `auto` (one per connected piece of the free
-    /// space, or 16 k-means clusters when it is one piece), or 1 (one Gaussian, no table), 4, 8,
-    /// 16 or 32 found by `--component-method`.
+    /// space, or 16 k-means clusters when it is one piece), or a count from 1 (one Gaussian, no
+    /// table) to 64 found by `--component-method` (the one-hot code of the drawn component is
+    /// the model's conditioning input, as wide as the table).
     #[arg(long, default_value = "auto", value_parser = parse_components)]
     pub components: ComponentCount,
     /// How an explicit `--components K` finds them: auto, pieces, kmeans or pieces+kmeans.
@@ -289,9 +330,13 @@ pub struct CheckArgs {
 /// `armflow info`.
 #[derive(Debug, Clone, Args)]
 pub struct InfoArgs {
-    /// The weight file (default: the weights built into this binary).
-    #[arg(value_name = "W")]
+    /// Weight file (default: the weights built into this binary).
+    #[arg(long, value_name = "W")]
     pub weights: Option<PathBuf>,
+    /// The weight file as a positional argument, as earlier releases took it (`--weights` is
+    /// the way every command names it).
+    #[arg(value_name = "W", hide = true, conflicts_with = "weights")]
+    pub file: Option<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -313,6 +358,9 @@ pub struct VelocityArgs {
     /// component whose centre is nearest on the torus).
     #[arg(long, value_name = "K")]
     pub component: Option<usize>,
+    /// The model's conditioning inputs beyond its component code, comma-separated.
+    #[arg(long, value_name = "C1,C2,...", value_parser = parse_cond, allow_negative_numbers = true)]
+    pub cond: Option<Vec<f32>>,
 }
 
 /// `armflow quantize`.

@@ -11,7 +11,7 @@
 //! | [`error`] | the input-error marker that selects exit code 2 |
 //! | [`evaluation`] | free rate, TV and coverage against a baseline computed once per scene |
 //! | [`scene`] | `SCENE.toml` parsing, validation and dispatch onto the core's `Scene<N, M>` |
-//! | [`shapes`] | the supported model shapes: the one list to edit, and weight loading |
+//! | [`model`] | a loaded model of any shape behind one trait, chosen by its joint count |
 //! | [`weights`] | the shipped default weights, the placeholder generator, weight-file reading |
 //! | [`data`] | rejection sampling of free configurations (for evaluation and training) |
 //! | [`metrics`] | Wilson interval, 2-D histograms, total-variation distance, coverage |
@@ -56,6 +56,7 @@ pub mod error;
 pub mod evaluation;
 pub mod io;
 pub mod metrics;
+pub mod model;
 pub mod pairs;
 pub mod plot;
 pub mod progress;
@@ -64,7 +65,6 @@ pub mod quantize;
 pub mod sampling;
 pub mod scene;
 pub mod seeds;
-pub mod shapes;
 pub mod torch;
 pub mod train;
 pub mod weights;

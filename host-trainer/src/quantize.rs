@@ -1,5 +1,5 @@
-//! Post-training quantisation: an `f32` model into the core's integer model (format version 2),
-//! and loading such files behind [`DynModel`] so every sampling command runs them.
+//! Post-training quantisation: an `f32` model into the core's integer model (format version 2;
+//! [`crate::model`] loads such files like any other).
 //!
 //! The recipe (what TensorFlow Lite's converter does for a fully connected network):
 //!
@@ -16,16 +16,15 @@
 //!    `f32`.
 
 use crate::error::input;
-use crate::shapes::DynModel;
+use crate::model::HostModel;
 use crate::weights::LoadedWeights;
-use anyhow::{Result, bail};
-use armflow_core::format::Header;
+use anyhow::Result;
 use armflow_core::mixture::Components;
-use armflow_core::quant::{self, QuantArch, QuantModel, QuantParams};
+use armflow_core::quant::{self, QuantArch, QuantParams};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{
-    Activation, Arch, DecodeError, Features, InferenceError, Sampler, Solver, Start, Tensor,
-    TimeConditioning, VelocityField, format,
+    Activation, Arch, Features, InferenceError, Sampler, Tensor, TimeConditioning, VelocityField,
+    format,
 };
 use nalgebra::SVector;
 use std::cell::RefCell;
@@ -95,7 +94,7 @@ struct Eval {
 
 /// A field that records every evaluation the sampler asks of the model it wraps.
 struct Recorder<'a, const D: usize> {
-    model: &'a dyn DynModel,
+    model: &'a dyn HostModel,
     log: RefCell<Vec<Eval>>,
 }
 
@@ -123,7 +122,7 @@ impl<const D: usize> VelocityField<D> for Recorder<'_, D> {
 }
 
 fn record<const D: usize>(
-    model: &dyn DynModel,
+    model: &dyn HostModel,
     sampler: &Sampler,
     n: usize,
     seed: u64,
@@ -140,19 +139,10 @@ fn record<const D: usize>(
 }
 
 /// The evaluations `n` samples of `model` make with its default sampler.
-fn calibration_evals(model: &dyn DynModel, n: usize, seed: u64) -> Result<Vec<Eval>> {
+fn calibration_evals(model: &dyn HostModel, n: usize, seed: u64) -> Result<Vec<Eval>> {
     let arch = model.arch();
     let sampler = Sampler::for_model(arch)?;
-    match arch.joints {
-        2 => record::<2>(model, &sampler, n, seed),
-        3 => record::<3>(model, &sampler, n, seed),
-        4 => record::<4>(model, &sampler, n, seed),
-        5 => record::<5>(model, &sampler, n, seed),
-        6 => record::<6>(model, &sampler, n, seed),
-        7 => record::<7>(model, &sampler, n, seed),
-        8 => record::<8>(model, &sampler, n, seed),
-        d => bail!("internal: {d} joints"),
-    }
+    crate::with_joints!(arch.joints, D => record::<D>(model, &sampler, n, seed))
 }
 
 /// The network a quantised file describes, in `f64` before rounding.
@@ -503,7 +493,7 @@ pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Repor
     })?;
 
     // How far the integer velocity is from the f32 one on the calibration evaluations.
-    let (_, qm) = decode(&bytes)?;
+    let (_, qm) = crate::model::decode(&bytes)?;
     let (mut se, mut sv, mut max_err, mut n) = (0.0f64, 0.0f64, 0.0f64, 0usize);
     for e in &evals {
         let vq = qm.velocity(&e.x, &e.cond, e.t)?;
@@ -531,144 +521,6 @@ pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Repor
         velocity_max_error: max_err,
     };
     Ok((qp, report))
-}
-
-/// Whether `bytes` claim to be a quantised weight file (magic and format version 2; the rest
-/// is checked when it is decoded).
-pub fn is_quantized(bytes: &[u8]) -> bool {
-    bytes.len() > 4 && bytes[..4] == format::MAGIC && bytes[4] as u16 == format::QUANTIZED_VERSION
-}
-
-/// A quantised model behind [`DynModel`], with its time points as `f32` for `table_times`.
-struct Quantized<const D: usize, const F: usize, const C: usize, const H: usize, const K: usize> {
-    model: QuantModel<Vec<u8>, D, F, C, H, K>,
-    times: Vec<f32>,
-}
-
-impl<const D: usize, const F: usize, const C: usize, const H: usize, const K: usize> DynModel
-    for Quantized<D, F, C, H, K>
-{
-    fn arch(&self) -> &Arch {
-        self.model.arch()
-    }
-    /// A quantised model has no `f32` parameters.
-    fn params(&self) -> &[f32] {
-        &[]
-    }
-    fn components(&self) -> Option<Components<'_>> {
-        self.model.component_table()
-    }
-    fn table_times(&self) -> Option<&[f32]> {
-        Some(&self.times)
-    }
-    fn check_grid(&self, solver: Solver, steps: u32) -> Result<(), InferenceError> {
-        self.model.check_grid(solver, steps)
-    }
-    fn velocity(&self, x: &[f32], cond: &[f32], t: f32) -> Result<Vec<f32>, InferenceError> {
-        let x = SVector::<f32, D>::from_fn(|i, _| x[i]);
-        Ok(VelocityField::velocity(&self.model, &x, cond, t)?
-            .as_slice()
-            .to_vec())
-    }
-    fn sample(
-        &self,
-        sampler: &Sampler,
-        rng: &mut Prng,
-        out: &mut [f32],
-    ) -> Result<(), InferenceError> {
-        let q: [f32; D] = sampler.sample(&self.model, rng, &[])?;
-        out[..D].copy_from_slice(&q);
-        Ok(())
-    }
-    fn start(&self, rng: &mut Prng, x0: &mut [f32]) -> Option<usize> {
-        let s: Start<D> = Sampler::start(&self.model, rng);
-        x0[..D].copy_from_slice(&s.x0);
-        s.component
-    }
-    fn integrate_start(
-        &self,
-        sampler: &Sampler,
-        x0: &[f32],
-        component: Option<usize>,
-        observe: &mut dyn FnMut(f32, &[f32]),
-        out: &mut [f32],
-    ) -> Result<(), InferenceError> {
-        let start = Start {
-            x0: core::array::from_fn(|i| x0[i]),
-            component,
-        };
-        let q = sampler.integrate_start(&self.model, &start, &[], |t, x| observe(t, x))?;
-        out[..D].copy_from_slice(&q);
-        Ok(())
-    }
-    /// Never reached: `armflow bake` refuses a model whose time is already a table.
-    fn bake(&self, _: Solver, _: u32) -> Result<(Arch, Vec<f32>), InferenceError> {
-        Err(InferenceError::TimeNotInTable { t_bits: 0 })
-    }
-}
-
-/// Declares the quantised shapes this build runs: `(D, F, C, H, K)`.
-macro_rules! quantized_shapes {
-    ($( ($d:expr, $c:expr, $h:expr, $k:expr) ),* $(,)?) => {
-        /// Every quantised shape this build runs, `(D, F, C, H, K)`.
-        pub const QUANTIZED_SHAPES: &[(usize, usize, usize, usize, usize)] =
-            &[$(($d, 2 * $d, $c, $h, $k)),*];
-
-        fn build(bytes: Vec<u8>) -> Result<Option<Box<dyn DynModel>>, DecodeError> {
-            let l = quant::validate(&bytes)?;
-            let q = l.quant;
-            let shape = (
-                q.arch.joints as usize,
-                q.features() as usize,
-                q.arch.channels as usize,
-                q.hidden() as usize,
-                q.arch.components as usize,
-            );
-            let times: Vec<f32> = (0..q.points() as usize)
-                .map(|i| l.f32_at(&bytes, quant::QTensor::TableTimes, i))
-                .collect();
-            $(
-                if shape == ($d, 2 * $d, $c, $h, $k) {
-                    let model = quant::decode::<_, { $d }, { 2 * $d }, { $c }, { $h }, { $k }>(bytes)?;
-                    return Ok(Some(Box::new(Quantized { model, times })));
-                }
-            )*
-            Ok(None)
-        }
-    };
-}
-
-// The trainer's presets, quantised with the first block folded (H = 2) or not (H = 3): the
-// mixture presets (40 channels, 4 to 32 components) and the one-Gaussian ones (48, none).
-quantized_shapes! {
-    (2, 40, 2, 4), (3, 40, 2, 4), (4, 40, 2, 4), (5, 40, 2, 4), (6, 40, 2, 4), (7, 40, 2, 4), (8, 40, 2, 4),
-    (2, 40, 2, 8), (3, 40, 2, 8), (4, 40, 2, 8), (5, 40, 2, 8), (6, 40, 2, 8), (7, 40, 2, 8), (8, 40, 2, 8),
-    (2, 40, 2, 16), (3, 40, 2, 16), (4, 40, 2, 16), (5, 40, 2, 16), (6, 40, 2, 16), (7, 40, 2, 16), (8, 40, 2, 16),
-    (2, 40, 2, 32), (3, 40, 2, 32), (4, 40, 2, 32), (5, 40, 2, 32), (6, 40, 2, 32), (7, 40, 2, 32), (8, 40, 2, 32),
-    (2, 48, 2, 0), (3, 48, 2, 0), (4, 48, 2, 0), (8, 48, 2, 0),
-    (2, 40, 3, 4), (2, 48, 3, 0),
-}
-
-/// Decodes a quantised weight file into the model type of its shape, behind [`DynModel`].
-pub fn decode(bytes: &[u8]) -> Result<(Header, Box<dyn DynModel>)> {
-    let layout = quant::validate(bytes)?;
-    match build(bytes.to_vec())? {
-        Some(m) => Ok((layout.header, m)),
-        None => {
-            let q = layout.quant;
-            let list: Vec<String> = QUANTIZED_SHAPES.iter().map(|s| format!("{s:?}")).collect();
-            bail!(
-                "quantised model shape (D, F, C, H, K) = ({}, {}, {}, {}, {}) is not supported by \
-                 this build; supported: {}",
-                q.arch.joints,
-                q.features(),
-                q.arch.channels,
-                q.hidden(),
-                q.arch.components,
-                list.join(", ")
-            )
-        }
-    }
 }
 
 /// Where `armflow train --int8` writes the quantised model of `out`: `.int8` before the

@@ -10,9 +10,15 @@ use armflow_core::rng::{Prng, SeedableRng};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// `n` configurations, flat, bit-identical to `n` calls of the core's `Sampler::sample` on one
-/// `Prng::seed_from_u64(seed)` stream.
-pub fn draw(w: &LoadedWeights, sampler: &Sampler, n: usize, seed: u64) -> Result<Vec<f32>> {
-    Ok(draw_with_components(w, sampler, n, seed)?.0)
+/// `Prng::seed_from_u64(seed)` stream, with the caller's conditioning inputs `cond`.
+pub fn draw(
+    w: &LoadedWeights,
+    sampler: &Sampler,
+    cond: &[f32],
+    n: usize,
+    seed: u64,
+) -> Result<Vec<f32>> {
+    Ok(draw_with_components(w, sampler, cond, n, seed)?.0)
 }
 
 /// As [`draw`], with the mixture component each sample came from (`None` for a model without
@@ -25,6 +31,7 @@ pub fn draw(w: &LoadedWeights, sampler: &Sampler, n: usize, seed: u64) -> Result
 pub fn draw_with_components(
     w: &LoadedWeights,
     sampler: &Sampler,
+    cond: &[f32],
     n: usize,
     seed: u64,
 ) -> Result<(Vec<f32>, Option<Vec<usize>>)> {
@@ -61,10 +68,12 @@ pub fn draw_with_components(
                         .zip(src.chunks(BATCH * d))
                         .zip(ks.chunks(BATCH));
                     for (i, ((q, x0), ks)) in batches.enumerate() {
-                        field.integrate_batch(sampler, x0, ks, q).with_context(|| {
-                            let first = c * per + i * BATCH;
-                            format!("a sample among {first}..{} failed", first + ks.len())
-                        })?;
+                        field
+                            .integrate_batch(sampler, x0, ks, cond, q)
+                            .with_context(|| {
+                                let first = c * per + i * BATCH;
+                                format!("a sample among {first}..{} failed", first + ks.len())
+                            })?;
                         let k = done.fetch_add(ks.len() as u64, Ordering::Relaxed);
                         pb.set_position(k + ks.len() as u64);
                     }
@@ -100,11 +109,11 @@ mod tests {
         let s = w.sampler(None, None).unwrap();
         // Not a multiple of a batch, a block or the thread split.
         let n = BATCH + 37;
-        let (flat, labels) = draw_with_components(&w, &s, n, 5).unwrap();
+        let (flat, labels) = draw_with_components(&w, &s, &[], n, 5).unwrap();
         let mut rng = Prng::seed_from_u64(5);
         let mut q = vec![0.0f32; w.joints()];
         for got in flat.chunks_exact(w.joints()) {
-            w.field.sample(&s, &mut rng, &mut q).unwrap();
+            w.field.sample(&s, &mut rng, &[], &mut q).unwrap();
             let bits = |v: &[f32]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(got), bits(&q));
         }

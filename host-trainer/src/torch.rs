@@ -358,8 +358,11 @@ mod tests {
                     scale: 10_000.0
                 }
             );
-            let model =
-                format::decode::<_, 2, 2, C, DT, L>(&bytes, vec![0.0; arch.param_count()]).unwrap();
+            let model = format::decode::<_, 2, armflow_core::model::Fixed<2, C, DT, L>>(
+                &bytes,
+                vec![0.0; arch.param_count()],
+            )
+            .unwrap();
             let mut rng = Prng::seed_from_u64(9);
             for k in 0..50 {
                 let x = [uniform(&mut rng, -3.0, 3.0), uniform(&mut rng, -3.0, 3.0)];

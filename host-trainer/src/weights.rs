@@ -2,11 +2,12 @@
 //! choosing a sampler for a model.
 
 use crate::error::input;
-use crate::shapes::{self, DynModel, PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING};
+use crate::model::HostModel;
+use crate::train::{PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING};
 use anyhow::Result;
 use armflow_core::format::{self, Header};
 use armflow_core::rng::{Prng, SeedableRng, uniform};
-use armflow_core::{Activation, Arch, Features, Model, Sampler, Solver, TimeConditioning};
+use armflow_core::{Activation, Arch, Features, Sampler, Solver, TimeConditioning};
 use std::path::Path;
 
 /// The default weights, built into the binary (used when `--weights` is absent).
@@ -21,18 +22,14 @@ pub struct LoadedWeights {
     /// The checked header.
     pub header: Header,
     /// The model.
-    pub field: Box<dyn DynModel>,
+    pub field: Box<dyn HostModel>,
 }
 
 impl LoadedWeights {
     /// Decodes `bytes`, naming `name` in every error.
     pub fn from_bytes(bytes: &[u8], name: &str) -> Result<Self> {
-        let decoded = if crate::quantize::is_quantized(bytes) {
-            crate::quantize::decode(bytes)
-        } else {
-            shapes::decode(bytes)
-        };
-        let (header, field) = decoded.map_err(|e| input(format!("{name}: {e}")))?;
+        let (header, field) =
+            crate::model::decode(bytes).map_err(|e| input(format!("{name}: {e}")))?;
         Ok(Self {
             name: name.to_string(),
             header,
@@ -107,6 +104,28 @@ impl LoadedWeights {
         code
     }
 
+    /// The caller's conditioning inputs for this model from an optional `--cond`: none for a
+    /// model whose conditioning input is its component code alone (`--cond` is refused
+    /// there), exactly as many as the rest of its input otherwise.
+    pub fn cond(&self, given: Option<&[f32]>) -> Result<Vec<f32>> {
+        let a = self.arch();
+        let want = (a.cond - a.components) as usize;
+        match given {
+            None if want == 0 => Ok(Vec::new()),
+            None => Err(input(format!(
+                "{}: the model takes {want} conditioning inputs beyond its component code; give them with --cond",
+                self.name
+            ))),
+            Some(c) if c.len() == want => Ok(c.to_vec()),
+            Some(c) => Err(input(format!(
+                "--cond: {} gives {} values but the model {} takes {want}",
+                c.len(),
+                c.len(),
+                self.name
+            ))),
+        }
+    }
+
     /// The times of a baked time table, or `None` for a model with an embedding.
     pub fn table_times(&self) -> Option<&[f32]> {
         self.field.table_times()
@@ -153,33 +172,33 @@ pub fn parse_solver(s: &str) -> Result<Solver, String> {
 /// A random-weight file of the 2-joint preset, its time table baked for `steps` Euler steps (see
 /// [`random_preset`]): for tests, and for trying the toolchain without training.
 pub fn placeholder(seed: u64, steps: u32) -> Result<Vec<u8>> {
-    random_preset::<2, 4>(seed, steps)
+    random_preset(2, seed, steps)
 }
 
-/// A weight file of the `D`-joint preset shape (`F = 2D` periodic features) with random weights
+/// A weight file of the `joints`-joint preset shape (periodic features) with random weights
 /// (`PyTorch`'s default initialisation, drawn from `seed`), its time table baked for `steps`
 /// Euler steps: for tests and placeholders.
-pub fn random_preset<const D: usize, const F: usize>(seed: u64, steps: u32) -> Result<Vec<u8>> {
-    anyhow::ensure!(F == 2 * D, "the preset needs F = 2D");
+pub fn random_preset(joints: u32, seed: u64, steps: u32) -> Result<Vec<u8>> {
     let arch = Arch {
-        joints: D as u32,
+        joints,
         cond: 0,
         components: 0,
         features: Features::Periodic,
-        channels: PRESET_CHANNELS as u32,
-        blocks: PRESET_BLOCKS as u32,
+        channels: PRESET_CHANNELS,
+        blocks: PRESET_BLOCKS,
         activation: Activation::Relu,
         residual: false,
         time: TimeConditioning::Embedding {
-            dim: PRESET_EMBEDDING as u32,
+            dim: PRESET_EMBEDDING,
             scale: 10_000.0,
         },
         solver: Solver::Euler,
         steps,
         limits: armflow_core::Limits::NONE,
     };
-    let c = PRESET_CHANNELS;
-    let fan_ins = [F, F, PRESET_EMBEDDING, PRESET_EMBEDDING, c, c, c, c];
+    let (c, f) = (PRESET_CHANNELS as usize, arch.input_width() as usize);
+    let e = PRESET_EMBEDDING as usize;
+    let fan_ins = [f, f, e, e, c, c, c, c];
     // A preset without a component table has exactly the eight network tensors.
     let mut rng = Prng::seed_from_u64(seed);
     let mut params = Vec::with_capacity(arch.param_count());
@@ -187,9 +206,7 @@ pub fn random_preset<const D: usize, const F: usize>(seed: u64, steps: u32) -> R
         let bound = 1.0 / (fan_in as f32).sqrt();
         params.extend((0..len).map(|_| uniform(&mut rng, -bound, bound)));
     }
-    let model: Model<_, D, F, PRESET_CHANNELS, PRESET_EMBEDDING, PRESET_BLOCKS> =
-        Model::new(arch, params)?;
-    let (baked, params) = model.bake_time_table(Solver::Euler, steps)?;
+    let (baked, params) = crate::model::from_params(arch, params)?.bake(Solver::Euler, steps)?;
     Ok(format::encode(&baked, &params)?)
 }
 
@@ -198,9 +215,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn shipped_default_decodes_into_a_supported_shape() {
+    fn shipped_default_decodes() {
         let w = LoadedWeights::load(None).unwrap();
-        assert!(shapes::is_supported(shapes::Shape::of(w.arch())));
+        assert_eq!(w.arch().channels, 40);
         assert!(w.sampler(None, None).is_ok());
     }
 

@@ -152,3 +152,97 @@ fn component_flags_are_checked_and_info_prints_the_table() {
         stderr(&o)
     );
 }
+
+/// A weight file of `arch` with small random weights and a valid component table (even
+/// weights, centres in [-2, 2], scales 0.5), its time table baked for midpoint x 2.
+fn random_file(arch: armflow_core::Arch, seed: u64) -> Vec<u8> {
+    use armflow_core::rng::{Prng, SeedableRng, uniform};
+    use armflow_core::{Solver, Tensor};
+    let mut rng = Prng::seed_from_u64(seed);
+    let mut p: Vec<f32> = (0..arch.param_count())
+        .map(|_| uniform(&mut rng, -0.3, 0.3))
+        .collect();
+    let k = arch.components as usize;
+    let mut set = |role, f: &mut dyn FnMut() -> f32| {
+        if let Some(r) = arch.tensor_range(role) {
+            p[r].iter_mut().for_each(|v| *v = f());
+        }
+    };
+    set(Tensor::ComponentWeights, &mut || 1.0 / k as f32);
+    set(Tensor::ComponentMeans, &mut || uniform(&mut rng, -2.0, 2.0));
+    set(Tensor::ComponentScales, &mut || 0.5);
+    let model = armflow_trainer::model::from_params(arch, p).unwrap();
+    let (baked, params) = model.bake(Solver::Midpoint, 2).unwrap();
+    armflow_core::format::encode(&baked, &params).unwrap()
+}
+
+#[test]
+fn files_of_shapes_no_build_compiled_load_sample_and_quantise() {
+    use armflow_core::{Activation, Arch, Features, Limits, Solver, TimeConditioning};
+    let d = scratch("shapes");
+    // (joints, channels, blocks, components, caller's conditioning inputs)
+    let shapes = [
+        (2, 24, 2, 3, 0),
+        (3, 96, 6, 12, 0),
+        (4, 24, 6, 0, 9),
+        (2, 96, 2, 3, 6),
+    ];
+    for (i, &(joints, channels, blocks, k, extra)) in shapes.iter().enumerate() {
+        let arch = Arch {
+            joints,
+            cond: k + extra,
+            components: k,
+            features: Features::Periodic,
+            channels,
+            blocks,
+            activation: Activation::Relu,
+            residual: false,
+            time: TimeConditioning::Embedding {
+                dim: 8,
+                scale: 10_000.0,
+            },
+            solver: Solver::Midpoint,
+            steps: 2,
+            limits: Limits::NONE,
+        };
+        let w = d.join(format!("w{i}.postcard"));
+        std::fs::write(&w, random_file(arch, i as u64)).unwrap();
+        let w = w.to_str().unwrap();
+        let cond = vec!["0.5"; extra as usize].join(",");
+        let mut args = vec!["sample", "--weights", w, "--n", "50"];
+        if extra > 0 {
+            args.extend(["--cond", &cond]);
+        }
+        let o = armflow(&args);
+        assert!(o.status.success(), "{arch:?}: {}", stderr(&o));
+        let csv = String::from_utf8(o.stdout).unwrap();
+        assert_eq!(csv.lines().count(), 51, "{arch:?}");
+        assert_eq!(
+            csv.lines().next().unwrap().split(',').count(),
+            joints as usize
+        );
+        if extra > 0 {
+            // Without its conditioning inputs the model is refused in one line, exit 2.
+            let o = armflow(&["sample", "--weights", w, "--n", "5"]);
+            assert_eq!(o.status.code(), Some(2), "{arch:?}");
+            let e = stderr(&o);
+            assert!(
+                e.contains(&format!("takes {extra} conditioning inputs")),
+                "{e}"
+            );
+            assert_eq!(e.lines().count(), 1, "{e}");
+        } else {
+            // Quantised, the same shape loads and samples too.
+            let w8 = d.join(format!("w{i}.int8.postcard"));
+            let o = armflow(&["quantize", "--weights", w, "--out", w8.to_str().unwrap()]);
+            assert!(o.status.success(), "{arch:?}: {}", stderr(&o));
+            let o = armflow(&["sample", "--weights", w8.to_str().unwrap(), "--n", "20"]);
+            assert!(o.status.success(), "{arch:?}: {}", stderr(&o));
+        }
+        let o = armflow(&["info", "--weights", w, "--json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(j["supported"], true);
+        assert_eq!(j["channels"], channels);
+    }
+}

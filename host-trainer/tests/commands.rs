@@ -15,6 +15,7 @@ fn model(seed: u64) -> ModelArgs {
         seed,
         steps: None,
         solver: None,
+        cond: None,
     }
 }
 
@@ -52,7 +53,7 @@ fn sample_is_the_cores_sampler_and_deterministic() {
     let mut rng = Prng::seed_from_u64(11);
     for line in lines {
         let mut q = [0.0f32; 2];
-        w.field.sample(&s, &mut rng, &mut q).unwrap();
+        w.field.sample(&s, &mut rng, &[], &mut q).unwrap();
         let got: Vec<f32> = line.split(',').map(|v| v.parse().unwrap()).collect();
         assert_eq!(got[0].to_bits(), q[0].to_bits());
         assert_eq!(got[1].to_bits(), q[1].to_bits());
@@ -152,6 +153,7 @@ fn mismatched_joints_and_bad_input_are_input_errors() {
             t: 0.3,
             input: Some(input.clone()),
             component: None,
+            cond: None,
         },
         &mut Vec::new(),
     )
@@ -164,6 +166,7 @@ fn mismatched_joints_and_bad_input_are_input_errors() {
             t: 0.5,
             input: Some(input),
             component: None,
+            cond: None,
         },
         &mut out,
     )
@@ -214,13 +217,14 @@ fn plot_writes_every_figure_and_no_temporary_file() {
 fn wider_arms_run_end_to_end() {
     let d = scratch("eight");
     let w = d.join("w8.postcard");
-    let bytes = armflow_trainer::weights::random_preset::<8, 16>(8, 16).unwrap();
+    let bytes = armflow_trainer::weights::random_preset(8, 8, 16).unwrap();
     armflow_trainer::io::write_atomic(&w, &bytes).unwrap();
     let m = ModelArgs {
         weights: Some(w.clone()),
         seed: 2,
         steps: None,
         solver: None,
+        cond: None,
     };
     let args = EvalArgs {
         scene: Some(scene("eight-link.toml")),
@@ -297,6 +301,7 @@ fn import_torch_of_the_seed_shape_runs_through_the_cli() {
         seed: 0,
         steps: Some(4),
         solver: None,
+        cond: None,
     };
     let mut csv = Vec::new();
     sample::run_to(

@@ -65,7 +65,7 @@ fn the_trainer_samples_the_quantised_model_with_the_cores_bits() {
     assert_eq!(w.header.version, format::QUANTIZED_VERSION);
     let sampler = w.sampler(None, None).unwrap();
     assert_eq!(sampler.nfe(), 8);
-    let flat = armflow_trainer::sampling::draw(&w, &sampler, 200, 5).unwrap();
+    let flat = armflow_trainer::sampling::draw(&w, &sampler, &[], 200, 5).unwrap();
     let bytes = std::fs::read(&path).unwrap();
     let m: QuantModel<_, 2, 4, 40, 2, 4> = quant::decode(&bytes[..]).unwrap();
     let mut rng = Prng::seed_from_u64(5);
@@ -93,6 +93,7 @@ fn eval_and_info_take_a_quantised_file() {
             seed: 0,
             steps: None,
             solver: None,
+            cond: None,
         },
         n: 2_000,
         json: true,
@@ -103,6 +104,7 @@ fn eval_and_info_take_a_quantised_file() {
     commands::info::run_to(
         &InfoArgs {
             weights: Some(path),
+            file: None,
             json: false,
         },
         &mut out,

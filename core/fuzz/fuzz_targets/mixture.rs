@@ -24,7 +24,8 @@ fn arch() -> Arch {
         residual: false,
         time: TimeConditioning::Table { points: 2 },
         solver: Solver::Euler,
-        steps: 2, limits, limits: armflow_core::Limits::NONE,: armflow_core::Limits::NONE,
+        steps: 2,
+        limits: armflow_core::Limits::NONE,
     }
 }
 
@@ -58,7 +59,7 @@ fn sample_some(bytes: &[u8], seed: u64) {
         return;
     };
     let n = h.arch.param_count().min(1 << 16);
-    if let Ok(m) = format::decode::<Vec<f32>, 2, 7, 8, 0, 1>(bytes, vec![0.0; n]) {
+    if let Ok(m) = format::decode::<_, 2, armflow_core::model::Fixed<7, 8, 0, 1>>(bytes, vec![0.0; n]) {
         let m: Mix = m;
         assert_eq!(format::encode(m.arch(), m.params()).unwrap(), bytes);
         let mut rng = Prng::seed_from_u64(seed);

@@ -12,8 +12,7 @@
 //! A block is stored channel-major, `[[f32; N]; K]`: `x[j][s]` is channel (or joint) `j` of
 //! lane `s`. Stack use per evaluation is about `(F + 3C + 4D) x N x 4` bytes.
 
-use super::Model;
-use crate::arch::Activation;
+use super::{ModelInner, Shape, dense::activate};
 use crate::arch::{MAX_COND, Tensor};
 use crate::error::InferenceError;
 
@@ -29,22 +28,6 @@ pub struct Lanes<const N: usize>;
 impl Lanes<LANES> {
     /// The core's default block width, [`LANES`].
     pub const DEFAULT: Self = Self;
-}
-
-/// One value through the activation, as the model's `activate` does it.
-#[inline(always)]
-fn activate_value(act: Activation, v: f32) -> f32 {
-    match act {
-        Activation::Relu => {
-            if v < 0.0 {
-                0.0
-            } else {
-                v
-            }
-        }
-        Activation::Silu => v / (1.0 + libm::expf(-v)),
-        Activation::SiluFast => v / (1.0 + super::fast_exp(-v)),
-    }
 }
 
 /// `(0..N).map(f)` as an array.
@@ -92,25 +75,22 @@ fn mul_acc<const N: usize, A: Accumulate>(m: A, acc: &mut [f32; N], w: f32, x: &
     }
 }
 
-/// One output of `W x` for every lane: `row` (length `I`) against `x` (`I` channels), summed in
-/// the order of nalgebra's `dot` for a column of length `I`.
+/// One output of `W x` for every lane: `row` against `x` (`x.len()` channels, `row` at least
+/// as long), summed in the order of [`dense::dot`](super::dense::dot) for that length.
 #[inline(always)]
-fn dot_lanes<const I: usize, const N: usize, A: Accumulate>(
-    m: A,
-    row: &[f32],
-    x: &[[f32; N]; I],
-) -> [f32; N] {
-    let row = &row[..I];
-    match I {
-        2 => lanes(|s| m.mul_add(row[0] * x[0][s], row[1], x[1][s])),
-        3 => lanes(|s| {
-            let ab = m.mul_add(row[0] * x[0][s], row[1], x[1][s]);
-            m.mul_add(ab, row[2], x[2][s])
+fn dot_lanes<const N: usize, A: Accumulate>(m: A, row: &[f32], x: &[[f32; N]]) -> [f32; N] {
+    let n = x.len().min(row.len());
+    let (row, x) = (&row[..n], &x[..n]);
+    match (row, x) {
+        ([r0, r1], [x0, x1]) => lanes(|s| m.mul_add(r0 * x0[s], *r1, x1[s])),
+        ([r0, r1, r2], [x0, x1, x2]) => lanes(|s| {
+            let ab = m.mul_add(r0 * x0[s], *r1, x1[s]);
+            m.mul_add(ab, *r2, x2[s])
         }),
         // (a + c) + (b + d), each product rounded (with `Exact`).
-        4 => lanes(|s| {
-            let ac = m.mul_add(row[0] * x[0][s], row[2], x[2][s]);
-            let bd = m.mul_add(row[1] * x[1][s], row[3], x[3][s]);
+        ([r0, r1, r2, r3], [x0, x1, x2, x3]) => lanes(|s| {
+            let ac = m.mul_add(r0 * x0[s], *r2, x2[s]);
+            let bd = m.mul_add(r1 * x1[s], *r3, x3[s]);
             ac + bd
         }),
         _ => {
@@ -127,7 +107,7 @@ fn dot_lanes<const I: usize, const N: usize, A: Accumulate>(
                 mut a6,
                 mut a7,
             ] = [[0.0f32; N]; 8];
-            let full = I - I % 8;
+            let full = n - n % 8;
             for (w8, x8) in row[..full].chunks_exact(8).zip(x[..full].chunks_exact(8)) {
                 mul_acc(m, &mut a0, w8[0], &x8[0]);
                 mul_acc(m, &mut a1, w8[1], &x8[1]);
@@ -154,23 +134,24 @@ fn dot_lanes<const I: usize, const N: usize, A: Accumulate>(
     }
 }
 
-/// `W x + b` for every lane, `W` row-major (`O` rows of `I`), as the model's `dense` does it.
+/// `W x + b` for every lane, `W` row-major (`out.len()` rows of `x.len()`), as
+/// [`dense::dense`](super::dense::dense) does it.
 #[inline(always)]
-fn dense_lanes<const I: usize, const O: usize, const N: usize, A: Accumulate>(
+fn dense_lanes<const N: usize, A: Accumulate>(
     m: A,
     w: &[f32],
     b: &[f32],
-    x: &[[f32; N]; I],
-    out: &mut [[f32; N]; O],
+    x: &[[f32; N]],
+    out: &mut [[f32; N]],
 ) {
-    for ((y, row), &bias) in out.iter_mut().zip(w[..I * O].chunks_exact(I)).zip(&b[..O]) {
-        *y = dot_lanes::<I, N, A>(m, row, x);
+    let cols = x.len().max(1);
+    for ((y, row), &bias) in out.iter_mut().zip(w.chunks_exact(cols)).zip(b) {
+        *y = dot_lanes::<N, A>(m, row, x);
         add_all(y, bias);
     }
 }
 
-impl<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>
-    Model<S, D, F, C, E, L>
+impl<S, const D: usize, Z: Shape> ModelInner<S, D, Z>
 where
     S: AsRef<[f32]>,
 {
@@ -218,15 +199,19 @@ where
     /// adds to each output, gathered once per block rather than once per evaluation. `None`
     /// without a table or with an index past it (those lanes take the general path).
     #[inline(always)]
-    pub(crate) fn code_columns<const N: usize>(&self, ks: &[usize; N]) -> Option<[[f32; N]; C]> {
+    pub(crate) fn code_columns<const N: usize>(
+        &self,
+        ks: &[usize; N],
+    ) -> Option<Z::HiddenBlock<N>> {
         let table = self.arch.components as usize;
         if table == 0 || ks.iter().any(|&k| k >= table) {
             return None;
         }
         let width = self.arch.features.width(self.arch.joints) as usize;
         let weights = self.tensor(Tensor::InWeight);
-        let mut columns = [[0.0f32; N]; C];
-        for (col, row) in columns.iter_mut().zip(weights.chunks_exact(F)) {
+        let mut columns = self.shape.hidden_block::<N>();
+        let f = self.shape.input().max(1);
+        for (col, row) in columns.as_mut().iter_mut().zip(weights.chunks_exact(f)) {
             for (c, &k) in col.iter_mut().zip(ks) {
                 *c = row.get(width + k).copied().unwrap_or(0.0);
             }
@@ -242,7 +227,7 @@ where
         m: A,
         x: &[[f32; N]; D],
         code: Option<&[usize; N]>,
-        columns: Option<&[[f32; N]; C]>,
+        columns: Option<&Z::HiddenBlock<N>>,
         cond: &[f32],
         t: f32,
     ) -> Result<[[f32; N]; D], InferenceError> {
@@ -269,21 +254,17 @@ where
             return Err(InferenceError::NonFinite);
         }
         let tt = self.time_term(t)?;
-        let mut bufs = ([[0.0f32; N]; C], [[0.0f32; N]; C]);
+        let mut bufs = (
+            self.shape.hidden_block::<N>(),
+            self.shape.hidden_block::<N>(),
+        );
         // Two blocks used in turn, swapped by reference: a layer without a residual writes the
         // other one and no block is copied.
-        let (mut h, mut z) = (&mut bufs.0, &mut bufs.1);
+        let (mut h, mut z) = (bufs.0.as_mut(), bufs.1.as_mut());
         let code = code.filter(|_| table > 0);
-        self.input_lanes(
-            m,
-            x,
-            code,
-            columns.filter(|_| code.is_some()),
-            cond,
-            width,
-            h,
-        );
-        for (hc, &a) in h.iter_mut().zip(tt.iter()) {
+        let columns = columns.filter(|_| code.is_some()).map(|c| c.as_ref());
+        self.input_lanes(m, x, code, columns, cond, width, h);
+        for (hc, &a) in h.iter_mut().zip(tt.as_ref()) {
             add_all(hc, a);
         }
         let (weights, biases) = (
@@ -291,11 +272,14 @@ where
             self.tensor(Tensor::BlockBiases),
         );
         let act = self.arch.activation;
-        for l in 0..L {
-            dense_lanes::<C, C, N, A>(m, &weights[l * C * C..], &biases[l * C..], h, z);
+        let c = self.shape.channels();
+        for l in 0..self.shape.blocks() {
+            let w = weights.get(l * c * c..).unwrap_or(&[]);
+            let b = biases.get(l * c..).unwrap_or(&[]);
+            dense_lanes::<N, A>(m, w, b, h, z);
             // Flat loops over every value of the block: one contiguous run to vectorise.
             for v in z.as_flattened_mut() {
-                *v = activate_value(act, *v);
+                *v = activate(act, *v);
             }
             if self.arch.residual {
                 for (a, &b) in h.as_flattened_mut().iter_mut().zip(z.as_flattened()) {
@@ -306,7 +290,7 @@ where
             }
         }
         let mut v = [[0.0f32; N]; D];
-        dense_lanes::<C, D, N, A>(
+        dense_lanes::<N, A>(
             m,
             self.tensor(Tensor::OutWeight),
             self.tensor(Tensor::OutBias),
@@ -330,37 +314,40 @@ where
         m: A,
         x: &[[f32; N]; D],
         code: Option<&[usize; N]>,
-        columns: Option<&[[f32; N]; C]>,
+        columns: Option<&[[f32; N]]>,
         cond: &[f32],
         width: usize,
-        h: &mut [[f32; N]; C],
+        h: &mut [[f32; N]],
     ) {
-        let mut feat = [[0.0f32; N]; F];
+        let mut block = self.shape.input_block::<N>();
+        let feat = block.as_mut();
         let mut used = 0;
+        let mut fs = self.shape.input_buf();
         for s in 0..N {
             let xs: [f32; D] = core::array::from_fn(|j| x[j][s]);
-            let mut fs = [0.0f32; F];
-            used = self.arch.write_features(&xs, &mut fs);
-            for (fc, &v) in feat.iter_mut().zip(&fs) {
+            used = self.arch.write_features(&xs, fs.as_mut());
+            for (fc, &v) in feat.iter_mut().zip(fs.as_ref()) {
                 fc[s] = v;
             }
         }
         let weights = self.tensor(Tensor::InWeight);
         let biases = self.tensor(Tensor::InBias);
         if width == 0 {
-            dense_lanes::<F, C, N, A>(m, weights, biases, &feat, h);
+            dense_lanes::<N, A>(m, weights, biases, feat, h);
             return;
         }
         let table = code.map_or(0, |_| self.arch.components as usize);
+        let f = self.shape.input().max(1);
+        let feat = feat.get(..used).unwrap_or(&[]);
         for (o, ((out, row), &b)) in h
             .iter_mut()
-            .zip(weights.chunks_exact(F))
+            .zip(weights.chunks_exact(f))
             .zip(biases)
             .enumerate()
         {
             let (wf, wc) = row.split_at_checked(used).unwrap_or((row, &[]));
             let mut acc = [0.0f32; N];
-            for (&w, fc) in wf.iter().zip(&feat[..used]) {
+            for (&w, fc) in wf.iter().zip(feat) {
                 mul_acc(m, &mut acc, w, fc);
             }
             if let Some(col) = columns.and_then(|c| c.get(o)) {

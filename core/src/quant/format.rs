@@ -326,13 +326,11 @@ impl Layout {
     }
 }
 
-/// Word `index` (little-endian) of `b`, 0 past its end.
+/// Word `index` (little-endian) of `b` as raw bits, 0 past its end: the kernel's
+/// [`word`](super::kernel::word), the one reader of a file's 4-byte values.
 #[inline(always)]
-pub(crate) fn word(b: &[u8], index: usize) -> u32 {
-    match b.get(4 * index..4 * index + 4) {
-        Some(&[a, b, c, d]) => u32::from_le_bytes([a, b, c, d]),
-        _ => 0,
-    }
+fn word(b: &[u8], index: usize) -> u32 {
+    super::kernel::word(b, index) as u32
 }
 
 /// A cursor over a file's body for the quantisation section's few primitives.

@@ -12,7 +12,8 @@
 //!
 //! | module | holds |
 //! |---|---|
-//! | [`kernel`] | the matrix-vector product (portable, or `armflow-dsp`'s with feature `dsp`), requantisation, the activation layout |
+//! | [`kernel`] | the integer kernel (`armflow-dsp`'s: the portable one, or its Cortex-M4 assembly), requantisation, the activation layout |
+//! | `shape` | how a model holds its sizes: [`Fixed`] at compile time, [`Dyn`] from the file |
 //! | [`trig`] | the integer sine the periodic features are computed with |
 //! | [`format`] | the version-2 file: checking it in place (no heap), encoding it (`alloc`) |
 //!
@@ -36,9 +37,11 @@
 pub mod format;
 pub mod kernel;
 mod model;
+mod shape;
 pub mod trig;
 
 pub use format::{Layout, QTensor, QuantArch, multiplier, validate};
 #[cfg(feature = "alloc")]
 pub use format::{QuantParams, encode};
-pub use model::{QuantModel, decode};
+pub use model::{DynQuantModel, QuantInner, QuantModel, decode};
+pub use shape::{Dyn, Fixed, QuantShape, Run};

@@ -1,7 +1,8 @@
 //! The quantised velocity field: integer layers over a weight file's bytes, read in place.
 
-use super::format::{Layout, QTensor, QuantArch, validate, word};
-use super::kernel::{self, Activations, Init, MAX_TABLE, dense};
+use super::format::{Layout, QTensor, QuantArch, validate};
+use super::kernel::{Init, MAX_TABLE, slot, word};
+use super::shape::{Dyn, Fixed, QuantShape, Run};
 use super::trig;
 use crate::arch::Arch;
 use crate::error::{DecodeError, InferenceError};
@@ -11,19 +12,16 @@ use crate::solver::Solver;
 use nalgebra::SVector;
 
 /// A callback shown each hidden layer's activations: the layer index and its `C` values.
-type LayerObserver<'a, const C: usize> = &'a mut dyn FnMut(usize, &[i16; C]);
+type LayerObserver<'a> = &'a mut dyn FnMut(usize, &[i16]);
 
-/// A quantised flow-matching velocity field with shapes fixed at compile time, running from the
-/// bytes of its weight file `S` in place (a `&'static [u8]` in flash, a `Vec<u8>` on a host):
-/// no copy of the weights is made.
-///
-/// - `D`: joints, `F`: quantised features (`2 D`), `C`: channels,
-/// - `H`: hidden `C x C` layers ([`QuantArch::hidden`]: the `f32` model's blocks, less the one
-///   folded into the input layer), `K`: mixture components (0 without a table).
+/// A quantised flow-matching velocity field over `D` joints, running from the bytes of its
+/// weight file `S` in place (a `&'static [u8]` in flash, a `Vec<u8>` on a host), its sizes held
+/// by `Z`: the one implementation behind [`QuantModel`] (sizes fixed at compile time) and
+/// [`DynQuantModel`] (read from the file). No copy of the weights is made.
 ///
 /// The model keeps only what it derives at decode in its own memory: the requantisation
-/// multiplier of every channel (`4 C (H + 1)` bytes), the output scales and a copy of the
-/// component table (`4 K (2 D + 1)` bytes, the view the sampler draws from).
+/// multiplier of every channel, the output scales and a copy of the component table (the view
+/// the sampler draws from).
 ///
 /// One evaluation: the features become `i16` (the integer sine, see [`trig`]); the input
 /// layer's accumulators start from the time point's row and the drawn component's column and
@@ -31,6 +29,23 @@ type LayerObserver<'a, const C: usize> = &'a mut dyn FnMut(usize, &[i16; C]);
 /// the hidden layers, each `relu(requantize(b + W a))`; the output layer's accumulators,
 /// times the output scales plus the output bias, are the velocity in `f32`. Features of
 /// limited joints go through `f32` (`tanh`) before rounding.
+#[derive(Clone, Debug)]
+pub struct QuantInner<S, const D: usize, Z: QuantShape> {
+    bytes: S,
+    layout: Layout,
+    shape: Z,
+    input_mult: Z::Channels,
+    hidden_mult: Z::Hidden,
+    output_scale: [f32; D],
+    weights: Z::Weights,
+    means: Z::Table<D>,
+    scales: Z::Table<D>,
+}
+
+/// A quantised model with its sizes fixed at compile time: `D` joints, `F` quantised features
+/// (`2 D`), `C` channels, `H` hidden `C x C` layers ([`QuantArch::hidden`]: the `f32` model's
+/// blocks, less the one folded into the input layer) and `K` mixture components (0 without a
+/// table). What a controller links: on a Cortex-M4 its layers run `armflow-dsp`'s assembly.
 ///
 /// # Example
 /// ```
@@ -42,86 +57,92 @@ type LayerObserver<'a, const C: usize> = &'a mut dyn FnMut(usize, &[i16; C]);
 /// assert!(q.iter().all(|a| (-3.1416..3.1416).contains(a)));
 /// # Ok::<(), Box<dyn core::error::Error>>(())
 /// ```
-#[derive(Clone, Debug)]
-pub struct QuantModel<
+pub type QuantModel<
     S,
     const D: usize,
     const F: usize,
     const C: usize,
     const H: usize,
     const K: usize,
-> {
-    bytes: S,
-    layout: Layout,
-    input_mult: [i32; C],
-    hidden_mult: [[i32; C]; H],
-    output_scale: [f32; D],
-    weights: [f32; K],
-    means: [[f32; D]; K],
-    scales: [[f32; D]; K],
-}
+> = QuantInner<S, D, Fixed<F, C, H, K>>;
+
+/// A quantised model of `D` joints whose other sizes are read from its file: any width, depth
+/// and component count the format admits.
+///
+/// # Example
+/// ```
+/// use armflow_core::{quant, rng::{Prng, SeedableRng}, Sampler};
+/// let bytes = include_bytes!("../../../weights/two-link.int8.postcard");
+/// let any: quant::DynQuantModel<_, 2> = quant::decode(&bytes[..])?;
+/// let fixed: quant::QuantModel<_, 2, 4, 40, 2, 4> = quant::decode(&bytes[..])?;
+/// let sampler = Sampler::for_model(any.arch())?;
+/// let a: [f32; 2] = sampler.sample(&any, &mut Prng::seed_from_u64(7), &[])?;
+/// let b: [f32; 2] = sampler.sample(&fixed, &mut Prng::seed_from_u64(7), &[])?;
+/// assert_eq!(a, b);
+/// # Ok::<(), Box<dyn core::error::Error>>(())
+/// ```
+pub type DynQuantModel<S, const D: usize> = QuantInner<S, D, Dyn>;
 
 /// Decodes a quantised weight file (format version 2) into the model over its own bytes: checks
-/// everything [`validate`] checks, then that the file fits the type's shape, and derives the
-/// requantisation multipliers. No heap; the stack frame does not depend on the model's size.
+/// everything [`validate`] checks, then that the file fits `D` and the shape type `Z`, and
+/// derives the requantisation multipliers. No heap; the stack frame does not depend on the
+/// model's size (beyond what `Z` keeps).
 ///
 /// A version-1 (`f32`) file is refused as [`DecodeError::UnsupportedVersion`].
-pub fn decode<S, const D: usize, const F: usize, const C: usize, const H: usize, const K: usize>(
+pub fn decode<S, const D: usize, Z: QuantShape>(
     bytes: S,
-) -> Result<QuantModel<S, D, F, C, H, K>, DecodeError>
+) -> Result<QuantInner<S, D, Z>, DecodeError>
 where
     S: AsRef<[u8]>,
 {
     let layout = validate(bytes.as_ref())?;
     let q = &layout.quant;
-    let fits = |field, expected: usize, found: u32| {
-        if expected as u64 == found as u64 {
-            Ok(())
-        } else {
-            Err(DecodeError::ShapeMismatch {
-                field,
-                expected: expected as u32,
-                found,
-            })
-        }
-    };
-    fits("joints", D, q.arch.joints)?;
-    fits("features", F, q.features())?;
-    fits("channels", C, q.arch.channels)?;
-    fits("hidden layers", H, q.hidden())?;
-    fits("components", K, q.arch.components)?;
+    if q.arch.joints as u64 != D as u64 {
+        return Err(DecodeError::ShapeMismatch {
+            field: "joints",
+            expected: D as u32,
+            found: q.arch.joints,
+        });
+    }
+    let shape = Z::of(q)?;
     let b = bytes.as_ref();
     let act = |i| layout.f32_at(b, QTensor::ActScale, i);
     // Every multiplier was checked by `validate`; `unwrap_or(0)` is never taken.
-    let mut input_mult = [0; C];
-    for (r, m) in input_mult.iter_mut().enumerate() {
+    let mut input_mult = shape.channels_zero();
+    for (r, m) in input_mult.values_mut().iter_mut().enumerate() {
         let s = layout.f32_at(b, QTensor::InputWeightScale, r);
         *m = super::format::multiplier(s, 1.0, act(0)).unwrap_or(0);
     }
-    let mut hidden_mult = [[0; C]; H];
-    for (l, row) in hidden_mult.iter_mut().enumerate() {
-        for (r, m) in row.iter_mut().enumerate() {
-            let s = layout.f32_at(b, QTensor::HiddenWeightScale, l * C + r);
-            *m = super::format::multiplier(s, act(l), act(l + 1)).unwrap_or(0);
+    let c = shape.channels().max(1);
+    let mut hidden_mult = shape.hidden_zero();
+    for (i, m) in hidden_mult.values_mut().iter_mut().enumerate() {
+        let l = i / c;
+        let s = layout.f32_at(b, QTensor::HiddenWeightScale, i);
+        *m = super::format::multiplier(s, act(l), act(l + 1)).unwrap_or(0);
+    }
+    let h = shape.hidden();
+    let output_scale =
+        core::array::from_fn(|d| layout.f32_at(b, QTensor::OutWeightScale, d) * act(h));
+    let mut weights = shape.weights_zero();
+    let mut means = shape.table_zero::<D>();
+    let mut scales = shape.table_zero::<D>();
+    for (k, w) in weights.values_mut().iter_mut().enumerate() {
+        *w = layout.f32_at(b, QTensor::ComponentWeights, k);
+    }
+    for (t, dst) in [
+        (QTensor::ComponentMeans, &mut means),
+        (QTensor::ComponentScales, &mut scales),
+    ] {
+        for (k, row) in dst.values_mut().iter_mut().enumerate() {
+            for (d, v) in row.iter_mut().enumerate() {
+                *v = layout.f32_at(b, t, k * D + d);
+            }
         }
     }
-    let mut output_scale = [0.0; D];
-    for (d, o) in output_scale.iter_mut().enumerate() {
-        *o = layout.f32_at(b, QTensor::OutWeightScale, d) * act(H);
-    }
-    let mut weights = [0.0; K];
-    let mut means = [[0.0; D]; K];
-    let mut scales = [[0.0; D]; K];
-    for k in 0..K {
-        weights[k] = layout.f32_at(b, QTensor::ComponentWeights, k);
-        for d in 0..D {
-            means[k][d] = layout.f32_at(b, QTensor::ComponentMeans, k * D + d);
-            scales[k][d] = layout.f32_at(b, QTensor::ComponentScales, k * D + d);
-        }
-    }
-    Ok(QuantModel {
+    Ok(QuantInner {
         bytes,
         layout,
+        shape,
         input_mult,
         hidden_mult,
         output_scale,
@@ -131,8 +152,7 @@ where
     })
 }
 
-impl<S, const D: usize, const F: usize, const C: usize, const H: usize, const K: usize>
-    QuantModel<S, D, F, C, H, K>
+impl<S, const D: usize, Z: QuantShape> QuantInner<S, D, Z>
 where
     S: AsRef<[u8]>,
 {
@@ -145,6 +165,11 @@ where
     /// The quantised architecture.
     pub const fn quant_arch(&self) -> &QuantArch {
         &self.layout.quant
+    }
+
+    /// The network's sizes.
+    pub const fn shape(&self) -> &Z {
+        &self.shape
     }
 
     /// Where each tensor sits in the file.
@@ -163,21 +188,21 @@ where
     }
 
     /// The requantisation multipliers the decoder derived (scale times `2^32`): the input
-    /// layer's, then each hidden layer's.
-    pub fn multipliers(&self) -> (&[i32; C], &[[i32; C]; H]) {
-        (&self.input_mult, &self.hidden_mult)
+    /// layer's `C`, then each hidden layer's `C`, layer 0 first.
+    pub fn multipliers(&self) -> (&[i32], &[i32]) {
+        (self.input_mult.values(), self.hidden_mult.values())
     }
 
     /// The component table, when the file has one.
     pub fn component_table(&self) -> Option<Components<'_>> {
-        if K == 0 {
+        if self.shape.components() == 0 {
             return None;
         }
         Some(Components::checked(
             D,
-            &self.weights,
-            self.means.as_flattened(),
-            self.scales.as_flattened(),
+            self.weights.values(),
+            self.means.values().as_flattened(),
+            self.scales.values().as_flattened(),
         ))
     }
 
@@ -200,38 +225,30 @@ where
     /// As `Model::check_grid`: whether every time `solver` evaluates over `steps` steps is in
     /// the table.
     pub fn check_grid(&self, solver: Solver, steps: u32) -> Result<(), InferenceError> {
-        if steps == 0 {
-            return Err(InferenceError::ZeroSteps);
-        }
-        let mut missing = None;
-        solver.for_each_time(steps, |t| {
-            if missing.is_none() && self.time_row(t).is_err() {
-                missing = Some(t);
-            }
-        });
-        match missing {
-            Some(t) => Err(InferenceError::TimeNotInTable {
-                t_bits: t.to_bits(),
-            }),
-            None => Ok(()),
-        }
+        solver.check_times(steps, |t| self.time_row(t).is_ok())
     }
 
     fn tensor(&self, t: QTensor) -> &[u8] {
         self.layout.bytes(self.bytes.as_ref(), t)
     }
 
-    /// The quantised features of configuration (or latent) `x`, in the kernel layout: a
-    /// periodic joint's `sin` and `cos` from [`trig::sin_cos_q15`] (moved to the 8-bit grid for
-    /// 8-bit activations); a limited joint's `tanh(y)` on the same grid and `y` divided by its
-    /// `input.scale`, both rounded (`libm::roundf`) and clamped.
-    pub fn features(&self, x: &[f32; D]) -> Activations<F> {
+    /// Writes the quantised features of configuration (or latent) `x` into `out` (its first
+    /// `F` values), in the kernel layout of `F` values: a periodic joint's `sin` and `cos`
+    /// from [`trig::sin_cos_q15`] (moved to the 8-bit grid for 8-bit activations); a limited
+    /// joint's `tanh(y)` on the same grid and `y` divided by its `input.scale`, both rounded
+    /// (`libm::roundf`) and clamped.
+    pub fn features(&self, x: &[f32; D], out: &mut [i16]) {
         let q = &self.layout.quant;
         let eight = q.act_bits == 8;
         let max = q.feature_max();
+        let f = self.shape.features();
         // `max(-max).min(max)`: `Ord::clamp` would link a panic for `-max > max`.
         let round = |v: f32| (libm::roundf(v) as i32).max(-max).min(max) as i16;
-        let mut out = Activations::ZERO;
+        let mut set = |j: usize, v: i16| {
+            if let Some(o) = out.get_mut(slot(j, f)) {
+                *o = v;
+            }
+        };
         for (j, &a) in x.iter().enumerate() {
             let (s, c) = if q.arch.limits.is_limited(j) {
                 let step = self.layout.f32_at(self.bytes(), QTensor::InputScale, D + j);
@@ -244,39 +261,71 @@ where
                     (s, c)
                 }
             };
-            out.set(j, s);
-            out.set(D + j, c);
+            set(j, s);
+            set(D + j, c);
         }
-        out
     }
 
     /// The hidden activations after the input layer and every hidden layer, for tests and the
-    /// trainer's calibration: `layers[0]` is the input layer's output, `layers[l + 1]` hidden
-    /// layer `l`'s, each in natural order.
+    /// trainer's calibration: layer 0 is the input layer's output, layer `l + 1` hidden layer
+    /// `l`'s, each `C` values in natural order.
     pub fn activations(
         &self,
         x: &[f32; D],
         cond: &[f32],
         t: f32,
-        mut layer: impl FnMut(usize, &[i16; C]),
+        mut layer: impl FnMut(usize, &[i16]),
     ) -> Result<SVector<f32, D>, InferenceError> {
         self.run(x, cond, t, Some(&mut layer))
     }
 
     /// The input layer from accumulators starting at `init`, into `h`.
-    fn input_layer(&self, init: Init<'_, C>, feat: &Activations<F>, h: &mut Activations<C>) {
+    fn input_layer(&self, init: Init<'_>, feat: &Z::FeatureBuf, h: &mut Z::HiddenBuf) {
         let q = &self.layout.quant;
         let w = self.tensor(QTensor::InputWeight);
-        let m = &self.input_mult;
+        let m = self.input_mult.values();
+        let z = &self.shape;
         match (q.act_bits, q.folded) {
             #[cfg(feature = "act8")]
-            (8, true) => dense::<F, C, 0, 127>(w, init, m, feat, h),
+            (8, true) => z.dense_input::<0, 127>(w, init, m, feat, h),
             #[cfg(feature = "act8")]
-            (8, false) => dense::<F, C, -128, 127>(w, init, m, feat, h),
+            (8, false) => z.dense_input::<-128, 127>(w, init, m, feat, h),
             // 16-bit activations (without feature `act8` the only width that decodes).
-            (_, true) => dense::<F, C, 0, 32767>(w, init, m, feat, h),
-            (_, false) => dense::<F, C, -32768, 32767>(w, init, m, feat, h),
+            (_, true) => z.dense_input::<0, 32767>(w, init, m, feat, h),
+            (_, false) => z.dense_input::<-32768, 32767>(w, init, m, feat, h),
         }
+    }
+
+    /// How the input layer's accumulators start: the time point's row, plus the component's
+    /// column for a one-hot code (what the sampler passes), into `words` for any other code
+    /// (each nonzero entry scaling its column in `f32`).
+    fn input_init<'a>(&'a self, p: usize, cond: &[f32], words: &'a mut Z::Channels) -> Init<'a> {
+        let c = self.shape.channels();
+        let table = self.tensor(QTensor::InputTable);
+        let row = table.get(4 * p * c..4 * (p + 1) * c).unwrap_or(&[]);
+        let columns = self.tensor(QTensor::InputComponents);
+        let column = |k: usize| columns.get(4 * k * c..4 * (k + 1) * c).unwrap_or(&[]);
+        match cond.iter().position(|&v| v != 0.0) {
+            None => return Init::Bytes(row),
+            Some(k) if cond[k] == 1.0 && cond[k + 1..].iter().all(|&v| v == 0.0) => {
+                return Init::Sum(row, column(k));
+            }
+            Some(_) => {}
+        }
+        let words = words.values_mut();
+        for (r, a) in words.iter_mut().enumerate() {
+            *a = word(row, r);
+        }
+        for (k, &v) in cond.iter().enumerate() {
+            if v == 0.0 {
+                continue;
+            }
+            for (r, a) in words.iter_mut().enumerate() {
+                let add = ((word(column(k), r) as f32 * v) as i32).clamp(-MAX_TABLE, MAX_TABLE);
+                *a = a.wrapping_add(add);
+            }
+        }
+        Init::Words(words)
     }
 
     fn run(
@@ -284,82 +333,59 @@ where
         x: &[f32; D],
         cond: &[f32],
         t: f32,
-        mut layer: Option<LayerObserver<'_, C>>,
+        mut layer: Option<LayerObserver<'_>>,
     ) -> Result<SVector<f32, D>, InferenceError> {
-        if cond.len() != K {
+        let k = self.shape.components();
+        if cond.len() != k {
             return Err(InferenceError::CondLength {
-                expected: K,
+                expected: k,
                 found: cond.len(),
             });
         }
         if !t.is_finite() || x.iter().chain(cond).any(|v| !v.is_finite()) {
             return Err(InferenceError::NonFinite);
         }
-        let q = &self.layout.quant;
         let p = self.time_row(t)?;
-        let feat = self.features(x);
+        let mut feat = self.shape.feature_buf();
+        self.features(x, feat.as_mut());
 
-        let table = self.tensor(QTensor::InputTable);
-        let row = table.get(4 * p * C..4 * (p + 1) * C).unwrap_or(&[]);
-        let columns = self.tensor(QTensor::InputComponents);
-        let column = |k: usize| columns.get(4 * k * C..4 * (k + 1) * C).unwrap_or(&[]);
-        // A one-hot code (what the sampler passes) adds its component's column exactly, in the
-        // kernel; any other code is summed here, each nonzero entry scaling its column in f32.
-        let one_hot = match cond.iter().position(|&c| c != 0.0) {
-            None => Some(None),
-            Some(k) if cond[k] == 1.0 && cond[k + 1..].iter().all(|&c| c == 0.0) => Some(Some(k)),
-            Some(_) => None,
-        };
-        let mut ping = Activations::<C>::ZERO;
-        let mut pong = Activations::<C>::ZERO;
+        let mut words = self.shape.channels_zero();
+        let init = self.input_init(p, cond, &mut words);
+        let mut ping = self.shape.hidden_buf();
+        let mut pong = self.shape.hidden_buf();
         let (mut h, mut next) = (&mut ping, &mut pong);
-        match one_hot {
-            Some(None) => self.input_layer(Init::Bytes(row), &feat, h),
-            Some(Some(k)) => self.input_layer(Init::Sum(row, column(k)), &feat, h),
-            None => {
-                let mut words = [0i32; C];
-                for (r, a) in words.iter_mut().enumerate() {
-                    *a = Init::<C>::Bytes(row).get(r);
-                }
-                for (k, &c) in cond.iter().enumerate() {
-                    if c == 0.0 {
-                        continue;
-                    }
-                    for (r, a) in words.iter_mut().enumerate() {
-                        let v = Init::<C>::Bytes(column(k)).get(r);
-                        let add = ((v as f32 * c) as i32).clamp(-MAX_TABLE, MAX_TABLE);
-                        *a = a.wrapping_add(add);
-                    }
-                }
-                self.input_layer(Init::Words(&words), &feat, h);
-            }
-        }
+        self.input_layer(init, &feat, h);
+        let c = self.shape.channels();
         if let Some(f) = layer.as_mut() {
-            report(*f, 0, h);
+            self.report(*f, 0, h);
         }
 
+        let q = &self.layout.quant;
         let weights = self.tensor(QTensor::HiddenWeight);
         let biases = self.tensor(QTensor::HiddenBias);
-        for (l, mult) in self.hidden_mult.iter().enumerate() {
-            let bias = Init::Bytes(biases.get(4 * l * C..4 * (l + 1) * C).unwrap_or(&[]));
-            let w = weights.get(l * C * C..(l + 1) * C * C).unwrap_or(&[]);
+        let mults = self.hidden_mult.values();
+        for l in 0..self.shape.hidden() {
+            let bias = Init::Bytes(biases.get(4 * l * c..4 * (l + 1) * c).unwrap_or(&[]));
+            let w = weights.get(l * c * c..(l + 1) * c * c).unwrap_or(&[]);
+            let mult = mults.get(l * c..(l + 1) * c).unwrap_or(&[]);
             if cfg!(feature = "act8") && q.act_bits == 8 {
-                dense::<C, C, 0, 127>(w, bias, mult, h, next);
+                self.shape.dense_hidden::<0, 127>(w, bias, mult, h, next);
             } else {
-                dense::<C, C, 0, 32767>(w, bias, mult, h, next);
+                self.shape.dense_hidden::<0, 32767>(w, bias, mult, h, next);
             }
             core::mem::swap(&mut h, &mut next);
             if let Some(f) = layer.as_mut() {
-                report(*f, l + 1, h);
+                self.report(*f, l + 1, h);
             }
         }
 
         let mut out = [0i32; D];
-        kernel::matvec::<C, D>(self.tensor(QTensor::OutWeight), h, &mut out);
+        self.shape
+            .matvec_output(self.tensor(QTensor::OutWeight), h, &mut out);
         let bias = self.tensor(QTensor::OutBias);
         let mut v = SVector::<f32, D>::zeros();
         for (d, (vd, &o)) in v.iter_mut().zip(&out).enumerate() {
-            *vd = o as f32 * self.output_scale[d] + f32::from_bits(word(bias, d));
+            *vd = o as f32 * self.output_scale[d] + f32::from_bits(word(bias, d) as u32);
         }
         if v.iter().all(|a| a.is_finite()) {
             Ok(v)
@@ -367,23 +393,24 @@ where
             Err(InferenceError::NonFinite)
         }
     }
-}
 
-/// Hands a layer's output to `layer` in natural order (nothing to do for the sampler's calls).
-fn report<const C: usize>(layer: &mut dyn FnMut(usize, &[i16; C]), i: usize, h: &Activations<C>) {
-    let mut natural = [0i16; C];
-    for (j, v) in natural.iter_mut().enumerate() {
-        *v = h.get(j);
+    /// Hands a layer's output to `layer` in natural order (nothing to do for the sampler's calls).
+    fn report(&self, layer: &mut dyn FnMut(usize, &[i16]), i: usize, h: &Z::HiddenBuf) {
+        let c = self.shape.channels();
+        let stored = h.as_ref();
+        let mut natural = self.shape.hidden_buf();
+        for (j, v) in natural.as_mut().iter_mut().take(c).enumerate() {
+            *v = stored.get(slot(j, c)).copied().unwrap_or(0);
+        }
+        layer(i, natural.as_ref().get(..c).unwrap_or(&[]));
     }
-    layer(i, &natural);
 }
 
-impl<S, const D: usize, const F: usize, const C: usize, const H: usize, const K: usize>
-    VelocityField<D> for QuantModel<S, D, F, C, H, K>
+impl<S, const D: usize, Z: QuantShape> VelocityField<D> for QuantInner<S, D, Z>
 where
     S: AsRef<[u8]>,
 {
-    /// One network evaluation in integers (see [`QuantModel`]).
+    /// One network evaluation in integers (see [`QuantInner`]).
     fn velocity(
         &self,
         x: &SVector<f32, D>,

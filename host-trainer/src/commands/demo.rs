@@ -52,7 +52,8 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
     let weight_bytes = w.header.file_len;
     let sampler = w.sampler(None, None)?;
     let start = Instant::now();
-    let samples = crate::sampling::draw(&w, &sampler, args.n, args.seed)?;
+    let cond = w.cond(None)?;
+    let samples = crate::sampling::draw(&w, &sampler, &cond, args.n, args.seed)?;
     let seconds = start.elapsed().as_secs_f64();
     let baseline = Baseline::compute(&scene, args.seed)?;
     let eval = evaluate(&scene, &w, &sampler, &samples, seconds, &baseline)?;
@@ -63,7 +64,7 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
     let shown: &[f32] = if args.n >= PLOT_SAMPLES {
         &samples[..PLOT_SAMPLES * d]
     } else {
-        few = crate::sampling::draw(&w, &sampler, PLOT_SAMPLES, args.seed)?;
+        few = crate::sampling::draw(&w, &sampler, &cond, PLOT_SAMPLES, args.seed)?;
         &few
     };
     let loss = super::plot::loss_for(None, args.weights.as_deref())?;
@@ -72,6 +73,7 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
             scene: &scene,
             weights: &w,
             sampler: &sampler,
+            cond: &cond,
             samples: shown,
             seed: args.seed,
             uniform_free_rate: baseline.uniform_free_rate,

@@ -17,7 +17,8 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalReport> {
     }
     let sampler = w.sampler(args.model.solver, args.model.steps)?;
     let start = Instant::now();
-    let samples = crate::sampling::draw(&w, &sampler, args.n, args.model.seed)?;
+    let cond = w.cond(args.model.cond.as_deref())?;
+    let samples = crate::sampling::draw(&w, &sampler, &cond, args.n, args.model.seed)?;
     let seconds = start.elapsed().as_secs_f64();
     let baseline = Baseline::compute(&scene, args.model.seed)?;
     crate::evaluation::evaluate(&scene, &w, &sampler, &samples, seconds, &baseline)

@@ -2,7 +2,6 @@
 
 use crate::cli::InfoArgs;
 use crate::error::input;
-use crate::shapes::{self, Shape};
 use crate::weights::DEFAULT_WEIGHTS;
 use anyhow::Result;
 use armflow_core::format::Header;
@@ -13,19 +12,29 @@ use std::io::Write;
 /// Writes the description of the weights named by `args` to `out`.
 pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
     // The header alone: a file of an unsupported shape is still described.
-    let (bytes, name) = match &args.weights {
+    let (bytes, name) = match args.weights.as_ref().or(args.file.as_ref()) {
         Some(p) => (crate::io::read(p)?, p.display().to_string()),
         None => (
             DEFAULT_WEIGHTS.to_vec(),
             "default weights (built in)".to_string(),
         ),
     };
-    if crate::quantize::is_quantized(&bytes) {
+    if crate::model::is_quantized(&bytes) {
         return crate::commands::quantize::info_to(&bytes, &name, args.json, out);
     }
     let h = format::read_header(&bytes).map_err(|e| input(format!("{name}: {e}")))?;
     let a = h.arch;
-    let shape = Shape::of(&a);
+    let shape = format!(
+        "(D={}, F={}, C={}, E={}, L={})",
+        a.joints,
+        a.input_width(),
+        a.channels,
+        a.time_dim(),
+        a.blocks
+    );
+    // The header alone may be fine where a tensor is not: "supported" means the whole file
+    // decodes into a model this build runs (every shape the format admits).
+    let supported = crate::model::decode(&bytes).is_ok();
     let features = a.features.name();
     let table = component_table(&bytes, &h).map_err(|e| input(format!("{name}: {e}")))?;
     let (time, time_json) = match a.time {
@@ -67,8 +76,8 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
             "solver": a.solver.name(),
             "steps": a.steps,
             "nfe": nfe,
-            "shape": shape.to_string(),
-            "supported": shapes::is_supported(shape),
+            "shape": shape,
+            "supported": supported,
         });
         writeln!(out, "{j}")?;
         return Ok(());
@@ -139,10 +148,10 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
     writeln!(
         out,
         "shape           {shape}, {}",
-        if shapes::is_supported(shape) {
+        if supported {
             "supported"
         } else {
-            "not supported by this build"
+            "does not decode"
         }
     )?;
     Ok(())

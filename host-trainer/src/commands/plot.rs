@@ -41,11 +41,13 @@ pub fn render(args: &PlotArgs) -> Result<Vec<PathBuf>> {
     let sampler = weights.sampler(args.model.solver, args.model.steps)?;
     let loss = loss_for(args.loss.as_deref(), args.model.weights.as_deref())?;
     let seed = args.model.seed;
-    let samples = crate::sampling::draw(&weights, &sampler, args.n, seed)?;
+    let cond = weights.cond(args.model.cond.as_deref())?;
+    let samples = crate::sampling::draw(&weights, &sampler, &cond, args.n, seed)?;
     let figures = Figures {
         scene: &scene,
         weights: &weights,
         sampler: &sampler,
+        cond: &cond,
         samples: &samples,
         seed,
         uniform_free_rate: crate::evaluation::uniform_free_rate(&scene, seed),

@@ -97,13 +97,8 @@ pub fn info_to(bytes: &[u8], name: &str, json: bool, out: &mut dyn Write) -> Res
     .iter()
     .map(|t| l.lens[t.index()])
     .sum::<usize>();
-    let supported = crate::quantize::QUANTIZED_SHAPES.contains(&(
-        a.joints as usize,
-        q.features() as usize,
-        c,
-        q.hidden() as usize,
-        a.components as usize,
-    ));
+    // Every file that validates runs ("supported": it decodes into this build's model).
+    let supported = crate::model::decode(bytes).is_ok();
     if json {
         let j = serde_json::json!({
             "file": name,
@@ -228,7 +223,7 @@ pub fn info_to(bytes: &[u8], name: &str, json: bool, out: &mut dyn Write) -> Res
         if supported {
             "supported"
         } else {
-            "not supported by this build"
+            "does not decode"
         }
     )?;
     Ok(())

@@ -7,7 +7,6 @@ use crate::error::input;
 use crate::progress;
 use crate::scene::LoadedScene;
 use crate::seeds::{Stream, derive};
-use crate::shapes;
 use crate::train::Mixture;
 use crate::train::{self, Recipe};
 use anyhow::{Context, Result};
@@ -76,7 +75,11 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
     if args.sample_steps == 0 {
         return Err(input("--sample-steps must be at least 1"));
     }
+    let preset = Recipe::default();
     Ok(Recipe {
+        channels: args.channels.unwrap_or(preset.channels),
+        mixture_channels: args.channels.unwrap_or(preset.mixture_channels),
+        blocks: args.blocks,
         steps: args.steps,
         batch: args.batch,
         lr: args.lr,
@@ -133,19 +136,12 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         spinner.finish_and_clear();
         p
     });
-    // The table's width must be a compiled shape: the smallest supported count that holds
-    // the components found (pieces may be fewer than asked for), padded with unused ones.
-    let width = |found: usize| {
-        shapes::COMPONENT_COUNTS
-            .into_iter()
-            .find(|&c| c >= found)
-            .unwrap_or(k)
-    };
-    // One component found is no mixture: the model starts from one standard Gaussian.
+    // One component found is no mixture: the model starts from one standard Gaussian. The
+    // table holds exactly the components found (pieces may be fewer than asked for).
     let mut mixture = partition
         .as_ref()
         .filter(|p| p.k > 1)
-        .map(|p| Mixture::padded(p, d, width(p.k)));
+        .map(|p| Mixture::of(p));
     if let Some(m) = &mut mixture {
         let weights = &m.weights;
         for (i, s) in m.scales.iter_mut().enumerate() {
@@ -174,7 +170,8 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     let (arch, values) = if args.no_bake {
         (trained.arch, trained.params)
     } else {
-        let model = shapes::model(trained.arch, trained.params).context("the trained model")?;
+        let model =
+            crate::model::from_params(trained.arch, trained.params).context("the trained model")?;
         model.bake(recipe.solver, recipe.solver_steps)?
     };
     let bytes = format::encode(&arch, &values)?;

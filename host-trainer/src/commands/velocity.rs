@@ -33,11 +33,13 @@ pub fn run_to(args: &VelocityArgs, out: &mut dyn Write) -> Result<()> {
             format!("--component {c}: {} has components 0 to {}", w.name, k - 1)
         }));
     }
+    let cond = w.cond(args.cond.as_deref())?;
     let flat = crate::csv::read_configs_from(args.input.as_deref(), d)?;
     let mut v = Vec::with_capacity(flat.len());
     for x in flat.chunks_exact(d) {
-        let code = w.component_code(x, args.component);
-        v.extend(w.field.velocity(x, &code, args.t)?);
+        let mut input = w.component_code(x, args.component);
+        input.extend_from_slice(&cond);
+        v.extend(w.field.velocity(x, &input, args.t)?);
     }
     crate::csv::write_rows(out, &crate::csv::header("theta", d), &v, d)
 }

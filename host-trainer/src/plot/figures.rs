@@ -83,8 +83,8 @@ pub(crate) fn transport(inp: &Figures<'_>, bg: &Background<'_>, path: &Path) -> 
         let mut obs: Vec<(f32, Vec<f32>)> = Vec::new();
         inp.weights.field.integrate_start(
             &sampler,
-            &x0,
-            component,
+            (&x0, component),
+            inp.cond,
             &mut |t, x| obs.push((t, x.to_vec())),
             &mut end,
         )?;

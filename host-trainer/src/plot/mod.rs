@@ -37,6 +37,8 @@ pub struct Figures<'a> {
     pub weights: &'a LoadedWeights,
     /// The sampler the samples were drawn with.
     pub sampler: &'a Sampler,
+    /// The caller's conditioning inputs the samples were drawn with.
+    pub cond: &'a [f32],
     /// The model's samples, flat (`n * D`).
     pub samples: &'a [f32],
     /// The seed the samples were drawn with (the transport figure draws its own from it).

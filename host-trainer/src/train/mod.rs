@@ -26,7 +26,9 @@ mod recipe;
 
 pub use net::forward_batch;
 pub use pairing::{joint_diff, ot_pairs, ot_pairs_by_component};
-pub use recipe::{Mixture, Recipe};
+pub use recipe::{
+    MIXTURE_CHANNELS, Mixture, PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING, Recipe,
+};
 
 use anyhow::{Result, ensure};
 use armflow_core::rng::{Prng, SeedableRng, uniform01};

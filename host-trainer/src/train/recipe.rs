@@ -3,6 +3,17 @@
 
 use armflow_core::{Activation, Arch, Features, Limits, Solver, TimeConditioning};
 
+/// Hidden width of the one-Gaussian preset (a model without a component table).
+pub const PRESET_CHANNELS: u32 = 48;
+/// Hidden width of the mixture preset: narrower than [`PRESET_CHANNELS`] so that the
+/// component inputs (`K x C` weights) still leave the file within 32 KiB up to 8 joints and 32
+/// components (measured: quality at 40 channels matches 48 on the seed scene).
+pub const MIXTURE_CHANNELS: u32 = 40;
+/// Hidden blocks of the presets.
+pub const PRESET_BLOCKS: u32 = 3;
+/// Time-embedding width used in training (baked into a table at export).
+pub const PRESET_EMBEDDING: u32 = 32;
+
 /// Everything that decides a training run, with the shipped defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recipe {
@@ -51,7 +62,7 @@ pub struct Recipe {
 }
 
 /// The component table a mixture model is trained with: every configuration's component and
-/// the table (padded with zero-weight components up to `k`, the conditioning width).
+/// the table (`k` components, the conditioning width).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mixture {
     /// Components in the exported table (the one-hot width).
@@ -67,20 +78,14 @@ pub struct Mixture {
 }
 
 impl Mixture {
-    /// The table of `p`, padded to `k` components with zero-weight ones (centre 0, scale 1)
-    /// that the sampler never draws.
-    pub fn padded(p: &crate::components::Partition, d: usize, k: usize) -> Self {
-        let (mut weights, mut means, mut scales) =
-            (p.weights.clone(), p.means.clone(), p.scales.clone());
-        weights.resize(k.max(p.k), 0.0);
-        means.resize(k.max(p.k) * d, 0.0);
-        scales.resize(k.max(p.k) * d, 1.0);
+    /// The table of `p`, one component per part.
+    pub fn of(p: &crate::components::Partition) -> Self {
         Self {
-            k: k.max(p.k),
+            k: p.k,
             labels: p.labels.clone(),
-            weights,
-            means,
-            scales,
+            weights: p.weights.clone(),
+            means: p.means.clone(),
+            scales: p.scales.clone(),
         }
     }
 }
@@ -89,10 +94,10 @@ impl Default for Recipe {
     /// The recipe of the shipped weights (see the README for the command that made them).
     fn default() -> Self {
         Self {
-            channels: crate::shapes::PRESET_CHANNELS as u32,
-            mixture_channels: crate::shapes::MIXTURE_CHANNELS as u32,
-            blocks: crate::shapes::PRESET_BLOCKS as u32,
-            embedding: crate::shapes::PRESET_EMBEDDING as u32,
+            channels: PRESET_CHANNELS,
+            mixture_channels: MIXTURE_CHANNELS,
+            blocks: PRESET_BLOCKS,
+            embedding: PRESET_EMBEDDING,
             activation: Activation::Relu,
             residual: false,
             steps: 100_000,

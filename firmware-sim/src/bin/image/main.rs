@@ -122,7 +122,7 @@ mod firmware {
         armflow_firmware_sim::boot::boot_prebuilt(
             built::BLOB,
             &WEIGHTS[..],
-            built::PREBUILT,
+            built::PREBUILT_CRC,
             limits,
         )
     }

@@ -1,13 +1,17 @@
-//! The velocity field v(x, t): an MLP with fixed-size weights.
+//! The velocity field v(x, c, t): an MLP over weights in any `f32` storage, its sizes held at
+//! compile time or read from the weight file at run time.
 
-use crate::arch::{Activation, Arch, TENSOR_SLOTS, Tensor, TimeConditioning};
+use crate::arch::{Arch, TENSOR_SLOTS, Tensor, TimeConditioning};
 use crate::error::{DecodeError, InferenceError};
 use crate::mixture::Components;
 use crate::solver::Solver;
-use nalgebra::{SMatrixView, SVector, SVectorView};
+use nalgebra::SVector;
 
 mod batch;
+pub mod dense;
+mod shape;
 pub use batch::{Accumulate, Exact, LANES, Lanes};
+pub use shape::{Dyn, Fixed, MAX_INPUT, Shape};
 
 /// Anything that gives a velocity for a configuration, conditioning inputs and a time: the
 /// sampler's view of a model.
@@ -50,17 +54,32 @@ pub trait VelocityField<const D: usize> {
     }
 }
 
-/// A flow-matching velocity field with shapes fixed at compile time and weights in `S`.
-///
-/// - `D`: joints (input angles and output velocity),
-/// - `F`: input-projection width (`D` raw or `2D` periodic features, plus conditioning inputs),
-/// - `C`: channels, `E`: time-embedding width (0 with a time table), `L`: hidden blocks.
+/// A flow-matching velocity field over `D` joints, weights in `S` and sizes held by `Z`: the one
+/// implementation behind [`Model`] (sizes fixed at compile time, for firmware) and [`DynModel`]
+/// (sizes read from the weight file, for host tools), as `heapless` has one `VecInner` behind
+/// its `Vec` and `VecView`.
 ///
 /// `S` is any `f32` storage of exactly [`Arch::param_count`] values in the tensor order of
 /// [`Arch::tensors`]: a `[f32; P]` array, a `&mut [f32]` or `&[f32]` into static memory, or a
-/// `Vec<f32>` on a host. Each layer is read through a nalgebra fixed-size view of that storage,
-/// so the network's shapes are checked by the type system and the storage can live anywhere.
-/// Building one checks the shapes, the storage length and that every weight is finite.
+/// `Vec<f32>` on a host. Building one checks the architecture, that it fits `D` and `Z`, the
+/// storage length and that every weight is finite; evaluating one allocates nothing (the
+/// buffers are `Z`'s, see [`Shape`]). Both shape types run the same arithmetic
+/// ([`dense`]), so they give the same bits for the same file.
+#[derive(Clone, Debug)]
+pub struct ModelInner<S, const D: usize, Z: Shape> {
+    arch: Arch,
+    params: S,
+    offsets: [usize; TENSOR_SLOTS],
+    freqs: Z::Embedding,
+    shape: Z,
+}
+
+/// A model with every size fixed at compile time: `D` joints (input angles and output
+/// velocity), `F` input-projection width (`D` raw or `2D` periodic features, plus conditioning
+/// inputs), `C` channels, `E` time-embedding width (0 with a time table), `L` hidden blocks.
+///
+/// Its buffers are arrays of exactly those lengths, so its stack use is what the model needs
+/// and no more: what a controller links.
 ///
 /// # Example
 /// ```
@@ -78,52 +97,36 @@ pub trait VelocityField<const D: usize> {
 /// assert!(v.iter().all(|x| x.is_finite()));
 /// # Ok::<(), armflow_core::DecodeError>(())
 /// ```
-#[derive(Clone, Debug)]
-pub struct Model<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>
-{
-    arch: Arch,
-    params: S,
-    offsets: [usize; TENSOR_SLOTS],
-    freqs: [f32; E],
-}
+pub type Model<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize> =
+    ModelInner<S, D, Fixed<F, C, E, L>>;
 
-/// Checks that `arch` is well formed and fits the const-generic shape `D, F, C, E, L`.
-pub(crate) fn check_shape<
-    const D: usize,
-    const F: usize,
-    const C: usize,
-    const E: usize,
-    const L: usize,
->(
-    arch: &Arch,
-) -> Result<(), DecodeError> {
-    let fits = |field, expected: usize, found: u32| {
-        if expected as u64 == found as u64 {
-            Ok(())
-        } else {
-            Err(DecodeError::ShapeMismatch {
-                field,
-                expected: expected as u32,
-                found,
-            })
-        }
-    };
-    fits("joints", D, arch.joints)?;
-    fits("input width", F, arch.input_width())?;
-    fits("channels", C, arch.channels)?;
-    fits("time embedding width", E, arch.time_dim())?;
-    fits("blocks", L, arch.blocks)
-}
+/// A model of `D` joints whose other sizes are read from its weight file's header at run time:
+/// any width, depth, conditioning width and component count the format admits, one compiled
+/// copy of the network for all of them.
+///
+/// # Example
+/// ```
+/// use armflow_core::{format, DynModel, Model, VelocityField};
+/// let bytes = include_bytes!("../../../weights/two-link.postcard");
+/// let header = format::read_header(bytes)?;
+/// # #[cfg(feature = "alloc")] {
+/// let model: DynModel<_, 2> = format::decode(bytes, vec![0.0; header.arch.param_count()])?;
+/// let fixed: Model<_, 2, 8, 40, 0, 3> = format::decode(bytes, vec![0.0; 5710])?;
+/// let (x, code) = ([0.5f32, -1.0].into(), [1.0, 0.0, 0.0, 0.0]);
+/// assert_eq!(model.velocity(&x, &code, 0.25)?, fixed.velocity(&x, &code, 0.25)?);
+/// # }
+/// # Ok::<(), Box<dyn core::error::Error>>(())
+/// ```
+pub type DynModel<S, const D: usize> = ModelInner<S, D, Dyn>;
 
-impl<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>
-    Model<S, D, F, C, E, L>
+impl<S, const D: usize, Z: Shape> ModelInner<S, D, Z>
 where
     S: AsRef<[f32]>,
 {
-    /// A model from its architecture and parameters, after checking shapes and values.
+    /// A model from its architecture and parameters, after checking shapes and values:
+    /// [`DecodeError::ShapeMismatch`] when the architecture does not fit `D` or `Z`.
     pub fn new(arch: Arch, params: S) -> Result<Self, DecodeError> {
-        arch.validate()?;
-        check_shape::<D, F, C, E, L>(&arch)?;
+        let shape = Self::check_arch(&arch)?;
         arch.check_params(params.as_ref())?;
         let mut offsets = [0; TENSOR_SLOTS];
         let mut at = 0;
@@ -135,21 +138,42 @@ where
         for offset in &mut offsets[arch.tensors().count()..] {
             *offset = at;
         }
-        let mut freqs = [0.0; E];
+        let mut freqs = shape.embedding_buf();
         if let TimeConditioning::Embedding { dim, scale } = arch.time {
-            crate::time::frequencies(dim as usize, scale, &mut freqs);
+            crate::time::frequencies(dim as usize, scale, freqs.as_mut());
         }
         Ok(Self {
             arch,
             params,
             offsets,
             freqs,
+            shape,
         })
+    }
+
+    /// Checks that `arch` is well formed and fits `D` joints and the shape type `Z`, and gives
+    /// its shape: what [`new`](Self::new) and [`crate::format::decode`] check before reading a
+    /// single weight.
+    pub fn check_arch(arch: &Arch) -> Result<Z, DecodeError> {
+        arch.validate()?;
+        if arch.joints as u64 != D as u64 {
+            return Err(DecodeError::ShapeMismatch {
+                field: "joints",
+                expected: D as u32,
+                found: arch.joints,
+            });
+        }
+        Z::of(arch)
     }
 
     /// The architecture the weights declare.
     pub const fn arch(&self) -> &Arch {
         &self.arch
+    }
+
+    /// The network's sizes.
+    pub const fn shape(&self) -> &Z {
+        &self.shape
     }
 
     /// The parameters, in [`Arch::tensors`] order.
@@ -167,17 +191,16 @@ where
         }
     }
 
-    /// The component table, when the file has one (checked once, by [`Model::new`]).
+    /// The component table, when the file has one (checked once, by [`ModelInner::new`]).
     pub fn component_table(&self) -> Option<Components<'_>> {
         let k = self.arch.components as usize;
         if k == 0 {
             return None;
         }
-        let d = self.arch.joints as usize;
         let w = self.tensor(Tensor::ComponentWeights).get(..k)?;
-        let m = self.tensor(Tensor::ComponentMeans).get(..k * d)?;
-        let s = self.tensor(Tensor::ComponentScales).get(..k * d)?;
-        Some(Components::checked(d, w, m, s))
+        let m = self.tensor(Tensor::ComponentMeans).get(..k * D)?;
+        let s = self.tensor(Tensor::ComponentScales).get(..k * D)?;
+        Some(Components::checked(D, w, m, s))
     }
 
     /// Checks that every time `solver` evaluates at over `steps` steps is available, so a
@@ -201,23 +224,11 @@ where
     /// # Ok::<(), armflow_core::DecodeError>(())
     /// ```
     pub fn check_grid(&self, solver: Solver, steps: u32) -> Result<(), InferenceError> {
-        if steps == 0 {
-            return Err(InferenceError::ZeroSteps);
-        }
-        let Some(times) = self.table_times() else {
-            return Ok(());
-        };
-        let mut missing = None;
-        solver.for_each_time(steps, |t| {
-            if missing.is_none() && !times.iter().any(|s| s.to_bits() == t.to_bits()) {
-                missing = Some(t);
+        match self.table_times() {
+            None => solver.check_times(steps, |_| true),
+            Some(times) => {
+                solver.check_times(steps, |t| times.iter().any(|s| s.to_bits() == t.to_bits()))
             }
-        });
-        match missing {
-            Some(t) => Err(InferenceError::TimeNotInTable {
-                t_bits: t.to_bits(),
-            }),
-            None => Ok(()),
         }
     }
 
@@ -236,16 +247,18 @@ where
     }
 
     /// The time term added to the input projection: `W_t emb(t) + b_t`, or the table's row.
-    pub fn time_term(&self, t: f32) -> Result<SVector<f32, C>, InferenceError> {
+    pub fn time_term(&self, t: f32) -> Result<Z::Hidden, InferenceError> {
+        let mut out = self.shape.hidden_buf();
         match self.arch.time {
             TimeConditioning::Embedding { scale, .. } => {
-                let mut e = SVector::<f32, E>::zeros();
-                crate::time::embed(t, scale, &self.freqs, e.as_mut_slice());
-                Ok(dense::<E, C>(
+                let mut e = self.shape.embedding_buf();
+                crate::time::embed(t, scale, self.freqs.as_ref(), e.as_mut());
+                dense::dense(
                     self.tensor(Tensor::TimeWeight),
                     self.tensor(Tensor::TimeBias),
-                    &e,
-                ))
+                    e.as_ref(),
+                    out.as_mut(),
+                );
             }
             TimeConditioning::Table { points } => {
                 let times = self
@@ -258,18 +271,41 @@ where
                     .ok_or(InferenceError::TimeNotInTable {
                         t_bits: t.to_bits(),
                     })?;
-                Ok(
-                    SVectorView::<f32, C>::from_slice(&self.tensor(Tensor::TableRows)[row * C..])
-                        .into_owned(),
-                )
+                let c = self.shape.channels();
+                let rows = self.tensor(Tensor::TableRows);
+                let values = rows.get(row * c..(row + 1) * c).unwrap_or(&[]);
+                for (o, &v) in out.as_mut().iter_mut().zip(values) {
+                    *o = v;
+                }
             }
         }
+        Ok(out)
+    }
+
+    /// Refuses a conditioning input of the wrong length and non-finite inputs, as every
+    /// evaluation does first.
+    fn check_inputs<'a>(
+        &self,
+        x: impl IntoIterator<Item = &'a f32>,
+        cond: &'a [f32],
+        t: f32,
+    ) -> Result<(), InferenceError> {
+        let want = self.arch.cond as usize;
+        if cond.len() != want {
+            return Err(InferenceError::CondLength {
+                expected: want,
+                found: cond.len(),
+            });
+        }
+        if !t.is_finite() || x.into_iter().chain(cond).any(|v| !v.is_finite()) {
+            return Err(InferenceError::NonFinite);
+        }
+        Ok(())
     }
 }
 
 #[cfg(feature = "alloc")]
-impl<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>
-    Model<S, D, F, C, E, L>
+impl<S, const D: usize, Z: Shape> ModelInner<S, D, Z>
 where
     S: AsRef<[f32]>,
 {
@@ -295,9 +331,9 @@ where
                 times.push(t);
             }
         });
-        let mut rows = Vec::with_capacity(times.len() * C);
+        let mut rows = Vec::with_capacity(times.len() * self.shape.channels());
         for &t in &times {
-            rows.extend_from_slice(self.time_term(t)?.as_slice());
+            rows.extend_from_slice(self.time_term(t)?.as_ref());
         }
         let arch = Arch {
             time: TimeConditioning::Table {
@@ -317,8 +353,7 @@ where
     }
 }
 
-impl<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>
-    VelocityField<D> for Model<S, D, F, C, E, L>
+impl<S, const D: usize, Z: Shape> VelocityField<D> for ModelInner<S, D, Z>
 where
     S: AsRef<[f32]>,
 {
@@ -329,45 +364,50 @@ where
         cond: &[f32],
         t: f32,
     ) -> Result<SVector<f32, D>, InferenceError> {
-        let want = self.arch.cond as usize;
-        if cond.len() != want {
-            return Err(InferenceError::CondLength {
-                expected: want,
-                found: cond.len(),
-            });
+        self.check_inputs(x.iter(), cond, t)?;
+        let mut h = self.shape.hidden_buf();
+        {
+            let mut f = self.shape.input_buf();
+            let width = self.arch.write_features(x.as_slice(), f.as_mut());
+            let (w, b) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
+            if cond.is_empty() {
+                dense::dense(w, b, f.as_ref(), h.as_mut());
+            } else {
+                let f = f.as_ref().get(..width).unwrap_or(&[]);
+                dense::conditioned(w, b, f, cond, cond.len(), h.as_mut());
+            }
         }
-        if !t.is_finite() || x.iter().chain(cond).any(|v| !v.is_finite()) {
-            return Err(InferenceError::NonFinite);
+        for (a, &b) in h.as_mut().iter_mut().zip(self.time_term(t)?.as_ref()) {
+            *a += b;
         }
-        let mut h = if cond.is_empty() {
-            let mut f = SVector::<f32, F>::zeros();
-            self.arch.write_features(x.as_slice(), f.as_mut_slice());
-            dense::<F, C>(
-                self.tensor(Tensor::InWeight),
-                self.tensor(Tensor::InBias),
-                &f,
-            )
-        } else {
-            self.conditioned_input(x, cond)
-        };
-        h += self.time_term(t)?;
+        let mut z = self.shape.hidden_buf();
+        let c = self.shape.channels();
         let (weights, biases) = (
             self.tensor(Tensor::BlockWeights),
             self.tensor(Tensor::BlockBiases),
         );
-        for l in 0..L {
-            let mut z = dense::<C, C>(&weights[l * C * C..], &biases[l * C..], &h);
-            activate(self.arch.activation, &mut z);
+        let act = self.arch.activation;
+        for l in 0..self.shape.blocks() {
+            let w = weights.get(l * c * c..).unwrap_or(&[]);
+            let b = biases.get(l * c..).unwrap_or(&[]);
+            dense::dense(w, b, h.as_ref(), z.as_mut());
+            for v in z.as_mut() {
+                *v = dense::activate(act, *v);
+            }
             if self.arch.residual {
-                h += z;
+                for (a, &b) in h.as_mut().iter_mut().zip(z.as_ref()) {
+                    *a += b;
+                }
             } else {
-                h = z;
+                core::mem::swap(&mut h, &mut z);
             }
         }
-        let v = dense::<C, D>(
+        let mut v = SVector::<f32, D>::zeros();
+        dense::dense(
             self.tensor(Tensor::OutWeight),
             self.tensor(Tensor::OutBias),
-            &h,
+            h.as_ref(),
+            v.as_mut_slice(),
         );
         if v.iter().all(|a| a.is_finite()) {
             Ok(v)
@@ -383,89 +423,4 @@ where
     fn limits(&self) -> crate::limits::Limits {
         self.arch.limits
     }
-}
-
-impl<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>
-    Model<S, D, F, C, E, L>
-where
-    S: AsRef<[f32]>,
-{
-    /// The input projection `W_in [features(x), c] + b_in` of a model with conditioning inputs.
-    ///
-    /// Each output is summed in one fixed order, features first, then the conditioning inputs
-    /// that are not exactly zero (so a component's one-hot code costs one multiply-accumulate
-    /// per channel, not `K`), then the bias: the same bits on every target.
-    fn conditioned_input(&self, x: &SVector<f32, D>, cond: &[f32]) -> SVector<f32, C> {
-        let mut feat = [0.0f32; F];
-        let width = self.arch.write_features(x.as_slice(), &mut feat);
-        let weights = self.tensor(Tensor::InWeight);
-        let biases = self.tensor(Tensor::InBias);
-        let mut h = SVector::<f32, C>::zeros();
-        for ((out, row), &b) in h.iter_mut().zip(weights.chunks_exact(F)).zip(biases) {
-            let (wf, wc) = row.split_at_checked(width).unwrap_or((row, &[]));
-            let mut acc = 0.0f32;
-            for (&w, &v) in wf.iter().zip(&feat[..width]) {
-                acc += w * v;
-            }
-            for (&w, &c) in wc.iter().zip(cond) {
-                if c != 0.0 {
-                    acc += w * c;
-                }
-            }
-            *out = acc + b;
-        }
-        h
-    }
-}
-
-/// `W x + b` for `W` stored row-major (`O` rows of `I`), read as the column-major `I x O`
-/// matrix `W^T`, so that each output is one contiguous dot product.
-///
-/// nalgebra's product stays on this hot path because it measured faster: its dot product keeps
-/// eight partial sums, which the compiler vectorises, and took 3.0 us for a 64x64 product against
-/// 17.2 us for a plain one-accumulator loop on x86-64 (`cargo bench -p armflow-core`, group
-/// `dense 64x64`, one run). The order of its additions is fixed by its code, not by the target,
-/// so host and Cortex-M4F results stay bit-identical (the firmware cross-check tests it).
-#[inline]
-fn dense<const I: usize, const O: usize>(
-    w: &[f32],
-    b: &[f32],
-    x: &SVector<f32, I>,
-) -> SVector<f32, O> {
-    let wt = SMatrixView::<f32, I, O>::from_slice(&w[..I * O]);
-    wt.tr_mul(x) + SVectorView::<f32, O>::from_slice(&b[..O])
-}
-
-fn activate<const C: usize>(act: Activation, z: &mut SVector<f32, C>) {
-    match act {
-        Activation::Relu => {
-            for v in z.iter_mut() {
-                if *v < 0.0 {
-                    *v = 0.0;
-                }
-            }
-        }
-        Activation::Silu => {
-            for v in z.iter_mut() {
-                *v /= 1.0 + libm::expf(-*v);
-            }
-        }
-        Activation::SiluFast => {
-            for v in z.iter_mut() {
-                *v /= 1.0 + fast_exp(-*v);
-            }
-        }
-    }
-}
-
-#[cfg(feature = "fast-activations")]
-fn fast_exp(x: f32) -> f32 {
-    micromath::F32Ext::exp(x)
-}
-
-// Without the feature a file naming `SiluFast` is refused at decode, so this is never reached
-// with such a model; fall back to the exact function rather than panic.
-#[cfg(not(feature = "fast-activations"))]
-fn fast_exp(x: f32) -> f32 {
-    libm::expf(x)
 }

@@ -1,0 +1,174 @@
+//! Every shipped weight file's samples, bit for bit, as recorded before the core held model
+//! shapes at run time (commit f531bf6, when the host ran a list of compiled shapes): 3,000
+//! samples from seed 11 through the single-sample path and through the batched path the CLI
+//! runs, for the file's own solver and, for the unbaked files, four others. A change in any
+//! bit of any sample changes its fingerprint.
+
+use armflow_core::Solver;
+use armflow_core::rng::{Prng, SeedableRng};
+use armflow_trainer::weights::LoadedWeights;
+use std::path::Path;
+
+/// (file, solver override, steps override, FNV-1a of the samples' bits).
+const RECORDED: &[(&str, Option<Solver>, Option<u32>, u64)] = &[
+    (
+        "weights/cluttered.int8.postcard",
+        None,
+        None,
+        0xcdcad80776f0ef5a,
+    ),
+    ("weights/cluttered.postcard", None, None, 0xa30195d5bdaf3b86),
+    (
+        "weights/eight-link.postcard",
+        None,
+        None,
+        0xaa304fd0115f5d32,
+    ),
+    ("weights/four-link.postcard", None, None, 0x9bb487e98178eded),
+    ("weights/iiwa-cell.postcard", None, None, 0x5d4b2b1dc1e7153f),
+    (
+        "weights/one-gaussian-embedding.postcard",
+        None,
+        None,
+        0xa3b8f3f10ac273e2,
+    ),
+    (
+        "weights/one-gaussian-embedding.postcard",
+        Some(Solver::Euler),
+        Some(3),
+        0x7875647fdec3f066,
+    ),
+    (
+        "weights/one-gaussian-embedding.postcard",
+        Some(Solver::Heun),
+        Some(2),
+        0x8e980b5138044ad8,
+    ),
+    (
+        "weights/one-gaussian-embedding.postcard",
+        Some(Solver::Midpoint),
+        Some(5),
+        0x865287be32eee24e,
+    ),
+    (
+        "weights/one-gaussian-embedding.postcard",
+        Some(Solver::LinspaceEuler),
+        Some(7),
+        0xa6c373d068c6d5a7,
+    ),
+    (
+        "weights/one-gaussian.postcard",
+        None,
+        None,
+        0xa3b8f3f10ac273e2,
+    ),
+    (
+        "weights/panda-shelf.postcard",
+        None,
+        None,
+        0x9bf0f263e662746c,
+    ),
+    (
+        "weights/three-link-one-gaussian.postcard",
+        None,
+        None,
+        0xf31be8d34fe56a86,
+    ),
+    (
+        "weights/three-link.postcard",
+        None,
+        None,
+        0x4019d30296aa0c99,
+    ),
+    (
+        "weights/two-link-embedding.postcard",
+        None,
+        None,
+        0xbee25e99802b46b8,
+    ),
+    (
+        "weights/two-link-embedding.postcard",
+        Some(Solver::Euler),
+        Some(3),
+        0xa0ad78886016f6d4,
+    ),
+    (
+        "weights/two-link-embedding.postcard",
+        Some(Solver::Heun),
+        Some(2),
+        0x689e21aad0bd4245,
+    ),
+    (
+        "weights/two-link-embedding.postcard",
+        Some(Solver::Midpoint),
+        Some(5),
+        0x805171ac09f1ef16,
+    ),
+    (
+        "weights/two-link-embedding.postcard",
+        Some(Solver::LinspaceEuler),
+        Some(7),
+        0x2e3f2b9ddf058d9b,
+    ),
+    (
+        "weights/two-link.int8.postcard",
+        None,
+        None,
+        0x27242628a6a075f3,
+    ),
+    ("weights/two-link.postcard", None, None, 0xbee25e99802b46b8),
+    ("weights/ur5-cell.postcard", None, None, 0x562d3a165b0140af),
+];
+
+const SAMPLES: usize = 3000;
+const SEED: u64 = 11;
+
+/// FNV-1a over the little-endian bytes of every value's bits.
+fn fingerprint(values: impl IntoIterator<Item = f32>) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    for v in values {
+        for b in v.to_bits().to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    h
+}
+
+#[test]
+fn every_shipped_file_samples_the_recorded_bits_single_and_batched() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for &(file, solver, steps, want) in RECORDED {
+        let w = LoadedWeights::load(Some(&root.join(file))).unwrap();
+        let s = w.sampler(solver, steps).unwrap();
+        let mut rng = Prng::seed_from_u64(SEED);
+        let mut q = vec![0.0f32; w.joints()];
+        let mut single = Vec::with_capacity(SAMPLES * w.joints());
+        for _ in 0..SAMPLES {
+            w.field.sample(&s, &mut rng, &[], &mut q).unwrap();
+            single.extend_from_slice(&q);
+        }
+        let batched = armflow_trainer::sampling::draw(&w, &s, &[], SAMPLES, SEED).unwrap();
+        let what = format!("{file} {solver:?} {steps:?}");
+        assert_eq!(fingerprint(single), want, "single path, {what}");
+        assert_eq!(fingerprint(batched), want, "batched path, {what}");
+    }
+}
+
+#[test]
+fn every_shipped_file_is_recorded() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<String> = std::fs::read_dir(root.join("weights"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".postcard"))
+        .map(|n| format!("weights/{n}"))
+        .collect();
+    files.sort();
+    for f in files {
+        assert!(
+            RECORDED.iter().any(|r| r.0 == f),
+            "{f} has no recorded fingerprint"
+        );
+    }
+}
