@@ -51,7 +51,7 @@ fn arch(
             TimeConditioning::Table { points: time }
         },
         solver: Solver::Euler,
-        steps: time.max(3),
+        steps: if time == 0 { 3 } else { time },
         limits,
     }
 }
@@ -134,7 +134,7 @@ fn bits(v: &[f32]) -> Vec<u32> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
     fn run_time_shapes_give_the_fixed_size_bits(seed in any::<u64>(), case in 0usize..7) {
@@ -241,7 +241,7 @@ fn quant_same_bits<Z: quant::QuantShape, const D: usize>(bytes: &[u8], seed: u64
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(16))]
+    #![proptest_config(ProptestConfig::with_cases(32))]
 
     #[test]
     fn quantised_run_time_shapes_give_the_fixed_size_bits(seed in any::<u64>(), case in 0usize..4) {

@@ -48,14 +48,26 @@ fn parse_blocks(s: &str) -> Result<u32, String> {
     parse_in(s, 0, MAX_BLOCKS)
 }
 
-/// Parses the caller's conditioning inputs: comma-separated finite numbers.
-fn parse_cond(s: &str) -> Result<Vec<f32>, String> {
+/// The caller's conditioning inputs, as `--cond` gives them: comma-separated finite numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cond(pub Vec<f32>);
+
+/// Parses `--cond`.
+fn parse_cond(s: &str) -> Result<Cond, String> {
     s.split(',')
         .map(|v| match v.trim().parse::<f32>() {
             Ok(x) if x.is_finite() => Ok(x),
             _ => Err(format!("`{v}` is not a finite number")),
         })
-        .collect()
+        .collect::<Result<Vec<f32>, String>>()
+        .map(Cond)
+}
+
+impl Cond {
+    /// The values of an optional `--cond`.
+    pub fn values(c: &Option<Self>) -> Option<&[f32]> {
+        c.as_ref().map(|c| c.0.as_slice())
+    }
 }
 
 /// What `--components` asks for.
@@ -145,7 +157,7 @@ pub struct ModelArgs {
     /// The model's conditioning inputs beyond its component code, comma-separated (for a
     /// model that takes some; the shipped ones take none).
     #[arg(long, value_name = "C1,C2,...", value_parser = parse_cond, allow_negative_numbers = true)]
-    pub cond: Option<Vec<f32>>,
+    pub cond: Option<Cond>,
 }
 
 /// `armflow demo`.
@@ -360,7 +372,7 @@ pub struct VelocityArgs {
     pub component: Option<usize>,
     /// The model's conditioning inputs beyond its component code, comma-separated.
     #[arg(long, value_name = "C1,C2,...", value_parser = parse_cond, allow_negative_numbers = true)]
-    pub cond: Option<Vec<f32>>,
+    pub cond: Option<Cond>,
 }
 
 /// `armflow quantize`.

@@ -100,9 +100,12 @@ fn component_flags_are_checked_and_info_prints_the_table() {
     for (flag, value, says) in [
         (
             "--components",
-            "3",
-            "expected auto or one of 1, 4, 8, 16, 32",
+            "65",
+            "expected auto or a count from 1 (one Gaussian) to 64",
         ),
+        ("--channels", "0", "expected a whole number from 1 to 1024"),
+        ("--blocks", "65", "expected a whole number from 0 to 64"),
+        ("--steps", "0", "must be at least 1"),
         ("--component-method", "dbscan", "unknown method `dbscan`"),
         ("--spread", "0", "--spread must be positive"),
         ("--data", "0", "--data must be at least 1"),
@@ -128,12 +131,16 @@ fn component_flags_are_checked_and_info_prints_the_table() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(r["components"], 4);
+    // The table holds the components found (no padding to a compiled count): three pieces.
+    assert_eq!(r["components"], 3);
     assert_eq!(r["pieces"], 3, "the seed scene's free space is three bands");
-    let o = armflow(&["info", out.to_str().unwrap()]);
+    let o = armflow(&["info", "--weights", out.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("components      4 ("), "{text}");
-    assert_eq!(text.matches("  weight 0.").count(), 4, "{text}");
+    assert!(text.contains("components      3 ("), "{text}");
+    assert_eq!(text.matches("  weight 0.").count(), 3, "{text}");
+    // The positional form earlier releases took still works.
+    let o = armflow(&["info", out.to_str().unwrap()]);
+    assert_eq!(String::from_utf8_lossy(&o.stdout), text);
     let o = armflow(&["sample", "--weights", out.to_str().unwrap(), "--n", "5"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = armflow(&[
@@ -147,7 +154,7 @@ fn component_flags_are_checked_and_info_prints_the_table() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("has components 0 to 3"),
+        stderr(&o).contains("has components 0 to 2"),
         "{}",
         stderr(&o)
     );

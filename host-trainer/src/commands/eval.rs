@@ -17,7 +17,7 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalReport> {
     }
     let sampler = w.sampler(args.model.solver, args.model.steps)?;
     let start = Instant::now();
-    let cond = w.cond(args.model.cond.as_deref())?;
+    let cond = w.cond(crate::cli::Cond::values(&args.model.cond))?;
     let samples = crate::sampling::draw(&w, &sampler, &cond, args.n, args.model.seed)?;
     let seconds = start.elapsed().as_secs_f64();
     let baseline = Baseline::compute(&scene, args.model.seed)?;

@@ -41,7 +41,7 @@ pub fn render(args: &PlotArgs) -> Result<Vec<PathBuf>> {
     let sampler = weights.sampler(args.model.solver, args.model.steps)?;
     let loss = loss_for(args.loss.as_deref(), args.model.weights.as_deref())?;
     let seed = args.model.seed;
-    let cond = weights.cond(args.model.cond.as_deref())?;
+    let cond = weights.cond(crate::cli::Cond::values(&args.model.cond))?;
     let samples = crate::sampling::draw(&weights, &sampler, &cond, args.n, seed)?;
     let figures = Figures {
         scene: &scene,

@@ -10,7 +10,7 @@ use std::io::Write;
 pub fn run_to(args: &SampleArgs, out: &mut dyn Write) -> Result<()> {
     let w = LoadedWeights::load(args.model.weights.as_deref())?;
     let sampler = w.sampler(args.model.solver, args.model.steps)?;
-    let cond = w.cond(args.model.cond.as_deref())?;
+    let cond = w.cond(crate::cli::Cond::values(&args.model.cond))?;
     let flat = draw(&w, &sampler, &cond, args.n, args.model.seed)?;
     let d = w.joints();
     crate::csv::write_rows(out, &crate::csv::header("theta", d), &flat, d)

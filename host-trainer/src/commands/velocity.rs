@@ -33,7 +33,7 @@ pub fn run_to(args: &VelocityArgs, out: &mut dyn Write) -> Result<()> {
             format!("--component {c}: {} has components 0 to {}", w.name, k - 1)
         }));
     }
-    let cond = w.cond(args.cond.as_deref())?;
+    let cond = w.cond(crate::cli::Cond::values(&args.cond))?;
     let flat = crate::csv::read_configs_from(args.input.as_deref(), d)?;
     let mut v = Vec::with_capacity(flat.len());
     for x in flat.chunks_exact(d) {
