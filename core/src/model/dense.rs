@@ -37,18 +37,34 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
         ([a0, a1, a2], [b0, b1, b2]) => a0 * b0 + a1 * b1 + a2 * b2,
         ([a0, a1, a2, a3], [b0, b1, b2, b3]) => (a0 * b0 + a2 * b2) + (a1 * b1 + a3 * b3),
         _ => {
-            let mut acc = [0.0f32; 8];
+            // Eight named partial sums (not an array): registers, however far the compiler
+            // unrolls, on every target.
+            let [
+                mut a0,
+                mut a1,
+                mut a2,
+                mut a3,
+                mut a4,
+                mut a5,
+                mut a6,
+                mut a7,
+            ] = [0.0f32; 8];
             let full = n - n % 8;
-            for (a8, b8) in a[..full].chunks_exact(8).zip(b[..full].chunks_exact(8)) {
-                for ((s, &x), &y) in acc.iter_mut().zip(a8).zip(b8) {
-                    *s += x * y;
-                }
+            for (x, y) in a[..full].chunks_exact(8).zip(b[..full].chunks_exact(8)) {
+                a0 += x[0] * y[0];
+                a1 += x[1] * y[1];
+                a2 += x[2] * y[2];
+                a3 += x[3] * y[3];
+                a4 += x[4] * y[4];
+                a5 += x[5] * y[5];
+                a6 += x[6] * y[6];
+                a7 += x[7] * y[7];
             }
             let mut res = 0.0f32;
-            res += acc[0] + acc[4];
-            res += acc[1] + acc[5];
-            res += acc[2] + acc[6];
-            res += acc[3] + acc[7];
+            res += a0 + a4;
+            res += a1 + a5;
+            res += a2 + a6;
+            res += a3 + a7;
             for (&x, &y) in a[full..].iter().zip(&b[full..]) {
                 res += x * y;
             }

@@ -296,36 +296,49 @@ where
         }
     }
 
-    /// How the input layer's accumulators start: the time point's row, plus the component's
-    /// column for a one-hot code (what the sampler passes), into `words` for any other code
-    /// (each nonzero entry scaling its column in `f32`).
-    fn input_init<'a>(&'a self, p: usize, cond: &[f32], words: &'a mut Z::Channels) -> Init<'a> {
+    /// How the input layer's accumulators start for conditioning input `cond`: the time
+    /// point's row, plus the component's column for a one-hot code (what the sampler passes),
+    /// or `None` for any other code (see [`input_words`](Self::input_words)).
+    fn input_init(&self, p: usize, cond: &[f32]) -> Option<Init<'_>> {
+        let c = self.shape.channels();
+        let row = self.tensor(QTensor::InputTable);
+        let row = row.get(4 * p * c..4 * (p + 1) * c).unwrap_or(&[]);
+        match cond.iter().position(|&v| v != 0.0) {
+            None => Some(Init::Bytes(row)),
+            Some(k) if cond[k] == 1.0 && cond[k + 1..].iter().all(|&v| v == 0.0) => {
+                let columns = self.tensor(QTensor::InputComponents);
+                Some(Init::Sum(
+                    row,
+                    columns.get(4 * k * c..4 * (k + 1) * c).unwrap_or(&[]),
+                ))
+            }
+            Some(_) => None,
+        }
+    }
+
+    /// The input layer's starting accumulators for a conditioning input that is not a one-hot
+    /// code: the time row plus each nonzero entry times its column, scaled in `f32`.
+    fn input_words(&self, p: usize, cond: &[f32]) -> Z::Channels {
         let c = self.shape.channels();
         let table = self.tensor(QTensor::InputTable);
         let row = table.get(4 * p * c..4 * (p + 1) * c).unwrap_or(&[]);
         let columns = self.tensor(QTensor::InputComponents);
-        let column = |k: usize| columns.get(4 * k * c..4 * (k + 1) * c).unwrap_or(&[]);
-        match cond.iter().position(|&v| v != 0.0) {
-            None => return Init::Bytes(row),
-            Some(k) if cond[k] == 1.0 && cond[k + 1..].iter().all(|&v| v == 0.0) => {
-                return Init::Sum(row, column(k));
-            }
-            Some(_) => {}
-        }
-        let words = words.values_mut();
-        for (r, a) in words.iter_mut().enumerate() {
+        let mut words = self.shape.channels_zero();
+        let words_mut = words.values_mut();
+        for (r, a) in words_mut.iter_mut().enumerate() {
             *a = word(row, r);
         }
         for (k, &v) in cond.iter().enumerate() {
             if v == 0.0 {
                 continue;
             }
-            for (r, a) in words.iter_mut().enumerate() {
-                let add = ((word(column(k), r) as f32 * v) as i32).clamp(-MAX_TABLE, MAX_TABLE);
+            let column = columns.get(4 * k * c..4 * (k + 1) * c).unwrap_or(&[]);
+            for (r, a) in words_mut.iter_mut().enumerate() {
+                let add = ((word(column, r) as f32 * v) as i32).clamp(-MAX_TABLE, MAX_TABLE);
                 *a = a.wrapping_add(add);
             }
         }
-        Init::Words(words)
+        words
     }
 
     fn run(
@@ -349,12 +362,16 @@ where
         let mut feat = self.shape.feature_buf();
         self.features(x, feat.as_mut());
 
-        let mut words = self.shape.channels_zero();
-        let init = self.input_init(p, cond, &mut words);
         let mut ping = self.shape.hidden_buf();
         let mut pong = self.shape.hidden_buf();
         let (mut h, mut next) = (&mut ping, &mut pong);
-        self.input_layer(init, &feat, h);
+        match self.input_init(p, cond) {
+            Some(init) => self.input_layer(init, &feat, h),
+            None => {
+                let words = self.input_words(p, cond);
+                self.input_layer(Init::Words(words.values()), &feat, h);
+            }
+        }
         let c = self.shape.channels();
         if let Some(f) = layer.as_mut() {
             self.report(*f, 0, h);
@@ -363,11 +380,10 @@ where
         let q = &self.layout.quant;
         let weights = self.tensor(QTensor::HiddenWeight);
         let biases = self.tensor(QTensor::HiddenBias);
-        let mults = self.hidden_mult.values();
-        for l in 0..self.shape.hidden() {
+        let mults = self.hidden_mult.values().chunks_exact(c.max(1));
+        for (l, mult) in mults.enumerate().take(self.shape.hidden()) {
             let bias = Init::Bytes(biases.get(4 * l * c..4 * (l + 1) * c).unwrap_or(&[]));
             let w = weights.get(l * c * c..(l + 1) * c * c).unwrap_or(&[]);
-            let mult = mults.get(l * c..(l + 1) * c).unwrap_or(&[]);
             if cfg!(feature = "act8") && q.act_bits == 8 {
                 self.shape.dense_hidden::<0, 127>(w, bias, mult, h, next);
             } else {
