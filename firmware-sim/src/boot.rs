@@ -335,24 +335,16 @@ mod tests {
         let p = params();
         let blob = format::encode(&ARCH, &p).unwrap();
         let crc = format::read_header(&blob).unwrap().crc;
-        let (m, s) = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc), &NONE).unwrap();
+        let (m, s) = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], crc, &NONE).unwrap();
         let (d, t) = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &NONE).unwrap();
         assert_eq!(m.params(), d.params());
         assert_eq!((m.arch(), s), (d.arch(), t));
         assert_eq!(
-            boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc ^ 1), &NONE).unwrap_err(),
+            boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], crc ^ 1, &NONE).unwrap_err(),
             BootError::PrebuiltMismatch {
                 prebuilt: crc ^ 1,
                 blob: crc
             }
-        );
-        let e = DecodeError::Truncated {
-            expected: 9,
-            found: 2,
-        };
-        assert_eq!(
-            boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Err(e), &NONE).unwrap_err(),
-            BootError::Decode(e)
         );
     }
 
@@ -364,7 +356,7 @@ mod tests {
         blob[mid] ^= 0x40;
         let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &NONE).unwrap_err();
         assert_eq!(e.code(), 5);
-        let e = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(0), &NONE).unwrap_err();
+        let e = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], 0, &NONE).unwrap_err();
         assert_eq!(e.code(), 5);
         let three = Arch { joints: 3, ..ARCH };
         let blob = format::encode(&three, &vec![0.0; three.param_count()]).unwrap();
@@ -384,7 +376,7 @@ mod tests {
         let blob = format::encode(&limited, &p).unwrap();
         let crc = format::read_header(&blob).unwrap().crc;
         assert!(boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &elbow).is_ok());
-        assert!(boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc), &elbow).is_ok());
+        assert!(boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], crc, &elbow).is_ok());
         let e = boot::<_, 2, 4, 8, 0, 1>(&blob, vec![0.0; p.len()], &NONE).unwrap_err();
         assert_eq!(
             e,
@@ -400,7 +392,7 @@ mod tests {
             "joint 1 limits differ: the weights have [-1.5, 2], the arm none (periodic)"
         );
         let other = Limits::new(&[Some([0.0, 1.0]), Some([-1.5, 2.0])]).unwrap();
-        let e = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], Ok(crc), &other).unwrap_err();
+        let e = boot_prebuilt::<_, 2, 4, 8, 0, 1>(&blob, &p[..], crc, &other).unwrap_err();
         assert_eq!(
             e.to_string(),
             "joint 0 limits differ: the weights have none (periodic), the arm [0, 1]"

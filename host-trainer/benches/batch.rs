@@ -189,7 +189,10 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
                 f[width + k] = 1.0;
             }
         }
-        let tt = self.model.time_term(t).expect("time on the grid");
+        let mut tt = [0.0f32; C];
+        self.model
+            .time_term_into(t, &mut tt, &mut [])
+            .expect("time on the grid");
         let (w_in, b_in) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
         (self.gemm)(n, F, C, &self.feat, w_in, 1, F as isize, &mut self.h);
         for row in self.h[..n * C].chunks_exact_mut(C) {

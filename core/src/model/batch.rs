@@ -12,7 +12,7 @@
 //! A block is stored channel-major, `[[f32; N]; K]`: `x[j][s]` is channel (or joint) `j` of
 //! lane `s`. Stack use per evaluation is about `(F + 3C + 4D) x N x 4` bytes.
 
-use super::{ModelInner, Shape, dense::activate};
+use super::{BlockScratch, ModelInner, Shape, dense::activate};
 use crate::arch::{MAX_COND, Tensor};
 use crate::error::InferenceError;
 
@@ -190,44 +190,48 @@ where
         cond: &[f32],
         t: f32,
     ) -> Result<[[f32; N]; D], InferenceError> {
-        let columns = code.and_then(|ks| self.code_columns(ks));
-        self.velocity_coded(Exact, x, code, columns.as_ref(), cond, t)
+        self.with_code_columns(code, |columns| {
+            self.velocity_coded(Exact, x, code, columns, cond, t)
+        })
     }
 
-    /// The input weight of each lane's own code bit, `columns[o][s] = W_in[o][w + ks[s]]` (`w`
-    /// the feature width), when every lane's index is inside the table: what the one-hot code
-    /// adds to each output, gathered once per block rather than once per evaluation. `None`
-    /// without a table or with an index past it (those lanes take the general path).
+    /// Runs `f` with the input weight of each lane's own code bit, `columns[o][s] = W_in[o][w +
+    /// ks[s]]` (`w` the feature width), when there is a code and every lane's index is inside
+    /// the table: what the one-hot code adds to each output, gathered once per block rather
+    /// than once per evaluation. `None` without a table or with an index past it (those lanes
+    /// take the general path).
     #[inline(always)]
-    pub(crate) fn code_columns<const N: usize>(
+    pub(crate) fn with_code_columns<const N: usize, R>(
         &self,
-        ks: &[usize; N],
-    ) -> Option<Z::HiddenBlock<N>> {
+        code: Option<&[usize; N]>,
+        f: impl FnOnce(Option<&[[f32; N]]>) -> R,
+    ) -> R {
         let table = self.arch.components as usize;
-        if table == 0 || ks.iter().any(|&k| k >= table) {
-            return None;
-        }
+        let Some(ks) = code.filter(|ks| table > 0 && ks.iter().all(|&k| k < table)) else {
+            return f(None);
+        };
         let width = self.arch.features.width(self.arch.joints) as usize;
         let weights = self.tensor(Tensor::InWeight);
-        let mut columns = self.shape.hidden_block::<N>();
-        let f = self.shape.input().max(1);
-        for (col, row) in columns.as_mut().iter_mut().zip(weights.chunks_exact(f)) {
-            for (c, &k) in col.iter_mut().zip(ks) {
-                *c = row.get(width + k).copied().unwrap_or(0.0);
+        let f_width = self.shape.input().max(1);
+        self.shape.hidden_lanes::<N, R>(|columns| {
+            for (col, row) in columns.iter_mut().zip(weights.chunks_exact(f_width)) {
+                for (c, &k) in col.iter_mut().zip(ks) {
+                    *c = row.get(width + k).copied().unwrap_or(0.0);
+                }
             }
-        }
-        Some(columns)
+            f(Some(columns))
+        })
     }
 
     /// [`velocity_lanes`](Self::velocity_lanes) with the code's columns gathered already
-    /// (`columns` from [`code_columns`](Self::code_columns) of `code`, or `None`).
+    /// (`columns` from [`with_code_columns`](Self::with_code_columns) of `code`, or `None`).
     #[inline(always)]
     pub(crate) fn velocity_coded<const N: usize, A: Accumulate>(
         &self,
         m: A,
         x: &[[f32; N]; D],
         code: Option<&[usize; N]>,
-        columns: Option<&Z::HiddenBlock<N>>,
+        columns: Option<&[[f32; N]]>,
         cond: &[f32],
         t: f32,
     ) -> Result<[[f32; N]; D], InferenceError> {
@@ -253,80 +257,85 @@ where
         if !t.is_finite() || x.iter().flatten().chain(cond).any(|v| !v.is_finite()) {
             return Err(InferenceError::NonFinite);
         }
-        let tt = self.time_term(t)?;
-        let mut bufs = (
-            self.shape.hidden_block::<N>(),
-            self.shape.hidden_block::<N>(),
-        );
-        // Two blocks used in turn, swapped by reference: a layer without a residual writes the
-        // other one and no block is copied.
-        let (mut h, mut z) = (bufs.0.as_mut(), bufs.1.as_mut());
-        let code = code.filter(|_| table > 0);
-        let columns = columns.filter(|_| code.is_some()).map(|c| c.as_ref());
-        self.input_lanes(m, x, code, columns, cond, width, h);
-        for (hc, &a) in h.iter_mut().zip(tt.as_ref()) {
-            add_all(hc, a);
-        }
-        let (weights, biases) = (
-            self.tensor(Tensor::BlockWeights),
-            self.tensor(Tensor::BlockBiases),
-        );
-        let act = self.arch.activation;
-        let c = self.shape.channels();
-        for l in 0..self.shape.blocks() {
-            let w = weights.get(l * c * c..).unwrap_or(&[]);
-            let b = biases.get(l * c..).unwrap_or(&[]);
-            dense_lanes::<N, A>(m, w, b, h, z);
-            // Flat loops over every value of the block: one contiguous run to vectorise.
-            for v in z.as_flattened_mut() {
-                *v = activate(act, *v);
+        self.shape.block_scratch::<N, _>(|scratch| {
+            let BlockScratch {
+                input,
+                h,
+                z,
+                time,
+                embedding,
+            } = scratch;
+            self.time_term_into(t, time, embedding)?;
+            // Two blocks used in turn, swapped by reference: a layer without a residual writes
+            // the other one and no block is copied.
+            let (mut h, mut z) = (h, z);
+            let code = code.filter(|_| table > 0);
+            let columns = columns.filter(|_| code.is_some());
+            self.input_lanes(m, x, (code, columns), cond, width, input, h);
+            for (hc, &a) in h.iter_mut().zip(time.iter()) {
+                add_all(hc, a);
             }
-            if self.arch.residual {
-                for (a, &b) in h.as_flattened_mut().iter_mut().zip(z.as_flattened()) {
-                    *a += b;
+            let (weights, biases) = (
+                self.tensor(Tensor::BlockWeights),
+                self.tensor(Tensor::BlockBiases),
+            );
+            let act = self.arch.activation;
+            let c = self.shape.channels();
+            for l in 0..self.shape.blocks() {
+                let w = weights.get(l * c * c..).unwrap_or(&[]);
+                let b = biases.get(l * c..).unwrap_or(&[]);
+                dense_lanes::<N, A>(m, w, b, h, z);
+                // Flat loops over every value of the block: one contiguous run to vectorise.
+                for v in z.as_flattened_mut() {
+                    *v = activate(act, *v);
                 }
-            } else {
-                core::mem::swap(&mut h, &mut z);
+                if self.arch.residual {
+                    for (a, &b) in h.as_flattened_mut().iter_mut().zip(z.as_flattened()) {
+                        *a += b;
+                    }
+                } else {
+                    core::mem::swap(&mut h, &mut z);
+                }
             }
-        }
-        let mut v = [[0.0f32; N]; D];
-        dense_lanes::<N, A>(
-            m,
-            self.tensor(Tensor::OutWeight),
-            self.tensor(Tensor::OutBias),
-            h,
-            &mut v,
-        );
-        if v.iter().flatten().all(|a| a.is_finite()) {
-            Ok(v)
-        } else {
-            Err(InferenceError::NonFinite)
-        }
+            let mut v = [[0.0f32; N]; D];
+            dense_lanes::<N, A>(
+                m,
+                self.tensor(Tensor::OutWeight),
+                self.tensor(Tensor::OutBias),
+                h,
+                &mut v,
+            );
+            if v.iter().flatten().all(|a| a.is_finite()) {
+                Ok(v)
+            } else {
+                Err(InferenceError::NonFinite)
+            }
+        })
     }
 
-    /// The input projection of every lane into `h`: `dense` of the features without a
-    /// conditioning input, the conditioned projection's order (features, non-zero inputs,
-    /// bias) with one. `width` is the whole conditioning width (code and `cond`).
+    /// The input projection of every lane into `h`: `dense` of the features (written into
+    /// `feat`) without a conditioning input, the conditioned projection's order (features,
+    /// non-zero inputs, bias) with one. `code` is each lane's component and the gathered
+    /// columns of its bit; `width` is the whole conditioning width (code and `cond`).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)] // one per input of the fused projection; a struct would only rename them
     fn input_lanes<const N: usize, A: Accumulate>(
         &self,
         m: A,
         x: &[[f32; N]; D],
-        code: Option<&[usize; N]>,
-        columns: Option<&[[f32; N]]>,
+        (code, columns): (Option<&[usize; N]>, Option<&[[f32; N]]>),
         cond: &[f32],
         width: usize,
+        feat: &mut [[f32; N]],
         h: &mut [[f32; N]],
     ) {
-        let mut block = self.shape.input_block::<N>();
-        let feat = block.as_mut();
         let mut used = 0;
-        let mut fs = self.shape.input_buf();
+        // One lane's features, then spread across the lanes: at most `MAX_INPUT` of them.
+        let mut fs = [0.0f32; super::MAX_INPUT];
         for s in 0..N {
             let xs: [f32; D] = core::array::from_fn(|j| x[j][s]);
-            used = self.arch.write_features(&xs, fs.as_mut());
-            for (fc, &v) in feat.iter_mut().zip(fs.as_ref()) {
+            used = self.arch.write_features(&xs, &mut fs);
+            for (fc, &v) in feat.iter_mut().zip(&fs[..used]) {
                 fc[s] = v;
             }
         }

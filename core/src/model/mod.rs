@@ -11,7 +11,7 @@ mod batch;
 pub mod dense;
 mod shape;
 pub use batch::{Accumulate, Exact, LANES, Lanes};
-pub use shape::{Dyn, Fixed, MAX_INPUT, Shape};
+pub use shape::{BlockScratch, Dyn, Fixed, MAX_INPUT, Scratch, Shape};
 
 /// Anything that gives a velocity for a configuration, conditioning inputs and a time: the
 /// sampler's view of a model.
@@ -246,18 +246,22 @@ where
             .unwrap_or(&[])
     }
 
-    /// The time term added to the input projection: `W_t emb(t) + b_t`, or the table's row.
-    pub fn time_term(&self, t: f32) -> Result<Z::Hidden, InferenceError> {
-        let mut out = self.shape.hidden_buf();
+    /// The time term added to the input projection, `W_t emb(t) + b_t` or the table's row,
+    /// into `out` (`C` values), with `embedding` (`E` values) as scratch.
+    pub fn time_term_into(
+        &self,
+        t: f32,
+        out: &mut [f32],
+        embedding: &mut [f32],
+    ) -> Result<(), InferenceError> {
         match self.arch.time {
             TimeConditioning::Embedding { scale, .. } => {
-                let mut e = self.shape.embedding_buf();
-                crate::time::embed(t, scale, self.freqs.as_ref(), e.as_mut());
+                crate::time::embed(t, scale, self.freqs.as_ref(), embedding);
                 dense::dense(
                     self.tensor(Tensor::TimeWeight),
                     self.tensor(Tensor::TimeBias),
-                    e.as_ref(),
-                    out.as_mut(),
+                    embedding,
+                    out,
                 );
             }
             TimeConditioning::Table { points } => {
@@ -274,12 +278,12 @@ where
                 let c = self.shape.channels();
                 let rows = self.tensor(Tensor::TableRows);
                 let values = rows.get(row * c..(row + 1) * c).unwrap_or(&[]);
-                for (o, &v) in out.as_mut().iter_mut().zip(values) {
+                for (o, &v) in out.iter_mut().zip(values) {
                     *o = v;
                 }
             }
         }
-        Ok(out)
+        Ok(())
     }
 
     /// Refuses a conditioning input of the wrong length and non-finite inputs, as every
@@ -331,9 +335,11 @@ where
                 times.push(t);
             }
         });
-        let mut rows = Vec::with_capacity(times.len() * self.shape.channels());
-        for &t in &times {
-            rows.extend_from_slice(self.time_term(t)?.as_ref());
+        let c = self.shape.channels();
+        let mut rows = alloc::vec![0.0f32; times.len() * c];
+        let mut embedding = alloc::vec![0.0f32; self.shape.embedding()];
+        for (&t, row) in times.iter().zip(rows.chunks_exact_mut(c.max(1))) {
+            self.time_term_into(t, row, &mut embedding)?;
         }
         let arch = Arch {
             time: TimeConditioning::Table {
@@ -365,55 +371,62 @@ where
         t: f32,
     ) -> Result<SVector<f32, D>, InferenceError> {
         self.check_inputs(x.iter(), cond, t)?;
-        let mut h = self.shape.hidden_buf();
-        {
-            let mut f = self.shape.input_buf();
-            let width = self.arch.write_features(x.as_slice(), f.as_mut());
-            let (w, b) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
-            if cond.is_empty() {
-                dense::dense(w, b, f.as_ref(), h.as_mut());
-            } else {
-                let f = f.as_ref().get(..width).unwrap_or(&[]);
-                dense::conditioned(w, b, f, cond, cond.len(), h.as_mut());
-            }
-        }
-        for (a, &b) in h.as_mut().iter_mut().zip(self.time_term(t)?.as_ref()) {
-            *a += b;
-        }
-        let mut z = self.shape.hidden_buf();
-        let c = self.shape.channels();
-        let (weights, biases) = (
-            self.tensor(Tensor::BlockWeights),
-            self.tensor(Tensor::BlockBiases),
-        );
-        let act = self.arch.activation;
-        for l in 0..self.shape.blocks() {
-            let w = weights.get(l * c * c..).unwrap_or(&[]);
-            let b = biases.get(l * c..).unwrap_or(&[]);
-            dense::dense(w, b, h.as_ref(), z.as_mut());
-            for v in z.as_mut() {
-                *v = dense::activate(act, *v);
-            }
-            if self.arch.residual {
-                for (a, &b) in h.as_mut().iter_mut().zip(z.as_ref()) {
+        self.shape.scratch(
+            |Scratch {
+                 input,
+                 h,
+                 z,
+                 time,
+                 embedding,
+             }| {
+                let width = self.arch.write_features(x.as_slice(), input);
+                let (w, b) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
+                if cond.is_empty() {
+                    dense::dense(w, b, input, h);
+                } else {
+                    let f = input.get(..width).unwrap_or(&[]);
+                    dense::conditioned(w, b, f, cond, cond.len(), h);
+                }
+                self.time_term_into(t, time, embedding)?;
+                for (a, &b) in h.iter_mut().zip(time.iter()) {
                     *a += b;
                 }
-            } else {
-                core::mem::swap(&mut h, &mut z);
-            }
-        }
-        let mut v = SVector::<f32, D>::zeros();
-        dense::dense(
-            self.tensor(Tensor::OutWeight),
-            self.tensor(Tensor::OutBias),
-            h.as_ref(),
-            v.as_mut_slice(),
-        );
-        if v.iter().all(|a| a.is_finite()) {
-            Ok(v)
-        } else {
-            Err(InferenceError::NonFinite)
-        }
+                let (mut h, mut z) = (h, z);
+                let c = self.shape.channels();
+                let (weights, biases) = (
+                    self.tensor(Tensor::BlockWeights),
+                    self.tensor(Tensor::BlockBiases),
+                );
+                let act = self.arch.activation;
+                for l in 0..self.shape.blocks() {
+                    let w = weights.get(l * c * c..).unwrap_or(&[]);
+                    let b = biases.get(l * c..).unwrap_or(&[]);
+                    dense::dense(w, b, h, z);
+                    for v in z.iter_mut() {
+                        *v = dense::activate(act, *v);
+                    }
+                    if self.arch.residual {
+                        for (a, &b) in h.iter_mut().zip(z.iter()) {
+                            *a += b;
+                        }
+                    } else {
+                        core::mem::swap(&mut h, &mut z);
+                    }
+                }
+                let mut v = SVector::<f32, D>::zeros();
+                dense::dense(
+                    self.tensor(Tensor::OutWeight),
+                    self.tensor(Tensor::OutBias),
+                    h,
+                    v.as_mut_slice(),
+                );
+                if v.iter().all(|a| a.is_finite()) {
+                    Ok(v)
+                } else {
+                    Err(InferenceError::NonFinite)
+                }
+            },
+        )
     }
 
     fn components(&self) -> Option<Components<'_>> {

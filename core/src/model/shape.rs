@@ -27,21 +27,46 @@ use core::fmt::Debug;
 /// joints and [`MAX_COND`] conditioning inputs (every architecture that validates fits).
 pub const MAX_INPUT: usize = 2 * MAX_JOINTS as usize + MAX_COND as usize;
 
-/// The sizes of a model's network and the buffers one evaluation works in.
+/// The buffers one evaluation works in, lent by a [`Shape`] for the length of a call: `F`
+/// inputs, three hidden layers of `C` (the current one, the next, the time term) and the `E`
+/// values of the time embedding.
+pub struct Scratch<'a> {
+    /// `F` values: the input projection's input.
+    pub input: &'a mut [f32],
+    /// `C` values: the hidden layer.
+    pub h: &'a mut [f32],
+    /// `C` values: the next hidden layer.
+    pub z: &'a mut [f32],
+    /// `C` values: the time term.
+    pub time: &'a mut [f32],
+    /// `E` values: the time embedding.
+    pub embedding: &'a mut [f32],
+}
+
+/// The buffers of one batched evaluation of `N` lanes: `F` input lanes, two hidden layers of
+/// `C` lanes, and the time term (`C`) and embedding (`E`) the lanes share.
+pub struct BlockScratch<'a, const N: usize> {
+    /// `F` lanes: the input projection's input.
+    pub input: &'a mut [[f32; N]],
+    /// `C` lanes: the hidden layer.
+    pub h: &'a mut [[f32; N]],
+    /// `C` lanes: the next hidden layer.
+    pub z: &'a mut [[f32; N]],
+    /// `C` values: the time term.
+    pub time: &'a mut [f32],
+    /// `E` values: the time embedding.
+    pub embedding: &'a mut [f32],
+}
+
+/// The sizes of a model's network, and the buffers one evaluation works in.
 ///
 /// Implemented by [`Fixed`] and [`Dyn`] only: a model is generic over it so that one
-/// implementation of the arithmetic serves both.
+/// implementation of the arithmetic serves both. Buffers are lent to a closure rather than
+/// returned, so that a [`Dyn`] shape's large fixed-capacity buffers are never moved (a move
+/// copies the whole capacity, filled or not).
 pub trait Shape: Copy + Debug + sealed::Sealed {
-    /// `F` values: the input projection's input (features, then conditioning inputs).
-    type Input: AsRef<[f32]> + AsMut<[f32]> + Clone + Debug;
-    /// `C` values: one hidden layer.
-    type Hidden: AsRef<[f32]> + AsMut<[f32]> + Clone + Debug;
-    /// `E` values: the time embedding (and its frequencies).
+    /// `E` values: the time embedding's frequencies, which a model keeps.
     type Embedding: AsRef<[f32]> + AsMut<[f32]> + Clone + Debug;
-    /// `F` lanes of `N` samples (the batched path's input block).
-    type InputBlock<const N: usize>: AsRef<[[f32; N]]> + AsMut<[[f32; N]]>;
-    /// `C` lanes of `N` samples (the batched path's hidden block).
-    type HiddenBlock<const N: usize>: AsRef<[[f32; N]]> + AsMut<[[f32; N]]>;
 
     /// The shape of `arch`, or [`DecodeError::ShapeMismatch`] when it does not fit this type.
     fn of(arch: &Arch) -> Result<Self, DecodeError>;
@@ -53,16 +78,14 @@ pub trait Shape: Copy + Debug + sealed::Sealed {
     fn embedding(&self) -> usize;
     /// Hidden blocks `L`.
     fn blocks(&self) -> usize;
-    /// `F` zeros.
-    fn input_buf(&self) -> Self::Input;
-    /// `C` zeros.
-    fn hidden_buf(&self) -> Self::Hidden;
-    /// `E` zeros.
+    /// `E` zeros (built once, when a model is).
     fn embedding_buf(&self) -> Self::Embedding;
-    /// `F` lanes of `N` zeros.
-    fn input_block<const N: usize>(&self) -> Self::InputBlock<N>;
-    /// `C` lanes of `N` zeros.
-    fn hidden_block<const N: usize>(&self) -> Self::HiddenBlock<N>;
+    /// Runs `f` with one evaluation's buffers, each zeroed and of its length.
+    fn scratch<R>(&self, f: impl FnOnce(Scratch<'_>) -> R) -> R;
+    /// Runs `f` with one batched evaluation's buffers, zeroed and of their lengths.
+    fn block_scratch<const N: usize, R>(&self, f: impl FnOnce(BlockScratch<'_, N>) -> R) -> R;
+    /// Runs `f` with `C` zeroed lanes (a block's gathered code columns).
+    fn hidden_lanes<const N: usize, R>(&self, f: impl FnOnce(&mut [[f32; N]]) -> R) -> R;
 }
 
 mod sealed {
@@ -93,11 +116,7 @@ fn fits(field: &'static str, expected: usize, found: u32) -> Result<(), DecodeEr
 }
 
 impl<const F: usize, const C: usize, const E: usize, const L: usize> Shape for Fixed<F, C, E, L> {
-    type Input = [f32; F];
-    type Hidden = [f32; C];
     type Embedding = [f32; E];
-    type InputBlock<const N: usize> = [[f32; N]; F];
-    type HiddenBlock<const N: usize> = [[f32; N]; C];
 
     fn of(arch: &Arch) -> Result<Self, DecodeError> {
         fits("input width", F, arch.input_width())?;
@@ -122,25 +141,36 @@ impl<const F: usize, const C: usize, const E: usize, const L: usize> Shape for F
     fn blocks(&self) -> usize {
         L
     }
-    #[inline(always)]
-    fn input_buf(&self) -> [f32; F] {
-        [0.0; F]
-    }
-    #[inline(always)]
-    fn hidden_buf(&self) -> [f32; C] {
-        [0.0; C]
-    }
-    #[inline(always)]
     fn embedding_buf(&self) -> [f32; E] {
         [0.0; E]
     }
     #[inline(always)]
-    fn input_block<const N: usize>(&self) -> [[f32; N]; F] {
-        [[0.0; N]; F]
+    fn scratch<R>(&self, f: impl FnOnce(Scratch<'_>) -> R) -> R {
+        let (mut input, mut h, mut z, mut time, mut embedding) =
+            ([0.0; F], [0.0; C], [0.0; C], [0.0; C], [0.0; E]);
+        f(Scratch {
+            input: &mut input,
+            h: &mut h,
+            z: &mut z,
+            time: &mut time,
+            embedding: &mut embedding,
+        })
     }
     #[inline(always)]
-    fn hidden_block<const N: usize>(&self) -> [[f32; N]; C] {
-        [[0.0; N]; C]
+    fn block_scratch<const N: usize, R>(&self, f: impl FnOnce(BlockScratch<'_, N>) -> R) -> R {
+        let (mut input, mut h, mut z) = ([[0.0; N]; F], [[0.0; N]; C], [[0.0; N]; C]);
+        let (mut time, mut embedding) = ([0.0; C], [0.0; E]);
+        f(BlockScratch {
+            input: &mut input,
+            h: &mut h,
+            z: &mut z,
+            time: &mut time,
+            embedding: &mut embedding,
+        })
+    }
+    #[inline(always)]
+    fn hidden_lanes<const N: usize, R>(&self, f: impl FnOnce(&mut [[f32; N]]) -> R) -> R {
+        f(&mut [[0.0; N]; C])
     }
 }
 
@@ -148,9 +178,9 @@ impl<const F: usize, const C: usize, const E: usize, const L: usize> Shape for F
 /// [`MAX_INPUT`] inputs, [`MAX_CHANNELS`] channels and a [`MAX_EMBEDDING`]-wide embedding).
 ///
 /// Its buffers are `heapless::Vec`s of those capacities on the stack, filled to the file's
-/// sizes only: one evaluation reserves about `4 (MAX_INPUT + 2 MAX_CHANNELS + MAX_EMBEDDING)`
-/// bytes of stack (13 KB), a batch of `N` lanes about `4 N (MAX_INPUT + 3 MAX_CHANNELS)`
-/// (200 KB at 16 lanes): sizes for a host thread, not for a microcontroller, which links a
+/// sizes only, and never moved: one evaluation reserves about `4 (MAX_INPUT + 3 MAX_CHANNELS +
+/// MAX_EMBEDDING)` bytes of stack (17 KB), a batch of `N` lanes about `4 N (MAX_INPUT + 3
+/// MAX_CHANNELS)` (200 KB at 16 lanes): sizes for a host thread, not for a microcontroller, which links a
 /// [`Fixed`] shape.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Dyn {
@@ -160,23 +190,17 @@ pub struct Dyn {
     blocks: u32,
 }
 
-/// A vector of `v` repeated `n` times, within capacity `N` (callers keep `n <= N`: [`Dyn::of`]
-/// checked every size against its buffer's capacity).
+/// `v` repeated `n` times into `out` (in place: a `Dyn` shape's buffers are never moved), within
+/// its capacity (callers keep `n <= N`: [`Dyn::of`] checked every size against its buffer's).
 #[inline(always)]
-fn filled<T: Clone, const N: usize>(n: usize, v: T) -> heapless::Vec<T, N> {
-    let mut out = heapless::Vec::new();
+fn fill<T: Clone, const N: usize>(out: &mut heapless::Vec<T, N>, n: usize, v: T) {
     // `n <= N` always holds for a checked shape; a longer `n` would leave the buffer short,
     // and the kernels stop at the shortest slice rather than panic.
     let _ = out.resize(n.min(N), v);
-    out
 }
 
 impl Shape for Dyn {
-    type Input = heapless::Vec<f32, MAX_INPUT>;
-    type Hidden = heapless::Vec<f32, { MAX_CHANNELS as usize }>;
     type Embedding = heapless::Vec<f32, { MAX_EMBEDDING as usize }>;
-    type InputBlock<const N: usize> = heapless::Vec<[f32; N], MAX_INPUT>;
-    type HiddenBlock<const N: usize> = heapless::Vec<[f32; N], { MAX_CHANNELS as usize }>;
 
     fn of(arch: &Arch) -> Result<Self, DecodeError> {
         let within = |field, found: u32, max: u32| {
@@ -212,24 +236,55 @@ impl Shape for Dyn {
     fn blocks(&self) -> usize {
         self.blocks as usize
     }
-    #[inline(always)]
-    fn input_buf(&self) -> Self::Input {
-        filled(self.input(), 0.0)
-    }
-    #[inline(always)]
-    fn hidden_buf(&self) -> Self::Hidden {
-        filled(self.channels(), 0.0)
-    }
-    #[inline(always)]
     fn embedding_buf(&self) -> Self::Embedding {
-        filled(self.embedding(), 0.0)
+        let mut e = heapless::Vec::new();
+        fill(&mut e, self.embedding(), 0.0);
+        e
     }
     #[inline(always)]
-    fn input_block<const N: usize>(&self) -> Self::InputBlock<N> {
-        filled(self.input(), [0.0; N])
+    fn scratch<R>(&self, f: impl FnOnce(Scratch<'_>) -> R) -> R {
+        let mut input = heapless::Vec::<f32, MAX_INPUT>::new();
+        let mut h = heapless::Vec::<f32, { MAX_CHANNELS as usize }>::new();
+        let mut z = heapless::Vec::<f32, { MAX_CHANNELS as usize }>::new();
+        let mut time = heapless::Vec::<f32, { MAX_CHANNELS as usize }>::new();
+        let mut embedding = heapless::Vec::<f32, { MAX_EMBEDDING as usize }>::new();
+        fill(&mut input, self.input(), 0.0);
+        fill(&mut h, self.channels(), 0.0);
+        fill(&mut z, self.channels(), 0.0);
+        fill(&mut time, self.channels(), 0.0);
+        fill(&mut embedding, self.embedding(), 0.0);
+        f(Scratch {
+            input: &mut input,
+            h: &mut h,
+            z: &mut z,
+            time: &mut time,
+            embedding: &mut embedding,
+        })
     }
     #[inline(always)]
-    fn hidden_block<const N: usize>(&self) -> Self::HiddenBlock<N> {
-        filled(self.channels(), [0.0; N])
+    fn block_scratch<const N: usize, R>(&self, f: impl FnOnce(BlockScratch<'_, N>) -> R) -> R {
+        let mut input = heapless::Vec::<[f32; N], MAX_INPUT>::new();
+        let mut h = heapless::Vec::<[f32; N], { MAX_CHANNELS as usize }>::new();
+        let mut z = heapless::Vec::<[f32; N], { MAX_CHANNELS as usize }>::new();
+        let mut time = heapless::Vec::<f32, { MAX_CHANNELS as usize }>::new();
+        let mut embedding = heapless::Vec::<f32, { MAX_EMBEDDING as usize }>::new();
+        fill(&mut input, self.input(), [0.0; N]);
+        fill(&mut h, self.channels(), [0.0; N]);
+        fill(&mut z, self.channels(), [0.0; N]);
+        fill(&mut time, self.channels(), 0.0);
+        fill(&mut embedding, self.embedding(), 0.0);
+        f(BlockScratch {
+            input: &mut input,
+            h: &mut h,
+            z: &mut z,
+            time: &mut time,
+            embedding: &mut embedding,
+        })
+    }
+    #[inline(always)]
+    fn hidden_lanes<const N: usize, R>(&self, f: impl FnOnce(&mut [[f32; N]]) -> R) -> R {
+        let mut lanes = heapless::Vec::<[f32; N], { MAX_CHANNELS as usize }>::new();
+        fill(&mut lanes, self.channels(), [0.0; N]);
+        f(&mut lanes)
     }
 }

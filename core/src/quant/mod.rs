@@ -15,7 +15,8 @@
 //! | [`kernel`] | the integer kernel (`armflow-dsp`'s: the portable one, or its Cortex-M4 assembly), requantisation, the activation layout |
 //! | `shape` | how a model holds its sizes: [`Fixed`] at compile time, [`Dyn`] from the file |
 //! | [`trig`] | the integer sine the periodic features are computed with |
-//! | [`format`] | the version-2 file: checking it in place (no heap), encoding it (`alloc`) |
+//! | [`format`] | the version-2 file: checking it in place (no heap) |
+//! | `params` | the parameters in memory and the encoder (feature `alloc`) |
 //!
 //! Every result is exact integer arithmetic from the features to the output layer's
 //! accumulators, so a file, a seed and a step count give the same bits on every target, with
@@ -37,11 +38,13 @@
 pub mod format;
 pub mod kernel;
 mod model;
+#[cfg(feature = "alloc")]
+mod params;
 mod shape;
 pub mod trig;
 
 pub use format::{Layout, QTensor, QuantArch, multiplier, validate};
-#[cfg(feature = "alloc")]
-pub use format::{QuantParams, encode};
 pub use model::{DynQuantModel, QuantInner, QuantModel, decode};
+#[cfg(feature = "alloc")]
+pub use params::{QuantParams, encode};
 pub use shape::{Dyn, Fixed, QuantShape, Run};
