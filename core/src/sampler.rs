@@ -2,7 +2,7 @@
 
 use crate::arch::{Arch, MAX_COND};
 use crate::error::InferenceError;
-use crate::model::{Accumulate, Exact, Lanes, ModelInner, Shape, VelocityField};
+use crate::model::{Accumulate, Exact, Lanes, ModelInner, Shape, Storage, VelocityField};
 use crate::solver::{Solver, grid, half_grid};
 use nalgebra::SVector;
 use rand_core::Rng;
@@ -346,38 +346,37 @@ impl Sampler {
             core::array::from_fn(|j| core::array::from_fn(|s| lane(s).x0[j]));
         let ks: [usize; N] = core::array::from_fn(|s| lane(s).component.unwrap_or(0));
         let code = first.component.map(|_| &ks);
-        model.with_code_columns(code, |columns| {
-            let k_max = self.steps;
-            let dt = 1.0 / k_max as f32;
-            let half = 0.5 * dt;
-            for k in 0..k_max {
-                let t = self.solver.time(k, k_max);
-                let k1 = model.velocity_coded(m, &x, code, columns, cond, t)?;
-                match self.solver {
-                    Solver::Euler | Solver::LinspaceEuler => axpy(&mut x, &k1, dt),
-                    Solver::Midpoint => {
-                        let mut mid = x;
-                        axpy(&mut mid, &k1, half);
-                        let t = half_grid(k, k_max);
-                        let k2 = model.velocity_coded(m, &mid, code, columns, cond, t)?;
-                        axpy(&mut x, &k2, dt);
-                    }
-                    Solver::Heun => {
-                        let mut end = x;
-                        axpy(&mut end, &k1, dt);
-                        let t = grid(k + 1, k_max);
-                        let mut k2 = model.velocity_coded(m, &end, code, columns, cond, t)?;
-                        for (b, a) in k2.iter_mut().zip(&k1) {
-                            for (v, &u) in b.iter_mut().zip(a) {
-                                *v += u; // k1 + k2: addition commutes exactly
-                            }
+        let mut lanes = Z::Lanes::<N>::empty();
+        let columns = model.code_columns(code, &mut lanes);
+        let k_max = self.steps;
+        let dt = 1.0 / k_max as f32;
+        let half = 0.5 * dt;
+        for k in 0..k_max {
+            let t = self.solver.time(k, k_max);
+            let k1 = model.velocity_coded(m, &x, code, columns, cond, t)?;
+            match self.solver {
+                Solver::Euler | Solver::LinspaceEuler => axpy(&mut x, &k1, dt),
+                Solver::Midpoint => {
+                    let mut mid = x;
+                    axpy(&mut mid, &k1, half);
+                    let t = half_grid(k, k_max);
+                    let k2 = model.velocity_coded(m, &mid, code, columns, cond, t)?;
+                    axpy(&mut x, &k2, dt);
+                }
+                Solver::Heun => {
+                    let mut end = x;
+                    axpy(&mut end, &k1, dt);
+                    let t = grid(k + 1, k_max);
+                    let mut k2 = model.velocity_coded(m, &end, code, columns, cond, t)?;
+                    for (b, a) in k2.iter_mut().zip(&k1) {
+                        for (v, &u) in b.iter_mut().zip(a) {
+                            *v += u; // k1 + k2: addition commutes exactly
                         }
-                        axpy(&mut x, &k2, half);
                     }
+                    axpy(&mut x, &k2, half);
                 }
             }
-            Ok::<(), InferenceError>(())
-        })?;
+        }
         if x.iter().flatten().any(|a| !a.is_finite()) {
             return Err(InferenceError::NonFinite);
         }

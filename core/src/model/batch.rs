@@ -12,7 +12,7 @@
 //! A block is stored channel-major, `[[f32; N]; K]`: `x[j][s]` is channel (or joint) `j` of
 //! lane `s`. Stack use per evaluation is about `(F + 3C + 4D) x N x 4` bytes.
 
-use super::{BlockScratch, ModelInner, Shape, dense::activate};
+use super::{BlockScratch, ModelInner, Shape, Storage, dense::activate};
 use crate::arch::{MAX_COND, Tensor};
 use crate::error::InferenceError;
 
@@ -190,41 +190,38 @@ where
         cond: &[f32],
         t: f32,
     ) -> Result<[[f32; N]; D], InferenceError> {
-        self.with_code_columns(code, |columns| {
-            self.velocity_coded(Exact, x, code, columns, cond, t)
-        })
+        let mut lanes = Z::Lanes::<N>::empty();
+        let columns = self.code_columns(code, &mut lanes);
+        self.velocity_coded(Exact, x, code, columns, cond, t)
     }
 
-    /// Runs `f` with the input weight of each lane's own code bit, `columns[o][s] = W_in[o][w +
-    /// ks[s]]` (`w` the feature width), when there is a code and every lane's index is inside
-    /// the table: what the one-hot code adds to each output, gathered once per block rather
-    /// than once per evaluation. `None` without a table or with an index past it (those lanes
-    /// take the general path).
+    /// The input weight of each lane's own code bit, `columns[o][s] = W_in[o][w + ks[s]]` (`w`
+    /// the feature width), gathered into `storage` when there is a code and every lane's index
+    /// is inside the table: what the one-hot code adds to each output, gathered once per block
+    /// rather than once per evaluation. `None` without a table or with an index past it (those
+    /// lanes take the general path).
     #[inline(always)]
-    pub(crate) fn with_code_columns<const N: usize, R>(
+    pub(crate) fn code_columns<'a, const N: usize>(
         &self,
         code: Option<&[usize; N]>,
-        f: impl FnOnce(Option<&[[f32; N]]>) -> R,
-    ) -> R {
+        storage: &'a mut Z::Lanes<N>,
+    ) -> Option<&'a [[f32; N]]> {
         let table = self.arch.components as usize;
-        let Some(ks) = code.filter(|ks| table > 0 && ks.iter().all(|&k| k < table)) else {
-            return f(None);
-        };
+        let ks = code.filter(|ks| table > 0 && ks.iter().all(|&k| k < table))?;
         let width = self.arch.features.width(self.arch.joints) as usize;
         let weights = self.tensor(Tensor::InWeight);
-        let f_width = self.shape.input().max(1);
-        self.shape.hidden_lanes::<N, R>(|columns| {
-            for (col, row) in columns.iter_mut().zip(weights.chunks_exact(f_width)) {
-                for (c, &k) in col.iter_mut().zip(ks) {
-                    *c = row.get(width + k).copied().unwrap_or(0.0);
-                }
+        let f = self.shape.input().max(1);
+        let columns = self.shape.hidden_lanes(storage);
+        for (col, row) in columns.iter_mut().zip(weights.chunks_exact(f)) {
+            for (c, &k) in col.iter_mut().zip(ks) {
+                *c = row.get(width + k).copied().unwrap_or(0.0);
             }
-            f(Some(columns))
-        })
+        }
+        Some(columns)
     }
 
     /// [`velocity_lanes`](Self::velocity_lanes) with the code's columns gathered already
-    /// (`columns` from [`with_code_columns`](Self::with_code_columns) of `code`, or `None`).
+    /// (`columns` from [`code_columns`](Self::code_columns) of `code`, or `None`).
     #[inline(always)]
     pub(crate) fn velocity_coded<const N: usize, A: Accumulate>(
         &self,
@@ -257,60 +254,59 @@ where
         if !t.is_finite() || x.iter().flatten().chain(cond).any(|v| !v.is_finite()) {
             return Err(InferenceError::NonFinite);
         }
-        self.shape.block_scratch::<N, _>(|scratch| {
-            let BlockScratch {
-                input,
-                h,
-                z,
-                time,
-                embedding,
-            } = scratch;
-            self.time_term_into(t, time, embedding)?;
-            // Two blocks used in turn, swapped by reference: a layer without a residual writes
-            // the other one and no block is copied.
-            let (mut h, mut z) = (h, z);
-            let code = code.filter(|_| table > 0);
-            let columns = columns.filter(|_| code.is_some());
-            self.input_lanes(m, x, (code, columns), cond, width, input, h);
-            for (hc, &a) in h.iter_mut().zip(time.iter()) {
-                add_all(hc, a);
+        let mut storage = Z::BlockScratch::<N>::empty();
+        let BlockScratch {
+            input,
+            h,
+            z,
+            time,
+            embedding,
+        } = self.shape.block_scratch(&mut storage);
+        self.time_term_into(t, time, embedding)?;
+        // Two blocks used in turn, swapped by reference: a layer without a residual writes the
+        // other one and no block is copied.
+        let (mut h, mut z) = (h, z);
+        let code = code.filter(|_| table > 0);
+        let columns = columns.filter(|_| code.is_some());
+        self.input_lanes(m, x, (code, columns), cond, width, input, h);
+        for (hc, &a) in h.iter_mut().zip(time.iter()) {
+            add_all(hc, a);
+        }
+        let (weights, biases) = (
+            self.tensor(Tensor::BlockWeights),
+            self.tensor(Tensor::BlockBiases),
+        );
+        let act = self.arch.activation;
+        let c = self.shape.channels();
+        for l in 0..self.shape.blocks() {
+            let w = weights.get(l * c * c..).unwrap_or(&[]);
+            let b = biases.get(l * c..).unwrap_or(&[]);
+            dense_lanes::<N, A>(m, w, b, h, z);
+            // Flat loops over every value of the block: one contiguous run to vectorise.
+            for v in z.as_flattened_mut() {
+                *v = activate(act, *v);
             }
-            let (weights, biases) = (
-                self.tensor(Tensor::BlockWeights),
-                self.tensor(Tensor::BlockBiases),
-            );
-            let act = self.arch.activation;
-            let c = self.shape.channels();
-            for l in 0..self.shape.blocks() {
-                let w = weights.get(l * c * c..).unwrap_or(&[]);
-                let b = biases.get(l * c..).unwrap_or(&[]);
-                dense_lanes::<N, A>(m, w, b, h, z);
-                // Flat loops over every value of the block: one contiguous run to vectorise.
-                for v in z.as_flattened_mut() {
-                    *v = activate(act, *v);
+            if self.arch.residual {
+                for (a, &b) in h.as_flattened_mut().iter_mut().zip(z.as_flattened()) {
+                    *a += b;
                 }
-                if self.arch.residual {
-                    for (a, &b) in h.as_flattened_mut().iter_mut().zip(z.as_flattened()) {
-                        *a += b;
-                    }
-                } else {
-                    core::mem::swap(&mut h, &mut z);
-                }
-            }
-            let mut v = [[0.0f32; N]; D];
-            dense_lanes::<N, A>(
-                m,
-                self.tensor(Tensor::OutWeight),
-                self.tensor(Tensor::OutBias),
-                h,
-                &mut v,
-            );
-            if v.iter().flatten().all(|a| a.is_finite()) {
-                Ok(v)
             } else {
-                Err(InferenceError::NonFinite)
+                core::mem::swap(&mut h, &mut z);
             }
-        })
+        }
+        let mut v = [[0.0f32; N]; D];
+        dense_lanes::<N, A>(
+            m,
+            self.tensor(Tensor::OutWeight),
+            self.tensor(Tensor::OutBias),
+            h,
+            &mut v,
+        );
+        if v.iter().flatten().all(|a| a.is_finite()) {
+            Ok(v)
+        } else {
+            Err(InferenceError::NonFinite)
+        }
     }
 
     /// The input projection of every lane into `h`: `dense` of the features (written into

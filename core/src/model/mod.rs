@@ -11,7 +11,10 @@ mod batch;
 pub mod dense;
 mod shape;
 pub use batch::{Accumulate, Exact, LANES, Lanes};
-pub use shape::{BlockScratch, Dyn, Fixed, MAX_INPUT, Scratch, Shape};
+pub use shape::{
+    BlockScratch, Dyn, DynBlocks, DynLanes, DynScratch, Fixed, FixedBlocks, FixedLanes,
+    FixedScratch, MAX_INPUT, Scratch, Shape, Storage,
+};
 
 /// Anything that gives a velocity for a configuration, conditioning inputs and a time: the
 /// sampler's view of a model.
@@ -371,62 +374,60 @@ where
         t: f32,
     ) -> Result<SVector<f32, D>, InferenceError> {
         self.check_inputs(x.iter(), cond, t)?;
-        self.shape.scratch(
-            |Scratch {
-                 input,
-                 h,
-                 z,
-                 time,
-                 embedding,
-             }| {
-                let width = self.arch.write_features(x.as_slice(), input);
-                let (w, b) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
-                if cond.is_empty() {
-                    dense::dense(w, b, input, h);
-                } else {
-                    let f = input.get(..width).unwrap_or(&[]);
-                    dense::conditioned(w, b, f, cond, cond.len(), h);
-                }
-                self.time_term_into(t, time, embedding)?;
-                for (a, &b) in h.iter_mut().zip(time.iter()) {
+        let mut storage = Z::Scratch::empty();
+        let Scratch {
+            input,
+            h,
+            z,
+            time,
+            embedding,
+        } = self.shape.scratch(&mut storage);
+        let width = self.arch.write_features(x.as_slice(), input);
+        let (w, b) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
+        if cond.is_empty() {
+            dense::dense(w, b, input, h);
+        } else {
+            let f = input.get(..width).unwrap_or(&[]);
+            dense::conditioned(w, b, f, cond, cond.len(), h);
+        }
+        self.time_term_into(t, time, embedding)?;
+        for (a, &b) in h.iter_mut().zip(time.iter()) {
+            *a += b;
+        }
+        let (mut h, mut z) = (h, z);
+        let c = self.shape.channels();
+        let (weights, biases) = (
+            self.tensor(Tensor::BlockWeights),
+            self.tensor(Tensor::BlockBiases),
+        );
+        let act = self.arch.activation;
+        for l in 0..self.shape.blocks() {
+            let w = weights.get(l * c * c..).unwrap_or(&[]);
+            let b = biases.get(l * c..).unwrap_or(&[]);
+            dense::dense(w, b, h, z);
+            for v in z.iter_mut() {
+                *v = dense::activate(act, *v);
+            }
+            if self.arch.residual {
+                for (a, &b) in h.iter_mut().zip(z.iter()) {
                     *a += b;
                 }
-                let (mut h, mut z) = (h, z);
-                let c = self.shape.channels();
-                let (weights, biases) = (
-                    self.tensor(Tensor::BlockWeights),
-                    self.tensor(Tensor::BlockBiases),
-                );
-                let act = self.arch.activation;
-                for l in 0..self.shape.blocks() {
-                    let w = weights.get(l * c * c..).unwrap_or(&[]);
-                    let b = biases.get(l * c..).unwrap_or(&[]);
-                    dense::dense(w, b, h, z);
-                    for v in z.iter_mut() {
-                        *v = dense::activate(act, *v);
-                    }
-                    if self.arch.residual {
-                        for (a, &b) in h.iter_mut().zip(z.iter()) {
-                            *a += b;
-                        }
-                    } else {
-                        core::mem::swap(&mut h, &mut z);
-                    }
-                }
-                let mut v = SVector::<f32, D>::zeros();
-                dense::dense(
-                    self.tensor(Tensor::OutWeight),
-                    self.tensor(Tensor::OutBias),
-                    h,
-                    v.as_mut_slice(),
-                );
-                if v.iter().all(|a| a.is_finite()) {
-                    Ok(v)
-                } else {
-                    Err(InferenceError::NonFinite)
-                }
-            },
-        )
+            } else {
+                core::mem::swap(&mut h, &mut z);
+            }
+        }
+        let mut v = SVector::<f32, D>::zeros();
+        dense::dense(
+            self.tensor(Tensor::OutWeight),
+            self.tensor(Tensor::OutBias),
+            h,
+            v.as_mut_slice(),
+        );
+        if v.iter().all(|a| a.is_finite()) {
+            Ok(v)
+        } else {
+            Err(InferenceError::NonFinite)
+        }
     }
 
     fn components(&self) -> Option<Components<'_>> {

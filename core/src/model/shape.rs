@@ -58,15 +58,30 @@ pub struct BlockScratch<'a, const N: usize> {
     pub embedding: &'a mut [f32],
 }
 
+/// Storage for an evaluation's buffers that a caller holds on its stack: [`empty`](Self::empty)
+/// costs nothing for a [`Dyn`] shape (its `heapless::Vec`s start empty), and [`Shape`] fills
+/// it in place, so a large fixed-capacity buffer is never moved.
+pub trait Storage {
+    /// Storage with nothing in use.
+    fn empty() -> Self;
+}
+
 /// The sizes of a model's network, and the buffers one evaluation works in.
 ///
 /// Implemented by [`Fixed`] and [`Dyn`] only: a model is generic over it so that one
-/// implementation of the arithmetic serves both. Buffers are lent to a closure rather than
-/// returned, so that a [`Dyn`] shape's large fixed-capacity buffers are never moved (a move
-/// copies the whole capacity, filled or not).
+/// implementation of the arithmetic serves both. A caller holds the storage
+/// (`Self::Scratch::empty()`) and the shape lends it as slices of the network's lengths
+/// (`shape.scratch(&mut storage)`): everything inlines into the caller, so code compiled for
+/// wider vectors (the host's batch path) stays compiled for them.
 pub trait Shape: Copy + Debug + sealed::Sealed {
     /// `E` values: the time embedding's frequencies, which a model keeps.
     type Embedding: AsRef<[f32]> + AsMut<[f32]> + Clone + Debug;
+    /// The storage of [`Scratch`].
+    type Scratch: Storage;
+    /// The storage of [`BlockScratch`] for `N` lanes.
+    type BlockScratch<const N: usize>: Storage;
+    /// The storage of `C` lanes of `N` (a block's gathered code columns).
+    type Lanes<const N: usize>: Storage;
 
     /// The shape of `arch`, or [`DecodeError::ShapeMismatch`] when it does not fit this type.
     fn of(arch: &Arch) -> Result<Self, DecodeError>;
@@ -80,12 +95,19 @@ pub trait Shape: Copy + Debug + sealed::Sealed {
     fn blocks(&self) -> usize;
     /// `E` zeros (built once, when a model is).
     fn embedding_buf(&self) -> Self::Embedding;
-    /// Runs `f` with one evaluation's buffers, each zeroed and of its length.
-    fn scratch<R>(&self, f: impl FnOnce(Scratch<'_>) -> R) -> R;
-    /// Runs `f` with one batched evaluation's buffers, zeroed and of their lengths.
-    fn block_scratch<const N: usize, R>(&self, f: impl FnOnce(BlockScratch<'_, N>) -> R) -> R;
-    /// Runs `f` with `C` zeroed lanes (a block's gathered code columns).
-    fn hidden_lanes<const N: usize, R>(&self, f: impl FnOnce(&mut [[f32; N]]) -> R) -> R;
+    /// One evaluation's buffers in `storage` (fresh from [`Storage::empty`]), each zeroed and
+    /// of its length.
+    fn scratch<'a>(&self, storage: &'a mut Self::Scratch) -> Scratch<'a>;
+    /// One batched evaluation's buffers in `storage`, zeroed and of their lengths.
+    fn block_scratch<'a, const N: usize>(
+        &self,
+        storage: &'a mut Self::BlockScratch<N>,
+    ) -> BlockScratch<'a, N>;
+    /// `C` zeroed lanes in `storage`.
+    fn hidden_lanes<'a, const N: usize>(
+        &self,
+        storage: &'a mut Self::Lanes<N>,
+    ) -> &'a mut [[f32; N]];
 }
 
 mod sealed {
@@ -115,8 +137,70 @@ fn fits(field: &'static str, expected: usize, found: u32) -> Result<(), DecodeEr
     }
 }
 
+/// A [`Fixed`] shape's buffers: arrays of exactly their lengths.
+#[derive(Debug)]
+pub struct FixedScratch<const F: usize, const C: usize, const E: usize> {
+    input: [f32; F],
+    h: [f32; C],
+    z: [f32; C],
+    time: [f32; C],
+    embedding: [f32; E],
+}
+
+impl<const F: usize, const C: usize, const E: usize> Storage for FixedScratch<F, C, E> {
+    #[inline(always)]
+    fn empty() -> Self {
+        Self {
+            input: [0.0; F],
+            h: [0.0; C],
+            z: [0.0; C],
+            time: [0.0; C],
+            embedding: [0.0; E],
+        }
+    }
+}
+
+/// A [`Fixed`] shape's block buffers for `N` lanes.
+#[derive(Debug)]
+pub struct FixedBlocks<const F: usize, const C: usize, const E: usize, const N: usize> {
+    input: [[f32; N]; F],
+    h: [[f32; N]; C],
+    z: [[f32; N]; C],
+    time: [f32; C],
+    embedding: [f32; E],
+}
+
+impl<const F: usize, const C: usize, const E: usize, const N: usize> Storage
+    for FixedBlocks<F, C, E, N>
+{
+    #[inline(always)]
+    fn empty() -> Self {
+        Self {
+            input: [[0.0; N]; F],
+            h: [[0.0; N]; C],
+            z: [[0.0; N]; C],
+            time: [0.0; C],
+            embedding: [0.0; E],
+        }
+    }
+}
+
+/// `C` lanes of `N`, for a [`Fixed`] shape.
+#[derive(Debug)]
+pub struct FixedLanes<const C: usize, const N: usize>([[f32; N]; C]);
+
+impl<const C: usize, const N: usize> Storage for FixedLanes<C, N> {
+    #[inline(always)]
+    fn empty() -> Self {
+        Self([[0.0; N]; C])
+    }
+}
+
 impl<const F: usize, const C: usize, const E: usize, const L: usize> Shape for Fixed<F, C, E, L> {
     type Embedding = [f32; E];
+    type Scratch = FixedScratch<F, C, E>;
+    type BlockScratch<const N: usize> = FixedBlocks<F, C, E, N>;
+    type Lanes<const N: usize> = FixedLanes<C, N>;
 
     fn of(arch: &Arch) -> Result<Self, DecodeError> {
         fits("input width", F, arch.input_width())?;
@@ -145,32 +229,31 @@ impl<const F: usize, const C: usize, const E: usize, const L: usize> Shape for F
         [0.0; E]
     }
     #[inline(always)]
-    fn scratch<R>(&self, f: impl FnOnce(Scratch<'_>) -> R) -> R {
-        let (mut input, mut h, mut z, mut time, mut embedding) =
-            ([0.0; F], [0.0; C], [0.0; C], [0.0; C], [0.0; E]);
-        f(Scratch {
-            input: &mut input,
-            h: &mut h,
-            z: &mut z,
-            time: &mut time,
-            embedding: &mut embedding,
-        })
+    fn scratch<'a>(&self, s: &'a mut FixedScratch<F, C, E>) -> Scratch<'a> {
+        Scratch {
+            input: &mut s.input,
+            h: &mut s.h,
+            z: &mut s.z,
+            time: &mut s.time,
+            embedding: &mut s.embedding,
+        }
     }
     #[inline(always)]
-    fn block_scratch<const N: usize, R>(&self, f: impl FnOnce(BlockScratch<'_, N>) -> R) -> R {
-        let (mut input, mut h, mut z) = ([[0.0; N]; F], [[0.0; N]; C], [[0.0; N]; C]);
-        let (mut time, mut embedding) = ([0.0; C], [0.0; E]);
-        f(BlockScratch {
-            input: &mut input,
-            h: &mut h,
-            z: &mut z,
-            time: &mut time,
-            embedding: &mut embedding,
-        })
+    fn block_scratch<'a, const N: usize>(
+        &self,
+        s: &'a mut FixedBlocks<F, C, E, N>,
+    ) -> BlockScratch<'a, N> {
+        BlockScratch {
+            input: &mut s.input,
+            h: &mut s.h,
+            z: &mut s.z,
+            time: &mut s.time,
+            embedding: &mut s.embedding,
+        }
     }
     #[inline(always)]
-    fn hidden_lanes<const N: usize, R>(&self, f: impl FnOnce(&mut [[f32; N]]) -> R) -> R {
-        f(&mut [[0.0; N]; C])
+    fn hidden_lanes<'a, const N: usize>(&self, s: &'a mut FixedLanes<C, N>) -> &'a mut [[f32; N]] {
+        &mut s.0
     }
 }
 
@@ -199,8 +282,71 @@ fn fill<T: Clone, const N: usize>(out: &mut heapless::Vec<T, N>, n: usize, v: T)
     let _ = out.resize(n.min(N), v);
 }
 
+/// `MAX` values of `T`, the first ones in use.
+type Buf<T, const MAX: usize> = heapless::Vec<T, MAX>;
+
+/// A [`Dyn`] shape's buffers: `heapless::Vec`s of the format's largest lengths.
+#[derive(Debug)]
+pub struct DynScratch {
+    input: Buf<f32, MAX_INPUT>,
+    h: Buf<f32, { MAX_CHANNELS as usize }>,
+    z: Buf<f32, { MAX_CHANNELS as usize }>,
+    time: Buf<f32, { MAX_CHANNELS as usize }>,
+    embedding: Buf<f32, { MAX_EMBEDDING as usize }>,
+}
+
+impl Storage for DynScratch {
+    #[inline(always)]
+    fn empty() -> Self {
+        Self {
+            input: Buf::new(),
+            h: Buf::new(),
+            z: Buf::new(),
+            time: Buf::new(),
+            embedding: Buf::new(),
+        }
+    }
+}
+
+/// A [`Dyn`] shape's block buffers for `N` lanes.
+#[derive(Debug)]
+pub struct DynBlocks<const N: usize> {
+    input: Buf<[f32; N], MAX_INPUT>,
+    h: Buf<[f32; N], { MAX_CHANNELS as usize }>,
+    z: Buf<[f32; N], { MAX_CHANNELS as usize }>,
+    time: Buf<f32, { MAX_CHANNELS as usize }>,
+    embedding: Buf<f32, { MAX_EMBEDDING as usize }>,
+}
+
+impl<const N: usize> Storage for DynBlocks<N> {
+    #[inline(always)]
+    fn empty() -> Self {
+        Self {
+            input: Buf::new(),
+            h: Buf::new(),
+            z: Buf::new(),
+            time: Buf::new(),
+            embedding: Buf::new(),
+        }
+    }
+}
+
+/// `C` lanes of `N`, for a [`Dyn`] shape.
+#[derive(Debug)]
+pub struct DynLanes<const N: usize>(Buf<[f32; N], { MAX_CHANNELS as usize }>);
+
+impl<const N: usize> Storage for DynLanes<N> {
+    #[inline(always)]
+    fn empty() -> Self {
+        Self(Buf::new())
+    }
+}
+
 impl Shape for Dyn {
-    type Embedding = heapless::Vec<f32, { MAX_EMBEDDING as usize }>;
+    type Embedding = Buf<f32, { MAX_EMBEDDING as usize }>;
+    type Scratch = DynScratch;
+    type BlockScratch<const N: usize> = DynBlocks<N>;
+    type Lanes<const N: usize> = DynLanes<N>;
 
     fn of(arch: &Arch) -> Result<Self, DecodeError> {
         let within = |field, found: u32, max: u32| {
@@ -237,54 +383,45 @@ impl Shape for Dyn {
         self.blocks as usize
     }
     fn embedding_buf(&self) -> Self::Embedding {
-        let mut e = heapless::Vec::new();
+        let mut e = Buf::new();
         fill(&mut e, self.embedding(), 0.0);
         e
     }
     #[inline(always)]
-    fn scratch<R>(&self, f: impl FnOnce(Scratch<'_>) -> R) -> R {
-        let mut input = heapless::Vec::<f32, MAX_INPUT>::new();
-        let mut h = heapless::Vec::<f32, { MAX_CHANNELS as usize }>::new();
-        let mut z = heapless::Vec::<f32, { MAX_CHANNELS as usize }>::new();
-        let mut time = heapless::Vec::<f32, { MAX_CHANNELS as usize }>::new();
-        let mut embedding = heapless::Vec::<f32, { MAX_EMBEDDING as usize }>::new();
-        fill(&mut input, self.input(), 0.0);
-        fill(&mut h, self.channels(), 0.0);
-        fill(&mut z, self.channels(), 0.0);
-        fill(&mut time, self.channels(), 0.0);
-        fill(&mut embedding, self.embedding(), 0.0);
-        f(Scratch {
-            input: &mut input,
-            h: &mut h,
-            z: &mut z,
-            time: &mut time,
-            embedding: &mut embedding,
-        })
+    fn scratch<'a>(&self, s: &'a mut DynScratch) -> Scratch<'a> {
+        let c = self.channels();
+        fill(&mut s.input, self.input(), 0.0);
+        fill(&mut s.h, c, 0.0);
+        fill(&mut s.z, c, 0.0);
+        fill(&mut s.time, c, 0.0);
+        fill(&mut s.embedding, self.embedding(), 0.0);
+        Scratch {
+            input: &mut s.input,
+            h: &mut s.h,
+            z: &mut s.z,
+            time: &mut s.time,
+            embedding: &mut s.embedding,
+        }
     }
     #[inline(always)]
-    fn block_scratch<const N: usize, R>(&self, f: impl FnOnce(BlockScratch<'_, N>) -> R) -> R {
-        let mut input = heapless::Vec::<[f32; N], MAX_INPUT>::new();
-        let mut h = heapless::Vec::<[f32; N], { MAX_CHANNELS as usize }>::new();
-        let mut z = heapless::Vec::<[f32; N], { MAX_CHANNELS as usize }>::new();
-        let mut time = heapless::Vec::<f32, { MAX_CHANNELS as usize }>::new();
-        let mut embedding = heapless::Vec::<f32, { MAX_EMBEDDING as usize }>::new();
-        fill(&mut input, self.input(), [0.0; N]);
-        fill(&mut h, self.channels(), [0.0; N]);
-        fill(&mut z, self.channels(), [0.0; N]);
-        fill(&mut time, self.channels(), 0.0);
-        fill(&mut embedding, self.embedding(), 0.0);
-        f(BlockScratch {
-            input: &mut input,
-            h: &mut h,
-            z: &mut z,
-            time: &mut time,
-            embedding: &mut embedding,
-        })
+    fn block_scratch<'a, const N: usize>(&self, s: &'a mut DynBlocks<N>) -> BlockScratch<'a, N> {
+        let c = self.channels();
+        fill(&mut s.input, self.input(), [0.0; N]);
+        fill(&mut s.h, c, [0.0; N]);
+        fill(&mut s.z, c, [0.0; N]);
+        fill(&mut s.time, c, 0.0);
+        fill(&mut s.embedding, self.embedding(), 0.0);
+        BlockScratch {
+            input: &mut s.input,
+            h: &mut s.h,
+            z: &mut s.z,
+            time: &mut s.time,
+            embedding: &mut s.embedding,
+        }
     }
     #[inline(always)]
-    fn hidden_lanes<const N: usize, R>(&self, f: impl FnOnce(&mut [[f32; N]]) -> R) -> R {
-        let mut lanes = heapless::Vec::<[f32; N], { MAX_CHANNELS as usize }>::new();
-        fill(&mut lanes, self.channels(), [0.0; N]);
-        f(&mut lanes)
+    fn hidden_lanes<'a, const N: usize>(&self, s: &'a mut DynLanes<N>) -> &'a mut [[f32; N]] {
+        fill(&mut s.0, self.channels(), [0.0; N]);
+        &mut s.0
     }
 }

@@ -138,10 +138,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     });
     // One component found is no mixture: the model starts from one standard Gaussian. The
     // table holds exactly the components found (pieces may be fewer than asked for).
-    let mut mixture = partition
-        .as_ref()
-        .filter(|p| p.k > 1)
-        .map(|p| Mixture::of(p));
+    let mut mixture = partition.as_ref().filter(|p| p.k > 1).map(Mixture::of);
     if let Some(m) = &mut mixture {
         let weights = &m.weights;
         for (i, s) in m.scales.iter_mut().enumerate() {
