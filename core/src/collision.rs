@@ -1,8 +1,9 @@
 //! The exact collision check as a controller sees it: is a configuration free, and where does a
 //! uniform fallback draw from.
 //!
-//! [`CollisionCheck`] is implemented for the planar [`Scene`] and the spatial [`SpatialScene`],
-//! so a firmware loop written against the trait validates either arm with the same code. The
+//! [`CollisionCheck`] is implemented for the planar [`Scene`], the spatial [`SpatialScene`] and
+//! [`ArmScene`] (either, chosen at run time), so a firmware loop written against the trait
+//! validates any arm with the same code. The
 //! trait is small on purpose: a loop needs the verdict, a uniform draw over the arm's
 //! configuration space (for a fallback search that does not trust the model), and the joint
 //! limits that space has (to refuse weights trained for other limits before sampling).
@@ -76,13 +77,107 @@ impl<const N: usize, const M: usize> CollisionCheck<N> for SpatialScene<N, M> {
         Self::uniform(self, rng)
     }
 
-    /// The scene's limits as the weight format holds them. A scene's limits always fit (it
-    /// checks them more strictly than [`Limits::new`] and has at most
-    /// [`MAX_JOINTS`](crate::arch::MAX_JOINTS) joints); were one ever refused, this returns
-    /// [`Limits::NONE`], which no limited model's limits equal, so such a model is refused
-    /// rather than run against limits it does not know.
+    /// The scene's limits: the [`Limits`] it was built with and checks against (a scene
+    /// whose limits [`Limits::new`] refuses is never built).
     fn joint_limits(&self) -> Limits {
-        Limits::new(self.limits()).unwrap_or(Limits::NONE)
+        self.limits()
+    }
+}
+
+/// A planar or a spatial arm among its obstacles, chosen at run time: what a scene file
+/// describes, as one value a controller validates with.
+///
+/// A firmware image, whose scene is fixed when it is built, holds the one type its scene needs
+/// instead ([`Scene`] or [`SpatialScene`]), so it carries one check's code.
+///
+/// # Example
+/// ```
+/// use armflow_core::{collision::{ArmScene, CollisionCheck}, Arm, Circle, Scene};
+/// let planar: Scene<2, 4> = Scene::new(Arm::new([1.5, 1.0])?, &[Circle::new(2.0, 0.0, 0.3)])?;
+/// let scene = ArmScene::from(planar);
+/// assert_eq!(scene.kind(), "planar");
+/// assert!(scene.is_free(&[1.0, 0.0]) && !scene.is_free(&[0.0, 0.0]));
+/// # Ok::<(), armflow_core::SceneError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "the core has no heap to box the larger variant in; an image that knows its arm holds that type alone"
+)]
+pub enum ArmScene<const N: usize, const M: usize> {
+    /// A planar arm among circles.
+    Planar(Scene<N, M>),
+    /// A spatial arm among spheres and boxes.
+    Spatial(SpatialScene<N, M>),
+}
+
+impl<const N: usize, const M: usize> ArmScene<N, M> {
+    /// `"planar"` or `"spatial"`, as reports name the kind.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::{collision::ArmScene, spatial::SpatialScene, Arm, Scene};
+    /// let planar: Scene<2, 1> = Scene::new(Arm::new([1.0, 1.0])?, &[])?;
+    /// assert_eq!(ArmScene::from(SpatialScene::from_planar(&planar)).kind(), "spatial");
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn kind(&self) -> &'static str {
+        match self {
+            Self::Planar(_) => "planar",
+            Self::Spatial(_) => "spatial",
+        }
+    }
+
+    /// The spatial scene, if this is one.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::{collision::ArmScene, Arm, Scene};
+    /// let planar: Scene<2, 1> = Scene::new(Arm::new([1.0, 1.0])?, &[])?;
+    /// assert!(ArmScene::from(planar).spatial().is_none());
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn spatial(&self) -> Option<&SpatialScene<N, M>> {
+        match self {
+            Self::Spatial(s) => Some(s),
+            Self::Planar(_) => None,
+        }
+    }
+}
+
+impl<const N: usize, const M: usize> From<Scene<N, M>> for ArmScene<N, M> {
+    fn from(s: Scene<N, M>) -> Self {
+        Self::Planar(s)
+    }
+}
+
+impl<const N: usize, const M: usize> From<SpatialScene<N, M>> for ArmScene<N, M> {
+    fn from(s: SpatialScene<N, M>) -> Self {
+        Self::Spatial(s)
+    }
+}
+
+/// The check of whichever arm it holds.
+impl<const N: usize, const M: usize> CollisionCheck<N> for ArmScene<N, M> {
+    fn is_free(&self, q: &[f32; N]) -> bool {
+        match self {
+            Self::Planar(s) => s.is_free(q),
+            Self::Spatial(s) => s.is_free(q),
+        }
+    }
+
+    fn uniform<R: Rng + ?Sized>(&self, rng: &mut R) -> [f32; N] {
+        match self {
+            Self::Planar(s) => CollisionCheck::uniform(s, rng),
+            Self::Spatial(s) => s.uniform(rng),
+        }
+    }
+
+    fn joint_limits(&self) -> Limits {
+        match self {
+            Self::Planar(_) => Limits::NONE,
+            Self::Spatial(s) => s.limits(),
+        }
     }
 }
 
@@ -133,6 +228,8 @@ mod tests {
             SpatialScene::new(chain, [0.05; 3], None, ranges, &[], &[]).unwrap();
         let limits = CollisionCheck::joint_limits(&scene);
         assert_eq!(limits, Limits::new(&ranges).unwrap());
+        let any = ArmScene::from(scene.clone());
+        assert_eq!(CollisionCheck::joint_limits(&any), limits);
         let mut rng = Prng::seed_from_u64(4);
         for _ in 0..1000 {
             let q = CollisionCheck::uniform(&scene, &mut rng);

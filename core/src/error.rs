@@ -339,7 +339,8 @@ pub enum SceneError {
         /// Index of the link (the joint count for the tool link).
         link: usize,
     },
-    /// A joint's limits are not finite, not ordered `lo < hi`, or outside [-2 pi, 2 pi].
+    /// A joint's limits are not finite, not ordered `lo < hi`, or outside [-4 pi, 4 pi] (the
+    /// rule of [`Limits::new`](crate::limits::Limits::new)).
     BadLimits {
         /// Index of the joint.
         joint: usize,
@@ -353,6 +354,22 @@ pub enum SceneError {
     BadSkip {
         /// Index of the pair in the list given.
         index: usize,
+    },
+    /// A capsule has a non-finite end, a negative or non-finite radius, a link the chain does
+    /// not have, or is one more than the scene holds.
+    BadCapsule {
+        /// Index of the capsule in the list given.
+        index: usize,
+    },
+    /// A scene's parts were given in one convention and its chain in another (radii for a
+    /// URDF chain, capsules for a Denavit-Hartenberg one).
+    WrongConvention,
+    /// A scene's parts do not have one entry per joint of the type they are built into.
+    JointCount {
+        /// Entries given.
+        found: usize,
+        /// Joints of the type.
+        expected: usize,
     },
 }
 
@@ -382,7 +399,7 @@ impl fmt::Display for SceneError {
             ),
             Self::BadLimits { joint } => write!(
                 f,
-                "joint {joint}'s limits must be finite, with lo < hi, within [-2 pi, 2 pi]"
+                "joint {joint}'s limits must be finite, with lo < hi, within [-4 pi, 4 pi]"
             ),
             Self::BadBox { index } => write!(
                 f,
@@ -391,6 +408,18 @@ impl fmt::Display for SceneError {
             Self::BadSkip { index } => {
                 write!(f, "skipped pair {index} names a link the arm does not have")
             }
+            Self::BadCapsule { index } => write!(
+                f,
+                "capsule {index} must have finite ends, a finite non-negative radius and a link \
+                 the arm has, within the scene's capacity"
+            ),
+            Self::WrongConvention => f.write_str(
+                "a Denavit-Hartenberg chain takes link radii, a URDF chain takes capsules",
+            ),
+            Self::JointCount { found, expected } => write!(
+                f,
+                "the scene has {found} joints but is built for {expected}"
+            ),
         }
     }
 }

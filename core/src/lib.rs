@@ -1,7 +1,8 @@
 //! # armflow-core
 //!
-//! A `no_std`, heap-free sampler of collision-free configurations for planar robot arms, learned
-//! by flow matching: a small network `v(x, c, t)` is integrated from Gaussian noise (or from the
+//! A `no_std`, heap-free sampler of collision-free configurations for robot arms (planar, or
+//! spatial chains written as Denavit-Hartenberg tables or URDF joints), learned by flow
+//! matching: a small network `v(x, c, t)` is integrated from Gaussian noise (or from the
 //! shifted noise of a mixture component, when the weight file carries a component table) with a
 //! fixed number of steps, and the result lands in the arm's free configuration space without
 //! any collision geometry at sampling time.
@@ -16,7 +17,7 @@
 //! | [`kinematics`] | planar serial arms and forward kinematics |
 //! | [`limits`] | joint limits and the bounded map that keeps samples inside them |
 //! | [`scene`] | circular obstacles, the exact collision test, signed clearance |
-//! | [`spatial`] | spatial arms: DH chains, capsule links, spheres and boxes, limits, self-collision |
+//! | [`spatial`] | spatial arms: DH and URDF chains, capsule links, spheres and boxes, limits, self-collision |
 //! | [`collision`] | the check a controller validates with, for the planar and the spatial arm |
 //! | [`arch`] | the architecture a weight file declares |
 //! | [`time`] | the write-up's sinusoidal time embedding |
@@ -77,7 +78,7 @@ pub mod spatial;
 pub mod time;
 
 pub use arch::{Activation, Arch, Features, Tensor, TimeConditioning};
-pub use collision::CollisionCheck;
+pub use collision::{ArmScene, CollisionCheck};
 pub use error::{ArchError, DecodeError, InferenceError, SceneError};
 pub use kinematics::{Arm, Point};
 pub use limits::Limits;
@@ -85,4 +86,7 @@ pub use model::{Model, VelocityField};
 pub use sampler::{Sampler, Start};
 pub use scene::{Circle, Scene};
 pub use solver::Solver;
-pub use spatial::{Aabb, Chain, Contact, Convention, DhJoint, Obstacle, SpatialScene, Sphere};
+pub use spatial::{
+    Aabb, Capsule, Chain, Contact, Convention, DhJoint, Obstacle, Origin, SpatialScene, Sphere,
+    UrdfJoint,
+};

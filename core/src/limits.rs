@@ -25,7 +25,8 @@
 
 use crate::arch::MAX_JOINTS;
 use crate::error::ArchError;
-use core::f32::consts::TAU;
+use core::f32::consts::{PI, TAU};
+use rand_core::Rng;
 
 /// The joints an architecture may hold limits for.
 const CAP: usize = MAX_JOINTS as usize;
@@ -86,7 +87,7 @@ impl Limits {
         let mut out = Self::NONE;
         for (joint, r) in ranges.iter().enumerate() {
             if let Some([lo, hi]) = *r {
-                check_interval(lo, hi, joint)?;
+                interval(lo, hi, joint)?;
                 out.mask |= 1 << joint;
                 out.lo[joint] = lo;
                 out.hi[joint] = hi;
@@ -136,7 +137,7 @@ impl Limits {
         }
         for joint in 0..CAP {
             if let Some([lo, hi]) = self.get(joint) {
-                check_interval(lo, hi, joint)?;
+                interval(lo, hi, joint)?;
             }
         }
         Ok(())
@@ -196,13 +197,127 @@ impl Limits {
         }
     }
 
-    /// Whether configuration `q` is inside every limit (bounds included).
-    pub fn contains(&self, q: &[f32]) -> bool {
-        q.iter().enumerate().all(|(joint, &a)| {
-            self.get(joint)
-                .is_none_or(|[lo, hi]| (lo..=hi).contains(&a))
-        })
+    /// Whether angle `a` of joint `joint` is admissible: finite, and inside `[lo, hi]` (bounds
+    /// included, the raw angle compared, no wrapping) when the joint is limited. NaN and the
+    /// infinities are never admissible, on a periodic joint either: the one rule the spatial
+    /// check, the firmware and the trainer share.
+    ///
+    /// ```
+    /// use armflow_core::limits::Limits;
+    /// let l = Limits::new(&[None, Some([0.0, 1.0])])?;
+    /// assert!(l.admits(0, 10.0) && l.admits(1, 1.0) && !l.admits(1, 1.01));
+    /// assert!(!l.admits(0, f32::NAN) && !l.admits(1, f32::NAN) && !l.admits(0, f32::INFINITY));
+    /// # Ok::<(), armflow_core::ArchError>(())
+    /// ```
+    #[inline]
+    pub fn admits(&self, joint: usize, a: f32) -> bool {
+        match self.get(joint) {
+            Some([lo, hi]) => a >= lo && a <= hi,
+            None => a.is_finite(),
+        }
     }
+
+    /// The first joint of `q` whose angle [`admits`](Self::admits) refuses, `None` when every
+    /// one is admissible.
+    ///
+    /// ```
+    /// use armflow_core::limits::Limits;
+    /// let l = Limits::new(&[Some([-1.0, 1.0]), None])?;
+    /// assert_eq!(l.first_outside(&[0.5, 9.0]), None);
+    /// assert_eq!(l.first_outside(&[0.5, f32::NAN]), Some(1));
+    /// # Ok::<(), armflow_core::ArchError>(())
+    /// ```
+    pub fn first_outside(&self, q: &[f32]) -> Option<usize> {
+        q.iter()
+            .enumerate()
+            .position(|(joint, &a)| !self.admits(joint, a))
+    }
+
+    /// Whether configuration `q` is inside every limit (bounds included) with every angle
+    /// finite: [`first_outside`](Self::first_outside) finds nothing.
+    ///
+    /// ```
+    /// use armflow_core::limits::Limits;
+    /// let l = Limits::new(&[None, Some([0.0, 1.0])])?;
+    /// assert!(l.contains(&[3.0, 0.5]) && !l.contains(&[3.0, 1.5]) && !l.contains(&[f32::NAN, 0.5]));
+    /// # Ok::<(), armflow_core::ArchError>(())
+    /// ```
+    pub fn contains(&self, q: &[f32]) -> bool {
+        self.first_outside(q).is_none()
+    }
+
+    /// A configuration uniform over the joint ranges, into `q`: a limited joint uniform in
+    /// `[lo, hi]` (never outside, whatever the rounding), a periodic one in `[-pi, pi)` exactly
+    /// as [`uniform_config`](crate::rng::uniform_config) draws it. One 32-bit draw per joint,
+    /// in order, so with no limits this is `uniform_config`'s configuration.
+    ///
+    /// ```
+    /// use armflow_core::{limits::Limits, rng::{Prng, SeedableRng}};
+    /// let l = Limits::new(&[Some([0.5, 0.6]), None])?;
+    /// let mut q = [0.0; 2];
+    /// l.uniform(&mut Prng::seed_from_u64(1), &mut q);
+    /// assert!((0.5..=0.6).contains(&q[0]) && (-3.1416..3.1416).contains(&q[1]));
+    /// # Ok::<(), armflow_core::ArchError>(())
+    /// ```
+    pub fn uniform<R: Rng + ?Sized>(&self, rng: &mut R, q: &mut [f32]) {
+        for (joint, a) in q.iter_mut().enumerate() {
+            *a = match self.get(joint) {
+                Some([lo, hi]) => crate::rng::uniform(rng, lo, hi).max(lo).min(hi),
+                None => crate::angle::wrap(crate::rng::uniform(rng, -PI, PI)),
+            };
+        }
+    }
+}
+
+/// Why an interval `[lo, hi]` cannot be a joint's limits ([`check_interval`]).
+///
+/// ```
+/// use armflow_core::limits::{check_interval, IntervalError};
+/// assert_eq!(check_interval(1.0, 0.5), Err(IntervalError::Order));
+/// assert_eq!(IntervalError::Order.what(), "the lower bound is not below the upper");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum IntervalError {
+    /// A bound is NaN or infinite.
+    NotFinite,
+    /// `lo >= hi`.
+    Order,
+    /// A bound is outside `[-MAX_LIMIT, MAX_LIMIT]`.
+    Range,
+}
+
+impl IntervalError {
+    /// What is wrong, as the decoder's message says it.
+    pub const fn what(self) -> &'static str {
+        match self {
+            Self::NotFinite => "a bound is not finite",
+            Self::Order => "the lower bound is not below the upper",
+            Self::Range => "a bound is outside [-2 tau, 2 tau]",
+        }
+    }
+}
+
+/// The one rule every joint's limits follow, in a weight file, a scene and a scene file:
+/// finite bounds, `lo < hi`, both within [`MAX_LIMIT`] of zero.
+///
+/// ```
+/// use armflow_core::limits::{check_interval, IntervalError, MAX_LIMIT};
+/// assert_eq!(check_interval(-MAX_LIMIT, MAX_LIMIT), Ok(()));
+/// assert_eq!(check_interval(0.0, 13.0), Err(IntervalError::Range));
+/// assert_eq!(check_interval(f32::NAN, 1.0), Err(IntervalError::NotFinite));
+/// ```
+pub fn check_interval(lo: f32, hi: f32) -> Result<(), IntervalError> {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return Err(IntervalError::NotFinite);
+    }
+    if lo >= hi {
+        return Err(IntervalError::Order);
+    }
+    if lo < -MAX_LIMIT || hi > MAX_LIMIT {
+        return Err(IntervalError::Range);
+    }
+    Ok(())
 }
 
 /// The centre and half-width of `[lo, hi]`.
@@ -210,18 +325,12 @@ fn mid_half(lo: f32, hi: f32) -> (f32, f32) {
     (0.5 * (lo + hi), 0.5 * (hi - lo))
 }
 
-fn check_interval(lo: f32, hi: f32, joint: usize) -> Result<(), ArchError> {
-    let bad = |what| Err(ArchError::BadLimits { what, joint });
-    if !(lo.is_finite() && hi.is_finite()) {
-        return bad("a bound is not finite");
-    }
-    if lo >= hi {
-        return bad("the lower bound is not below the upper");
-    }
-    if lo < -MAX_LIMIT || hi > MAX_LIMIT {
-        return bad("a bound is outside [-2 tau, 2 tau]");
-    }
-    Ok(())
+/// [`check_interval`] for joint `joint`, as the weight format reports it.
+fn interval(lo: f32, hi: f32, joint: usize) -> Result<(), ArchError> {
+    check_interval(lo, hi).map_err(|e| ArchError::BadLimits {
+        what: e.what(),
+        joint,
+    })
 }
 
 #[cfg(test)]

@@ -89,6 +89,30 @@ impl<const N: usize, const M: usize> Scene<N, M> {
         })
     }
 
+    /// A scene from plain data: the link lengths (exactly `N`, base first) and the circles, as
+    /// a scene file reader or a firmware image holds them.
+    ///
+    /// # Errors
+    /// [`SceneError::JointCount`] for another number of links; otherwise those of
+    /// [`Arm::new`] and [`Scene::new`].
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::{Circle, Scene, SceneError};
+    /// let scene: Scene<2, 4> = Scene::from_links(&[1.5, 1.0], &[Circle::new(2.0, 0.0, 0.3)])?;
+    /// assert!(!scene.is_free(&[0.0, 0.0]));
+    /// let err = Scene::<3, 4>::from_links(&[1.5, 1.0], &[]).unwrap_err();
+    /// assert_eq!(err, SceneError::JointCount { found: 2, expected: 3 });
+    /// # Ok::<(), SceneError>(())
+    /// ```
+    pub fn from_links(links: &[f32], obstacles: &[Circle]) -> Result<Self, SceneError> {
+        let links: [f32; N] = links.try_into().map_err(|_| SceneError::JointCount {
+            found: links.len(),
+            expected: N,
+        })?;
+        Self::new(Arm::new(links)?, obstacles)
+    }
+
     /// The arm.
     pub const fn arm(&self) -> &Arm<N> {
         &self.arm

@@ -855,8 +855,8 @@ fn bad_inputs() {
         [1.0, 1.0],
         [1.0, 0.5],
         [nan, 1.0],
-        [-7.0, 0.0],
-        [0.0, 6.3],
+        [-13.0, 0.0],
+        [0.0, 12.6],
         [0.0, f32::INFINITY],
     ] {
         assert_eq!(
@@ -865,7 +865,18 @@ fn bad_inputs() {
             "{bad:?}"
         );
     }
+    // The limits' one rule is the weight format's (`Limits::new`): two turns either way.
     assert!(new([0.1; 2], None, [Some([-TAU, TAU]), None], &[], &[]).is_ok());
+    assert!(
+        new(
+            [0.1; 2],
+            None,
+            [Some([-2.0 * TAU, 2.0 * TAU]), None],
+            &[],
+            &[]
+        )
+        .is_ok()
+    );
     let ball = Obstacle::Sphere(Sphere::new([1.0; 3], 0.1));
     for (bad, err) in [
         (

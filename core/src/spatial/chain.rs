@@ -1,10 +1,13 @@
-//! Serial chains in space: Denavit-Hartenberg parameters and forward kinematics.
+//! Serial chains in space: Denavit-Hartenberg tables or URDF joints, and forward kinematics.
 
+use super::frame::{self, IDENTITY, M3, Origin};
+use super::urdf::{Fixed, Prepared, UrdfJoint};
 use super::vec3::{V3, axpy, finite, lin};
 use crate::error::SceneError;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
-/// The most links a spatial arm has: one per joint, plus an optional tool link.
+/// The most links a spatial arm has: one per joint, plus the tool link of a DH chain or the
+/// base link of a URDF chain.
 ///
 /// # Example
 /// ```
@@ -22,16 +25,18 @@ pub const MAX_LINKS: usize = crate::arch::MAX_JOINTS as usize + 1;
 /// ```
 pub const MAX_POINTS: usize = MAX_LINKS + 1;
 
-/// Which of the two Denavit-Hartenberg conventions a chain's table is written in.
+/// How a chain's joints are written.
 ///
 /// With `theta_i = q_i + offset_i`, the transform from frame `i - 1` to frame `i` is
 /// - [`Dh`](Self::Dh) (standard): `Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`;
-/// - [`Mdh`](Self::Mdh) (modified, Craig's): `Rx(alpha_i) Tx(a_i) Rz(theta_i) Tz(d_i)`.
+/// - [`Mdh`](Self::Mdh) (modified, Craig's): `Rx(alpha_i) Tx(a_i) Rz(theta_i) Tz(d_i)`;
+/// - [`Urdf`](Self::Urdf): `T_origin_i Rot(axis_i, q_i)` (see [`UrdfJoint`]).
 ///
 /// # Example
 /// ```
 /// use armflow_core::spatial::Convention;
 /// assert_ne!(Convention::Dh, Convention::Mdh);
+/// assert!(Convention::Mdh.is_dh() && !Convention::Urdf.is_dh());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Convention {
@@ -39,6 +44,20 @@ pub enum Convention {
     Dh,
     /// Modified DH (Craig): `Rx(alpha) Tx(a) Rz(theta) Tz(d)`.
     Mdh,
+    /// URDF: a fixed origin (`xyz`, `rpy`), then a turn about a unit axis.
+    Urdf,
+}
+
+impl Convention {
+    /// Whether this is one of the two Denavit-Hartenberg conventions.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(armflow_core::spatial::Convention::Dh.is_dh());
+    /// ```
+    pub const fn is_dh(self) -> bool {
+        matches!(self, Self::Dh | Self::Mdh)
+    }
 }
 
 /// One row of a Denavit-Hartenberg table (lengths in the scene's unit, angles in radians).
@@ -132,13 +151,14 @@ impl Points {
     }
 }
 
-/// A serial chain of `N` revolute joints: a Denavit-Hartenberg table, a base position and an
-/// optional tool point.
+/// A serial chain of `N` revolute joints: a Denavit-Hartenberg table or URDF joints, a base
+/// position and an optional tool point.
 ///
 /// Frame 0 is the base frame: the world axes, moved to `base`. Frame `i` (1 to `N`) is frame
 /// `i - 1` carried by joint `i - 1`'s transform (see [`Convention`]). The tool point is given in
-/// frame `N`. `N` is at most [`MAX_JOINTS`](crate::arch::MAX_JOINTS); a larger `N` does not
-/// compile.
+/// the tip frame: frame `N` for a DH chain, frame `N` carried by the chain's fixed tip origin
+/// for a URDF one ([`Chain::urdf`]). `N` is at most [`MAX_JOINTS`](crate::arch::MAX_JOINTS); a
+/// larger `N` does not compile.
 ///
 /// # Example
 /// ```
@@ -159,23 +179,49 @@ impl Points {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Chain<const N: usize> {
-    convention: Convention,
-    joints: [DhJoint; N],
+    joints: Joints<N>,
     base: V3,
     tool: Option<V3>,
-    /// `[sin alpha, cos alpha]` per joint, for the hand-written kinematics.
-    twist_trig: [[f32; 2]; N],
-    /// `Rx(alpha)` per joint, for the nalgebra kinematics.
-    twist: [UnitQuaternion<f32>; N],
 }
 
+/// The joints of a chain in their convention, with what each needs at run time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Joints<const N: usize> {
+    /// A Denavit-Hartenberg table.
+    Dh {
+        /// [`Convention::Dh`] or [`Convention::Mdh`].
+        convention: Convention,
+        /// The rows, base joint first.
+        rows: [DhJoint; N],
+        /// `[sin alpha, cos alpha]` per joint, for the hand-written kinematics.
+        twist_trig: [[f32; 2]; N],
+        /// `Rx(alpha)` per joint, for the nalgebra kinematics.
+        twist: [UnitQuaternion<f32>; N],
+    },
+    /// URDF joints.
+    Urdf {
+        /// The joints, base joint first.
+        rows: [UrdfJoint; N],
+        /// Their run-time form.
+        prepared: [Prepared; N],
+        /// The fixed transform from frame `N` to the tip frame.
+        tip: Origin,
+        /// Its run-time form.
+        tip_fixed: Fixed,
+    },
+}
+
+/// The world frames of a URDF chain's bodies: frame 0 (the base) to frame `N`.
+pub(crate) type BodyFrames = [(M3, V3); MAX_LINKS];
+
 impl<const N: usize> Chain<N> {
-    /// A chain from its convention, its table (base joint first), the base position and the
-    /// tool point in the last frame; every number must be finite.
+    /// A Denavit-Hartenberg chain from its convention, its table (base joint first), the base
+    /// position and the tool point in the last frame; every number must be finite.
     ///
     /// # Errors
-    /// [`SceneError::BadJoint`] for a row with a non-finite entry, [`SceneError::BadPoint`] for
-    /// a non-finite base or tool coordinate.
+    /// [`SceneError::BadJoint`] for a row with a non-finite entry (or with
+    /// [`Convention::Urdf`], which takes [`Chain::urdf`]), [`SceneError::BadPoint`] for a
+    /// non-finite base or tool coordinate.
     ///
     /// # Example
     /// ```
@@ -190,24 +236,75 @@ impl<const N: usize> Chain<N> {
         base: [f32; 3],
         tool: Option<[f32; 3]>,
     ) -> Result<Self, SceneError> {
+        if !convention.is_dh() {
+            return Err(SceneError::BadJoint { index: 0 });
+        }
         for (index, j) in joints.iter().enumerate() {
             if !finite([j.a, j.alpha, j.d]) || !j.offset.is_finite() {
                 return Err(SceneError::BadJoint { index });
             }
         }
-        if !finite(base) {
-            return Err(SceneError::BadPoint { what: "base" });
-        }
-        if tool.is_some_and(|t| !finite(t)) {
-            return Err(SceneError::BadPoint { what: "tool" });
-        }
+        check_points(base, tool)?;
         Ok(Self::build(convention, joints, base, tool))
     }
 
-    /// A chain from checked parts: precomputes what does not depend on the joint angles.
+    /// A URDF chain: its revolute joints (base joint first; fixed joints folded into the next
+    /// origin), the fixed `tip` transform from the last joint's frame to the tip frame, the
+    /// base position and the tool point in the tip frame.
+    ///
+    /// # Errors
+    /// [`SceneError::BadJoint`] for a joint with a non-finite number or an axis whose length
+    /// is not 1 (within [`AXIS_TOLERANCE`](super::urdf::AXIS_TOLERANCE));
+    /// [`SceneError::BadPoint`] for a non-finite base, tool or tip.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, Origin, UrdfJoint};
+    /// // A vertical joint 0.3 up, then one 0.4 further about the y axis; the tip 0.1 beyond.
+    /// let joints = [
+    ///     UrdfJoint::z(Origin::translation([0.0, 0.0, 0.3])),
+    ///     UrdfJoint { origin: Origin::translation([0.0, 0.0, 0.4]), axis: [0.0, 1.0, 0.0] },
+    /// ];
+    /// let chain = Chain::urdf(joints, Origin::translation([0.0, 0.0, 0.1]), [0.0; 3], None)?;
+    /// assert_eq!(chain.convention(), Convention::Urdf);
+    /// let tip = chain.tip(&[0.0, core::f32::consts::FRAC_PI_2]).translation.vector;
+    /// assert!((tip.x - 0.1).abs() < 1e-6 && (tip.z - 0.7).abs() < 1e-6);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn urdf(
+        joints: [UrdfJoint; N],
+        tip: Origin,
+        base: [f32; 3],
+        tool: Option<[f32; 3]>,
+    ) -> Result<Self, SceneError> {
+        const { assert!(N <= crate::arch::MAX_JOINTS as usize) };
+        if let Some(index) = joints.iter().position(|j| !j.is_valid()) {
+            return Err(SceneError::BadJoint { index });
+        }
+        check_points(base, tool)?;
+        if !tip.is_finite() {
+            return Err(SceneError::BadPoint { what: "tip" });
+        }
+        let mut prepared = [Prepared::IDENTITY; N];
+        for (p, j) in prepared.iter_mut().zip(&joints) {
+            *p = Prepared::new(j);
+        }
+        Ok(Self {
+            joints: Joints::Urdf {
+                rows: joints,
+                prepared,
+                tip,
+                tip_fixed: Fixed::new(&tip),
+            },
+            base,
+            tool,
+        })
+    }
+
+    /// A DH chain from checked parts: precomputes what does not depend on the joint angles.
     pub(crate) fn build(
         convention: Convention,
-        joints: [DhJoint; N],
+        rows: [DhJoint; N],
         base: V3,
         tool: Option<V3>,
     ) -> Self {
@@ -219,22 +316,24 @@ impl<const N: usize> Chain<N> {
         };
         let mut twist_trig = [[0.0, 1.0]; N];
         let mut twist = [UnitQuaternion::identity(); N];
-        for ((trig, rx), j) in twist_trig.iter_mut().zip(&mut twist).zip(&joints) {
+        for ((trig, rx), j) in twist_trig.iter_mut().zip(&mut twist).zip(&rows) {
             let (s, c) = libm::sincosf(j.alpha);
             *trig = [s, c];
             *rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), j.alpha);
         }
         Self {
-            convention,
-            joints,
+            joints: Joints::Dh {
+                convention,
+                rows,
+                twist_trig,
+                twist,
+            },
             base,
             tool,
-            twist_trig,
-            twist,
         }
     }
 
-    /// The convention the table is written in.
+    /// The convention the joints are written in.
     ///
     /// # Example
     /// ```
@@ -244,20 +343,43 @@ impl<const N: usize> Chain<N> {
     /// # Ok::<(), armflow_core::SceneError>(())
     /// ```
     pub const fn convention(&self) -> Convention {
-        self.convention
+        match &self.joints {
+            Joints::Dh { convention, .. } => *convention,
+            Joints::Urdf { .. } => Convention::Urdf,
+        }
     }
 
-    /// The Denavit-Hartenberg table, base joint first.
+    /// The Denavit-Hartenberg table, base joint first; `None` for a URDF chain.
     ///
     /// # Example
     /// ```
     /// use armflow_core::spatial::{Chain, Convention, DhJoint};
     /// let row = DhJoint { a: 0.5, ..DhJoint::default() };
-    /// assert_eq!(Chain::new(Convention::Dh, [row], [0.0; 3], None)?.joints(), &[row]);
+    /// assert_eq!(Chain::new(Convention::Dh, [row], [0.0; 3], None)?.dh_joints(), Some(&[row]));
     /// # Ok::<(), armflow_core::SceneError>(())
     /// ```
-    pub const fn joints(&self) -> &[DhJoint; N] {
-        &self.joints
+    pub const fn dh_joints(&self) -> Option<&[DhJoint; N]> {
+        match &self.joints {
+            Joints::Dh { rows, .. } => Some(rows),
+            Joints::Urdf { .. } => None,
+        }
+    }
+
+    /// The URDF joints and the tip origin; `None` for a DH chain.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Origin, UrdfJoint};
+    /// let j = [UrdfJoint::z(Origin::IDENTITY)];
+    /// let chain = Chain::urdf(j, Origin::IDENTITY, [0.0; 3], None)?;
+    /// assert_eq!(chain.urdf_joints(), Some((&j, Origin::IDENTITY)));
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn urdf_joints(&self) -> Option<(&[UrdfJoint; N], Origin)> {
+        match &self.joints {
+            Joints::Urdf { rows, tip, .. } => Some((rows, *tip)),
+            Joints::Dh { .. } => None,
+        }
     }
 
     /// Where the base frame's origin is in the world.
@@ -273,7 +395,7 @@ impl<const N: usize> Chain<N> {
         self.base
     }
 
-    /// The tool point in the last frame, if the chain has one.
+    /// The tool point in the tip frame, if the chain has one.
     ///
     /// # Example
     /// ```
@@ -289,14 +411,12 @@ impl<const N: usize> Chain<N> {
     /// Forward kinematics: the frame origins `o_0` (the base) to `o_N`, then the tool point
     /// mapped to the world, if the chain has one.
     ///
-    /// This is the hand-written product: each step multiplies the running 3x4 frame by the
-    /// joint's transform written out with its zeros dropped (the rotation about z touches two
-    /// axes, the twist about x the other two), with `sin alpha` and `cos alpha` computed once in
-    /// [`Chain::new`]. It won against [`Chain::points_nalgebra`] (isometry products with the
-    /// twist quaternions precomputed) in `cargo bench -p armflow-core --bench spatial`, one
-    /// criterion run on the project's shared 2-core host: 89 ns against 163 ns for the 7-joint
-    /// Panda chain with its tool (1.8x), 38 ns against 84 ns for a planar 2-link chain (2.2x).
-    /// The two agree to 1e-5 (`tests/spatial.rs`).
+    /// For a DH chain this is the hand-written product: each step multiplies the running 3x4
+    /// frame by the joint's transform written out with its zeros dropped (the rotation about z
+    /// touches two axes, the twist about x the other two), with `sin alpha` and `cos alpha`
+    /// computed once in [`Chain::new`]; `cargo bench -p armflow-core --bench spatial` compares
+    /// it with [`Chain::points_nalgebra`], and the two agree to 1e-5 (`tests/spatial.rs`). A
+    /// URDF chain multiplies its precomputed joint rotations (see [`UrdfJoint`]).
     ///
     /// # Example
     /// ```
@@ -314,31 +434,60 @@ impl<const N: usize> Chain<N> {
     /// # Ok::<(), armflow_core::SceneError>(())
     /// ```
     pub fn points(&self, q: &[f32; N]) -> Points {
+        match &self.joints {
+            Joints::Dh {
+                convention,
+                rows,
+                twist_trig,
+                ..
+            } => self.dh_points(*convention, rows, twist_trig, q),
+            Joints::Urdf { .. } => {
+                let mut frames = [(IDENTITY, [0.0; 3]); MAX_LINKS];
+                self.urdf_frames(q, &mut frames);
+                let mut out = Points::EMPTY;
+                for (_, p) in frames.iter().take(N + 1) {
+                    out.push(*p);
+                }
+                if let Some(t) = self.tool {
+                    let (m, p) = self.tip_frame(&frames);
+                    out.push(frame::place(p, &m, t));
+                }
+                out
+            }
+        }
+    }
+
+    /// The DH product of [`points`](Self::points).
+    #[inline]
+    fn dh_points(
+        &self,
+        convention: Convention,
+        rows: &[DhJoint; N],
+        twist_trig: &[[f32; 2]; N],
+        q: &[f32; N],
+    ) -> Points {
         let mut out = Points::EMPTY;
         out.push(self.base);
         // The running frame: its origin and its axes (the rotation's columns).
         let mut p = self.base;
         let [mut x, mut y, mut z] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-        for ((joint, &[sa, ca]), &qi) in self.joints.iter().zip(&self.twist_trig).zip(q) {
+        for ((joint, &[sa, ca]), &qi) in rows.iter().zip(twist_trig).zip(q) {
             let (st, ct) = libm::sincosf(qi + joint.offset);
-            match self.convention {
-                Convention::Dh => {
-                    // Rz(theta), then Tz(d) along the unchanged z and Tx(a) along the new x,
-                    // then Rx(alpha).
-                    let xr = lin(ct, x, st, y);
-                    let yr = lin(-st, x, ct, y);
-                    p = axpy(axpy(p, joint.d, z), joint.a, xr);
-                    x = xr;
-                    (y, z) = (lin(ca, yr, sa, z), lin(-sa, yr, ca, z));
-                }
-                Convention::Mdh => {
-                    // Rx(alpha), Tx(a) along the unchanged x, Rz(theta), Tz(d) along the z
-                    // that Rz leaves alone.
-                    let yt = lin(ca, y, sa, z);
-                    z = lin(-sa, y, ca, z);
-                    p = axpy(axpy(p, joint.a, x), joint.d, z);
-                    (x, y) = (lin(ct, x, st, yt), lin(-st, x, ct, yt));
-                }
+            if convention == Convention::Mdh {
+                // Rx(alpha), Tx(a) along the unchanged x, Rz(theta), Tz(d) along the z
+                // that Rz leaves alone.
+                let yt = lin(ca, y, sa, z);
+                z = lin(-sa, y, ca, z);
+                p = axpy(axpy(p, joint.a, x), joint.d, z);
+                (x, y) = (lin(ct, x, st, yt), lin(-st, x, ct, yt));
+            } else {
+                // Rz(theta), then Tz(d) along the unchanged z and Tx(a) along the new x,
+                // then Rx(alpha).
+                let xr = lin(ct, x, st, y);
+                let yr = lin(-st, x, ct, y);
+                p = axpy(axpy(p, joint.d, z), joint.a, xr);
+                x = xr;
+                (y, z) = (lin(ca, yr, sa, z), lin(-sa, yr, ca, z));
             }
             out.push(p);
         }
@@ -346,6 +495,34 @@ impl<const N: usize> Chain<N> {
             out.push(axpy(axpy(axpy(p, tx, x), ty, y), tz, z));
         }
         out
+    }
+
+    /// The world frames of a URDF chain's bodies into `out[..=N]`: body 0 is the base frame
+    /// (the world axes at [`base`](Self::base)), body `j + 1` the frame joint `j` turns. A DH
+    /// chain leaves `out` alone.
+    #[inline]
+    pub(crate) fn urdf_frames(&self, q: &[f32; N], out: &mut BodyFrames) {
+        let Joints::Urdf { prepared, .. } = &self.joints else {
+            return;
+        };
+        let mut m = IDENTITY;
+        let mut p = self.base;
+        if let Some(slot) = out.first_mut() {
+            *slot = (m, p);
+        }
+        for ((joint, &qi), slot) in prepared.iter().zip(q).zip(out.iter_mut().skip(1)) {
+            (m, p) = joint.child(&m, p, qi);
+            *slot = (m, p);
+        }
+    }
+
+    /// The tip frame from the bodies' frames (a URDF chain's last frame carried by its tip).
+    fn tip_frame(&self, frames: &BodyFrames) -> (M3, V3) {
+        let (m, p) = frames.get(N).copied().unwrap_or((IDENTITY, self.base));
+        match &self.joints {
+            Joints::Urdf { tip_fixed, .. } => tip_fixed.after(&m, p),
+            Joints::Dh { .. } => (m, p),
+        }
     }
 
     /// The same points as [`Chain::points`], computed through nalgebra's isometry products (the
@@ -371,6 +548,7 @@ impl<const N: usize> Chain<N> {
             out.push(world.translation.vector.into());
         }
         if let Some(t) = self.tool {
+            world *= self.tip_isometry();
             out.push(world.transform_point(&Point3::from(t)).coords.into());
         }
         out
@@ -401,36 +579,112 @@ impl<const N: usize> Chain<N> {
         out
     }
 
+    /// The world pose of the tip frame: frame `N` for a DH chain, frame `N` carried by the tip
+    /// origin for a URDF one. The tool point is given in this frame.
+    ///
+    /// A URDF chain's pose comes from the same products as the collision check's (the
+    /// rotation turned into a quaternion), a DH chain's from [`frames`](Self::frames).
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// let chain = Chain::new(Convention::Dh, [DhJoint { a: 1.0, ..DhJoint::default() }], [0.0; 3], None)?;
+    /// assert!((chain.tip(&[0.0]).translation.vector.x - 1.0).abs() < 1e-6);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn tip(&self, q: &[f32; N]) -> Isometry3<f32> {
+        match &self.joints {
+            Joints::Dh { .. } => self
+                .frames(q)
+                .last()
+                .copied()
+                .unwrap_or(self.base_isometry()),
+            Joints::Urdf { .. } => {
+                let mut frames = [(IDENTITY, [0.0; 3]); MAX_LINKS];
+                self.urdf_frames(q, &mut frames);
+                let (m, p) = self.tip_frame(&frames);
+                frame::isometry(&m, p)
+            }
+        }
+    }
+
     fn base_isometry(&self) -> Isometry3<f32> {
         let [x, y, z] = self.base;
         Isometry3::translation(x, y, z)
     }
 
-    /// The transform from frame `i` to frame `i + 1` at joint angle `qi`.
-    fn joint_isometry(&self, i: usize, qi: f32) -> Isometry3<f32> {
-        let (Some(joint), Some(&[sa, ca]), Some(twist)) = (
-            self.joints.get(i),
-            self.twist_trig.get(i),
-            self.twist.get(i),
-        ) else {
-            return Isometry3::identity();
-        };
-        let theta = qi + joint.offset;
-        let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
-        match self.convention {
-            Convention::Dh => {
-                let (st, ct) = libm::sincosf(theta);
-                Isometry3::from_parts(
-                    Translation3::new(joint.a * ct, joint.a * st, joint.d),
-                    turn * twist,
-                )
-            }
-            Convention::Mdh => Isometry3::from_parts(
-                Translation3::new(joint.a, -sa * joint.d, ca * joint.d),
-                twist * turn,
-            ),
+    /// The fixed transform from frame `N` to the tip frame.
+    fn tip_isometry(&self) -> Isometry3<f32> {
+        match &self.joints {
+            Joints::Urdf { tip, .. } => origin_isometry(tip),
+            Joints::Dh { .. } => Isometry3::identity(),
         }
     }
+
+    /// The transform from frame `i` to frame `i + 1` at joint angle `qi`.
+    fn joint_isometry(&self, i: usize, qi: f32) -> Isometry3<f32> {
+        match &self.joints {
+            Joints::Dh {
+                convention,
+                rows,
+                twist_trig,
+                twist,
+            } => {
+                let (Some(joint), Some(&[sa, ca]), Some(twist)) =
+                    (rows.get(i), twist_trig.get(i), twist.get(i))
+                else {
+                    return Isometry3::identity();
+                };
+                let theta = qi + joint.offset;
+                let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
+                if *convention == Convention::Mdh {
+                    Isometry3::from_parts(
+                        Translation3::new(joint.a, -sa * joint.d, ca * joint.d),
+                        twist * turn,
+                    )
+                } else {
+                    let (st, ct) = libm::sincosf(theta);
+                    Isometry3::from_parts(
+                        Translation3::new(joint.a * ct, joint.a * st, joint.d),
+                        turn * twist,
+                    )
+                }
+            }
+            Joints::Urdf { rows, .. } => {
+                let Some(joint) = rows.get(i) else {
+                    return Isometry3::identity();
+                };
+                let [x, y, z] = joint.axis;
+                let axis = nalgebra::Unit::new_normalize(Vector3::new(x, y, z));
+                origin_isometry(&joint.origin)
+                    * Isometry3::from_parts(
+                        Translation3::identity(),
+                        UnitQuaternion::from_axis_angle(&axis, qi),
+                    )
+            }
+        }
+    }
+}
+
+/// A URDF origin as an isometry: translate, then `Rz(yaw) Ry(pitch) Rx(roll)`.
+fn origin_isometry(o: &Origin) -> Isometry3<f32> {
+    let [r, p, y] = o.rpy;
+    let [tx, ty, tz] = o.xyz;
+    Isometry3::from_parts(
+        Translation3::new(tx, ty, tz),
+        UnitQuaternion::from_euler_angles(r, p, y),
+    )
+}
+
+/// Refuses a non-finite base or tool point.
+fn check_points(base: V3, tool: Option<V3>) -> Result<(), SceneError> {
+    if !finite(base) {
+        return Err(SceneError::BadPoint { what: "base" });
+    }
+    if tool.is_some_and(|t| !finite(t)) {
+        return Err(SceneError::BadPoint { what: "tool" });
+    }
+    Ok(())
 }
 
 #[cfg(test)]

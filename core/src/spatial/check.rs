@@ -1,16 +1,13 @@
-//! A spatial arm among obstacles: capsule links, joint limits, self-collision, the exact
-//! collision test and the signed clearance.
+//! A spatial arm among obstacles: capsule links, joint limits, self-collision pairs; the
+//! scene's parts and how it is built. The test itself is in [`contact`](super::contact).
 
-use super::chain::{Chain, Convention, DhJoint, MAX_LINKS, Points};
-use super::distance::{bounds, box_gap_sq, segment_segment_sq};
-use super::obstacle::{Obstacle, Sphere, closer};
-use crate::angle::TAU;
+use super::capsule::{Capsule, MAX_CAPSULES};
+use super::chain::{Chain, Convention, DhJoint, MAX_LINKS};
+use super::obstacle::{Obstacle, Sphere};
 use crate::error::SceneError;
+use crate::limits::Limits;
 use crate::scene::Scene;
-use core::f32::consts::PI;
-use core::ops::ControlFlow;
 use heapless::Vec;
-use rand_core::Rng;
 
 /// The most link pairs a scene can check for self-collision.
 const MAX_PAIRS: usize = MAX_LINKS * (MAX_LINKS - 1) / 2;
@@ -18,56 +15,27 @@ const MAX_PAIRS: usize = MAX_LINKS * (MAX_LINKS - 1) / 2;
 // The skip rows are `u16` bit sets and pair indices are stored as `u8`.
 const _: () = assert!(MAX_LINKS <= 16);
 
-/// One reason a configuration is not free, as [`SpatialScene::first_contact`] and
-/// [`SpatialScene::for_each_contact`] report it.
-///
-/// # Example
-/// ```
-/// use armflow_core::spatial::Contact;
-/// let c = Contact::Obstacle { link: 2, obstacle: 0 };
-/// assert!(matches!(c, Contact::Obstacle { link: 2, .. }));
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Contact {
-    /// A limited joint is outside its limits, or a joint angle is not finite.
-    Limit {
-        /// The joint (0 is the one at the base).
-        joint: usize,
-    },
-    /// A link collides with an obstacle.
-    Obstacle {
-        /// The link (0-based; link `N` is the tool link).
-        link: usize,
-        /// The obstacle's index in [`SpatialScene::obstacles`].
-        obstacle: usize,
-    },
-    /// Two links collide with each other.
-    SelfPair {
-        /// The lower link index.
-        a: usize,
-        /// The higher link index, at least `a + 2`.
-        b: usize,
-    },
-}
-
-/// A pair of links checked for self-collision, with the square of their summed radii.
+/// A pair of links checked for self-collision.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Pair {
-    a: u8,
-    b: u8,
-    reach_sq: f32,
+pub(crate) struct Pair {
+    pub(crate) a: u8,
+    pub(crate) b: u8,
 }
 
 /// A spatial arm of `N` revolute joints among at most `M` obstacles.
 ///
-/// With frame origins `o_0` (the base) to `o_N` (see [`Chain::points`]), link `i` (0-based) is
-/// the capsule of radius `r_i` around the segment `o_i -> o_{i+1}`; with a tool there is one
-/// more, link `N`, from `o_N` to the tool point. A configuration collides when
+/// Its links are capsules. For a Denavit-Hartenberg chain, with frame origins `o_0` (the base)
+/// to `o_N` (see [`Chain::points`]), link `i` (0-based) is the capsule of radius `r_i` around
+/// the segment `o_i -> o_{i+1}`; with a tool there is one more, link `N`, from `o_N` to the
+/// tool point. For a URDF chain link 0 is the base link and link `j + 1` the link joint `j`
+/// turns, each with any number of [`Capsule`]s in its own frame (the tool point has none). A
+/// configuration collides when
 /// - a limited joint is outside `[lo, hi]` (at exactly `lo` or `hi` is free; the raw angle is
-///   compared, no wrapping), or any joint angle is NaN or infinite;
+///   compared, no wrapping), or any joint angle is NaN or infinite ([`Limits::admits`]);
 /// - a capsule comes closer than its radius to a box, or reaches it (see [`Aabb`](super::Aabb));
 /// - a capsule comes closer than the two radii summed to a sphere;
-/// - two capsules `i` and `j >= i + 2` that are not skipped come closer than their radii summed.
+/// - a capsule of link `i` and one of link `j >= i + 2`, a pair not skipped, come closer than
+///   their radii summed.
 ///
 /// Distance equal to the threshold is free; squared distances are compared with squared
 /// thresholds, as in the planar [`Scene`]. Adjacent links share a joint and are never checked
@@ -90,21 +58,24 @@ struct Pair {
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpatialScene<const N: usize, const M: usize> {
-    chain: Chain<N>,
-    /// Link radii, then zeros past the last link.
-    radii: [f32; MAX_LINKS],
-    limits: [Option<[f32; 2]>; N],
-    obstacles: Vec<Obstacle, M>,
+    pub(crate) chain: Chain<N>,
+    /// The capsules, link by link. A DH link's one capsule has only its radius and link: its
+    /// ends are the link's frame origins.
+    pub(crate) capsules: Vec<Capsule, MAX_CAPSULES>,
+    /// Link `l`'s capsules are `capsules[spans[l][0]..spans[l][1]]`.
+    pub(crate) spans: [[u8; 2]; MAX_LINKS],
+    pub(crate) limits: Limits,
+    pub(crate) obstacles: Vec<Obstacle, M>,
     /// Bit `b` of row `a` is set when the pair `(a, b)` is not checked (symmetric; adjacent
     /// pairs and the diagonal are always set).
-    skip: [u16; MAX_LINKS],
+    pub(crate) skip: [u16; MAX_LINKS],
     /// The pairs that are checked, `a < b`, in order.
-    pairs: Vec<Pair, MAX_PAIRS>,
+    pub(crate) pairs: Vec<Pair, MAX_PAIRS>,
 }
 
 impl<const N: usize, const M: usize> SpatialScene<N, M> {
-    /// A scene from a chain, the link radii, the limits, the obstacles and the link pairs left
-    /// out of the self-collision test.
+    /// A scene of a Denavit-Hartenberg chain from the link radii, the limits, the obstacles and
+    /// the link pairs left out of the self-collision test.
     ///
     /// `radii[i]` is link `i`'s capsule radius; `tool_radius` is the tool link's, used only when
     /// the chain has a tool (`None`: the last joint link's radius). `limits[j]` is
@@ -113,10 +84,13 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
     ///
     /// # Errors
     /// - [`SceneError::BadRadius`]: a radius negative or not finite (link `N` is the tool's);
-    /// - [`SceneError::BadLimits`]: limits not finite, not `lo < hi`, or outside `[-2 pi, 2 pi]`;
+    /// - [`SceneError::BadLimits`]: limits [`Limits::new`] refuses (not finite, not `lo < hi`,
+    ///   or outside `[-4 pi, 4 pi]`);
     /// - [`SceneError::BadObstacle`] / [`SceneError::BadBox`]: see [`Obstacle::validate`];
     /// - [`SceneError::TooManyObstacles`]: more than `M` obstacles;
-    /// - [`SceneError::BadSkip`]: a skip pair naming a link past [`links`](Self::links).
+    /// - [`SceneError::BadSkip`]: a skip pair naming a link past [`links`](Self::links);
+    /// - [`SceneError::WrongConvention`]: a URDF chain (it takes
+    ///   [`with_capsules`](Self::with_capsules)).
     ///
     /// # Example
     /// ```
@@ -134,38 +108,103 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
         obstacles: &[Obstacle],
         skip: &[[usize; 2]],
     ) -> Result<Self, SceneError> {
+        if !chain.convention().is_dh() {
+            return Err(SceneError::WrongConvention);
+        }
         let good = |r: f32| r.is_finite() && r >= 0.0;
-        let mut all = [0.0; MAX_LINKS];
-        for (link, (slot, &r)) in all.iter_mut().zip(&radii).enumerate() {
-            if !good(r) {
-                return Err(SceneError::BadRadius { link });
-            }
-            *slot = r;
+        if let Some(link) = radii.iter().position(|&r| !good(r)) {
+            return Err(SceneError::BadRadius { link });
         }
         if tool_radius.is_some_and(|r| !good(r)) {
             return Err(SceneError::BadRadius { link: N });
         }
-        if chain.tool().is_some() {
-            let r = tool_radius.unwrap_or_else(|| radii.last().copied().unwrap_or(0.0));
-            if let Some(slot) = all.get_mut(N) {
-                *slot = r;
+        let mut capsules = Vec::new();
+        let tool = chain
+            .tool()
+            .map(|_| tool_radius.unwrap_or_else(|| radii.last().copied().unwrap_or(0.0)));
+        for (link, &radius) in radii.iter().chain(&tool).enumerate() {
+            // At most MAX_LINKS links, fewer than MAX_CAPSULES.
+            let _ = capsules.push(Capsule {
+                link: link as u8,
+                radius,
+                ..Capsule::default()
+            });
+        }
+        Self::assemble(chain, capsules, &limits, obstacles, skip)
+    }
+
+    /// A scene of a URDF chain from its links' capsules (in any order; each names its link, 0
+    /// to `N`), the limits, the obstacles and the link pairs left out of the self-collision
+    /// test.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); [`SceneError::BadCapsule`] for a capsule with a non-finite end, a
+    /// negative or non-finite radius, a link past `N`, or one more than [`MAX_CAPSULES`];
+    /// [`SceneError::WrongConvention`] for a DH chain.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Capsule, Chain, Contact, Obstacle, Origin, SpatialScene, Sphere, UrdfJoint};
+    /// // Two joints about z, 0.5 apart along x; each moving link a capsule 0.5 along its x.
+    /// let joints = [UrdfJoint::z(Origin::IDENTITY), UrdfJoint::z(Origin::translation([0.5, 0.0, 0.0]))];
+    /// let chain = Chain::urdf(joints, Origin::IDENTITY, [0.0; 3], None)?;
+    /// let capsules = [1, 2].map(|link| Capsule { link, a: [0.0; 3], b: [0.5, 0.0, 0.0], radius: 0.05 });
+    /// let ball = Obstacle::Sphere(Sphere::new([1.0, 0.0, 0.0], 0.1));
+    /// let scene = SpatialScene::<2, 1>::with_capsules(chain, &capsules, [None; 2], &[ball], &[])?;
+    /// assert_eq!(scene.links(), 3); // the base link, then one per joint
+    /// assert_eq!(scene.first_contact(&[0.0, 0.0]), Some(Contact::Obstacle { link: 2, obstacle: 0 }));
+    /// assert!(scene.is_free(&[0.0, 1.0]));
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn with_capsules(
+        chain: Chain<N>,
+        capsules: &[Capsule],
+        limits: [Option<[f32; 2]>; N],
+        obstacles: &[Obstacle],
+        skip: &[[usize; 2]],
+    ) -> Result<Self, SceneError> {
+        if chain.convention() != Convention::Urdf {
+            return Err(SceneError::WrongConvention);
+        }
+        let mut sorted = Vec::new();
+        for (index, c) in capsules.iter().enumerate() {
+            if !c.is_valid() || usize::from(c.link) > N {
+                return Err(SceneError::BadCapsule { index });
+            }
+            sorted
+                .push(*c)
+                .map_err(|_| SceneError::BadCapsule { index })?;
+        }
+        // A stable sort by link (insertion: at most MAX_CAPSULES items, no allocation).
+        for i in 1..sorted.len() {
+            let mut j = i;
+            while j > 0 && sorted.get(j - 1).map(|c| c.link) > sorted.get(j).map(|c| c.link) {
+                sorted.swap(j - 1, j);
+                j -= 1;
             }
         }
-        for (joint, lim) in limits.iter().enumerate() {
-            if let Some([lo, hi]) = *lim {
-                let ok = lo.is_finite() && hi.is_finite() && lo < hi && lo >= -TAU && hi <= TAU;
-                if !ok {
-                    return Err(SceneError::BadLimits { joint });
-                }
-            }
-        }
+        Self::assemble(chain, sorted, &limits, obstacles, skip)
+    }
+
+    /// The scene from checked capsules (sorted by link): limits, obstacles, skip rows, pairs.
+    fn assemble(
+        chain: Chain<N>,
+        capsules: Vec<Capsule, MAX_CAPSULES>,
+        limits: &[Option<[f32; 2]>; N],
+        obstacles: &[Obstacle],
+        skip: &[[usize; 2]],
+    ) -> Result<Self, SceneError> {
+        let limits = Limits::new(limits).map_err(|e| match e {
+            crate::ArchError::BadLimits { joint, .. } => SceneError::BadLimits { joint },
+            _ => SceneError::BadLimits { joint: 0 },
+        })?;
         let mut list = Vec::new();
         for (index, o) in obstacles.iter().enumerate() {
             o.validate(index)?;
             list.push(*o)
                 .map_err(|_| SceneError::TooManyObstacles { capacity: M })?;
         }
-        let links = N + usize::from(chain.tool().is_some());
+        let links = links_of(&chain);
         let mut skip_rows = adjacent_rows();
         for (index, &[a, b]) in skip.iter().enumerate() {
             if a >= links || b >= links {
@@ -177,20 +216,29 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
         for a in 0..links {
             for b in a + 2..links {
                 if skip_rows.get(a).is_some_and(|row| row & (1 << b) == 0) {
-                    let reach =
-                        all.get(a).copied().unwrap_or(0.0) + all.get(b).copied().unwrap_or(0.0);
                     // At most MAX_PAIRS pairs exist, so the push cannot fail.
                     let _ = pairs.push(Pair {
                         a: a as u8,
                         b: b as u8,
-                        reach_sq: reach * reach,
                     });
                 }
             }
         }
+        let mut spans = [[0u8; 2]; MAX_LINKS];
+        for (link, span) in spans.iter_mut().enumerate() {
+            let first = capsules.iter().position(|c| usize::from(c.link) >= link);
+            let start = first.unwrap_or(capsules.len());
+            let count = capsules
+                .iter()
+                .skip(start)
+                .take_while(|c| usize::from(c.link) == link)
+                .count();
+            *span = [start as u8, (start + count) as u8];
+        }
         Ok(Self {
             chain,
-            radii: all,
+            capsules,
+            spans,
             limits,
             obstacles: list,
             skip: skip_rows,
@@ -231,10 +279,23 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
                 break;
             }
         }
+        let mut capsules = Vec::new();
+        let mut spans = [[0u8; 2]; MAX_LINKS];
+        for (link, span) in spans.iter_mut().enumerate().take(N) {
+            let _ = capsules.push(Capsule {
+                link: link as u8,
+                ..Capsule::default()
+            });
+            *span = [link as u8, link as u8 + 1];
+        }
+        for span in spans.iter_mut().skip(N) {
+            *span = [N as u8; 2];
+        }
         Self {
             chain: Chain::build(Convention::Dh, joints, [0.0; 3], None),
-            radii: [0.0; MAX_LINKS],
-            limits: [None; N],
+            capsules,
+            spans,
+            limits: Limits::NONE,
             obstacles,
             skip: [u16::MAX; MAX_LINKS],
             pairs: Vec::new(),
@@ -247,14 +308,16 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
     /// ```
     /// # use armflow_core::{spatial::SpatialScene, Arm, Scene};
     /// let planar: Scene<2, 1> = Scene::new(Arm::new([1.5, 1.0])?, &[])?;
-    /// assert_eq!(SpatialScene::from_planar(&planar).chain().joints()[1].a, 1.0);
+    /// let rows = SpatialScene::from_planar(&planar).chain().dh_joints().copied();
+    /// assert_eq!(rows.map(|r| r[1].a), Some(1.0));
     /// # Ok::<(), armflow_core::SceneError>(())
     /// ```
     pub const fn chain(&self) -> &Chain<N> {
         &self.chain
     }
 
-    /// How many links there are: `N`, or `N + 1` with a tool.
+    /// How many links there are: `N`, or `N + 1` with a tool, for a DH chain; `N + 1` (the
+    /// base link, then one per joint) for a URDF chain.
     ///
     /// # Example
     /// ```
@@ -265,10 +328,11 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
     /// # Ok::<(), armflow_core::SceneError>(())
     /// ```
     pub fn links(&self) -> usize {
-        N + usize::from(self.chain.tool().is_some())
+        links_of(&self.chain)
     }
 
-    /// The capsule radius of `link` (link `N` is the tool link); 0 past the last link.
+    /// The capsule radius of `link` (link `N` of a DH chain is the tool link); the largest of
+    /// its capsules' for a URDF link; 0 past the last link or for a link without capsules.
     ///
     /// # Example
     /// ```
@@ -279,20 +343,56 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
     /// # Ok::<(), armflow_core::SceneError>(())
     /// ```
     pub fn radius(&self, link: usize) -> f32 {
-        self.radii.get(link).copied().unwrap_or(0.0)
+        self.link_capsules(link)
+            .iter()
+            .fold(0.0, |r, c| r.max(c.radius))
     }
 
-    /// The joint limits: `Some([lo, hi])` for a limited joint, `None` for a periodic one.
+    /// The capsules of `link`, in its own frame (for a DH link: the radius alone, its ends
+    /// zero, as the segment is the link's frame origins); empty past the last link.
     ///
     /// # Example
     /// ```
-    /// # use armflow_core::{spatial::SpatialScene, Arm, Scene};
-    /// let planar: Scene<2, 1> = Scene::new(Arm::new([1.5, 1.0])?, &[])?;
-    /// assert_eq!(SpatialScene::from_planar(&planar).limits(), &[None, None]);
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint, SpatialScene};
+    /// let chain = Chain::new(Convention::Dh, [DhJoint::default(); 2], [0.0; 3], None)?;
+    /// let scene = SpatialScene::<2, 0>::new(chain, [0.3, 0.2], None, [None; 2], &[], &[])?;
+    /// assert_eq!(scene.link_capsules(1)[0].radius, 0.2);
+    /// assert!(scene.link_capsules(2).is_empty());
     /// # Ok::<(), armflow_core::SceneError>(())
     /// ```
-    pub const fn limits(&self) -> &[Option<[f32; 2]>; N] {
-        &self.limits
+    pub fn link_capsules(&self, link: usize) -> &[Capsule] {
+        let [a, b] = self.spans.get(link).copied().unwrap_or([0, 0]);
+        self.capsules
+            .get(usize::from(a)..usize::from(b))
+            .unwrap_or(&[])
+    }
+
+    /// Every capsule, link by link (see [`link_capsules`](Self::link_capsules)).
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint, SpatialScene};
+    /// let chain = Chain::new(Convention::Dh, [DhJoint::default(); 2], [0.0; 3], None)?;
+    /// let scene = SpatialScene::<2, 0>::new(chain, [0.3, 0.2], None, [None; 2], &[], &[])?;
+    /// assert_eq!(scene.capsules().len(), 2);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn capsules(&self) -> &[Capsule] {
+        &self.capsules
+    }
+
+    /// The joint limits, the one owner of the rule a configuration is checked against
+    /// ([`Limits::admits`]) and drawn within ([`Limits::uniform`]).
+    ///
+    /// # Example
+    /// ```
+    /// # use armflow_core::{spatial::SpatialScene, Arm, Limits, Scene};
+    /// let planar: Scene<2, 1> = Scene::new(Arm::new([1.5, 1.0])?, &[])?;
+    /// assert_eq!(SpatialScene::from_planar(&planar).limits(), Limits::NONE);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub const fn limits(&self) -> Limits {
+        self.limits
     }
 
     /// The obstacles.
@@ -326,214 +426,15 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
         }
         self.skip.get(a).is_none_or(|row| row & (1 << b) != 0)
     }
-
-    /// Whether configuration `q` is collision-free: the exact test (see [`SpatialScene`]).
-    ///
-    /// # Example
-    /// ```
-    /// use armflow_core::spatial::{Chain, Convention, DhJoint, SpatialScene};
-    /// let chain = Chain::new(Convention::Dh, [DhJoint::default()], [0.0; 3], None)?;
-    /// let scene = SpatialScene::<1, 0>::new(chain, [0.1], None, [Some([-1.0, 1.0])], &[], &[])?;
-    /// assert!(scene.is_free(&[1.0]) && !scene.is_free(&[1.01]) && !scene.is_free(&[f32::NAN]));
-    /// # Ok::<(), armflow_core::SceneError>(())
-    /// ```
-    pub fn is_free(&self, q: &[f32; N]) -> bool {
-        self.visit(q, |_| ControlFlow::Break(())).is_continue()
-    }
-
-    /// The first contact of `q` in the test's fixed order: limits (by joint), then link against
-    /// obstacle (all obstacles of link 0 first), then self pairs (by `a`, then `b`); `None` when
-    /// `q` is free.
-    ///
-    /// # Example
-    /// ```
-    /// use armflow_core::spatial::{Chain, Contact, Convention, DhJoint, SpatialScene};
-    /// let chain = Chain::new(Convention::Dh, [DhJoint::default(); 2], [0.0; 3], None)?;
-    /// let scene = SpatialScene::<2, 0>::new(chain, [0.1; 2], None, [None, Some([0.0, 1.0])], &[], &[])?;
-    /// assert_eq!(scene.first_contact(&[0.0, -0.5]), Some(Contact::Limit { joint: 1 }));
-    /// assert_eq!(scene.first_contact(&[0.0, 0.5]), None);
-    /// # Ok::<(), armflow_core::SceneError>(())
-    /// ```
-    pub fn first_contact(&self, q: &[f32; N]) -> Option<Contact> {
-        let mut found = None;
-        let _ = self.visit(q, |c| {
-            found = Some(c);
-            ControlFlow::Break(())
-        });
-        found
-    }
-
-    /// Calls `f` with every contact of `q`, in the order of
-    /// [`first_contact`](Self::first_contact): for reports of which collisions remain.
-    ///
-    /// # Example
-    /// ```
-    /// use armflow_core::spatial::{Chain, Contact, Convention, DhJoint, Obstacle, SpatialScene, Sphere};
-    /// let link = DhJoint { a: 1.0, ..DhJoint::default() };
-    /// let chain = Chain::new(Convention::Dh, [link; 2], [0.0; 3], None)?;
-    /// let ball = Obstacle::Sphere(Sphere::new([1.0, 0.0, 0.0], 0.2));
-    /// let scene = SpatialScene::<2, 1>::new(chain, [0.05; 2], None, [None; 2], &[ball], &[])?;
-    /// let mut links = [false; 2];
-    /// scene.for_each_contact(&[0.0, 0.0], |c| {
-    ///     if let Contact::Obstacle { link, .. } = c { links[link] = true; }
-    /// });
-    /// assert_eq!(links, [true, true]); // the ball sits on the elbow
-    /// # Ok::<(), armflow_core::SceneError>(())
-    /// ```
-    pub fn for_each_contact(&self, q: &[f32; N], mut f: impl FnMut(Contact)) {
-        let _ = self.visit(q, |c| {
-            f(c);
-            ControlFlow::Continue(())
-        });
-    }
-
-    /// The signed clearance of `q`: the smallest surface distance over every pair the test
-    /// checks (negative when they overlap), `f32::NEG_INFINITY` when a joint is outside its
-    /// limits or not finite, `f32::INFINITY` with nothing to check.
-    ///
-    /// A sphere or another link: the segments' distance minus both radii. A box: the
-    /// segment's distance to it minus the link radius, and once the segment reaches the box,
-    /// minus its depth inside and the radius (see [`Obstacle::capsule_clearance`]).
-    ///
-    /// # Example
-    /// ```
-    /// use armflow_core::spatial::{Aabb, Chain, Convention, DhJoint, Obstacle, SpatialScene};
-    /// let link = DhJoint { a: 1.0, ..DhJoint::default() };
-    /// let chain = Chain::new(Convention::Dh, [link], [0.0; 3], None)?;
-    /// let wall = Obstacle::Box(Aabb::new([2.0, 0.0, 0.0], [0.5; 3]));
-    /// let scene = SpatialScene::<1, 1>::new(chain, [0.1], None, [Some([-1.0, 1.0])], &[wall], &[])?;
-    /// assert!((scene.clearance(&[0.0]) - 0.4).abs() < 1e-6);
-    /// assert_eq!(scene.clearance(&[2.0]), f32::NEG_INFINITY);
-    /// # Ok::<(), armflow_core::SceneError>(())
-    /// ```
-    pub fn clearance(&self, q: &[f32; N]) -> f32 {
-        if self.limit_contact(q).is_some() {
-            return f32::NEG_INFINITY;
-        }
-        let points = self.chain.points(q);
-        let mut best = f32::INFINITY;
-        for (seg, &r) in points.as_slice().windows(2).zip(&self.radii) {
-            let &[a, b] = seg else { continue };
-            for o in &self.obstacles {
-                best = best.min(o.capsule_clearance(a, b, r));
-            }
-        }
-        for pair in &self.pairs {
-            let (Some((a0, a1)), Some((b0, b1))) =
-                (segment(&points, pair.a), segment(&points, pair.b))
-            else {
-                continue;
-            };
-            let reach = self.radius(pair.a.into()) + self.radius(pair.b.into());
-            best = best.min(libm::sqrtf(segment_segment_sq(a0, a1, b0, b1)) - reach);
-        }
-        best
-    }
-
-    /// A configuration uniform over the joint ranges: a limited joint uniform in `[lo, hi]`
-    /// (never outside, whatever the rounding), a periodic one in `[-pi, pi)` exactly as
-    /// [`uniform_config`](crate::rng::uniform_config) draws it. One 32-bit draw per joint, in
-    /// order, so a scene without limits gives `uniform_config`'s configuration.
-    ///
-    /// # Example
-    /// ```
-    /// use armflow_core::rng::{Prng, SeedableRng};
-    /// use armflow_core::spatial::{Chain, Convention, DhJoint, SpatialScene};
-    /// let chain = Chain::new(Convention::Dh, [DhJoint::default(); 2], [0.0; 3], None)?;
-    /// let scene = SpatialScene::<2, 0>::new(chain, [0.0; 2], None, [Some([0.5, 0.6]), None], &[], &[])?;
-    /// let q = scene.uniform(&mut Prng::seed_from_u64(1));
-    /// assert!((0.5..=0.6).contains(&q[0]) && (-3.1416..3.1416).contains(&q[1]));
-    /// # Ok::<(), armflow_core::SceneError>(())
-    /// ```
-    pub fn uniform<R: Rng + ?Sized>(&self, rng: &mut R) -> [f32; N] {
-        let mut q = [0.0; N];
-        for (a, lim) in q.iter_mut().zip(&self.limits) {
-            *a = match *lim {
-                Some([lo, hi]) => crate::rng::uniform(rng, lo, hi).max(lo).min(hi),
-                None => crate::angle::wrap(crate::rng::uniform(rng, -PI, PI)),
-            };
-        }
-        q
-    }
-
-    /// The first joint outside its limits or at a non-finite angle.
-    fn limit_contact(&self, q: &[f32; N]) -> Option<usize> {
-        q.iter().zip(&self.limits).position(|(&a, lim)| match *lim {
-            Some([lo, hi]) => !(a >= lo && a <= hi),
-            None => !a.is_finite(),
-        })
-    }
-
-    /// Runs the test in its fixed order, handing each contact to `f` until it breaks.
-    #[inline]
-    fn visit(
-        &self,
-        q: &[f32; N],
-        mut f: impl FnMut(Contact) -> ControlFlow<()>,
-    ) -> ControlFlow<()> {
-        for (joint, (&a, lim)) in q.iter().zip(&self.limits).enumerate() {
-            let inside = match *lim {
-                Some([lo, hi]) => a >= lo && a <= hi,
-                None => a.is_finite(),
-            };
-            if !inside {
-                f(Contact::Limit { joint })?;
-            }
-        }
-        let points = self.chain.points(q);
-        for (link, (seg, &r)) in points.as_slice().windows(2).zip(&self.radii).enumerate() {
-            let &[a, b] = seg else { continue };
-            for (obstacle, o) in self.obstacles.iter().enumerate() {
-                if o.hits_capsule(a, b, r) {
-                    f(Contact::Obstacle { link, obstacle })?;
-                }
-            }
-        }
-        if self.pairs.is_empty() {
-            return ControlFlow::Continue(());
-        }
-        // Each link's bounding box: the gap between two of them is a lower bound on the links'
-        // distance that settles most pairs without the exact distance.
-        let mut boxes = [([0.0f32; 3], [0.0f32; 3]); MAX_LINKS];
-        for (slot, seg) in boxes.iter_mut().zip(points.as_slice().windows(2)) {
-            if let &[a, b] = seg {
-                *slot = bounds(a, b);
-            }
-        }
-        let pts = points.as_slice();
-        for pair in &self.pairs {
-            let (i, j) = (usize::from(pair.a), usize::from(pair.b));
-            let (Some(&(lo_a, hi_a)), Some(&(lo_b, hi_b))) = (boxes.get(i), boxes.get(j)) else {
-                continue;
-            };
-            if box_gap_sq(lo_a, hi_a, lo_b, hi_b) >= pair.reach_sq {
-                continue;
-            }
-            // Element by element: copying the segments out as pairs of arrays made the
-            // compiler shuffle them through the stack in pieces that stall on reload.
-            let (Some(&a0), Some(&a1), Some(&b0), Some(&b1)) =
-                (pts.get(i), pts.get(i + 1), pts.get(j), pts.get(j + 1))
-            else {
-                continue;
-            };
-            if closer(segment_segment_sq(a0, a1, b0, b1), pair.reach_sq) {
-                f(Contact::SelfPair {
-                    a: pair.a.into(),
-                    b: pair.b.into(),
-                })?;
-            }
-        }
-        ControlFlow::Continue(())
-    }
 }
 
-/// The ends of `link`'s segment.
-#[inline]
-fn segment(points: &Points, link: u8) -> Option<([f32; 3], [f32; 3])> {
-    let i = usize::from(link);
-    match points.as_slice().get(i..i + 2)? {
-        &[a, b] => Some((a, b)),
-        _ => None,
+/// The links of a chain's scene: a DH chain's joints (and the tool link), a URDF chain's base
+/// link and joints.
+fn links_of<const N: usize>(chain: &Chain<N>) -> usize {
+    if chain.convention().is_dh() {
+        N + usize::from(chain.tool().is_some())
+    } else {
+        N + 1
     }
 }
 

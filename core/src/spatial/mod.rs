@@ -1,12 +1,17 @@
-//! Spatial serial arms: Denavit-Hartenberg chains, capsule links, sphere and box obstacles,
-//! self-collision and joint limits.
+//! Spatial serial arms: Denavit-Hartenberg or URDF chains, capsule links, sphere and box
+//! obstacles, self-collision and joint limits.
 //!
 //! | module | holds |
 //! |---|---|
-//! | [`chain`] | DH and modified-DH tables, forward kinematics (hand-written and nalgebra) |
+//! | [`chain`] | DH, modified-DH and URDF chains, forward kinematics (hand-written and nalgebra) |
+//! | [`urdf`] | URDF joints: a fixed origin and a unit axis |
+//! | [`frame`] | URDF origins (`xyz`, `rpy`) and the rotation products |
+//! | [`capsule`] | a link's capsules in its frame, and in the world at a configuration |
 //! | [`distance`] | exact squared distances: segment-point, segment-segment, segment-box |
 //! | [`obstacle`] | spheres, axis-aligned boxes, and how close a capsule comes to each |
-//! | [`check`] | the scene: radii, limits, skipped pairs, the collision test, clearance |
+//! | [`check`] | the scene: capsules, limits, skipped pairs |
+//! | [`contact`] | the collision test, its contacts, the clearance |
+//! | [`parts`] | the scene as plain data and the one builder from it |
 //!
 //! Everything is `f32`, fixed-size and heap-free, like the planar [`Scene`](crate::Scene), which
 //! [`SpatialScene::from_planar`] maps into the plane z = 0 with the same answers.
@@ -41,15 +46,25 @@
 //! # Ok::<(), armflow_core::SceneError>(())
 //! ```
 
+pub mod capsule;
 pub mod chain;
 pub mod check;
+pub mod contact;
 pub mod distance;
+pub mod frame;
 pub mod obstacle;
+pub mod parts;
+pub mod urdf;
 mod vec3;
 
+pub use capsule::{Capsule, MAX_CAPSULES, WorldCapsule, WorldCapsules};
 pub use chain::{Chain, Convention, DhJoint, MAX_LINKS, MAX_POINTS, Points};
-pub use check::{Contact, SpatialScene};
+pub use check::SpatialScene;
+pub use contact::Contact;
 pub use distance::{
     point_aabb_sq, segment_aabb_depth, segment_aabb_sq, segment_point_sq, segment_segment_sq,
 };
+pub use frame::Origin;
 pub use obstacle::{Aabb, Obstacle, Sphere};
+pub use parts::{JointParts, SpatialParts};
+pub use urdf::UrdfJoint;
