@@ -80,7 +80,7 @@ fn report(file: &Path, spec: &SpatialSpec, draws: u32) -> Result<(), Box<dyn std
         obstacles: Vec::new(),
         ..spec.clone()
     };
-    let check = bare.build_check()?;
+    let check = bare.build_dyn()?;
     let links = check.links();
     let mut hits = vec![vec![0u32; links]; links];
     let mut rng = Prng::seed_from_u64(0);

@@ -1,9 +1,5 @@
-//! The core's spatial check built from a [`SpatialSpec`], and the parse-time check that a
-//! spatial scene has free configurations at all.
-//!
-//! [`SpatialSpec::build`] gives the core's `SpatialScene<N, M>` for a joint count known at
-//! compile time; [`SpatialSpec::build_check`] picks `N` at run time (2 to 8) and hands back a
-//! [`SpatialCheck`] over slices, with `M` = [`MAX_OBSTACLES`].
+//! The parse-time check that a spatial scene has free configurations at all, and the
+//! [`Census`] of uniform draws.
 //!
 //! ```
 //! use armflow_scene_file::{parse_spatial, FREE_CHECK_DRAWS};
@@ -25,14 +21,14 @@
 //!     format!("boxed.toml: obstacles[1]: no configuration is collision-free in {FREE_CHECK_DRAWS} \
 //!              uniform draws; this collides in 100.0% of them"),
 //! );
-//! # Ok::<(), armflow_scene_file::SceneError>(())
+//! # Ok::<(), armflow_scene_file::SceneFileError>(())
 //! ```
 
-use crate::error::{Problem, SceneError};
-use crate::limits::{MAX_LINKS, MAX_OBSTACLES, MIN_LINKS};
-use crate::spec::{Convention, Obstacle, SpatialSpec};
+use crate::error::{Problem, SceneFileError};
+use crate::limits::MAX_JOINTS;
+use crate::spec::{Convention, SpatialSpec};
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_core::spatial::{self, Aabb, Chain, Contact, DhJoint, SpatialScene, Sphere};
+use armflow_core::spatial::Contact;
 use std::collections::BTreeMap;
 
 /// Uniform draws [`SpatialSpec::check_free`] makes before refusing a scene.
@@ -43,86 +39,6 @@ pub const FREE_CHECK_DRAWS: u32 = 100_000;
 pub const FREE_CHECK_SEED: u64 = 0;
 
 impl SpatialSpec {
-    /// The core's check for this scene, with `N` joints and room for `M` obstacles.
-    ///
-    /// # Errors
-    /// [`SceneError::JointMismatch`] when the scene does not have `N` joints;
-    /// [`SceneError::Core`] when the core refuses it (more than `M` obstacles).
-    ///
-    /// ```
-    /// use armflow_scene_file::{parse_spatial, SceneError};
-    /// let text = "[arm]\nconvention = \"mdh\"\n\
-    ///             [[arm.joints]]\na = 0\nalpha = 0\nd = 0.3\n\
-    ///             [[arm.joints]]\na = 0.4\nalpha = 1.5707964\nd = 0\n";
-    /// let spec = parse_spatial(text, "two.toml")?;
-    /// assert_eq!(spec.build::<2, 0>()?.links(), 2);
-    /// let err = spec.build::<3, 0>().unwrap_err();
-    /// assert_eq!(err.to_string(), "the scene has 2 joints but the check is built for 3");
-    /// # Ok::<(), SceneError>(())
-    /// ```
-    pub fn build<const N: usize, const M: usize>(&self) -> Result<SpatialScene<N, M>, SceneError> {
-        if self.joints.len() != N {
-            return Err(SceneError::JointMismatch {
-                found: self.joints.len(),
-                expected: N,
-            });
-        }
-        let convention = match self.convention {
-            Convention::Dh => spatial::Convention::Dh,
-            Convention::Mdh => spatial::Convention::Mdh,
-        };
-        let rows = core::array::from_fn(|i| {
-            let j = &self.joints[i];
-            DhJoint {
-                a: j.a,
-                alpha: j.alpha,
-                d: j.d,
-                offset: j.offset,
-            }
-        });
-        let chain = Chain::new(convention, rows, self.base, self.tool.map(|t| t.point))
-            .map_err(SceneError::Core)?;
-        let radii = core::array::from_fn(|i| self.joints[i].radius);
-        let limits = core::array::from_fn(|i| self.joints[i].limits);
-        let obstacles: Vec<spatial::Obstacle> = self
-            .obstacles
-            .iter()
-            .map(|o| match *o {
-                Obstacle::Sphere { center, radius } => {
-                    spatial::Obstacle::Sphere(Sphere::new(center, radius))
-                }
-                Obstacle::Box {
-                    center,
-                    half_extents,
-                } => spatial::Obstacle::Box(Aabb::new(center, half_extents)),
-            })
-            .collect();
-        let tool_radius = self.tool.map(|t| t.radius);
-        SpatialScene::new(chain, radii, tool_radius, limits, &obstacles, &self.skip)
-            .map_err(SceneError::Core)
-    }
-
-    /// The core's check for this scene behind a slice interface, its joint count chosen at run
-    /// time, with room for [`MAX_OBSTACLES`] obstacles.
-    ///
-    /// # Errors
-    /// As [`build`](Self::build); [`SceneError::JointMismatch`] for a joint count outside
-    /// [`MIN_LINKS`] to [`MAX_LINKS`] (which a parsed scene never has).
-    pub fn build_check(&self) -> Result<Box<dyn SpatialCheck>, SceneError> {
-        macro_rules! dispatch {
-            ($($n:literal)*) => {
-                match self.joints.len() {
-                    $($n => Ok(Box::new(self.build::<$n, MAX_OBSTACLES>()?) as Box<dyn SpatialCheck>),)*
-                    found => Err(SceneError::JointMismatch {
-                        found,
-                        expected: if found < MIN_LINKS { MIN_LINKS } else { MAX_LINKS },
-                    }),
-                }
-            };
-        }
-        dispatch!(2 3 4 5 6 7 8)
-    }
-
     /// Refuses the scene when none of [`FREE_CHECK_DRAWS`] uniform draws (seed
     /// [`FREE_CHECK_SEED`]) is free; stops at the first free one, so a usable scene costs a
     /// few checks. `file` starts the error, whose field is what collides in the most draws:
@@ -131,10 +47,10 @@ impl SpatialSpec {
     /// so a self pair that always collides is named even when an obstacle comes first.
     ///
     /// [`parse`](crate::parse()) and the other readers call it on every spatial scene.
-    pub fn check_free(&self, file: &str) -> Result<(), SceneError> {
-        let check = self.build_check()?;
+    pub fn check_free(&self, file: &str) -> Result<(), SceneFileError> {
+        let check = self.build_dyn()?;
         let mut rng = Prng::seed_from_u64(FREE_CHECK_SEED);
-        let mut q = [0.0; MAX_LINKS];
+        let mut q = [0.0; MAX_JOINTS];
         let q = &mut q[..check.joints()];
         let mut draws_hit: BTreeMap<String, u32> = BTreeMap::new();
         let mut this_draw: Vec<String> = Vec::new();
@@ -144,7 +60,7 @@ impl SpatialSpec {
                 return Ok(());
             }
             this_draw.clear();
-            check.for_each_contact(q, &mut |c| this_draw.push(culprit(c, check.joints())));
+            check.for_each_contact(q, &mut |c| this_draw.push(culprit(c, self)));
             this_draw.sort_unstable();
             this_draw.dedup();
             for field in this_draw.drain(..) {
@@ -157,7 +73,7 @@ impl SpatialSpec {
             .rev()
             .max_by_key(|&(_, n)| n)
             .unwrap_or_else(|| ("obstacles".into(), 0));
-        Err(SceneError::Invalid {
+        Err(SceneFileError::Invalid {
             file: file.to_string(),
             field,
             problem: Problem::NoFreeConfiguration {
@@ -171,11 +87,11 @@ impl SpatialSpec {
     /// [`uniform`](SpatialScene::uniform) draw) are free, and what each other one hits first.
     ///
     /// # Errors
-    /// As [`build_check`](Self::build_check).
-    pub fn census(&self, draws: u32, seed: u64) -> Result<Census, SceneError> {
-        let check = self.build_check()?;
+    /// As [`build_dyn`](Self::build_dyn).
+    pub fn census(&self, draws: u32, seed: u64) -> Result<Census, SceneFileError> {
+        let check = self.build_dyn()?;
         let mut rng = Prng::seed_from_u64(seed);
-        let mut q = [0.0; MAX_LINKS];
+        let mut q = [0.0; MAX_JOINTS];
         let q = &mut q[..check.joints()];
         let mut tally = Tally::default();
         let mut free = 0;
@@ -230,9 +146,11 @@ impl Tally {
 }
 
 /// The field of the scene file a contact points at.
-fn culprit(c: Contact, joints: usize) -> String {
+fn culprit(c: Contact, spec: &SpatialSpec) -> String {
     let link = |i: usize| {
-        if i < joints {
+        if spec.convention == Convention::Urdf {
+            spec.link_name(i)
+        } else if i < spec.joints() {
             format!("{i}")
         } else {
             format!("{i} (the tool)")
@@ -244,50 +162,5 @@ fn culprit(c: Contact, joints: usize) -> String {
         Contact::SelfPair { a, b } => {
             format!("self_collision (links {} and {})", link(a), link(b))
         }
-    }
-}
-
-/// The core's spatial check behind a slice interface, for any joint count.
-///
-/// Every method takes a configuration of exactly [`joints`](Self::joints) angles (a shorter
-/// slice panics).
-pub trait SpatialCheck: Send + Sync {
-    /// Number of joints.
-    fn joints(&self) -> usize;
-    /// Number of links: the joints, plus one with a tool.
-    fn links(&self) -> usize;
-    /// The core's exact collision test.
-    fn is_free(&self, q: &[f32]) -> bool;
-    /// The first contact in the core's order, `None` when free.
-    fn first_contact(&self, q: &[f32]) -> Option<Contact>;
-    /// Every contact, in the core's order.
-    fn for_each_contact(&self, q: &[f32], f: &mut dyn FnMut(Contact));
-    /// The core's signed clearance.
-    fn clearance(&self, q: &[f32]) -> f32;
-    /// A configuration drawn uniformly over the joint ranges with the core's draw, into `out`.
-    fn uniform(&self, rng: &mut Prng, out: &mut [f32]);
-}
-
-impl<const N: usize> SpatialCheck for SpatialScene<N, MAX_OBSTACLES> {
-    fn joints(&self) -> usize {
-        N
-    }
-    fn links(&self) -> usize {
-        Self::links(self)
-    }
-    fn is_free(&self, q: &[f32]) -> bool {
-        Self::is_free(self, &core::array::from_fn(|i| q[i]))
-    }
-    fn first_contact(&self, q: &[f32]) -> Option<Contact> {
-        Self::first_contact(self, &core::array::from_fn(|i| q[i]))
-    }
-    fn for_each_contact(&self, q: &[f32], f: &mut dyn FnMut(Contact)) {
-        Self::for_each_contact(self, &core::array::from_fn(|i| q[i]), f);
-    }
-    fn clearance(&self, q: &[f32]) -> f32 {
-        Self::clearance(self, &core::array::from_fn(|i| q[i]))
-    }
-    fn uniform(&self, rng: &mut Prng, out: &mut [f32]) {
-        out[..N].copy_from_slice(&Self::uniform(self, rng));
     }
 }

@@ -1,19 +1,19 @@
 //! Why a scene file was refused, as one line that names the file and the place.
 
-use crate::limits::{MAX_LINKS, MAX_OBSTACLES, MIN_LINKS};
+use crate::limits::{MAX_JOINTS, MAX_OBSTACLES, MIN_JOINTS};
 use std::fmt;
 
 /// Why a scene file was refused. `Display` gives the one line every tool prints.
 ///
 /// ```
-/// use armflow_scene_file::{parse_planar, Problem, SceneError};
+/// use armflow_scene_file::{parse_planar, Problem, SceneFileError};
 /// let err = parse_planar("[arm]\nlinks = [1.0]\n", "one.toml").unwrap_err();
 /// assert_eq!(err.to_string(), "one.toml: arm.links: needs 2 to 8 links, got 1");
-/// assert!(matches!(err, SceneError::Invalid { problem: Problem::LinkCount { found: 1 }, .. }));
+/// assert!(matches!(err, SceneFileError::Invalid { problem: Problem::LinkCount { found: 1 }, .. }));
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
-pub enum SceneError {
+pub enum SceneFileError {
     /// The file could not be read.
     Read {
         /// The file, as given.
@@ -52,7 +52,7 @@ pub enum SceneError {
     Core(armflow_core::SceneError),
 }
 
-impl fmt::Display for SceneError {
+impl fmt::Display for SceneFileError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Read { file, reason } => write!(f, "{file}: cannot read: {reason}"),
@@ -80,9 +80,9 @@ impl fmt::Display for SceneError {
     }
 }
 
-impl std::error::Error for SceneError {}
+impl std::error::Error for SceneFileError {}
 
-/// What is wrong with a value in [`SceneError::Invalid`].
+/// What is wrong with a value in [`SceneFileError::Invalid`].
 ///
 /// ```
 /// use armflow_scene_file::Problem;
@@ -92,7 +92,7 @@ impl std::error::Error for SceneError {}
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum Problem {
-    /// The arm has fewer than [`MIN_LINKS`] or more than [`MAX_LINKS`] links.
+    /// The arm has fewer than [`MIN_JOINTS`] or more than [`MAX_JOINTS`] links.
     LinkCount {
         /// Links in the file.
         found: usize,
@@ -112,7 +112,7 @@ pub enum Problem {
         /// The number as written.
         value: f64,
     },
-    /// A spatial arm has fewer than [`MIN_LINKS`] or more than [`MAX_LINKS`] joints.
+    /// A spatial arm has fewer than [`MIN_JOINTS`] or more than [`MAX_JOINTS`] joints.
     JointCount {
         /// Joints in the file.
         found: usize,
@@ -145,7 +145,8 @@ pub enum Problem {
         /// The upper bound as written.
         hi: f64,
     },
-    /// A joint's limits reach past two pi on either side.
+    /// A joint's limits reach past four pi (two turns) on either side: the core's one rule
+    /// ([`check_interval`](armflow_core::limits::check_interval)), the weight file's too.
     LimitsRange {
         /// The lower bound as written.
         lo: f64,
@@ -179,6 +180,32 @@ pub enum Problem {
         /// The link.
         link: usize,
     },
+    /// A key the scene's convention does not take (a DH row's `a` in a URDF joint, a URDF
+    /// joint's `axis` in a DH one, `arm.links` or `arm.tip` in a DH scene, `arm.radius_tool`
+    /// in a URDF one).
+    NotForConvention {
+        /// The scene's `arm.convention`.
+        convention: &'static str,
+    },
+    /// A URDF joint's axis is not a unit vector.
+    NotUnit {
+        /// Its length, as written.
+        length: f64,
+    },
+    /// A URDF scene's `[[arm.links]]` does not hold one link more than it has joints.
+    LinkTableCount {
+        /// Links the joints need: the base link and one per joint.
+        expected: usize,
+        /// Links in the file.
+        found: usize,
+    },
+    /// A link name in `self_collision.skip` that no `[[arm.links]]` table has.
+    UnknownLink,
+    /// More capsules than the core's scene holds.
+    TooManyCapsules {
+        /// Capsules in the file.
+        found: usize,
+    },
     /// Not one of the uniform draws the scene is checked with at parse time is free: no
     /// sampler could be trained or validated on it.
     NoFreeConfiguration {
@@ -193,7 +220,7 @@ impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::LinkCount { found } => {
-                write!(f, "needs {MIN_LINKS} to {MAX_LINKS} links, got {found}")
+                write!(f, "needs {MIN_JOINTS} to {MAX_JOINTS} links, got {found}")
             }
             Self::TooManyObstacles { found } => write!(
                 f,
@@ -202,7 +229,7 @@ impl fmt::Display for Problem {
             Self::NotFinite { value } => write!(f, "must be finite, got {}", Num(*value)),
             Self::NotPositive { value } => write!(f, "must be positive, got {}", Num(*value)),
             Self::JointCount { found } => {
-                write!(f, "needs {MIN_LINKS} to {MAX_LINKS} joints, got {found}")
+                write!(f, "needs {MIN_JOINTS} to {MAX_JOINTS} joints, got {found}")
             }
             Self::Length { expected, found } => {
                 write!(f, "needs {expected} values, got {found}")
@@ -229,7 +256,7 @@ impl fmt::Display for Problem {
             ),
             Self::LimitsRange { lo, hi } => write!(
                 f,
-                "must lie within [-2pi, 2pi], got [{}, {}]",
+                "must lie within [-4pi, 4pi], got [{}, {}]",
                 Num(*lo),
                 Num(*hi)
             ),
@@ -255,6 +282,25 @@ impl fmt::Display for Problem {
             Self::SameLink { link } => {
                 write!(f, "a pair needs two different links, got [{link}, {link}]")
             }
+            Self::NotForConvention { convention } => {
+                write!(
+                    f,
+                    "a convention = \"{convention}\" scene does not take this key"
+                )
+            }
+            Self::NotUnit { length } => {
+                write!(f, "must be a unit vector, got length {}", Num(*length))
+            }
+            Self::LinkTableCount { expected, found } => write!(
+                f,
+                "needs {expected} links (the base link, then one per joint), got {found}"
+            ),
+            Self::UnknownLink => f.write_str("names a link that no [[arm.links]] table has"),
+            Self::TooManyCapsules { found } => write!(
+                f,
+                "at most {} capsules are supported, got {found}",
+                armflow_core::spatial::MAX_CAPSULES
+            ),
             Self::NoFreeConfiguration { draws, share } => write!(
                 f,
                 "no configuration is collision-free in {draws} uniform draws; this collides in \

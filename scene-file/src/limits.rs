@@ -1,24 +1,23 @@
-//! How many links, joints and obstacles a scene may have.
+//! How many joints and obstacles a scene may have.
 //!
-//! The link range is the core's joint range, so any scene this crate accepts is one a weight
-//! file can be trained for. A spatial arm's joints take the same range ([`MIN_LINKS`] to
-//! [`MAX_LINKS`] joints; a tool adds one capsule, not a joint).
+//! The joint range is the core's, so any scene this crate accepts is one a weight file can be
+//! trained for. A planar arm has one link per joint; a spatial arm's links are counted by the
+//! core ([`MAX_LINKS`](armflow_core::spatial::MAX_LINKS): one per joint, plus a DH chain's
+//! tool link or a URDF chain's base link).
 
-use armflow_core::arch::{MAX_JOINTS, MIN_JOINTS};
-
-/// Fewest links a scene's arm may have (the core's [`MIN_JOINTS`]).
+/// Fewest joints a scene's arm may have (the core's `arch::MIN_JOINTS`).
 ///
 /// ```
-/// assert_eq!(armflow_scene_file::MIN_LINKS, 2);
+/// assert_eq!(armflow_scene_file::MIN_JOINTS, 2);
 /// ```
-pub const MIN_LINKS: usize = MIN_JOINTS as usize;
+pub const MIN_JOINTS: usize = armflow_core::arch::MIN_JOINTS as usize;
 
-/// Most links a scene's arm may have (the core's [`MAX_JOINTS`]).
+/// Most joints a scene's arm may have (the core's `arch::MAX_JOINTS`).
 ///
 /// ```
-/// assert_eq!(armflow_scene_file::MAX_LINKS, 8);
+/// assert_eq!(armflow_scene_file::MAX_JOINTS, 8);
 /// ```
-pub const MAX_LINKS: usize = MAX_JOINTS as usize;
+pub const MAX_JOINTS: usize = armflow_core::arch::MAX_JOINTS as usize;
 
 /// Most obstacles a scene may hold: the obstacle capacity `M` of the core's `Scene<N, M>` (and
 /// of its `SpatialScene<N, M>`) in every tool that reads scene files.

@@ -5,7 +5,7 @@
 //! also refused when not one of [`FREE_CHECK_DRAWS`](crate::FREE_CHECK_DRAWS) uniform draws is
 //! collision-free ([`SpatialSpec::check_free`]).
 
-use crate::error::{Problem, SceneError};
+use crate::error::{Problem, SceneFileError};
 use crate::raw::{Probe, RawScene, RawSpatialScene};
 use crate::spec::{PlanarSpec, SceneSpec, SpatialSpec};
 use crate::validate;
@@ -21,9 +21,9 @@ use std::path::Path;
 /// assert!(matches!(spec, SceneSpec::Planar(ref s) if s.links == [1.5, 1.0]));
 /// let err = parse("[arm]\nlinks = [1.5, 1.0]\ncolour = 3\n", "bad.toml").unwrap_err();
 /// assert!(err.to_string().starts_with("bad.toml: line 3: unknown field `colour`"));
-/// # Ok::<(), armflow_scene_file::SceneError>(())
+/// # Ok::<(), armflow_scene_file::SceneFileError>(())
 /// ```
-pub fn parse(text: &str, name: &str) -> Result<SceneSpec, SceneError> {
+pub fn parse(text: &str, name: &str) -> Result<SceneSpec, SceneFileError> {
     match schema(text, name)? {
         Schema::Spatial => spatial(text, name).map(SceneSpec::Spatial),
         Schema::Planar | Schema::Unknown => planar(text, name).map(SceneSpec::Planar),
@@ -38,9 +38,9 @@ pub fn parse(text: &str, name: &str) -> Result<SceneSpec, SceneError> {
 /// assert_eq!(s.links, [1.5, 1.0]);
 /// let e = armflow_scene_file::parse_planar("[arm]\nconvention = \"dh\"\n", "arm.toml");
 /// assert!(e.unwrap_err().to_string().starts_with("arm.toml: arm: is a spatial arm"));
-/// # Ok::<(), armflow_scene_file::SceneError>(())
+/// # Ok::<(), armflow_scene_file::SceneFileError>(())
 /// ```
-pub fn parse_planar(text: &str, name: &str) -> Result<PlanarSpec, SceneError> {
+pub fn parse_planar(text: &str, name: &str) -> Result<PlanarSpec, SceneFileError> {
     match schema(text, name)? {
         Schema::Spatial => Err(wrong_arm(name, Problem::NotPlanar)),
         Schema::Planar | Schema::Unknown => planar(text, name),
@@ -58,9 +58,9 @@ pub fn parse_planar(text: &str, name: &str) -> Result<PlanarSpec, SceneError> {
 /// assert_eq!(s.joints[0].d, 0.3);
 /// let e = armflow_scene_file::parse_spatial("[arm]\nlinks = [1, 1]\n", "flat.toml");
 /// assert!(e.unwrap_err().to_string().starts_with("flat.toml: arm: is a planar arm"));
-/// # Ok::<(), armflow_scene_file::SceneError>(())
+/// # Ok::<(), armflow_scene_file::SceneFileError>(())
 /// ```
-pub fn parse_spatial(text: &str, name: &str) -> Result<SpatialSpec, SceneError> {
+pub fn parse_spatial(text: &str, name: &str) -> Result<SpatialSpec, SceneFileError> {
     match schema(text, name)? {
         Schema::Planar => Err(wrong_arm(name, Problem::NotSpatial)),
         Schema::Spatial | Schema::Unknown => spatial(text, name),
@@ -74,7 +74,7 @@ pub fn parse_spatial(text: &str, name: &str) -> Result<SpatialSpec, SceneError> 
 /// let err = armflow_scene_file::read("missing.toml".as_ref()).unwrap_err();
 /// assert!(err.to_string().starts_with("missing.toml: cannot read: "));
 /// ```
-pub fn read(path: &Path) -> Result<SceneSpec, SceneError> {
+pub fn read(path: &Path) -> Result<SceneSpec, SceneFileError> {
     read_with(path, parse)
 }
 
@@ -84,7 +84,7 @@ pub fn read(path: &Path) -> Result<SceneSpec, SceneError> {
 /// let err = armflow_scene_file::read_planar("missing.toml".as_ref()).unwrap_err();
 /// assert!(err.to_string().starts_with("missing.toml: cannot read: "));
 /// ```
-pub fn read_planar(path: &Path) -> Result<PlanarSpec, SceneError> {
+pub fn read_planar(path: &Path) -> Result<PlanarSpec, SceneFileError> {
     read_with(path, parse_planar)
 }
 
@@ -94,19 +94,19 @@ pub fn read_planar(path: &Path) -> Result<PlanarSpec, SceneError> {
 /// let err = armflow_scene_file::read_spatial("missing.toml".as_ref()).unwrap_err();
 /// assert!(err.to_string().starts_with("missing.toml: cannot read: "));
 /// ```
-pub fn read_spatial(path: &Path) -> Result<SpatialSpec, SceneError> {
+pub fn read_spatial(path: &Path) -> Result<SpatialSpec, SceneFileError> {
     read_with(path, parse_spatial)
 }
 
 /// `parse` applied to the text at `path`, named by its display form.
 fn read_with<T>(
     path: &Path,
-    parse: fn(&str, &str) -> Result<T, SceneError>,
-) -> Result<T, SceneError> {
+    parse: fn(&str, &str) -> Result<T, SceneFileError>,
+) -> Result<T, SceneFileError> {
     let name = path.display().to_string();
     match std::fs::read_to_string(path) {
         Ok(text) => parse(&text, &name),
-        Err(e) => Err(SceneError::Read {
+        Err(e) => Err(SceneFileError::Read {
             file: name,
             reason: e.to_string(),
         }),
@@ -125,7 +125,7 @@ enum Schema {
 }
 
 /// The schema of `text`, refusing a file with keys of both.
-fn schema(text: &str, name: &str) -> Result<Schema, SceneError> {
+fn schema(text: &str, name: &str) -> Result<Schema, SceneFileError> {
     let Ok(Probe { arm: Some(arm) }) = toml::from_str::<Probe>(text) else {
         return Ok(Schema::Unknown);
     };
@@ -137,7 +137,7 @@ fn schema(text: &str, name: &str) -> Result<Schema, SceneError> {
         None
     };
     match (arm.links.is_some(), spatial_key) {
-        (true, Some(key)) => Err(SceneError::Invalid {
+        (true, Some(key)) => Err(SceneFileError::Invalid {
             file: name.to_string(),
             field: key.to_string(),
             problem: Problem::MixedSchema,
@@ -149,8 +149,8 @@ fn schema(text: &str, name: &str) -> Result<Schema, SceneError> {
 }
 
 /// The refusal of an arm of the other schema.
-fn wrong_arm(name: &str, problem: Problem) -> SceneError {
-    SceneError::Invalid {
+fn wrong_arm(name: &str, problem: Problem) -> SceneFileError {
+    SceneFileError::Invalid {
         file: name.to_string(),
         field: "arm".to_string(),
         problem,
@@ -158,20 +158,20 @@ fn wrong_arm(name: &str, problem: Problem) -> SceneError {
 }
 
 /// Planar text, read and checked.
-fn planar(text: &str, name: &str) -> Result<PlanarSpec, SceneError> {
+fn planar(text: &str, name: &str) -> Result<PlanarSpec, SceneFileError> {
     validate::planar(&from_toml::<RawScene>(text, name)?, name)
 }
 
 /// Spatial text, read, checked, and checked to have a free configuration.
-fn spatial(text: &str, name: &str) -> Result<SpatialSpec, SceneError> {
+fn spatial(text: &str, name: &str) -> Result<SpatialSpec, SceneFileError> {
     let spec = validate::spatial(&from_toml::<RawSpatialScene>(text, name)?, name)?;
     spec.check_free(name)?;
     Ok(spec)
 }
 
 /// `text` read by serde as `T`, a syntax or schema error as one line.
-fn from_toml<T: DeserializeOwned>(text: &str, name: &str) -> Result<T, SceneError> {
-    toml::from_str(text).map_err(|e| SceneError::Syntax {
+fn from_toml<T: DeserializeOwned>(text: &str, name: &str) -> Result<T, SceneFileError> {
+    toml::from_str(text).map_err(|e| SceneFileError::Syntax {
         file: name.to_string(),
         line: e.span().map(|s| line_of(text, s.start)),
         message: e.message().trim().replace('\n', " "),

@@ -78,7 +78,7 @@ pub(crate) struct RawSpatialScene {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawSpatialArm {
-    /// `convention = "dh" | "mdh"`.
+    /// `convention = "dh" | "mdh" | "urdf"`.
     pub(crate) convention: Option<String>,
     /// `base = [x, y, z]`.
     pub(crate) base: Option<Vec<f64>>,
@@ -86,9 +86,46 @@ pub(crate) struct RawSpatialArm {
     pub(crate) tool: Option<Vec<f64>>,
     /// `radius_tool = r`.
     pub(crate) radius_tool: Option<f64>,
+    /// URDF: `tip = { xyz = [...], rpy = [...] }`, the fixed transform after the last joint.
+    pub(crate) tip: Option<RawOrigin>,
     /// `[[arm.joints]]`, base first.
     #[serde(default)]
     pub(crate) joints: Vec<RawJoint>,
+    /// URDF: `[[arm.links]]`, the base link first, then one per joint.
+    pub(crate) links: Option<Vec<RawLink>>,
+}
+
+/// A URDF origin: `xyz`, `rpy`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawOrigin {
+    /// `xyz = [x, y, z]`.
+    pub(crate) xyz: Option<Vec<f64>>,
+    /// `rpy = [roll, pitch, yaw]`.
+    pub(crate) rpy: Option<Vec<f64>>,
+}
+
+/// One `[[arm.links]]` table of a URDF scene.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawLink {
+    /// `name`: the URDF link's name.
+    pub(crate) name: Option<String>,
+    /// `[[arm.links.capsules]]`.
+    #[serde(default)]
+    pub(crate) capsules: Vec<RawCapsule>,
+}
+
+/// One `[[arm.links.capsules]]` table.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawCapsule {
+    /// `a = [x, y, z]`, in the link's frame.
+    pub(crate) a: Option<Vec<f64>>,
+    /// `b = [x, y, z]`.
+    pub(crate) b: Option<Vec<f64>>,
+    /// `radius`.
+    pub(crate) radius: Option<f64>,
 }
 
 /// One `[[arm.joints]]` table.
@@ -107,6 +144,14 @@ pub(crate) struct RawJoint {
     pub(crate) radius: Option<f64>,
     /// `limits = [lo, hi]`.
     pub(crate) limits: Option<Vec<f64>>,
+    /// URDF: `name`, the joint's name (for reading; not used by the check).
+    pub(crate) name: Option<String>,
+    /// URDF: `xyz`, the origin's translation in the parent link's frame.
+    pub(crate) xyz: Option<Vec<f64>>,
+    /// URDF: `rpy`, the origin's rotation.
+    pub(crate) rpy: Option<Vec<f64>>,
+    /// URDF: `axis`, the unit axis in the joint's frame.
+    pub(crate) axis: Option<Vec<f64>>,
 }
 
 /// One `[[obstacles]]` table of a spatial scene: a sphere or a box, by `type`.
@@ -128,8 +173,19 @@ pub(crate) struct RawShape {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawSelfCollision {
-    /// `skip = [[i, j], ...]`: link pairs not checked. Signed, so a negative index is refused
-    /// with a message naming the pair rather than by serde.
+    /// `skip = [[i, j], ...]`: link pairs not checked, by index or (in a URDF scene) by link
+    /// name. Signed, so a negative index is refused with a message naming the pair rather than
+    /// by serde.
     #[serde(default)]
-    pub(crate) skip: Vec<Vec<i64>>,
+    pub(crate) skip: Vec<Vec<RawLinkRef>>,
+}
+
+/// A link in `self_collision.skip`: its index, or its name.
+#[derive(Deserialize, Clone)]
+#[serde(untagged)]
+pub(crate) enum RawLinkRef {
+    /// An index.
+    Index(i64),
+    /// A URDF link's name.
+    Name(String),
 }

@@ -13,7 +13,7 @@
 ///     unreachable!("`arm.links` makes a planar scene")
 /// };
 /// assert_eq!(arm.joints(), 2);
-/// # Ok::<(), armflow_scene_file::SceneError>(())
+/// # Ok::<(), armflow_scene_file::SceneFileError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
@@ -32,7 +32,7 @@ pub enum SceneSpec {
 /// let s = armflow_scene_file::parse_planar("[arm]\nlinks = [1.5, 1.0]\n", "seed.toml")?;
 /// assert_eq!((s.joints(), s.reach()), (2, 2.5));
 /// assert!(s.obstacles.is_empty());
-/// # Ok::<(), armflow_scene_file::SceneError>(())
+/// # Ok::<(), armflow_scene_file::SceneFileError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanarSpec {
@@ -48,7 +48,7 @@ impl PlanarSpec {
     /// ```
     /// let s = armflow_scene_file::parse_planar("[arm]\nlinks = [1, 1, 1]\n", "three.toml")?;
     /// assert_eq!(s.joints(), 3);
-    /// # Ok::<(), armflow_scene_file::SceneError>(())
+    /// # Ok::<(), armflow_scene_file::SceneFileError>(())
     /// ```
     pub fn joints(&self) -> usize {
         self.links.len()
@@ -59,7 +59,7 @@ impl PlanarSpec {
     /// ```
     /// let s = armflow_scene_file::parse_planar("[arm]\nlinks = [1.5, 1.0]\n", "seed.toml")?;
     /// assert_eq!(s.reach(), 2.5);
-    /// # Ok::<(), armflow_scene_file::SceneError>(())
+    /// # Ok::<(), armflow_scene_file::SceneFileError>(())
     /// ```
     pub fn reach(&self) -> f32 {
         self.links.iter().sum()
@@ -73,7 +73,7 @@ impl PlanarSpec {
 /// let text = "[arm]\nlinks = [1, 1]\n[[obstacles]]\ncenter = [0.6, -1.4]\nradius = 0.4\n";
 /// let c = parse_planar(text, "one.toml")?.obstacles[0];
 /// assert_eq!(c, Circle { center: [0.6, -1.4], radius: 0.4 });
-/// # Ok::<(), armflow_scene_file::SceneError>(())
+/// # Ok::<(), armflow_scene_file::SceneFileError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Circle {
@@ -91,32 +91,84 @@ pub enum Convention {
     Dh,
     /// `"mdh"`, modified (Craig): `T_i = Rx(alpha_i) Tx(a_i) Rz(q_i + offset_i) Tz(d_i)`.
     Mdh,
+    /// `"urdf"`: `T_i = T_origin_i Rot(axis_i, q_i)`, the origin `xyz` then `rpy` (roll about
+    /// x, pitch about y, yaw about z, fixed axes) as URDF defines them.
+    Urdf,
 }
 
-/// One revolute joint of a spatial arm and the capsule of the link it ends.
+impl Convention {
+    /// The core's name for it.
+    ///
+    /// ```
+    /// use armflow_scene_file::{spatial, Convention};
+    /// assert_eq!(Convention::Urdf.core(), spatial::Convention::Urdf);
+    /// ```
+    pub const fn core(self) -> armflow_core::spatial::Convention {
+        match self {
+            Self::Dh => armflow_core::spatial::Convention::Dh,
+            Self::Mdh => armflow_core::spatial::Convention::Mdh,
+            Self::Urdf => armflow_core::spatial::Convention::Urdf,
+        }
+    }
+}
+
+/// One revolute joint of a spatial arm: a Denavit-Hartenberg row and the capsule of the link
+/// it ends, or (in a URDF scene) its origin and axis; and its limits.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Joint {
-    /// Link length, along x.
+    /// Link length, along x (DH; 0 in a URDF scene).
     pub a: f32,
-    /// Link twist, about x.
+    /// Link twist, about x (DH; 0 in a URDF scene).
     pub alpha: f32,
-    /// Link offset, along z.
+    /// Link offset, along z (DH; 0 in a URDF scene).
     pub d: f32,
-    /// Added to the joint angle (0 when absent).
+    /// Added to the joint angle (DH; 0 when absent and in a URDF scene).
     pub offset: f32,
-    /// Radius of the link's capsule; zero or more (0 when absent).
+    /// Radius of the link's capsule; zero or more (DH; 0 when absent and in a URDF scene,
+    /// whose [`Link`]s carry capsules).
     pub radius: f32,
-    /// `Some([lo, hi])` with `lo < hi`, both within two pi of zero; `None` for a periodic
-    /// joint, wrapped into [-pi, pi).
+    /// `Some([lo, hi])` under the core's one rule ([`check_interval`](armflow_core::limits::check_interval):
+    /// `lo < hi`, both within four pi of zero); `None` for a periodic joint, wrapped into
+    /// [-pi, pi).
     pub limits: Option<[f32; 2]>,
+    /// In a URDF scene, the joint's origin and unit axis; `None` in a DH scene.
+    pub urdf: Option<armflow_core::spatial::UrdfJoint>,
 }
 
-/// The tool: a point in the last joint's frame, and the capsule from that frame's origin to it.
+/// One link of a URDF scene: its name and its capsules, in its own frame.
+///
+/// ```
+/// use armflow_scene_file::{Link, LinkCapsule};
+/// let l = Link { name: Some("panda_link1".into()), capsules: vec![LinkCapsule { a: [0.0; 3], b: [0.0, 0.0, 0.2], radius: 0.07 }] };
+/// assert_eq!(l.capsules.len(), 1);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    /// The URDF link's name, when the file gives it.
+    pub name: Option<String>,
+    /// The capsules, in file order.
+    pub capsules: Vec<LinkCapsule>,
+}
+
+/// A capsule of a URDF link: the segment `a -> b` in the link's frame and a radius.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkCapsule {
+    /// One end.
+    pub a: [f32; 3],
+    /// The other end.
+    pub b: [f32; 3],
+    /// The radius; zero or more.
+    pub radius: f32,
+}
+
+/// The tool: a point in the tip frame (a DH chain's last frame), and, for a DH chain, the
+/// capsule from that frame's origin to it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tool {
-    /// The point, in the last frame.
+    /// The point, in the tip frame.
     pub point: [f32; 3],
-    /// The capsule's radius: `arm.radius_tool`, or the last joint's radius when absent.
+    /// The capsule's radius: `arm.radius_tool`, or the last joint's radius when absent (DH;
+    /// 0 in a URDF scene, whose tool point has no capsule).
     pub radius: f32,
 }
 
@@ -156,7 +208,7 @@ pub enum Obstacle {
 /// let s = parse_spatial(text, "two.toml")?;
 /// assert_eq!((s.convention, s.joints(), s.links()), (Convention::Dh, 2, 2));
 /// assert_eq!(s.joints[1].limits, Some([-1.0, 1.0]));
-/// # Ok::<(), armflow_scene_file::SceneError>(())
+/// # Ok::<(), armflow_scene_file::SceneFileError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpatialSpec {
@@ -168,6 +220,12 @@ pub struct SpatialSpec {
     pub tool: Option<Tool>,
     /// The joints, base first.
     pub joints: Vec<Joint>,
+    /// A URDF scene's links (the base link, then one per joint); empty in a DH scene, whose
+    /// links are its joints' capsules.
+    pub links: Vec<Link>,
+    /// A URDF scene's fixed transform from the last joint's frame to the tip frame (identity
+    /// when absent and in a DH scene).
+    pub tip: armflow_core::spatial::Origin,
     /// The obstacles, in file order.
     pub obstacles: Vec<Obstacle>,
     /// Link pairs not checked against each other, in file order, each `[i, j]` with `i != j`.
@@ -180,9 +238,32 @@ impl SpatialSpec {
         self.joints.len()
     }
 
-    /// Number of links (capsules): one per joint, plus one with a tool.
+    /// Number of links: in a DH scene one per joint, plus one with a tool; in a URDF scene the
+    /// base link and one per joint.
     pub fn links(&self) -> usize {
-        self.joints.len() + usize::from(self.tool.is_some())
+        match self.convention {
+            Convention::Urdf => self.joints.len() + 1,
+            Convention::Dh | Convention::Mdh => {
+                self.joints.len() + usize::from(self.tool.is_some())
+            }
+        }
+    }
+
+    /// What reports call link `i`: its URDF name when the file gives one, else its index.
+    ///
+    /// ```
+    /// let text = "[arm]\nconvention = \"dh\"\n\
+    ///             [[arm.joints]]\na = 0.5\nalpha = 0.0\nd = 0.0\n\
+    ///             [[arm.joints]]\na = 0.5\nalpha = 0.0\nd = 0.0\n";
+    /// let s = armflow_scene_file::parse_spatial(text, "two.toml")?;
+    /// assert_eq!(s.link_name(1), "1");
+    /// # Ok::<(), armflow_scene_file::SceneFileError>(())
+    /// ```
+    pub fn link_name(&self, i: usize) -> String {
+        self.links
+            .get(i)
+            .and_then(|l| l.name.clone())
+            .unwrap_or_else(|| i.to_string())
     }
 
     /// The planar scene as a spatial one, for checking the spatial collision test against the
@@ -200,7 +281,7 @@ impl SpatialSpec {
     /// assert_eq!(s.joints[2].a, 1.0);
     /// assert_eq!(s.obstacles, [Obstacle::Sphere { center: [2.0, 0.0, 0.0], radius: 0.5 }]);
     /// assert_eq!(s.skip, [[0, 2]]);
-    /// # Ok::<(), armflow_scene_file::SceneError>(())
+    /// # Ok::<(), armflow_scene_file::SceneFileError>(())
     /// ```
     pub fn from_planar(planar: &PlanarSpec) -> Self {
         let n = planar.links.len();
@@ -214,6 +295,7 @@ impl SpatialSpec {
                 offset: 0.0,
                 radius: 0.0,
                 limits: None,
+                urdf: None,
             })
             .collect();
         let obstacles = planar
@@ -232,6 +314,8 @@ impl SpatialSpec {
             base: [0.0; 3],
             tool: None,
             joints,
+            links: Vec::new(),
+            tip: armflow_core::spatial::Origin::IDENTITY,
             obstacles,
             skip,
         }

@@ -3,21 +3,22 @@
 //! spatial one in [`spatial`].
 
 mod spatial;
+mod urdf;
 
-use crate::error::{Problem, SceneError};
-use crate::limits::{MAX_LINKS, MAX_OBSTACLES, MIN_LINKS};
+use crate::error::{Problem, SceneFileError};
+use crate::limits::{MAX_JOINTS, MAX_OBSTACLES, MIN_JOINTS};
 use crate::raw::{RawObstacle, RawScene, RawSpatialScene};
 use crate::spec::{Circle, PlanarSpec, SpatialSpec};
 
 /// Checks a planar file read by serde; `file` starts every error message.
-pub(crate) fn planar(raw: &RawScene, file: &str) -> Result<PlanarSpec, SceneError> {
+pub(crate) fn planar(raw: &RawScene, file: &str) -> Result<PlanarSpec, SceneFileError> {
     let links = links(&raw.arm.links).map_err(|found| invalid(file, found))?;
     let obstacles = circles(&raw.obstacles).map_err(|found| invalid(file, found))?;
     Ok(PlanarSpec { links, obstacles })
 }
 
 /// Checks a spatial file read by serde; `file` starts every error message.
-pub(crate) fn spatial(raw: &RawSpatialScene, file: &str) -> Result<SpatialSpec, SceneError> {
+pub(crate) fn spatial(raw: &RawSpatialScene, file: &str) -> Result<SpatialSpec, SceneFileError> {
     spatial::scene(raw).map_err(|found| invalid(file, found))
 }
 
@@ -25,8 +26,8 @@ pub(crate) fn spatial(raw: &RawSpatialScene, file: &str) -> Result<SpatialSpec, 
 type Found = (String, Problem);
 
 /// The error for `found` in `file`.
-pub(crate) fn invalid(file: &str, (field, problem): Found) -> SceneError {
-    SceneError::Invalid {
+pub(crate) fn invalid(file: &str, (field, problem): Found) -> SceneFileError {
+    SceneFileError::Invalid {
         file: file.to_string(),
         field,
         problem,
@@ -36,7 +37,7 @@ pub(crate) fn invalid(file: &str, (field, problem): Found) -> SceneError {
 /// `[arm] links`: a count in range, each one positive and finite as an `f32`.
 fn links(raw: &[f64]) -> Result<Vec<f32>, Found> {
     let found = raw.len();
-    if !(MIN_LINKS..=MAX_LINKS).contains(&found) {
+    if !(MIN_JOINTS..=MAX_JOINTS).contains(&found) {
         return Err(("arm.links".into(), Problem::LinkCount { found }));
     }
     raw.iter()

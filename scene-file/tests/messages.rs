@@ -2,7 +2,7 @@
 //! problem: the messages the trainer and the firmware's host runner both print.
 
 use armflow_scene_file::{
-    Circle, MAX_OBSTACLES, PlanarSpec, Problem, SceneError, SceneSpec, parse_planar, read,
+    Circle, MAX_OBSTACLES, PlanarSpec, Problem, SceneFileError, SceneSpec, parse_planar, read,
     read_planar, read_spatial,
 };
 use std::path::Path;
@@ -131,7 +131,7 @@ fn the_first_bad_value_in_file_order_is_reported() {
     let both = "[arm]\nlinks = [-1.0, 1.0]\n[[obstacles]]\ncenter = [nan, 0.0]\nradius = -1\n";
     assert_eq!(
         parse_planar(both, "f.toml"),
-        Err(SceneError::Invalid {
+        Err(SceneFileError::Invalid {
             file: "f.toml".into(),
             field: "arm.links[0]".into(),
             problem: Problem::NotPositive { value: -1.0 },
@@ -176,7 +176,7 @@ fn syntax_and_schema_errors_are_one_line_with_a_line_number() {
 #[test]
 fn an_unreadable_file_is_named() {
     let e = read_planar(Path::new("/no/such/scene.toml")).unwrap_err();
-    assert!(matches!(e, SceneError::Read { ref file, .. } if file == "/no/such/scene.toml"));
+    assert!(matches!(e, SceneFileError::Read { ref file, .. } if file == "/no/such/scene.toml"));
     assert!(
         e.to_string()
             .starts_with("/no/such/scene.toml: cannot read: "),

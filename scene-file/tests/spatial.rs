@@ -2,8 +2,8 @@
 //! field and the problem.
 
 use armflow_scene_file::{
-    Convention, Joint, MAX_OBSTACLES, Obstacle, Problem, SceneError, SceneSpec, SpatialSpec, Tool,
-    parse, parse_planar, parse_spatial,
+    Convention, Joint, MAX_OBSTACLES, Obstacle, Problem, SceneFileError, SceneSpec, SpatialSpec,
+    Tool, parse, parse_planar, parse_spatial,
 };
 
 /// A two-joint arm reaching 0.8 from a base 0.1 above the origin; nothing near it.
@@ -42,7 +42,8 @@ fn a_spatial_scene_with_defaults() {
             d: 0.1,
             offset: 0.0,
             radius: 0.05,
-            limits: None
+            limits: None,
+            urdf: None,
         }
     );
     assert!(s.obstacles.is_empty() && s.skip.is_empty());
@@ -112,7 +113,7 @@ fn every_key_of_the_schema_is_read() {
 fn arm_refusals_name_the_field() {
     assert_eq!(
         err(&two("", "").replace("\"dh\"", "\"craig\"")),
-        "scenes/x.toml: arm.convention: must be \"dh\" or \"mdh\""
+        "scenes/x.toml: arm.convention: must be \"dh\", \"mdh\" or \"urdf\""
     );
     assert_eq!(
         err(&format!("[arm]\n{J0}{J1}")),
@@ -191,12 +192,12 @@ fn joint_refusals_name_the_joint_and_key() {
         "scenes/x.toml: arm.joints[0].limits: lower bound must be below the upper, got [0.5, 0.5]"
     );
     assert_eq!(
-        joint_err(&format!("{base}limits = [-7, 1]\n")),
-        "scenes/x.toml: arm.joints[0].limits: must lie within [-2pi, 2pi], got [-7, 1]"
+        joint_err(&format!("{base}limits = [-13, 1]\n")),
+        "scenes/x.toml: arm.joints[0].limits: must lie within [-4pi, 4pi], got [-13, 1]"
     );
     assert_eq!(
-        joint_err(&format!("{base}limits = [0, 6.3]\n")),
-        "scenes/x.toml: arm.joints[0].limits: must lie within [-2pi, 2pi], got [0, 6.3]"
+        joint_err(&format!("{base}limits = [0, 12.6]\n")),
+        "scenes/x.toml: arm.joints[0].limits: must lie within [-4pi, 4pi], got [0, 12.6]"
     );
     assert_eq!(
         joint_err(&format!("{base}limits = [0, inf]\n")),
@@ -374,7 +375,7 @@ fn a_file_is_planar_or_spatial_not_both() {
 fn refusals_are_invalid_errors_with_a_problem() {
     assert_eq!(
         parse(&format!("{ARM}{J0}"), "f.toml"),
-        Err(SceneError::Invalid {
+        Err(SceneFileError::Invalid {
             file: "f.toml".into(),
             field: "arm.joints".into(),
             problem: Problem::JointCount { found: 1 },
@@ -437,7 +438,7 @@ fn a_scene_with_no_free_configuration_is_refused() {
     let e = parse(&boxed, "f.toml").unwrap_err();
     assert!(matches!(
         e,
-        SceneError::Invalid { problem: Problem::NoFreeConfiguration { draws: 100_000, share }, .. }
+        SceneFileError::Invalid { problem: Problem::NoFreeConfiguration { draws: 100_000, share }, .. }
             if share == 1.0
     ));
 }
@@ -457,7 +458,7 @@ fn build_gives_the_cores_check() {
     assert!(!scene.is_free(&[0.0, 0.0]) && scene.is_free(&[1.5, 0.0]));
     assert_eq!(
         s.build::<3, 1>().unwrap_err(),
-        SceneError::JointMismatch {
+        SceneFileError::JointMismatch {
             found: 2,
             expected: 3
         }
@@ -466,7 +467,7 @@ fn build_gives_the_cores_check() {
         s.build::<2, 0>().unwrap_err().to_string(),
         "the core refused the scene: the scene holds at most 0 obstacles"
     );
-    let check = s.build_check().unwrap();
+    let check = s.build_dyn().unwrap();
     assert_eq!((check.joints(), check.links()), (2, 2));
     assert_eq!(check.is_free(&[1.5, 0.0]), scene.is_free(&[1.5, 0.0]));
     assert_eq!(
@@ -480,7 +481,7 @@ fn build_gives_the_cores_check() {
         assert_eq!(
             parse_spatial(&text, "x")
                 .unwrap()
-                .build_check()
+                .build_dyn()
                 .unwrap()
                 .joints(),
             n

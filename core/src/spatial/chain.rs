@@ -608,6 +608,28 @@ impl<const N: usize> Chain<N> {
         }
     }
 
+    /// The tool frame: the [`tip`](Self::tip) frame moved to the tool point (the tip frame
+    /// itself without a tool), its axes the tip frame's.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::spatial::{Chain, Convention, DhJoint};
+    /// use core::f32::consts::FRAC_PI_2;
+    /// let row = DhJoint { a: 1.0, ..DhJoint::default() };
+    /// let chain = Chain::new(Convention::Dh, [row], [0.0; 3], Some([0.5, 0.0, 0.0]))?;
+    /// let t = chain.tool_frame(&[FRAC_PI_2]).translation.vector;
+    /// assert!(t.x.abs() < 1e-6 && (t.y - 1.5).abs() < 1e-6);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn tool_frame(&self, q: &[f32; N]) -> Isometry3<f32> {
+        let mut tip = self.tip(q);
+        if let Some(t) = self.tool {
+            let p = tip.transform_point(&Point3::from(t));
+            tip.translation = Translation3::from(p.coords);
+        }
+        tip
+    }
+
     fn base_isometry(&self) -> Isometry3<f32> {
         let [x, y, z] = self.base;
         Isometry3::translation(x, y, z)

@@ -67,4 +67,4 @@ pub use distance::{
 pub use frame::Origin;
 pub use obstacle::{Aabb, Obstacle, Sphere};
 pub use parts::{JointParts, SpatialParts};
-pub use urdf::UrdfJoint;
+pub use urdf::{AXIS_TOLERANCE, UrdfJoint};
