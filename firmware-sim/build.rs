@@ -2,8 +2,9 @@
 //!
 //! * `built.rs` (the library's `built` module): the model shape read from the weight blob's
 //!   header with the core's own `read_header`, the blob itself (`include_bytes!`), the scene
-//!   as constants with `Check`, the type of its collision check, and `check()`, which builds
-//!   it at boot, and the image's seed and tick count. When the blob is unreadable (or is for
+//!   as the core's plain data with `Check`, the type of its collision check, and `check()`,
+//!   which builds it at boot with the core's builder (`build/scene.rs`), and the image's seed
+//!   and tick count. When the blob is unreadable (or is for
 //!   an arm of another joint count) the provisional shape is used, so it still builds and is
 //!   refused at boot.
 //! * `weights.rs` (included by the flash variant of the image): the blob's parameters as one
@@ -12,11 +13,8 @@
 //!   a byte-identical round trip is accepted.
 //! * For thumb targets: `memory.x` on the linker path and `-Tlink.x` for the binaries.
 //!
-//! The scene is read and checked by `armflow-scene-file`, as the host runner reads `--scene`
-//! and the trainer reads every scene. A planar scene becomes `Check = Scene<JOINTS, M>` (link
-//! lengths and circles); a spatial one `Check = SpatialScene<JOINTS, M>` (the DH table and
-//! convention, base, tool, capsule radii, joint limits, spheres and boxes, skipped pairs), `M`
-//! the scene's obstacle count (at least 1).
+//! The scene is read, checked and converted by `armflow-scene-file`, as the host runner reads
+//! `--scene` and the trainer reads every scene (see `build/scene.rs`).
 //!
 //! A quantised blob (format version 2, `armflow quantize`) makes the model type
 //! `armflow_core::quant::QuantModel` and sets cfg `armflow_quantized`: that model runs from the
@@ -31,7 +29,7 @@
 use armflow_core::format::{self, Header};
 use armflow_core::quant::QuantArch;
 use armflow_core::{Activation, Arch, DecodeError, Features, Solver, TimeConditioning};
-use armflow_scene_file::{Obstacle, PlanarSpec, SceneSpec, SpatialSpec};
+use armflow_scene_file::SceneSpec;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::{env, fs};
@@ -60,6 +58,9 @@ fn provisional(joints: u32) -> Arch {
         limits: armflow_core::Limits::NONE,
     }
 }
+
+#[path = "build/scene.rs"]
+mod scene;
 
 fn main() {
     let inputs = Inputs::read();
@@ -151,6 +152,7 @@ impl Inputs {
             println!("cargo:rerun-if-env-changed={}", s.var);
         }
         println!("cargo:rerun-if-changed=build.rs");
+        println!("cargo:rerun-if-changed=build/scene.rs");
         println!("cargo:rerun-if-changed=memory.x");
 
         let weights = match env::var_os("ARMFLOW_WEIGHTS") {
@@ -212,7 +214,7 @@ fn claims_quantized(blob: &[u8]) -> bool {
 
 impl Decoded {
     fn of(inputs: &Inputs) -> Self {
-        let joints = joints_of(&inputs.scene) as u32;
+        let joints = scene::joints(&inputs.scene) as u32;
         if claims_quantized(&inputs.blob) {
             let checked = armflow_core::quant::validate(&inputs.blob);
             let quant = match &checked {
@@ -272,7 +274,7 @@ fn built_rs(inputs: &Inputs, decoded: &Decoded) -> String {
 /// The items of `built.rs` and their docs.
 fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
     let arch = &decoded.arch;
-    let joints = joints_of(&inputs.scene);
+    let joints = scene::joints(&inputs.scene);
     let blob = inputs.weights.display().to_string();
     let prebuilt = match &decoded.prebuilt {
         Ok(_) => format!("Ok({:#010x})", header_crc(&inputs.blob)),
@@ -364,21 +366,7 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
             format!("pub const PREBUILT: Result<u32, armflow_core::DecodeError> = {prebuilt};"),
         ),
     ];
-    items.push((
-        "The scene file the firmware is built for.".into(),
-        format!(
-            "pub const SCENE_PATH: &str = {:?};",
-            inputs.scene_path.display().to_string()
-        ),
-    ));
-    match &inputs.scene {
-        SceneSpec::Planar(p) => items.extend(planar_items(p)),
-        SceneSpec::Spatial(p) => items.extend(spatial_items(p)),
-        _ => panic!(
-            "{}: a scene of a kind this firmware does not drive",
-            inputs.scene_path.display()
-        ),
-    }
+    items.extend(scene::items(&inputs.scene, &inputs.scene_path));
     for (s, v) in SETTINGS.iter().zip(inputs.settings) {
         items.push((
             format!(
@@ -389,219 +377,6 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
         ));
     }
     items
-}
-
-/// Joints of the scene's arm.
-fn joints_of(scene: &SceneSpec) -> usize {
-    match scene {
-        SceneSpec::Planar(p) => p.joints(),
-        SceneSpec::Spatial(p) => p.joints(),
-        _ => 0,
-    }
-}
-
-/// The items both kinds of scene declare: the kind, the obstacle capacity, the check's type and
-/// the function that builds it.
-fn check_items(kind: &str, obstacles: usize, ty: &str, body: &str) -> Vec<(String, String)> {
-    vec![
-        (
-            "Whether the scene is a spatial arm (else a planar one).".into(),
-            format!("pub const SPATIAL: bool = {};", kind == "spatial"),
-        ),
-        (
-            "The scene's kind, as the image reports it.".into(),
-            format!("pub const SCENE_KIND: &str = {kind:?};"),
-        ),
-        (
-            "Obstacle capacity of the scene type (the scene's count, at least 1).".into(),
-            format!("pub const OBSTACLE_CAPACITY: usize = {};", obstacles.max(1)),
-        ),
-        (
-            "The scene's collision check with room for `M` obstacles.".into(),
-            format!("pub type CheckOf<const M: usize> = {ty}<JOINTS, M>;"),
-        ),
-        (
-            "The collision check the firmware validates with.".into(),
-            "pub type Check = CheckOf<OBSTACLE_CAPACITY>;".into(),
-        ),
-        (
-            "Builds the scene's collision check from the constants above, with room for `M`\n\
-             obstacles (at boot: only the numbers are fixed at build time)."
-                .into(),
-            format!(
-                "pub fn check<const M: usize>() -> Result<CheckOf<M>, armflow_core::SceneError> \
-                 {{\n    {body}\n}}"
-            ),
-        ),
-    ]
-}
-
-/// The constants of a planar scene.
-fn planar_items(scene: &PlanarSpec) -> Vec<(String, String)> {
-    let links: Vec<String> = scene.links.iter().map(|&v| lit(v)).collect();
-    let obstacles: Vec<String> = scene
-        .obstacles
-        .iter()
-        .map(|c| {
-            let [x, y] = c.center;
-            format!(
-                "armflow_core::Circle::new({}, {}, {})",
-                lit(x),
-                lit(y),
-                lit(c.radius)
-            )
-        })
-        .collect();
-    let mut items = vec![
-        (
-            "Link lengths of the scene's arm, base first.".into(),
-            format!("pub const LINKS: [f32; JOINTS] = [{}];", links.join(", ")),
-        ),
-        (
-            "Obstacles of the scene.".into(),
-            format!(
-                "pub const OBSTACLES: [armflow_core::Circle; {}] = [{}];",
-                obstacles.len(),
-                obstacles.join(", ")
-            ),
-        ),
-    ];
-    items.extend(check_items(
-        "planar",
-        obstacles.len(),
-        "armflow_core::Scene",
-        "armflow_core::Scene::new(armflow_core::Arm::new(LINKS)?, &OBSTACLES)",
-    ));
-    items
-}
-
-/// The constants of a spatial scene.
-fn spatial_items(scene: &SpatialSpec) -> Vec<(String, String)> {
-    const SP: &str = "armflow_core::spatial";
-    let convention = match scene.convention {
-        armflow_scene_file::Convention::Dh => "Dh",
-        armflow_scene_file::Convention::Mdh => "Mdh",
-    };
-    let rows: Vec<String> = scene
-        .joints
-        .iter()
-        .map(|j| {
-            format!(
-                "{SP}::DhJoint {{ a: {}, alpha: {}, d: {}, offset: {} }}",
-                lit(j.a),
-                lit(j.alpha),
-                lit(j.d),
-                lit(j.offset)
-            )
-        })
-        .collect();
-    let radii: Vec<String> = scene.joints.iter().map(|j| lit(j.radius)).collect();
-    let limits: Vec<String> = scene
-        .joints
-        .iter()
-        .map(|j| match j.limits {
-            Some([lo, hi]) => format!("Some([{}, {}])", lit(lo), lit(hi)),
-            None => "None".into(),
-        })
-        .collect();
-    let obstacles: Vec<String> = scene
-        .obstacles
-        .iter()
-        .map(|o| match *o {
-            Obstacle::Sphere { center, radius } => format!(
-                "{SP}::Obstacle::Sphere({SP}::Sphere::new({}, {}))",
-                lit3(center),
-                lit(radius)
-            ),
-            Obstacle::Box {
-                center,
-                half_extents,
-            } => format!(
-                "{SP}::Obstacle::Box({SP}::Aabb::new({}, {}))",
-                lit3(center),
-                lit3(half_extents)
-            ),
-        })
-        .collect();
-    let skip: Vec<String> = scene
-        .skip
-        .iter()
-        .map(|[a, b]| format!("[{a}, {b}]"))
-        .collect();
-    let (tool, tool_radius) = match scene.tool {
-        Some(t) => (
-            format!("Some({})", lit3(t.point)),
-            format!("Some({})", lit(t.radius)),
-        ),
-        None => ("None".into(), "None".into()),
-    };
-    let mut items = vec![
-        (
-            "How the DH table chains the frames.".into(),
-            format!("pub const CONVENTION: {SP}::Convention = {SP}::Convention::{convention};"),
-        ),
-        (
-            "The Denavit-Hartenberg table, base joint first.".into(),
-            format!(
-                "pub const DH: [{SP}::DhJoint; JOINTS] = [\n    {},\n];",
-                rows.join(",\n    ")
-            ),
-        ),
-        (
-            "Translation of the base frame.".into(),
-            format!("pub const BASE: [f32; 3] = {};", lit3(scene.base)),
-        ),
-        (
-            "The tool point in the last frame, if any.".into(),
-            format!("pub const TOOL: Option<[f32; 3]> = {tool};"),
-        ),
-        (
-            "The tool link's capsule radius (with a tool).".into(),
-            format!("pub const TOOL_RADIUS: Option<f32> = {tool_radius};"),
-        ),
-        (
-            "Capsule radius of each joint's link, base first.".into(),
-            format!("pub const RADII: [f32; JOINTS] = [{}];", radii.join(", ")),
-        ),
-        (
-            "Joint limits, `None` for a periodic joint.".into(),
-            format!(
-                "pub const LIMITS: [Option<[f32; 2]>; JOINTS] = [{}];",
-                limits.join(", ")
-            ),
-        ),
-        (
-            "Obstacles of the scene, in file order.".into(),
-            format!(
-                "pub const OBSTACLES: [{SP}::Obstacle; {}] = [\n    {},\n];",
-                obstacles.len(),
-                obstacles.join(",\n    ")
-            ),
-        ),
-        (
-            "Link pairs left out of the self-collision test.".into(),
-            format!(
-                "pub const SKIP: [[usize; 2]; {}] = [{}];",
-                skip.len(),
-                skip.join(", ")
-            ),
-        ),
-    ];
-    items.extend(check_items(
-        "spatial",
-        obstacles.len(),
-        "armflow_core::spatial::SpatialScene",
-        &format!(
-            "{SP}::SpatialScene::new({SP}::Chain::new(CONVENTION, DH, BASE, TOOL)?, RADII, \
-             TOOL_RADIUS, LIMITS, &OBSTACLES, &SKIP)"
-        ),
-    ));
-    items
-}
-
-/// A point as literals that reproduce its exact bits.
-fn lit3(p: [f32; 3]) -> String {
-    format!("[{}, {}, {}]", lit(p[0]), lit(p[1]), lit(p[2]))
 }
 
 /// `weights.rs`: the blob's parameters as one `static`, eight to a line.
@@ -643,11 +418,6 @@ fn thumb_linker(manifest: &Path, out: &Path) {
     println!("cargo:rustc-link-search={}", out.display());
     println!("cargo:rustc-link-arg-bins=-Tlink.x");
     println!("cargo:rustc-link-arg-bins=--nmagic");
-}
-
-/// An `f32` as a literal that reproduces its exact bits.
-fn lit(v: f32) -> String {
-    format!("f32::from_bits({:#010x})", v.to_bits())
 }
 
 /// The CRC-32 in the blob's trailer.

@@ -47,16 +47,17 @@ impl<const N: usize> Probe<N> for NoProbe {
 /// The most model draws a tick may make (the length of the retries histogram).
 pub const MAX_TRIES: usize = 8;
 
-/// Bounds on the work of one tick.
+/// Bounds on the work of one tick: the retry budget (not joint limits, which are the core's
+/// [`Limits`](armflow_core::Limits)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Limits {
+pub struct Budget {
     /// Model draws per tick before falling back, 1 to [`MAX_TRIES`] (clamped into that range).
     pub tries: u8,
     /// Uniform draws the fallback may make before the tick gives up.
     pub fallback_draws: u32,
 }
 
-impl Default for Limits {
+impl Default for Budget {
     /// Four model draws, then up to 4,096 uniform draws.
     fn default() -> Self {
         Self {
@@ -203,7 +204,7 @@ pub struct Controller<'a, V: ?Sized, C: ?Sized, R, const N: usize> {
     check: &'a C,
     sampler: Sampler,
     rng: R,
-    limits: Limits,
+    budget: Budget,
     stats: Stats,
 }
 
@@ -214,14 +215,14 @@ where
     R: Rng,
 {
     /// A controller sampling `field` with `sampler`, validating with `check`.
-    pub fn new(field: &'a V, check: &'a C, sampler: Sampler, rng: R, limits: Limits) -> Self {
-        let tries = limits.tries.clamp(1, MAX_TRIES as u8);
+    pub fn new(field: &'a V, check: &'a C, sampler: Sampler, rng: R, budget: Budget) -> Self {
+        let tries = budget.tries.clamp(1, MAX_TRIES as u8);
         Self {
             field,
             check,
             sampler,
             rng,
-            limits: Limits { tries, ..limits },
+            budget: Budget { tries, ..budget },
             stats: Stats::default(),
         }
     }
@@ -232,8 +233,8 @@ where
     }
 
     /// The bounds in force (tries clamped into range).
-    pub const fn limits(&self) -> &Limits {
-        &self.limits
+    pub const fn budget(&self) -> &Budget {
+        &self.budget
     }
 
     /// Runs one tick: up to `tries` model draws, then the fallback.
@@ -252,7 +253,7 @@ where
         self.stats.ticks += 1;
         let mut found = None;
         let mut tries = 0u8;
-        while tries < self.limits.tries {
+        while tries < self.budget.tries {
             tries += 1;
             let start = probe.now();
             let q = self.sampler.sample(self.field, &mut self.rng, &[]);
@@ -289,7 +290,7 @@ where
             });
         }
         self.stats.fallbacks += 1;
-        for _ in 0..self.limits.fallback_draws {
+        for _ in 0..self.budget.fallback_draws {
             let q: [f32; N] = self.check.uniform(&mut self.rng);
             checks += 1;
             if Self::validate(self.check, &q, probe) {
@@ -418,7 +419,7 @@ mod tests {
         let scene = spatial();
         let field = Still(CollisionCheck::joint_limits(&scene));
         let sampler = Sampler::new(armflow_core::Solver::Euler, 2).unwrap();
-        let bounds = Limits {
+        let bounds = Budget {
             tries: 1,
             fallback_draws: 64,
         };

@@ -20,7 +20,7 @@
 //! ## Example
 //! ```
 //! use armflow_core::{rng::{Prng, SeedableRng}, Arm, Circle, InferenceError, Scene, VelocityField};
-//! use armflow_firmware_sim::controller::{Controller, Limits};
+//! use armflow_firmware_sim::controller::{Budget, Controller};
 //! use nalgebra::SVector;
 //! /// A stand-in field that leaves the noise where it is.
 //! struct Still;
@@ -30,7 +30,7 @@
 //! }
 //! let scene: Scene<2, 4> = Scene::new(Arm::new([1.5, 1.0])?, &[Circle::new(1.5, 1.0, 0.5)])?;
 //! let sampler = armflow_core::Sampler::new(armflow_core::Solver::Euler, 2)?;
-//! let mut c = Controller::new(&Still, &scene, sampler, Prng::seed_from_u64(7), Limits::default());
+//! let mut c = Controller::new(&Still, &scene, sampler, Prng::seed_from_u64(7), Budget::default());
 //! let out = c.tick()?;
 //! assert!(scene.is_free(&out.q));
 //! # Ok::<(), Box<dyn core::error::Error>>(())

@@ -18,19 +18,16 @@
 //! scene or argument, [`TELEMETRY_MISMATCH`] (70) when the telemetry disagrees with the loop.
 #![deny(unsafe_code)]
 
-use armflow_core::limits::Limits as JointLimits;
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_core::spatial::SpatialScene;
-use armflow_core::{Arm, Circle, CollisionCheck, InferenceError, Sampler, Scene, SceneError};
+use armflow_core::{ArmScene, CollisionCheck, InferenceError, Limits, Sampler};
 use armflow_firmware_sim::boot::{self, read_any_header};
 use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS};
-use armflow_firmware_sim::controller::{Controller, Handoff, Limits, Probe, Stats, TickError};
+use armflow_firmware_sim::controller::{Budget, Controller, Handoff, Probe, Stats, TickError};
 use armflow_firmware_sim::run::{self, write_common_fields, write_json_str};
 use armflow_firmware_sim::status::{TELEMETRY_MISMATCH, UNUSABLE_INPUT};
 use armflow_firmware_sim::telemetry::{DigestSink, Frame, FrameDecoder, emit};
 use armflow_scene_file::{MAX_OBSTACLES, SceneSpec};
 use clap::Parser;
-use rand_core::Rng;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -174,7 +171,7 @@ impl Received {
         &mut self,
         frame: Result<Frame, postcard::Error>,
         scene: &HostScene,
-        limits: &JointLimits,
+        limits: &Limits,
     ) {
         match frame {
             Ok(Frame::Handoff { q, .. }) => {
@@ -199,58 +196,8 @@ impl Received {
 struct Fail(u8, String);
 
 /// The collision check of the host runner: an arm of the build's joint count, planar or
-/// spatial, among up to as many obstacles as any scene file may hold (boxed: the two differ
-/// widely in size).
-#[derive(Clone, Debug, PartialEq)]
-enum HostScene {
-    /// A planar arm among circles.
-    Planar(Box<Scene<JOINTS, MAX_OBSTACLES>>),
-    /// A spatial arm among spheres and boxes.
-    Spatial(Box<SpatialScene<JOINTS, MAX_OBSTACLES>>),
-}
-
-impl HostScene {
-    /// `"planar"` or `"spatial"`, as the report names the kind.
-    fn kind(&self) -> &'static str {
-        match self {
-            Self::Planar(_) => "planar",
-            Self::Spatial(_) => "spatial",
-        }
-    }
-}
-
-impl From<Scene<JOINTS, MAX_OBSTACLES>> for HostScene {
-    fn from(s: Scene<JOINTS, MAX_OBSTACLES>) -> Self {
-        Self::Planar(Box::new(s))
-    }
-}
-
-impl From<SpatialScene<JOINTS, MAX_OBSTACLES>> for HostScene {
-    fn from(s: SpatialScene<JOINTS, MAX_OBSTACLES>) -> Self {
-        Self::Spatial(Box::new(s))
-    }
-}
-
-impl CollisionCheck<JOINTS> for HostScene {
-    fn is_free(&self, q: &[f32; JOINTS]) -> bool {
-        match self {
-            Self::Planar(s) => CollisionCheck::is_free(&**s, q),
-            Self::Spatial(s) => CollisionCheck::is_free(&**s, q),
-        }
-    }
-    fn uniform<R: Rng + ?Sized>(&self, rng: &mut R) -> [f32; JOINTS] {
-        match self {
-            Self::Planar(s) => CollisionCheck::uniform(&**s, rng),
-            Self::Spatial(s) => CollisionCheck::uniform(&**s, rng),
-        }
-    }
-    fn joint_limits(&self) -> JointLimits {
-        match self {
-            Self::Planar(s) => s.joint_limits(),
-            Self::Spatial(s) => s.joint_limits(),
-        }
-    }
-}
+/// spatial, among up to as many obstacles as any scene file may hold.
+type HostScene = ArmScene<JOINTS, MAX_OBSTACLES>;
 
 /// What a run starts from.
 struct Inputs {
@@ -285,8 +232,9 @@ fn load_weights(path: Option<&Path>) -> Result<(Vec<u8>, String), Fail> {
     }
 }
 
-/// The scene at `path`, read and checked by the scene-file crate, or the scene the build baked
-/// in; refused when its arm does not have the joint count the firmware drives.
+/// The scene at `path`, read, checked and built by the scene-file crate (as the trainer builds
+/// its check), or the scene the build baked in; refused when its arm does not have the joint
+/// count the firmware drives.
 fn load_scene(path: Option<&Path>) -> Result<HostScene, Fail> {
     let Some(p) = path else {
         return built::check::<MAX_OBSTACLES>()
@@ -295,33 +243,16 @@ fn load_scene(path: Option<&Path>) -> Result<HostScene, Fail> {
     };
     let name = p.display().to_string();
     let spec = armflow_scene_file::read(p).map_err(|e| Fail(UNUSABLE_INPUT, e.to_string()))?;
-    let scene = match spec {
-        SceneSpec::Planar(spec) => {
-            let links: [f32; JOINTS] = spec
-                .links
-                .as_slice()
-                .try_into()
-                .map_err(|_| joint_count(spec.links.len(), "links"))?;
-            planar_scene(links, &spec.obstacles).map(HostScene::from)
-        }
-        SceneSpec::Spatial(spec) => {
-            if spec.joints() != JOINTS {
-                return Err(joint_count(spec.joints(), "joints"));
-            }
-            // The scene-file crate's own conversion, as the trainer builds its check.
-            return spec
-                .build::<JOINTS, MAX_OBSTACLES>()
-                .map(HostScene::from)
-                .map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: {e}")));
-        }
-        _ => {
-            return Err(Fail(
-                UNUSABLE_INPUT,
-                format!("{name}: a kind of arm this firmware does not drive"),
-            ));
-        }
-    };
-    scene.map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: {e}")))
+    if spec.joints() != JOINTS {
+        let what = if matches!(spec, SceneSpec::Planar(_)) {
+            "links"
+        } else {
+            "joints"
+        };
+        return Err(joint_count(spec.joints(), what));
+    }
+    spec.build::<JOINTS, MAX_OBSTACLES>()
+        .map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: {e}")))
 }
 
 /// The refusal of an arm with `found` links or joints.
@@ -330,18 +261,6 @@ fn joint_count(found: usize, what: &str) -> Fail {
         UNUSABLE_INPUT,
         format!("the scene's arm has {found} {what} but this firmware drives {JOINTS} joints"),
     )
-}
-
-/// The planar check of a scene file's arm and circles.
-fn planar_scene(
-    links: [f32; JOINTS],
-    circles: &[armflow_scene_file::Circle],
-) -> Result<Scene<JOINTS, MAX_OBSTACLES>, SceneError> {
-    let obstacles: Vec<Circle> = circles
-        .iter()
-        .map(|c| Circle::new(c.center[0], c.center[1], c.radius))
-        .collect();
-    Scene::new(Arm::new(links)?, &obstacles)
 }
 
 /// What the loop did.
@@ -388,7 +307,7 @@ fn run_loop(args: &Args, inputs: &Inputs) -> Result<Outcome, Fail> {
         &inputs.scene,
         sampler,
         Prng::seed_from_u64(args.seed),
-        Limits::default(),
+        Budget::default(),
     );
 
     let before = counting::count();
@@ -427,7 +346,7 @@ fn boot_model(
     bytes: &[u8],
     name: &str,
     params: usize,
-    limits: &JointLimits,
+    limits: &Limits,
     digest: &mut DigestSink,
 ) -> Result<(FirmwareModel<HostStorage>, Sampler), Fail> {
     #[cfg(not(armflow_quantized))]
@@ -705,7 +624,7 @@ mod tests {
             assert_eq!(scene.kind(), "spatial");
             assert_eq!(
                 scene.joint_limits(),
-                JointLimits::new(&[None, Some([-1.0, 2.0])]).unwrap()
+                Limits::new(&[None, Some([-1.0, 2.0])]).unwrap()
             );
             let mut q = [0.0; JOINTS];
             q[0] = 1.0;

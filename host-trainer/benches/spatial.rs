@@ -11,7 +11,7 @@
 
 use armflow_core::Sampler;
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_trainer::scene::{LoadedScene, SceneCheck};
+use armflow_trainer::scene::{DynCheck, LoadedScene};
 use armflow_trainer::shapes::{self, DynModel};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -46,7 +46,7 @@ fn case(name: &'static str) -> Case {
 }
 
 /// One valid configuration by uniform rejection; counts the checks.
-fn reject(check: &dyn SceneCheck, rng: &mut Prng, q: &mut [f32], checks: &mut u64) {
+fn reject(check: &dyn DynCheck, rng: &mut Prng, q: &mut [f32], checks: &mut u64) {
     loop {
         check.uniform(rng, q);
         *checks += 1;

@@ -95,6 +95,54 @@ pub enum Command {
     Velocity(VelocityArgs),
     /// Quantise a model: int8 weights, integer layers (weight format version 2).
     Quantize(QuantizeArgs),
+    /// Import a robot's URDF (and SRDF) as a spatial scene: its chain, capsules fitted to its
+    /// collision meshes, its disabled pairs.
+    ImportUrdf(ImportUrdfArgs),
+    /// Forward kinematics: the tool frame (or every capsule) of configurations from a CSV.
+    Fk(FkArgs),
+}
+
+/// `armflow import-urdf`.
+#[derive(Debug, Clone, Args)]
+pub struct ImportUrdfArgs {
+    /// The robot's URDF.
+    #[arg(value_name = "ROBOT.urdf")]
+    pub urdf: PathBuf,
+    /// The link the chain starts at: the scene's world frame.
+    #[arg(long, value_name = "B")]
+    pub base_link: String,
+    /// The link the chain ends at.
+    #[arg(long, value_name = "T")]
+    pub tip_link: String,
+    /// Resolve `package://NAME/...` mesh paths under DIR (repeatable).
+    #[arg(long = "package", value_name = "NAME=DIR", value_parser = armflow_urdf::numbers::package)]
+    pub packages: Vec<(String, PathBuf)>,
+    /// A MoveIt SRDF whose `<disable_collisions>` pairs are not checked.
+    #[arg(long, value_name = "ROBOT.srdf")]
+    pub srdf: Option<PathBuf>,
+    /// A tool point in the tip link's frame, metres.
+    #[arg(long, value_name = "x,y,z", value_parser = armflow_urdf::numbers::point, allow_hyphen_values = true)]
+    pub tool: Option<[f64; 3]>,
+    /// Capsules per link fitted to meshes and boxes: 1, or 2 where two are much tighter.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..=2))]
+    pub capsules_per_link: u8,
+    /// The scene file to write.
+    #[arg(long, value_name = "SCENE.toml")]
+    pub out: PathBuf,
+}
+
+/// `armflow fk`.
+#[derive(Debug, Clone, Args)]
+pub struct FkArgs {
+    /// Scene file (default: the seed scene built into this binary).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
+    /// Configurations CSV (default: stdin).
+    #[arg(long, value_name = "Q.csv")]
+    pub input: Option<PathBuf>,
+    /// Print every capsule in the world frame instead of the tool frame.
+    #[arg(long)]
+    pub capsules: bool,
 }
 
 /// Which model and how to integrate it: shared by the sampling commands.

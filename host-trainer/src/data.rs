@@ -1,7 +1,7 @@
 //! Rejection sampling of collision-free configurations with the core's check, with a bounded
 //! number of draws.
 
-use crate::scene::SceneCheck;
+use crate::scene::DynCheck;
 use anyhow::{Result, bail};
 use armflow_core::rng::Prng;
 
@@ -14,7 +14,7 @@ const EARLY_VERDICT_DRAWS: u64 = 20_000;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Rejection {
     /// Keep only collision-free configurations whose
-    /// [`margin_clearance`](SceneCheck::margin_clearance) exceeds this margin (none: every
+    /// [`margin_clearance`](DynCheck::margin_clearance) exceeds this margin (none: every
     /// free one).
     pub margin: Option<f32>,
 }
@@ -26,7 +26,7 @@ pub struct Rejection {
 /// over the first draws could not reach `n` within that budget, with an error that gives the
 /// accepted share seen.
 pub fn rejection_sample(
-    scene: &dyn SceneCheck,
+    scene: &dyn DynCheck,
     n: usize,
     rng: &mut Prng,
     opts: Rejection,
@@ -82,7 +82,7 @@ fn give_up(kept: usize, draws: u64, n: usize, opts: Rejection) -> String {
 
 /// Share of `draws` uniform configurations that are collision-free (the uniform baseline).
 pub fn uniform_free_share(
-    scene: &dyn SceneCheck,
+    scene: &dyn DynCheck,
     draws: usize,
     rng: &mut Prng,
     mut progress: impl FnMut(usize),
@@ -103,15 +103,14 @@ pub fn uniform_free_share(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::SceneSpec;
+    use crate::scene::LoadedScene;
     use armflow_core::rng::SeedableRng;
 
     #[test]
     fn keeps_only_free_configurations_deterministically() {
-        let s = SceneSpec::parse(crate::scene::SEED_SCENE, "seed")
+        let s = LoadedScene::from_text(crate::scene::SEED_SCENE, "seed")
             .unwrap()
-            .build()
-            .unwrap();
+            .check;
         let a = rejection_sample(
             &*s,
             500,
@@ -139,10 +138,9 @@ mod tests {
 
     #[test]
     fn hopeless_requests_fail_with_the_share_seen() {
-        let s = SceneSpec::parse(crate::scene::SEED_SCENE, "seed")
+        let s = LoadedScene::from_text(crate::scene::SEED_SCENE, "seed")
             .unwrap()
-            .build()
-            .unwrap();
+            .check;
         let m = Rejection { margin: Some(10.0) };
         let e = rejection_sample(&*s, 10, &mut Prng::seed_from_u64(3), m, |_| {}).unwrap_err();
         assert!(

@@ -24,6 +24,8 @@ fn main() {
         Command::Info(a) => commands::info::run(&a),
         Command::Velocity(a) => commands::velocity::run(&a),
         Command::Quantize(a) => commands::quantize::run(&a),
+        Command::ImportUrdf(a) => commands::import_urdf::run(&a),
+        Command::Fk(a) => commands::fk::run(&a),
     };
     if let Err(e) = result {
         if error::is_broken_pipe(&e) {

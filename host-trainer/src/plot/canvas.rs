@@ -154,7 +154,7 @@ pub(crate) fn workspace_chart<'a, 'b>(
         ));
     };
     let r = spec.obstacles.iter().fold(spec.reach() as f64, |m, o| {
-        m.max(((o.center.x as f64).hypot(o.center.y as f64)) + o.radius as f64)
+        m.max(((o.center[0] as f64).hypot(o.center[1] as f64)) + o.radius as f64)
     }) * 1.08;
     let mut chart = ChartBuilder::on(area)
         .caption(caption, (FONT, 20))
@@ -187,7 +187,7 @@ pub(crate) fn workspace_chart<'a, 'b>(
         )))
         .map_err(pe)?;
     for o in &spec.obstacles {
-        let (cx, cy, rr) = (o.center.x as f64, o.center.y as f64, o.radius as f64);
+        let (cx, cy, rr) = (o.center[0] as f64, o.center[1] as f64, o.radius as f64);
         let poly: Vec<(f64, f64)> = (0..96)
             .map(|k| {
                 let a = k as f64 * 2.0 * PI / 96.0;
@@ -210,14 +210,12 @@ pub(crate) fn draw_pose(
     q: &[f32],
     color: RGBColor,
 ) -> Result<()> {
-    let mut pts = vec![(0.0, 0.0)];
-    pts.extend(
-        scene
-            .check
-            .forward(q)
-            .iter()
-            .map(|p| (p.x as f64, p.y as f64)),
-    );
+    let pts: Vec<(f64, f64)> = scene
+        .check
+        .points(q)
+        .iter()
+        .map(|p| (p[0] as f64, p[1] as f64))
+        .collect();
     chart
         .draw_series(std::iter::once(PathElement::new(
             pts.clone(),

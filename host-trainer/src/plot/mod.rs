@@ -131,7 +131,7 @@ fn render_spatial(
     let (mut free, mut colliding) = (Vec::new(), Vec::new());
     for q in f.samples.chunks_exact(d).take(POSE_CANDIDATES) {
         let pose = |c| spatial::Pose {
-            points: check.points3(q),
+            points: check.points(q),
             colliding: c,
         };
         if check.is_free(q) {

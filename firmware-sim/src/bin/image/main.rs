@@ -62,7 +62,7 @@ mod firmware {
     use armflow_core::{CollisionCheck, InferenceError, Sampler};
     use armflow_firmware_sim::boot::BootError;
     use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS, OBSTACLE_CAPACITY};
-    use armflow_firmware_sim::controller::{Controller, Handoff, Limits, Probe, TickError};
+    use armflow_firmware_sim::controller::{Budget, Controller, Handoff, Probe, TickError};
     use armflow_firmware_sim::run::{self, write_common_fields, write_hex_list, write_json_str};
     use armflow_firmware_sim::status::{TELEMETRY_MISMATCH, UNUSABLE_INPUT};
     use armflow_firmware_sim::telemetry::{DigestSink, Frame, LastFrame, emit};
@@ -264,7 +264,7 @@ mod firmware {
             &scene,
             sampler,
             Prng::seed_from_u64(built::SEED),
-            Limits::default(),
+            Budget::default(),
         );
         let base = stack::repaint_below_sp();
         run::run(&mut controller, built::TICKS, &mut sink, &mut probe);
