@@ -10,9 +10,7 @@
 //! capsules, limits, spheres and boxes, skipped pairs), `M` the scene's obstacle count (at
 //! least 1). The image holds the one type its scene needs, so it carries one check's code.
 
-use armflow_core::spatial::{
-    Capsule, Convention, DhJoint, Obstacle, Origin, UrdfJoint,
-};
+use armflow_core::spatial::{Capsule, Convention, DhJoint, Obstacle, Origin, UrdfJoint};
 use armflow_scene_file::{CoreParts, PlanarSpec, SceneSpec};
 use std::path::Path;
 

@@ -167,12 +167,7 @@ struct Received {
 impl Received {
     /// Counts one decoded frame; a handed-on configuration is checked against `scene` and its
     /// joint limits again.
-    fn take(
-        &mut self,
-        frame: Result<Frame, postcard::Error>,
-        scene: &HostScene,
-        limits: &Limits,
-    ) {
+    fn take(&mut self, frame: Result<Frame, postcard::Error>, scene: &HostScene, limits: &Limits) {
         match frame {
             Ok(Frame::Handoff { q, .. }) => {
                 self.handoffs += 1;

@@ -117,7 +117,9 @@ mod tests {
     use super::*;
 
     fn err(text: &str) -> String {
-        let e = LoadedScene::from_text(text, "scenes/bad.toml").err().unwrap();
+        let e = LoadedScene::from_text(text, "scenes/bad.toml")
+            .err()
+            .unwrap();
         assert_eq!(crate::error::exit_code(&e), 2);
         crate::error::one_line(&e)
     }

@@ -136,7 +136,9 @@ fn schema(text: &str, name: &str) -> Result<Schema, SceneFileError> {
     } else {
         None
     };
-    match (arm.links.is_some(), spatial_key) {
+    // In a URDF scene `arm.links` holds the link tables, not the planar lengths.
+    let urdf = arm.convention.as_ref().and_then(|c| c.as_str()) == Some("urdf");
+    match (arm.links.is_some() && !urdf, spatial_key) {
         (true, Some(key)) => Err(SceneFileError::Invalid {
             file: name.to_string(),
             field: key.to_string(),

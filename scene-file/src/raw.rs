@@ -23,8 +23,9 @@ pub(crate) struct Probe {
 pub(crate) struct ProbeArm {
     /// Planar: `links`.
     pub(crate) links: Option<IgnoredAny>,
-    /// Spatial: `convention`.
-    pub(crate) convention: Option<IgnoredAny>,
+    /// Spatial: `convention` (a string when well formed; `"urdf"` makes `links` its link
+    /// tables rather than the planar lengths).
+    pub(crate) convention: Option<toml::Value>,
     /// Spatial: `[[arm.joints]]`.
     pub(crate) joints: Option<IgnoredAny>,
 }

@@ -84,7 +84,12 @@ pub fn import(opts: &Options) -> Result<Import, ImportError> {
     let mut vertices = Vec::new();
     for body in &chain.bodies {
         let g = geometry::body_geometry(&robot, body, &resolver)?;
-        vertices.push(g.points.iter().flat_map(|p| p.vertices.iter().copied()).collect());
+        vertices.push(
+            g.points
+                .iter()
+                .flat_map(|p| p.vertices.iter().copied())
+                .collect(),
+        );
         bodies.push(capsules::body_capsules(&g, opts.capsules_per_link.max(1)));
     }
     within_budget(&mut bodies, &file)?;
@@ -142,8 +147,12 @@ fn within_budget(bodies: &mut [BodyCapsules], file: &str) -> Result<(), ImportEr
         };
         if let Some(b) = bodies.get_mut(i) {
             let Some(fit) = b.fit.as_mut() else { continue };
-            let points: Vec<_> = fit.capsules.iter().flat_map(|(_, p)| p.iter().copied()).collect();
-            let one = crate::fit::fit_one(&points, 3);
+            let points: Vec<_> = fit
+                .capsules
+                .iter()
+                .flat_map(|(_, p)| p.iter().copied())
+                .collect();
+            let one = crate::fit::fit_one(&points, 3, 160);
             fit.capsules = vec![(crate::fit::Fitted::enclosing(one.a, one.b, &points), points)];
             let primitives = b.capsules.len() - 2;
             let tail: Vec<_> = b.capsules.split_off(2);
@@ -168,9 +177,12 @@ fn spec_of(chain: &Chain, bodies: &[BodyCapsules], tool: Option<[f64; 3]>) -> Sp
                 d: 0.0,
                 offset: 0.0,
                 radius: 0.0,
-                limits: j.limits.map(|[lo, hi]| [lo as f32, hi as f32]),
+                limits: j.limits.map(chain::inward),
                 urdf: Some(UrdfJoint {
-                    origin: Origin { xyz: f(xyz), rpy: f(rpy) },
+                    origin: Origin {
+                        xyz: f(xyz),
+                        rpy: f(rpy),
+                    },
                     axis: f(j.axis),
                 }),
             }
@@ -203,7 +215,10 @@ fn spec_of(chain: &Chain, bodies: &[BodyCapsules], tool: Option<[f64; 3]>) -> Sp
         }),
         joints,
         links,
-        tip: Origin { xyz: f(xyz), rpy: f(rpy) },
+        tip: Origin {
+            xyz: f(xyz),
+            rpy: f(rpy),
+        },
         obstacles: Vec::new(),
         skip: Vec::new(),
     }

@@ -27,7 +27,10 @@ impl LinkCapsule {
     /// Its volume, from its written numbers.
     pub fn volume(&self) -> f64 {
         let (a, b) = (self.a.map(f64::from), self.b.map(f64::from));
-        fit::capsule_volume(crate::pose::norm(crate::pose::sub(b, a)), f64::from(self.radius))
+        fit::capsule_volume(
+            crate::pose::norm(crate::pose::sub(b, a)),
+            f64::from(self.radius),
+        )
     }
 }
 
@@ -58,7 +61,11 @@ impl BodyCapsules {
 /// The capsules of a body with geometry `g`, at most `max` for its meshes and boxes.
 pub fn body_capsules(g: &Geometry3, max: usize) -> BodyCapsules {
     let mut out = BodyCapsules::default();
-    let points: Vec<V3> = g.points.iter().flat_map(|p| p.vertices.iter().copied()).collect();
+    let points: Vec<V3> = g
+        .points
+        .iter()
+        .flat_map(|p| p.vertices.iter().copied())
+        .collect();
     out.sources = g.points.iter().map(|p| p.source.clone()).collect();
     out.vertices = points.len();
     if !points.is_empty() {
@@ -78,9 +85,10 @@ pub fn body_capsules(g: &Geometry3, max: usize) -> BodyCapsules {
         out.sources.push(source.clone());
         out.primitive_volume += p.volume;
         // Dropped when another holds it; of two equal ones, the later.
-        let held = prims.iter().enumerate().any(|(j, (_, q))| {
-            j != i && contains(q, p) && !(contains(p, q) && j > i)
-        });
+        let held = prims
+            .iter()
+            .enumerate()
+            .any(|(j, (_, q))| j != i && contains(q, p) && !(contains(p, q) && j > i));
         if held {
             continue;
         }

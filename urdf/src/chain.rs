@@ -178,6 +178,25 @@ fn revolute(
     })
 }
 
+/// Limits `[lo, hi]` rounded inward to `f32`: no configuration inside them is outside the
+/// URDF's.
+///
+/// ```
+/// let [lo, hi] = armflow_urdf::chain::inward([-2.8973, 2.8973]);
+/// assert!(f64::from(lo) >= -2.8973 && f64::from(hi) <= 2.8973);
+/// assert_eq!(hi, 2.8972998);
+/// ```
+pub fn inward([lo, hi]: [f64; 2]) -> [f32; 2] {
+    let (mut l, mut h) = (lo as f32, hi as f32);
+    if f64::from(l) < lo {
+        l = l.next_up();
+    }
+    if f64::from(h) > hi {
+        h = h.next_down();
+    }
+    [l, h]
+}
+
 /// Refuses a non-finite number among `values`, naming `what` of `element`.
 pub(crate) fn finite(
     values: &[&[f64]],
@@ -188,7 +207,11 @@ pub(crate) fn finite(
     if values.iter().all(|v| v.iter().all(|x| x.is_finite())) {
         return Ok(());
     }
-    Err(ImportError::new(file, element, format!("{what} holds a non-finite number")))
+    Err(ImportError::new(
+        file,
+        element,
+        format!("{what} holds a non-finite number"),
+    ))
 }
 
 /// A joint type as URDF spells it.

@@ -22,7 +22,11 @@ pub struct ImportError {
 
 impl ImportError {
     /// An error in `file` at `element`.
-    pub fn new(file: impl Into<String>, element: impl Into<String>, problem: impl Into<String>) -> Self {
+    pub fn new(
+        file: impl Into<String>,
+        element: impl Into<String>,
+        problem: impl Into<String>,
+    ) -> Self {
         Self {
             file: file.into(),
             element: element.into(),

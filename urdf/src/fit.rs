@@ -79,19 +79,24 @@ pub fn fit(points: &[V3], hull: &Hull, max: usize) -> Fit {
     } else {
         points
     };
-    let single = fit_one(candidates, 3);
+    let single = fit_one(candidates, 3, 160);
     let single = Fitted::enclosing(single.a, single.b, points);
     let single_volume = single.volume();
     let one = Fit {
         capsules: vec![(single, points.to_vec())],
         single_volume,
     };
-    if max < 2 || hull.faces.is_empty() {
+    // Two capsules hold at least the hull's volume: no split can win below this.
+    if max < 2 || hull.faces.is_empty() || single_volume * SPLIT_GAIN <= hull.volume() {
         return one;
     }
     let axis = unit(sub(single.b, single.a)).unwrap_or([0.0, 0.0, 1.0]);
     let t: Vec<f64> = hull.vertices.iter().map(|&p| dot(p, axis)).collect();
-    let (lo, hi) = t.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+    let (lo, hi) = t
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
     let mut best: Option<Fit> = None;
     for k in 1..8 {
         let s = lo + (hi - lo) * f64::from(k) / 8.0;
@@ -110,7 +115,7 @@ pub fn fit(points: &[V3], hull: &Hull, max: usize) -> Fit {
             continue;
         }
         let fit_side = |pts: Vec<V3>| {
-            let c = fit_one(&pts, 1);
+            let c = fit_one(&pts, 1, 100);
             (Fitted::enclosing(c.a, c.b, &pts), pts)
         };
         let two = Fit {
@@ -128,8 +133,8 @@ pub fn fit(points: &[V3], hull: &Hull, max: usize) -> Fit {
 }
 
 /// The smallest capsule the search finds around `points`, from `starts` of their principal
-/// axes (largest spread first).
-pub fn fit_one(points: &[V3], starts: usize) -> Fitted {
+/// axes (largest spread first), `iterations` Nelder-Mead steps from each.
+pub fn fit_one(points: &[V3], starts: usize, iterations: usize) -> Fitted {
     let Some(&first) = points.first() else {
         return Fitted {
             a: [0.0; 3],
@@ -138,9 +143,7 @@ pub fn fit_one(points: &[V3], starts: usize) -> Fitted {
         };
     };
     let n = points.len() as f64;
-    let centroid = points
-        .iter()
-        .fold([0.0; 3], |s, p| axpy(s, 1.0 / n, *p));
+    let centroid = points.iter().fold([0.0; 3], |s, p| axpy(s, 1.0 / n, *p));
     let extent = points
         .iter()
         .map(|&p| norm(sub(p, centroid)))
@@ -157,13 +160,16 @@ pub fn fit_one(points: &[V3], starts: usize) -> Fitted {
         let (e1, e2) = basis(*u0);
         let shape = |x: &[f64; 4]| -> (V3, V3) {
             let u = unit(axpy(axpy(*u0, x[0], e1), x[1], e2)).unwrap_or(*u0);
-            (u, axpy(axpy(centroid, x[2] * extent, e1), x[3] * extent, e2))
+            (
+                u,
+                axpy(axpy(centroid, x[2] * extent, e1), x[3] * extent, e2),
+            )
         };
         let cost = |x: &[f64; 4]| {
             let (u, c) = shape(x);
             along_axis(points, u, c).0
         };
-        let x = nelder_mead(cost, [0.0; 4], 0.15, 240);
+        let x = nelder_mead(cost, [0.0; 4], 0.15, iterations);
         let (u, c) = shape(&x);
         let (v, capsule) = along_axis(points, u, c);
         if best.as_ref().is_none_or(|(b, _)| v < *b) {
@@ -216,7 +222,7 @@ fn along_axis(points: &[V3], u: V3, c: V3) -> (f64, Fitted) {
     // scanned on a grid denser near the thin end, then refined by golden section.
     let span = (t_hi - t_lo).max(0.0) + 1e-12;
     let (r_lo, r_hi) = (rho_max, rho_max + span);
-    const SCAN: usize = 24;
+    const SCAN: usize = 16;
     let at = |k: usize| r_lo + (r_hi - r_lo) * ((k as f64) / (SCAN as f64)).powi(2);
     let mut k_best = 0;
     let mut v_best = f64::INFINITY;
@@ -228,7 +234,7 @@ fn along_axis(points: &[V3], u: V3, c: V3) -> (f64, Fitted) {
     }
     let (mut a, mut b) = (at(k_best.saturating_sub(1)), at((k_best + 1).min(SCAN)));
     let g = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..24 {
+    for _ in 0..18 {
         let (x1, x2) = (b - g * (b - a), a + g * (b - a));
         if volume(x1) < volume(x2) {
             b = x2;
@@ -251,7 +257,12 @@ fn along_axis(points: &[V3], u: V3, c: V3) -> (f64, Fitted) {
 }
 
 /// Minimises `f` by Nelder-Mead from `x0` with initial steps `step`, `iterations` times.
-fn nelder_mead(f: impl Fn(&[f64; 4]) -> f64, x0: [f64; 4], step: f64, iterations: usize) -> [f64; 4] {
+fn nelder_mead(
+    f: impl Fn(&[f64; 4]) -> f64,
+    x0: [f64; 4],
+    step: f64,
+    iterations: usize,
+) -> [f64; 4] {
     let mut simplex: Vec<([f64; 4], f64)> = (0..5)
         .map(|i| {
             let mut x = x0;
@@ -274,7 +285,11 @@ fn nelder_mead(f: impl Fn(&[f64; 4]) -> f64, x0: [f64; 4], step: f64, iterations
         if fr < simplex[0].1 {
             let expanded = lerp(&centroid, &worst.0, -2.0);
             let fe = f(&expanded);
-            simplex[4] = if fe < fr { (expanded, fe) } else { (reflected, fr) };
+            simplex[4] = if fe < fr {
+                (expanded, fe)
+            } else {
+                (reflected, fr)
+            };
         } else if fr < simplex[3].1 {
             simplex[4] = (reflected, fr);
         } else {
@@ -340,7 +355,11 @@ fn principal_axes(points: &[V3], c: V3) -> [V3; 3] {
 
 /// Two unit vectors that make a right-handed basis with the unit `u`.
 fn basis(u: V3) -> (V3, V3) {
-    let helper = if u[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+    let helper = if u[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
     let e1 = unit(axpy(helper, -dot(helper, u), u)).unwrap_or([0.0, 1.0, 0.0]);
     let e2 = [
         u[1] * e1[2] - u[2] * e1[1],
@@ -380,9 +399,16 @@ mod tests {
         let hull = Hull::of(&pts);
         let f = fit(&pts, &hull, 1);
         let (c, _) = f.capsules[0];
-        assert!(pts.iter().all(|&p| segment_distance(c.a, c.b, p) <= c.radius + 1e-12));
+        assert!(
+            pts.iter()
+                .all(|&p| segment_distance(c.a, c.b, p) <= c.radius + 1e-12)
+        );
         let want = capsule_volume(l, r);
-        assert!(c.volume() < 1.02 * want && c.volume() >= 0.99 * want, "{} vs {want}", c.volume());
+        assert!(
+            c.volume() < 1.02 * want && c.volume() >= 0.99 * want,
+            "{} vs {want}",
+            c.volume()
+        );
     }
 
     /// A dumbbell (two balls on a thin bar) is far tighter in two capsules; both together
@@ -394,7 +420,11 @@ mod tests {
             for i in 0..12 {
                 for k in 0..12 {
                     let (th, ph) = (PI * f64::from(i) / 11.0, 2.0 * PI * f64::from(k) / 12.0);
-                    pts.push([r * th.sin() * ph.cos(), r * th.sin() * ph.sin(), cz + r * th.cos()]);
+                    pts.push([
+                        r * th.sin() * ph.cos(),
+                        r * th.sin() * ph.sin(),
+                        cz + r * th.cos(),
+                    ]);
                 }
             }
         }
@@ -402,12 +432,18 @@ mod tests {
         let one = fit(&pts, &hull, 1);
         let two = fit(&pts, &hull, 2);
         assert_eq!(two.capsules.len(), 2);
-        assert!(two.volume() < 0.6 * one.volume(), "{} vs {}", two.volume(), one.volume());
+        assert!(
+            two.volume() < 0.6 * one.volume(),
+            "{} vs {}",
+            two.volume(),
+            one.volume()
+        );
         for &p in &pts {
-            assert!(two
-                .capsules
-                .iter()
-                .any(|(c, _)| segment_distance(c.a, c.b, p) <= c.radius + 1e-9));
+            assert!(
+                two.capsules
+                    .iter()
+                    .any(|(c, _)| segment_distance(c.a, c.b, p) <= c.radius + 1e-9)
+            );
         }
     }
 }

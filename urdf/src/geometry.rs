@@ -61,7 +61,9 @@ impl Resolver<'_> {
                 None => Err(ImportError::new(
                     file,
                     element,
-                    format!("mesh `{filename}`: package `{name}` is unknown: give --package {name}=DIR"),
+                    format!(
+                        "mesh `{filename}`: package `{name}` is unknown: give --package {name}=DIR"
+                    ),
                 )),
             };
         }
@@ -147,13 +149,19 @@ fn element_geometry(
                 radius: r,
                 volume: 4.0 / 3.0 * PI * r * r * r,
             };
-            out.primitives.push((format!("sphere r {r} (link {link})"), p));
+            out.primitives
+                .push((format!("sphere r {r} (link {link})"), p));
         }
         Geometry::Cylinder { radius, length } | Geometry::Capsule { radius, length } => {
             let r = positive(*radius, "radius")?;
             let l = positive(*length, "length")?;
             let cylinder = matches!(g, Geometry::Cylinder { .. });
-            let volume = PI * r * r * l + if cylinder { 0.0 } else { 4.0 / 3.0 * PI * r * r * r };
+            let volume = PI * r * r * l
+                + if cylinder {
+                    0.0
+                } else {
+                    4.0 / 3.0 * PI * r * r * r
+                };
             let p = Primitive {
                 a: at.apply([0.0, 0.0, -l / 2.0]),
                 b: at.apply([0.0, 0.0, l / 2.0]),
@@ -186,8 +194,8 @@ fn element_geometry(
 /// a non-finite one; the error names the file.
 pub fn read_mesh(path: &Path) -> Result<Vec<V3>, ImportError> {
     let file = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| ImportError::new(&file, "mesh", format!("cannot read: {e}")))?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| ImportError::new(&file, "mesh", format!("cannot read: {e}")))?;
     mesh_vertices(&bytes, path)
 }
 
@@ -215,4 +223,3 @@ pub fn mesh_vertices(bytes: &[u8], path: &Path) -> Result<Vec<V3>, ImportError> 
     }
     Ok(vertices)
 }
-

@@ -47,7 +47,11 @@ pub fn parse_srdf(text: &str, file: &str) -> Result<Vec<Disabled>, ImportError> 
         .map(|(i, n)| {
             let link = |key: &str| {
                 n.attribute(key).map(str::to_string).ok_or_else(|| {
-                    ImportError::new(file, format!("disable_collisions {i}"), format!("has no {key}"))
+                    ImportError::new(
+                        file,
+                        format!("disable_collisions {i}"),
+                        format!("has no {key}"),
+                    )
                 })
             };
             Ok(Disabled {

@@ -132,8 +132,14 @@ mod tests {
     fn composition_and_distance() {
         let a = Pose::from_xyz_rpy([1.0, 0.0, 0.0], [0.0, 0.0, std::f64::consts::FRAC_PI_2]);
         let p = a.then(&a).apply([1.0, 0.0, 0.0]);
-        assert!((p[0] - 0.0).abs() < 1e-12 && (p[1] - 1.0).abs() < 1e-12, "{p:?}");
-        assert_eq!(segment_distance([0.0; 3], [2.0, 0.0, 0.0], [1.0, 3.0, 4.0]), 5.0);
+        assert!(
+            (p[0] - 0.0).abs() < 1e-12 && (p[1] - 1.0).abs() < 1e-12,
+            "{p:?}"
+        );
+        assert_eq!(
+            segment_distance([0.0; 3], [2.0, 0.0, 0.0], [1.0, 3.0, 4.0]),
+            5.0
+        );
         assert_eq!(segment_distance([0.0; 3], [0.0; 3], [3.0, 4.0, 0.0]), 5.0);
     }
 }

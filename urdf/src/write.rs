@@ -80,10 +80,24 @@ pub fn scene(w: &Written<'_>) -> String {
         };
         let _ = writeln!(s, "\n# joint {j}: `{}`, {from}", joint.name);
         let _ = writeln!(s, "[[arm.joints]]\nname = \"{}\"", joint.name);
-        let _ = writeln!(s, "xyz = {}\nrpy = {}\naxis = {}", vec3(xyz), vec3(rpy), vec3(joint.axis));
+        let _ = writeln!(
+            s,
+            "xyz = {}\nrpy = {}\naxis = {}",
+            vec3(xyz),
+            vec3(rpy),
+            vec3(joint.axis)
+        );
         match joint.limits {
-            Some([lo, hi]) => {
-                let _ = writeln!(s, "limits = [{}, {}]", num(lo), num(hi));
+            Some(limits) => {
+                let [lo, hi] = crate::chain::inward(limits);
+                let _ = writeln!(
+                    s,
+                    "limits = [{}, {}]  # the URDF's [{}, {}], rounded inward to f32",
+                    num32(lo),
+                    num32(hi),
+                    num(limits[0]),
+                    num(limits[1])
+                );
             }
             None => s.push_str("# continuous: periodic\n"),
         }
@@ -98,7 +112,11 @@ pub fn scene(w: &Written<'_>) -> String {
 /// The file's header: the source, the totals, what to add by hand.
 fn header(s: &mut String, w: &Written<'_>) {
     let volume: f64 = w.bodies.iter().map(BodyCapsules::volume).sum();
-    let hull: f64 = w.bodies.iter().map(|b| b.hull_volume + b.primitive_volume).sum();
+    let hull: f64 = w
+        .bodies
+        .iter()
+        .map(|b| b.hull_volume + b.primitive_volume)
+        .sum();
     let capsules: usize = w.bodies.iter().map(|b| b.capsules.len()).sum();
     let _ = writeln!(
         s,
@@ -139,7 +157,11 @@ fn arm(s: &mut String, w: &Written<'_>) {
         );
     }
     if let Some(t) = w.tool {
-        let _ = writeln!(s, "# --tool: a point in the tip link's frame\ntool = {}", vec3(t));
+        let _ = writeln!(
+            s,
+            "# --tool: a point in the tip link's frame\ntool = {}",
+            vec3(t)
+        );
     }
 }
 

@@ -12,7 +12,12 @@ use anyhow::Result;
 use std::io::Write;
 
 /// Writes the tool frames (or, with `capsules`, every capsule) of the configurations `flat`.
-pub fn write_fk(scene: &LoadedScene, flat: &[f32], capsules: bool, out: &mut dyn Write) -> Result<()> {
+pub fn write_fk(
+    scene: &LoadedScene,
+    flat: &[f32],
+    capsules: bool,
+    out: &mut dyn Write,
+) -> Result<()> {
     let d = scene.joints();
     if capsules {
         writeln!(out, "row,link,x0,y0,z0,x1,y1,z1,radius")?;
@@ -66,7 +71,13 @@ mod tests {
     fn the_seed_arm_stretched_out() {
         let scene = LoadedScene::load(None).unwrap();
         let mut out = Vec::new();
-        write_fk(&scene, &[0.0, 0.0, core::f32::consts::FRAC_PI_2, 0.0], false, &mut out).unwrap();
+        write_fk(
+            &scene,
+            &[0.0, 0.0, core::f32::consts::FRAC_PI_2, 0.0],
+            false,
+            &mut out,
+        )
+        .unwrap();
         let text = String::from_utf8(out).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0], "x,y,z,qx,qy,qz,qw");
