@@ -390,8 +390,16 @@ const PANDA_SCENE: &str = "scenes/panda-shelf.toml";
 /// The shipped Panda model, once it is trained.
 const PANDA_WEIGHTS: &str = "weights/panda-shelf.postcard";
 
+/// The imported Panda (`armflow import-urdf`, capsules fitted to its meshes) in the same cell.
+const PANDA_URDF_SCENE: &str = "scenes/panda-urdf.toml";
+
+/// Its shipped model, once it is trained.
+const PANDA_URDF_WEIGHTS: &str = "weights/panda-urdf.postcard";
+
 /// A spatial build: the scene and the weights it embeds.
 struct Spatial {
+    /// The scene file (relative to the workspace root).
+    scene: &'static str,
     /// The weight file (absolute).
     weights: PathBuf,
     /// Whether `weights` is the shipped model (else the stand-in of [`stand_in_weights`]).
@@ -402,18 +410,30 @@ impl Spatial {
     /// The Panda among the shelf with the shipped model, or, until that model exists, with
     /// deterministic stand-in weights of the shipped shape and the scene's joint limits.
     fn panda() -> Self {
-        let shipped = root().join(PANDA_WEIGHTS);
+        Self::of(PANDA_SCENE, PANDA_WEIGHTS, "panda-stand-in.postcard")
+    }
+
+    /// The imported Panda, the same way.
+    fn panda_urdf() -> Self {
+        Self::of(PANDA_URDF_SCENE, PANDA_URDF_WEIGHTS, "panda-urdf-stand-in.postcard")
+    }
+
+    /// `scene` with `weights` when they are shipped, else with stand-in weights named `stand_in`.
+    fn of(scene: &'static str, weights: &str, stand_in: &str) -> Self {
+        let shipped = root().join(weights);
         if shipped.is_file() {
             return Self {
+                scene,
                 weights: shipped,
                 shipped: true,
             };
         }
-        let limits = scene_ranges(&root().join(PANDA_SCENE));
+        let limits = scene_ranges(&root().join(scene));
         std::fs::create_dir_all(target_dir()).unwrap();
-        let path = target_dir().join("panda-stand-in.postcard");
+        let path = target_dir().join(stand_in);
         write_if_changed(&path, &stand_in_weights(&limits, 1));
         Self {
+            scene,
             weights: path,
             shipped: false,
         }
@@ -423,7 +443,7 @@ impl Spatial {
     fn env(&self, cmd: &mut Command) {
         cmd.env("CARGO_TARGET_DIR", target_dir())
             .env("ARMFLOW_WEIGHTS", &self.weights)
-            .env("ARMFLOW_SCENE", PANDA_SCENE);
+            .env("ARMFLOW_SCENE", self.scene);
     }
 }
 
@@ -486,7 +506,7 @@ fn write_if_changed(path: &Path, bytes: &[u8]) {
     }
 }
 
-/// The Panda image under `-icount shift=0`, seed 7, `ticks` ticks.
+/// A spatial image under `-icount shift=0`, seed 7, `ticks` ticks.
 fn spatial_image(spatial: &Spatial, ticks: u32) -> Output {
     require_qemu();
     let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
@@ -506,16 +526,32 @@ const PANDA_TICKS: u32 = 300;
 
 #[test]
 fn panda_image_draws_the_host_bits_and_counts_the_same() {
+    spatial_image_draws_the_host_bits(&Spatial::panda(), PANDA_TICKS);
+}
+
+/// The imported Panda: the scene `armflow import-urdf` wrote (a URDF chain, several capsules a
+/// link) runs in the image as the DH one does, bit for bit with the host.
+#[test]
+fn imported_panda_image_draws_the_host_bits_and_counts_the_same() {
+    spatial_image_draws_the_host_bits(&Spatial::panda_urdf(), IMPORTED_TICKS);
+}
+
+/// Ticks of the imported-scene comparison: fewer than the DH Panda's, to keep CI short.
+const IMPORTED_TICKS: u32 = 200;
+
+/// The image for `panda` (any 7-joint spatial build) against the host runner: the same first
+/// 100 draws, the same counts and telemetry, the scene and weights read back from their files
+/// giving the same stream; and its budgets.
+fn spatial_image_draws_the_host_bits(panda: &Spatial, ticks_n: u32) {
     require_qemu();
     let _guard = lock();
-    let panda = Spatial::panda();
     eprintln!(
         "weights: {} ({})",
         panda.weights.display(),
         if panda.shipped { "shipped" } else { "stand-in" }
     );
-    let ticks = PANDA_TICKS.to_string();
-    let img = spatial_image(&panda, PANDA_TICKS);
+    let ticks = ticks_n.to_string();
+    let img = spatial_image(panda, ticks_n);
     assert!(img.status.success(), "image failed:\n{}", text(&img.stdout));
     let stdout = text(&img.stdout);
     let samples_line = stdout
@@ -537,7 +573,7 @@ fn panda_image_draws_the_host_bits_and_counts_the_same() {
         "100",
         "--json",
     ];
-    let h = host_built(Some(&panda), &args);
+    let h = host_built(Some(panda), &args);
     assert!(h.status.success(), "host runner failed");
     let host_report = last_json(&h);
     assert_eq!(host_report["scene_kind"], "spatial", "{host_report}");
@@ -567,12 +603,12 @@ fn panda_image_draws_the_host_bits_and_counts_the_same() {
     ] {
         assert_eq!(img_report[key], host_report[key], "{key} differs");
     }
-    assert_eq!(img_report["ticks"], PANDA_TICKS);
+    assert_eq!(img_report["ticks"], ticks_n);
     assert_eq!(host_report["colliding_handoffs"], 0, "{host_report}");
     assert_eq!(host_report["handoffs_outside_limits"], 0, "{host_report}");
     // The scene and weights read from their files at run time are the ones the build baked.
     let weights = panda.weights.to_str().unwrap();
-    let scene = root().join(PANDA_SCENE);
+    let scene = root().join(panda.scene);
     let h = host_built(
         Some(&panda),
         &[

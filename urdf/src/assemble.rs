@@ -73,7 +73,16 @@ pub fn import(opts: &Options) -> Result<Import, ImportError> {
     let file = opts.urdf.display().to_string();
     let text = std::fs::read_to_string(&opts.urdf)
         .map_err(|e| ImportError::new(&file, "urdf", format!("cannot read: {e}")))?;
-    let robot = urdf_rs::read_from_string(&text)
+    import_text(&text, opts)
+}
+
+/// Imports URDF `text` as if read from `opts.urdf` (mesh paths resolve against its folder).
+///
+/// # Errors
+/// As [`import`].
+pub fn import_text(text: &str, opts: &Options) -> Result<Import, ImportError> {
+    let file = opts.urdf.display().to_string();
+    let robot = urdf_rs::read_from_string(text)
         .map_err(|e| ImportError::new(&file, "urdf", e.to_string()))?;
     let chain = chain::chain(&robot, &opts.base_link, &opts.tip_link, &file)?;
     let resolver = Resolver {

@@ -59,5 +59,5 @@ pub mod write;
 
 mod assemble;
 
-pub use assemble::{Import, Options, import};
+pub use assemble::{Import, Options, import, import_text};
 pub use error::ImportError;

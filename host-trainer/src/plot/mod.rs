@@ -107,10 +107,6 @@ fn render_spatial(
         written.push(p.clone());
         p
     };
-    let mut radii: Vec<f32> = spec.joints.iter().map(|j| j.radius).collect();
-    if let Some(tool) = spec.tool {
-        radii.push(tool.radius);
-    }
     let solids: Vec<spatial::Solid> = spec
         .obstacles
         .iter()
@@ -130,16 +126,13 @@ fn render_spatial(
     // The first free and colliding samples, in draw order: what the model gives, unpicked.
     let (mut free, mut colliding) = (Vec::new(), Vec::new());
     for q in f.samples.chunks_exact(d).take(POSE_CANDIDATES) {
-        let pose = |c| spatial::Pose {
-            points: check.points(q),
-            colliding: c,
-        };
-        if check.is_free(q) {
+        let pose = spatial::Pose::of(check, q);
+        if !pose.colliding {
             if free.len() < 6 {
-                free.push(pose(false));
+                free.push(pose);
             }
         } else if colliding.len() < 2 {
-            colliding.push(pose(true));
+            colliding.push(pose);
         }
     }
     free.extend(colliding);
@@ -147,7 +140,6 @@ fn render_spatial(
         &out("1-arm-poses.png"),
         &format!("{}: model samples (blue free, red colliding)", f.scene.name),
         &free,
-        &radii,
         &solids,
     )?;
     let pb = crate::progress::bar(SPATIAL_REFERENCE as u64, "reference");
