@@ -415,7 +415,11 @@ impl Spatial {
 
     /// The imported Panda, the same way.
     fn panda_urdf() -> Self {
-        Self::of(PANDA_URDF_SCENE, PANDA_URDF_WEIGHTS, "panda-urdf-stand-in.postcard")
+        Self::of(
+            PANDA_URDF_SCENE,
+            PANDA_URDF_WEIGHTS,
+            "panda-urdf-stand-in.postcard",
+        )
     }
 
     /// `scene` with `weights` when they are shipped, else with stand-in weights named `stand_in`.

@@ -87,222 +87,262 @@ pub(crate) fn pair_marginals(
             .all(|r| r.lo.is_finite() && r.hi.is_finite() && r.hi > r.lo),
         "every joint range needs finite lo < hi: {ranges:?}"
     );
-    let hm = PairHistograms::of(samples, d, ranges);
-    let hr = PairHistograms::of(reference, d, ranges);
-    let tv = hm.tv_per_pair(&hr);
-    let summary = summarize(&hm, &hr);
-    let (m1, r1) = (
-        marginals(samples, d, ranges),
-        marginals(reference, d, ranges),
-    );
-
+    let data = PairData {
+        hm: PairHistograms::of(samples, d, ranges),
+        hr: PairHistograms::of(reference, d, ranges),
+        m1: marginals(samples, d, ranges),
+        r1: marginals(reference, d, ranges),
+    };
+    let tv = data.hm.tv_per_pair(&data.hr);
+    let summary = summarize(&data.hm, &data.hr);
     let side = 1400u32.max(175 * d as u32 + 200);
     let (left, right, top, bottom) = (78i32, 120i32, 112i32, 70i32);
     let grid = (side as i32 - left - right).min(side as i32 - top - bottom);
     let cell = grid / d as i32;
-    let gap = 8;
-    let strip = if cell >= 120 { 20 } else { 16 };
-    let font = if cell >= 120 { 14 } else { 12 };
+    let layout = Layout {
+        left,
+        top,
+        cell,
+        gap: 8,
+        strip: if cell >= 120 { 20 } else { 16 },
+        font: if cell >= 120 { 14 } else { 12 },
+    };
     render_png(path, (side, side), |root| {
-        let t = |s: &str, at: (i32, i32), size: u32, colour: RGBColor, h: HPos, v: VPos| {
-            root.draw(&Text::new(
-                s.to_string(),
-                at,
-                text_style(size, colour, h, v),
-            ))
-            .map_err(pe)
-        };
         let grey = RGBColor(70, 70, 70);
-        t(
-            title,
-            (side as i32 / 2, 12),
-            24,
+        let mid = side as i32 / 2;
+        label(root, title, (mid, 12), 24, BLACK, HPos::Center, VPos::Top)?;
+        let counts = format!(
+            "above the diagonal: model ({} samples); below: reference ({} rejection samples); \
+             diagonal: 1-D marginals",
+            thousands(data.hm.total()),
+            thousands(data.hr.total()),
+        );
+        label(root, &counts, (mid, 46), 15, grey, HPos::Center, VPos::Top)?;
+        let key = format!(
+            "{PAIR_BINS} x {PAIR_BINS} bins, each joint over its range; titles: the pair's TV \
+             (mean {:.3}, worst {:.3} at {}, in red); pooled coverage {:.1}%",
+            summary.mean_tv,
+            summary.worst_tv,
+            pair_label(summary.worst_pair),
+            100.0 * summary.coverage,
+        );
+        label(root, &key, (mid, 68), 15, grey, HPos::Center, VPos::Top)?;
+        for r in 0..d {
+            for c in 0..d {
+                let worst = [r.min(c), r.max(c)] == summary.worst_pair;
+                pair_cell(root, &layout, &data, (r, c), &tv, worst)?;
+            }
+        }
+        range_labels(root, &layout, ranges)?;
+        colour_bar(
+            root,
+            (left + grid + 34, top + layout.strip + layout.gap / 2),
+            220,
+        )
+    })
+}
+
+/// Where the figure's cells are: the grid's corner, a cell's side, the gap between cells, the
+/// title strip over each, its font size.
+struct Layout {
+    left: i32,
+    top: i32,
+    cell: i32,
+    gap: i32,
+    strip: i32,
+    font: u32,
+}
+
+/// The histograms the figure shows.
+struct PairData {
+    hm: PairHistograms,
+    hr: PairHistograms,
+    m1: Vec<Vec<f64>>,
+    r1: Vec<Vec<f64>>,
+}
+
+/// Text on `root`.
+fn label(
+    root: &Area,
+    s: &str,
+    at: (i32, i32),
+    size: u32,
+    colour: RGBColor,
+    h: HPos,
+    v: VPos,
+) -> Result<()> {
+    root.draw(&Text::new(
+        s.to_string(),
+        at,
+        text_style(size, colour, h, v),
+    ))
+    .map_err(pe)
+}
+
+/// The cell at row `r`, column `c`: the 1-D marginals on the diagonal, the model's pair
+/// histogram above it, the reference's below, titled with the pair's TV (`worst`: in red).
+fn pair_cell(
+    root: &Area,
+    l: &Layout,
+    data: &PairData,
+    (r, c): (usize, usize),
+    tv: &[f64],
+    worst: bool,
+) -> Result<()> {
+    let x0 = l.left + c as i32 * l.cell + l.gap / 2;
+    let y0 = l.top + r as i32 * l.cell + l.gap / 2;
+    let (x1, y1) = (x0 + l.cell - l.gap, y0 + l.cell - l.gap);
+    let img = [x0, y0 + l.strip, x1, y1];
+    let frame = RGBColor(160, 160, 165);
+    let title_at = (x0 + 2, y0 + l.strip / 2);
+    if r == c {
+        diagonal_cell(root, img, &data.m1[r], &data.r1[r])?;
+        let tv1 = 0.5
+            * data.m1[r]
+                .iter()
+                .zip(&data.r1[r])
+                .map(|(a, b)| (a - b).abs())
+                .sum::<f64>();
+        let title = format!("q{}: 1-D TV {tv1:.3}", r + 1);
+        label(
+            root,
+            &title,
+            title_at,
+            l.font,
+            BLACK,
+            HPos::Left,
+            VPos::Center,
+        )?;
+        return root
+            .draw(&Rectangle::new(
+                [(img[0], img[1]), (img[2], img[3])],
+                frame.stroke_width(1),
+            ))
+            .map_err(pe);
+    }
+    let d = data.m1.len();
+    let p = pair_index(d, r.min(c), r.max(c));
+    let (counts, total) = if r < c {
+        (data.hm.counts(p), data.hm.total())
+    } else {
+        (data.hr.counts(p), data.hr.total())
+    };
+    let peak = |h: &PairHistograms| {
+        h.counts(p).iter().copied().max().unwrap_or(0) as f64 / h.total().max(1) as f64
+    };
+    // The reference's peak: a small model sample's noisy highs clip instead of dimming both
+    // cells.
+    let vmax = if peak(&data.hr) > 0.0 {
+        peak(&data.hr)
+    } else {
+        peak(&data.hm).max(1e-12)
+    };
+    heat_map(root, img, counts, total, vmax, r < c)?;
+    let (border, width, colour) = if worst {
+        (COLLIDING, 3, COLLIDING)
+    } else {
+        (frame, 1, BLACK)
+    };
+    root.draw(&Rectangle::new(
+        [(img[0], img[1]), (img[2], img[3])],
+        border.stroke_width(width),
+    ))
+    .map_err(pe)?;
+    let who = if r < c { "model" } else { "ref." };
+    let title = format!("{who}  TV {:.3}", tv[p]);
+    label(
+        root,
+        &title,
+        title_at,
+        l.font,
+        colour,
+        HPos::Left,
+        VPos::Center,
+    )
+}
+
+/// A pair's histogram in the pixel rectangle `img`: bin `(a, b)` of the pair (joints `i < j`)
+/// at column `b`, row `a` above the diagonal (`upper`), mirrored below it.
+fn heat_map(
+    root: &Area,
+    img: [i32; 4],
+    counts: &[u64],
+    total: u64,
+    vmax: f64,
+    upper: bool,
+) -> Result<()> {
+    let (bw, bh) = (
+        (img[2] - img[0]) as f64 / PAIR_BINS as f64,
+        (img[3] - img[1]) as f64 / PAIR_BINS as f64,
+    );
+    root.draw(&Rectangle::new(
+        [(img[0], img[1]), (img[2], img[3])],
+        WHITE.filled(),
+    ))
+    .map_err(pe)?;
+    for (k, &n) in counts.iter().enumerate().take(PAIR_BINS * PAIR_BINS) {
+        if n == 0 {
+            continue;
+        }
+        let (a, b) = (k / PAIR_BINS, k % PAIR_BINS);
+        let (col, row) = if upper { (b, a) } else { (a, b) };
+        let colour = viridis(n as f64 / total.max(1) as f64 / vmax);
+        let px0 = img[0] + (col as f64 * bw).round() as i32;
+        let px1 = img[0] + ((col + 1) as f64 * bw).round() as i32;
+        let py1 = img[3] - (row as f64 * bh).round() as i32;
+        let py0 = img[3] - ((row + 1) as f64 * bh).round() as i32;
+        root.draw(&Rectangle::new([(px0, py0), (px1, py1)], colour.filled()))
+            .map_err(pe)?;
+    }
+    Ok(())
+}
+
+/// Axis names and range ends: across under the last row, up left of the first column.
+fn range_labels(root: &Area, l: &Layout, ranges: &[Range]) -> Result<()> {
+    let grey = RGBColor(70, 70, 70);
+    let d = ranges.len() as i32;
+    let gy = l.top + d * l.cell;
+    for (k, rg) in ranges.iter().enumerate() {
+        let k = k as i32;
+        let x0 = l.left + k * l.cell + l.gap / 2;
+        let x1 = x0 + l.cell - l.gap;
+        let (lo, hi) = (range_label(rg, false), range_label(rg, true));
+        let name = format!("q{}", k + 1);
+        label(root, &lo, (x0, gy + 2), 13, grey, HPos::Left, VPos::Top)?;
+        label(root, &hi, (x1, gy + 2), 13, grey, HPos::Right, VPos::Top)?;
+        label(
+            root,
+            &name,
+            ((x0 + x1) / 2, gy + 24),
+            18,
             BLACK,
             HPos::Center,
             VPos::Top,
         )?;
-        t(
-            &format!(
-                "above the diagonal: model ({} samples); below: reference ({} rejection samples); \
-                 diagonal: 1-D marginals",
-                thousands(hm.total()),
-                thousands(hr.total()),
-            ),
-            (side as i32 / 2, 46),
-            15,
+        let y0 = l.top + k * l.cell + l.gap / 2 + l.strip;
+        let y1 = l.top + (k + 1) * l.cell - l.gap / 2;
+        label(
+            root,
+            &hi,
+            (l.left - 4, y0),
+            13,
             grey,
-            HPos::Center,
+            HPos::Right,
             VPos::Top,
         )?;
-        t(
-            &format!(
-                "{PAIR_BINS} x {PAIR_BINS} bins, each joint over its range; titles: the pair's TV \
-                 (mean {:.3}, worst {:.3} at {}, in red); pooled coverage {:.1}%",
-                summary.mean_tv,
-                summary.worst_tv,
-                pair_label(summary.worst_pair),
-                100.0 * summary.coverage,
-            ),
-            (side as i32 / 2, 68),
-            15,
+        label(
+            root,
+            &lo,
+            (l.left - 4, y1),
+            13,
             grey,
-            HPos::Center,
-            VPos::Top,
+            HPos::Right,
+            VPos::Bottom,
         )?;
-        for r in 0..d {
-            for c in 0..d {
-                let x0 = left + c as i32 * cell + gap / 2;
-                let y0 = top + r as i32 * cell + gap / 2;
-                let (x1, y1) = (x0 + cell - gap, y0 + cell - gap);
-                let img = [x0, y0 + strip, x1, y1];
-                let frame = RGBColor(160, 160, 165);
-                if r == c {
-                    diagonal_cell(root, img, &m1[r], &r1[r])?;
-                    let tv1 = 0.5
-                        * m1[r]
-                            .iter()
-                            .zip(&r1[r])
-                            .map(|(a, b)| (a - b).abs())
-                            .sum::<f64>();
-                    t(
-                        &format!("q{}: 1-D TV {tv1:.3}", r + 1),
-                        (x0 + 2, y0 + strip / 2),
-                        font,
-                        BLACK,
-                        HPos::Left,
-                        VPos::Center,
-                    )?;
-                    root.draw(&Rectangle::new(
-                        [(img[0], img[1]), (img[2], img[3])],
-                        frame.stroke_width(1),
-                    ))
-                    .map_err(pe)?;
-                    continue;
-                }
-                let (i, j) = (r.min(c), r.max(c));
-                let p = pair_index(d, i, j);
-                let (counts, total) = if r < c {
-                    (hm.counts(p), hm.total())
-                } else {
-                    (hr.counts(p), hr.total())
-                };
-                let peak = |h: &PairHistograms| {
-                    h.counts(p).iter().copied().max().unwrap_or(0) as f64 / h.total().max(1) as f64
-                };
-                // The reference's peak: a small model sample's noisy highs clip instead of
-                // dimming both cells.
-                let vmax = if peak(&hr) > 0.0 {
-                    peak(&hr)
-                } else {
-                    peak(&hm).max(1e-12)
-                };
-                // Cell (a, b) of the pair: a bins joint i, b joint j. Across is joint c.
-                let (bw, bh) = (
-                    (img[2] - img[0]) as f64 / PAIR_BINS as f64,
-                    (img[3] - img[1]) as f64 / PAIR_BINS as f64,
-                );
-                let rects = (0..PAIR_BINS * PAIR_BINS).filter_map(|k| {
-                    let (a, b) = (k / PAIR_BINS, k % PAIR_BINS);
-                    let n = counts[k];
-                    if n == 0 {
-                        return None;
-                    }
-                    let (col, row) = if r < c { (b, a) } else { (a, b) };
-                    let colour = viridis(n as f64 / total.max(1) as f64 / vmax);
-                    let px0 = img[0] + (col as f64 * bw).round() as i32;
-                    let px1 = img[0] + ((col + 1) as f64 * bw).round() as i32;
-                    let py1 = img[3] - (row as f64 * bh).round() as i32;
-                    let py0 = img[3] - ((row + 1) as f64 * bh).round() as i32;
-                    Some(Rectangle::new([(px0, py0), (px1, py1)], colour.filled()))
-                });
-                root.draw(&Rectangle::new(
-                    [(img[0], img[1]), (img[2], img[3])],
-                    WHITE.filled(),
-                ))
-                .map_err(pe)?;
-                for rect in rects {
-                    root.draw(&rect).map_err(pe)?;
-                }
-                let worst = [i, j] == summary.worst_pair;
-                let (border, width, colour) = if worst {
-                    (COLLIDING, 3, COLLIDING)
-                } else {
-                    (frame, 1, BLACK)
-                };
-                root.draw(&Rectangle::new(
-                    [(img[0], img[1]), (img[2], img[3])],
-                    border.stroke_width(width),
-                ))
-                .map_err(pe)?;
-                let who = if r < c { "model" } else { "ref." };
-                t(
-                    &format!("{who}  TV {:.3}", tv[p]),
-                    (x0 + 2, y0 + strip / 2),
-                    font,
-                    colour,
-                    HPos::Left,
-                    VPos::Center,
-                )?;
-            }
-        }
-        // Axis names and range ends: across under the last row, up left of the first column.
-        let gy = top + d as i32 * cell;
-        for (k, rg) in ranges.iter().enumerate() {
-            let x0 = left + k as i32 * cell + gap / 2;
-            let x1 = x0 + cell - gap;
-            t(
-                &range_label(rg, false),
-                (x0, gy + 2),
-                13,
-                grey,
-                HPos::Left,
-                VPos::Top,
-            )?;
-            t(
-                &range_label(rg, true),
-                (x1, gy + 2),
-                13,
-                grey,
-                HPos::Right,
-                VPos::Top,
-            )?;
-            t(
-                &format!("q{}", k + 1),
-                ((x0 + x1) / 2, gy + 24),
-                18,
-                BLACK,
-                HPos::Center,
-                VPos::Top,
-            )?;
-            let y0 = top + k as i32 * cell + gap / 2 + strip;
-            let y1 = top + (k as i32 + 1) * cell - gap / 2;
-            t(
-                &range_label(rg, true),
-                (left - 4, y0),
-                13,
-                grey,
-                HPos::Right,
-                VPos::Top,
-            )?;
-            t(
-                &range_label(rg, false),
-                (left - 4, y1),
-                13,
-                grey,
-                HPos::Right,
-                VPos::Bottom,
-            )?;
-            t(
-                &format!("q{}", k + 1),
-                (left - 46, (y0 + y1) / 2),
-                18,
-                BLACK,
-                HPos::Right,
-                VPos::Center,
-            )?;
-        }
-        colour_bar(root, (left + grid + 34, top + strip + gap / 2), 220)
-    })
+        let at = (l.left - 46, (y0 + y1) / 2);
+        label(root, &name, at, 18, BLACK, HPos::Right, VPos::Center)?;
+    }
+    Ok(())
 }
 
 /// The diagonal cell: the reference's 1-D marginal as grey bars, the model's as a blue step
