@@ -14,7 +14,7 @@ use std::fmt;
 pub struct ImportError {
     /// The file the problem is in (the URDF, a mesh, the SRDF), as given.
     pub file: String,
-    /// Where in it: `joint `elbow``, `link `base` collision 0`, `--base-link`.
+    /// Where in it: ``joint `elbow` ``, ``link `base` collision 0``, `--base-link`.
     pub element: String,
     /// What is wrong, on one line.
     pub problem: String,

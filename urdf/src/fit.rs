@@ -329,15 +329,15 @@ fn principal_axes(points: &[V3], c: V3) -> [V3; 3] {
             }
             let theta = 0.5 * (2.0 * m[p][q]).atan2(m[q][q] - m[p][p]);
             let (s, co) = theta.sin_cos();
-            for k in 0..3 {
-                let (mkp, mkq) = (m[k][p], m[k][q]);
-                m[k][p] = co * mkp - s * mkq;
-                m[k][q] = s * mkp + co * mkq;
+            for row in &mut m {
+                let (mkp, mkq) = (row[p], row[q]);
+                row[p] = co * mkp - s * mkq;
+                row[q] = s * mkp + co * mkq;
             }
+            let (mp, mq) = (m[p], m[q]);
             for k in 0..3 {
-                let (mpk, mqk) = (m[p][k], m[q][k]);
-                m[p][k] = co * mpk - s * mqk;
-                m[q][k] = s * mpk + co * mqk;
+                m[p][k] = co * mp[k] - s * mq[k];
+                m[q][k] = s * mp[k] + co * mq[k];
             }
             for row in &mut v {
                 let (vp, vq) = (row[p], row[q]);

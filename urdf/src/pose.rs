@@ -117,7 +117,7 @@ mod tests {
         for rpy in [
             [0.3, -1.1, 2.0],
             [0.0, std::f64::consts::FRAC_PI_2, 0.0],
-            [-1.5707963267948966, 0.0, 0.0],
+            [-std::f64::consts::FRAC_PI_2, 0.0, 0.0],
             [0.4, -std::f64::consts::FRAC_PI_2, 1.0],
         ] {
             let p = Pose::from_xyz_rpy([0.0; 3], rpy);
