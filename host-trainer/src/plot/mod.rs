@@ -107,22 +107,7 @@ fn render_spatial(
         written.push(p.clone());
         p
     };
-    let solids: Vec<spatial::Solid> = spec
-        .obstacles
-        .iter()
-        .map(|o| match *o {
-            armflow_scene_file::Obstacle::Sphere { center, radius } => {
-                spatial::Solid::Sphere { center, radius }
-            }
-            armflow_scene_file::Obstacle::Box {
-                center,
-                half_extents,
-            } => spatial::Solid::Box {
-                center,
-                half_extents,
-            },
-        })
-        .collect();
+    let solids = &spec.obstacles;
     // The first free and colliding samples, in draw order: what the model gives, unpicked.
     let (mut free, mut colliding) = (Vec::new(), Vec::new());
     for q in f.samples.chunks_exact(d).take(POSE_CANDIDATES) {
@@ -140,7 +125,7 @@ fn render_spatial(
         &out("1-arm-poses.png"),
         &format!("{}: model samples (blue free, red colliding)", f.scene.name),
         &free,
-        &solids,
+        solids,
     )?;
     let pb = crate::progress::bar(SPATIAL_REFERENCE as u64, "reference");
     let mut rng = Prng::seed_from_u64(crate::seeds::derive(

@@ -21,24 +21,8 @@ mod text;
 pub(crate) use pairs::pair_marginals;
 pub(crate) use poses::arm_poses;
 
-/// An obstacle of a spatial scene, in metres.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum Solid {
-    /// A ball.
-    Sphere {
-        /// Centre.
-        center: [f32; 3],
-        /// Radius.
-        radius: f32,
-    },
-    /// An axis-aligned box.
-    Box {
-        /// Centre.
-        center: [f32; 3],
-        /// Half the side along each axis.
-        half_extents: [f32; 3],
-    },
-}
+/// An obstacle of a spatial scene, in metres: the scene file's own sphere or box.
+pub(crate) use armflow_scene_file::Obstacle as Solid;
 
 /// One arm pose: its joints and capsules, and whether it collides.
 pub(crate) struct Pose {
