@@ -5,6 +5,7 @@
 
 use armflow_urdf::{Import, Options, import};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// The crate's test data.
 pub fn data() -> PathBuf {
@@ -82,7 +83,14 @@ pub fn all() -> Vec<Robot> {
     vec![panda(), ur5(), panda_primitives(), twist6()]
 }
 
-/// `robot` imported.
+/// `robot` imported (once per test binary: the tests share the imports).
 pub fn imported(robot: &Robot) -> Import {
-    import(&robot.options).unwrap_or_else(|e| panic!("{}: {e}", robot.name))
+    static CACHE: Mutex<Vec<(&'static str, Import)>> = Mutex::new(Vec::new());
+    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, i)) = cache.iter().find(|(n, _)| *n == robot.name) {
+        return i.clone();
+    }
+    let i = import(&robot.options).unwrap_or_else(|e| panic!("{}: {e}", robot.name));
+    cache.push((robot.name, i.clone()));
+    i
 }
