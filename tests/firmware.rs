@@ -6,8 +6,10 @@
 //! bit on the target.
 //!
 //! Both are built by an inner cargo in `target/firmware` (so they never wait for the outer
-//! cargo's lock), the image through `firmware-sim/qemu.sh --icount`, for the seed scene or for
-//! the Panda among the shelf (`ARMFLOW_SCENE=scenes/panda-shelf.toml`). Switching between the
+//! cargo's lock), the image through `firmware-sim/qemu.sh --icount`, for the seed scene, for
+//! the Panda among the shelf (`ARMFLOW_SCENE=scenes/panda-shelf.toml`), or for the same Panda
+//! imported from its URDF (`scenes/panda-urdf.toml`: a URDF chain, capsules fitted to its
+//! meshes). Switching between the
 //! two rebuilds only the firmware crate (about 10 s), far less than a second target directory
 //! would cost to build from nothing. QEMU is required: when it is missing these tests fail and
 //! say to run `.ci/test`, which installs it.

@@ -59,7 +59,13 @@ fn the_iiwa_cell_parses() {
 /// quoted figure (0.345, 0.494, 0.461 over 100,000 draws) sits well inside the band.
 #[test]
 fn every_shipped_spatial_scene_is_30_to_60_percent_free() {
-    for name in ["ur5-cell", "panda-shelf", "iiwa-cell"] {
+    for name in [
+        "ur5-cell",
+        "panda-shelf",
+        "iiwa-cell",
+        "panda-urdf",
+        "ur5-urdf",
+    ] {
         let census = read(name).census(20_000, 1).unwrap();
         let free = census.free_fraction();
         println!("{name}: {:.2}% free", 100.0 * free);
@@ -92,5 +98,41 @@ fn the_skipped_pairs_are_needed() {
             "{e}"
         );
         assert!(e.ends_with("this collides in 100.0% of them"), "{e}");
+    }
+}
+
+/// The imported scenes: URDF chains, named links with fitted capsules, the DH scenes' cells
+/// (43.0% and 38.3% free over 100,000 draws, against 50.1% and 36.5% for the DH bodies).
+#[test]
+fn the_imported_scenes_parse() {
+    let panda = read("panda-urdf");
+    assert_eq!(panda.convention, Convention::Urdf);
+    assert_eq!(
+        (panda.joints(), panda.links(), panda.obstacles.len()),
+        (7, 8, 9)
+    );
+    assert_eq!(panda.link_name(7), "panda_link7");
+    assert_eq!(panda.obstacles, read("panda-shelf").obstacles);
+    let ur5 = read("ur5-urdf");
+    assert_eq!((ur5.joints(), ur5.links(), ur5.obstacles.len()), (6, 7, 3));
+    // The UR5's cell is the DH scene's turned by 180 degrees about z.
+    for (a, b) in ur5.obstacles.iter().zip(&read("ur5-cell").obstacles) {
+        let (
+            armflow_scene_file::Obstacle::Box {
+                center: ca,
+                half_extents: ha,
+            },
+            armflow_scene_file::Obstacle::Box {
+                center: cb,
+                half_extents: hb,
+            },
+        ) = (a, b)
+        else {
+            panic!("boxes");
+        };
+        assert_eq!(
+            (ca[0], ca[1], ca[2], ha),
+            (-cb[0] + 0.0, -cb[1] + 0.0, cb[2], hb)
+        );
     }
 }
