@@ -71,6 +71,11 @@ impl Fit {
 /// The share of the single capsule's volume below which two capsules are used instead.
 pub const SPLIT_GAIN: f64 = 0.85;
 
+/// Two capsules are only tried when one holds more than this many times its hull's volume:
+/// below it a split rarely wins by [`SPLIT_GAIN`] (no link of the Panda or the UR5 under 2x
+/// does), and the search for one is most of an import's time.
+pub const SPLIT_TRY: f64 = 2.0;
+
 /// Capsules for `points` (every vertex of a body's meshes and boxes), `hull` their convex hull:
 /// one, or two (`max` >= 2) when two enclose it in less than [`SPLIT_GAIN`] of one's volume.
 pub fn fit(points: &[V3], hull: &Hull, max: usize) -> Fit {
@@ -86,8 +91,7 @@ pub fn fit(points: &[V3], hull: &Hull, max: usize) -> Fit {
         capsules: vec![(single, points.to_vec())],
         single_volume,
     };
-    // Two capsules hold at least the hull's volume: no split can win below this.
-    if max < 2 || hull.faces.is_empty() || single_volume * SPLIT_GAIN <= hull.volume() {
+    if max < 2 || hull.faces.is_empty() || single_volume <= SPLIT_TRY * hull.volume() {
         return one;
     }
     let axis = unit(sub(single.b, single.a)).unwrap_or([0.0, 0.0, 1.0]);

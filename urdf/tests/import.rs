@@ -151,3 +151,23 @@ fn without_an_srdf_always_touching_pairs_are_skipped() {
     let census = imported.spec.census(2_000, 1).unwrap();
     assert!(census.free > 0, "{census:?}");
 }
+
+/// The shipped scenes are the import's output with obstacles added: importing again gives the
+/// very text they hold above their obstacles.
+#[test]
+fn the_shipped_scenes_are_what_the_import_writes() {
+    for (robot, file) in [(common::panda(), "panda-urdf"), (common::ur5(), "ur5-urdf")] {
+        let imported = common::imported(&robot);
+        let path = common::data().join(format!("../../scenes/{file}.toml"));
+        let shipped = std::fs::read_to_string(&path).unwrap();
+        // The URDF paths in the comments are the repository's, as the README's command gives them.
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .unwrap();
+        let text = imported.scene.replace(&format!("{}/", root.display()), "");
+        assert!(
+            shipped.contains(text.trim_end()),
+            "{file}: the arm differs from a fresh import"
+        );
+    }
+}
