@@ -152,3 +152,85 @@ fn component_flags_are_checked_and_info_prints_the_table() {
         stderr(&o)
     );
 }
+
+/// `armflow import-urdf`: a malformed robot is one line naming the file and the element, exit
+/// 2, nothing written; a good one writes a scene `armflow fk` reads.
+#[test]
+fn import_urdf_refuses_in_one_line_and_fk_reads_what_it_writes() {
+    let d = scratch("urdf");
+    let urdf = d.join("arm.urdf");
+    let robot = |elbow: &str| {
+        format!(
+            "<robot name='two'><link name='base'/>\
+             <link name='upper'><collision><geometry><sphere radius='0.05'/></geometry></collision></link>\
+             <link name='fore'/>\
+             <joint name='shoulder' type='revolute'><parent link='base'/><child link='upper'/>\
+             <origin xyz='0 0 0.1'/><axis xyz='0 0 1'/><limit lower='-2' upper='2' effort='1' velocity='1'/></joint>\
+             <joint name='elbow' type='{elbow}'><parent link='upper'/><child link='fore'/>\
+             <origin xyz='0 0 0.4'/><axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>\
+             </robot>"
+        )
+    };
+    let out = d.join("arm.toml");
+    let import = |extra: &[&str]| {
+        let mut args = vec![
+            "import-urdf",
+            urdf.to_str().unwrap(),
+            "--base-link",
+            "base",
+            "--tip-link",
+            "fore",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        armflow(&args)
+    };
+    std::fs::write(&urdf, robot("prismatic")).unwrap();
+    let o = import(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with(&format!(
+            "error: {}: joint `elbow`: a prismatic joint",
+            urdf.display()
+        )),
+        "{err}"
+    );
+    assert!(!out.exists());
+    std::fs::write(&urdf, robot("revolute")).unwrap();
+    let o = import(&["--tool", "0,0,0.1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).starts_with(&format!("wrote {}: 2 joints, 3 links", out.display())));
+    let q = d.join("q.csv");
+    std::fs::write(&q, "0,0\n").unwrap();
+    let o = armflow(&[
+        "fk",
+        "--scene",
+        out.to_str().unwrap(),
+        "--input",
+        q.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    // Straight up: 0.1 + 0.4 to the tip, the tool 0.1 above it.
+    assert_eq!(
+        text.lines().nth(1),
+        Some("0.0,0.0,0.6,0.0,0.0,0.0,1.0"),
+        "{text}"
+    );
+    let o = armflow(&[
+        "fk",
+        "--scene",
+        out.to_str().unwrap(),
+        "--input",
+        q.to_str().unwrap(),
+        "--capsules",
+    ]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.lines().nth(1).unwrap().starts_with("0,upper,"),
+        "{text}"
+    );
+}
