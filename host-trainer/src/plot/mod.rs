@@ -109,39 +109,17 @@ fn render_spatial(
         written.push(p.clone());
         p
     };
-    let mut radii: Vec<f32> = spec.joints.iter().map(|j| j.radius).collect();
-    if let Some(tool) = spec.tool {
-        radii.push(tool.radius);
-    }
-    let solids: Vec<spatial::Solid> = spec
-        .obstacles
-        .iter()
-        .map(|o| match *o {
-            armflow_scene_file::Obstacle::Sphere { center, radius } => {
-                spatial::Solid::Sphere { center, radius }
-            }
-            armflow_scene_file::Obstacle::Box {
-                center,
-                half_extents,
-            } => spatial::Solid::Box {
-                center,
-                half_extents,
-            },
-        })
-        .collect();
+    let solids = &spec.obstacles;
     // The first free and colliding samples, in draw order: what the model gives, unpicked.
     let (mut free, mut colliding) = (Vec::new(), Vec::new());
     for q in f.samples.chunks_exact(d).take(POSE_CANDIDATES) {
-        let pose = |c| spatial::Pose {
-            points: check.points3(q),
-            colliding: c,
-        };
-        if check.is_free(q) {
+        let pose = spatial::Pose::of(check, q);
+        if !pose.colliding {
             if free.len() < 6 {
-                free.push(pose(false));
+                free.push(pose);
             }
         } else if colliding.len() < 2 {
-            colliding.push(pose(true));
+            colliding.push(pose);
         }
     }
     free.extend(colliding);
@@ -149,8 +127,7 @@ fn render_spatial(
         &out("1-arm-poses.png"),
         &format!("{}: model samples (blue free, red colliding)", f.scene.name),
         &free,
-        &radii,
-        &solids,
+        solids,
     )?;
     let pb = crate::progress::bar(SPATIAL_REFERENCE as u64, "reference");
     let mut rng = Prng::seed_from_u64(crate::seeds::derive(
