@@ -2,7 +2,8 @@
 //! shapes at run time (commit f531bf6, when the host ran a list of compiled shapes): 3,000
 //! samples from seed 11 through the single-sample path and through the batched path the CLI
 //! runs, for the file's own solver and, for the unbaked files, four others. A change in any
-//! bit of any sample changes its fingerprint.
+//! bit of any sample changes its fingerprint. The URDF scenes' files, trained on a branch that
+//! still compiled its shapes, were recorded there (`armflow sample --n 3000 --seed 11`).
 
 use armflow_core::Solver;
 use armflow_core::rng::{Prng, SeedableRng};
@@ -26,6 +27,25 @@ const RECORDED: &[(&str, Option<Solver>, Option<u32>, u64)] = &[
     ),
     ("weights/four-link.postcard", None, None, 0x9bb487e98178eded),
     ("weights/iiwa-cell.postcard", None, None, 0x5d4b2b1dc1e7153f),
+    (
+        "weights/panda-urdf.int8.postcard",
+        None,
+        None,
+        0x99f563493646a7d3,
+    ),
+    (
+        "weights/panda-urdf.postcard",
+        None,
+        None,
+        0x890252a91708f9e7,
+    ),
+    (
+        "weights/ur5-urdf.int8.postcard",
+        None,
+        None,
+        0x7a9bde1ea0b44177,
+    ),
+    ("weights/ur5-urdf.postcard", None, None, 0x3b0585a93adec9ab),
     (
         "weights/one-gaussian-embedding.postcard",
         None,

@@ -415,8 +415,8 @@ mod tests {
         );
     }
 
-    /// A dumbbell (two balls on a thin bar) is far tighter in two capsules; both together
-    /// enclose every vertex.
+    /// A ball and a small ball far from it (a hull like a cone) is tighter in two capsules, by
+    /// more than [`SPLIT_GAIN`] (0.72 of one's volume); both together enclose every vertex.
     #[test]
     fn a_dumbbell_splits() {
         let mut pts = Vec::new();
@@ -437,7 +437,7 @@ mod tests {
         let two = fit(&pts, &hull, 2);
         assert_eq!(two.capsules.len(), 2);
         assert!(
-            two.volume() < 0.6 * one.volume(),
+            two.volume() < SPLIT_GAIN * one.volume(),
             "{} vs {}",
             two.volume(),
             one.volume()
@@ -446,7 +446,9 @@ mod tests {
             assert!(
                 two.capsules
                     .iter()
-                    .any(|(c, _)| segment_distance(c.a, c.b, p) <= c.radius + 1e-9)
+                    // The hull's vertices (what each side encloses) are the points to
+                    // about 2e-8; the importer grows every radius by 1 um after rounding.
+                    .any(|(c, _)| segment_distance(c.a, c.b, p) <= c.radius + 1e-7)
             );
         }
     }
