@@ -9,9 +9,9 @@
 //! colliding ones (colliding ones stop early); "ready pose" is a free configuration, the
 //! full cost of one check.
 
+use armflow_core::Scene;
 use armflow_core::rng::{Prng, SeedableRng, uniform_config};
 use armflow_core::spatial::{Aabb, Chain, Convention, DhJoint, Obstacle, SpatialScene, Sphere};
-use armflow_core::{Arm, Circle, Scene};
 use core::f32::consts::{FRAC_PI_2, FRAC_PI_4};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -86,18 +86,6 @@ const PANDA_READY: [f32; 7] = [
     FRAC_PI_4,
 ];
 
-fn seed_scene() -> Scene<2, 8> {
-    Scene::new(
-        Arm::new([1.5, 1.0]).unwrap(),
-        &[
-            Circle::new(-0.8, 1.6, 0.45),
-            Circle::new(1.5, 1.0, 0.5),
-            Circle::new(0.6, -1.4, 0.4),
-        ],
-    )
-    .unwrap()
-}
-
 fn bench_kinematics(c: &mut Criterion) {
     let panda = panda();
     let planar = Chain::new(
@@ -135,7 +123,7 @@ fn bench_checks(c: &mut Criterion) {
     println!("panda scene: {free} of {DRAWS} drawn configurations free");
     assert!(panda.is_free(&PANDA_READY));
 
-    let planar = seed_scene();
+    let planar: Scene<2, 8> = Scene::two_link().unwrap();
     let spatial = SpatialScene::from_planar(&planar);
     let seed_q: Vec<[f32; 2]> = (0..DRAWS).map(|_| uniform_config(&mut rng)).collect();
     assert!(

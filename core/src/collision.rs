@@ -185,25 +185,12 @@ impl<const N: usize, const M: usize> CollisionCheck<N> for ArmScene<N, M> {
 mod tests {
     use super::*;
     use crate::rng::{Prng, SeedableRng};
-    use crate::{Arm, Circle};
-
-    fn seed() -> Scene<2, 4> {
-        Scene::new(
-            Arm::new([1.5, 1.0]).unwrap(),
-            &[
-                Circle::new(-0.8, 1.6, 0.45),
-                Circle::new(1.5, 1.0, 0.5),
-                Circle::new(0.6, -1.4, 0.4),
-            ],
-        )
-        .unwrap()
-    }
 
     /// The planar check's fallback draws are `uniform_config`'s, bit for bit: a firmware loop
     /// moved onto the trait hands on exactly what it did before.
     #[test]
     fn planar_uniform_is_uniform_config() {
-        let scene = seed();
+        let scene: Scene<2, 4> = Scene::two_link().unwrap();
         let (mut a, mut b) = (Prng::seed_from_u64(9), Prng::seed_from_u64(9));
         for _ in 0..1000 {
             let q: [f32; 2] = CollisionCheck::uniform(&scene, &mut a);

@@ -112,7 +112,41 @@ impl<const N: usize, const M: usize> Scene<N, M> {
         })?;
         Self::new(Arm::new(links)?, obstacles)
     }
+}
 
+impl<const M: usize> Scene<2, M> {
+    /// The two-link scene of `scenes/seed.toml`, the one `weights/two-link.postcard` is trained
+    /// on: links 1.5 and 1.0 among three circles, about two thirds of the joint angles free.
+    ///
+    /// # Errors
+    /// [`SceneError::TooManyObstacles`] when `M` is less than 3.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::{Circle, Scene};
+    /// let scene: Scene<2, 4> = Scene::two_link()?;
+    /// assert_eq!(scene.arm().links(), &[1.5, 1.0]);
+    /// let circles = [
+    ///     Circle::new(-0.8, 1.6, 0.45),
+    ///     Circle::new(1.5, 1.0, 0.5),
+    ///     Circle::new(0.6, -1.4, 0.4),
+    /// ];
+    /// assert_eq!(scene.obstacles(), circles);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn two_link() -> Result<Self, SceneError> {
+        Self::new(
+            Arm::new([1.5, 1.0])?,
+            &[
+                Circle::new(-0.8, 1.6, 0.45),
+                Circle::new(1.5, 1.0, 0.5),
+                Circle::new(0.6, -1.4, 0.4),
+            ],
+        )
+    }
+}
+
+impl<const N: usize, const M: usize> Scene<N, M> {
     /// The arm.
     pub const fn arm(&self) -> &Arm<N> {
         &self.arm
@@ -162,18 +196,6 @@ mod tests {
     use super::*;
     use core::f32::consts::FRAC_PI_2;
 
-    fn seed() -> Scene<2, 8> {
-        Scene::new(
-            Arm::new([1.5, 1.0]).unwrap(),
-            &[
-                Circle::new(-0.8, 1.6, 0.45),
-                Circle::new(1.5, 1.0, 0.5),
-                Circle::new(0.6, -1.4, 0.4),
-            ],
-        )
-        .unwrap()
-    }
-
     #[test]
     fn segment_distance_cases() {
         let o = Point::ORIGIN;
@@ -186,7 +208,7 @@ mod tests {
 
     #[test]
     fn hand_worked_collisions() {
-        let s = seed();
+        let s: Scene<2, 8> = Scene::two_link().unwrap();
         // Straight up: link 1 ends at (0, 1.5), link 2 at (0, 2.5). Obstacle 0 at (-0.8, 1.6),
         // r 0.45: distance 0.8 from the vertical line, free. Obstacle 1 at (1.5, 1.0): 1.5 away.
         assert!(s.is_free(&[FRAC_PI_2, 0.0]));

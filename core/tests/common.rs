@@ -2,22 +2,9 @@
 #![allow(dead_code)]
 
 use armflow_core::{
-    Activation, Arch, Arm, Circle, Features, Scene, Solver, TimeConditioning, crc,
+    Activation, Arch, Features, Solver, TimeConditioning, crc,
     rng::{Prng, SeedableRng, uniform},
 };
-
-/// The seed's scene.
-pub fn seed_scene() -> Scene<2, 8> {
-    Scene::new(
-        Arm::new([1.5, 1.0]).unwrap(),
-        &[
-            Circle::new(-0.8, 1.6, 0.45),
-            Circle::new(1.5, 1.0, 0.5),
-            Circle::new(0.6, -1.4, 0.4),
-        ],
-    )
-    .unwrap()
-}
 
 /// A small periodic architecture: shape (2, 4, 8, 4, 2).
 pub fn small_arch() -> Arch {

@@ -1,8 +1,6 @@
 //! Forward kinematics and the collision test against a brute-force check, and the seed scene's
 //! uniform free share.
 
-mod common;
-
 use armflow_core::{
     Arm, Circle, Scene,
     rng::{Prng, SeedableRng, uniform, uniform_config},
@@ -58,7 +56,7 @@ fn agree_with_brute_force<const N: usize>(scene: &Scene<N, 8>, seed: u64) {
 
 #[test]
 fn collision_matches_brute_force_on_the_seed_scene() {
-    agree_with_brute_force(&common::seed_scene(), 1);
+    agree_with_brute_force(&Scene::two_link().unwrap(), 1);
 }
 
 #[test]
@@ -96,7 +94,7 @@ fn forward_kinematics_matches_f64() {
 
 #[test]
 fn seed_scene_uniform_free_share_is_65_5_percent() {
-    let scene = common::seed_scene();
+    let scene: Scene<2, 8> = Scene::two_link().unwrap();
     let mut rng = Prng::seed_from_u64(2024);
     let n = 1_000_000;
     let free = (0..n)

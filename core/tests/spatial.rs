@@ -527,18 +527,6 @@ fn hand_loop_agrees_with_nalgebra() {
     }
 }
 
-fn seed_scene() -> Scene<2, 8> {
-    Scene::new(
-        Arm::new([1.5, 1.0]).unwrap(),
-        &[
-            Circle::new(-0.8, 1.6, 0.45),
-            Circle::new(1.5, 1.0, 0.5),
-            Circle::new(0.6, -1.4, 0.4),
-        ],
-    )
-    .unwrap()
-}
-
 fn three_link_scene() -> Scene<3, 8> {
     Scene::new(
         Arm::new([1.0, 0.8, 0.6]).unwrap(),
@@ -577,7 +565,7 @@ fn planar_agreement<const N: usize>(scene: &Scene<N, 8>, seed: u64) -> usize {
 
 #[test]
 fn from_planar_agrees_on_the_seed_scene() {
-    assert!(planar_agreement(&seed_scene(), 5) <= 5);
+    assert!(planar_agreement(&Scene::two_link().unwrap(), 5) <= 5);
 }
 
 #[test]
