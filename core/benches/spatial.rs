@@ -9,82 +9,19 @@
 //! colliding ones (colliding ones stop early); "ready pose" is a free configuration, the
 //! full cost of one check.
 
+#[path = "../tests/chains/mod.rs"]
+mod chains;
+
 use armflow_core::Scene;
 use armflow_core::rng::{Prng, SeedableRng, uniform_config};
-use armflow_core::spatial::{Aabb, Chain, Convention, DhJoint, Obstacle, SpatialScene, Sphere};
-use core::f32::consts::{FRAC_PI_2, FRAC_PI_4};
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use armflow_core::spatial::{Chain, Convention, SpatialScene};
+use chains::{PANDA_READY, panda, panda_scene, row};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
 /// Configurations each check bench cycles through.
 const DRAWS: usize = 1024;
-
-fn row(a: f32, alpha: f32, d: f32) -> DhJoint {
-    DhJoint {
-        a,
-        alpha,
-        d,
-        offset: 0.0,
-    }
-}
-
-/// Franka Panda, modified DH, with the flange as the tool point.
-fn panda() -> Chain<7> {
-    let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
-    let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
-    let alpha = [
-        0.0, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2,
-    ];
-    Chain::new(
-        Convention::Mdh,
-        core::array::from_fn(|i| row(a[i], alpha[i], d[i])),
-        [0.0; 3],
-        Some([0.0, 0.0, 0.107]),
-    )
-    .unwrap()
-}
-
-/// The Panda-like scene of `tests/spatial.rs`: Franka's limits, a table, a wall, a shelf and
-/// three spheres; 17 self pairs checked (of the 21 non-adjacent ones, the 4 that touch in
-/// every pose are skipped).
-fn panda_scene() -> SpatialScene<7, 8> {
-    let obstacles = [
-        Obstacle::Box(Aabb::from_corners([-1.0, -1.0, -0.17], [1.0, 1.0, -0.07])),
-        Obstacle::Box(Aabb::from_corners([-0.8, -1.0, -0.07], [-0.7, 1.0, 1.2])),
-        Obstacle::Box(Aabb::from_corners([0.45, -0.3, 0.35], [0.75, 0.3, 0.38])),
-        Obstacle::Sphere(Sphere::new([0.5, 0.4, 0.3], 0.1)),
-        Obstacle::Sphere(Sphere::new([0.3, -0.45, 0.6], 0.12)),
-        Obstacle::Sphere(Sphere::new([0.0, 0.55, 0.9], 0.08)),
-    ];
-    let limits = [
-        [-2.8973, 2.8973],
-        [-1.7628, 1.7628],
-        [-2.8973, 2.8973],
-        [-3.0718, -0.0698],
-        [-2.8973, 2.8973],
-        [-0.0175, 3.7525],
-        [-2.8973, 2.8973],
-    ];
-    SpatialScene::new(
-        panda(),
-        [0.06, 0.06, 0.06, 0.05, 0.05, 0.05, 0.04],
-        Some(0.03),
-        limits.map(Some),
-        &obstacles,
-        &[[0, 2], [2, 4], [4, 6], [5, 7]],
-    )
-    .unwrap()
-}
-
-const PANDA_READY: [f32; 7] = [
-    0.0,
-    -FRAC_PI_4,
-    0.0,
-    -3.0 * FRAC_PI_4,
-    0.0,
-    FRAC_PI_2,
-    FRAC_PI_4,
-];
 
 fn bench_kinematics(c: &mut Criterion) {
     let panda = panda();
@@ -115,6 +52,22 @@ fn bench_kinematics(c: &mut Criterion) {
     g.finish();
 }
 
+/// Benches `check` over `draws`, one configuration an iteration, cycling through them.
+fn cycle<Q, R>(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    draws: &[Q],
+    check: impl Fn(&Q) -> R,
+) {
+    g.bench_function(name, |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % DRAWS;
+            check(black_box(&draws[i]))
+        })
+    });
+}
+
 fn bench_checks(c: &mut Criterion) {
     let panda = panda_scene();
     let mut rng = Prng::seed_from_u64(11);
@@ -134,37 +87,30 @@ fn bench_checks(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("spatial collision check");
     g.throughput(Throughput::Elements(1));
-    g.bench_function("panda scene is_free, uniform draws", |b| {
-        let mut i = 0;
-        b.iter(|| {
-            i = (i + 1) % DRAWS;
-            panda.is_free(black_box(&panda_q[i]))
-        })
-    });
+    cycle(
+        &mut g,
+        "panda scene is_free, uniform draws",
+        &panda_q,
+        |q| panda.is_free(q),
+    );
     g.bench_function("panda scene is_free, ready pose (free: every pair)", |b| {
         b.iter(|| panda.is_free(black_box(&PANDA_READY)))
     });
-    g.bench_function("panda scene clearance, uniform draws", |b| {
-        let mut i = 0;
-        b.iter(|| {
-            i = (i + 1) % DRAWS;
-            panda.clearance(black_box(&panda_q[i]))
-        })
+    cycle(
+        &mut g,
+        "panda scene clearance, uniform draws",
+        &panda_q,
+        |q| panda.clearance(q),
+    );
+    cycle(&mut g, "seed scene, planar Scene::is_free", &seed_q, |q| {
+        planar.is_free(q)
     });
-    g.bench_function("seed scene, planar Scene::is_free", |b| {
-        let mut i = 0;
-        b.iter(|| {
-            i = (i + 1) % DRAWS;
-            planar.is_free(black_box(&seed_q[i]))
-        })
-    });
-    g.bench_function("seed scene, SpatialScene::from_planar is_free", |b| {
-        let mut i = 0;
-        b.iter(|| {
-            i = (i + 1) % DRAWS;
-            spatial.is_free(black_box(&seed_q[i]))
-        })
-    });
+    cycle(
+        &mut g,
+        "seed scene, SpatialScene::from_planar is_free",
+        &seed_q,
+        |q| spatial.is_free(q),
+    );
     g.finish();
 }
 

@@ -1,16 +1,20 @@
 //! The spatial check: distances against parry3d, kinematics against published poses, the
 //! planar scenes through `from_planar`, self-collision, limits, boxes, errors and `uniform`.
 
+mod chains;
+
 use armflow_core::rng::{Prng, SeedableRng, uniform, uniform_config};
 use armflow_core::spatial::{
     Aabb, Chain, Contact, Convention, DhJoint, MAX_POINTS, Obstacle, SpatialScene, Sphere,
     segment_aabb_sq, segment_point_sq, segment_segment_sq,
 };
 use armflow_core::{Arm, Circle, Scene, SceneError};
-use core::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
+use core::f32::consts::{FRAC_PI_2, PI, TAU};
 use parry3d::math::{Pose, Vector};
 use parry3d::query::{PointQuery, distance};
 use parry3d::shape::{Cuboid, Segment};
+
+use chains::{PANDA_READY, panda, panda_scene, row};
 
 /// Cases per distance function in the parry3d cross-checks.
 const CASES: usize = 20_000;
@@ -82,6 +86,57 @@ fn segment_point_matches_parry() {
     println!("segment-point: {CASES} cases, worst |diff| {worst:e}");
 }
 
+/// Where parry3d misses the minimum: how often, and by how much at most.
+#[derive(Default)]
+struct Misses {
+    count: usize,
+    worst: f64,
+}
+
+impl Misses {
+    /// The reference for `ours` (squared): parry3d's distance where the two agree; otherwise
+    /// the `f64` minimum `exact`, counted as a miss, asserting that parry3d reported more.
+    fn reference(&mut self, case: usize, ours: f32, parry: f32, exact: f64) -> f32 {
+        if agrees(ours, parry) {
+            return parry;
+        }
+        assert!(
+            f64::from(parry) > exact,
+            "case {case}: parry below the f64 minimum"
+        );
+        self.count += 1;
+        self.worst = self.worst.max(f64::from(parry) - exact);
+        exact as f32
+    }
+}
+
+/// Asserts that `ours` (squared) comes within [`TIGHT`] of the `f64` minimum `exact`; returns
+/// the difference.
+fn tight(case: usize, ours: f32, exact: f64) -> f64 {
+    assert!(
+        (f64::from(ours.sqrt()) - exact).abs() <= TIGHT * exact.max(1.0),
+        "case {case}: {} vs f64 {exact}",
+        ours.sqrt()
+    );
+    (f64::from(ours.sqrt()) - exact).abs()
+}
+
+/// The minimum of `f` over [0, 1], `f` convex there: 200 golden-section steps, then the
+/// smaller of the bracket's midpoint and the two ends.
+fn golden_min(f: impl Fn(f64) -> f64) -> f64 {
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..200 {
+        let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        if f(a) <= f(b) {
+            hi = b;
+        } else {
+            lo = a;
+        }
+    }
+    f(0.5 * (lo + hi)).min(f(0.0)).min(f(1.0))
+}
+
 /// The distance between two segments in `f64`, independently of both implementations: the
 /// distance from a point of the first segment to the second is convex along the first, so a
 /// golden-section search on it converges to the minimum.
@@ -101,17 +156,7 @@ fn segment_segment_f64(p0: [f32; 3], p1: [f32; 3], q0: [f32; 3], q1: [f32; 3]) -
         let q = at(q0, q1, t);
         (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt()
     };
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for _ in 0..200 {
-        let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        if to_q(a) <= to_q(b) {
-            hi = b;
-        } else {
-            lo = a;
-        }
-    }
-    to_q(0.5 * (lo + hi)).min(to_q(0.0)).min(to_q(1.0))
+    golden_min(to_q)
 }
 
 #[test]
@@ -138,7 +183,7 @@ fn segment_segment_matches_parry() {
     let mut rng = Prng::seed_from_u64(2);
     let id = Pose::IDENTITY;
     let (mut worst, mut worst_exact) = (0.0f32, 0.0f64);
-    let (mut parry_off, mut parry_worst) = (0, 0.0f64);
+    let mut misses = Misses::default();
     for case in 0..CASES {
         let p0 = point(&mut rng, 2.0);
         let p1 = point(&mut rng, 2.0);
@@ -190,17 +235,7 @@ fn segment_segment_matches_parry() {
         // miss the minimum; there, and only where it reports more than the true distance, the
         // f64 search is the reference.
         let exact = segment_segment_f64(p0, p1, q0, q1);
-        let reference = if agrees(ours, reference) {
-            reference
-        } else {
-            assert!(
-                f64::from(reference) > exact,
-                "case {case}: parry below the f64 minimum"
-            );
-            parry_off += 1;
-            parry_worst = parry_worst.max(f64::from(reference) - exact);
-            exact as f32
-        };
+        let reference = misses.reference(case, ours, reference, exact);
         assert!(
             agrees(ours, reference) && agrees(ours, exact as f32),
             "case {case}: {p0:?} {p1:?} / {q0:?} {q1:?}: {} vs {reference} (f64 {exact})",
@@ -210,18 +245,14 @@ fn segment_segment_matches_parry() {
         let swapped = segment_segment_sq(q1, q0, p1, p0);
         assert!(agrees(swapped, reference), "case {case} swapped");
         worst = worst.max((ours.sqrt() - reference).abs());
-        assert!(
-            (f64::from(ours.sqrt()) - exact).abs() <= TIGHT * exact.max(1.0),
-            "case {case}: {} vs f64 {exact}",
-            ours.sqrt()
-        );
-        worst_exact = worst_exact.max((f64::from(ours.sqrt()) - exact).abs());
+        worst_exact = worst_exact.max(tight(case, ours, exact));
     }
     println!(
         "segment-segment: {CASES} cases, worst |diff| {worst:e} (to f64: {worst_exact:e}); \
-         parry3d above the f64 minimum in {parry_off} nearly parallel cases, by up to {parry_worst:e}"
+         parry3d above the f64 minimum in {} nearly parallel cases, by up to {:e}",
+        misses.count, misses.worst
     );
-    assert!(parry_off < CASES / 10);
+    assert!(misses.count < CASES / 10);
 }
 
 /// The distance from a segment to a box in `f64`, independently: golden-section search on the
@@ -237,17 +268,7 @@ fn segment_box_f64(a: [f32; 3], b: [f32; 3], aabb: &Aabb) -> f64 {
             .sum::<f64>()
             .sqrt()
     };
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for _ in 0..200 {
-        let (x, y) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        if to_box(x) <= to_box(y) {
-            hi = y;
-        } else {
-            lo = x;
-        }
-    }
-    to_box(0.5 * (lo + hi)).min(to_box(0.0)).min(to_box(1.0))
+    golden_min(to_box)
 }
 
 #[test]
@@ -255,7 +276,7 @@ fn segment_box_matches_parry() {
     let mut rng = Prng::seed_from_u64(3);
     let id = Pose::IDENTITY;
     let (mut worst, mut worst_exact, mut inside) = (0.0f32, 0.0f64, 0);
-    let (mut parry_off, mut parry_worst) = (0, 0.0f64);
+    let mut misses = Misses::default();
     for case in 0..CASES {
         let center = point(&mut rng, 1.0);
         let half = [
@@ -306,45 +327,22 @@ fn segment_box_matches_parry() {
         // and only where it reports more than the true distance, the f64 search is the
         // reference.
         let exact = segment_box_f64(a, b, &aabb);
-        let reference = if agrees(ours, reference) {
-            reference
-        } else {
-            assert!(
-                f64::from(reference) > exact,
-                "case {case}: parry below the f64 minimum"
-            );
-            parry_off += 1;
-            parry_worst = parry_worst.max(f64::from(reference) - exact);
-            exact as f32
-        };
+        let reference = misses.reference(case, ours, reference, exact);
         assert!(
             agrees(ours, reference) && agrees(ours, exact as f32),
             "case {case}: {a:?} {b:?} in {aabb:?}: {} vs {reference} (f64 {exact})",
             ours.sqrt()
         );
         worst = worst.max((ours.sqrt() - reference).abs());
-        assert!(
-            (f64::from(ours.sqrt()) - exact).abs() <= TIGHT * exact.max(1.0),
-            "case {case}: {} vs f64 {exact}",
-            ours.sqrt()
-        );
-        worst_exact = worst_exact.max((f64::from(ours.sqrt()) - exact).abs());
+        worst_exact = worst_exact.max(tight(case, ours, exact));
     }
     println!(
         "segment-box: {CASES} cases ({inside} through the box), worst |diff| {worst:e} \
-         (to f64: {worst_exact:e}); parry3d above the f64 minimum in {parry_off} cases, by up \
-         to {parry_worst:e}"
+         (to f64: {worst_exact:e}); parry3d above the f64 minimum in {} cases, by up \
+         to {:e}",
+        misses.count, misses.worst
     );
-    assert!(parry_off < CASES / 10);
-}
-
-fn row(a: f32, alpha: f32, d: f32) -> DhJoint {
-    DhJoint {
-        a,
-        alpha,
-        d,
-        offset: 0.0,
-    }
+    assert!(misses.count < CASES / 10);
 }
 
 fn ur5() -> Chain<6> {
@@ -356,65 +354,6 @@ fn ur5() -> Chain<6> {
         core::array::from_fn(|i| row(a[i], alpha[i], d[i])),
         [0.0; 3],
         None,
-    )
-    .unwrap()
-}
-
-fn panda() -> Chain<7> {
-    let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
-    let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
-    let alpha = [
-        0.0, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2,
-    ];
-    Chain::new(
-        Convention::Mdh,
-        core::array::from_fn(|i| row(a[i], alpha[i], d[i])),
-        [0.0; 3],
-        Some([0.0, 0.0, 0.107]),
-    )
-    .unwrap()
-}
-
-/// Franka's joint limits (rad).
-const PANDA_LIMITS: [[f32; 2]; 7] = [
-    [-2.8973, 2.8973],
-    [-1.7628, 1.7628],
-    [-2.8973, 2.8973],
-    [-3.0718, -0.0698],
-    [-2.8973, 2.8973],
-    [-0.0175, 3.7525],
-    [-2.8973, 2.8973],
-];
-
-/// Franka's "ready" pose.
-const PANDA_READY: [f32; 7] = [
-    0.0,
-    -FRAC_PI_4,
-    0.0,
-    -3.0 * FRAC_PI_4,
-    0.0,
-    FRAC_PI_2,
-    FRAC_PI_4,
-];
-
-/// The Panda-like scene of the benches: capsules, Franka's limits, a table, a wall, a shelf and
-/// three spheres, and the link pairs that touch in every pose skipped.
-fn panda_scene() -> SpatialScene<7, 8> {
-    let obstacles = [
-        Obstacle::Box(Aabb::from_corners([-1.0, -1.0, -0.17], [1.0, 1.0, -0.07])),
-        Obstacle::Box(Aabb::from_corners([-0.8, -1.0, -0.07], [-0.7, 1.0, 1.2])),
-        Obstacle::Box(Aabb::from_corners([0.45, -0.3, 0.35], [0.75, 0.3, 0.38])),
-        Obstacle::Sphere(Sphere::new([0.5, 0.4, 0.3], 0.1)),
-        Obstacle::Sphere(Sphere::new([0.3, -0.45, 0.6], 0.12)),
-        Obstacle::Sphere(Sphere::new([0.0, 0.55, 0.9], 0.08)),
-    ];
-    SpatialScene::new(
-        panda(),
-        [0.06, 0.06, 0.06, 0.05, 0.05, 0.05, 0.04],
-        Some(0.03),
-        PANDA_LIMITS.map(Some),
-        &obstacles,
-        &[[0, 2], [2, 4], [4, 6], [5, 7]],
     )
     .unwrap()
 }
