@@ -21,131 +21,86 @@
 //! --measurement-time 1` for a short run). One `armflow-bench {json}` line per model gives its
 //! multiply-accumulates per sample, the instruction set detected and the GEMM paths' deviation.
 
+#[path = "../../core/benches/models/mod.rs"]
+mod models;
+
 use armflow_core::model::Lanes;
-use armflow_core::rng::{Prng, SeedableRng, uniform};
-use armflow_core::{
-    Arch, DynModel, Model, Sampler, Solver, Start, Tensor, TimeConditioning, format,
-};
+use armflow_core::rng::{Prng, SeedableRng};
+use armflow_core::{DynModel, Model, Sampler, Solver, Start, Tensor};
 use armflow_trainer::batch::{Arithmetic, Isa, integrate_with};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-
-static SHIPPED: &[u8] = include_bytes!("../../weights/two-link.postcard");
-static EIGHT_LINK: &[u8] = include_bytes!("../../weights/eight-link.postcard");
+use models::{seven, shipped};
 
 const BATCHES: [usize; 5] = [1, 16, 64, 256, 1024];
 
-type Shipped = Model<Vec<f32>, 2, 8, 40, 0, 3>;
-/// 7 joints, 16 components: periodic features (14) and the code (16), 40 channels, 3 blocks,
-/// a table baked for midpoint x 4 (the trainer's mixture preset for 7 joints).
-type Seven = Model<Vec<f32>, 7, 30, 40, 0, 3>;
-
-fn shipped() -> Shipped {
-    let header = format::read_header(SHIPPED).expect("shipped header");
-    format::decode(SHIPPED, vec![0.0f32; header.arch.param_count()]).expect("shipped weights")
+/// A GEMM crate: `C = A B` for row-major `A` (`m x k`) and `B` given by its strides (`k x n`),
+/// `C` row-major `m x n`, in one call of that crate.
+#[derive(Clone, Copy)]
+enum Gemm {
+    MatrixMultiply,
+    Gemm,
 }
 
-/// The eight-link model's architecture on 7 joints, random weights (the speed does not depend
-/// on them) with a valid 16-component table, embedded and then baked for midpoint x 4.
-fn seven() -> Seven {
-    let eight = format::read_header(EIGHT_LINK).expect("header").arch;
-    let arch = Arch {
-        joints: 7,
-        time: TimeConditioning::Embedding {
-            dim: 32,
-            scale: 10_000.0,
-        },
-        ..eight
-    };
-    let mut rng = Prng::seed_from_u64(1);
-    let scale = 1.0 / (arch.channels as f32).sqrt();
-    let mut p: Vec<f32> = (0..arch.param_count())
-        .map(|_| uniform(&mut rng, -scale, scale))
-        .collect();
-    let (k, d) = (arch.components as usize, 7);
-    let table = p.len() - k * (1 + 2 * d);
-    p[table..table + k].fill(1.0 / k as f32);
-    for m in &mut p[table + k..table + k + k * d] {
-        *m = uniform(&mut rng, -3.0, 3.0);
-    }
-    p[table + k + k * d..].fill(1.0);
-    let embedded: Model<_, 7, 30, 40, 32, 3> = Model::new(arch, p).expect("synthetic model");
-    let (baked_arch, baked) = embedded.bake_time_table(Solver::Midpoint, 4).expect("bake");
-    Model::new(baked_arch, baked).expect("baked model")
-}
-
-/// `C = A B` for row-major `A` (`m x k`) and `B` given by its strides (`k x n`), `C` row-major
-/// `m x n`: one GEMM crate's call.
-type Gemm = fn(usize, usize, usize, &[f32], &[f32], isize, isize, &mut [f32]);
-
-#[allow(clippy::too_many_arguments)] // a GEMM's shape, operands and strides
-fn mm_sgemm(
-    m: usize,
-    k: usize,
-    n: usize,
-    a: &[f32],
-    b: &[f32],
-    rsb: isize,
-    csb: isize,
-    c: &mut [f32],
-) {
-    assert!(a.len() >= m * k && c.len() >= m * n);
-    // SAFETY: `a` holds m x k values (row stride k), `c` m x n (row stride n), and the caller's
-    // strides keep `b`'s k x n reads inside it (weights of a layer).
-    unsafe {
-        matrixmultiply::sgemm(
-            m,
-            k,
-            n,
-            1.0,
-            a.as_ptr(),
-            k as isize,
-            1,
-            b.as_ptr(),
-            rsb,
-            csb,
-            0.0,
-            c.as_mut_ptr(),
-            n as isize,
-            1,
-        );
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn gemm_crate(
-    m: usize,
-    k: usize,
-    n: usize,
-    a: &[f32],
-    b: &[f32],
-    rsb: isize,
-    csb: isize,
-    c: &mut [f32],
-) {
-    assert!(a.len() >= m * k && c.len() >= m * n);
-    // SAFETY: as for `mm_sgemm`; `read_dst` is false, so `c` is only written.
-    unsafe {
-        gemm::gemm(
-            m,
-            n,
-            k,
-            c.as_mut_ptr(),
-            1,
-            n as isize,
-            false,
-            a.as_ptr(),
-            1,
-            k as isize,
-            b.as_ptr(),
-            csb,
-            rsb,
-            0.0,
-            1.0,
-            false,
-            false,
-            false,
-            gemm::Parallelism::None,
-        );
+impl Gemm {
+    #[allow(clippy::too_many_arguments)] // a GEMM's shape, operands and strides
+    fn sgemm(
+        self,
+        m: usize,
+        k: usize,
+        n: usize,
+        a: &[f32],
+        b: &[f32],
+        rsb: isize,
+        csb: isize,
+        c: &mut [f32],
+    ) {
+        assert!(a.len() >= m * k && c.len() >= m * n);
+        match self {
+            // SAFETY: `a` holds m x k values (row stride k), `c` m x n (row stride n), and the
+            // caller's strides keep `b`'s k x n reads inside it (weights of a layer).
+            Self::MatrixMultiply => unsafe {
+                matrixmultiply::sgemm(
+                    m,
+                    k,
+                    n,
+                    1.0,
+                    a.as_ptr(),
+                    k as isize,
+                    1,
+                    b.as_ptr(),
+                    rsb,
+                    csb,
+                    0.0,
+                    c.as_mut_ptr(),
+                    n as isize,
+                    1,
+                );
+            },
+            // SAFETY: as for `MatrixMultiply`; `read_dst` is false, so `c` is only written.
+            Self::Gemm => unsafe {
+                gemm::gemm(
+                    m,
+                    n,
+                    k,
+                    c.as_mut_ptr(),
+                    1,
+                    n as isize,
+                    false,
+                    a.as_ptr(),
+                    1,
+                    k as isize,
+                    b.as_ptr(),
+                    csb,
+                    rsb,
+                    0.0,
+                    1.0,
+                    false,
+                    false,
+                    false,
+                    gemm::Parallelism::None,
+                );
+            },
+        }
     }
 }
 
@@ -194,7 +149,8 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
             .time_term_into(t, &mut tt, &mut [])
             .expect("time on the grid");
         let (w_in, b_in) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
-        (self.gemm)(n, F, C, &self.feat, w_in, 1, F as isize, &mut self.h);
+        self.gemm
+            .sgemm(n, F, C, &self.feat, w_in, 1, F as isize, &mut self.h);
         for row in self.h[..n * C].chunks_exact_mut(C) {
             for ((a, &b), &t) in row.iter_mut().zip(b_in).zip(tt.iter()) {
                 *a = *a + b + t;
@@ -205,7 +161,7 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
             self.tensor(Tensor::BlockBiases),
         );
         for l in 0..L {
-            (self.gemm)(
+            self.gemm.sgemm(
                 n,
                 C,
                 C,
@@ -226,7 +182,8 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
             }
         }
         let (w_out, b_out) = (self.tensor(Tensor::OutWeight), self.tensor(Tensor::OutBias));
-        (self.gemm)(n, C, D, &self.h, w_out, 1, C as isize, &mut self.v);
+        self.gemm
+            .sgemm(n, C, D, &self.h, w_out, 1, C as isize, &mut self.v);
         for row in self.v[..n * D].chunks_exact_mut(D) {
             for (a, &b) in row.iter_mut().zip(b_out) {
                 *a += b;
@@ -315,7 +272,7 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
     .unwrap();
     let dev_fused = max_deviation(&fused, &single);
     let mut dev = [0.0f32; 2];
-    for (d, g) in dev.iter_mut().zip([mm_sgemm as Gemm, gemm_crate]) {
+    for (d, g) in dev.iter_mut().zip([Gemm::MatrixMultiply, Gemm::Gemm]) {
         let mut out = vec![[0.0f32; D]; check];
         GemmPath::new(model, g, check).integrate(&sampler, &buf, &mut out);
         *d = max_deviation(&out, &single);
@@ -379,7 +336,10 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
                 })
             });
         }
-        for (gname, gemm) in [("matrixmultiply", mm_sgemm as Gemm), ("gemm", gemm_crate)] {
+        for (gname, gemm) in [
+            ("matrixmultiply", Gemm::MatrixMultiply),
+            ("gemm", Gemm::Gemm),
+        ] {
             g.bench_with_input(BenchmarkId::new(gname, n), &n, |b, _| {
                 let mut rng = Prng::seed_from_u64(2);
                 let mut buf = Vec::with_capacity(n);
