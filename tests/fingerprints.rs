@@ -9,115 +9,53 @@ use armflow_core::rng::{Prng, SeedableRng};
 use armflow_trainer::weights::LoadedWeights;
 use std::path::Path;
 
-/// (file, solver override, steps override, FNV-1a of the samples' bits).
-const RECORDED: &[(&str, Option<Solver>, Option<u32>, u64)] = &[
-    (
-        "weights/cluttered.int8.postcard",
-        None,
-        None,
-        0xcdcad80776f0ef5a,
-    ),
-    ("weights/cluttered.postcard", None, None, 0xa30195d5bdaf3b86),
-    (
-        "weights/eight-link.postcard",
-        None,
-        None,
-        0xaa304fd0115f5d32,
-    ),
-    ("weights/four-link.postcard", None, None, 0x9bb487e98178eded),
-    ("weights/iiwa-cell.postcard", None, None, 0x5d4b2b1dc1e7153f),
+/// The other solvers and step counts each unbaked file is also run with.
+const OTHERS: [(Solver, u32); 4] = [
+    (Solver::Euler, 3),
+    (Solver::Heun, 2),
+    (Solver::Midpoint, 5),
+    (Solver::LinspaceEuler, 7),
+];
+
+/// (file, FNV-1a of the samples' bits with the file's own solver, and for an unbaked file
+/// those with each of [`OTHERS`] in turn).
+const RECORDED: &[(&str, u64, &[u64])] = &[
+    ("weights/cluttered.int8.postcard", 0xcdcad80776f0ef5a, &[]),
+    ("weights/cluttered.postcard", 0xa30195d5bdaf3b86, &[]),
+    ("weights/eight-link.postcard", 0xaa304fd0115f5d32, &[]),
+    ("weights/four-link.postcard", 0x9bb487e98178eded, &[]),
+    ("weights/iiwa-cell.postcard", 0x5d4b2b1dc1e7153f, &[]),
     (
         "weights/one-gaussian-embedding.postcard",
-        None,
-        None,
         0xa3b8f3f10ac273e2,
+        &[
+            0x7875647fdec3f066,
+            0x8e980b5138044ad8,
+            0x865287be32eee24e,
+            0xa6c373d068c6d5a7,
+        ],
     ),
-    (
-        "weights/one-gaussian-embedding.postcard",
-        Some(Solver::Euler),
-        Some(3),
-        0x7875647fdec3f066,
-    ),
-    (
-        "weights/one-gaussian-embedding.postcard",
-        Some(Solver::Heun),
-        Some(2),
-        0x8e980b5138044ad8,
-    ),
-    (
-        "weights/one-gaussian-embedding.postcard",
-        Some(Solver::Midpoint),
-        Some(5),
-        0x865287be32eee24e,
-    ),
-    (
-        "weights/one-gaussian-embedding.postcard",
-        Some(Solver::LinspaceEuler),
-        Some(7),
-        0xa6c373d068c6d5a7,
-    ),
-    (
-        "weights/one-gaussian.postcard",
-        None,
-        None,
-        0xa3b8f3f10ac273e2,
-    ),
-    (
-        "weights/panda-shelf.postcard",
-        None,
-        None,
-        0x9bf0f263e662746c,
-    ),
+    ("weights/one-gaussian.postcard", 0xa3b8f3f10ac273e2, &[]),
+    ("weights/panda-shelf.postcard", 0x9bf0f263e662746c, &[]),
     (
         "weights/three-link-one-gaussian.postcard",
-        None,
-        None,
         0xf31be8d34fe56a86,
+        &[],
     ),
-    (
-        "weights/three-link.postcard",
-        None,
-        None,
-        0x4019d30296aa0c99,
-    ),
+    ("weights/three-link.postcard", 0x4019d30296aa0c99, &[]),
     (
         "weights/two-link-embedding.postcard",
-        None,
-        None,
         0xbee25e99802b46b8,
+        &[
+            0xa0ad78886016f6d4,
+            0x689e21aad0bd4245,
+            0x805171ac09f1ef16,
+            0x2e3f2b9ddf058d9b,
+        ],
     ),
-    (
-        "weights/two-link-embedding.postcard",
-        Some(Solver::Euler),
-        Some(3),
-        0xa0ad78886016f6d4,
-    ),
-    (
-        "weights/two-link-embedding.postcard",
-        Some(Solver::Heun),
-        Some(2),
-        0x689e21aad0bd4245,
-    ),
-    (
-        "weights/two-link-embedding.postcard",
-        Some(Solver::Midpoint),
-        Some(5),
-        0x805171ac09f1ef16,
-    ),
-    (
-        "weights/two-link-embedding.postcard",
-        Some(Solver::LinspaceEuler),
-        Some(7),
-        0x2e3f2b9ddf058d9b,
-    ),
-    (
-        "weights/two-link.int8.postcard",
-        None,
-        None,
-        0x27242628a6a075f3,
-    ),
-    ("weights/two-link.postcard", None, None, 0xbee25e99802b46b8),
-    ("weights/ur5-cell.postcard", None, None, 0x562d3a165b0140af),
+    ("weights/two-link.int8.postcard", 0x27242628a6a075f3, &[]),
+    ("weights/two-link.postcard", 0xbee25e99802b46b8, &[]),
+    ("weights/ur5-cell.postcard", 0x562d3a165b0140af, &[]),
 ];
 
 const SAMPLES: usize = 3000;
@@ -138,7 +76,14 @@ fn fingerprint(values: impl IntoIterator<Item = f32>) -> u64 {
 #[test]
 fn every_shipped_file_samples_the_recorded_bits_single_and_batched() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for &(file, solver, steps, want) in RECORDED {
+    let runs = RECORDED.iter().flat_map(|&(file, own, others)| {
+        assert!(others.is_empty() || others.len() == OTHERS.len(), "{file}");
+        let others = OTHERS.iter().zip(others);
+        let others =
+            others.map(move |(&(solver, steps), &want)| (file, Some(solver), Some(steps), want));
+        std::iter::once((file, None, None, own)).chain(others)
+    });
+    for (file, solver, steps, want) in runs {
         let w = LoadedWeights::load(Some(&root.join(file))).unwrap();
         let s = w.sampler(solver, steps).unwrap();
         let mut rng = Prng::seed_from_u64(SEED);
