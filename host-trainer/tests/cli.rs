@@ -306,13 +306,14 @@ fn import_urdf_refuses_in_one_line_and_fk_reads_what_it_writes() {
     assert!(stderr(&o).starts_with(&format!("wrote {}: 2 joints, 3 links", out.display())));
     let q = d.join("q.csv");
     std::fs::write(&q, "0,0\n").unwrap();
-    let o = armflow(&[
+    let fk = [
         "fk",
         "--scene",
         out.to_str().unwrap(),
         "--input",
         q.to_str().unwrap(),
-    ]);
+    ];
+    let o = armflow(&fk);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8(o.stdout).unwrap();
     // Straight up: 0.1 + 0.4 to the tip, the tool 0.1 above it.
@@ -321,14 +322,7 @@ fn import_urdf_refuses_in_one_line_and_fk_reads_what_it_writes() {
         Some("0.0,0.0,0.6,0.0,0.0,0.0,1.0"),
         "{text}"
     );
-    let o = armflow(&[
-        "fk",
-        "--scene",
-        out.to_str().unwrap(),
-        "--input",
-        q.to_str().unwrap(),
-        "--capsules",
-    ]);
+    let o = armflow(&[&fk[..], &["--capsules"]].concat());
     let text = String::from_utf8(o.stdout).unwrap();
     assert!(
         text.lines().nth(1).unwrap().starts_with("0,upper,"),
