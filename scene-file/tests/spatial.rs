@@ -175,34 +175,38 @@ fn joint_refusals_name_the_joint_and_key() {
         joint_err("a = nan\nalpha = 0.0\nd = 0.1\n"),
         "scenes/x.toml: arm.joints[0].a: must be finite, got NaN"
     );
-    assert_eq!(
-        joint_err(&format!("{base}offset = -inf\n")),
-        "scenes/x.toml: arm.joints[0].offset: must be finite, got -inf"
-    );
-    assert_eq!(
-        joint_err(&format!("{base}radius = -0.1\n")),
-        "scenes/x.toml: arm.joints[0].radius: must not be negative, got -0.1"
-    );
-    assert_eq!(
-        joint_err(&format!("{base}limits = [1, 0.5]\n")),
-        "scenes/x.toml: arm.joints[0].limits: lower bound must be below the upper, got [1, 0.5]"
-    );
-    assert_eq!(
-        joint_err(&format!("{base}limits = [0.5, 0.5]\n")),
-        "scenes/x.toml: arm.joints[0].limits: lower bound must be below the upper, got [0.5, 0.5]"
-    );
-    assert_eq!(
-        joint_err(&format!("{base}limits = [-13, 1]\n")),
-        "scenes/x.toml: arm.joints[0].limits: must lie within [-4pi, 4pi], got [-13, 1]"
-    );
-    assert_eq!(
-        joint_err(&format!("{base}limits = [0, 12.6]\n")),
-        "scenes/x.toml: arm.joints[0].limits: must lie within [-4pi, 4pi], got [0, 12.6]"
-    );
-    assert_eq!(
-        joint_err(&format!("{base}limits = [0, inf]\n")),
-        "scenes/x.toml: arm.joints[0].limits[1]: must be finite, got inf"
-    );
+    for (extra, want) in [
+        (
+            "offset = -inf\n",
+            "scenes/x.toml: arm.joints[0].offset: must be finite, got -inf",
+        ),
+        (
+            "radius = -0.1\n",
+            "scenes/x.toml: arm.joints[0].radius: must not be negative, got -0.1",
+        ),
+        (
+            "limits = [1, 0.5]\n",
+            "scenes/x.toml: arm.joints[0].limits: lower bound must be below the upper, got [1, 0.5]",
+        ),
+        (
+            "limits = [0.5, 0.5]\n",
+            "scenes/x.toml: arm.joints[0].limits: lower bound must be below the upper, got [0.5, 0.5]",
+        ),
+        (
+            "limits = [-13, 1]\n",
+            "scenes/x.toml: arm.joints[0].limits: must lie within [-4pi, 4pi], got [-13, 1]",
+        ),
+        (
+            "limits = [0, 12.6]\n",
+            "scenes/x.toml: arm.joints[0].limits: must lie within [-4pi, 4pi], got [0, 12.6]",
+        ),
+        (
+            "limits = [0, inf]\n",
+            "scenes/x.toml: arm.joints[0].limits[1]: must be finite, got inf",
+        ),
+    ] {
+        assert_eq!(joint_err(&format!("{base}{extra}")), want, "{extra}");
+    }
     // Two full turns, exactly, are allowed.
     let tau = std::f64::consts::TAU;
     assert!(
