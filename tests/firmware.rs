@@ -145,19 +145,66 @@ fn hex_list(v: &Value) -> Vec<String> {
         .collect()
 }
 
-#[test]
-fn image_draws_the_host_bits_and_counts_the_same() {
-    require_qemu();
-    let _guard = lock();
-    let img = image(None);
-    assert!(img.status.success(), "image failed:\n{}", text(&img.stdout));
+/// The first samples an image prints, as hex strings.
+fn image_samples(img: &Output) -> Vec<String> {
     let stdout = text(&img.stdout);
     let samples_line = stdout
         .lines()
         .find(|l| l.starts_with("{\"samples_hex\""))
         .expect("the image prints its first samples");
     let samples: Value = serde_json::from_str(samples_line).unwrap();
-    let img_samples = hex_list(&samples["samples_hex"]);
+    hex_list(&samples["samples_hex"])
+}
+
+/// Asserts that an image drew the host's first 100 samples, bit for bit.
+fn assert_same_samples(img_samples: &[String], host_samples: &[String]) {
+    assert_eq!(img_samples.len(), 100);
+    for (i, (a, b)) in img_samples.iter().zip(host_samples).enumerate() {
+        assert_eq!(a, b, "sample {i}: image {a}, host {b}");
+    }
+    assert_eq!(img_samples, host_samples);
+}
+
+/// The controller's counts and telemetry, which an image and the host runner report alike.
+const COUNTERS: [&str; 15] = [
+    "ticks",
+    "samples_drawn",
+    "first_try_valid",
+    "first_try_valid_rate",
+    "valid_rate",
+    "retries_histogram",
+    "fallbacks",
+    "exhausted",
+    "collision_checks",
+    "max_nfe_per_tick",
+    "max_checks_per_tick",
+    "telemetry_frames",
+    "telemetry_bytes",
+    "telemetry_fnv",
+    "heap_allocations",
+];
+
+/// A report's figure `k`, a whole number.
+fn count(report: &Value, k: &str) -> u64 {
+    report[k]
+        .as_u64()
+        .unwrap_or_else(|| panic!("{k} missing: {report}"))
+}
+
+/// Asserts that an image's report and the host's agree on `keys`.
+fn assert_same(img_report: &Value, host_report: &Value, keys: &[&str]) {
+    for key in keys {
+        assert_eq!(img_report[key], host_report[key], "{key} differs");
+    }
+}
+
+#[test]
+fn image_draws_the_host_bits_and_counts_the_same() {
+    require_qemu();
+    let _guard = lock();
+    let img = image(None);
+    assert!(img.status.success(), "image failed:\n{}", text(&img.stdout));
+    let img_samples = image_samples(&img);
     let img_report = last_json(&img);
 
     let h = host(&[
@@ -173,38 +220,19 @@ fn image_draws_the_host_bits_and_counts_the_same() {
     let host_report = last_json(&h);
     let host_samples = hex_list(&host_report["first_samples_hex"]);
 
-    assert_eq!(img_samples.len(), 100);
-    for (i, (a, b)) in img_samples.iter().zip(&host_samples).enumerate() {
-        assert_eq!(a, b, "sample {i}: image {a}, host {b}");
-    }
-    assert_eq!(img_samples, host_samples);
+    assert_same_samples(&img_samples, &host_samples);
     assert_eq!(
         hex_list(&img_report["first_samples_hex"]),
         host_samples[..8].to_vec()
     );
-    for key in [
-        "ticks",
-        "samples_drawn",
-        "first_try_valid",
-        "first_try_valid_rate",
-        "valid_rate",
-        "retries_histogram",
-        "fallbacks",
-        "exhausted",
-        "collision_checks",
-        "max_nfe_per_tick",
-        "max_checks_per_tick",
-        "telemetry_frames",
-        "telemetry_bytes",
-        "telemetry_fnv",
-        "heap_allocations",
+    assert_same(&img_report, &host_report, &COUNTERS);
+    let rejection = [
         "quantized",
         "rejection_valid",
         "rejection_draws",
         "rejection_fnv",
-    ] {
-        assert_eq!(img_report[key], host_report[key], "{key} differs");
-    }
+    ];
+    assert_same(&img_report, &host_report, &rejection);
     assert_eq!(img_report["ticks"], 1000);
     assert_eq!(host_report["heap_allocations"], 0);
     assert_eq!(
@@ -225,11 +253,7 @@ fn image_draws_the_host_bits_and_counts_the_same() {
     ]);
     assert_eq!(last_json(&h)["telemetry_fnv"], img_report["telemetry_fnv"]);
 
-    let num = |k: &str| {
-        img_report[k]
-            .as_u64()
-            .unwrap_or_else(|| panic!("{k} missing: {img_report}"))
-    };
+    let num = |k: &str| count(&img_report, k);
     let per_sample = num("instructions_per_sample");
     let per_tick_max = num("instructions_per_tick_max");
     // The quantised model's budgets on the Cortex-M4F (seed 7, 1,000 ticks), in the image
@@ -345,13 +369,7 @@ fn m0_image_draws_the_host_bits() {
         "M0 image failed:\n{}",
         text(&img.stdout)
     );
-    let stdout = text(&img.stdout);
-    let samples_line = stdout
-        .lines()
-        .find(|l| l.starts_with("{\"samples_hex\""))
-        .expect("the image prints its first samples");
-    let samples: Value = serde_json::from_str(samples_line).unwrap();
-    let img_samples = hex_list(&samples["samples_hex"]);
+    let img_samples = image_samples(&img);
     let r = last_json(&img);
     assert_eq!(r["cpu"], "cortex-m0", "{r}");
     let h = host(&[
@@ -366,16 +384,15 @@ fn m0_image_draws_the_host_bits() {
     assert!(h.status.success(), "host runner failed");
     let host_report = last_json(&h);
     assert_eq!(img_samples, hex_list(&host_report["first_samples_hex"]));
-    for key in [
+    let keys = [
         "samples_drawn",
         "retries_histogram",
         "telemetry_fnv",
         "rejection_draws",
         "rejection_fnv",
-    ] {
-        assert_eq!(r[key], host_report[key], "{key} differs");
-    }
-    let n = |k: &str| r[k].as_u64().unwrap_or_else(|| panic!("{k} missing: {r}"));
+    ];
+    assert_same(&r, &host_report, &keys);
+    let n = |k: &str| count(&r, k);
     // A figure, not a target: the Cortex-M0 has no FPU (soft-float sampler and check) and
     // no DSP instructions (the portable kernel). The micro:bit has 256 KiB of flash and 16 KiB
     // of RAM.
@@ -558,13 +575,7 @@ fn spatial_image_draws_the_host_bits(panda: &Spatial, ticks_n: u32) {
     let ticks = ticks_n.to_string();
     let img = spatial_image(panda, ticks_n);
     assert!(img.status.success(), "image failed:\n{}", text(&img.stdout));
-    let stdout = text(&img.stdout);
-    let samples_line = stdout
-        .lines()
-        .find(|l| l.starts_with("{\"samples_hex\""))
-        .expect("the image prints its first samples");
-    let samples: Value = serde_json::from_str(samples_line).unwrap();
-    let img_samples = hex_list(&samples["samples_hex"]);
+    let img_samples = image_samples(&img);
     let img_report = last_json(&img);
     assert_eq!(img_report["scene_kind"], "spatial", "{img_report}");
     assert_eq!(img_report["joints"], 7, "{img_report}");
@@ -584,30 +595,8 @@ fn spatial_image_draws_the_host_bits(panda: &Spatial, ticks_n: u32) {
     assert_eq!(host_report["scene_kind"], "spatial", "{host_report}");
     let host_samples = hex_list(&host_report["first_samples_hex"]);
 
-    assert_eq!(img_samples.len(), 100);
-    for (i, (a, b)) in img_samples.iter().zip(&host_samples).enumerate() {
-        assert_eq!(a, b, "sample {i}: image {a}, host {b}");
-    }
-    assert_eq!(img_samples, host_samples);
-    for key in [
-        "ticks",
-        "samples_drawn",
-        "first_try_valid",
-        "first_try_valid_rate",
-        "valid_rate",
-        "retries_histogram",
-        "fallbacks",
-        "exhausted",
-        "collision_checks",
-        "max_nfe_per_tick",
-        "max_checks_per_tick",
-        "telemetry_frames",
-        "telemetry_bytes",
-        "telemetry_fnv",
-        "heap_allocations",
-    ] {
-        assert_eq!(img_report[key], host_report[key], "{key} differs");
-    }
+    assert_same_samples(&img_samples, &host_samples);
+    assert_same(&img_report, &host_report, &COUNTERS);
     assert_eq!(img_report["ticks"], ticks_n);
     assert_eq!(host_report["colliding_handoffs"], 0, "{host_report}");
     assert_eq!(host_report["handoffs_outside_limits"], 0, "{host_report}");
@@ -630,11 +619,7 @@ fn spatial_image_draws_the_host_bits(panda: &Spatial, ticks_n: u32) {
     );
     assert_eq!(last_json(&h)["telemetry_fnv"], img_report["telemetry_fnv"]);
 
-    let num = |k: &str| {
-        img_report[k]
-            .as_u64()
-            .unwrap_or_else(|| panic!("{k} missing: {img_report}"))
-    };
+    let num = |k: &str| count(&img_report, k);
     let per_sample = num("instructions_per_sample");
     let per_check = num("instructions_per_check");
     let nfe = num("nfe_per_sample");
