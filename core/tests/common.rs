@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use armflow_core::{
-    Activation, Arch, Features, Solver, TimeConditioning, crc,
+    Activation, Arch, DecodeError, Features, Model, Solver, TimeConditioning, crc, format,
     rng::{Prng, SeedableRng, uniform},
 };
 
@@ -25,6 +25,14 @@ pub fn small_arch() -> Arch {
         steps: 4,
         limits: armflow_core::Limits::NONE,
     }
+}
+
+/// The model type of [`small_arch`].
+pub type Small<S> = Model<S, 2, 4, 8, 4, 2>;
+
+/// Decodes a weight file of [`small_arch`]'s shape into fresh storage.
+pub fn decode_small(bytes: &[u8]) -> Result<Small<Vec<f32>>, DecodeError> {
+    format::decode(bytes, vec![0.0; small_arch().param_count()])
 }
 
 /// Deterministic weights of the right length for `arch`, scaled like a fresh initialisation.

@@ -6,17 +6,11 @@ use armflow_core::{
     ArchError, DecodeError, InferenceError, Model, Sampler, Solver, VelocityField, crc, format,
     rng::{Prng, SeedableRng},
 };
-use common::{random_params, reseal, small_arch};
+use common::{Small, decode_small, random_params, reseal, small_arch};
 use proptest::prelude::*;
-
-type Small<S> = Model<S, 2, 4, 8, 4, 2>;
 
 fn small_file() -> Vec<u8> {
     format::encode(&small_arch(), &random_params(&small_arch(), 9)).unwrap()
-}
-
-fn decode_small(bytes: &[u8]) -> Result<Small<Vec<f32>>, DecodeError> {
-    format::decode(bytes, vec![0.0; small_arch().param_count()])
 }
 
 #[test]

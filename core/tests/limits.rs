@@ -4,10 +4,8 @@
 mod common;
 
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_core::{Arch, DecodeError, Limits, Model, Sampler, Solver, format};
-use common::{random_params, reseal, small_arch};
-
-type Small<S> = Model<S, 2, 4, 8, 4, 2>;
+use armflow_core::{Arch, DecodeError, Limits, Sampler, Solver, format};
+use common::{Small, decode_small, random_params, reseal, small_arch};
 
 fn limited_arch() -> Arch {
     Arch {
@@ -16,16 +14,12 @@ fn limited_arch() -> Arch {
     }
 }
 
-fn decode(bytes: &[u8]) -> Result<Small<Vec<f32>>, DecodeError> {
-    format::decode(bytes, vec![0.0; small_arch().param_count()])
-}
-
 #[test]
 fn limits_round_trip_and_planar_files_are_unchanged() {
     let arch = limited_arch();
     let params = random_params(&arch, 4);
     let bytes = format::encode(&arch, &params).unwrap();
-    let model = decode(&bytes).unwrap();
+    let model = decode_small(&bytes).unwrap();
     assert_eq!(model.arch(), &arch);
     assert_eq!(model.arch().limits.get(1), Some([-0.0698, 3.7525]));
     // Without limits the file has no extension: byte for byte what the encoder always wrote.
@@ -42,13 +36,16 @@ fn limits_round_trip_and_planar_files_are_unchanged() {
 fn every_truncation_and_bit_flip_of_a_limited_file_is_an_error() {
     let good = format::encode(&limited_arch(), &random_params(&limited_arch(), 2)).unwrap();
     for len in 0..good.len() {
-        assert!(decode(&good[..len]).is_err(), "truncated to {len}");
+        assert!(decode_small(&good[..len]).is_err(), "truncated to {len}");
     }
     let mut bytes = good.clone();
     for i in 0..bytes.len() {
         for bit in 0..8 {
             bytes[i] ^= 1 << bit;
-            assert!(decode(&bytes).is_err(), "flip of bit {bit} of byte {i}");
+            assert!(
+                decode_small(&bytes).is_err(),
+                "flip of bit {bit} of byte {i}"
+            );
             bytes[i] ^= 1 << bit;
         }
     }
@@ -67,7 +64,7 @@ fn bad_limits_behind_a_valid_crc_are_typed_errors() {
         let mut b = good.clone();
         b[at..at + 4].copy_from_slice(&lo.to_le_bytes());
         b[at + 4..at + 8].copy_from_slice(&hi.to_le_bytes());
-        decode(&reseal(b))
+        decode_small(&reseal(b))
     };
     for (lo, hi) in [(1.0, 0.5), (f32::NAN, 1.0), (0.0, 20.0), (0.5, 0.5)] {
         let e = with(lo, hi).err().unwrap();
@@ -82,7 +79,7 @@ fn bad_limits_behind_a_valid_crc_are_typed_errors() {
     for mask in [0b100u8, 0] {
         let mut b = good.clone();
         b[at - 1] = mask;
-        let e = decode(&reseal(b)).err().unwrap();
+        let e = decode_small(&reseal(b)).err().unwrap();
         assert!(matches!(e, DecodeError::BadLimits { .. }), "{mask}: {e}");
     }
     assert!(with(-1.0, 1.0).is_ok());
