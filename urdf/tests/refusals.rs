@@ -150,13 +150,13 @@ fn non_finite_numbers() {
 #[test]
 fn meshes_that_cannot_be_read() {
     let d = dir("meshes");
-    let mesh = |name: &str| format!(r#"<mesh filename="{name}"/>"#);
+    // The refusal of an arm whose upper link's collision is the mesh file `name`.
+    let mesh_refusal = |name: &str| {
+        let mesh = format!(r#"<mesh filename="{name}"/>"#);
+        refusal(&arm(&d, "revolute", "0 0 0.4", &mesh, "2"), "base", "fore")
+    };
     // Missing.
-    let line = refusal(
-        &arm(&d, "revolute", "0 0 0.4", &mesh("gone.stl"), "2"),
-        "base",
-        "fore",
-    );
+    let line = mesh_refusal("gone.stl");
     assert!(
         line.starts_with(&format!(
             "{}: mesh: cannot read: ",
@@ -166,11 +166,7 @@ fn meshes_that_cannot_be_read() {
     );
     // A format mesh-loader does not read.
     std::fs::write(d.join("cloud.ply"), "ply\nformat ascii 1.0\nend_header\n").unwrap();
-    let line = refusal(
-        &arm(&d, "revolute", "0 0 0.4", &mesh("cloud.ply"), "2"),
-        "base",
-        "fore",
-    );
+    let line = mesh_refusal("cloud.ply");
     assert!(
         line.starts_with(&format!(
             "{}: mesh: cannot load: ",
@@ -180,35 +176,17 @@ fn meshes_that_cannot_be_read() {
     );
     // Empty.
     std::fs::write(d.join("empty.stl"), "solid empty\nendsolid empty\n").unwrap();
-    let line = refusal(
-        &arm(&d, "revolute", "0 0 0.4", &mesh("empty.stl"), "2"),
-        "base",
-        "fore",
-    );
+    let line = mesh_refusal("empty.stl");
     assert_eq!(
         line,
         format!("{}: mesh: has no vertices", d.join("empty.stl").display())
     );
     // Garbage in a binary STL's clothing.
     std::fs::write(d.join("short.stl"), [0u8; 90]).unwrap();
-    let line = refusal(
-        &arm(&d, "revolute", "0 0 0.4", &mesh("short.stl"), "2"),
-        "base",
-        "fore",
-    );
+    let line = mesh_refusal("short.stl");
     assert!(line.contains("short.stl: mesh: "), "{line}");
     // An unknown package.
-    let line = refusal(
-        &arm(
-            &d,
-            "revolute",
-            "0 0 0.4",
-            &mesh("package://robots/x.stl"),
-            "2",
-        ),
-        "base",
-        "fore",
-    );
+    let line = mesh_refusal("package://robots/x.stl");
     assert!(
         line.ends_with("package `robots` is unknown: give --package robots=DIR"),
         "{line}"
