@@ -35,6 +35,25 @@ pub fn decode_small(bytes: &[u8]) -> Result<Small<Vec<f32>>, DecodeError> {
     format::decode(bytes, vec![0.0; small_arch().param_count()])
 }
 
+/// Asserts that every truncation of the weight file `good`, and every flip of one of its bits,
+/// fails to decode as [`Small`].
+pub fn assert_every_truncation_and_bit_flip_fails(good: &[u8]) {
+    for len in 0..good.len() {
+        assert!(decode_small(&good[..len]).is_err(), "truncated to {len}");
+    }
+    let mut bytes = good.to_vec();
+    for i in 0..bytes.len() {
+        for bit in 0..8 {
+            bytes[i] ^= 1 << bit;
+            assert!(
+                decode_small(&bytes).is_err(),
+                "flip of bit {bit} of byte {i}"
+            );
+            bytes[i] ^= 1 << bit;
+        }
+    }
+}
+
 /// Deterministic weights of the right length for `arch`, scaled like a fresh initialisation.
 pub fn random_params(arch: &Arch, seed: u64) -> Vec<f32> {
     let mut rng = Prng::seed_from_u64(seed);

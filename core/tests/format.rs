@@ -6,7 +6,10 @@ use armflow_core::{
     ArchError, DecodeError, InferenceError, Model, Sampler, Solver, VelocityField, crc, format,
     rng::{Prng, SeedableRng},
 };
-use common::{Small, decode_small, random_params, reseal, small_arch};
+use common::{
+    Small, assert_every_truncation_and_bit_flip_fails, decode_small, random_params, reseal,
+    small_arch,
+};
 use proptest::prelude::*;
 
 fn small_file() -> Vec<u8> {
@@ -172,20 +175,7 @@ fn encode_refuses_what_decode_would() {
 #[test]
 fn every_truncation_and_bit_flip_is_an_error() {
     let good = small_file();
-    for len in 0..good.len() {
-        assert!(decode_small(&good[..len]).is_err(), "truncated to {len}");
-    }
-    let mut bytes = good.clone();
-    for i in 0..bytes.len() {
-        for bit in 0..8 {
-            bytes[i] ^= 1 << bit;
-            assert!(
-                decode_small(&bytes).is_err(),
-                "flip of bit {bit} of byte {i}"
-            );
-            bytes[i] ^= 1 << bit;
-        }
-    }
+    assert_every_truncation_and_bit_flip_fails(&good);
 }
 
 #[test]

@@ -5,7 +5,10 @@ mod common;
 
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{Arch, DecodeError, Limits, Sampler, Solver, format};
-use common::{Small, decode_small, random_params, reseal, small_arch};
+use common::{
+    Small, assert_every_truncation_and_bit_flip_fails, decode_small, random_params, reseal,
+    small_arch,
+};
 
 fn limited_arch() -> Arch {
     Arch {
@@ -35,20 +38,7 @@ fn limits_round_trip_and_planar_files_are_unchanged() {
 #[test]
 fn every_truncation_and_bit_flip_of_a_limited_file_is_an_error() {
     let good = format::encode(&limited_arch(), &random_params(&limited_arch(), 2)).unwrap();
-    for len in 0..good.len() {
-        assert!(decode_small(&good[..len]).is_err(), "truncated to {len}");
-    }
-    let mut bytes = good.clone();
-    for i in 0..bytes.len() {
-        for bit in 0..8 {
-            bytes[i] ^= 1 << bit;
-            assert!(
-                decode_small(&bytes).is_err(),
-                "flip of bit {bit} of byte {i}"
-            );
-            bytes[i] ^= 1 << bit;
-        }
-    }
+    assert_every_truncation_and_bit_flip_fails(&good);
 }
 
 #[test]
