@@ -2,22 +2,9 @@
 #![allow(dead_code)]
 
 use armflow_core::{
-    Activation, Arch, Arm, Circle, Features, Scene, Solver, TimeConditioning, crc,
+    Activation, Arch, DecodeError, Features, Model, Solver, TimeConditioning, crc, format,
     rng::{Prng, SeedableRng, uniform},
 };
-
-/// The seed's scene.
-pub fn seed_scene() -> Scene<2, 8> {
-    Scene::new(
-        Arm::new([1.5, 1.0]).unwrap(),
-        &[
-            Circle::new(-0.8, 1.6, 0.45),
-            Circle::new(1.5, 1.0, 0.5),
-            Circle::new(0.6, -1.4, 0.4),
-        ],
-    )
-    .unwrap()
-}
 
 /// A small periodic architecture: shape (2, 4, 8, 4, 2).
 pub fn small_arch() -> Arch {
@@ -37,6 +24,33 @@ pub fn small_arch() -> Arch {
         solver: Solver::Heun,
         steps: 4,
         limits: armflow_core::Limits::NONE,
+    }
+}
+
+/// The model type of [`small_arch`].
+pub type Small<S> = Model<S, 2, 4, 8, 4, 2>;
+
+/// Decodes a weight file of [`small_arch`]'s shape into fresh storage.
+pub fn decode_small(bytes: &[u8]) -> Result<Small<Vec<f32>>, DecodeError> {
+    format::decode(bytes, vec![0.0; small_arch().param_count()])
+}
+
+/// Asserts that every truncation of the weight file `good`, and every flip of one of its bits,
+/// fails to decode as [`Small`].
+pub fn assert_every_truncation_and_bit_flip_fails(good: &[u8]) {
+    for len in 0..good.len() {
+        assert!(decode_small(&good[..len]).is_err(), "truncated to {len}");
+    }
+    let mut bytes = good.to_vec();
+    for i in 0..bytes.len() {
+        for bit in 0..8 {
+            bytes[i] ^= 1 << bit;
+            assert!(
+                decode_small(&bytes).is_err(),
+                "flip of bit {bit} of byte {i}"
+            );
+            bytes[i] ^= 1 << bit;
+        }
     }
 }
 

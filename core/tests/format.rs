@@ -6,17 +6,14 @@ use armflow_core::{
     ArchError, DecodeError, InferenceError, Model, Sampler, Solver, VelocityField, crc, format,
     rng::{Prng, SeedableRng},
 };
-use common::{random_params, reseal, small_arch};
+use common::{
+    Small, assert_every_truncation_and_bit_flip_fails, decode_small, random_params, reseal,
+    small_arch,
+};
 use proptest::prelude::*;
-
-type Small<S> = Model<S, 2, 4, 8, 4, 2>;
 
 fn small_file() -> Vec<u8> {
     format::encode(&small_arch(), &random_params(&small_arch(), 9)).unwrap()
-}
-
-fn decode_small(bytes: &[u8]) -> Result<Small<Vec<f32>>, DecodeError> {
-    format::decode(bytes, vec![0.0; small_arch().param_count()])
 }
 
 #[test]
@@ -178,20 +175,7 @@ fn encode_refuses_what_decode_would() {
 #[test]
 fn every_truncation_and_bit_flip_is_an_error() {
     let good = small_file();
-    for len in 0..good.len() {
-        assert!(decode_small(&good[..len]).is_err(), "truncated to {len}");
-    }
-    let mut bytes = good.clone();
-    for i in 0..bytes.len() {
-        for bit in 0..8 {
-            bytes[i] ^= 1 << bit;
-            assert!(
-                decode_small(&bytes).is_err(),
-                "flip of bit {bit} of byte {i}"
-            );
-            bytes[i] ^= 1 << bit;
-        }
-    }
+    assert_every_truncation_and_bit_flip_fails(&good);
 }
 
 #[test]
