@@ -96,6 +96,17 @@ impl Reader<'_> {
             value: c as u32,
         })
     }
+
+    /// Refuses a payload the reads have not consumed to its end, naming `what` is off.
+    fn expect_end(&self, what: &'static str) -> Result<(), DecodeError> {
+        if self.at != self.bytes.len() {
+            return Err(DecodeError::Malformed {
+                offset: self.at,
+                what,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Reads and checks everything in front of the tensors: magic, version, length, CRC, header.
@@ -121,13 +132,40 @@ pub fn read_quantized_header(bytes: &[u8]) -> Result<Header, DecodeError> {
 
 /// [`read_header`] for files of format version `expected`.
 fn read_header_of(bytes: &[u8], expected: u16) -> Result<Header, DecodeError> {
+    let envelope = check_envelope(bytes, expected)?;
+    let mut r = Reader {
+        bytes: envelope.body,
+        at: envelope.header_at,
+    };
+    let mut arch = read_arch(&mut r)?;
+    let skipped_extensions = read_extensions(&mut r, &mut arch)?;
+    arch.validate()?;
+    Ok(Header {
+        version: envelope.version,
+        arch,
+        file_len: envelope.file_len,
+        crc: envelope.crc,
+        skipped_extensions,
+        tensors_at: r.at,
+    })
+}
+
+/// What [`check_envelope`] finds around the header: the preamble's fields and the CRC-checked
+/// body (the file without its four-byte trailer).
+struct Envelope<'a> {
+    version: u16,
+    file_len: usize,
+    crc: u32,
+    body: &'a [u8],
+    /// Byte offset of the header's first field, just past the preamble.
+    header_at: usize,
+}
+
+/// Checks the magic, version and length in front of the header and the CRC over the whole
+/// file, so that no header field is trusted before the checksum is.
+fn check_envelope(bytes: &[u8], expected: u16) -> Result<Envelope<'_>, DecodeError> {
     const PREAMBLE: usize = 4 + 1 + 4; // magic, one-byte version varint, length
-    let mut found = [0u8; 4];
-    let n = bytes.len().min(4);
-    found[..n].copy_from_slice(&bytes[..n]);
-    if found[..n] != MAGIC[..n] {
-        return Err(DecodeError::BadMagic { found });
-    }
+    check_magic(bytes)?;
     let truncated = DecodeError::Truncated {
         expected: PREAMBLE + 4,
         found: bytes.len(),
@@ -144,35 +182,59 @@ fn read_header_of(bytes: &[u8], expected: u16) -> Result<Header, DecodeError> {
         });
     }
     let file_len = u32::from_le_bytes(r.quad("file length").map_err(|_| truncated)?) as usize;
-    if bytes.len() < file_len {
-        return Err(DecodeError::Truncated {
-            expected: file_len,
-            found: bytes.len(),
-        });
-    }
-    if bytes.len() > file_len {
-        return Err(DecodeError::TrailingBytes {
-            expected: file_len,
-            found: bytes.len(),
-        });
-    }
-    if file_len < r.at + 4 {
-        return Err(DecodeError::Malformed {
-            offset: r.at - 4,
-            what: "file length",
-        });
-    }
+    check_file_len(bytes.len(), file_len, r.at)?;
     let (body, trailer) = bytes.split_at(file_len - 4);
     let stored = u32::from_le_bytes([trailer[0], trailer[1], trailer[2], trailer[3]]);
     let computed = crate::crc::crc32(body);
     if stored != computed {
         return Err(DecodeError::ChecksumMismatch { stored, computed });
     }
+    Ok(Envelope {
+        version,
+        file_len,
+        crc: stored,
+        body,
+        header_at: r.at,
+    })
+}
 
-    let mut r = Reader {
-        bytes: body,
-        at: r.at,
-    };
+/// Refuses bytes that do not start with [`MAGIC`] (as far as there are bytes).
+fn check_magic(bytes: &[u8]) -> Result<(), DecodeError> {
+    let mut found = [0u8; 4];
+    let n = bytes.len().min(4);
+    found[..n].copy_from_slice(&bytes[..n]);
+    if found[..n] != MAGIC[..n] {
+        return Err(DecodeError::BadMagic { found });
+    }
+    Ok(())
+}
+
+/// Checks the declared `file_len` against the `actual` byte count and against the preamble
+/// that ends at `header_at` (the file must at least hold its four-byte trailer after it).
+fn check_file_len(actual: usize, file_len: usize, header_at: usize) -> Result<(), DecodeError> {
+    if actual < file_len {
+        return Err(DecodeError::Truncated {
+            expected: file_len,
+            found: actual,
+        });
+    }
+    if actual > file_len {
+        return Err(DecodeError::TrailingBytes {
+            expected: file_len,
+            found: actual,
+        });
+    }
+    if file_len < header_at + 4 {
+        return Err(DecodeError::Malformed {
+            offset: header_at - 4,
+            what: "file length",
+        });
+    }
+    Ok(())
+}
+
+/// The header's fixed fields, in file order; the extensions may add components and limits.
+fn read_arch(r: &mut Reader<'_>) -> Result<Arch, DecodeError> {
     let joints = r.varint32("joint count")?;
     let cond = r.varint32("conditioning width")?;
     let features = r.code("feature kind", Features::from_code)?;
@@ -180,24 +242,10 @@ fn read_header_of(bytes: &[u8], expected: u16) -> Result<Header, DecodeError> {
     let blocks = r.varint32("block count")?;
     let activation = r.code("activation", Activation::from_code)?;
     let residual = r.flag("residual flag")?;
-    let time = match r.byte("time conditioning")? {
-        0 => TimeConditioning::Embedding {
-            dim: r.varint32("time embedding width")?,
-            scale: r.float("time scale")?,
-        },
-        1 => TimeConditioning::Table {
-            points: r.varint32("time table size")?,
-        },
-        other => {
-            return Err(DecodeError::Unsupported {
-                field: "time conditioning",
-                value: other as u32,
-            });
-        }
-    };
+    let time = read_time(r)?;
     let solver = r.code("solver", Solver::from_code)?;
     let steps = r.varint32("default step count")?;
-    let mut arch = Arch {
+    Ok(Arch {
         joints,
         cond,
         components: 0,
@@ -210,8 +258,31 @@ fn read_header_of(bytes: &[u8], expected: u16) -> Result<Header, DecodeError> {
         solver,
         steps,
         limits: Limits::NONE,
-    };
-    let mut skipped_extensions = 0;
+    })
+}
+
+/// The time conditioning: a kind byte, then that kind's fields.
+fn read_time(r: &mut Reader<'_>) -> Result<TimeConditioning, DecodeError> {
+    match r.byte("time conditioning")? {
+        0 => Ok(TimeConditioning::Embedding {
+            dim: r.varint32("time embedding width")?,
+            scale: r.float("time scale")?,
+        }),
+        1 => Ok(TimeConditioning::Table {
+            points: r.varint32("time table size")?,
+        }),
+        other => Err(DecodeError::Unsupported {
+            field: "time conditioning",
+            value: other as u32,
+        }),
+    }
+}
+
+/// Reads the extension list into `arch` and returns how many optional extensions it skipped.
+/// A second components or limits extension counts as an unknown one of its tag.
+fn read_extensions(r: &mut Reader<'_>, arch: &mut Arch) -> Result<u32, DecodeError> {
+    let body = r.bytes;
+    let mut skipped = 0;
     let mut has_components = false;
     let mut has_limits = false;
     for _ in 0..r.varint32("extension count")? {
@@ -223,38 +294,15 @@ fn read_header_of(bytes: &[u8], expected: u16) -> Result<Header, DecodeError> {
                 what: "extension length",
             });
         };
+        let payload = Reader {
+            bytes: &body[..end],
+            at: r.at,
+        };
         if tag == COMPONENTS_EXTENSION && !has_components {
-            let mut payload = Reader {
-                bytes: &body[..end],
-                at: r.at,
-            };
-            let k = payload.varint32("component count")?;
-            if payload.at != end {
-                return Err(DecodeError::Malformed {
-                    offset: payload.at,
-                    what: "component extension length",
-                });
-            }
-            if k == 0 {
-                return Err(DecodeError::BadComponents {
-                    what: "the table has no components",
-                    index: 0,
-                });
-            }
-            arch.components = k;
+            arch.components = read_components_extension(payload)?;
             has_components = true;
         } else if tag == LIMITS_EXTENSION && !has_limits {
-            let mut payload = Reader {
-                bytes: &body[..end],
-                at: r.at,
-            };
-            arch.limits = read_limits(&mut payload)?;
-            if payload.at != end {
-                return Err(DecodeError::Malformed {
-                    offset: payload.at,
-                    what: "limits extension length",
-                });
-            }
+            arch.limits = read_limits_extension(payload)?;
             has_limits = true;
         } else if tag < OPTIONAL_EXTENSION_TAGS {
             return Err(DecodeError::Unsupported {
@@ -262,19 +310,31 @@ fn read_header_of(bytes: &[u8], expected: u16) -> Result<Header, DecodeError> {
                 value: tag,
             });
         } else {
-            skipped_extensions += 1;
+            skipped += 1;
         }
         r.at = end;
     }
-    arch.validate()?;
-    Ok(Header {
-        version,
-        arch,
-        file_len,
-        crc: stored,
-        skipped_extensions,
-        tensors_at: r.at,
-    })
+    Ok(skipped)
+}
+
+/// The payload of a [`COMPONENTS_EXTENSION`], which must be exactly a non-zero count.
+fn read_components_extension(mut payload: Reader<'_>) -> Result<u32, DecodeError> {
+    let k = payload.varint32("component count")?;
+    payload.expect_end("component extension length")?;
+    if k == 0 {
+        return Err(DecodeError::BadComponents {
+            what: "the table has no components",
+            index: 0,
+        });
+    }
+    Ok(k)
+}
+
+/// The payload of a [`LIMITS_EXTENSION`], which must hold the limits and nothing after them.
+fn read_limits_extension(mut payload: Reader<'_>) -> Result<Limits, DecodeError> {
+    let limits = read_limits(&mut payload)?;
+    payload.expect_end("limits extension length")?;
+    Ok(limits)
 }
 
 /// The payload of a [`LIMITS_EXTENSION`]: the mask, then each limited joint's bounds.
