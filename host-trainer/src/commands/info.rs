@@ -12,47 +12,92 @@ use std::io::Write;
 /// Writes the description of the weights named by `args` to `out`.
 pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
     // The header alone: a file of an unsupported shape is still described.
-    let (bytes, name) = match args.weights.as_ref().or(args.file.as_ref()) {
+    let (bytes, name) = read_named(args)?;
+    if crate::model::is_quantized(&bytes) {
+        return crate::commands::quantize::info_to(&bytes, &name, args.json, out);
+    }
+    let d = Description::read(&bytes, name)?;
+    if args.json {
+        writeln!(out, "{}", d.json())?;
+        return Ok(());
+    }
+    d.write_file_lines(out)?;
+    d.write_network_lines(out)
+}
+
+/// The bytes of the weights `args` names, and the name to print for them.
+fn read_named(args: &InfoArgs) -> Result<(Vec<u8>, String)> {
+    Ok(match args.weights.as_ref().or(args.file.as_ref()) {
         Some(p) => (crate::io::read(p)?, p.display().to_string()),
         None => (
             DEFAULT_WEIGHTS.to_vec(),
             "default weights (built in)".to_string(),
         ),
-    };
-    if crate::model::is_quantized(&bytes) {
-        return crate::commands::quantize::info_to(&bytes, &name, args.json, out);
+    })
+}
+
+/// What `armflow info` says of an `f32` weight file, read from its header (and its component
+/// table, if it has one).
+struct Description {
+    name: String,
+    h: Header,
+    /// `(D=…, F=…, C=…, E=…, L=…)`.
+    shape: String,
+    /// Whether the whole file decodes into a model this build runs.
+    supported: bool,
+    table: Option<Table>,
+    /// The time conditioning in words.
+    time: String,
+    time_json: serde_json::Value,
+    /// One entry per joint: `None` for a periodic joint, `[lo, hi]` for a limited one.
+    limits: Vec<Option<[f32; 2]>>,
+}
+
+impl Description {
+    /// Reads the header of `bytes` and what follows from it; `name` prefixes any error.
+    fn read(bytes: &[u8], name: String) -> Result<Description> {
+        let h = format::read_header(bytes).map_err(|e| input(format!("{name}: {e}")))?;
+        let a = h.arch;
+        let shape = format!(
+            "(D={}, F={}, C={}, E={}, L={})",
+            a.joints,
+            a.input_width(),
+            a.channels,
+            a.time_dim(),
+            a.blocks
+        );
+        // The header alone may be fine where a tensor is not: "supported" means the whole file
+        // decodes into a model this build runs (every shape the format admits).
+        let supported = crate::model::decode(bytes).is_ok();
+        let table = component_table(bytes, &h).map_err(|e| input(format!("{name}: {e}")))?;
+        let (time, time_json) = match a.time {
+            TimeConditioning::Embedding { dim, scale } => (
+                format!("sinusoidal embedding, dim {dim}, scale {scale}"),
+                serde_json::json!({"kind": "embedding", "dim": dim, "scale": scale}),
+            ),
+            TimeConditioning::Table { points } => (
+                format!("baked table of {points} time points"),
+                serde_json::json!({"kind": "table", "points": points}),
+            ),
+        };
+        let limits = (0..a.joints as usize).map(|j| a.limits.get(j)).collect();
+        Ok(Description {
+            name,
+            h,
+            shape,
+            supported,
+            table,
+            time,
+            time_json,
+            limits,
+        })
     }
-    let h = format::read_header(&bytes).map_err(|e| input(format!("{name}: {e}")))?;
-    let a = h.arch;
-    let shape = format!(
-        "(D={}, F={}, C={}, E={}, L={})",
-        a.joints,
-        a.input_width(),
-        a.channels,
-        a.time_dim(),
-        a.blocks
-    );
-    // The header alone may be fine where a tensor is not: "supported" means the whole file
-    // decodes into a model this build runs (every shape the format admits).
-    let supported = crate::model::decode(&bytes).is_ok();
-    let features = a.features.name();
-    let table = component_table(&bytes, &h).map_err(|e| input(format!("{name}: {e}")))?;
-    let (time, time_json) = match a.time {
-        TimeConditioning::Embedding { dim, scale } => (
-            format!("sinusoidal embedding, dim {dim}, scale {scale}"),
-            serde_json::json!({"kind": "embedding", "dim": dim, "scale": scale}),
-        ),
-        TimeConditioning::Table { points } => (
-            format!("baked table of {points} time points"),
-            serde_json::json!({"kind": "table", "points": points}),
-        ),
-    };
-    let nfe = a.solver.nfe(a.steps);
-    // One entry per joint: `null` for a periodic joint, `[lo, hi]` for a limited one.
-    let limits: Vec<Option<[f32; 2]>> = (0..a.joints as usize).map(|j| a.limits.get(j)).collect();
-    if args.json {
-        let j = serde_json::json!({
-            "file": name,
+
+    /// The description as one JSON object (`--json`).
+    fn json(&self) -> serde_json::Value {
+        let (h, a) = (&self.h, &self.h.arch);
+        serde_json::json!({
+            "file": self.name,
             "file_bytes": h.file_len,
             "format_version": h.version,
             "crc32": format!("{:#010x}", h.crc),
@@ -60,106 +105,140 @@ pub fn run_to(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
             "skipped_extensions": h.skipped_extensions,
             "joints": a.joints,
             "cond": a.cond,
-            "components": table.as_ref().map(|t| t.rows.iter().map(|r| serde_json::json!({
-                "weight": r.0, "mean": r.1, "scale": r.2,
-            })).collect::<Vec<_>>()),
-            "features": features,
-            "limits": limits,
+            "components": self.table.as_ref().map(Table::json),
+            "features": a.features.name(),
+            "limits": self.limits,
             "input_width": a.input_width(),
             "channels": a.channels,
             "blocks": a.blocks,
             "activation": a.activation.name(),
             "residual": a.residual,
-            "time": time_json,
+            "time": self.time_json,
             "param_count": a.param_count(),
             "macs_per_eval": a.macs_per_eval(),
             "solver": a.solver.name(),
             "steps": a.steps,
-            "nfe": nfe,
-            "shape": shape,
-            "supported": supported,
-        });
-        writeln!(out, "{j}")?;
-        return Ok(());
+            "nfe": a.solver.nfe(a.steps),
+            "shape": self.shape,
+            "supported": self.supported,
+        })
     }
-    writeln!(out, "file            {} ({} bytes)", name, h.file_len)?;
-    writeln!(
-        out,
-        "format          version {}, CRC-32 {:#010x} verified, {} optional extensions skipped",
-        h.version, h.crc, h.skipped_extensions
-    )?;
-    writeln!(out, "joints          {}", a.joints)?;
-    if a.limits.is_none() {
-        writeln!(out, "limits          none (every joint periodic)")?;
-    } else {
-        let list: Vec<String> = limits
-            .iter()
-            .enumerate()
-            .map(|(j, l)| match l {
-                Some([lo, hi]) => format!("q{} [{lo:+.4}, {hi:+.4}]", j + 1),
-                None => format!("q{} periodic", j + 1),
-            })
-            .collect();
-        writeln!(out, "limits          {} (tanh-mapped)", list.join(", "))?;
-    }
-    writeln!(out, "conditioning    {}", a.cond)?;
-    match &table {
-        None => writeln!(out, "components      none (one standard Gaussian)")?,
-        Some(t) => {
-            let drawn = t.rows.iter().filter(|r| r.0 > 0.0).count();
-            writeln!(
-                out,
-                "components      {} ({drawn} with positive weight; one-hot code in the first {} conditioning inputs)",
-                t.rows.len(),
-                t.rows.len()
-            )?;
-            for (k, (w, m, s)) in t.rows.iter().enumerate() {
-                let f = |v: &[f32]| {
-                    let parts: Vec<String> = v.iter().map(|x| format!("{x:+.3}")).collect();
-                    parts.join(" ")
-                };
+
+    /// The text lines about the file and what the network is conditioned on: file, format,
+    /// joints, limits, conditioning, components.
+    fn write_file_lines(&self, out: &mut dyn Write) -> Result<()> {
+        let (h, a) = (&self.h, &self.h.arch);
+        writeln!(out, "file            {} ({} bytes)", self.name, h.file_len)?;
+        writeln!(
+            out,
+            "format          version {}, CRC-32 {:#010x} verified, {} optional extensions skipped",
+            h.version, h.crc, h.skipped_extensions
+        )?;
+        writeln!(out, "joints          {}", a.joints)?;
+        if a.limits.is_none() {
+            writeln!(out, "limits          none (every joint periodic)")?;
+        } else {
+            let list: Vec<String> = self
+                .limits
+                .iter()
+                .enumerate()
+                .map(|(j, l)| match l {
+                    Some([lo, hi]) => format!("q{} [{lo:+.4}, {hi:+.4}]", j + 1),
+                    None => format!("q{} periodic", j + 1),
+                })
+                .collect();
+            writeln!(out, "limits          {} (tanh-mapped)", list.join(", "))?;
+        }
+        writeln!(out, "conditioning    {}", a.cond)?;
+        match &self.table {
+            None => writeln!(out, "components      none (one standard Gaussian)")?,
+            Some(t) => {
+                let drawn = t.rows.iter().filter(|r| r.0 > 0.0).count();
                 writeln!(
                     out,
-                    "  {k:>3}  weight {w:.4}  mean [{}]  scale [{}]",
-                    f(m),
-                    f(s)
+                    "components      {} ({drawn} with positive weight; one-hot code in the first {} conditioning inputs)",
+                    t.rows.len(),
+                    t.rows.len()
                 )?;
+                t.write_rows(out)?;
             }
         }
+        Ok(())
     }
-    writeln!(
-        out,
-        "features        {features} (input width {})",
-        a.input_width()
-    )?;
-    writeln!(out, "channels        {}", a.channels)?;
-    writeln!(out, "blocks          {}", a.blocks)?;
-    writeln!(out, "activation      {}", a.activation.name())?;
-    writeln!(out, "residual        {}", a.residual)?;
-    writeln!(out, "time            {time}")?;
-    writeln!(out, "parameters      {}", a.param_count())?;
-    writeln!(out, "MACs per eval   {}", a.macs_per_eval())?;
-    writeln!(
-        out,
-        "default solver  {}, {} steps, {nfe} network evaluations per sample",
-        a.solver.name(),
-        a.steps
-    )?;
-    writeln!(
-        out,
-        "shape           {shape}, {}",
-        if supported {
-            "supported"
-        } else {
-            "does not decode"
-        }
-    )?;
-    Ok(())
+
+    /// The text lines about the network and its cost: features to shape.
+    fn write_network_lines(&self, out: &mut dyn Write) -> Result<()> {
+        let a = &self.h.arch;
+        writeln!(
+            out,
+            "features        {} (input width {})",
+            a.features.name(),
+            a.input_width()
+        )?;
+        writeln!(out, "channels        {}", a.channels)?;
+        writeln!(out, "blocks          {}", a.blocks)?;
+        writeln!(out, "activation      {}", a.activation.name())?;
+        writeln!(out, "residual        {}", a.residual)?;
+        writeln!(out, "time            {}", self.time)?;
+        writeln!(out, "parameters      {}", a.param_count())?;
+        writeln!(out, "MACs per eval   {}", a.macs_per_eval())?;
+        writeln!(
+            out,
+            "default solver  {}, {} steps, {} network evaluations per sample",
+            a.solver.name(),
+            a.steps,
+            a.solver.nfe(a.steps)
+        )?;
+        writeln!(
+            out,
+            "shape           {}, {}",
+            self.shape,
+            supported_word(self.supported)
+        )?;
+        Ok(())
+    }
+}
+
+/// The last word of `info`'s shape line.
+pub(crate) fn supported_word(supported: bool) -> &'static str {
+    if supported {
+        "supported"
+    } else {
+        "does not decode"
+    }
 }
 
 /// A component table read from a file: `(weight, mean, scale)` per component.
-struct Table {
-    rows: Vec<(f32, Vec<f32>, Vec<f32>)>,
+pub(crate) struct Table {
+    /// `(weight, mean, scale)` per component.
+    pub(crate) rows: Vec<(f32, Vec<f32>, Vec<f32>)>,
+}
+
+impl Table {
+    /// The table as `info --json` gives it: one object per component.
+    pub(crate) fn json(&self) -> Vec<serde_json::Value> {
+        self.rows
+            .iter()
+            .map(|r| serde_json::json!({"weight": r.0, "mean": r.1, "scale": r.2}))
+            .collect()
+    }
+
+    /// One indented text line per component: its weight, mean and scale.
+    pub(crate) fn write_rows(&self, out: &mut dyn Write) -> Result<()> {
+        let f = |v: &[f32]| {
+            let parts: Vec<String> = v.iter().map(|x| format!("{x:+.3}")).collect();
+            parts.join(" ")
+        };
+        for (k, (w, m, s)) in self.rows.iter().enumerate() {
+            writeln!(
+                out,
+                "  {k:>3}  weight {w:.4}  mean [{}]  scale [{}]",
+                f(m),
+                f(s)
+            )?;
+        }
+        Ok(())
+    }
 }
 
 /// Reads the component table of a file, if it has one, with the core's reader and checks.

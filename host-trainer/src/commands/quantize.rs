@@ -2,11 +2,12 @@
 //! description `armflow info` prints of a quantised file.
 
 use crate::cli::QuantizeArgs;
+use crate::commands::info::{Table, supported_word};
 use crate::error::input;
 use crate::quantize::{Options, Report, quantize};
 use crate::weights::LoadedWeights;
 use anyhow::Result;
-use armflow_core::quant::{self, QTensor};
+use armflow_core::quant::{self, Layout, QTensor};
 use std::io::Write;
 
 /// Quantises `args.weights` and writes the file atomically; returns the report.
@@ -59,172 +60,205 @@ pub fn run(args: &QuantizeArgs) -> Result<()> {
 /// Writes `armflow info`'s description of a quantised file: the header as for an `f32` file,
 /// then the quantisation and every scale.
 pub fn info_to(bytes: &[u8], name: &str, json: bool, out: &mut dyn Write) -> Result<()> {
-    let l = quant::validate(bytes).map_err(|e| input(format!("{name}: {e}")))?;
-    let q = l.quant;
-    let a = q.arch;
-    let f32s = |t: QTensor| -> Vec<f32> {
-        (0..l.lens[t.index()])
-            .map(|i| l.f32_at(bytes, t, i))
-            .collect()
-    };
-    let c = a.channels as usize;
-    let act = f32s(QTensor::ActScale);
-    let hidden = f32s(QTensor::HiddenWeightScale);
-    let input_w = f32s(QTensor::InputWeightScale);
-    let out_w = f32s(QTensor::OutWeightScale);
-    let components: Vec<(f32, Vec<f32>, Vec<f32>)> = {
+    let d = Description::read(bytes, name)?;
+    if json {
+        writeln!(out, "{}", d.json())?;
+        return Ok(());
+    }
+    d.write_network_lines(out)?;
+    d.write_scale_lines(out)
+}
+
+/// What `armflow info` says of a quantised file: its checked layout and the `f32` tensors
+/// (scales and component table) read out of it.
+struct Description<'a> {
+    name: &'a str,
+    l: Layout,
+    input_scale: Vec<f32>,
+    act: Vec<f32>,
+    input_w: Vec<f32>,
+    hidden: Vec<f32>,
+    out_w: Vec<f32>,
+    components: Table,
+    /// Bytes of int8 weights, all layers together.
+    weight_bytes: usize,
+    /// Whether the file decodes into this build's model.
+    supported: bool,
+}
+
+impl<'a> Description<'a> {
+    /// Checks `bytes` and reads what the description shows; `name` prefixes any error.
+    fn read(bytes: &[u8], name: &'a str) -> Result<Description<'a>> {
+        let l = quant::validate(bytes).map_err(|e| input(format!("{name}: {e}")))?;
+        let f32s = |t: QTensor| -> Vec<f32> {
+            (0..l.lens[t.index()])
+                .map(|i| l.f32_at(bytes, t, i))
+                .collect()
+        };
+        let d = l.quant.arch.joints as usize;
         let (w, m, s) = (
             f32s(QTensor::ComponentWeights),
             f32s(QTensor::ComponentMeans),
             f32s(QTensor::ComponentScales),
         );
-        let d = a.joints as usize;
-        (0..w.len())
-            .map(|k| {
-                (
-                    w[k],
-                    m[k * d..(k + 1) * d].to_vec(),
-                    s[k * d..(k + 1) * d].to_vec(),
-                )
-            })
-            .collect()
-    };
-    let weight_bytes = [
-        QTensor::InputWeight,
-        QTensor::HiddenWeight,
-        QTensor::OutWeight,
-    ]
-    .iter()
-    .map(|t| l.lens[t.index()])
-    .sum::<usize>();
-    // Every file that validates runs ("supported": it decodes into this build's model).
-    let supported = crate::model::decode(bytes).is_ok();
-    if json {
-        let j = serde_json::json!({
-            "file": name,
-            "file_bytes": l.header.file_len,
-            "format_version": l.header.version,
-            "crc32": format!("{:#010x}", l.header.crc),
+        let components = Table {
+            rows: (0..w.len())
+                .map(|k| {
+                    (
+                        w[k],
+                        m[k * d..(k + 1) * d].to_vec(),
+                        s[k * d..(k + 1) * d].to_vec(),
+                    )
+                })
+                .collect(),
+        };
+        let weight_bytes = [
+            QTensor::InputWeight,
+            QTensor::HiddenWeight,
+            QTensor::OutWeight,
+        ]
+        .iter()
+        .map(|t| l.lens[t.index()])
+        .sum::<usize>();
+        Ok(Description {
+            name,
+            l,
+            input_scale: f32s(QTensor::InputScale),
+            act: f32s(QTensor::ActScale),
+            input_w: f32s(QTensor::InputWeightScale),
+            hidden: f32s(QTensor::HiddenWeightScale),
+            out_w: f32s(QTensor::OutWeightScale),
+            components,
+            weight_bytes,
+            // Every file that validates runs ("supported": it decodes into this build's model).
+            supported: crate::model::decode(bytes).is_ok(),
+        })
+    }
+
+    /// The description as one JSON object (`--json`).
+    fn json(&self) -> serde_json::Value {
+        let (h, q) = (&self.l.header, &self.l.quant);
+        let a = &q.arch;
+        serde_json::json!({
+            "file": self.name,
+            "file_bytes": h.file_len,
+            "format_version": h.version,
+            "crc32": format!("{:#010x}", h.crc),
             "checksum": "verified",
             "quantized": true,
             "weight_bits": quant::format::WEIGHT_BITS,
             "act_bits": q.act_bits,
             "folded": q.folded,
             "joints": a.joints,
-            "components": components.iter().map(|r| serde_json::json!({
-                "weight": r.0, "mean": r.1, "scale": r.2,
-            })).collect::<Vec<_>>(),
+            "components": self.components.json(),
             "channels": a.channels,
             "blocks": a.blocks,
             "hidden_layers": q.hidden(),
             "time_points": q.points(),
-            "int8_weights": weight_bytes,
+            "int8_weights": self.weight_bytes,
             "macs_per_eval": q.macs_per_eval(),
             "solver": a.solver.name(),
             "steps": a.steps,
             "nfe": a.solver.nfe(a.steps),
-            "input_scale": f32s(QTensor::InputScale),
-            "act_scale": act,
-            "input_weight_scale": input_w,
-            "hidden_weight_scale": hidden,
-            "output_weight_scale": out_w,
-            "supported": supported,
-        });
-        writeln!(out, "{j}")?;
-        return Ok(());
+            "input_scale": self.input_scale,
+            "act_scale": self.act,
+            "input_weight_scale": self.input_w,
+            "hidden_weight_scale": self.hidden,
+            "output_weight_scale": self.out_w,
+            "supported": self.supported,
+        })
     }
-    let range = |v: &[f32]| {
-        let lo = v.iter().copied().fold(f32::INFINITY, f32::min);
-        let hi = v.iter().copied().fold(0.0f32, f32::max);
-        format!("{lo:.3e} .. {hi:.3e}")
-    };
-    writeln!(
-        out,
-        "file            {} ({} bytes)",
-        name, l.header.file_len
-    )?;
-    writeln!(
-        out,
-        "format          version {} (quantised), CRC-32 {:#010x} verified",
-        l.header.version, l.header.crc
-    )?;
-    writeln!(
-        out,
-        "quantisation    int8 weights ({weight_bytes} bytes), {}-bit activations, int32 accumulators",
-        q.act_bits
-    )?;
-    writeln!(
-        out,
-        "network         {} joints, periodic features, {} channels, {} hidden layers ({} blocks{}), relu",
-        a.joints,
-        c,
-        q.hidden(),
-        a.blocks,
-        if q.folded {
-            ", the first folded into the input layer"
-        } else {
-            ""
-        }
-    )?;
-    writeln!(
-        out,
-        "components      {} (one column each in the input layer)",
-        a.components
-    )?;
-    for (k, (w, m, s)) in components.iter().enumerate() {
-        let f = |v: &[f32]| {
-            let parts: Vec<String> = v.iter().map(|x| format!("{x:+.3}")).collect();
-            parts.join(" ")
-        };
+
+    /// The text lines about the file and the network: file, format, quantisation, network,
+    /// components, time.
+    fn write_network_lines(&self, out: &mut dyn Write) -> Result<()> {
+        let (h, q) = (&self.l.header, &self.l.quant);
+        let a = &q.arch;
+        writeln!(out, "file            {} ({} bytes)", self.name, h.file_len)?;
         writeln!(
             out,
-            "  {k:>3}  weight {w:.4}  mean [{}]  scale [{}]",
-            f(m),
-            f(s)
+            "format          version {} (quantised), CRC-32 {:#010x} verified",
+            h.version, h.crc
         )?;
+        writeln!(
+            out,
+            "quantisation    int8 weights ({} bytes), {}-bit activations, int32 accumulators",
+            self.weight_bytes, q.act_bits
+        )?;
+        writeln!(
+            out,
+            "network         {} joints, periodic features, {} channels, {} hidden layers ({} blocks{}), relu",
+            a.joints,
+            a.channels,
+            q.hidden(),
+            a.blocks,
+            if q.folded {
+                ", the first folded into the input layer"
+            } else {
+                ""
+            }
+        )?;
+        writeln!(
+            out,
+            "components      {} (one column each in the input layer)",
+            a.components
+        )?;
+        self.components.write_rows(out)?;
+        writeln!(
+            out,
+            "time            baked table of {} time points",
+            q.points()
+        )?;
+        Ok(())
     }
-    writeln!(
-        out,
-        "time            baked table of {} time points",
-        q.points()
-    )?;
-    writeln!(out, "input scale     {:?}", f32s(QTensor::InputScale))?;
-    let acts: Vec<String> = act.iter().map(|s| format!("{s:.4e}")).collect();
-    writeln!(
-        out,
-        "activation scale {} (input layer, then each hidden layer)",
-        acts.join(", ")
-    )?;
-    writeln!(
-        out,
-        "weight scales   input {} per accumulator unit (C = {c})",
-        range(&input_w)
-    )?;
-    for (i, layer) in hidden.chunks(c.max(1)).enumerate() {
-        writeln!(out, "                hidden {i} {} (C = {c})", range(layer))?;
-    }
-    let outs: Vec<String> = out_w.iter().map(|s| format!("{s:.4e}")).collect();
-    writeln!(out, "                output {}", outs.join(", "))?;
-    writeln!(out, "MACs per eval   {}", q.macs_per_eval())?;
-    writeln!(
-        out,
-        "default solver  {}, {} steps, {} network evaluations per sample",
-        a.solver.name(),
-        a.steps,
-        a.solver.nfe(a.steps)
-    )?;
-    writeln!(
-        out,
-        "shape           (D={}, F={}, C={c}, H={}, K={}), {}",
-        a.joints,
-        q.features(),
-        q.hidden(),
-        a.components,
-        if supported {
-            "supported"
-        } else {
-            "does not decode"
+
+    /// The text lines about the scales and the cost: input, activation and weight scales,
+    /// MACs, solver, shape.
+    fn write_scale_lines(&self, out: &mut dyn Write) -> Result<()> {
+        let q = &self.l.quant;
+        let a = &q.arch;
+        let c = a.channels as usize;
+        let range = |v: &[f32]| {
+            let lo = v.iter().copied().fold(f32::INFINITY, f32::min);
+            let hi = v.iter().copied().fold(0.0f32, f32::max);
+            format!("{lo:.3e} .. {hi:.3e}")
+        };
+        let exps = |v: &[f32]| {
+            let parts: Vec<String> = v.iter().map(|s| format!("{s:.4e}")).collect();
+            parts.join(", ")
+        };
+        writeln!(out, "input scale     {:?}", self.input_scale)?;
+        writeln!(
+            out,
+            "activation scale {} (input layer, then each hidden layer)",
+            exps(&self.act)
+        )?;
+        writeln!(
+            out,
+            "weight scales   input {} per accumulator unit (C = {c})",
+            range(&self.input_w)
+        )?;
+        for (i, layer) in self.hidden.chunks(c.max(1)).enumerate() {
+            writeln!(out, "                hidden {i} {} (C = {c})", range(layer))?;
         }
-    )?;
-    Ok(())
+        writeln!(out, "                output {}", exps(&self.out_w))?;
+        writeln!(out, "MACs per eval   {}", q.macs_per_eval())?;
+        writeln!(
+            out,
+            "default solver  {}, {} steps, {} network evaluations per sample",
+            a.solver.name(),
+            a.steps,
+            a.solver.nfe(a.steps)
+        )?;
+        writeln!(
+            out,
+            "shape           (D={}, F={}, C={c}, H={}, K={}), {}",
+            a.joints,
+            q.features(),
+            q.hidden(),
+            a.components,
+            supported_word(self.supported)
+        )?;
+        Ok(())
+    }
 }
