@@ -119,9 +119,12 @@ pub trait HostModel: Send + Sync {
     fn bake(&self, solver: Solver, steps: u32) -> Result<(Arch, Vec<f32>)>;
 }
 
-/// What [`Loaded`] needs of a core model beyond the sampler's `VelocityField`: the few places
+/// What [`Loaded`] needs of a core model: the sampler's `VelocityField` and the few places
 /// where an `f32` model and a quantised one differ.
-trait CoreModel<const D: usize>: VelocityField<D> + Send + Sync {
+trait CoreModel<const D: usize>: Send + Sync {
+    /// The core model the sampler runs.
+    type Field: VelocityField<D>;
+    fn field(&self) -> &Self::Field;
     fn arch(&self) -> &Arch;
     fn params(&self) -> &[f32];
     fn table_times(&self) -> Option<&[f32]>;
@@ -137,6 +140,10 @@ trait CoreModel<const D: usize>: VelocityField<D> + Send + Sync {
 }
 
 impl<const D: usize> CoreModel<D> for DynModel<Vec<f32>, D> {
+    type Field = Self;
+    fn field(&self) -> &Self {
+        self
+    }
     fn arch(&self) -> &Arch {
         Self::arch(self)
     }
@@ -169,24 +176,11 @@ struct Quantized<const D: usize> {
     times: Vec<f32>,
 }
 
-impl<const D: usize> VelocityField<D> for Quantized<D> {
-    fn velocity(
-        &self,
-        x: &SVector<f32, D>,
-        cond: &[f32],
-        t: f32,
-    ) -> Result<SVector<f32, D>, InferenceError> {
-        self.model.velocity(x, cond, t)
-    }
-    fn components(&self) -> Option<Components<'_>> {
-        self.model.component_table()
-    }
-    fn limits(&self) -> armflow_core::Limits {
-        self.model.arch().limits
-    }
-}
-
 impl<const D: usize> CoreModel<D> for Quantized<D> {
+    type Field = DynQuantModel<Vec<u8>, D>;
+    fn field(&self) -> &Self::Field {
+        &self.model
+    }
     fn arch(&self) -> &Arch {
         self.model.arch()
     }
@@ -211,7 +205,7 @@ impl<const D: usize> CoreModel<D> for Quantized<D> {
         out: &mut [[f32; D]],
     ) -> Result<(), InferenceError> {
         for (q, s) in out.iter_mut().zip(starts) {
-            *q = sampler.integrate_start(self, s, cond, |_, _| {})?;
+            *q = sampler.integrate_start(&self.model, s, cond, |_, _| {})?;
         }
         Ok(())
     }
@@ -228,7 +222,7 @@ impl<M: CoreModel<D>, const D: usize> HostModel for Loaded<M, D> {
         self.0.params()
     }
     fn components(&self) -> Option<Components<'_>> {
-        self.0.components()
+        self.0.field().components()
     }
     fn table_times(&self) -> Option<&[f32]> {
         self.0.table_times()
@@ -238,7 +232,7 @@ impl<M: CoreModel<D>, const D: usize> HostModel for Loaded<M, D> {
     }
     fn velocity(&self, x: &[f32], cond: &[f32], t: f32) -> Result<Vec<f32>, InferenceError> {
         let x = SVector::<f32, D>::from_fn(|i, _| x.get(i).copied().unwrap_or(f32::NAN));
-        Ok(self.0.velocity(&x, cond, t)?.as_slice().to_vec())
+        Ok(self.0.field().velocity(&x, cond, t)?.as_slice().to_vec())
     }
     fn sample(
         &self,
@@ -247,12 +241,12 @@ impl<M: CoreModel<D>, const D: usize> HostModel for Loaded<M, D> {
         cond: &[f32],
         out: &mut [f32],
     ) -> Result<(), InferenceError> {
-        let q: [f32; D] = sampler.sample(&self.0, rng, cond)?;
+        let q: [f32; D] = sampler.sample(self.0.field(), rng, cond)?;
         out[..D].copy_from_slice(&q);
         Ok(())
     }
     fn start(&self, rng: &mut Prng, x0: &mut [f32]) -> Option<usize> {
-        let s: Start<D> = Sampler::start(&self.0, rng);
+        let s: Start<D> = Sampler::start(self.0.field(), rng);
         x0[..D].copy_from_slice(&s.x0);
         s.component
     }
@@ -268,7 +262,7 @@ impl<M: CoreModel<D>, const D: usize> HostModel for Loaded<M, D> {
             x0: core::array::from_fn(|i| x0[i]),
             component,
         };
-        let q = sampler.integrate_start(&self.0, &start, cond, |t, x| observe(t, x))?;
+        let q = sampler.integrate_start(self.0.field(), &start, cond, |t, x| observe(t, x))?;
         out[..D].copy_from_slice(&q);
         Ok(())
     }
