@@ -364,17 +364,7 @@ fn round_i32(v: f64, step: f64) -> i32 {
 /// Quantises the model `w` (an `f32` file) as `opts` asks: the parameters and what the
 /// calibration measured of the result.
 pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Report)> {
-    if w.header.version != format::VERSION {
-        return Err(input(format!("{}: already quantised", w.name)));
-    }
-    if !matches!(opts.act_bits, 8 | 16) {
-        return Err(input("--act-bits must be 8 or 16"));
-    }
-    if opts.calibration == 0 || !(opts.headroom.is_finite() && opts.headroom >= 1.0) {
-        return Err(input(
-            "--calibration must be at least 1 and --headroom at least 1",
-        ));
-    }
+    check_options(w, opts)?;
     let arch = *w.arch();
     check_quantizable(&arch)?;
     let params = w.field.params();
@@ -387,81 +377,13 @@ pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Repor
         act_bits: opts.act_bits,
         folded: fold,
     };
-    let (d, c) = (arch.joints as usize, arch.channels as usize);
-    let fmax = q.feature_max() as f64;
-    let relu_top = q.relu_range().1 as f64;
-    let signed_top = q.signed_range().1 as f64;
-    // Largest value of every activation tensor, and of every limited joint's latent.
-    let mut max_act = vec![0.0f64; net.hidden.len() + 1];
-    let mut max_latent = vec![0.0f64; d];
-    for e in &evals {
-        let (layers, _) = net.forward(&arch, e, fold);
-        for (m, layer) in max_act.iter_mut().zip(&layers) {
-            *m = layer.iter().fold(*m, |m, v| m.max(v.abs()));
-        }
-        for (m, &x) in max_latent.iter_mut().zip(&e.x) {
-            *m = m.max((x as f64).abs());
-        }
-    }
-    let act_scale: Vec<f32> = max_act
-        .iter()
-        .enumerate()
-        .map(|(i, &m)| {
-            let top = if i == 0 && !fold {
-                signed_top
-            } else {
-                relu_top
-            };
-            let s = (m * opts.headroom / top) as f32;
-            if s > 0.0 { s } else { 1.0 }
-        })
-        .collect();
-
-    // Features: the fixed grid, or a limited joint's latent grid.
-    let step = q.feature_step();
-    let mut input_scale = vec![step; 2 * d];
-    for j in 0..d {
-        if arch.limits.is_limited(j) {
-            let s = (max_latent[j] * opts.headroom / fmax) as f32;
-            input_scale[d + j] = if s > 0.0 { s } else { 1.0 };
-        }
-    }
-    // The input layer per quantised feature unit; its tables must fit the accumulator grid.
-    let f = 2 * d;
-    let (p, k) = (net.times.len(), arch.components as usize);
-    let per_unit: Vec<f64> = net
-        .input
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| v * input_scale[i % f] as f64)
-        .collect();
-    let floor: Vec<f64> = (0..c)
-        .map(|r| {
-            let t = (0..p).map(|pi| net.table[pi * c + r].abs());
-            let u = (0..k).map(|ki| net.columns[ki * c + r].abs());
-            t.chain(u).fold(0.0, f64::max) / (quant::kernel::MAX_TABLE as f64 / 2.0)
-        })
-        .collect();
-    let (input_weight, input_weight_scale) = quantize_rows(&per_unit, f, &floor);
-    let acc_step = |r: usize| input_weight_scale[r] as f64;
-    let input_table = (0..p * c)
-        .map(|i| round_i32(net.table[i], acc_step(i % c)))
-        .collect();
-    let input_components = (0..k * c)
-        .map(|i| round_i32(net.columns[i], acc_step(i % c)))
-        .collect();
-
-    let mut hidden_weight = Vec::new();
-    let mut hidden_weight_scale = Vec::new();
-    let mut hidden_bias = Vec::new();
-    for (l, (wl, bl)) in net.hidden.iter().enumerate() {
-        let (wq, ws) = quantize_rows(wl, c, &[]);
-        let s_in = act_scale[l] as f64;
-        hidden_bias.extend((0..c).map(|r| round_i32(bl[r], ws[r] as f64 * s_in)));
-        hidden_weight.extend(wq);
-        hidden_weight_scale.extend(ws);
-    }
-    let (output_weight, output_weight_scale) = quantize_rows(&net.output.0, c, &[]);
+    let peaks = Peaks::of(&net, &arch, &evals, fold);
+    let act_scale = peaks.act_scales(&q, opts.headroom);
+    let input_scale = peaks.input_scales(&q, opts.headroom);
+    let input = InputLayer::round(&net, &arch, &input_scale);
+    let hidden = HiddenLayers::round(&net, &act_scale, arch.channels as usize);
+    let (output_weight, output_weight_scale) =
+        quantize_rows(&net.output.0, arch.channels as usize, &[]);
     let part = |role| {
         arch.tensor_range(role)
             .map_or(Vec::new(), |r| params[r].to_vec())
@@ -470,13 +392,13 @@ pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Repor
         quant: q,
         times: net.times.clone(),
         input_scale,
-        input_weight,
-        input_weight_scale,
-        input_table,
-        input_components,
-        hidden_weight,
-        hidden_weight_scale,
-        hidden_bias,
+        input_weight: input.weight,
+        input_weight_scale: input.weight_scale,
+        input_table: input.table,
+        input_components: input.components,
+        hidden_weight: hidden.weight,
+        hidden_weight_scale: hidden.weight_scale,
+        hidden_bias: hidden.bias,
         act_scale: act_scale.clone(),
         output_weight,
         output_weight_scale,
@@ -492,21 +414,8 @@ pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Repor
         )
     })?;
 
-    // How far the integer velocity is from the f32 one on the calibration evaluations.
     let (_, qm) = crate::model::decode(&bytes)?;
-    let (mut se, mut sv, mut max_err, mut n) = (0.0f64, 0.0f64, 0.0f64, 0usize);
-    for e in &evals {
-        let vq = qm.velocity(&e.x, &e.cond, e.t)?;
-        let vf = w.field.velocity(&e.x, &e.cond, e.t)?;
-        for (a, b) in vq.iter().zip(&vf) {
-            let err = (*a as f64 - *b as f64).abs();
-            se += err * err;
-            sv += (*b as f64) * (*b as f64);
-            max_err = max_err.max(err);
-            n += 1;
-        }
-    }
-    let n = n.max(1) as f64;
+    let error = VelocityError::measure(&*qm, &*w.field, &evals)?;
     let report = Report {
         bytes: bytes.len(),
         f32_bytes: w.header.file_len,
@@ -516,11 +425,198 @@ pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Repor
         f32_macs_per_eval: arch.macs_per_eval(),
         calibration_evals: evals.len(),
         act_scales: act_scale,
-        velocity_rms_error: (se / n).sqrt(),
-        velocity_rms: (sv / n).sqrt(),
-        velocity_max_error: max_err,
+        velocity_rms_error: error.rms_error,
+        velocity_rms: error.rms,
+        velocity_max_error: error.max_error,
     };
     Ok((qp, report))
+}
+
+/// Refuses an `f32` file that is quantised already and options out of range.
+fn check_options(w: &LoadedWeights, opts: &Options) -> Result<()> {
+    if w.header.version != format::VERSION {
+        return Err(input(format!("{}: already quantised", w.name)));
+    }
+    if !matches!(opts.act_bits, 8 | 16) {
+        return Err(input("--act-bits must be 8 or 16"));
+    }
+    if opts.calibration == 0 || !(opts.headroom.is_finite() && opts.headroom >= 1.0) {
+        return Err(input(
+            "--calibration must be at least 1 and --headroom at least 1",
+        ));
+    }
+    Ok(())
+}
+
+/// The largest magnitudes the calibration evaluations reach.
+struct Peaks {
+    /// Of every activation tensor: the input layer's, then each hidden layer's.
+    act: Vec<f64>,
+    /// Of every joint's latent (the state the sampler evaluates at).
+    latent: Vec<f64>,
+}
+
+impl Peaks {
+    /// Runs every evaluation through `net` (the input layer through the `ReLU` when `fold`).
+    fn of(net: &RealNet, arch: &Arch, evals: &[Eval], fold: bool) -> Self {
+        let mut act = vec![0.0f64; net.hidden.len() + 1];
+        let mut latent = vec![0.0f64; arch.joints as usize];
+        for e in evals {
+            let (layers, _) = net.forward(arch, e, fold);
+            for (m, layer) in act.iter_mut().zip(&layers) {
+                *m = layer.iter().fold(*m, |m, v| m.max(v.abs()));
+            }
+            for (m, &x) in latent.iter_mut().zip(&e.x) {
+                *m = m.max((x as f64).abs());
+            }
+        }
+        Self { act, latent }
+    }
+
+    /// Each activation tensor's scale: its peak times `headroom` over its grid's top (the
+    /// signed grid for an unfolded input layer, else the `ReLU` one); 1 for a tensor that
+    /// stays at zero.
+    fn act_scales(&self, q: &QuantArch, headroom: f64) -> Vec<f32> {
+        let relu_top = q.relu_range().1 as f64;
+        let signed_top = q.signed_range().1 as f64;
+        self.act
+            .iter()
+            .enumerate()
+            .map(|(i, &m)| {
+                let top = if i == 0 && !q.folded {
+                    signed_top
+                } else {
+                    relu_top
+                };
+                let s = (m * headroom / top) as f32;
+                if s > 0.0 { s } else { 1.0 }
+            })
+            .collect()
+    }
+
+    /// Each feature's scale: the fixed grid, or a limited joint's latent grid.
+    fn input_scales(&self, q: &QuantArch, headroom: f64) -> Vec<f32> {
+        let arch = &q.arch;
+        let d = arch.joints as usize;
+        let fmax = q.feature_max() as f64;
+        let mut input_scale = vec![q.feature_step(); 2 * d];
+        for j in 0..d {
+            if arch.limits.is_limited(j) {
+                let s = (self.latent[j] * headroom / fmax) as f32;
+                input_scale[d + j] = if s > 0.0 { s } else { 1.0 };
+            }
+        }
+        input_scale
+    }
+}
+
+/// The rounded input layer: weights per quantised feature unit, and its time rows and
+/// component columns on each channel's accumulator grid.
+struct InputLayer {
+    weight: Vec<i8>,
+    weight_scale: Vec<f32>,
+    table: Vec<i32>,
+    components: Vec<i32>,
+}
+
+impl InputLayer {
+    /// Rounds the input layer of `net` for features of `input_scale`; each channel's scale is
+    /// large enough that its tables fit the accumulator grid.
+    fn round(net: &RealNet, arch: &Arch, input_scale: &[f32]) -> Self {
+        let (d, c) = (arch.joints as usize, arch.channels as usize);
+        let f = 2 * d;
+        let (p, k) = (net.times.len(), arch.components as usize);
+        let per_unit: Vec<f64> = net
+            .input
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| v * input_scale[i % f] as f64)
+            .collect();
+        let floor: Vec<f64> = (0..c)
+            .map(|r| {
+                let t = (0..p).map(|pi| net.table[pi * c + r].abs());
+                let u = (0..k).map(|ki| net.columns[ki * c + r].abs());
+                t.chain(u).fold(0.0, f64::max) / (quant::kernel::MAX_TABLE as f64 / 2.0)
+            })
+            .collect();
+        let (weight, weight_scale) = quantize_rows(&per_unit, f, &floor);
+        let acc_step = |r: usize| weight_scale[r] as f64;
+        let table = (0..p * c)
+            .map(|i| round_i32(net.table[i], acc_step(i % c)))
+            .collect();
+        let components = (0..k * c)
+            .map(|i| round_i32(net.columns[i], acc_step(i % c)))
+            .collect();
+        Self {
+            weight,
+            weight_scale,
+            table,
+            components,
+        }
+    }
+}
+
+/// The rounded hidden layers, one after another.
+struct HiddenLayers {
+    weight: Vec<i8>,
+    weight_scale: Vec<f32>,
+    bias: Vec<i32>,
+}
+
+impl HiddenLayers {
+    /// Rounds each hidden layer of `net` (`c` channels); a layer's biases go on the grid of its
+    /// weight scale times the scale of the activation it reads (`act_scale`).
+    fn round(net: &RealNet, act_scale: &[f32], c: usize) -> Self {
+        let mut weight = Vec::new();
+        let mut weight_scale = Vec::new();
+        let mut bias = Vec::new();
+        for (l, (wl, bl)) in net.hidden.iter().enumerate() {
+            let (wq, ws) = quantize_rows(wl, c, &[]);
+            let s_in = act_scale[l] as f64;
+            bias.extend((0..c).map(|r| round_i32(bl[r], ws[r] as f64 * s_in)));
+            weight.extend(wq);
+            weight_scale.extend(ws);
+        }
+        Self {
+            weight,
+            weight_scale,
+            bias,
+        }
+    }
+}
+
+/// How far the integer velocity is from the `f32` one on the calibration evaluations.
+struct VelocityError {
+    /// RMS of `v_q - v_f32` per velocity component.
+    rms_error: f64,
+    /// RMS of the `f32` velocity.
+    rms: f64,
+    /// Largest `|v_q - v_f32|`.
+    max_error: f64,
+}
+
+impl VelocityError {
+    /// Evaluates the quantised model `qm` and the `f32` one `f` on every evaluation.
+    fn measure(qm: &dyn HostModel, f: &dyn HostModel, evals: &[Eval]) -> Result<Self> {
+        let (mut se, mut sv, mut max_err, mut n) = (0.0f64, 0.0f64, 0.0f64, 0usize);
+        for e in evals {
+            let vq = qm.velocity(&e.x, &e.cond, e.t)?;
+            let vf = f.velocity(&e.x, &e.cond, e.t)?;
+            for (a, b) in vq.iter().zip(&vf) {
+                let err = (*a as f64 - *b as f64).abs();
+                se += err * err;
+                sv += (*b as f64) * (*b as f64);
+                max_err = max_err.max(err);
+                n += 1;
+            }
+        }
+        let n = n.max(1) as f64;
+        Ok(Self {
+            rms_error: (se / n).sqrt(),
+            rms: (sv / n).sqrt(),
+            max_error: max_err,
+        })
+    }
 }
 
 /// Where `armflow train --int8` writes the quantised model of `out`: `.int8` before the
