@@ -108,6 +108,47 @@ pub fn train(
     mut progress: impl FnMut(usize, f32),
 ) -> Result<Trained> {
     let d = joints;
+    check_data(data, d, recipe, mixture)?;
+    let k = mixture.map_or(0, |m| m.k);
+    let arch = recipe.arch(d, k);
+    let periodic = recipe.periodic(d);
+    let dev = Device::Cpu;
+    let mut rng = Prng::seed_from_u64(recipe.seed);
+    let net = Net::new(&arch, &mut rng, &dev)?;
+    let mut opt = optimizer(&net, recipe)?;
+    let mut ema = copy_vars(&net)?;
+    let pairs = fixed_pairs(data, d, recipe, mixture, &periodic, &mut rng, &mut pairing);
+    let mut batch = Batch::new(recipe.batch, d, k);
+    let mut log = LossLog::new(recipe);
+    for step in 0..recipe.steps {
+        opt.set_learning_rate(recipe.lr_at(step));
+        batch.draw(&mut rng, data, pairs.as_ref());
+        batch.interpolate(&periodic);
+        let l = batch.loss(&arch, &net, &dev)?;
+        opt.backward_step(&l)?;
+        if recipe.ema > 0.0 {
+            for (e, v) in ema.iter_mut().zip(&net.vars) {
+                *e = ((&*e * recipe.ema)? + (v.as_tensor().detach() * (1.0 - recipe.ema))?)?;
+            }
+        }
+        log.add(step, l.to_scalar::<f32>()?, &mut progress);
+    }
+    let finals: Vec<Tensor> = if recipe.ema > 0.0 {
+        ema
+    } else {
+        net.vars.iter().map(|v| v.as_tensor().clone()).collect()
+    };
+    let table = mixture.map(|m| [&m.weights[..], &m.means[..], &m.scales[..]]);
+    let params = net::export(&arch, &finals, table)?;
+    Ok(Trained {
+        arch,
+        params,
+        loss: log.points,
+    })
+}
+
+/// Refuses empty data, a zero batch or step count, and labels that do not fit the data.
+fn check_data(data: &[f32], d: usize, recipe: &Recipe, mixture: Option<&Mixture>) -> Result<()> {
     ensure!(
         d > 0 && data.len().is_multiple_of(d) && !data.is_empty(),
         "no training data"
@@ -122,13 +163,12 @@ pub fn train(
             "one component label per configuration"
         );
     }
-    let k = mixture.map_or(0, |m| m.k);
-    let arch = recipe.arch(d, k);
-    let periodic = recipe.periodic(d);
-    let dev = Device::Cpu;
-    let mut rng = Prng::seed_from_u64(recipe.seed);
-    let net = Net::new(&arch, &mut rng, &dev)?;
-    let mut opt = AdamW::new(
+    Ok(())
+}
+
+/// `AdamW` over the network's variables at the recipe's learning rate and weight decay.
+fn optimizer(net: &Net, recipe: &Recipe) -> Result<AdamW> {
+    Ok(AdamW::new(
         net.vars.clone(),
         ParamsAdamW {
             lr: recipe.lr,
@@ -137,104 +177,163 @@ pub fn train(
             eps: 1e-8,
             weight_decay: recipe.weight_decay,
         },
-    )?;
-    let mut ema: Vec<Tensor> = net
+    )?)
+}
+
+/// A copy of the network's variables (the EMA's starting point).
+fn copy_vars(net: &Net) -> Result<Vec<Tensor>> {
+    Ok(net
         .vars
         .iter()
         .map(|v| v.as_tensor().copy())
-        .collect::<candle_core::Result<_>>()?;
+        .collect::<candle_core::Result<_>>()?)
+}
 
-    // (noise, data, component) for every pair, fixed for the whole run; `None`: fresh noise.
-    let pairs: Option<(Vec<f32>, Vec<f32>, Vec<u32>)> = match mixture {
+/// `(noise, data, component)` for every pair, fixed for the whole run (no components: empty).
+type Pairs = (Vec<f32>, Vec<f32>, Vec<u32>);
+
+/// The OT pairs the run draws from: by component for a mixture, by chunk when the recipe's
+/// chunk is above 1; `None` when training pairs fresh noise with each draw.
+fn fixed_pairs(
+    data: &[f32],
+    d: usize,
+    recipe: &Recipe,
+    mixture: Option<&Mixture>,
+    periodic: &[bool],
+    rng: &mut Prng,
+    pairing: &mut impl FnMut(usize),
+) -> Option<Pairs> {
+    match mixture {
         Some(m) => Some(ot_pairs_by_component(
             data,
             d,
             m,
             recipe.ot_chunk.max(1),
-            &periodic,
-            &mut rng,
-            &mut pairing,
+            periodic,
+            rng,
+            pairing,
         )),
         None if recipe.ot_chunk > 1 => {
-            let (x0, x1) = ot_pairs(
-                data,
-                d,
-                recipe.ot_chunk,
-                &periodic,
-                None,
-                &mut rng,
-                &mut pairing,
-            );
+            let (x0, x1) = ot_pairs(data, d, recipe.ot_chunk, periodic, None, rng, pairing);
             Some((x0, x1, Vec::new()))
         }
         None => None,
-    };
-    let n = data.len() / d;
-    let b = recipe.batch;
-    let (mut x0, mut x1) = (vec![0.0f32; b * d], vec![0.0f32; b * d]);
-    let (mut xt, mut target, mut t) = (vec![0.0f32; b * d], vec![0.0f32; b * d], vec![0.0f32; b]);
-    let mut batch_labels = vec![0u32; if k > 0 { b } else { 0 }];
-    let mut loss = Vec::new();
-    let mut running = 0.0f64;
-    for step in 0..recipe.steps {
-        opt.set_learning_rate(recipe.lr_at(step));
-        for i in 0..b {
-            let kidx = index(&mut rng, n);
+    }
+}
+
+/// One training batch: the endpoints drawn, the interpolated state, the target velocity.
+struct Batch {
+    /// Rows.
+    b: usize,
+    /// Joints.
+    d: usize,
+    /// Components (0: none).
+    k: usize,
+    x0: Vec<f32>,
+    x1: Vec<f32>,
+    xt: Vec<f32>,
+    target: Vec<f32>,
+    t: Vec<f32>,
+    /// The component of each row (empty without components).
+    labels: Vec<u32>,
+}
+
+impl Batch {
+    /// Zeroed buffers for `b` rows of `d` joints, with `k` components.
+    fn new(b: usize, d: usize, k: usize) -> Self {
+        Self {
+            b,
+            d,
+            k,
+            x0: vec![0.0; b * d],
+            x1: vec![0.0; b * d],
+            xt: vec![0.0; b * d],
+            target: vec![0.0; b * d],
+            t: vec![0.0; b],
+            labels: vec![0; if k > 0 { b } else { 0 }],
+        }
+    }
+
+    /// Draws each row's endpoints (a fixed pair, or a data point and fresh noise) and time.
+    fn draw(&mut self, rng: &mut Prng, data: &[f32], pairs: Option<&Pairs>) {
+        let d = self.d;
+        let n = data.len() / d;
+        for i in 0..self.b {
+            let kidx = index(rng, n);
             let row = kidx * d..(kidx + 1) * d;
-            match &pairs {
+            match pairs {
                 Some((p0, p1, labels)) => {
-                    x0[i * d..(i + 1) * d].copy_from_slice(&p0[row.clone()]);
-                    x1[i * d..(i + 1) * d].copy_from_slice(&p1[row]);
-                    if let Some(l) = batch_labels.get_mut(i) {
+                    self.x0[i * d..(i + 1) * d].copy_from_slice(&p0[row.clone()]);
+                    self.x1[i * d..(i + 1) * d].copy_from_slice(&p1[row]);
+                    if let Some(l) = self.labels.get_mut(i) {
                         *l = labels[kidx];
                     }
                 }
                 None => {
-                    x1[i * d..(i + 1) * d].copy_from_slice(&data[row]);
-                    normals(&mut rng, &mut x0[i * d..(i + 1) * d]);
+                    self.x1[i * d..(i + 1) * d].copy_from_slice(&data[row]);
+                    normals(rng, &mut self.x0[i * d..(i + 1) * d]);
                 }
             }
-            t[i] = uniform01(&mut rng);
-        }
-        for i in 0..b {
-            for j in 0..d {
-                let a = x0[i * d + j];
-                let z = a + pairing::joint_diff(a, x1[i * d + j], periodic[j]);
-                xt[i * d + j] = (1.0 - t[i]) * a + t[i] * z;
-                target[i * d + j] = z - a;
-            }
-        }
-        let (feat, emb) = inputs(&arch, &xt, &one_hot(&batch_labels, k), &t)?;
-        let feat = Tensor::from_vec(feat, (b, arch.input_width() as usize), &dev)?;
-        let emb = Tensor::from_vec(emb, (b, arch.time_dim() as usize), &dev)?;
-        let target_t = Tensor::from_slice(&target, (b, d), &dev)?;
-        let p: Vec<Tensor> = net.vars.iter().map(|v| v.as_tensor().clone()).collect();
-        let out = net.forward(&p, &feat, &emb)?;
-        let l = (out - target_t)?.sqr()?.mean_all()?;
-        opt.backward_step(&l)?;
-        if recipe.ema > 0.0 {
-            for (e, v) in ema.iter_mut().zip(&net.vars) {
-                *e = ((&*e * recipe.ema)? + (v.as_tensor().detach() * (1.0 - recipe.ema))?)?;
-            }
-        }
-        running += l.to_scalar::<f32>()? as f64;
-        let every = recipe.log_every.max(1);
-        if (step + 1) % every == 0 || step + 1 == recipe.steps {
-            let count = (step % every + 1) as f64;
-            let mean = (running / count) as f32;
-            loss.push((step + 1, mean));
-            progress(step + 1, mean);
-            running = 0.0;
+            self.t[i] = uniform01(rng);
         }
     }
-    let finals: Vec<Tensor> = if recipe.ema > 0.0 {
-        ema
-    } else {
-        net.vars.iter().map(|v| v.as_tensor().clone()).collect()
-    };
-    let table = mixture.map(|m| [&m.weights[..], &m.means[..], &m.scales[..]]);
-    let params = net::export(&arch, &finals, table)?;
-    Ok(Trained { arch, params, loss })
+
+    /// The state at each row's time on the path from `x0` to the image of `x1` nearest it
+    /// (a straight path for a joint that is not `periodic`), and the path's velocity.
+    fn interpolate(&mut self, periodic: &[bool]) {
+        let d = self.d;
+        for i in 0..self.b {
+            for j in 0..d {
+                let a = self.x0[i * d + j];
+                let z = a + pairing::joint_diff(a, self.x1[i * d + j], periodic[j]);
+                self.xt[i * d + j] = (1.0 - self.t[i]) * a + self.t[i] * z;
+                self.target[i * d + j] = z - a;
+            }
+        }
+    }
+
+    /// The mean squared error of the network's velocity against the target.
+    fn loss(&self, arch: &Arch, net: &Net, dev: &Device) -> Result<Tensor> {
+        let (b, d) = (self.b, self.d);
+        let (feat, emb) = inputs(arch, &self.xt, &one_hot(&self.labels, self.k), &self.t)?;
+        let feat = Tensor::from_vec(feat, (b, arch.input_width() as usize), dev)?;
+        let emb = Tensor::from_vec(emb, (b, arch.time_dim() as usize), dev)?;
+        let target_t = Tensor::from_slice(&self.target, (b, d), dev)?;
+        let p: Vec<Tensor> = net.vars.iter().map(|v| v.as_tensor().clone()).collect();
+        let out = net.forward(&p, &feat, &emb)?;
+        Ok((out - target_t)?.sqr()?.mean_all()?)
+    }
+}
+
+/// The loss curve: the mean loss over every `log_every` steps (and the last).
+struct LossLog {
+    every: usize,
+    steps: usize,
+    running: f64,
+    points: Vec<(usize, f32)>,
+}
+
+impl LossLog {
+    fn new(recipe: &Recipe) -> Self {
+        Self {
+            every: recipe.log_every.max(1),
+            steps: recipe.steps,
+            running: 0.0,
+            points: Vec::new(),
+        }
+    }
+
+    /// Adds step `step`'s loss; at the end of a stretch records its mean and reports it.
+    fn add(&mut self, step: usize, l: f32, progress: &mut impl FnMut(usize, f32)) {
+        self.running += l as f64;
+        if (step + 1) % self.every == 0 || step + 1 == self.steps {
+            let count = (step % self.every + 1) as f64;
+            let mean = (self.running / count) as f32;
+            self.points.push((step + 1, mean));
+            progress(step + 1, mean);
+            self.running = 0.0;
+        }
+    }
 }
 
 /// Zero-sized check that the tensor type used is f32 throughout.
