@@ -98,6 +98,7 @@ impl Reader<'_> {
     }
 
     /// Refuses a payload the reads have not consumed to its end, naming `what` is off.
+    #[inline(always)]
     fn expect_end(&self, what: &'static str) -> Result<(), DecodeError> {
         if self.at != self.bytes.len() {
             return Err(DecodeError::Malformed {
@@ -131,6 +132,9 @@ pub fn read_quantized_header(bytes: &[u8]) -> Result<Header, DecodeError> {
 }
 
 /// [`read_header`] for files of format version `expected`.
+///
+/// Its pieces below are `#[inline(always)]`: each has this one caller, and written out in one
+/// function they keep the firmware image's flash size as it was.
 fn read_header_of(bytes: &[u8], expected: u16) -> Result<Header, DecodeError> {
     let envelope = check_envelope(bytes, expected)?;
     let mut r = Reader {
@@ -163,6 +167,7 @@ struct Envelope<'a> {
 
 /// Checks the magic, version and length in front of the header and the CRC over the whole
 /// file, so that no header field is trusted before the checksum is.
+#[inline(always)]
 fn check_envelope(bytes: &[u8], expected: u16) -> Result<Envelope<'_>, DecodeError> {
     const PREAMBLE: usize = 4 + 1 + 4; // magic, one-byte version varint, length
     check_magic(bytes)?;
@@ -199,6 +204,7 @@ fn check_envelope(bytes: &[u8], expected: u16) -> Result<Envelope<'_>, DecodeErr
 }
 
 /// Refuses bytes that do not start with [`MAGIC`] (as far as there are bytes).
+#[inline(always)]
 fn check_magic(bytes: &[u8]) -> Result<(), DecodeError> {
     let mut found = [0u8; 4];
     let n = bytes.len().min(4);
@@ -211,6 +217,7 @@ fn check_magic(bytes: &[u8]) -> Result<(), DecodeError> {
 
 /// Checks the declared `file_len` against the `actual` byte count and against the preamble
 /// that ends at `header_at` (the file must at least hold its four-byte trailer after it).
+#[inline(always)]
 fn check_file_len(actual: usize, file_len: usize, header_at: usize) -> Result<(), DecodeError> {
     if actual < file_len {
         return Err(DecodeError::Truncated {
@@ -234,6 +241,7 @@ fn check_file_len(actual: usize, file_len: usize, header_at: usize) -> Result<()
 }
 
 /// The header's fixed fields, in file order; the extensions may add components and limits.
+#[inline(always)]
 fn read_arch(r: &mut Reader<'_>) -> Result<Arch, DecodeError> {
     let joints = r.varint32("joint count")?;
     let cond = r.varint32("conditioning width")?;
@@ -262,6 +270,7 @@ fn read_arch(r: &mut Reader<'_>) -> Result<Arch, DecodeError> {
 }
 
 /// The time conditioning: a kind byte, then that kind's fields.
+#[inline(always)]
 fn read_time(r: &mut Reader<'_>) -> Result<TimeConditioning, DecodeError> {
     match r.byte("time conditioning")? {
         0 => Ok(TimeConditioning::Embedding {
@@ -280,6 +289,7 @@ fn read_time(r: &mut Reader<'_>) -> Result<TimeConditioning, DecodeError> {
 
 /// Reads the extension list into `arch` and returns how many optional extensions it skipped.
 /// A second components or limits extension counts as an unknown one of its tag.
+#[inline(always)]
 fn read_extensions(r: &mut Reader<'_>, arch: &mut Arch) -> Result<u32, DecodeError> {
     let body = r.bytes;
     let mut skipped = 0;
@@ -318,6 +328,7 @@ fn read_extensions(r: &mut Reader<'_>, arch: &mut Arch) -> Result<u32, DecodeErr
 }
 
 /// The payload of a [`COMPONENTS_EXTENSION`], which must be exactly a non-zero count.
+#[inline(always)]
 fn read_components_extension(mut payload: Reader<'_>) -> Result<u32, DecodeError> {
     let k = payload.varint32("component count")?;
     payload.expect_end("component extension length")?;
@@ -331,6 +342,7 @@ fn read_components_extension(mut payload: Reader<'_>) -> Result<u32, DecodeError
 }
 
 /// The payload of a [`LIMITS_EXTENSION`], which must hold the limits and nothing after them.
+#[inline(always)]
 fn read_limits_extension(mut payload: Reader<'_>) -> Result<Limits, DecodeError> {
     let limits = read_limits(&mut payload)?;
     payload.expect_end("limits extension length")?;
