@@ -62,7 +62,7 @@ mod firmware {
     use armflow_core::{CollisionCheck, InferenceError, Sampler};
     use armflow_firmware_sim::boot::BootError;
     use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS, OBSTACLE_CAPACITY};
-    use armflow_firmware_sim::controller::{Budget, Controller, Handoff, Probe, TickError};
+    use armflow_firmware_sim::controller::{Budget, Controller, Handoff, Probe, Stats, TickError};
     use armflow_firmware_sim::run::{self, write_common_fields, write_hex_list, write_json_str};
     use armflow_firmware_sim::status::{TELEMETRY_MISMATCH, UNUSABLE_INPUT};
     use armflow_firmware_sim::telemetry::{DigestSink, Frame, LastFrame, emit};
@@ -156,7 +156,6 @@ mod firmware {
     }
 
     impl Probe<JOINTS> for ImageProbe {
-        #[inline(always)]
         fn now(&mut self) -> u64 {
             icount::now()
         }
@@ -183,6 +182,32 @@ mod firmware {
         }
     }
 
+    impl ImageProbe {
+        /// Nothing measured, nothing kept.
+        const fn new() -> Self {
+            Self {
+                sample_ticks: 0,
+                draws: 0,
+                check_ticks: 0,
+                checks: 0,
+                check_max: 0,
+                free_ticks: 0,
+                free_checks: 0,
+                tick_max: 0,
+                tick_total: 0,
+                first: [[0.0; JOINTS]; KEEP],
+                kept: 0,
+            }
+        }
+    }
+
+    /// The telemetry sinks: the digest of every frame, and the last frame (read back).
+    type Sink = (DigestSink, LastFrame);
+
+    /// Writes to the semihosting output; its errors leave nothing sensible to do, so they are
+    /// ignored.
+    macro_rules! say { ($out:expr, $($t:tt)*) => { let _ = write!($out, $($t)*); } }
+
     #[entry]
     fn main() -> ! {
         let Ok(mut out) = hio::hstdout() else {
@@ -191,43 +216,17 @@ mod firmware {
         let Some(p) = Peripherals::take() else {
             exit::failure()
         };
-        // Semihosting output errors leave nothing sensible to do: ignore them.
-        macro_rules! say { ($($t:tt)*) => { let _ = write!(out, $($t)*); } }
         icount::init(p.SYST);
-        let mut sink = (DigestSink::default(), LastFrame::default());
+        let mut sink: Sink = (DigestSink::default(), LastFrame::default());
 
-        let scene = match built::check::<OBSTACLE_CAPACITY>() {
-            Ok(s) => s,
-            Err(e) => {
-                say!("scene refused: {e}\n{{\"error\":");
-                let _ = write_json_str(&mut out, &e);
-                // Spelled out rather than formatted, so the image's code and flash size stay as
-                // they were; the assertion ties the text to the constant.
-                const _: () = assert!(UNUSABLE_INPUT == 64);
-                say!(",\"error_code\":64}}\n");
-                exit::with_code(u32::from(UNUSABLE_INPUT))
-            }
-        };
+        let scene = scene_or_exit(&mut out);
         // The weights must be for this arm's joint limits; the planar arm has none.
         let limits = scene.joint_limits();
 
         let boot_start = icount::now();
         let booted = boot_model(&limits);
         let boot_insns = icount::ticks_to_insns(icount::now() - boot_start);
-        let (model, sampler) = match booted {
-            Ok(m) => m,
-            Err(e) => {
-                emit(&mut sink, &Frame::BootFailed { code: e.code() });
-                let code = match sink.1.decode() {
-                    Some(Ok(Frame::BootFailed { code })) => code,
-                    _ => e.code(),
-                };
-                say!("boot failed: error code {code}: {e}\n{{\"error\":");
-                let _ = write_json_str(&mut out, &e);
-                say!(",\"error_code\":{code}}}\n");
-                exit::with_code(u32::from(code))
-            }
-        };
+        let (model, sampler) = booted_or_exit(booted, &mut sink, &mut out);
         let header = armflow_firmware_sim::boot::read_any_header(built::BLOB);
         let crc = header.map_or(0, |h| h.crc);
         let params = header.map_or(0, |h| h.arch.param_count());
@@ -235,29 +234,8 @@ mod firmware {
             &mut sink,
             &run::booted(model.arch(), params, sampler.nfe(), crc),
         );
-        let mut probe = ImageProbe {
-            sample_ticks: 0,
-            draws: 0,
-            check_ticks: 0,
-            checks: 0,
-            check_max: 0,
-            free_ticks: 0,
-            free_checks: 0,
-            tick_max: 0,
-            tick_total: 0,
-            first: [[0.0; JOINTS]; KEEP],
-            kept: 0,
-        };
-        // The cost of a pair of readings with nothing between them, as the controller takes
-        // them around a draw: subtracted from every span (mean of many, in 1/1000 instruction).
-        const CALIBRATION: u64 = 1000;
-        let mut empty = 0;
-        for _ in 0..CALIBRATION {
-            let a = probe.now();
-            let b = probe.now();
-            empty += b - a;
-        }
-        let overhead_milli = icount::ticks_to_insns(empty) * 1000 / CALIBRATION;
+        let mut probe = ImageProbe::new();
+        let overhead_milli = measure_overhead(&mut probe);
 
         let mut controller = Controller::new(
             &model,
@@ -271,49 +249,211 @@ mod firmware {
         let loop_stack = stack::high_water_bytes().saturating_sub(base);
         let stack_peak = stack::high_water_bytes();
 
-        // The classical baseline, measured the same way: uniform rejection sampling with the
-        // same exact check until BASELINE draws are free.
-        let mut rng = Prng::seed_from_u64(run::rejection_seed(built::SEED));
-        let base_start = icount::now();
-        let (rejection_draws, rejection_fnv) =
-            run::rejection::<_, _, JOINTS>(&scene, &mut rng, built::BASELINE);
-        let rejection_ticks = icount::now() - base_start;
-        let rejection_milli = icount::ticks_to_insns(rejection_ticks) * 1000;
-        let rejection_per_valid = rejection_milli / u64::from(built::BASELINE.max(1)) / 1000;
-
+        let baseline = Baseline::measure(&scene);
         let stats = *controller.stats();
-        // The report's statistics are the ones decoded from the last telemetry frame.
+        let decoded = telemetry_stats_or_exit(&sink, &stats, &mut out);
+        let report = Report {
+            costs: Costs::of(&probe, overhead_milli, &stats),
+            baseline,
+            overhead_milli,
+            boot_insns,
+            stack_peak,
+            loop_stack,
+            params,
+            nfe: sampler.nfe(),
+        };
+        write_report(&mut out, &probe, &decoded, &sink.0, &report);
+        exit::success()
+    }
+
+    /// The baked scene's collision check; a refused scene is reported and ends the run with
+    /// `UNUSABLE_INPUT`.
+    fn scene_or_exit(out: &mut hio::HostStream) -> built::Check {
+        match built::check::<OBSTACLE_CAPACITY>() {
+            Ok(s) => s,
+            Err(e) => {
+                say!(out, "scene refused: {e}\n{{\"error\":");
+                let _ = write_json_str(out, &e);
+                // Spelled out rather than formatted, so the image's code and flash size stay as
+                // they were; the assertion ties the text to the constant.
+                const _: () = assert!(UNUSABLE_INPUT == 64);
+                say!(out, ",\"error_code\":64}}\n");
+                exit::with_code(u32::from(UNUSABLE_INPUT))
+            }
+        }
+    }
+
+    /// The booted model and sampler; refused weights are reported (through a telemetry frame,
+    /// whose code is the one printed) and end the run with the boot error's code.
+    fn booted_or_exit<M>(
+        booted: Result<(M, Sampler), BootError>,
+        sink: &mut Sink,
+        out: &mut hio::HostStream,
+    ) -> (M, Sampler) {
+        match booted {
+            Ok(m) => m,
+            Err(e) => {
+                emit(sink, &Frame::BootFailed { code: e.code() });
+                let code = match sink.1.decode() {
+                    Some(Ok(Frame::BootFailed { code })) => code,
+                    _ => e.code(),
+                };
+                say!(out, "boot failed: error code {code}: {e}\n{{\"error\":");
+                let _ = write_json_str(out, &e);
+                say!(out, ",\"error_code\":{code}}}\n");
+                exit::with_code(u32::from(code))
+            }
+        }
+    }
+
+    /// The cost of a pair of readings with nothing between them, as the controller takes them
+    /// around a draw: subtracted from every span (mean of many, in 1/1000 instruction).
+    fn measure_overhead(probe: &mut ImageProbe) -> u64 {
+        const CALIBRATION: u64 = 1000;
+        let mut empty = 0;
+        for _ in 0..CALIBRATION {
+            let a = probe.now();
+            let b = probe.now();
+            empty += b - a;
+        }
+        icount::ticks_to_insns(empty) * 1000 / CALIBRATION
+    }
+
+    /// The classical baseline, measured the same way: uniform rejection sampling with the same
+    /// exact check until `BASELINE` draws are free.
+    struct Baseline {
+        draws: u64,
+        fnv: u64,
+        per_valid: u64,
+    }
+
+    impl Baseline {
+        fn measure(scene: &built::Check) -> Self {
+            let mut rng = Prng::seed_from_u64(run::rejection_seed(built::SEED));
+            let base_start = icount::now();
+            let (draws, fnv) = run::rejection::<_, _, JOINTS>(scene, &mut rng, built::BASELINE);
+            let ticks = icount::now() - base_start;
+            let milli = icount::ticks_to_insns(ticks) * 1000;
+            let per_valid = milli / u64::from(built::BASELINE.max(1)) / 1000;
+            Self {
+                draws,
+                fnv,
+                per_valid,
+            }
+        }
+    }
+
+    /// The statistics decoded from the last telemetry frame, which must be the loop's; else the
+    /// run ends with `TELEMETRY_MISMATCH`.
+    fn telemetry_stats_or_exit(sink: &Sink, stats: &Stats, out: &mut hio::HostStream) -> Stats {
         let decoded = match sink.1.decode() {
             Some(Ok(Frame::Stats(s))) => s,
             _ => {
-                say!("telemetry: the last frame is not a statistics report\n");
+                say!(
+                    out,
+                    "telemetry: the last frame is not a statistics report\n"
+                );
                 exit::with_code(u32::from(TELEMETRY_MISMATCH))
             }
         };
-        if decoded != stats {
-            say!("telemetry disagrees with the loop\n");
+        if decoded != *stats {
+            say!(out, "telemetry disagrees with the loop\n");
             exit::with_code(u32::from(TELEMETRY_MISMATCH))
         }
-        let draws = probe.draws.max(1);
-        let sample_milli = icount::ticks_to_insns(probe.sample_ticks) * 1000;
-        let per_sample_milli = sample_milli.saturating_sub(probe.draws * overhead_milli) / draws;
-        let tick_max = icount::ticks_to_insns(probe.tick_max).saturating_sub(overhead_milli / 1000);
-        let tick_mean = icount::ticks_to_insns(probe.tick_total) / u64::from(stats.ticks.max(1));
-        let check_milli = icount::ticks_to_insns(probe.check_ticks) * 1000;
-        let per_check_milli =
-            check_milli.saturating_sub(probe.checks * overhead_milli) / probe.checks.max(1);
-        let free_milli = icount::ticks_to_insns(probe.free_ticks) * 1000;
-        let per_free_milli = free_milli.saturating_sub(probe.free_checks * overhead_milli)
-            / probe.free_checks.max(1);
-        let check_max =
-            icount::ticks_to_insns(probe.check_max).saturating_sub(overhead_milli / 1000);
+        decoded
+    }
 
-        say!("{{");
-        let _ = write_hex_list(&mut out, "samples_hex", &probe.first[..probe.kept]);
-        say!("}}\n{{");
+    /// The probe's spans in instructions, with the readings' overhead taken off: means in
+    /// 1/1000 instruction (`_milli`), maxima and the tick mean in whole instructions.
+    struct Costs {
+        per_sample_milli: u64,
+        tick_max: u64,
+        tick_mean: u64,
+        per_check_milli: u64,
+        per_free_milli: u64,
+        check_max: u64,
+    }
+
+    impl Costs {
+        fn of(probe: &ImageProbe, overhead_milli: u64, stats: &Stats) -> Self {
+            let draws = probe.draws.max(1);
+            let sample_milli = icount::ticks_to_insns(probe.sample_ticks) * 1000;
+            let per_sample_milli =
+                sample_milli.saturating_sub(probe.draws * overhead_milli) / draws;
+            let tick_max =
+                icount::ticks_to_insns(probe.tick_max).saturating_sub(overhead_milli / 1000);
+            let tick_mean =
+                icount::ticks_to_insns(probe.tick_total) / u64::from(stats.ticks.max(1));
+            let check_milli = icount::ticks_to_insns(probe.check_ticks) * 1000;
+            let per_check_milli =
+                check_milli.saturating_sub(probe.checks * overhead_milli) / probe.checks.max(1);
+            let free_milli = icount::ticks_to_insns(probe.free_ticks) * 1000;
+            let per_free_milli = free_milli.saturating_sub(probe.free_checks * overhead_milli)
+                / probe.free_checks.max(1);
+            let check_max =
+                icount::ticks_to_insns(probe.check_max).saturating_sub(overhead_milli / 1000);
+            Self {
+                per_sample_milli,
+                tick_max,
+                tick_mean,
+                per_check_milli,
+                per_free_milli,
+                check_max,
+            }
+        }
+    }
+
+    /// What the report adds to the loop's statistics.
+    struct Report {
+        costs: Costs,
+        baseline: Baseline,
+        /// The cost of an empty pair of readings, in 1/1000 instruction.
+        overhead_milli: u64,
+        boot_insns: u64,
+        stack_peak: usize,
+        loop_stack: usize,
+        params: usize,
+        nfe: u32,
+    }
+
+    /// The two report lines: the kept draws' bits, then the statistics and measurements.
+    fn write_report(
+        out: &mut hio::HostStream,
+        probe: &ImageProbe,
+        decoded: &Stats,
+        digest: &DigestSink,
+        report: &Report,
+    ) {
+        let Report {
+            costs:
+                Costs {
+                    per_sample_milli,
+                    tick_max,
+                    tick_mean,
+                    per_check_milli,
+                    per_free_milli,
+                    check_max,
+                },
+            baseline:
+                Baseline {
+                    draws: rejection_draws,
+                    fnv: rejection_fnv,
+                    per_valid: rejection_per_valid,
+                },
+            overhead_milli,
+            boot_insns,
+            stack_peak,
+            loop_stack,
+            params,
+            nfe,
+        } = *report;
+        say!(out, "{{");
+        let _ = write_hex_list(out, "samples_hex", &probe.first[..probe.kept]);
+        say!(out, "}}\n{{");
         let first = &probe.first[..probe.kept.min(8)];
-        let _ = write_common_fields(&mut out, &decoded, first, &sink.0);
+        let _ = write_common_fields(out, decoded, first, digest);
         say!(
+            out,
             ",\"instructions_per_sample\":{},\"instructions_per_check\":{},\
              \"instructions_per_free_check\":{},\"instructions_per_check_max\":{check_max},\"instructions_per_tick_max\":{tick_max},\
              \"instructions_per_tick_mean\":{tick_mean},\"measure_overhead_instructions\":{}.{:03},\
@@ -328,13 +468,12 @@ mod firmware {
             per_free_milli / 1000,
             overhead_milli / 1000,
             overhead_milli % 1000,
-            sampler.nfe(),
+            nfe,
             built::SEED,
             built::SCENE_KIND,
             built::QUANTIZED,
             CPU,
             built::BASELINE,
         );
-        exit::success()
     }
 }
