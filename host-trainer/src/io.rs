@@ -1,4 +1,5 @@
-//! Atomic file writes: a temporary file in the same directory, then a rename.
+//! Atomic file writes (a temporary file in the same directory, then a rename), reads that name
+//! the file they fail on, and buffered writes to stdout.
 
 use crate::error::input;
 use anyhow::{Context, Result};
@@ -59,6 +60,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         w.write_all(bytes)?;
         Ok(())
     })
+}
+
+/// Runs `write` on a buffered, locked stdout, then flushes it: the `run` of a command that
+/// writes through its `run_to`.
+pub fn to_stdout(write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    write(&mut out)?;
+    out.flush()?;
+    Ok(())
 }
 
 /// Reads a whole file, with an input error naming it when it cannot be read.

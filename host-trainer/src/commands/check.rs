@@ -35,10 +35,7 @@ pub fn run_to(args: &CheckArgs, out: &mut dyn Write) -> Result<()> {
 
 /// Runs `armflow check` to stdout.
 pub fn run(args: &CheckArgs) -> Result<()> {
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    run_to(args, &mut out)?;
-    out.flush()?;
-    Ok(())
+    crate::io::to_stdout(|out| run_to(args, out))
 }
 
 #[cfg(test)]

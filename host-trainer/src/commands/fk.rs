@@ -57,10 +57,7 @@ pub fn run_to(args: &FkArgs, out: &mut dyn Write) -> Result<()> {
 
 /// Runs `armflow fk` to stdout.
 pub fn run(args: &FkArgs) -> Result<()> {
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    run_to(args, &mut out)?;
-    out.flush()?;
-    Ok(())
+    crate::io::to_stdout(|out| run_to(args, out))
 }
 
 #[cfg(test)]

@@ -46,8 +46,5 @@ pub fn run_to(args: &VelocityArgs, out: &mut dyn Write) -> Result<()> {
 
 /// Runs `armflow velocity` to stdout.
 pub fn run(args: &VelocityArgs) -> Result<()> {
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    run_to(args, &mut out)?;
-    out.flush()?;
-    Ok(())
+    crate::io::to_stdout(|out| run_to(args, out))
 }
