@@ -133,37 +133,29 @@ fn dispatch<S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize>(
     cond: &[f32],
     out: &mut [[f32; D]],
 ) -> Result<(), InferenceError> {
+    let job = Job::<_, A, Z, D, 8> {
+        m,
+        model,
+        sampler,
+        starts,
+        cond,
+        out,
+    };
     #[cfg(target_arch = "x86_64")]
     match isa {
         Isa::Avx512 => {
             if let Some(simd) = pulp::x86::V4::try_new() {
-                let job = Job::<_, A, Z, D, 16> {
-                    m,
-                    model,
-                    sampler,
-                    starts,
-                    cond,
-                    out,
-                };
-                return pulp::Simd::vectorize(simd, job);
+                return pulp::Simd::vectorize(simd, job.lanes::<16>());
             }
         }
         Isa::Avx2 => {
             if let Some(simd) = pulp::x86::V3::try_new() {
-                let job = Job::<_, A, Z, D, 8> {
-                    m,
-                    model,
-                    sampler,
-                    starts,
-                    cond,
-                    out,
-                };
                 return pulp::Simd::vectorize(simd, job);
             }
         }
         Isa::Baseline => {}
     }
-    sampler.integrate_batch_with(model, starts, cond, out, Lanes::<8>, m)
+    job.run()
 }
 
 /// One call of the block integrator, for `pulp` to run inside a function compiled for an
@@ -178,13 +170,25 @@ struct Job<'a, S, A, Z: Shape, const D: usize, const N: usize> {
     out: &'a mut [[f32; D]],
 }
 
-impl<S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize, const N: usize> pulp::WithSimd
-    for Job<'_, S, A, Z, D, N>
+impl<'a, S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize, const N: usize>
+    Job<'a, S, A, Z, D, N>
 {
-    type Output = Result<(), InferenceError>;
-
+    /// The same job on `M` lanes.
     #[inline(always)]
-    fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) -> Self::Output {
+    fn lanes<const M: usize>(self) -> Job<'a, S, A, Z, D, M> {
+        Job {
+            m: self.m,
+            model: self.model,
+            sampler: self.sampler,
+            starts: self.starts,
+            cond: self.cond,
+            out: self.out,
+        }
+    }
+
+    /// Runs the block integrator on `N` lanes, compiled for the instruction set of the caller.
+    #[inline(always)]
+    fn run(self) -> Result<(), InferenceError> {
         self.sampler.integrate_batch_with(
             self.model,
             self.starts,
@@ -193,6 +197,17 @@ impl<S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize, const N: usize> p
             Lanes::<N>,
             self.m,
         )
+    }
+}
+
+impl<S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize, const N: usize> pulp::WithSimd
+    for Job<'_, S, A, Z, D, N>
+{
+    type Output = Result<(), InferenceError>;
+
+    #[inline(always)]
+    fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) -> Self::Output {
+        self.run()
     }
 }
 

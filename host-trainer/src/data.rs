@@ -111,23 +111,12 @@ mod tests {
         let s = LoadedScene::from_text(crate::scene::SEED_SCENE, "seed")
             .unwrap()
             .check;
-        let a = rejection_sample(
-            &*s,
-            500,
-            &mut Prng::seed_from_u64(3),
-            Rejection::default(),
-            |_| {},
-        )
-        .unwrap();
-        let b = rejection_sample(
-            &*s,
-            500,
-            &mut Prng::seed_from_u64(3),
-            Rejection::default(),
-            |_| {},
-        )
-        .unwrap();
-        assert_eq!(a, b);
+        let draw = || {
+            let mut rng = Prng::seed_from_u64(3);
+            rejection_sample(&*s, 500, &mut rng, Rejection::default(), |_| {}).unwrap()
+        };
+        let a = draw();
+        assert_eq!(a, draw());
         assert!(a.chunks(2).all(|q| s.is_free(q)));
         let m = Rejection { margin: Some(0.2) };
         let c = rejection_sample(&*s, 200, &mut Prng::seed_from_u64(3), m, |_| {}).unwrap();

@@ -3,6 +3,8 @@
 use super::canvas::*;
 use crate::error::input;
 use anyhow::Result;
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -62,42 +64,45 @@ pub(crate) fn loss_curve(loss: &[(f64, f64)], source: &str, path: &Path) -> Resu
             let mut c = b
                 .build_cartesian_2d(x0..x1, (lo * 0.9..hi * 1.1).log_scale())
                 .map_err(pe)?;
-            c.configure_mesh()
-                .light_line_style(TRANSPARENT)
-                .x_desc("step")
-                .y_desc("loss (log scale)")
-                .x_label_formatter(&|x| format!("{x:.0}"))
-                .y_label_formatter(&|y| format!("{y:.3}"))
-                .y_labels(12)
-                .label_style((FONT, 14))
-                .draw()
-                .map_err(pe)?;
-            c.draw_series(LineSeries::new(
-                loss.iter().copied(),
-                SAMPLE.stroke_width(2),
-            ))
-            .map_err(pe)?;
+            draw_loss(&mut c, loss, true)?;
         } else {
             let pad = (hi - lo).abs().max(1e-9) * 0.05;
             let mut c = b
                 .build_cartesian_2d(x0..x1, lo - pad..hi + pad)
                 .map_err(pe)?;
-            c.configure_mesh()
-                .light_line_style(TRANSPARENT)
-                .x_desc("step")
-                .y_desc("loss")
-                .x_label_formatter(&|x| format!("{x:.0}"))
-                .label_style((FONT, 14))
-                .draw()
-                .map_err(pe)?;
-            c.draw_series(LineSeries::new(
-                loss.iter().copied(),
-                SAMPLE.stroke_width(2),
-            ))
-            .map_err(pe)?;
+            draw_loss(&mut c, loss, false)?;
         }
         Ok(())
     })
+}
+
+/// Draws the axes and the curve into `c`: on a log-scale loss axis (`log`, with its own labels
+/// and twelve ticks) or a linear one.
+fn draw_loss<Y>(
+    c: &mut ChartContext<'_, BitMapBackend<'_>, Cartesian2d<RangedCoordf64, Y>>,
+    loss: &[(f64, f64)],
+    log: bool,
+) -> Result<()>
+where
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let step_label = |x: &f64| format!("{x:.0}");
+    let loss_label = |y: &f64| format!("{y:.3}");
+    let mut mesh = c.configure_mesh();
+    mesh.light_line_style(TRANSPARENT)
+        .x_desc("step")
+        .y_desc(if log { "loss (log scale)" } else { "loss" })
+        .x_label_formatter(&step_label);
+    if log {
+        mesh.y_label_formatter(&loss_label).y_labels(12);
+    }
+    mesh.label_style((FONT, 14)).draw().map_err(pe)?;
+    c.draw_series(LineSeries::new(
+        loss.iter().copied(),
+        SAMPLE.stroke_width(2),
+    ))
+    .map_err(pe)?;
+    Ok(())
 }
 
 #[cfg(test)]
