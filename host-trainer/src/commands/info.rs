@@ -6,7 +6,7 @@ use crate::weights::DEFAULT_WEIGHTS;
 use anyhow::Result;
 use armflow_core::format::Header;
 use armflow_core::mixture::Components;
-use armflow_core::{Tensor, TimeConditioning, format};
+use armflow_core::{Arch, Tensor, TimeConditioning, format};
 use std::io::Write;
 
 /// Writes the description of the weights named by `args` to `out`.
@@ -55,7 +55,7 @@ struct Description {
 
 impl Description {
     /// Reads the header of `bytes` and what follows from it; `name` prefixes any error.
-    fn read(bytes: &[u8], name: String) -> Result<Description> {
+    fn read(bytes: &[u8], name: String) -> Result<Self> {
         let h = format::read_header(bytes).map_err(|e| input(format!("{name}: {e}")))?;
         let a = h.arch;
         let shape = format!(
@@ -81,7 +81,7 @@ impl Description {
             ),
         };
         let limits = (0..a.joints as usize).map(|j| a.limits.get(j)).collect();
-        Ok(Description {
+        Ok(Self {
             name,
             h,
             shape,
@@ -181,14 +181,7 @@ impl Description {
         writeln!(out, "residual        {}", a.residual)?;
         writeln!(out, "time            {}", self.time)?;
         writeln!(out, "parameters      {}", a.param_count())?;
-        writeln!(out, "MACs per eval   {}", a.macs_per_eval())?;
-        writeln!(
-            out,
-            "default solver  {}, {} steps, {} network evaluations per sample",
-            a.solver.name(),
-            a.steps,
-            a.solver.nfe(a.steps)
-        )?;
+        write_cost_lines(out, a.macs_per_eval(), a)?;
         writeln!(
             out,
             "shape           {}, {}",
@@ -197,6 +190,20 @@ impl Description {
         )?;
         Ok(())
     }
+}
+
+/// `info`'s lines on what a sample costs: `macs` per network evaluation, and the default
+/// solver of `a` with its evaluations per sample.
+pub(crate) fn write_cost_lines(out: &mut dyn Write, macs: usize, a: &Arch) -> Result<()> {
+    writeln!(out, "MACs per eval   {macs}")?;
+    writeln!(
+        out,
+        "default solver  {}, {} steps, {} network evaluations per sample",
+        a.solver.name(),
+        a.steps,
+        a.solver.nfe(a.steps)
+    )?;
+    Ok(())
 }
 
 /// The last word of `info`'s shape line.

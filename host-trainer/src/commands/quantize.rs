@@ -2,7 +2,7 @@
 //! description `armflow info` prints of a quantised file.
 
 use crate::cli::QuantizeArgs;
-use crate::commands::info::{Table, supported_word};
+use crate::commands::info::{Table, supported_word, write_cost_lines};
 use crate::error::input;
 use crate::quantize::{Options, Report, quantize};
 use crate::weights::LoadedWeights;
@@ -88,7 +88,7 @@ struct Description<'a> {
 
 impl<'a> Description<'a> {
     /// Checks `bytes` and reads what the description shows; `name` prefixes any error.
-    fn read(bytes: &[u8], name: &'a str) -> Result<Description<'a>> {
+    fn read(bytes: &[u8], name: &'a str) -> Result<Self> {
         let l = quant::validate(bytes).map_err(|e| input(format!("{name}: {e}")))?;
         let f32s = |t: QTensor| -> Vec<f32> {
             (0..l.lens[t.index()])
@@ -120,7 +120,7 @@ impl<'a> Description<'a> {
         .iter()
         .map(|t| l.lens[t.index()])
         .sum::<usize>();
-        Ok(Description {
+        Ok(Self {
             name,
             l,
             input_scale: f32s(QTensor::InputScale),
@@ -242,14 +242,7 @@ impl<'a> Description<'a> {
             writeln!(out, "                hidden {i} {} (C = {c})", range(layer))?;
         }
         writeln!(out, "                output {}", exps(&self.out_w))?;
-        writeln!(out, "MACs per eval   {}", q.macs_per_eval())?;
-        writeln!(
-            out,
-            "default solver  {}, {} steps, {} network evaluations per sample",
-            a.solver.name(),
-            a.steps,
-            a.solver.nfe(a.steps)
-        )?;
+        write_cost_lines(out, q.macs_per_eval(), a)?;
         writeln!(
             out,
             "shape           (D={}, F={}, C={c}, H={}, K={}), {}",

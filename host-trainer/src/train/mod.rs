@@ -283,9 +283,9 @@ impl Batch {
     fn interpolate(&mut self, periodic: &[bool]) {
         let d = self.d;
         for i in 0..self.b {
-            for j in 0..d {
+            for (j, &periodic) in periodic.iter().enumerate().take(d) {
                 let a = self.x0[i * d + j];
-                let z = a + pairing::joint_diff(a, self.x1[i * d + j], periodic[j]);
+                let z = a + pairing::joint_diff(a, self.x1[i * d + j], periodic);
                 self.xt[i * d + j] = (1.0 - self.t[i]) * a + self.t[i] * z;
                 self.target[i * d + j] = z - a;
             }
@@ -326,7 +326,7 @@ impl LossLog {
     /// Adds step `step`'s loss; at the end of a stretch records its mean and reports it.
     fn add(&mut self, step: usize, l: f32, progress: &mut impl FnMut(usize, f32)) {
         self.running += l as f64;
-        if (step + 1) % self.every == 0 || step + 1 == self.steps {
+        if (step + 1).is_multiple_of(self.every) || step + 1 == self.steps {
             let count = (step % self.every + 1) as f64;
             let mean = (self.running / count) as f32;
             self.points.push((step + 1, mean));
