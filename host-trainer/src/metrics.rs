@@ -65,13 +65,7 @@ impl Histogram2 {
 
     /// Total-variation distance `0.5 * sum |p - q|` between the two normalised histograms.
     pub fn tv(&self, other: &Self) -> f64 {
-        let (n, m) = (self.total.max(1) as f64, other.total.max(1) as f64);
-        0.5 * self
-            .counts
-            .iter()
-            .zip(&other.counts)
-            .map(|(&a, &b)| (a as f64 / n - b as f64 / m).abs())
-            .sum::<f64>()
+        tv(&self.counts, self.total, &other.counts, other.total)
     }
 
     /// Share of `reference`'s occupied cells that this histogram also occupies.
@@ -94,6 +88,22 @@ impl Default for Histogram2 {
     fn default() -> Self {
         Self::new()
     }
+}
+
+/// Total-variation distance `0.5 * sum |p - q|` between two histograms of the same cells, given
+/// as counts and their totals (a total of 0 counts as 1): the one definition every figure uses.
+///
+/// # Example
+/// ```
+/// assert_eq!(armflow_trainer::metrics::tv(&[2, 0], 2, &[0, 4], 4), 1.0);
+/// ```
+pub fn tv(a: &[u64], a_total: u64, b: &[u64], b_total: u64) -> f64 {
+    let (n, m) = (a_total.max(1) as f64, b_total.max(1) as f64);
+    0.5 * a
+        .iter()
+        .zip(b)
+        .map(|(&a, &b)| (a as f64 / n - b as f64 / m).abs())
+        .sum::<f64>()
 }
 
 #[cfg(test)]

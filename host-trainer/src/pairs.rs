@@ -166,15 +166,14 @@ impl PairHistograms {
     /// If `reference` has a different number of joints.
     pub fn tv_per_pair(&self, reference: &Self) -> Vec<f64> {
         assert_eq!(self.d, reference.d, "pair histograms of different arms");
-        let (n, m) = (self.total.max(1) as f64, reference.total.max(1) as f64);
         (0..self.pairs())
             .map(|p| {
-                0.5 * self
-                    .counts(p)
-                    .iter()
-                    .zip(reference.counts(p))
-                    .map(|(&a, &b)| (a as f64 / n - b as f64 / m).abs())
-                    .sum::<f64>()
+                crate::metrics::tv(
+                    self.counts(p),
+                    self.total,
+                    reference.counts(p),
+                    reference.total,
+                )
             })
             .collect()
     }
