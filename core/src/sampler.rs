@@ -307,8 +307,11 @@ impl Sampler {
     where
         S: AsRef<[f32]>,
     {
+        // One storage for every block: a run-time shape's buffers are large, and building
+        // them for each evaluation cost more than the arithmetic on a small model.
+        let mut storage = (Z::BlockScratch::<N>::empty(), Z::Lanes::<N>::empty());
         for (block, dst) in starts.chunks(N.max(1)).zip(out.chunks_mut(N.max(1))) {
-            self.integrate_block::<S, A, Z, D, N>(m, model, block, cond, dst)?;
+            self.integrate_block::<S, A, Z, D, N>(m, model, block, cond, dst, &mut storage)?;
         }
         Ok(())
     }
@@ -323,6 +326,7 @@ impl Sampler {
         block: &[Start<D>],
         cond: &[f32],
         dst: &mut [[f32; D]],
+        (storage, lanes): &mut (Z::BlockScratch<N>, Z::Lanes<N>),
     ) -> Result<(), InferenceError>
     where
         S: AsRef<[f32]>,
@@ -346,28 +350,28 @@ impl Sampler {
             core::array::from_fn(|j| core::array::from_fn(|s| lane(s).x0[j]));
         let ks: [usize; N] = core::array::from_fn(|s| lane(s).component.unwrap_or(0));
         let code = first.component.map(|_| &ks);
-        let mut lanes = Z::Lanes::<N>::empty();
-        let columns = model.code_columns(code, &mut lanes);
+        let columns = model.code_columns(code, lanes);
         let k_max = self.steps;
         let dt = 1.0 / k_max as f32;
         let half = 0.5 * dt;
         for k in 0..k_max {
             let t = self.solver.time(k, k_max);
-            let k1 = model.velocity_coded(m, &x, code, columns, cond, t)?;
+            let k1 = model.velocity_coded(m, &x, (code, columns), cond, t, storage)?;
             match self.solver {
                 Solver::Euler | Solver::LinspaceEuler => axpy(&mut x, &k1, dt),
                 Solver::Midpoint => {
                     let mut mid = x;
                     axpy(&mut mid, &k1, half);
                     let t = half_grid(k, k_max);
-                    let k2 = model.velocity_coded(m, &mid, code, columns, cond, t)?;
+                    let k2 = model.velocity_coded(m, &mid, (code, columns), cond, t, storage)?;
                     axpy(&mut x, &k2, dt);
                 }
                 Solver::Heun => {
                     let mut end = x;
                     axpy(&mut end, &k1, dt);
                     let t = grid(k + 1, k_max);
-                    let mut k2 = model.velocity_coded(m, &end, code, columns, cond, t)?;
+                    let mut k2 =
+                        model.velocity_coded(m, &end, (code, columns), cond, t, storage)?;
                     for (b, a) in k2.iter_mut().zip(&k1) {
                         for (v, &u) in b.iter_mut().zip(a) {
                             *v += u; // k1 + k2: addition commutes exactly

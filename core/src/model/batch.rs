@@ -192,7 +192,8 @@ where
     ) -> Result<[[f32; N]; D], InferenceError> {
         let mut lanes = Z::Lanes::<N>::empty();
         let columns = self.code_columns(code, &mut lanes);
-        self.velocity_coded(Exact, x, code, columns, cond, t)
+        let mut storage = Z::BlockScratch::<N>::empty();
+        self.velocity_coded(Exact, x, (code, columns), cond, t, &mut storage)
     }
 
     /// The input weight of each lane's own code bit, `columns[o][s] = W_in[o][w + ks[s]]` (`w`
@@ -221,16 +222,18 @@ where
     }
 
     /// [`velocity_lanes`](Self::velocity_lanes) with the code's columns gathered already
-    /// (`columns` from [`code_columns`](Self::code_columns) of `code`, or `None`).
+    /// (`columns` from [`code_columns`](Self::code_columns) of `code`, or `None`), in the
+    /// caller's `storage` (one for a whole batch: a [`Dyn`](super::Dyn) shape's buffers have
+    /// the format's largest capacities, and only their lengths are zeroed for each call).
     #[inline(always)]
     pub(crate) fn velocity_coded<const N: usize, A: Accumulate>(
         &self,
         m: A,
         x: &[[f32; N]; D],
-        code: Option<&[usize; N]>,
-        columns: Option<&[[f32; N]]>,
+        (code, columns): (Option<&[usize; N]>, Option<&[[f32; N]]>),
         cond: &[f32],
         t: f32,
+        storage: &mut Z::BlockScratch<N>,
     ) -> Result<[[f32; N]; D], InferenceError> {
         let table = match code {
             Some(_) => self.arch.components as usize,
@@ -254,14 +257,13 @@ where
         if !t.is_finite() || x.iter().flatten().chain(cond).any(|v| !v.is_finite()) {
             return Err(InferenceError::NonFinite);
         }
-        let mut storage = Z::BlockScratch::<N>::empty();
         let BlockScratch {
             input,
             h,
             z,
             time,
             embedding,
-        } = self.shape.block_scratch(&mut storage);
+        } = self.shape.block_scratch(storage);
         self.time_term_into(t, time, embedding)?;
         // Two blocks used in turn, swapped by reference: a layer without a residual writes the
         // other one and no block is copied.

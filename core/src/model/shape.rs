@@ -243,6 +243,7 @@ impl<const F: usize, const C: usize, const E: usize, const L: usize> Shape for F
         &self,
         s: &'a mut FixedBlocks<F, C, E, N>,
     ) -> BlockScratch<'a, N> {
+        *s = FixedBlocks::empty();
         BlockScratch {
             input: &mut s.input,
             h: &mut s.h,
@@ -253,6 +254,7 @@ impl<const F: usize, const C: usize, const E: usize, const L: usize> Shape for F
     }
     #[inline(always)]
     fn hidden_lanes<'a, const N: usize>(&self, s: &'a mut FixedLanes<C, N>) -> &'a mut [[f32; N]] {
+        s.0 = [[0.0; N]; C];
         &mut s.0
     }
 }
@@ -278,7 +280,9 @@ pub struct Dyn {
 #[inline(always)]
 fn fill<T: Clone, const N: usize>(out: &mut heapless::Vec<T, N>, n: usize, v: T) {
     // `n <= N` always holds for a checked shape; a longer `n` would leave the buffer short,
-    // and the kernels stop at the shortest slice rather than panic.
+    // and the kernels stop at the shortest slice rather than panic. Cleared first, so storage
+    // lent again (the batch path keeps one for every block) is zeroed again, to its length only.
+    out.clear();
     let _ = out.resize(n.min(N), v);
 }
 
