@@ -212,7 +212,7 @@ impl Sampler {
     }
 }
 
-/// Batches: the network evaluated on blocks of samples ([`Model::velocity_lanes`]), giving the
+/// Batches: the network evaluated on blocks of samples ([`Model::velocity_lanes`](crate::ModelInner::velocity_lanes)), giving the
 /// single-sample path's configurations bit for bit.
 impl Sampler {
     /// As [`sample_into`](Self::sample_into), with the same generator draws and the same

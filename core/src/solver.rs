@@ -127,8 +127,8 @@ impl Solver {
 
     /// Checks that `has(t)` holds for every time the solver evaluates at over `steps` steps
     /// (a baked time table holds them all), so a sampler that does not fit a model is refused
-    /// before its first sample: [`InferenceError::ZeroSteps`] for no steps, else
-    /// [`InferenceError::TimeNotInTable`] naming the first missing time.
+    /// before its first sample: [`InferenceError::ZeroSteps`](crate::InferenceError::ZeroSteps) for no steps, else
+    /// [`InferenceError::TimeNotInTable`](crate::InferenceError::TimeNotInTable) naming the first missing time.
     ///
     /// # Example
     /// ```

@@ -254,7 +254,7 @@ impl<const N: usize, const M: usize> SpatialScene<N, M> {
     /// Then `is_free` gives the planar [`Scene::is_free`]'s answer on every finite
     /// configuration except within rounding (about 1e-6) of an obstacle's radius, where the two
     /// kinematics may round differently. A configuration with a NaN or infinite angle is not
-    /// free here (a [`Contact::Limit`]).
+    /// free here (a [`Contact::Limit`](super::Contact::Limit)).
     ///
     /// # Example
     /// ```
