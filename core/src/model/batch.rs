@@ -164,6 +164,10 @@ where
     /// `K` the table's size; an index past it sets no bit), with `None` on `cond` alone. Errors
     /// are the single-sample path's, for the first lane that has one (they do not say which).
     ///
+    /// Each call builds its own buffers; on a [`Dyn`](super::Dyn) shape those are large, so a
+    /// loop over many evaluations is better served by
+    /// [`Sampler::integrate_batch`](crate::Sampler::integrate_batch), which keeps one set.
+    ///
     /// # Example
     /// ```
     /// # use armflow_core::{Activation, Arch, Features, Model, Solver, TimeConditioning,
