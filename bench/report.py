@@ -2,6 +2,7 @@
 """Writes BENCHMARKS.md (to stdout) from the raw results bench/run.sh leaves in one directory.
 
 Usage: bench/report.py OUT_DIR > BENCHMARKS.md    (Python 3, standard library only)
+       bench/report.py --capacity CAPACITY_DIR      (the capacity section alone)
 
 Reads OUT_DIR/machine.txt, OUT_DIR/criterion.log (the `armflow-bench {json}` lines),
 OUT_DIR/eval/*.json (`armflow eval --json`), OUT_DIR/m4/*.json (`firmware-sim/qemu.sh`), and
@@ -272,6 +273,104 @@ def int8_section(out, get, peak_gmac):
                 "for the f32 model through the same single-sample path."
             )
             w("")
+    return p
+
+
+CAPACITY_BASE = (3, 200000, 20000)
+
+
+def capacity_points(cap):
+    """The complete points of bench/capacity.sh under `cap`, each with its figures averaged
+    over the sampling seeds: {(nfe, precision): (mean, lo, hi, tv_excess, coverage_deficit, seeds)}."""
+    points = []
+    if not os.path.isdir(cap):
+        return points
+    for name in sorted(os.listdir(cap)):
+        d = os.path.join(cap, name)
+        done = os.path.join(d, "done")
+        if not os.path.isfile(done):
+            continue
+        spec = open(done).read().strip().removeprefix("point=")
+        scene, c, l, data, steps = spec.split(":")
+        train = load_json(os.path.join(d, "train.json"))
+        info = os.path.join(d, "int8-info.json")
+        int8_bytes = load_json(info).get("file_bytes") if os.path.isfile(info) else None
+        figs = {}
+        for k in (1, 2, 4, 8):
+            for prec in ("f32", "int8"):
+                runs = []
+                for seed in range(8):
+                    f = os.path.join(d, f"{prec}-euler-{k}-seed-{seed}.json")
+                    if os.path.isfile(f):
+                        runs.append(load_json(f))
+                if not runs:
+                    continue
+
+                def pick(r, flat, pair, side):
+                    if r.get("pairs"):
+                        return r["pairs"][side][pair]
+                    return r[flat + ("_floor" if side == "floor" else "")]
+
+                free = [r["free_rate"] for r in runs]
+                tv = sum(pick(r, "tv", "mean_tv", "model") - pick(r, "tv", "mean_tv", "floor") for r in runs) / len(runs)
+                cov = sum(pick(r, "coverage", "coverage", "floor") - pick(r, "coverage", "coverage", "model") for r in runs) / len(runs)
+                figs[(k, prec)] = (sum(free) / len(free), min(free), max(free), tv, cov, len(runs))
+        points.append({
+            "scene": scene, "shape": (int(c), int(l), int(data), int(steps)),
+            "params": train.get("params"), "seconds": train.get("wall_seconds"),
+            "int8_bytes": int8_bytes, "uniform": runs[0].get("uniform_free_rate") if runs else None,
+            "figs": figs,
+        })
+    return points
+
+
+def capacity_section(cap):
+    """The "Capacity" section: bench/capacity.sh's sweep as a table (the figure is drawn by the
+    trainer's capacity_figure example)."""
+    p = []
+    w = p.append
+    w("## Capacity: quality against width, depth, data and steps")
+    w("")
+    points = capacity_points(cap)
+    w(
+        "`bench/capacity.sh` trains each point (`armflow train --channels C --blocks L --data N "
+        "--steps T --int8`, the margins of the time, 0.02 planar and 0.05 m spatial), then "
+        "evaluates the f32 and the int8 file at 1, 2, 4 and 8 Euler steps with sampling seeds "
+        "0, 1 and 2 (10,000 samples each; `ARMFLOW_BENCH_CAPACITY=1 bench/run.sh` runs it "
+        "first, about 3 hours for the 19 points on two cores; it resumes where it stopped). "
+        "Free rates are the mean over the seeds with their range; TV and coverage are the "
+        "seeds' mean distance from their floors (pair figures on arms of more than two joints). "
+        "Figure: `bench/capacity.png` "
+        "(`cargo run --release -p armflow-trainer --example capacity_figure -- target/capacity`)."
+    )
+    w("")
+    if not points:
+        w("No capacity results in `target/capacity`: run `bench/capacity.sh`.")
+        return p
+    w("![capacity](bench/capacity.png)")
+    w("")
+    w("| scene | channels x blocks | data | steps | parameters | int8 bytes | train s | free 1 eval | free 2 | free 8 | int8 free 8 | TV - floor (8) | coverage - floor (8) | uniform |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+
+    def fr(f):
+        if f is None:
+            return ""
+        return f"{100 * f[0]:.2f}% ({100 * f[1]:.2f}-{100 * f[2]:.2f})"
+
+    for pt in points:
+        c, l, data, steps = pt["shape"]
+        f = pt["figs"]
+        f8 = f.get((8, "f32"))
+        tv = "" if f8 is None else f"{f8[3]:+.4f}"
+        cov = "" if f8 is None else f"{-f8[4]:+.4f}"
+        uni = "" if pt["uniform"] is None else f"{100 * pt['uniform']:.1f}%"
+        w(
+            f"| {pt['scene']} | {c} x {l} | {data:,} | {steps:,} | {fmt_int(pt['params'])} | "
+            f"{fmt_int(pt['int8_bytes'])} | {pt['seconds']:.0f} | {fr(f.get((1, 'f32')))} | "
+            f"{fr(f.get((2, 'f32')))} | {fr(f8)} | {fr(f.get((8, 'int8')))} | "
+            f"{tv} | {cov} | {uni} |"
+        )
+    w("")
     return p
 
 
@@ -655,6 +754,7 @@ def main():
         "cycle on a real M4F with zero-wait-state memory)."
     )
     w("")
+    p.extend(capacity_section(os.environ.get("CAPACITY_OUT", os.path.join(ROOT, "target", "capacity"))))
     w("## CI")
     w("")
     w(
@@ -665,4 +765,7 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) == 3 and sys.argv[1] == "--capacity":
+        print("\n".join(capacity_section(sys.argv[2])))
+    else:
+        main()

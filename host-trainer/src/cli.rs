@@ -259,8 +259,9 @@ pub struct TrainArgs {
     #[arg(long, default_value_t = 60_000, value_parser = parse_n)]
     pub data: usize,
     /// Keep only training configurations whose clearance exceeds this (0: every free one);
-    /// default 0.02 on a planar scene and 0.05 (metres, between moving links and obstacles) on
-    /// a spatial one.
+    /// default: chosen on held-out data, the largest of 0.02, 0.01, 0.005, 0 (planar) or 0.05,
+    /// 0.02, 0.01, 0 metres (spatial) whose data stay within 0.01 of the TV and coverage
+    /// floors.
     #[arg(long)]
     pub margin: Option<f32>,
     /// Mixture components the sampler starts from: `auto` (one per connected piece of the free
@@ -278,12 +279,15 @@ pub struct TrainArgs {
     /// Pairs per exact optimal-transport assignment (1: independent pairing, as in the seed).
     #[arg(long, default_value_t = 512, value_parser = parse_n)]
     pub ot_chunk: usize,
-    /// Solver the exported time table is baked for (euler, midpoint, heun, linspace-euler).
-    #[arg(long, value_parser = parse_solver, default_value = "midpoint")]
-    pub solver: Solver,
-    /// Solver steps the exported time table is baked for.
-    #[arg(long, default_value_t = 4)]
-    pub sample_steps: u32,
+    /// Solver the exported time table is baked for (euler, midpoint, heun, linspace-euler);
+    /// with neither this nor `--sample-steps`, the cheapest solver whose samples match the
+    /// best candidate's, measured on fresh samples after training (`armflow bake` without
+    /// `--solver` measures the same way). Either alone: midpoint, 4 steps for the other.
+    #[arg(long, value_parser = parse_solver)]
+    pub solver: Option<Solver>,
+    /// Solver steps the exported time table is baked for (see `--solver`).
+    #[arg(long)]
+    pub sample_steps: Option<u32>,
     /// Export the time embedding itself instead of a baked table (any solver, more work).
     #[arg(long)]
     pub no_bake: bool,
@@ -354,12 +358,22 @@ pub struct BakeArgs {
     /// A weight file that embeds time (`armflow train --no-bake`).
     #[arg(long, value_name = "W")]
     pub weights: PathBuf,
-    /// Solver to bake for: euler, midpoint, heun or linspace-euler.
-    #[arg(long, value_parser = parse_solver)]
-    pub solver: Solver,
-    /// Steps to bake for.
-    #[arg(long, value_name = "K")]
-    pub steps: u32,
+    /// Solver to bake for: euler, midpoint, heun or linspace-euler (with `--steps`). Without
+    /// both, `bake` measures Euler x 1, 2, 4, 8 and midpoint x 2, 4 on fresh samples on
+    /// `--scene` and bakes the cheapest whose free rate is inside the best's 95% interval and
+    /// whose TV and coverage are within 0.005 of the best.
+    #[arg(long, value_parser = parse_solver, requires = "steps")]
+    pub solver: Option<Solver>,
+    /// Steps to bake for (with `--solver`).
+    #[arg(long, value_name = "K", requires = "solver")]
+    pub steps: Option<u32>,
+    /// Scene the solver choice is measured on (default: the seed scene built into this
+    /// binary); only without `--solver`.
+    #[arg(long, value_name = "SCENE.toml", conflicts_with = "solver")]
+    pub scene: Option<PathBuf>,
+    /// Seed of the choice's fresh samples.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
     /// The baked weight file to write.
     #[arg(long, value_name = "W.postcard")]
     pub out: PathBuf,

@@ -144,6 +144,24 @@ impl Baseline {
     }
 }
 
+impl Baseline {
+    /// The TV distance and the coverage of `samples` (flat, `D` values each) against the
+    /// reference: of the joints 1-2 histogram on a two-joint arm, the mean pair TV and the
+    /// pooled pair coverage on more joints (the figures the solver and margin choices compare).
+    pub fn fidelity(&self, samples: &[f32], d: usize) -> (f64, f64) {
+        match &self.reference_pairs {
+            Some(reference) => {
+                let s = summarize(&PairHistograms::of(samples, d, &self.ranges), reference);
+                (s.mean_tv, s.coverage)
+            }
+            None => {
+                let h = Histogram2::of(samples, d);
+                (h.tv(&self.reference), h.coverage_of(&self.reference))
+            }
+        }
+    }
+}
+
 /// A model's samples on a scene, measured against `baseline` (drawn for the same scene).
 ///
 /// `samples` are flat (`n * D`), drawn with `sampler` in `sample_seconds`; the noise floors come

@@ -14,6 +14,7 @@
 //! | [`model`] | a loaded model of any shape behind one trait, chosen by its joint count |
 //! | [`weights`] | the shipped default weights, the placeholder generator, weight-file reading |
 //! | [`data`] | rejection sampling of free configurations (for evaluation and training) |
+//! | [`margin_choice`] | the training data's clearance margin, chosen on held-out data |
 //! | [`metrics`] | Wilson interval, 2-D histograms, total-variation distance, coverage |
 //! | [`components`] | finding the mixture components of the free space: pieces, k-means |
 //! | [`csv`] | reading and writing configuration CSV files |
@@ -26,6 +27,7 @@
 //! | [`train`] | conditional flow matching on candle: the recipe, OT pairing, the training loop |
 //! | [`plot`] | the PNG figures |
 //! | [`seeds`] | deriving independent seeds from one user seed |
+//! | [`solver_choice`] | a model's default solver, chosen by measuring every candidate |
 //!
 //! Adding a subcommand takes one variant in [`cli::Command`] with its `Args`
 //! struct, one module with a `run` function, and one arm in `main.rs`.
@@ -55,6 +57,7 @@ pub mod data;
 pub mod error;
 pub mod evaluation;
 pub mod io;
+pub mod margin_choice;
 pub mod metrics;
 pub mod model;
 pub mod pairs;
@@ -65,6 +68,7 @@ pub mod quantize;
 pub mod sampling;
 pub mod scene;
 pub mod seeds;
+pub mod solver_choice;
 pub mod torch;
 pub mod train;
 pub mod weights;

@@ -18,6 +18,10 @@ pub enum Stream {
     Train = 6,
     /// Finding the mixture components (k-means seeding).
     Components = 7,
+    /// The fresh samples a solver choice is measured on.
+    Choice = 8,
+    /// The held-out data a margin choice is measured on.
+    Margin = 9,
 }
 
 /// `SplitMix64`'s finaliser: a bijection that scatters nearby inputs.
@@ -46,6 +50,8 @@ mod tests {
             Stream::Data,
             Stream::Train,
             Stream::Components,
+            Stream::Choice,
+            Stream::Margin,
         ];
         for (i, a) in s.iter().enumerate() {
             assert_ne!(derive(7, *a), 7);

@@ -7,11 +7,12 @@ use crate::error::input;
 use crate::progress;
 use crate::scene::LoadedScene;
 use crate::seeds::{Stream, derive};
+use crate::solver_choice;
 use crate::train::Mixture;
 use crate::train::{self, Recipe};
 use anyhow::{Context, Result};
-use armflow_core::format;
 use armflow_core::rng::{Prng, SeedableRng};
+use armflow_core::{Solver, format};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -43,14 +44,16 @@ pub struct Report {
     pub pieces: Option<usize>,
     /// Where the quantised model went (`--int8`).
     pub int8: Option<PathBuf>,
+    /// The clearance margin of the training data.
+    pub margin: f32,
+    /// The measurement the margin was chosen by (absent when `--margin` named it).
+    pub margin_choice: Option<crate::margin_choice::MarginChoice>,
+    /// The measurement the baked solver was chosen by (absent when the arguments named it).
+    pub solver_choice: Option<solver_choice::Choice>,
 }
 
-/// The default clearance margin of a planar scene's training data.
-pub const PLANAR_MARGIN: f32 = 0.02;
-/// The default clearance margin of a spatial scene's training data, in metres between a moving
-/// link and an obstacle: measured on the Panda scene, 0.05 gives 80.1% free at 8 evaluations
-/// against 77.3% for 0.02, with the pair TV still within 0.03 of its floor.
-pub const SPATIAL_MARGIN: f32 = 0.05;
+/// The solver a table is baked for when only one of `--solver` and `--sample-steps` is given.
+pub const DEFAULT_SOLVER: (Solver, u32) = (Solver::Midpoint, 4);
 
 /// The recipe `args` ask for.
 pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
@@ -72,7 +75,7 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
     if args.data == 0 {
         return Err(input("--data must be at least 1"));
     }
-    if args.sample_steps == 0 {
+    if args.sample_steps == Some(0) {
         return Err(input("--sample-steps must be at least 1"));
     }
     let preset = Recipe::default();
@@ -84,8 +87,8 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
         batch: args.batch,
         lr: args.lr,
         ot_chunk: args.ot_chunk,
-        solver: args.solver,
-        solver_steps: args.sample_steps,
+        solver: args.solver.unwrap_or(DEFAULT_SOLVER.0),
+        solver_steps: args.sample_steps.unwrap_or(DEFAULT_SOLVER.1),
         seed: derive(args.seed, Stream::Train),
         ..Recipe::default()
     })
@@ -100,10 +103,19 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
 
     let bar = progress::bar(args.data as u64, "data");
     let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Data));
-    let margin = args.margin.unwrap_or(match scene.spatial() {
-        Some(_) => SPATIAL_MARGIN,
-        None => PLANAR_MARGIN,
-    });
+    let margin_choice = match args.margin {
+        Some(_) => None,
+        None => {
+            let spinner = progress::spinner("margin choice".to_string());
+            let c = crate::margin_choice::choose(&scene, args.seed)?;
+            spinner.finish_and_clear();
+            Some(c)
+        }
+    };
+    let margin = args
+        .margin
+        .or(margin_choice.as_ref().map(|c| c.margin()))
+        .unwrap_or(0.0);
     let opts = Rejection {
         margin: (margin > 0.0).then_some(margin),
     };
@@ -164,12 +176,23 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     pairing.finish_and_clear();
     steps.finish_and_clear();
 
+    let mut choice = None;
     let (arch, values) = if args.no_bake {
         (trained.arch, trained.params)
     } else {
+        let (solver, steps) = if args.solver.is_none() && args.sample_steps.is_none() {
+            let embedded = format::encode(&trained.arch, &trained.params)?;
+            let w = crate::weights::LoadedWeights::from_bytes(&embedded, "the trained model")?;
+            let c = solver_choice::choose(&scene, &w, args.seed, solver_choice::CHOICE_SAMPLES)?;
+            let chosen = c.solver();
+            choice = Some(c);
+            chosen
+        } else {
+            (recipe.solver, recipe.solver_steps)
+        };
         let model =
             crate::model::from_params(trained.arch, trained.params).context("the trained model")?;
-        model.bake(recipe.solver, recipe.solver_steps)?
+        model.bake(solver, steps)?
     };
     let bytes = format::encode(&arch, &values)?;
     let params = arch.param_count();
@@ -204,6 +227,9 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         component_method: partition.as_ref().map(|_| method.name()),
         pieces: partition.as_ref().map(|p| p.pieces),
         int8,
+        margin,
+        margin_choice,
+        solver_choice: choice,
     })
 }
 
@@ -233,6 +259,12 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             r.weight_bytes,
             r.loss_csv.display()
         )?;
+        if let Some(c) = &r.margin_choice {
+            write!(out, "{}", c.table())?;
+        }
+        if let Some(c) = &r.solver_choice {
+            write!(out, "{}", c.table())?;
+        }
         if let Some(p) = &r.int8 {
             writeln!(out, "wrote {} (quantised)", p.display())?;
         }
