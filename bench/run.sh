@@ -6,6 +6,8 @@
 #
 # Usage: bench/run.sh            (about 6 to 10 minutes on two cores)
 # Env:   ARMFLOW_BENCH_FULL=1    also time the seed-shaped model at batch 1,000 (adds ~7 min)
+#        ARMFLOW_BENCH_CAPACITY=1  run the capacity sweep first (bench/capacity.sh, ~3 hours);
+#                                its results (target/capacity) are reported whenever present
 #        BENCH_OUT               where the raw results go (default target/bench-report)
 #        BENCH_N                 samples per quality row (default 10000)
 set -euo pipefail
@@ -156,6 +158,16 @@ stamp "machine facts"
   echo "commit=$(git rev-parse --short HEAD)"
 } > "$out/machine.txt"
 
+capacity="${CAPACITY_OUT:-$root/target/capacity}"
+if [[ "${ARMFLOW_BENCH_CAPACITY:-0}" == 1 ]]; then
+  stamp "capacity sweep (bench/capacity.sh: about 3 hours; resumes where it stopped)"
+  CAPACITY_OUT="$capacity" ARMFLOW="$armflow" bench/capacity.sh
+fi
+if [[ -d "$capacity" ]]; then
+  stamp "capacity figure"
+  cargo run --release -j 2 -p armflow-trainer --example capacity_figure -- "$capacity" bench/capacity.png
+fi
+
 stamp "report"
-python3 bench/report.py "$out" > BENCHMARKS.md
+CAPACITY_OUT="$capacity" python3 bench/report.py "$out" > BENCHMARKS.md
 stamp "wrote BENCHMARKS.md"
