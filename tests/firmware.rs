@@ -499,6 +499,7 @@ fn stand_in_weights(limits: &[Option<[f32; 2]>], seed: u64) -> Vec<u8> {
         solver: Solver::Midpoint,
         steps: 4,
         limits: Limits::new(limits).unwrap(),
+        goal: None,
     };
     // splitmix64: a fixed sequence, no dependency.
     let mut state = seed;

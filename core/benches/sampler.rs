@@ -72,6 +72,7 @@ fn small_arch() -> Arch {
         solver: Solver::Euler,
         steps: 8,
         limits: armflow_core::Limits::NONE,
+        goal: None,
     }
 }
 

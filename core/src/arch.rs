@@ -273,6 +273,11 @@ pub struct Arch {
     /// joints, every planar file): the sampler maps limited joints through `tanh` into their
     /// limits, and their features are `tanh(y)` and `y` (see [`crate::limits`]).
     pub limits: Limits,
+    /// For a goal-conditioned model, how it takes its goal: the caller's conditioning inputs
+    /// (those after the component code) are then the goal's encoding
+    /// ([`GoalEncoding::encode`](crate::reach::GoalEncoding::encode)). `None` for every other
+    /// model.
+    pub goal: Option<crate::reach::GoalEncoding>,
 }
 
 /// Fewest joints an arch may declare.
@@ -312,6 +317,7 @@ impl Arch {
             solver: Solver::LinspaceEuler,
             steps: 100,
             limits: Limits::NONE,
+            goal: None,
         }
     }
 
@@ -377,6 +383,14 @@ impl Arch {
         )?;
         check(self.blocks <= MAX_BLOCKS, "block count", self.blocks)?;
         self.limits.validate(self.joints)?;
+        if let Some(g) = &self.goal {
+            check(g.is_valid(), "goal reach (bits)", g.reach.to_bits())?;
+            check(
+                self.cond - self.components == g.kind.encoded_width() as u32,
+                "conditioning width (not the goal's encoding)",
+                self.cond,
+            )?;
+        }
         match self.time {
             TimeConditioning::Embedding { dim, scale } => {
                 check(

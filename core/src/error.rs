@@ -474,3 +474,68 @@ impl fmt::Display for InferenceError {
 }
 
 impl core::error::Error for InferenceError {}
+
+/// Why a reach request ([`reach`](crate::reach)) could not be carried out. A candidate that
+/// does not reach its goal or collides is not an error: it is an
+/// [`Attempt`](crate::reach::Attempt) outcome.
+///
+/// # Example
+/// ```
+/// use armflow_core::reach::{Goal, ReachError};
+/// let e = Goal::pose([0.0; 3], [0.0, 0.0, 0.0, 0.5]).unwrap_err();
+/// assert_eq!(e, ReachError::NotUnit);
+/// assert_eq!(format!("{e}"), "the goal's quaternion is not of unit length");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ReachError {
+    /// A goal or a configuration holds a NaN or an infinity.
+    NonFinite,
+    /// A goal's quaternion is further than 1e-3 from unit length.
+    NotUnit,
+    /// A goal encoding's slice, or the conditioning of a goal-conditioned model, does not have
+    /// the width the goal kind takes.
+    CondLength {
+        /// Inputs the goal takes.
+        expected: usize,
+        /// Inputs given.
+        found: usize,
+    },
+    /// The goal is of the other kind than the model was trained for.
+    Kind {
+        /// What the model takes.
+        model: crate::reach::GoalKind,
+        /// What was given.
+        goal: crate::reach::GoalKind,
+    },
+    /// Drawing a candidate from the model failed.
+    Inference(InferenceError),
+}
+
+impl fmt::Display for ReachError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NonFinite => write!(f, "a goal or a configuration is not finite"),
+            Self::NotUnit => write!(f, "the goal's quaternion is not of unit length"),
+            Self::CondLength { expected, found } => write!(
+                f,
+                "the goal takes {expected} conditioning inputs but {found} were given"
+            ),
+            Self::Kind { model, goal } => write!(
+                f,
+                "the model takes {} goals but a {} goal was given",
+                model.name(),
+                goal.name()
+            ),
+            Self::Inference(e) => write!(f, "drawing a candidate: {e}"),
+        }
+    }
+}
+
+impl core::error::Error for ReachError {}
+
+impl From<InferenceError> for ReachError {
+    fn from(e: InferenceError) -> Self {
+        Self::Inference(e)
+    }
+}

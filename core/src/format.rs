@@ -32,6 +32,11 @@ pub const COMPONENTS_EXTENSION: u32 = 1;
 /// joint order. A reader that does not know it must refuse the file (tag below 128): it would
 /// wrap limited joints instead of mapping them into their limits.
 pub const LIMITS_EXTENSION: u32 = 2;
+/// The extension that declares a goal-conditioned model's goal encoding: its payload is the
+/// kind (`u8`: 0 pose, 1 position), the base point (three `f32`) and the reach (`f32`). A
+/// reader that does not know it may skip it (tag 128): it then sees a model whose caller's
+/// conditioning inputs it must be given, which is what the file is.
+pub const GOAL_EXTENSION: u32 = 128;
 
 /// What [`read_header`] finds at the front of a weight file, checked against its CRC.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -266,6 +271,7 @@ fn read_arch(r: &mut Reader<'_>) -> Result<Arch, DecodeError> {
         solver,
         steps,
         limits: Limits::NONE,
+        goal: None,
     })
 }
 
@@ -295,6 +301,7 @@ fn read_extensions(r: &mut Reader<'_>, arch: &mut Arch) -> Result<u32, DecodeErr
     let mut skipped = 0;
     let mut has_components = false;
     let mut has_limits = false;
+    let mut has_goal = false;
     for _ in 0..r.varint32("extension count")? {
         let tag = r.varint32("extension tag")?;
         let len = r.varint32("extension length")? as usize;
@@ -314,6 +321,9 @@ fn read_extensions(r: &mut Reader<'_>, arch: &mut Arch) -> Result<u32, DecodeErr
         } else if tag == LIMITS_EXTENSION && !has_limits {
             arch.limits = read_limits_extension(payload)?;
             has_limits = true;
+        } else if tag == GOAL_EXTENSION && !has_goal {
+            arch.goal = Some(read_goal_extension(payload)?);
+            has_goal = true;
         } else if tag < OPTIONAL_EXTENSION_TAGS {
             return Err(DecodeError::Unsupported {
                 field: "extension tag",
@@ -339,6 +349,30 @@ fn read_components_extension(mut payload: Reader<'_>) -> Result<u32, DecodeError
         });
     }
     Ok(k)
+}
+
+/// The payload of a [`GOAL_EXTENSION`]: the kind, the base point, the reach, nothing after.
+#[inline(always)]
+fn read_goal_extension(mut payload: Reader<'_>) -> Result<crate::reach::GoalEncoding, DecodeError> {
+    use crate::reach::GoalKind;
+    let kind = match payload.byte("goal kind")? {
+        0 => GoalKind::Pose,
+        1 => GoalKind::Position,
+        other => {
+            return Err(DecodeError::Unsupported {
+                field: "goal kind",
+                value: u32::from(other),
+            });
+        }
+    };
+    let base = [
+        payload.float("goal base x")?,
+        payload.float("goal base y")?,
+        payload.float("goal base z")?,
+    ];
+    let reach = payload.float("goal reach")?;
+    payload.expect_end("goal extension length")?;
+    Ok(crate::reach::GoalEncoding { kind, base, reach })
 }
 
 /// The payload of a [`LIMITS_EXTENSION`], which must hold the limits and nothing after them.
@@ -384,7 +418,7 @@ fn read_limits(r: &mut Reader<'_>) -> Result<Limits, DecodeError> {
 ///     joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 ///     activation: Activation::Relu, residual: false,
 ///     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
-///     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE,
+///     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE, goal: None,
 /// };
 /// let bytes = format::encode(&arch, &[0.01f32; 170]).unwrap();
 /// let mut storage = [0.0f32; 170];
@@ -521,6 +555,18 @@ pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, crate:
             }
         }
         extensions.push((LIMITS_EXTENSION, payload.0));
+    }
+    if let Some(g) = &arch.goal {
+        let mut payload = Writer(Vec::new());
+        payload.byte(match g.kind {
+            crate::reach::GoalKind::Pose => 0,
+            crate::reach::GoalKind::Position => 1,
+        });
+        for v in g.base {
+            payload.float(v);
+        }
+        payload.float(g.reach);
+        extensions.push((GOAL_EXTENSION, payload.0));
     }
     w.varint32(extensions.len() as u32);
     for (tag, payload) in extensions {

@@ -28,6 +28,7 @@
 //! | [`format`] | the postcard weight file: decode (no heap), encode (`alloc`) |
 //! | [`quant`] | the quantised model: `i8` weights, integer layers, run in place from its file (version 2) |
 //! | [`crc`] | the weight file's CRC-32 |
+//! | [`reach`] | reaching a tool pose: goals, the Jacobian, damped least squares, draw-refine-check |
 //! | [`rng`] | the shipped PRNG, normal and uniform draws |
 //! | [`error`] | one error enum per boundary |
 //!
@@ -39,7 +40,7 @@
 //! # let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 //! #     activation: Activation::Relu, residual: false,
 //! #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
-//! #     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE, };
+//! #     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE, goal: None };
 //! # let bytes = format::encode(&arch, &[0.01f32; 170]).unwrap();
 //! // `bytes` is a weight file, e.g. `include_bytes!("two-link.postcard")`.
 //! let mut storage = [0.0f32; 170];
@@ -70,6 +71,7 @@ pub mod limits;
 pub mod mixture;
 pub mod model;
 pub mod quant;
+pub mod reach;
 pub mod rng;
 pub mod sampler;
 pub mod scene;
@@ -79,7 +81,7 @@ pub mod time;
 
 pub use arch::{Activation, Arch, Features, Tensor, TimeConditioning};
 pub use collision::{ArmScene, CollisionCheck};
-pub use error::{ArchError, DecodeError, InferenceError, SceneError};
+pub use error::{ArchError, DecodeError, InferenceError, ReachError, SceneError};
 pub use kinematics::{Arm, Point};
 pub use limits::Limits;
 pub use model::{DynModel, Model, ModelInner, VelocityField};

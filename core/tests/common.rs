@@ -24,6 +24,7 @@ pub fn small_arch() -> Arch {
         solver: Solver::Heun,
         steps: 4,
         limits: armflow_core::Limits::NONE,
+        goal: None,
     }
 }
 

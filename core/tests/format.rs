@@ -245,3 +245,65 @@ proptest! {
         }
     }
 }
+
+/// A goal-conditioned model: the goal extension round-trips, an unconditioned file writes
+/// none, and a goal whose encoding does not fit the conditioning width or whose payload is
+/// bad is refused.
+#[test]
+fn the_goal_extension_round_trips_and_is_checked() {
+    use armflow_core::reach::{GoalEncoding, GoalKind};
+    use armflow_core::{Arch, DynModel, model::Dyn};
+    let goal = GoalEncoding {
+        kind: GoalKind::Pose,
+        base: [0.1, -0.2, 0.3],
+        reach: 1.25,
+    };
+    let arch = Arch {
+        cond: 9,
+        goal: Some(goal),
+        ..small_arch()
+    };
+    let params = random_params(&arch, 4);
+    let bytes = format::encode(&arch, &params).unwrap();
+    let h = format::read_header(&bytes).unwrap();
+    assert_eq!(h.arch.goal, Some(goal));
+    assert_eq!(h.skipped_extensions, 0);
+    let model: DynModel<Vec<f32>, 2> =
+        format::decode::<_, 2, Dyn>(&bytes, vec![0.0; params.len()]).unwrap();
+    assert_eq!(model.arch(), &arch);
+    // Without a goal the same weights give the bytes of a plain conditioned file.
+    let plain = Arch { goal: None, ..arch };
+    let plain_bytes = format::encode(&plain, &params).unwrap();
+    assert!(plain_bytes.len() < bytes.len());
+    assert_eq!(format::read_header(&plain_bytes).unwrap().arch.goal, None);
+    // A position encoding on a 9-wide conditioning input does not fit.
+    let wrong = Arch {
+        goal: Some(GoalEncoding {
+            kind: GoalKind::Position,
+            ..goal
+        }),
+        ..arch
+    };
+    assert!(matches!(
+        format::encode(&wrong, &params),
+        Err(ArchError::Unsupported { .. })
+    ));
+    // A corrupt kind byte, resealed, is refused with its field named.
+    let at = bytes
+        .windows(4)
+        .position(|w| w == 0.1f32.to_le_bytes())
+        .unwrap()
+        - 1;
+    let mut bad = bytes.clone();
+    bad[at] = 7;
+    assert_eq!(
+        format::read_header(&reseal(bad)).unwrap_err(),
+        DecodeError::Unsupported {
+            field: "goal kind",
+            value: 7
+        }
+    );
+    let mut bad = bytes;
+    bad[at + 13..at + 17].copy_from_slice(&(-1.0f32).to_le_bytes());
+    assert!(format::read_header(&reseal(bad)).is_err());
+}

@@ -53,6 +53,7 @@ fn arch(
         solver: Solver::Euler,
         steps: if time == 0 { 3 } else { time },
         limits,
+        goal: None,
     }
 }
 
@@ -174,6 +175,7 @@ fn quantised(
         solver: Solver::Euler,
         steps: 3,
         limits: Limits::NONE,
+        goal: None,
     };
     let q = QuantArch {
         arch: a,

@@ -302,6 +302,7 @@ mod tests {
         solver: Solver::Euler,
         steps: 4,
         limits: armflow_core::Limits::NONE,
+        goal: None,
     };
 
     /// Small weights, and a time table on the Euler 4 grid the header names.

@@ -283,6 +283,7 @@ fn seed_arch(sizes: &Sizes, blocks: usize) -> Arch {
         solver: Solver::LinspaceEuler,
         steps: SEED_STEPS,
         limits: armflow_core::Limits::NONE,
+        goal: None,
     }
 }
 

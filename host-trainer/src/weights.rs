@@ -195,6 +195,7 @@ pub fn random_preset(joints: u32, seed: u64, steps: u32) -> Result<Vec<u8>> {
         solver: Solver::Euler,
         steps,
         limits: armflow_core::Limits::NONE,
+        goal: None,
     };
     let (c, f) = (PRESET_CHANNELS as usize, arch.input_width() as usize);
     let e = PRESET_EMBEDDING as usize;

@@ -211,6 +211,7 @@ fn files_of_shapes_no_build_compiled_load_sample_and_quantise() {
             solver: Solver::Midpoint,
             steps: 2,
             limits: Limits::NONE,
+            goal: None,
         };
         let w = d.join(format!("w{i}.postcard"));
         std::fs::write(&w, random_file(arch, i as u64)).unwrap();

@@ -175,7 +175,7 @@ where
     /// let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic,
     ///     channels: 8, blocks: 1, activation: Activation::Relu, residual: false,
     ///     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
-    ///     solver: Solver::Euler, steps: 4, limits: Limits::NONE };
+    ///     solver: Solver::Euler, steps: 4, limits: Limits::NONE, goal: None };
     /// let params: Vec<f32> = (0..170).map(|i| (i as f32 * 0.37).sin() * 0.3).collect();
     /// let model: Model<_, 2, 4, 8, 4, 1> = Model::new(arch, params)?;
     /// let x = [[0.5, -1.0, 2.0, 0.0], [-0.5, 0.25, 1.0, 3.0]];

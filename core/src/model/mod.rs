@@ -91,7 +91,7 @@ pub struct ModelInner<S, const D: usize, Z: Shape> {
 ///     joints: 2, cond: 0, components: 0, features: Features::Periodic, channels: 8, blocks: 1,
 ///     activation: Activation::Relu, residual: false,
 ///     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
-///     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE,
+///     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE, goal: None,
 /// };
 /// let params = [0.01f32; 170];
 /// assert_eq!(arch.param_count(), params.len());
@@ -216,7 +216,7 @@ where
     /// # let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic,
     /// #     channels: 8, blocks: 1, activation: Activation::Relu, residual: false,
     /// #     time: TimeConditioning::Embedding { dim: 4, scale: 10_000.0 },
-    /// #     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE, };
+    /// #     solver: Solver::Euler, steps: 4, limits: armflow_core::Limits::NONE, goal: None };
     /// # #[cfg(feature = "alloc")] {
     /// let model: Model<_, 2, 4, 8, 4, 1> = Model::new(arch, vec![0.01f32; 170])?;
     /// let (baked_arch, baked) = model.bake_time_table(Solver::Euler, 4).unwrap();

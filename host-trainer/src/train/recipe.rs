@@ -142,6 +142,7 @@ impl Recipe {
             solver: self.solver,
             steps: self.solver_steps,
             limits: self.limits,
+            goal: None,
         }
     }
 

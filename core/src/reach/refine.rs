@@ -1,0 +1,238 @@
+//! Damped least squares on the pose error: a bounded number of Newton-like steps that pull a
+//! candidate configuration onto a goal, inside the joint limits.
+
+use super::goal::{Goal, PoseError, Tolerance};
+use super::jacobian::Jacobian;
+use crate::error::ReachError;
+use crate::limits::Limits;
+use crate::spatial::Chain;
+use nalgebra::{Matrix6, Vector6};
+
+/// The refinement's settings.
+///
+/// # Example
+/// ```
+/// use armflow_core::reach::Refine;
+/// let r = Refine { iterations: 5, ..Refine::default() };
+/// assert_eq!(r.iterations, 5);
+/// assert_eq!(Refine::default().iterations, 10);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Refine {
+    /// The most steps taken (0: only measure the start).
+    pub iterations: u32,
+    /// The damping `lambda` of `dq = J^T (J J^T + lambda^2 I)^-1 e` (metres, or radians on the
+    /// rotation rows): it keeps steps bounded near singular configurations.
+    pub damping: f32,
+    /// The largest change of any joint in one step, radians (a longer step is scaled down).
+    pub max_step: f32,
+    /// When to stop early.
+    pub tolerance: Tolerance,
+}
+
+impl Default for Refine {
+    fn default() -> Self {
+        Self {
+            iterations: 10,
+            damping: 0.02,
+            max_step: 0.5,
+            tolerance: Tolerance::default(),
+        }
+    }
+}
+
+/// Where a refinement ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Refined<const N: usize> {
+    /// The configuration it ended at (inside the limits; periodic joints in `[-pi, pi)`).
+    pub q: [f32; N],
+    /// Steps taken.
+    pub iterations: u32,
+    /// The error of the tool frame at the start against the goal (before any step).
+    pub start_error: PoseError,
+    /// The error of the tool frame at `q` against the goal.
+    pub error: PoseError,
+    /// Whether `error` is within the tolerance.
+    pub reached: bool,
+}
+
+impl Refine {
+    /// Refines `q` towards `goal` on `chain`, clamping limited joints into `limits` after every
+    /// step and wrapping periodic ones; stops at the tolerance or after
+    /// [`iterations`](Self::iterations) steps.
+    ///
+    /// # Errors
+    /// [`ReachError::NonFinite`] when `q` is not finite (or a step produced a non-finite
+    /// number).
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::{Limits, reach::{Goal, GoalKind, Refine}, spatial::{Chain, Convention, DhJoint}};
+    /// let row = DhJoint { a: 1.0, ..DhJoint::default() };
+    /// let chain = Chain::new(Convention::Dh, [row; 2], [0.0; 3], None)?;
+    /// let goal = Goal::of_frame(&chain.tool_frame(&[0.5, 1.0]), GoalKind::Position);
+    /// let r = Refine::default().run(&chain, &Limits::NONE, &goal, [0.3, 1.3]).unwrap();
+    /// assert!(r.reached && r.iterations <= 10);
+    /// # Ok::<(), armflow_core::SceneError>(())
+    /// ```
+    pub fn run<const N: usize>(
+        &self,
+        chain: &Chain<N>,
+        limits: &Limits,
+        goal: &Goal,
+        mut q: [f32; N],
+    ) -> Result<Refined<N>, ReachError> {
+        if q.iter().any(|v| !v.is_finite()) {
+            return Err(ReachError::NonFinite);
+        }
+        let pose = matches!(goal, Goal::Pose { .. });
+        let mut k = 0;
+        let mut start_error = None;
+        loop {
+            let j = Jacobian::at(chain, &q);
+            let error = goal.error(&j.frame);
+            let start_error = *start_error.get_or_insert(error);
+            let reached = error.within(&self.tolerance);
+            if reached || k >= self.iterations {
+                return Ok(Refined {
+                    q,
+                    iterations: k,
+                    start_error,
+                    error,
+                    reached,
+                });
+            }
+            let dq = self.step(&j, &error, pose).ok_or(ReachError::NonFinite)?;
+            for (i, (qi, d)) in q.iter_mut().zip(dq).enumerate() {
+                *qi = match limits.get(i) {
+                    Some([lo, hi]) => (*qi + d).max(lo).min(hi),
+                    None => crate::angle::wrap(*qi + d),
+                };
+            }
+            k += 1;
+        }
+    }
+
+    /// One damped least-squares step; `None` when the system could not be solved (only for
+    /// non-finite input: the damping keeps it positive definite).
+    fn step<const N: usize>(
+        &self,
+        j: &Jacobian<N>,
+        error: &PoseError,
+        pose: bool,
+    ) -> Option<[f32; N]> {
+        // A position goal uses the three linear rows only.
+        let rows = if pose { 6 } else { 3 };
+        let mut a = Matrix6::<f32>::zeros();
+        for c in &j.columns {
+            for r in 0..rows {
+                for s in 0..rows {
+                    a[(r, s)] += c[r] * c[s];
+                }
+            }
+        }
+        let l2 = self.damping * self.damping;
+        for r in 0..6 {
+            a[(r, r)] += if r < rows { l2 } else { 1.0 };
+        }
+        let e = Vector6::new(
+            error.position.x,
+            error.position.y,
+            error.position.z,
+            if pose { error.rotation.x } else { 0.0 },
+            if pose { error.rotation.y } else { 0.0 },
+            if pose { error.rotation.z } else { 0.0 },
+        );
+        let y = a.cholesky()?.solve(&e);
+        let mut dq = [0.0f32; N];
+        let mut largest = 0.0f32;
+        for (d, c) in dq.iter_mut().zip(&j.columns) {
+            *d = (0..rows).map(|r| c[r] * y[r]).sum();
+            largest = largest.max(d.abs());
+        }
+        if !largest.is_finite() {
+            return None;
+        }
+        if largest > self.max_step {
+            let s = self.max_step / largest;
+            for d in &mut dq {
+                *d *= s;
+            }
+        }
+        Some(dq)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reach::GoalKind;
+    use crate::spatial::{Convention, DhJoint};
+
+    /// A Franka Panda's modified DH table with its tool point (the shipped scene's).
+    fn panda() -> (Chain<7>, Limits) {
+        let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
+        let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
+        let h = core::f32::consts::FRAC_PI_2;
+        let alpha = [0.0, -h, h, h, -h, h, h];
+        let mut rows = [DhJoint::default(); 7];
+        for i in 0..7 {
+            rows[i] = DhJoint {
+                a: a[i],
+                d: d[i],
+                alpha: alpha[i],
+                offset: 0.0,
+            };
+        }
+        let chain = Chain::new(Convention::Mdh, rows, [0.0; 3], Some([0.0, 0.0, 0.107])).unwrap();
+        let lim = [
+            [-2.8973, 2.8973],
+            [-1.7628, 1.7628],
+            [-2.8973, 2.8973],
+            [-3.0718, -0.0698],
+            [-2.8973, 2.8973],
+            [-0.0175, 3.7525],
+            [-2.8973, 2.8973],
+        ];
+        let limits = Limits::new(&lim.map(Some)).unwrap();
+        (chain, limits)
+    }
+
+    #[test]
+    fn a_nearby_start_reaches_the_pose_in_a_few_steps() {
+        let (chain, limits) = panda();
+        let truth = [0.3, -0.4, 0.2, -2.0, 0.1, 1.6, 0.7];
+        let goal = Goal::of_frame(&chain.tool_frame(&truth), GoalKind::Pose);
+        let start = [0.35, -0.45, 0.25, -1.95, 0.05, 1.65, 0.75];
+        let r = Refine::default()
+            .run(&chain, &limits, &goal, start)
+            .unwrap();
+        assert!(r.reached, "{r:?}");
+        assert!(r.iterations <= 5, "{r:?}");
+        assert!(r.error.position_norm() <= 1e-3 && r.error.rotation_norm() <= 0.0175);
+        // Already there: no step.
+        let r = Refine::default()
+            .run(&chain, &limits, &goal, truth)
+            .unwrap();
+        assert_eq!(r.iterations, 0);
+    }
+
+    #[test]
+    fn steps_stay_inside_the_limits_and_the_cap_holds() {
+        let (chain, limits) = panda();
+        // A goal out of reach: the refinement runs to its cap.
+        let goal = Goal::position([3.0, 0.0, 0.5]).unwrap();
+        let r = Refine {
+            iterations: 7,
+            ..Refine::default()
+        };
+        let out = r
+            .run(&chain, &limits, &goal, [0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0])
+            .unwrap();
+        assert!(!out.reached);
+        assert_eq!(out.iterations, 7);
+        assert!(limits.contains(&out.q), "{:?}", out.q);
+        let bad = r.run(&chain, &limits, &goal, [f32::NAN; 7]);
+        assert_eq!(bad, Err(ReachError::NonFinite));
+    }
+}
