@@ -7,6 +7,7 @@ use crate::components::Method;
 use crate::weights::parse_solver;
 use armflow_core::Solver;
 use armflow_core::arch::{MAX_BLOCKS, MAX_CHANNELS, MAX_COMPONENTS};
+use armflow_core::reach::GoalKind;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -142,6 +143,93 @@ pub enum Command {
     ImportUrdf(ImportUrdfArgs),
     /// Forward kinematics: the tool frame (or every capsule) of configurations from a CSV.
     Fk(FkArgs),
+    /// Collision-free IK solutions for tool goals: draw (a goal-conditioned model, or uniform
+    /// starts with --baseline), refine by damped least squares, check, keep several.
+    Reach(ReachArgs),
+    /// Write tool goals (poses or positions) of fresh collision-free configurations as CSV.
+    Goals(GoalsArgs),
+}
+
+/// `armflow reach`.
+#[derive(Debug, Clone, Args)]
+pub struct ReachArgs {
+    /// Scene file (a spatial arm).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
+    /// A goal-conditioned model (`armflow train --goal`); optional with `--baseline`.
+    #[arg(long, value_name = "W")]
+    pub weights: Option<PathBuf>,
+    /// Goals: a CSV with the header `x,y,z,qx,qy,qz,qw` (pose goals: metres and a unit
+    /// quaternion, world frame) or `x,y,z` (position goals).
+    #[arg(long, value_name = "G.csv")]
+    pub goals: PathBuf,
+    /// Valid solutions kept per goal, 1 to 64 (each at least 0.05 rad from every other).
+    #[arg(long, default_value_t = 8, value_parser = parse_solutions)]
+    pub solutions: usize,
+    /// Candidates drawn per goal at most, 1 to 100,000.
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub draws: u32,
+    /// Damped-least-squares iterations per candidate at most, 0 to 10,000.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=10_000))]
+    pub iterations: u32,
+    /// Position tolerance, metres.
+    #[arg(long, default_value_t = 1e-3, value_parser = parse_tolerance)]
+    pub position_tolerance: f32,
+    /// Rotation tolerance, degrees.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_tolerance)]
+    pub rotation_tolerance: f32,
+    /// Uniform starts inside the limits instead of model samples: random-restart damped least
+    /// squares, with the same refinement, check and budget.
+    #[arg(long)]
+    pub baseline: bool,
+    /// Kept solutions as CSV: `goal,theta1,...,thetaD` (goal = the 0-based row of the goals).
+    #[arg(long, value_name = "O.csv")]
+    pub out: Option<PathBuf>,
+    /// Seed of the draws.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// ODE solver of the model's draws (default: the weight file's).
+    #[arg(long, value_parser = parse_solver)]
+    pub solver: Option<Solver>,
+    /// ODE steps of the model's draws (default: the weight file's).
+    #[arg(long, value_name = "K")]
+    pub steps: Option<u32>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses a solution count: 1 to 64.
+fn parse_solutions(s: &str) -> Result<usize, String> {
+    parse_in(s, 1, 64).map(|v| v as usize)
+}
+
+/// Parses a tolerance: a finite number above zero.
+fn parse_tolerance(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("`{s}`: expected a finite number above zero")),
+    }
+}
+
+/// `armflow goals`.
+#[derive(Debug, Clone, Args)]
+pub struct GoalsArgs {
+    /// Scene file (a spatial arm).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
+    /// Goals to write: the tool goals of this many fresh collision-free configurations.
+    #[arg(long, default_value_t = 1000, value_parser = parse_positive)]
+    pub n: usize,
+    /// pose or position.
+    #[arg(long, default_value = "pose", value_parser = parse_goal_kind)]
+    pub kind: GoalKind,
+    /// Seed of the configurations (a stream of its own: not the training data's).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The goal CSV to write (default: stdout).
+    #[arg(long, value_name = "G.csv")]
+    pub out: Option<PathBuf>,
 }
 
 /// `armflow import-urdf`.
@@ -296,9 +384,24 @@ pub struct TrainArgs {
     /// within the free-rate and TV bounds on the seed scene, so no quantisation-aware training.
     #[arg(long)]
     pub int8: bool,
+    /// Train a goal-conditioned model for `armflow reach` (spatial scenes): `pose` (the tool
+    /// point and the last frame's orientation) or `position` (the tool point). Each training
+    /// configuration is paired with its own tool goal, which becomes the conditioning input;
+    /// no components and no OT pairing (both would pair across goals).
+    #[arg(long, value_parser = parse_goal_kind)]
+    pub goal: Option<GoalKind>,
     /// Print one JSON object at the end.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Parses a goal kind: pose or position.
+fn parse_goal_kind(s: &str) -> Result<GoalKind, String> {
+    match s {
+        "pose" => Ok(GoalKind::Pose),
+        "position" => Ok(GoalKind::Position),
+        _ => Err(format!("`{s}`: expected pose or position")),
+    }
 }
 
 /// `armflow sample`.

@@ -11,6 +11,7 @@ pub mod import_urdf;
 pub mod info;
 pub mod plot;
 pub mod quantize;
+pub mod reach;
 pub mod sample;
 pub mod train;
 pub mod velocity;

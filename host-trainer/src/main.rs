@@ -26,6 +26,8 @@ fn main() {
         Command::Quantize(a) => commands::quantize::run(&a),
         Command::ImportUrdf(a) => commands::import_urdf::run(&a),
         Command::Fk(a) => commands::fk::run(&a),
+        Command::Reach(a) => commands::reach::run(&a),
+        Command::Goals(a) => commands::reach::run_goals(&a),
     };
     if let Err(e) = result {
         if error::is_broken_pipe(&e) {

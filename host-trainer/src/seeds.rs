@@ -22,6 +22,10 @@ pub enum Stream {
     Choice = 8,
     /// The held-out data a margin choice is measured on.
     Margin = 9,
+    /// A reach request's draws (one stream per goal row).
+    Reach = 10,
+    /// The configurations `armflow goals` takes tool goals from.
+    Goals = 11,
 }
 
 /// `SplitMix64`'s finaliser: a bijection that scatters nearby inputs.
@@ -52,6 +56,8 @@ mod tests {
             Stream::Components,
             Stream::Choice,
             Stream::Margin,
+            Stream::Reach,
+            Stream::Goals,
         ];
         for (i, a) in s.iter().enumerate() {
             assert_ne!(derive(7, *a), 7);

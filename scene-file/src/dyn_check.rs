@@ -14,6 +14,7 @@ use crate::error::SceneFileError;
 use crate::limits::{MAX_JOINTS, MAX_OBSTACLES, MIN_JOINTS};
 use crate::spec::{PlanarSpec, SceneSpec, SpatialSpec};
 use armflow_core::collision::{ArmScene, CollisionCheck};
+use armflow_core::reach::{Goal, Outcome, PoseError, ReachError, Request};
 use armflow_core::rng::Prng;
 use armflow_core::spatial::{Contact, Obstacle, WorldCapsule};
 use armflow_core::{Limits, Point};
@@ -60,6 +61,37 @@ pub trait DynCheck: Send + Sync {
     /// frame's orientation as a unit quaternion `[x, y, z, w]` (a planar arm: its last link's
     /// end, turned about z by the joint angles' sum).
     fn tool_pose(&self, q: &[f32]) -> ([f32; 3], [f32; 4]);
+    /// Carries out a reach request on a spatial arm, the core's
+    /// [`Request::solve_observed`](armflow_core::reach::Request::solve_observed): candidates
+    /// come from `draw` (which writes one into its slice), and `observe` sees each attempt's
+    /// drawn error and outcome in draw order. At most [`MAX_SOLUTIONS`] are kept. `None` for a
+    /// planar arm, which has no tool orientation to reach.
+    fn reach(
+        &self,
+        goal: &Goal,
+        request: &Request,
+        draw: &mut dyn FnMut(&mut [f32]) -> Result<(), ReachError>,
+        observe: &mut dyn FnMut(&PoseError, Outcome),
+    ) -> Option<Result<Found, ReachError>>;
+}
+
+/// Most solutions [`DynCheck::reach`] keeps for one goal.
+pub const MAX_SOLUTIONS: usize = 64;
+
+/// What [`DynCheck::reach`] found for one goal (the core's
+/// [`Solutions`](armflow_core::reach::Solutions), its solutions as slices).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Found {
+    /// Valid, pairwise distinct solutions in the order found.
+    pub kept: Vec<Vec<f32>>,
+    /// Candidates drawn.
+    pub draws: u32,
+    /// Candidates that ended valid.
+    pub valid_draws: u32,
+    /// Candidates that met the tolerance in collision.
+    pub collided: u32,
+    /// Refinement steps in total.
+    pub iterations: u32,
 }
 
 /// What a colliding configuration hits first, as `armflow check` and `armflow eval` name it.
@@ -288,5 +320,30 @@ impl<const N: usize> DynCheck for Built<N> {
                 ([p.x, p.y, p.z], [r.i, r.j, r.k, r.w])
             }
         }
+    }
+    fn reach(
+        &self,
+        goal: &Goal,
+        request: &Request,
+        draw: &mut dyn FnMut(&mut [f32]) -> Result<(), ReachError>,
+        observe: &mut dyn FnMut(&PoseError, Outcome),
+    ) -> Option<Result<Found, ReachError>> {
+        let s = self.scene.spatial()?;
+        let candidate = || {
+            let mut q = [0.0f32; N];
+            draw(&mut q)?;
+            Ok(q)
+        };
+        let found =
+            request.solve_observed::<N, MAX_OBSTACLES, MAX_SOLUTIONS>(s, goal, candidate, |a| {
+                observe(&a.raw_error(), a.outcome)
+            });
+        Some(found.map(|f| Found {
+            kept: f.kept.iter().map(|q| q.to_vec()).collect(),
+            draws: f.draws,
+            valid_draws: f.valid_draws,
+            collided: f.collided,
+            iterations: f.iterations,
+        }))
     }
 }

@@ -140,7 +140,7 @@ mod validate;
 
 pub use build::CoreParts;
 pub use check::{Census, FREE_CHECK_DRAWS, FREE_CHECK_SEED};
-pub use dyn_check::{DynCheck, Hit};
+pub use dyn_check::{DynCheck, Found, Hit, MAX_SOLUTIONS};
 pub use error::{Problem, SceneFileError};
 pub use limits::{MAX_JOINTS, MAX_OBSTACLES, MIN_JOINTS};
 pub use parse::{parse, parse_planar, parse_spatial, read, read_planar, read_spatial};

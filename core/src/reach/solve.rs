@@ -137,7 +137,22 @@ impl Request {
         &self,
         scene: &SpatialScene<N, M>,
         goal: &Goal,
+        draw: impl FnMut() -> Result<[f32; N], ReachError>,
+    ) -> Result<Solutions<N, K>, ReachError> {
+        self.solve_observed(scene, goal, draw, |_| {})
+    }
+
+    /// As [`solve`](Self::solve), calling `observe` with every attempt in draw order (for the
+    /// errors of the drawn candidates, which a report gives as medians).
+    ///
+    /// # Errors
+    /// As [`solve`](Self::solve).
+    pub fn solve_observed<const N: usize, const M: usize, const K: usize>(
+        &self,
+        scene: &SpatialScene<N, M>,
+        goal: &Goal,
         mut draw: impl FnMut() -> Result<[f32; N], ReachError>,
+        mut observe: impl FnMut(&Attempt<N>),
     ) -> Result<Solutions<N, K>, ReachError> {
         let limits = scene.limits();
         let want = self.solutions.min(K);
@@ -150,6 +165,7 @@ impl Request {
         };
         while out.draws < self.draws && out.kept.len() < want {
             let a = Attempt::run(scene, goal, draw()?, &self.refine)?;
+            observe(&a);
             out.draws += 1;
             out.iterations += a.refined.iterations;
             match a.outcome {

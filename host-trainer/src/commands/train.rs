@@ -8,9 +8,10 @@ use crate::progress;
 use crate::scene::LoadedScene;
 use crate::seeds::{Stream, derive};
 use crate::solver_choice;
-use crate::train::Mixture;
 use crate::train::{self, Recipe};
+use crate::train::{GoalData, Mixture};
 use anyhow::{Context, Result};
+use armflow_core::reach::{Goal, GoalEncoding, GoalKind};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{Solver, format};
 use std::io::Write;
@@ -50,6 +51,64 @@ pub struct Report {
     pub margin_choice: Option<crate::margin_choice::MarginChoice>,
     /// The measurement the baked solver was chosen by (absent when the arguments named it).
     pub solver_choice: Option<solver_choice::Choice>,
+}
+
+/// Refuses `--goal` where it cannot apply: a planar scene, `--int8` (quantisation calibrates
+/// on goal-free samples), or explicit components.
+fn check_goal_args(args: &TrainArgs, scene: &LoadedScene, kind: GoalKind) -> Result<()> {
+    if scene.spatial().is_none() {
+        return Err(input(format!(
+            "{}: --goal {} needs a spatial arm (a planar arm's tool has no pose to reach)",
+            scene.name,
+            kind.name()
+        )));
+    }
+    if args.int8 {
+        return Err(input(
+            "--int8 with --goal: quantising a goal-conditioned model is not supported yet; quantise without --goal",
+        ));
+    }
+    if args.components != ComponentCount::Auto {
+        return Err(input(
+            "--components with --goal: a goal-conditioned model starts from one Gaussian",
+        ));
+    }
+    Ok(())
+}
+
+/// The goals the configurations `data` (flat angles) reach, encoded for `kind`: positions from
+/// the arm's base, divided by the farthest tool point's distance from it.
+pub fn goal_data(scene: &LoadedScene, data: &[f32], kind: GoalKind) -> Result<GoalData> {
+    let d = scene.joints();
+    let base = scene.check.points(&vec![0.0; d])[0];
+    let poses: Vec<_> = data
+        .chunks_exact(d)
+        .map(|q| scene.check.tool_pose(q))
+        .collect();
+    let dist = |p: [f32; 3]| {
+        let v: f32 = (0..3).map(|i| (p[i] - base[i]).powi(2)).sum();
+        v.sqrt()
+    };
+    let reach = poses
+        .iter()
+        .map(|(p, _)| dist(*p))
+        .fold(f32::MIN_POSITIVE, f32::max);
+    let encoding = GoalEncoding { kind, base, reach };
+    let w = kind.encoded_width();
+    let mut cond = vec![0.0f32; poses.len() * w];
+    for ((p, r), row) in poses.iter().zip(cond.chunks_exact_mut(w)) {
+        let goal = match kind {
+            GoalKind::Pose => Goal::pose(*p, *r),
+            GoalKind::Position => Goal::position(*p),
+        };
+        goal.and_then(|g| encoding.encode(&g, row)).map_err(|e| {
+            input(format!(
+                "{}: a training configuration's goal: {e}",
+                scene.name
+            ))
+        })?;
+    }
+    Ok(GoalData { encoding, cond })
 }
 
 /// The solver a table is baked for when only one of `--solver` and `--sample-steps` is given.
@@ -98,8 +157,13 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
 pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     let start = Instant::now();
     let scene = LoadedScene::load(args.scene.as_deref())?;
-    let recipe = recipe(args)?;
+    let mut recipe = recipe(args)?;
     let d = scene.joints();
+    if let Some(kind) = args.goal {
+        check_goal_args(args, &scene, kind)?;
+        // Both would pair across goals: a goal model starts from one Gaussian, paired fresh.
+        recipe.ot_chunk = 1;
+    }
 
     let bar = progress::bar(args.data as u64, "data");
     let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Data));
@@ -125,10 +189,15 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     .map_err(|e| input(format!("{}: {e}", scene.name)))?;
     bar.finish_and_clear();
 
-    let (k, method) = match args.components {
-        ComponentCount::Auto => (AUTO_COMPONENTS, AUTO_METHOD),
-        ComponentCount::Count(k) => (k, args.component_method),
+    let (k, method) = match (args.components, args.goal) {
+        (_, Some(_)) => (1, args.component_method),
+        (ComponentCount::Auto, None) => (AUTO_COMPONENTS, AUTO_METHOD),
+        (ComponentCount::Count(k), None) => (k, args.component_method),
     };
+    let goal = args
+        .goal
+        .map(|kind| goal_data(&scene, &data, kind))
+        .transpose()?;
     // Limited joints train on their latent; components are found on the angles and fitted on
     // what the flow sees.
     let limits = scene.check.limits();
@@ -167,6 +236,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         d,
         &recipe,
         mixture.as_ref(),
+        goal.as_ref(),
         |k| pairing.set_position(k as u64),
         |step, loss| {
             steps.set_position(step as u64);
@@ -180,7 +250,10 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     let (arch, values) = if args.no_bake {
         (trained.arch, trained.params)
     } else {
-        let (solver, steps) = if args.solver.is_none() && args.sample_steps.is_none() {
+        // A goal model's samples depend on the goal, so no goal-free measurement can choose
+        // its solver: it is baked for the default grid, which reach runs at 1, 2, 4 or 8.
+        let measure = args.goal.is_none() && args.solver.is_none() && args.sample_steps.is_none();
+        let (solver, steps) = if measure {
             let embedded = format::encode(&trained.arch, &trained.params)?;
             let w = crate::weights::LoadedWeights::from_bytes(&embedded, "the trained model")?;
             let c = solver_choice::choose(&scene, &w, args.seed, solver_choice::CHOICE_SAMPLES)?;

@@ -83,6 +83,17 @@ pub(crate) fn inputs(
     Ok((feat, emb))
 }
 
+/// The goal each training configuration reaches, for a goal-conditioned model: the encoding
+/// the weight file records, and each configuration's own goal encoded (`width` values a row,
+/// in data order).
+#[derive(Clone, Debug)]
+pub struct GoalData {
+    /// How goals are encoded.
+    pub encoding: armflow_core::reach::GoalEncoding,
+    /// The encoded goals, flat, one row per training configuration.
+    pub cond: Vec<f32>,
+}
+
 /// The one-hot codes of `labels` for `k` components, flat (`k` per row; empty when `k` is 0).
 fn one_hot(labels: &[u32], k: usize) -> Vec<f32> {
     let mut out = vec![0.0f32; labels.len() * k];
@@ -97,20 +108,36 @@ fn one_hot(labels: &[u32], k: usize) -> Vec<f32> {
 /// Trains on `data` (flat, `joints` values per configuration: the angle of a periodic joint, the
 /// latent [`Limits::to_latent`](armflow_core::Limits::to_latent) of a limited one, for the
 /// recipe's [`limits`](Recipe::limits)), with a mixture of components
-/// when `mixture` is given, calling `progress(step, loss)` every `log_every` steps and
-/// `pairing(done)` while the OT pairs are computed.
+/// when `mixture` is given, conditioned on each configuration's goal when `goal` is given
+/// (then with neither a mixture nor OT pairing, which would pair across goals), calling
+/// `progress(step, loss)` every `log_every` steps and `pairing(done)` while the OT pairs are
+/// computed.
 pub fn train(
     data: &[f32],
     joints: usize,
     recipe: &Recipe,
     mixture: Option<&Mixture>,
+    goal: Option<&GoalData>,
     mut pairing: impl FnMut(usize),
     mut progress: impl FnMut(usize, f32),
 ) -> Result<Trained> {
     let d = joints;
     check_data(data, d, recipe, mixture)?;
     let k = mixture.map_or(0, |m| m.k);
-    let arch = recipe.arch(d, k);
+    let mut arch = recipe.arch(d, k);
+    let w = goal.map_or(0, |g| g.encoding.kind.encoded_width());
+    if let Some(g) = goal {
+        ensure!(
+            mixture.is_none() && recipe.ot_chunk <= 1,
+            "a goal-conditioned model trains without components and OT pairing"
+        );
+        ensure!(
+            g.cond.len() * d == data.len() * w,
+            "one encoded goal per training configuration"
+        );
+        arch.cond += w as u32;
+        arch.goal = Some(g.encoding);
+    }
     let periodic = recipe.periodic(d);
     let dev = Device::Cpu;
     let mut rng = Prng::seed_from_u64(recipe.seed);
@@ -118,11 +145,12 @@ pub fn train(
     let mut opt = optimizer(&net, recipe)?;
     let mut ema = copy_vars(&net)?;
     let pairs = fixed_pairs(data, d, recipe, mixture, &periodic, &mut rng, &mut pairing);
-    let mut batch = Batch::new(recipe.batch, d, k);
+    let mut batch = Batch::new(recipe.batch, d, k, w);
     let mut log = LossLog::new(recipe);
+    let goals = goal.map(|g| g.cond.as_slice());
     for step in 0..recipe.steps {
         opt.set_learning_rate(recipe.lr_at(step));
-        batch.draw(&mut rng, data, pairs.as_ref());
+        batch.draw(&mut rng, data, pairs.as_ref(), goals);
         batch.interpolate(&periodic);
         let l = batch.loss(&arch, &net, &dev)?;
         opt.backward_step(&l)?;
@@ -229,6 +257,10 @@ struct Batch {
     d: usize,
     /// Components (0: none).
     k: usize,
+    /// Width of each row's encoded goal (0: none).
+    w: usize,
+    /// Each row's encoded goal (empty without goals).
+    goals: Vec<f32>,
     x0: Vec<f32>,
     x1: Vec<f32>,
     xt: Vec<f32>,
@@ -239,12 +271,14 @@ struct Batch {
 }
 
 impl Batch {
-    /// Zeroed buffers for `b` rows of `d` joints, with `k` components.
-    fn new(b: usize, d: usize, k: usize) -> Self {
+    /// Zeroed buffers for `b` rows of `d` joints, with `k` components and goals `w` wide.
+    fn new(b: usize, d: usize, k: usize, w: usize) -> Self {
         Self {
             b,
             d,
             k,
+            w,
+            goals: vec![0.0; b * w],
             x0: vec![0.0; b * d],
             x1: vec![0.0; b * d],
             xt: vec![0.0; b * d],
@@ -254,9 +288,10 @@ impl Batch {
         }
     }
 
-    /// Draws each row's endpoints (a fixed pair, or a data point and fresh noise) and time.
-    fn draw(&mut self, rng: &mut Prng, data: &[f32], pairs: Option<&Pairs>) {
-        let d = self.d;
+    /// Draws each row's endpoints (a fixed pair, or a data point, its goal and fresh noise)
+    /// and time.
+    fn draw(&mut self, rng: &mut Prng, data: &[f32], pairs: Option<&Pairs>, goals: Option<&[f32]>) {
+        let (d, w) = (self.d, self.w);
         let n = data.len() / d;
         for i in 0..self.b {
             let kidx = index(rng, n);
@@ -271,6 +306,10 @@ impl Batch {
                 }
                 None => {
                     self.x1[i * d..(i + 1) * d].copy_from_slice(&data[row]);
+                    if let Some(g) = goals {
+                        self.goals[i * w..(i + 1) * w]
+                            .copy_from_slice(&g[kidx * w..(kidx + 1) * w]);
+                    }
                     normals(rng, &mut self.x0[i * d..(i + 1) * d]);
                 }
             }
@@ -295,7 +334,12 @@ impl Batch {
     /// The mean squared error of the network's velocity against the target.
     fn loss(&self, arch: &Arch, net: &Net, dev: &Device) -> Result<Tensor> {
         let (b, d) = (self.b, self.d);
-        let (feat, emb) = inputs(arch, &self.xt, &one_hot(&self.labels, self.k), &self.t)?;
+        let cond = if self.w > 0 {
+            self.goals.clone()
+        } else {
+            one_hot(&self.labels, self.k)
+        };
+        let (feat, emb) = inputs(arch, &self.xt, &cond, &self.t)?;
         let feat = Tensor::from_vec(feat, (b, arch.input_width() as usize), dev)?;
         let emb = Tensor::from_vec(emb, (b, arch.time_dim() as usize), dev)?;
         let target_t = Tensor::from_slice(&self.target, (b, d), dev)?;
