@@ -1,0 +1,262 @@
+//! `armflow goals`, `armflow train --goal` and `armflow reach`: solutions that reach their
+//! goals collision-free, the baseline, and every refusal the command promises.
+
+use armflow_core::reach::Tolerance;
+use armflow_trainer::commands::reach::read_goals;
+use armflow_trainer::scene::LoadedScene;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn armflow(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_armflow"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .output()
+        .unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("armflow-reach-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// One line on stderr that contains `want`, exit 2, nothing on stdout.
+fn refused(o: &Output, want: &str) {
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(e.contains(want), "{e}");
+    assert!(o.stdout.is_empty());
+}
+
+const UR5: &str = "scenes/ur5-cell.toml";
+
+#[test]
+fn baseline_solutions_reach_their_goals_free_and_distinct() {
+    let d = scratch("baseline");
+    let goals = d.join("g.csv");
+    let o = armflow(&[
+        "goals",
+        "--scene",
+        UR5,
+        "--n",
+        "12",
+        "--seed",
+        "3",
+        "--out",
+        s(&goals),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = d.join("o.csv");
+    let o = armflow(&[
+        "reach",
+        "--scene",
+        UR5,
+        "--goals",
+        s(&goals),
+        "--baseline",
+        "--iterations",
+        "30",
+        "--out",
+        s(&out),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["goals"], 12);
+    assert_eq!(r["starts"], "baseline");
+    assert!(r["raw_position_error_median_m"].is_null());
+    let solved = r["solved"].as_u64().unwrap();
+    assert!(solved >= 10, "{r}");
+    assert!(r["valid_draws"].as_u64().unwrap() <= r["draws"].as_u64().unwrap());
+
+    // Every kept row reaches its goal within the default tolerance, inside the limits and
+    // collision-free, checked here with the core's own kinematics and check.
+    let scene = LoadedScene::load(Some(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/ur5-cell.toml"
+    ))))
+    .unwrap();
+    let goals = read_goals(&goals).unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("goal,theta1,theta2,theta3,theta4,theta5,theta6")
+    );
+    let mut rows = 0;
+    let mut per_goal: Vec<Vec<Vec<f32>>> = vec![Vec::new(); goals.len()];
+    for line in lines {
+        let v: Vec<f32> = line.split(',').map(|f| f.parse().unwrap()).collect();
+        let (g, q) = (v[0] as usize, &v[1..]);
+        let (p, [x, y, z, w]) = scene.check.tool_pose(q);
+        let frame = nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(p[0], p[1], p[2]),
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z)),
+        );
+        let e = goals[g].error(&frame);
+        // f32 forward kinematics through another path: a little slack on the tolerance.
+        let tol = Tolerance::default();
+        assert!(e.position_norm() <= tol.position * 1.01, "{e:?}");
+        assert!(e.rotation_norm() <= tol.rotation * 1.01, "{e:?}");
+        assert!(scene.check.is_free(q), "{line}");
+        for other in &per_goal[g] {
+            let dist = armflow_core::reach::distance(&scene.check.limits(), other, q);
+            assert!(dist >= 0.05, "{line}");
+        }
+        per_goal[g].push(q.to_vec());
+        rows += 1;
+    }
+    assert_eq!(rows, r["kept"].as_u64().unwrap());
+    assert_eq!(
+        per_goal.iter().filter(|k| !k.is_empty()).count() as u64,
+        solved
+    );
+}
+
+#[test]
+fn a_goal_model_trains_loads_and_draws() {
+    let d = scratch("model");
+    let w = d.join("w.postcard");
+    let o = armflow(&[
+        "train",
+        "--scene",
+        UR5,
+        "--goal",
+        "pose",
+        "--steps",
+        "40",
+        "--data",
+        "3000",
+        "--channels",
+        "16",
+        "--margin",
+        "0",
+        "--out",
+        s(&w),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let info = armflow(&["info", "--weights", s(&w), "--json"]);
+    assert!(info.status.success());
+    let goals = d.join("g.csv");
+    assert!(
+        armflow(&["goals", "--scene", UR5, "--n", "4", "--out", s(&goals)])
+            .status
+            .success()
+    );
+    let o = armflow(&[
+        "reach",
+        "--scene",
+        UR5,
+        "--weights",
+        s(&w),
+        "--goals",
+        s(&goals),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["starts"], "model");
+    assert!(r["raw_position_error_median_m"].as_f64().unwrap() > 0.0);
+    assert!(r["raw_rotation_error_median_rad"].as_f64().is_some());
+
+    // Position goals against a pose model: refused, naming both kinds.
+    let pos = d.join("p.csv");
+    std::fs::write(&pos, "x,y,z\n0.3,0.1,0.4\n").unwrap();
+    let o = armflow(&[
+        "reach",
+        "--scene",
+        UR5,
+        "--weights",
+        s(&w),
+        "--goals",
+        s(&pos),
+    ]);
+    refused(&o, "takes pose goals but");
+    // A planar scene cannot take a goal.
+    let o = armflow(&[
+        "train",
+        "--goal",
+        "pose",
+        "--steps",
+        "1",
+        "--out",
+        s(&d.join("x.postcard")),
+    ]);
+    refused(&o, "needs a spatial arm");
+    assert!(!d.join("x.postcard").exists());
+}
+
+#[test]
+fn bad_goal_files_are_one_line_naming_the_row_and_write_nothing() {
+    let d = scratch("refusals");
+    let out = d.join("o.csv");
+    let run = |text: &str| {
+        let g = d.join("g.csv");
+        std::fs::write(&g, text).unwrap();
+        armflow(&[
+            "reach",
+            "--scene",
+            UR5,
+            "--goals",
+            s(&g),
+            "--baseline",
+            "--out",
+            s(&out),
+        ])
+    };
+    refused(
+        &run("x,y,z,qx,qy,qz,qw\n0.3,0.1,0.4,0,0,0,1\n0.3,0.1,0.4,0,0,0,2\n"),
+        "g.csv: row 1: the goal's quaternion is not of unit length",
+    );
+    refused(
+        &run("x,y,z\n0.3,0.1,0.4\n0.3,NaN,0.4\n"),
+        "g.csv: row 1: a goal or a configuration is not finite",
+    );
+    refused(
+        &run("x,y,z\n0.3,0.1\n"),
+        "row 0: expected 3 numbers, found 2",
+    );
+    refused(&run("a,b,c\n1,2,3\n"), "the header must be");
+    refused(&run("x,y,z\n"), "no goals after the header");
+    assert!(!out.exists());
+    // An unconditioned model, and no model without --baseline.
+    let g = d.join("ok.csv");
+    std::fs::write(&g, "x,y,z,qx,qy,qz,qw\n0.3,0.1,0.4,0,0,0,1\n").unwrap();
+    let o = armflow(&[
+        "reach",
+        "--scene",
+        UR5,
+        "--weights",
+        "weights/ur5-cell.postcard",
+        "--goals",
+        s(&g),
+    ]);
+    refused(&o, "not a goal-conditioned model");
+    refused(
+        &armflow(&["reach", "--scene", UR5, "--goals", s(&g)]),
+        "--weights",
+    );
+    refused(
+        &armflow(&["reach", "--goals", s(&g), "--baseline"]),
+        "needs a spatial arm",
+    );
+    let o = armflow(&[
+        "reach",
+        "--scene",
+        UR5,
+        "--goals",
+        s(&g),
+        "--baseline",
+        "--solutions",
+        "65",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
