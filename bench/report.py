@@ -3,6 +3,7 @@
 
 Usage: bench/report.py OUT_DIR > BENCHMARKS.md    (Python 3, standard library only)
        bench/report.py --capacity CAPACITY_DIR      (the capacity section alone)
+       bench/report.py --reach REACH_DIR            (the reach section alone)
 
 Reads OUT_DIR/machine.txt, OUT_DIR/criterion.log (the `armflow-bench {json}` lines),
 OUT_DIR/eval/*.json (`armflow eval --json`), OUT_DIR/m4/*.json (`firmware-sim/qemu.sh`), and
@@ -370,6 +371,65 @@ def capacity_section(cap):
             f"{fr(f.get((2, 'f32')))} | {fr(f8)} | {fr(f.get((8, 'int8')))} | "
             f"{tv} | {cov} | {uni} |"
         )
+    w("")
+    return p
+
+
+def reach_section(reach):
+    """The "Reach" section: bench/reach.sh's model and baseline runs, per scene."""
+    p = []
+    w = p.append
+    w("## Reach: collision-free IK solutions for a tool pose")
+    w("")
+    w(
+        "`bench/reach.sh`: 1,000 pose goals per scene (`armflow goals --n 1000 --seed 1`, tool "
+        "poses of fresh free configurations), each given a budget of 16 draws and up to 8 "
+        "solutions; every candidate is refined by the core's damped least squares (tolerance "
+        "1 mm and 1 degree) and checked exactly. Model rows draw from the shipped "
+        "goal-conditioned file; baseline rows start from uniform draws inside the limits "
+        "(random-restart damped least squares, the same code). Mean over sampling seeds 0, 1, 2, "
+        "range in brackets; microseconds are wall time of drawing, refining and checking on one "
+        "thread, per valid draw."
+    )
+    w("")
+    if not os.path.isdir(reach):
+        w("Not run: `bench/reach.sh`.")
+        return p
+    w("| scene | starts | evaluations | iterations | valid per draw | goals solved | raw error (median) | us per valid solution | spread (rad) |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+
+    def runs(prefix):
+        out = []
+        for seed in range(8):
+            f = os.path.join(reach, f"{prefix}-seed-{seed}.json")
+            if os.path.isfile(f):
+                out.append(load_json(f))
+        return out
+
+    def stat(rs, key, scale=1.0, fmt="{:.1f}"):
+        v = [r[key] * scale for r in rs if r.get(key) is not None]
+        if not v:
+            return ""
+        return (fmt + " ({}-{})").format(sum(v) / len(v), fmt.format(min(v)), fmt.format(max(v)))
+
+    for scene in ("panda-shelf", "ur5-cell"):
+        rows = [(f"{scene}-model-euler-{k}", "model", str(k), "10") for k in (1, 2, 4, 8)]
+        rows += [(f"{scene}-baseline-{it}", "baseline", "", str(it)) for it in (10, 30)]
+        for prefix, starts, nfe, it in rows:
+            rs = runs(prefix)
+            if not rs:
+                continue
+            raw = ""
+            if starts == "model":
+                mm = sum(r["raw_position_error_median_m"] for r in rs) / len(rs) * 1e3
+                deg = sum(r["raw_rotation_error_median_rad"] for r in rs) / len(rs) * 57.29578
+                raw = f"{mm:.0f} mm, {deg:.0f} deg"
+            solved = [r["solved"] / r["goals"] for r in rs]
+            w(
+                f"| {scene} | {starts} | {nfe} | {it} | {stat(rs, 'valid_per_draw', 100, '{:.1f}')}% | "
+                f"{100 * sum(solved) / len(solved):.1f}% | {raw} | {stat(rs, 'us_per_valid_solution')} | "
+                f"{stat(rs, 'mean_pairwise_distance_rad', 1, '{:.2f}')} |"
+            )
     w("")
     return p
 
@@ -754,6 +814,7 @@ def main():
         "cycle on a real M4F with zero-wait-state memory)."
     )
     w("")
+    p.extend(reach_section(os.path.join(out, "reach")))
     p.extend(capacity_section(os.environ.get("CAPACITY_OUT", os.path.join(ROOT, "target", "capacity"))))
     w("## CI")
     w("")
@@ -767,5 +828,7 @@ def main():
 if __name__ == "__main__":
     if len(sys.argv) == 3 and sys.argv[1] == "--capacity":
         print("\n".join(capacity_section(sys.argv[2])))
+    elif len(sys.argv) == 3 and sys.argv[1] == "--reach":
+        print("\n".join(reach_section(sys.argv[2])))
     else:
         main()

@@ -158,6 +158,9 @@ stamp "machine facts"
   echo "commit=$(git rev-parse --short HEAD)"
 } > "$out/machine.txt"
 
+stamp "reach: goal-conditioned models against random-restart damped least squares"
+REACH_OUT="$out/reach" ARMFLOW="$armflow" bench/reach.sh
+
 capacity="${CAPACITY_OUT:-$root/target/capacity}"
 if [[ "${ARMFLOW_BENCH_CAPACITY:-0}" == 1 ]]; then
   stamp "capacity sweep (bench/capacity.sh: about 3 hours; resumes where it stopped)"

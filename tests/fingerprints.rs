@@ -91,18 +91,29 @@ fn every_shipped_file_samples_the_recorded_bits_single_and_batched() {
     for (file, solver, steps, want) in runs {
         let w = LoadedWeights::load(Some(&root.join(file))).unwrap();
         let s = w.sampler(solver, steps).unwrap();
+        let cond = caller_cond(&w);
         let mut rng = Prng::seed_from_u64(SEED);
         let mut q = vec![0.0f32; w.joints()];
         let mut single = Vec::with_capacity(SAMPLES * w.joints());
         for _ in 0..SAMPLES {
-            w.field.sample(&s, &mut rng, &[], &mut q).unwrap();
+            w.field.sample(&s, &mut rng, &cond, &mut q).unwrap();
             single.extend_from_slice(&q);
         }
-        let batched = armflow_trainer::sampling::draw(&w, &s, &[], SAMPLES, SEED).unwrap();
+        let batched = armflow_trainer::sampling::draw(&w, &s, &cond, SAMPLES, SEED).unwrap();
         let what = format!("{file} {solver:?} {steps:?}");
         assert_eq!(fingerprint(single), want, "single path, {what}");
         assert_eq!(fingerprint(batched), want, "batched path, {what}");
     }
+}
+
+/// The caller's conditioning inputs a file is fingerprinted with: none for an unconditioned
+/// model; for a goal-conditioned one the encoding of a fixed goal (`0.1, 0.2, ...`, one value
+/// per input: not a real pose, but a fixed input is all a fingerprint needs).
+fn caller_cond(w: &LoadedWeights) -> Vec<f32> {
+    let a = w.arch();
+    (0..a.cond - a.components)
+        .map(|i| 0.1 * (i + 1) as f32)
+        .collect()
 }
 
 #[test]

@@ -38,7 +38,7 @@ fn trained_file(scene: &LoadedScene, recipe: &Recipe, k: usize) -> Vec<u8> {
         let p = components::find(&data, d, k, Method::PiecesKmeans, &mut rng);
         Mixture::of(&p)
     });
-    let t = train(&data, d, recipe, mixture.as_ref(), |_| {}, |_, _| {}).unwrap();
+    let t = train(&data, d, recipe, mixture.as_ref(), None, |_| {}, |_, _| {}).unwrap();
     format::encode(&t.arch, &t.params).unwrap()
 }
 

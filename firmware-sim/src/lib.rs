@@ -13,6 +13,7 @@
 //! | [`boot`] | decoding the weights and checking them against the arm the firmware drives |
 //! | [`controller`] | the per-tick loop and its statistics |
 //! | [`telemetry`] | postcard + COBS frames and the byte sinks they go to |
+//! | [`reach`] | reach requests: a tool goal in, checked IK solutions or a typed failure out |
 //! | [`run`] | the main loop and the report both runners print |
 //! | [`status`] | the exit statuses of both runners |
 //! | [`built`] | the build-time settings: model shape, embedded blob, scene and its check type, image run |
@@ -41,6 +42,7 @@
 
 pub mod boot;
 pub mod controller;
+pub mod reach;
 pub mod run;
 pub mod status;
 pub mod telemetry;

@@ -22,10 +22,8 @@ pub enum Stream {
     Choice = 8,
     /// The held-out data a margin choice is measured on.
     Margin = 9,
-    /// A reach request's draws (one stream per goal row).
-    Reach = 10,
     /// The configurations `armflow goals` takes tool goals from.
-    Goals = 11,
+    Goals = 10,
 }
 
 /// `SplitMix64`'s finaliser: a bijection that scatters nearby inputs.
@@ -56,7 +54,6 @@ mod tests {
             Stream::Components,
             Stream::Choice,
             Stream::Margin,
-            Stream::Reach,
             Stream::Goals,
         ];
         for (i, a) in s.iter().enumerate() {

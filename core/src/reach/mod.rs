@@ -34,4 +34,4 @@ pub use crate::error::ReachError;
 pub use goal::{Goal, GoalEncoding, GoalKind, PoseError, Tolerance};
 pub use jacobian::Jacobian;
 pub use refine::{Refine, Refined};
-pub use solve::{Attempt, Outcome, Request, Solutions, distance};
+pub use solve::{Attempt, Outcome, Request, Solutions, distance, request_seed};

@@ -203,3 +203,22 @@ pub fn distance(limits: &crate::limits::Limits, a: &[f32], b: &[f32]) -> f32 {
         .sum();
     libm::sqrtf(s)
 }
+
+/// The seed of the generator that draws the candidates of request number `index` (a goal's
+/// row) in a run seeded `seed`: the CLI, the firmware loop and the tests draw each goal's
+/// candidates from `Prng::seed_from_u64(request_seed(seed, index))`, so any one goal's
+/// solutions can be reproduced alone.
+///
+/// # Example
+/// ```
+/// use armflow_core::reach::request_seed;
+/// assert_ne!(request_seed(0, 0), request_seed(0, 1));
+/// assert_eq!(request_seed(7, 3), request_seed(7, 3));
+/// ```
+pub const fn request_seed(seed: u64, index: u64) -> u64 {
+    // SplitMix64's finaliser over the pair, the index first scattered by the golden ratio.
+    let mut z = seed ^ index.wrapping_add(1).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}

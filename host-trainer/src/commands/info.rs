@@ -105,6 +105,11 @@ impl Description {
             "skipped_extensions": h.skipped_extensions,
             "joints": a.joints,
             "cond": a.cond,
+            "goal": a.goal.map(|g| serde_json::json!({
+                "kind": g.kind.name(),
+                "base": g.base,
+                "reach": g.reach,
+            })),
             "components": self.table.as_ref().map(Table::json),
             "features": a.features.name(),
             "limits": self.limits,
@@ -149,7 +154,24 @@ impl Description {
                 .collect();
             writeln!(out, "limits          {} (tanh-mapped)", list.join(", "))?;
         }
-        writeln!(out, "conditioning    {}", a.cond)?;
+        match &a.goal {
+            None => writeln!(out, "conditioning    {}", a.cond)?,
+            Some(g) => writeln!(
+                out,
+                "conditioning    {} (a {} goal: position from [{:.4}, {:.4}, {:.4}] over a reach of {:.4}{})",
+                a.cond,
+                g.kind.name(),
+                g.base[0],
+                g.base[1],
+                g.base[2],
+                g.reach,
+                if g.kind == armflow_core::reach::GoalKind::Pose {
+                    ", then two rotation columns"
+                } else {
+                    ""
+                }
+            )?,
+        }
         match &self.table {
             None => writeln!(out, "components      none (one standard Gaussian)")?,
             Some(t) => {

@@ -12,7 +12,9 @@ use crate::scene::LoadedScene;
 use crate::seeds::{Stream, derive};
 use crate::weights::LoadedWeights;
 use anyhow::Result;
-use armflow_core::reach::{Goal, GoalKind, Outcome, Refine, Request, Tolerance, distance};
+use armflow_core::reach::{
+    Goal, GoalKind, Outcome, Refine, Request, Tolerance, distance, request_seed,
+};
 use armflow_core::rng::{Prng, SeedableRng};
 use serde::Serialize;
 use std::io::Write;
@@ -108,6 +110,9 @@ pub fn read_goals(path: &Path) -> Result<Vec<Goal>> {
     Ok(goals)
 }
 
+/// A kept solution: the goal's row and the configuration.
+pub type Kept = (usize, Vec<f32>);
+
 /// Where a request's candidates come from.
 enum Starts<'a> {
     /// A goal-conditioned model, its sampler, and the goal encoding's width.
@@ -118,7 +123,7 @@ enum Starts<'a> {
 
 /// Runs the request of `args` on every goal; returns the report and the kept solutions
 /// (`(goal row, configuration)`).
-pub fn reach(args: &ReachArgs) -> Result<(ReachReport, Vec<(usize, Vec<f32>)>)> {
+pub fn reach(args: &ReachArgs) -> Result<(ReachReport, Vec<Kept>)> {
     let scene = LoadedScene::load(args.scene.as_deref())?;
     if scene.spatial().is_none() {
         return Err(input(format!(
@@ -185,7 +190,7 @@ fn run_request(
     starts: &Starts<'_>,
     request: &Request,
     seed: u64,
-) -> Result<(ReachReport, Vec<(usize, Vec<f32>)>)> {
+) -> Result<(ReachReport, Vec<Kept>)> {
     let d = scene.joints();
     let limits = scene.check.limits();
     let mut kept = Vec::new();
@@ -196,13 +201,13 @@ fn run_request(
     let pb = crate::progress::bar(goals.len() as u64, "goals");
     let start = Instant::now();
     for (row, goal) in goals.iter().enumerate() {
-        let mut rng = Prng::seed_from_u64(derive(seed.wrapping_add(row as u64), Stream::Reach));
+        let mut rng = Prng::seed_from_u64(request_seed(seed, row as u64));
         let mut cond = vec![0.0f32; goal.kind().encoded_width()];
-        if let Starts::Model(w, _) = starts {
-            if let Some(enc) = w.arch().goal {
-                enc.encode(goal, &mut cond)
-                    .map_err(|e| input(format!("goal row {row}: {e}")))?;
-            }
+        if let Starts::Model(w, _) = starts
+            && let Some(enc) = w.arch().goal
+        {
+            enc.encode(goal, &mut cond)
+                .map_err(|e| input(format!("goal row {row}: {e}")))?;
         }
         let mut draw = |q: &mut [f32]| -> Result<(), armflow_core::reach::ReachError> {
             match starts {

@@ -111,6 +111,15 @@ pub fn goal_data(scene: &LoadedScene, data: &[f32], kind: GoalKind) -> Result<Go
     Ok(GoalData { encoding, cond })
 }
 
+/// The default solver of a goal-conditioned model (its table is baked on [`DEFAULT_SOLVER`]'s
+/// grid, which holds this one's times).
+pub const GOAL_DEFAULT_SOLVER: (Solver, u32) = (Solver::Euler, 2);
+
+/// Whether the arguments name the solver or its steps.
+fn measure_given(args: &TrainArgs) -> bool {
+    args.solver.is_some() || args.sample_steps.is_some()
+}
+
 /// The solver a table is baked for when only one of `--solver` and `--sample-steps` is given.
 pub const DEFAULT_SOLVER: (Solver, u32) = (Solver::Midpoint, 4);
 
@@ -252,7 +261,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     } else {
         // A goal model's samples depend on the goal, so no goal-free measurement can choose
         // its solver: it is baked for the default grid, which reach runs at 1, 2, 4 or 8.
-        let measure = args.goal.is_none() && args.solver.is_none() && args.sample_steps.is_none();
+        let measure = args.goal.is_none() && !measure_given(args);
         let (solver, steps) = if measure {
             let embedded = format::encode(&trained.arch, &trained.params)?;
             let w = crate::weights::LoadedWeights::from_bytes(&embedded, "the trained model")?;
@@ -265,7 +274,14 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         };
         let model =
             crate::model::from_params(trained.arch, trained.params).context("the trained model")?;
-        model.bake(solver, steps)?
+        let (mut arch, values) = model.bake(solver, steps)?;
+        if args.goal.is_some() && !measure_given(args) {
+            // The table holds the midpoint-4 grid, on which Euler 1, 2, 4 and 8 all run; the
+            // default is Euler x 2, the cheapest per valid solution on panda-shelf (README,
+            // "Reaching a pose").
+            (arch.solver, arch.steps) = GOAL_DEFAULT_SOLVER;
+        }
+        (arch, values)
     };
     let bytes = format::encode(&arch, &values)?;
     let params = arch.param_count();

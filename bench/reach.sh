@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Reach: the shipped goal-conditioned models against random-restart damped least squares, on
+# 1,000 pose goals per scene (tool poses of fresh free configurations, not the training data),
+# the same refinement, check and budget, three sampling seeds. bench/report.py renders the
+# results as the "Reach" section of BENCHMARKS.md.
+#
+# Usage: bench/reach.sh    (about 2 minutes on two cores; bench/run.sh runs it)
+# Env:   REACH_OUT   where the results go (default target/bench-report/reach)
+#        ARMFLOW     the CLI (default target/release/armflow, built first)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root="$(pwd)"
+out="${REACH_OUT:-$root/target/bench-report/reach}"
+mkdir -p "$out"
+if [[ -z "${ARMFLOW:-}" ]]; then
+  cargo build --release -j 2 -p armflow-trainer >&2
+  ARMFLOW="$root/target/release/armflow"
+fi
+for scene in panda-shelf ur5-cell; do
+  goals="$out/$scene-goals.csv"
+  "$ARMFLOW" goals --scene "scenes/$scene.toml" --n 1000 --seed 1 --out "$goals"
+  for seed in 0 1 2; do
+    for k in 1 2 4 8; do
+      "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --weights "weights/$scene.pose.postcard" \
+        --goals "$goals" --solver euler --steps "$k" --seed "$seed" > "$out/$scene-model-euler-$k-seed-$seed.json"
+    done
+    for it in 10 30; do
+      "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --baseline --iterations "$it" \
+        --goals "$goals" --seed "$seed" > "$out/$scene-baseline-$it-seed-$seed.json"
+    done
+  done
+  echo "reach $scene: done" >&2
+done
