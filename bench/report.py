@@ -322,6 +322,7 @@ def capacity_points(cap):
             "int8_bytes": int8_bytes, "uniform": runs[0].get("uniform_free_rate") if runs else None,
             "figs": figs,
         })
+    points.sort(key=lambda pt: (pt["scene"], pt["shape"]))
     return points
 
 

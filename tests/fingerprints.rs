@@ -3,7 +3,8 @@
 //! samples from seed 11 through the single-sample path and through the batched path the CLI
 //! runs, for the file's own solver and, for the unbaked files, four others. A change in any
 //! bit of any sample changes its fingerprint. The URDF scenes' files, trained on a branch that
-//! still compiled its shapes, were recorded there (`armflow sample --n 3000 --seed 11`).
+//! still compiled its shapes, were recorded there (`armflow sample --n 3000 --seed 11`); the
+//! goal-conditioned `.pose` files when they were trained, with a fixed conditioning input.
 
 use armflow_core::Solver;
 use armflow_core::rng::{Prng, SeedableRng};
@@ -26,8 +27,10 @@ const RECORDED: &[(&str, u64, &[u64])] = &[
     ("weights/eight-link.postcard", 0xaa304fd0115f5d32, &[]),
     ("weights/four-link.postcard", 0x9bb487e98178eded, &[]),
     ("weights/iiwa-cell.postcard", 0x5d4b2b1dc1e7153f, &[]),
+    ("weights/panda-shelf.pose.postcard", 0xac1e6a4801d44fbe, &[]),
     ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3, &[]),
     ("weights/panda-urdf.postcard", 0x890252a91708f9e7, &[]),
+    ("weights/ur5-cell.pose.postcard", 0x94883b7bc93ae8aa, &[]),
     ("weights/ur5-urdf.int8.postcard", 0x7a9bde1ea0b44177, &[]),
     ("weights/ur5-urdf.postcard", 0x3b0585a93adec9ab, &[]),
     (

@@ -185,6 +185,8 @@ pub fn render_capacity(points: &[CurvePoint], nfe: u32, base: [u64; 3], path: &P
                     "TV - floor"
                 })
                 .x_label_formatter(&|v| format!("{:.0}k", v / 1000.0))
+                .x_labels(6)
+                .light_line_style(RGBColor(242, 242, 242))
                 .label_style((FONT, 13))
                 .draw()
                 .map_err(pe)?;
