@@ -28,7 +28,9 @@
 //! default `weights/two-link.int8.postcard`, the quantised seed-scene model), `ARMFLOW_SCENE` (a scene file, the same way; default
 //! `scenes/seed.toml`), `ARMFLOW_IMAGE_SEED` (default 7), `ARMFLOW_IMAGE_TICKS` (default
 //! 1000), `ARMFLOW_IMAGE_SAMPLES` (samples whose bits the image prints, default 100),
-//! `ARMFLOW_IMAGE_BASELINE` (free configurations of the rejection baseline, default 1000).
+//! `ARMFLOW_IMAGE_BASELINE` (free configurations of the rejection baseline, default 1000),
+//! `ARMFLOW_IMAGE_GOALS` (a pose-goal CSV: the image serves reach requests for them instead of
+//! ticks; needs goal-conditioned weights and a spatial scene).
 use armflow_core::format::{self, Header};
 use armflow_core::quant::QuantArch;
 use armflow_core::{Arch, DecodeError};
@@ -56,6 +58,17 @@ fn main() {
     println!("cargo:rustc-check-cfg=cfg(armflow_m0)");
     if decoded.quant.is_some() {
         println!("cargo:rustc-cfg=armflow_quantized");
+    }
+    println!("cargo:rustc-check-cfg=cfg(armflow_reach)");
+    if !inputs.goals.is_empty() {
+        if decoded.arch.goal.is_none() || !matches!(inputs.scene, SceneSpec::Spatial(_)) {
+            eprintln!(
+                "error: ARMFLOW_IMAGE_GOALS needs a spatial scene and goal-conditioned weights (armflow train --goal); {} is not",
+                inputs.weights.display()
+            );
+            std::process::exit(1)
+        }
+        println!("cargo:rustc-cfg=armflow_reach");
     }
     fs::write(inputs.out.join("built.rs"), built_rs(&inputs, &decoded)).unwrap();
     fs::write(inputs.out.join("weights.rs"), weights_rs(&decoded.params)).unwrap();
@@ -125,6 +138,8 @@ struct Inputs {
     scene: SceneSpec,
     /// The value of each of [`SETTINGS`].
     settings: [u64; SETTINGS.len()],
+    /// The pose goals of `ARMFLOW_IMAGE_GOALS` (none when unset).
+    goals: Vec<[f32; 7]>,
 }
 
 impl Inputs {
@@ -156,6 +171,18 @@ impl Inputs {
             .unwrap_or_else(|e| panic!("cannot read weights {}: {e}", weights.display()));
         let scene = armflow_scene_file::read(&scene_path).unwrap_or_else(|e| panic!("{e}"));
         let settings = SETTINGS.map(|s| setting(s.var, s.default));
+        println!("cargo:rerun-if-env-changed=ARMFLOW_IMAGE_GOALS");
+        let goals = match env::var_os("ARMFLOW_IMAGE_GOALS") {
+            Some(p) => {
+                let path = root.join(p);
+                println!("cargo:rerun-if-changed={}", path.display());
+                read_goals(&path).unwrap_or_else(|why| {
+                    eprintln!("error: goals {}: {why}", path.display());
+                    std::process::exit(1)
+                })
+            }
+            None => Vec::new(),
+        };
         Self {
             manifest,
             out,
@@ -164,8 +191,30 @@ impl Inputs {
             scene_path,
             scene,
             settings,
+            goals,
         }
     }
+}
+
+/// The pose goals of a goal CSV (`x,y,z,qx,qy,qz,qw`, as `armflow goals` writes it); why not,
+/// as one line naming the row. The image checks each again when it builds its `Goal`.
+fn read_goals(path: &Path) -> Result<Vec<[f32; 7]>, String> {
+    let text = fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    if lines.next().map(|l| l.replace(' ', "")) != Some("x,y,z,qx,qy,qz,qw".into()) {
+        return Err("the header must be `x,y,z,qx,qy,qz,qw` (the image serves pose goals)".into());
+    }
+    lines
+        .enumerate()
+        .map(|(row, l)| {
+            let v: Vec<f32> = l
+                .split(',')
+                .map(|f| f.trim().parse::<f32>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| format!("row {row}: not a list of numbers"))?;
+            <[f32; 7]>::try_from(v).map_err(|v| format!("row {row}: {} numbers, not 7", v.len()))
+        })
+        .collect()
 }
 
 /// The value of environment variable `var`, or `default` when it is unset.
@@ -336,6 +385,26 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
         ),
     ];
     items.extend(scene::items(&inputs.scene, &inputs.scene_path));
+    let goals: Vec<String> = inputs
+        .goals
+        .iter()
+        .map(|g| {
+            let v: Vec<String> = g
+                .iter()
+                .map(|x| format!("f32::from_bits({:#010x})", x.to_bits()))
+                .collect();
+            format!("[{}]", v.join(", "))
+        })
+        .collect();
+    items.push((
+        "Pose goals `x, y, z, qx, qy, qz, qw` the image serves reach requests for
+         (`ARMFLOW_IMAGE_GOALS` at build time, cfg `armflow_reach`; none by default)."
+            .into(),
+        format!(
+            "pub const GOALS: &[[f32; 7]] = &[{}];",
+            goals.join(",\n    ")
+        ),
+    ));
     for (s, v) in SETTINGS.iter().zip(inputs.settings) {
         items.push((
             format!(

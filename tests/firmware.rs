@@ -704,3 +704,80 @@ fn spatial_host_loop_hands_on_only_free_configurations_inside_the_limits() {
         text(&h.stderr)
     );
 }
+
+/// The Panda's goal-conditioned model in the Cortex-M4F image: reach requests for built-in pose
+/// goals (`ARMFLOW_IMAGE_GOALS`), from the model and from uniform starts, keep the solutions the
+/// host's `armflow reach` keeps, bit for bit, and report instructions per valid solution.
+#[test]
+fn panda_reach_image_keeps_the_host_solutions() {
+    use armflow_core::reach::GoalKind;
+    use armflow_trainer::cli::{GoalsArgs, ReachArgs};
+    use armflow_trainer::commands::reach::{reach, run_goals};
+    let _guard = lock();
+    require_qemu();
+    std::fs::create_dir_all(target_dir()).unwrap();
+    let goals = target_dir().join("reach-goals.csv");
+    run_goals(&GoalsArgs {
+        scene: Some(root().join(PANDA_SCENE)),
+        n: 10,
+        kind: GoalKind::Pose,
+        seed: 9,
+        out: Some(goals.clone()),
+    })
+    .unwrap();
+    let weights = root().join("weights/panda-shelf.pose.postcard");
+    let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
+    cmd.arg("--icount")
+        .env("CARGO_TARGET_DIR", target_dir())
+        .env("ARMFLOW_IMAGE_SEED", "7")
+        .env("ARMFLOW_SCENE", PANDA_SCENE)
+        .env("ARMFLOW_WEIGHTS", &weights)
+        .env("ARMFLOW_IMAGE_GOALS", &goals);
+    let img = cmd.output().expect("qemu.sh runs");
+    eprintln!("reach image: {}\n{}", img.status, text(&img.stderr));
+    assert!(img.status.success(), "{}", text(&img.stdout));
+    let stdout = text(&img.stdout);
+    let reports: Vec<Value> = stdout
+        .lines()
+        .filter(|l| l.starts_with("{\"reach\""))
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(reports.len(), 2, "{stdout}");
+    for (report, baseline) in reports.iter().zip([false, true]) {
+        let (_, kept) = reach(&ReachArgs {
+            scene: Some(root().join(PANDA_SCENE)),
+            weights: Some(weights.clone()),
+            goals: goals.clone(),
+            solutions: 8,
+            draws: 16,
+            iterations: 10,
+            position_tolerance: 1e-3,
+            rotation_tolerance: 1.0,
+            baseline,
+            out: None,
+            seed: 7,
+            solver: None,
+            steps: None,
+            json: true,
+        })
+        .unwrap();
+        let host: Vec<String> = kept
+            .iter()
+            .map(|(row, q)| {
+                let hex: Vec<String> = q.iter().map(|v| format!("{:08x}", v.to_bits())).collect();
+                format!("{row}:{}", hex.join(":"))
+            })
+            .collect();
+        assert!(!host.is_empty());
+        assert_eq!(hex_list(&report["kept_hex"]), host, "baseline {baseline}");
+        let per_valid = report["instructions_per_valid_solution"].as_u64().unwrap();
+        assert!(per_valid > 0, "{report}");
+        eprintln!(
+            "reach image, {}: {} of {} draws valid, {per_valid} instructions per valid solution, worst request {}",
+            report["reach"],
+            report["valid_draws"],
+            report["draws"],
+            report["worst_request_instructions"]
+        );
+    }
+}

@@ -26,6 +26,9 @@
 //! `UNUSABLE_INPUT` (64) when the baked scene is refused; `TELEMETRY_MISMATCH` (70) when the
 //! last telemetry frame disagrees with the loop; 1 on a panic; `HARD_FAULT` (99) on a hard fault.
 //!
+//! Built with `ARMFLOW_IMAGE_GOALS` (a pose-goal CSV) and goal-conditioned weights, the image
+//! serves reach requests for those goals instead of running ticks (`reach_run.rs`).
+//!
 //! On the host this file compiles to a stub, so `cargo test --workspace` builds it.
 //!
 //! [`TICKS`]: armflow_firmware_sim::built::TICKS
@@ -50,6 +53,8 @@ mod exit;
 mod fault;
 #[cfg(target_os = "none")]
 mod icount;
+#[cfg(all(target_os = "none", armflow_reach))]
+mod reach_run;
 #[cfg(target_os = "none")]
 #[allow(unsafe_code)]
 mod stack;
@@ -236,6 +241,16 @@ mod firmware {
         );
         let mut probe = ImageProbe::new();
         let overhead_milli = measure_overhead(&mut probe);
+        // Built with goals: the reach run replaces the ticks (a goal model needs its goal).
+        #[cfg(armflow_reach)]
+        crate::reach_run::run_and_exit(
+            &model,
+            &scene,
+            sampler,
+            model.arch().goal,
+            overhead_milli,
+            &mut out,
+        );
 
         let mut controller = Controller::new(
             &model,
