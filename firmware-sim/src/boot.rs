@@ -129,7 +129,8 @@ fn fits_arm<const N: usize>(arch: &armflow_core::Arch, limits: &Limits) -> Resul
 
 /// The model's default sampler, after checking that the firmware can run it as it is: every
 /// time of its grid is in a baked table, and it wants no conditioning inputs besides its own
-/// component code (the loop passes none).
+/// component code (the loop passes none) unless they are a goal's encoding (a goal-conditioned
+/// model, which serves reach requests: [`crate::reach`]).
 fn runnable<S, const N: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
     model: &Model<S, N, F, C, E, L>,
 ) -> Result<Sampler, BootError>
@@ -141,7 +142,7 @@ where
     model
         .check_grid(sampler.solver(), sampler.steps())
         .map_err(BootError::Sampler)?;
-    if arch.cond != arch.components {
+    if arch.cond != arch.components && arch.goal.is_none() {
         return Err(BootError::Sampler(InferenceError::CondLength {
             expected: (arch.cond - arch.components) as usize,
             found: 0,

@@ -319,7 +319,7 @@ impl<const N: usize> Chain<N> {
         for ((trig, rx), j) in twist_trig.iter_mut().zip(&mut twist).zip(&rows) {
             let (s, c) = libm::sincosf(j.alpha);
             *trig = [s, c];
-            *rx = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), j.alpha);
+            *rx = turn(&Vector3::x_axis(), j.alpha);
         }
         Self {
             joints: Joints::Dh {
@@ -658,7 +658,7 @@ impl<const N: usize> Chain<N> {
                     return Isometry3::identity();
                 };
                 let theta = qi + joint.offset;
-                let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta);
+                let turn = turn(&Vector3::z_axis(), theta);
                 if *convention == Convention::Mdh {
                     Isometry3::from_parts(
                         Translation3::new(joint.a, -sa * joint.d, ca * joint.d),
@@ -679,23 +679,38 @@ impl<const N: usize> Chain<N> {
                 let [x, y, z] = joint.axis;
                 let axis = nalgebra::Unit::new_normalize(Vector3::new(x, y, z));
                 origin_isometry(&joint.origin)
-                    * Isometry3::from_parts(
-                        Translation3::identity(),
-                        UnitQuaternion::from_axis_angle(&axis, qi),
-                    )
+                    * Isometry3::from_parts(Translation3::identity(), turn(&axis, qi))
             }
         }
     }
+}
+
+/// The turn by `angle` about the unit `axis`: nalgebra's `from_axis_angle` with `libm`'s
+/// `sincosf`, so that every target gets the same bits (nalgebra's trigonometry is the
+/// platform's when its `std` feature is on, as it is on the host).
+fn turn(axis: &nalgebra::Unit<Vector3<f32>>, angle: f32) -> UnitQuaternion<f32> {
+    let (s, c) = libm::sincosf(angle * 0.5);
+    UnitQuaternion::new_unchecked(nalgebra::Quaternion::from_parts(c, axis.into_inner() * s))
+}
+
+/// `Rz(yaw) Ry(pitch) Rx(roll)`: nalgebra's `from_euler_angles` with `libm`'s `sincosf`.
+fn rpy(roll: f32, pitch: f32, yaw: f32) -> UnitQuaternion<f32> {
+    let (sr, cr) = libm::sincosf(roll * 0.5);
+    let (sp, cp) = libm::sincosf(pitch * 0.5);
+    let (sy, cy) = libm::sincosf(yaw * 0.5);
+    UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+        cr * cp * cy + sr * sp * sy,
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+    ))
 }
 
 /// A URDF origin as an isometry: translate, then `Rz(yaw) Ry(pitch) Rx(roll)`.
 fn origin_isometry(o: &Origin) -> Isometry3<f32> {
     let [r, p, y] = o.rpy;
     let [tx, ty, tz] = o.xyz;
-    Isometry3::from_parts(
-        Translation3::new(tx, ty, tz),
-        UnitQuaternion::from_euler_angles(r, p, y),
-    )
+    Isometry3::from_parts(Translation3::new(tx, ty, tz), rpy(r, p, y))
 }
 
 /// Refuses a non-finite base or tool point.
