@@ -4,7 +4,7 @@
 # the same refinement, check and budget, three sampling seeds. bench/report.py renders the
 # results as the "Reach" section of BENCHMARKS.md.
 #
-# Usage: bench/reach.sh    (about 2 minutes on two cores; bench/run.sh runs it)
+# Usage: bench/reach.sh    (about 3 minutes on two cores, QEMU included; bench/run.sh runs it)
 # Env:   REACH_OUT   where the results go (default target/bench-report/reach)
 #        ARMFLOW     the CLI (default target/release/armflow, built first)
 set -euo pipefail
@@ -31,3 +31,11 @@ for scene in panda-shelf ur5-cell; do
   done
   echo "reach $scene: done" >&2
 done
+
+# The Cortex-M4F image (QEMU, -icount shift=0): the Panda's first 100 goals, model and baseline.
+head -n 101 "$out/panda-shelf-goals.csv" > "$out/panda-shelf-goals-100.csv"
+ARMFLOW_IMAGE_SEED=7 ARMFLOW_SCENE=scenes/panda-shelf.toml \
+  ARMFLOW_WEIGHTS=weights/panda-shelf.pose.postcard ARMFLOW_IMAGE_GOALS="$out/panda-shelf-goals-100.csv" \
+  firmware-sim/qemu.sh --icount | grep '^{"reach"' > "$out/panda-shelf-m4.jsonl"
+echo "reach panda-shelf on the Cortex-M4F: done" >&2
+

@@ -432,6 +432,23 @@ def reach_section(reach):
                 f"{stat(rs, 'mean_pairwise_distance_rad', 1, '{:.2f}')} |"
             )
     w("")
+    m4 = os.path.join(reach, "panda-shelf-m4.jsonl")
+    if os.path.isfile(m4):
+        rows = [json.loads(line) for line in open(m4) if line.strip()]
+        w("On the Cortex-M4F image (`firmware-sim/qemu.sh --icount`, QEMU `-icount shift=0`, "
+          "the f32 model in flash, the first 100 Panda goals, image seed 7), bit for bit the "
+          "host's solutions (`tests/firmware.rs`):")
+        w("")
+        w("| starts | goals solved | valid per draw | refinement iterations | instructions per valid solution | worst request (instructions) |")
+        w("|---|---:|---:|---:|---:|---:|")
+        for r in rows:
+            w(f"| {r['reach']} | {r['solved']} of {r['goals']} | {100 * r['valid_draws'] / max(r['draws'], 1):.1f}% | "
+              f"{r['iterations']:,} | {r['instructions_per_valid_solution']:,} | {r['worst_request_instructions']:,} |")
+        if len(rows) == 2 and rows[0]["instructions_per_valid_solution"]:
+            ratio = rows[1]["instructions_per_valid_solution"] / rows[0]["instructions_per_valid_solution"]
+            w("")
+            w(f"The model needs {ratio:.2f}x fewer instructions per valid solution than random restarts.")
+        w("")
     return p
 
 
