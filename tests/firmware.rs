@@ -20,6 +20,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::{Mutex, MutexGuard};
 
+mod common {
+    pub mod reach;
+}
+
 /// Every inner build shares one target directory and one embedded-blob setting at a time.
 static FIRMWARE: Mutex<()> = Mutex::new(());
 
@@ -710,22 +714,13 @@ fn spatial_host_loop_hands_on_only_free_configurations_inside_the_limits() {
 /// host's `armflow reach` keeps, bit for bit, and report instructions per valid solution.
 #[test]
 fn panda_reach_image_keeps_the_host_solutions() {
-    use armflow_core::reach::GoalKind;
-    use armflow_trainer::cli::{GoalsArgs, ReachArgs};
-    use armflow_trainer::commands::reach::{reach, run_goals};
+    use common::reach::{PANDA_POSE, host_solutions, panda_goals};
     let _guard = lock();
     require_qemu();
     std::fs::create_dir_all(target_dir()).unwrap();
     let goals = target_dir().join("reach-goals.csv");
-    run_goals(&GoalsArgs {
-        scene: Some(root().join(PANDA_SCENE)),
-        n: 10,
-        kind: GoalKind::Pose,
-        seed: 9,
-        out: Some(goals.clone()),
-    })
-    .unwrap();
-    let weights = root().join("weights/panda-shelf.pose.postcard");
+    panda_goals(&goals, 10);
+    let weights = root().join(PANDA_POSE);
     let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
     cmd.arg("--icount")
         .env("CARGO_TARGET_DIR", target_dir())
@@ -744,27 +739,10 @@ fn panda_reach_image_keeps_the_host_solutions() {
         .collect();
     assert_eq!(reports.len(), 2, "{stdout}");
     for (report, baseline) in reports.iter().zip([false, true]) {
-        let (_, kept) = reach(&ReachArgs {
-            scene: Some(root().join(PANDA_SCENE)),
-            weights: Some(weights.clone()),
-            goals: goals.clone(),
-            solutions: 8,
-            draws: 16,
-            iterations: 10,
-            position_tolerance: 1e-3,
-            rotation_tolerance: 1.0,
-            baseline,
-            out: None,
-            seed: 7,
-            solver: None,
-            steps: None,
-            json: true,
-        })
-        .unwrap();
-        let host: Vec<String> = kept
+        let host: Vec<String> = host_solutions(&goals, baseline, 7)
             .iter()
             .map(|(row, q)| {
-                let hex: Vec<String> = q.iter().map(|v| format!("{:08x}", v.to_bits())).collect();
+                let hex: Vec<String> = q.iter().map(|b| format!("{b:08x}")).collect();
                 format!("{row}:{}", hex.join(":"))
             })
             .collect();

@@ -3,42 +3,20 @@
 //! solutions for the same goals and seed, bit for bit, with model starts and with the baseline.
 
 use armflow_core::model::Dyn;
-use armflow_core::reach::GoalKind;
 use armflow_core::reach::{Request, request_seed};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{DynModel, Sampler, format};
 use armflow_firmware_sim::reach::{ReachFailure, Reacher, Starts};
-use armflow_trainer::cli::{GoalsArgs, ReachArgs};
-use armflow_trainer::commands::reach::{reach, read_goals, run_goals};
-use std::path::{Path, PathBuf};
+use armflow_trainer::commands::reach::read_goals;
+use common::reach::{PANDA, PANDA_POSE, host_solutions, panda_goals};
+use std::path::PathBuf;
+
+mod common {
+    pub mod reach;
+}
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The CLI's kept solutions for `goals` (its library entry, as `armflow reach` runs it),
-/// `(goal row, bits of each angle)`.
-fn cli(goals: &Path, weights: &str, baseline: bool, seed: u64) -> Vec<(usize, Vec<u32>)> {
-    let args = ReachArgs {
-        scene: Some(root().join("scenes/panda-shelf.toml")),
-        weights: Some(root().join(weights)),
-        goals: goals.to_path_buf(),
-        solutions: 8,
-        draws: 16,
-        iterations: 10,
-        position_tolerance: 1e-3,
-        rotation_tolerance: 1.0,
-        baseline,
-        out: None,
-        seed,
-        solver: None,
-        steps: None,
-        json: true,
-    };
-    let (_, kept) = reach(&args).unwrap();
-    kept.into_iter()
-        .map(|(row, q)| (row, q.iter().map(|v| v.to_bits()).collect()))
-        .collect()
 }
 
 #[test]
@@ -46,16 +24,9 @@ fn host_and_firmware_keep_the_same_solutions() {
     let dir = std::env::temp_dir().join(format!("armflow-reach-x-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let goals = dir.join("g.csv");
-    let scene_path = "scenes/panda-shelf.toml";
-    run_goals(&GoalsArgs {
-        scene: Some(root().join(scene_path)),
-        n: 12,
-        kind: GoalKind::Pose,
-        seed: 9,
-        out: Some(goals.clone()),
-    })
-    .unwrap();
-    let weights = "weights/panda-shelf.pose.postcard";
+    panda_goals(&goals, 12);
+    let weights = PANDA_POSE;
+    let scene_path = PANDA;
     let bytes = std::fs::read(root().join(weights)).unwrap();
     let header = format::read_header(&bytes).unwrap();
     let model: DynModel<Vec<f32>, 7> =
@@ -74,7 +45,7 @@ fn host_and_firmware_keep_the_same_solutions() {
     );
     let list = read_goals(&goals).unwrap();
     for (starts, baseline) in [(Starts::Model, false), (Starts::Uniform, true)] {
-        let host = cli(&goals, weights, baseline, 4);
+        let host = host_solutions(&goals, baseline, 4);
         let mut firmware = Vec::new();
         for (row, goal) in list.iter().enumerate() {
             let mut rng = Prng::seed_from_u64(request_seed(4, row as u64));

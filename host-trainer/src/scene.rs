@@ -110,6 +110,18 @@ impl LoadedScene {
             Geometry::Planar(_) => None,
         }
     }
+
+    /// Refuses a planar scene for `what` (a tool goal needs a spatial arm): the one-line
+    /// input error every goal command gives.
+    pub fn require_spatial(&self, what: &str) -> anyhow::Result<()> {
+        match self.spatial() {
+            Some(_) => Ok(()),
+            None => Err(crate::error::input(format!(
+                "{}: {what} needs a spatial arm (a planar arm's tool has no pose to reach)",
+                self.name
+            ))),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -125,12 +125,7 @@ enum Starts<'a> {
 /// (`(goal row, configuration)`).
 pub fn reach(args: &ReachArgs) -> Result<(ReachReport, Vec<Kept>)> {
     let scene = LoadedScene::load(args.scene.as_deref())?;
-    if scene.spatial().is_none() {
-        return Err(input(format!(
-            "{}: reach needs a spatial arm (a planar arm's tool has no pose to reach)",
-            scene.name
-        )));
-    }
+    scene.require_spatial("reach")?;
     let goals = read_goals(&args.goals)?;
     let kind = goals[0].kind();
     let weights = match (&args.weights, args.baseline) {
@@ -350,12 +345,7 @@ pub fn run(args: &ReachArgs) -> Result<()> {
 /// Runs `armflow goals`: the tool goals of `--n` fresh free configurations.
 pub fn run_goals(args: &GoalsArgs) -> Result<()> {
     let scene = LoadedScene::load(args.scene.as_deref())?;
-    if scene.spatial().is_none() {
-        return Err(input(format!(
-            "{}: goals need a spatial arm (a planar arm's tool has no pose to reach)",
-            scene.name
-        )));
-    }
+    scene.require_spatial("goals")?;
     let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Goals));
     let q = rejection_sample(
         &*scene.check,

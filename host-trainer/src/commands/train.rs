@@ -56,13 +56,7 @@ pub struct Report {
 /// Refuses `--goal` where it cannot apply: a planar scene, `--int8` (quantisation calibrates
 /// on goal-free samples), or explicit components.
 fn check_goal_args(args: &TrainArgs, scene: &LoadedScene, kind: GoalKind) -> Result<()> {
-    if scene.spatial().is_none() {
-        return Err(input(format!(
-            "{}: --goal {} needs a spatial arm (a planar arm's tool has no pose to reach)",
-            scene.name,
-            kind.name()
-        )));
-    }
+    scene.require_spatial(&format!("--goal {}", kind.name()))?;
     if args.int8 {
         return Err(input(
             "--int8 with --goal: quantising a goal-conditioned model is not supported yet; quantise without --goal",

@@ -1,0 +1,53 @@
+//! The host side of the reach cross-checks (`tests/reach.rs`, `tests/firmware.rs`): goals for
+//! the Panda at the shelf, and the solutions `armflow reach` keeps for them.
+
+use armflow_core::reach::GoalKind;
+use armflow_trainer::cli::{GoalsArgs, ReachArgs};
+use armflow_trainer::commands::reach::{reach, run_goals};
+use std::path::{Path, PathBuf};
+
+/// The Panda's scene.
+pub const PANDA: &str = "scenes/panda-shelf.toml";
+/// Its shipped goal-conditioned model.
+pub const PANDA_POSE: &str = "weights/panda-shelf.pose.postcard";
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Writes `n` pose goals for the Panda (`armflow goals --seed 9`) to `path`.
+pub fn panda_goals(path: &Path, n: usize) {
+    run_goals(&GoalsArgs {
+        scene: Some(root().join(PANDA)),
+        n,
+        kind: GoalKind::Pose,
+        seed: 9,
+        out: Some(path.to_path_buf()),
+    })
+    .unwrap();
+}
+
+/// The solutions `armflow reach` keeps for `goals` with the shipped Panda model (or, with
+/// `baseline`, from uniform starts) and the default budget: `(goal row, bits of each angle)`.
+pub fn host_solutions(goals: &Path, baseline: bool, seed: u64) -> Vec<(usize, Vec<u32>)> {
+    let args = ReachArgs {
+        scene: Some(root().join(PANDA)),
+        weights: Some(root().join(PANDA_POSE)),
+        goals: goals.to_path_buf(),
+        solutions: 8,
+        draws: 16,
+        iterations: 10,
+        position_tolerance: 1e-3,
+        rotation_tolerance: 1.0,
+        baseline,
+        out: None,
+        seed,
+        solver: None,
+        steps: None,
+        json: true,
+    };
+    let (_, kept) = reach(&args).unwrap();
+    kept.into_iter()
+        .map(|(row, q)| (row, q.iter().map(|v| v.to_bits()).collect()))
+        .collect()
+}
