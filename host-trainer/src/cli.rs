@@ -7,7 +7,7 @@ use crate::components::Method;
 use crate::weights::parse_solver;
 use armflow_core::Solver;
 use armflow_core::arch::{MAX_BLOCKS, MAX_CHANNELS, MAX_COMPONENTS};
-use armflow_core::reach::GoalKind;
+use armflow_core::reach::{GoalKind, Refine};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -178,6 +178,12 @@ pub struct ReachArgs {
     /// Rotation tolerance, degrees.
     #[arg(long, default_value_t = 1.0, value_parser = parse_tolerance)]
     pub rotation_tolerance: f32,
+    /// Damping of the damped least squares (metres, or radians on the rotation rows).
+    #[arg(long, default_value_t = Refine::default().damping, value_parser = parse_tolerance)]
+    pub damping: f32,
+    /// The largest change of any joint in one refinement step, radians.
+    #[arg(long, default_value_t = Refine::default().max_step, value_parser = parse_tolerance)]
+    pub max_step: f32,
     /// Uniform starts inside the limits instead of model samples: random-restart damped least
     /// squares, with the same refinement, check and budget.
     #[arg(long)]

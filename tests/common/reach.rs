@@ -1,7 +1,7 @@
 //! The host side of the reach cross-checks (`tests/reach.rs`, `tests/firmware.rs`): goals for
 //! the Panda at the shelf, and the solutions `armflow reach` keeps for them.
 
-use armflow_core::reach::GoalKind;
+use armflow_core::reach::{GoalKind, Refine};
 use armflow_trainer::cli::{GoalsArgs, ReachArgs};
 use armflow_trainer::commands::reach::{reach, run_goals};
 use std::path::{Path, PathBuf};
@@ -39,6 +39,8 @@ pub fn host_solutions(goals: &Path, baseline: bool, seed: u64) -> Vec<(usize, Ve
         iterations: 10,
         position_tolerance: 1e-3,
         rotation_tolerance: 1.0,
+        damping: Refine::default().damping,
+        max_step: Refine::default().max_step,
         baseline,
         out: None,
         seed,

@@ -34,8 +34,12 @@ impl Default for Refine {
     fn default() -> Self {
         Self {
             iterations: 10,
-            damping: 0.02,
-            max_step: 0.5,
+            // Measured on 200 pose goals each of panda-shelf and ur5-cell, 10 iterations, over
+            // damping 0.005 to 0.1 and steps 0.25 to 3 rad: the best for random restarts
+            // (24.1% and 43.9% of draws valid, against 17.4% and 29.1% at 0.02 and 0.5) and
+            // within a point of the best for the goal-conditioned models.
+            damping: 0.01,
+            max_step: 1.0,
             tolerance: Tolerance::default(),
         }
     }

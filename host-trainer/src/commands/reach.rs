@@ -172,7 +172,8 @@ pub fn reach(args: &ReachArgs) -> Result<(ReachReport, Vec<Kept>)> {
                 position: args.position_tolerance,
                 rotation: args.rotation_tolerance.to_radians(),
             },
-            ..Refine::default()
+            damping: args.damping,
+            max_step: args.max_step,
         },
     };
     run_request(&scene, &goals, &starts, &request, args.seed)

@@ -213,7 +213,10 @@ mod firmware {
     /// ignored.
     macro_rules! say { ($out:expr, $($t:tt)*) => { let _ = write!($out, $($t)*); } }
 
+    // Built with goals, the reach run ends the image before the ticks, which are then
+    // unreachable (and left out of the flash by the optimiser).
     #[entry]
+    #[cfg_attr(armflow_reach, allow(unreachable_code))]
     fn main() -> ! {
         let Ok(mut out) = hio::hstdout() else {
             exit::failure()
@@ -246,9 +249,8 @@ mod firmware {
         crate::reach_run::run_and_exit(
             &model,
             &scene,
-            sampler,
-            model.arch().goal,
-            overhead_milli,
+            (sampler, model.arch().goal),
+            (overhead_milli, boot_insns),
             &mut out,
         );
 

@@ -19,13 +19,13 @@ use cortex_m_semihosting::hio::HostStream;
 const KEEP: usize = 8;
 
 /// Serves every goal of [`built::GOALS`] with model and with uniform starts, prints the two
-/// reports and exits (0; 1 when a goal or a request is refused).
+/// reports and exits (0; 1 when a goal or a request is refused). `overhead_milli` is the cost
+/// of an empty pair of readings (1/1000 instruction), taken off every request.
 pub fn run_and_exit<V: VelocityField<JOINTS>>(
     model: &V,
     scene: &armflow_core::SpatialScene<JOINTS, OBSTACLE_CAPACITY>,
-    sampler: Sampler,
-    goal: Option<armflow_core::reach::GoalEncoding>,
-    overhead_milli: u64,
+    (sampler, goal): (Sampler, Option<armflow_core::reach::GoalEncoding>),
+    (overhead_milli, boot_insns): (u64, u64),
     out: &mut HostStream,
 ) -> ! {
     let reacher = Reacher::new(model, scene, sampler, goal, Request::default());
@@ -74,7 +74,7 @@ pub fn run_and_exit<V: VelocityField<JOINTS>>(
         }
         let _ = writeln!(
             out,
-            "],\"goals\":{},\"solved\":{solved},\"draws\":{draws},\"valid_draws\":{valid},\"iterations\":{iterations},\"instructions\":{total},\"instructions_per_valid_solution\":{},\"worst_request_instructions\":{worst},\"nfe_per_draw\":{}}}",
+            "],\"goals\":{},\"solved\":{solved},\"draws\":{draws},\"valid_draws\":{valid},\"iterations\":{iterations},\"instructions\":{total},\"instructions_per_valid_solution\":{},\"worst_request_instructions\":{worst},\"nfe_per_draw\":{},\"boot_instructions\":{boot_insns}}}",
             built::GOALS.len(),
             total / valid.max(1),
             if starts == Starts::Model {
