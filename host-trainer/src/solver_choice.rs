@@ -7,7 +7,8 @@
 //! joints). The best free rate sets the bar: a candidate qualifies when its free rate lies
 //! inside the best's 95% interval and its TV and coverage are within [`QUALITY_SLACK`] of the
 //! best of each. The chosen one is the qualifying candidate with the fewest network
-//! evaluations (the first in the list among equals).
+//! evaluations (the first in the list among equals); when none qualifies, the one with the
+//! best free rate.
 //!
 //! ## Example
 //! ```
@@ -133,12 +134,14 @@ impl Choice {
     }
 }
 
-/// Index of the cheapest candidate in `all` that qualifies (see the module text); 0 when `all`
-/// is empty.
+/// Index of the cheapest candidate in `all` that qualifies (see the module text); when none
+/// does (each misses the best TV or the best coverage by more than the slack), the one with
+/// the best free rate; 0 when `all` is empty.
 pub fn pick(all: &[Measured]) -> usize {
-    let Some(best) = all
+    let Some((best_at, best)) = all
         .iter()
-        .max_by(|a, b| a.free_rate.total_cmp(&b.free_rate))
+        .enumerate()
+        .max_by(|a, b| a.1.free_rate.total_cmp(&b.1.free_rate))
     else {
         return 0;
     };
@@ -151,7 +154,7 @@ pub fn pick(all: &[Measured]) -> usize {
     (0..all.len())
         .filter(|&i| ok(&all[i]))
         .min_by_key(|&i| (all[i].nfe, i))
-        .unwrap_or(0)
+        .unwrap_or(best_at)
 }
 
 /// Measures every candidate the weights' time conditioning can run (an embedding runs all; a
@@ -238,5 +241,18 @@ mod tests {
         ];
         assert_eq!(pick(&all), 0);
         assert_eq!(pick(&[]), 0);
+    }
+
+    #[test]
+    fn when_none_qualifies_the_best_free_rate_is_kept() {
+        // Measured on the previous release's one-Gaussian seed model: the best coverage
+        // (Euler x 2) and the best TV (Euler x 8) rule out every other candidate.
+        let all = [
+            m(Solver::Euler, 1, 1, 0.8804, 0.1631, 0.9974),
+            m(Solver::Euler, 2, 2, 0.9300, 0.1209, 1.0),
+            m(Solver::Euler, 8, 8, 0.9643, 0.1023, 0.9948),
+            m(Solver::Midpoint, 4, 8, 0.9717, 0.1037, 0.9948),
+        ];
+        assert_eq!(pick(&all), 3);
     }
 }
