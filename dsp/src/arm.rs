@@ -442,14 +442,36 @@ unsafe fn fused<const I: usize, const O: usize, const LO: i32, const HI: i32, co
             );
         }
     }
-    let mut r = 4 * groups;
-    while r < O {
-        // A last row outside a group of four: its slot is its index.
+    // SAFETY: the caller's contract, passed on: bias and extra hold O rows.
+    unsafe { last_rows::<I, O, LO, HI, TWO>(4 * groups, w, bias, extra, mult, x, out) };
+}
+
+/// The rows from `first` on that [`fused`] leaves outside its groups of four (at most three):
+/// each on the portable kernel, its slot its index.
+///
+/// # Safety
+/// As [`fused`]: `bias` (and `extra` when `TWO`) hold `O` values.
+#[inline(always)]
+unsafe fn last_rows<
+    const I: usize,
+    const O: usize,
+    const LO: i32,
+    const HI: i32,
+    const TWO: bool,
+>(
+    first: usize,
+    w: &[u8],
+    bias: *const i32,
+    extra: *const i32,
+    mult: &[i32; O],
+    x: &[i16; I],
+    out: &mut [i16; O],
+) {
+    for r in first..O {
         // SAFETY: row r is inside bias and extra.
         let start = unsafe { (*bias.add(r)).wrapping_add(if TWO { *extra.add(r) } else { 0 }) };
         let mut acc = [start];
         crate::portable::matvec(&w[r * I..(r + 1) * I], x, &mut acc);
         out[r] = crate::requantize(acc[0], mult[r], LO, HI) as i16;
-        r += 1;
     }
 }
