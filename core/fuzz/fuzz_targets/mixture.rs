@@ -26,6 +26,7 @@ fn arch() -> Arch {
         solver: Solver::Euler,
         steps: 2,
         limits: armflow_core::Limits::NONE,
+        goal: None,
     }
 }
 
