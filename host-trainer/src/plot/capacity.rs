@@ -235,7 +235,7 @@ pub fn render_capacity(points: &[CurvePoint], nfe: u32, base: [u64; 3], path: &P
             }
             c.configure_series_labels()
                 .position(if panel == 0 {
-                    SeriesLabelPosition::LowerRight
+                    SeriesLabelPosition::UpperLeft
                 } else {
                     SeriesLabelPosition::UpperRight
                 })
