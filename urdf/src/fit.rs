@@ -66,6 +66,16 @@ impl Fit {
     pub fn volume(&self) -> f64 {
         self.capsules.iter().map(|(c, _)| c.volume()).sum()
     }
+
+    /// Whether every one of `points` lies inside one of the capsules, to within the 1 um the
+    /// importer adds to every radius (the `f32` hull's vertices can miss a point by 2e-8).
+    pub fn encloses(&self, points: &[V3]) -> bool {
+        points.iter().all(|&p| {
+            self.capsules
+                .iter()
+                .any(|(c, _)| segment_distance(c.a, c.b, p) <= c.radius + 1e-6)
+        })
+    }
 }
 
 /// The share of the single capsule's volume below which two capsules are used instead.
@@ -130,8 +140,11 @@ pub fn fit(points: &[V3], hull: &Hull, max: usize) -> Fit {
             best = Some(two);
         }
     }
+    // The split encloses the hull's halves; on a degenerate hull (flat or nearly collinear
+    // points, found by the `stl` fuzz target) the sections can miss points, so a split that
+    // does not enclose every point is not taken: the one capsule always does.
     match best {
-        Some(two) if two.volume() < SPLIT_GAIN * single_volume => two,
+        Some(two) if two.volume() < SPLIT_GAIN * single_volume && two.encloses(points) => two,
         _ => one,
     }
 }
