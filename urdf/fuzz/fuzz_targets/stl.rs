@@ -2,7 +2,7 @@
 //! reader, and when they give vertices, hulled and fitted with capsules that must enclose them.
 #![no_main]
 
-use armflow_urdf::{fit, geometry, hull::Hull, pose::segment_distance};
+use armflow_urdf::{fit, geometry, hull::Hull};
 use libfuzzer_sys::fuzz_target;
 use std::path::Path;
 
@@ -15,13 +15,9 @@ fuzz_target!(|data: &[u8]| {
     let hull = Hull::of(vertices);
     let _ = hull.volume();
     let f = fit::fit(vertices, &hull, 2);
-    for &v in vertices {
-        assert!(
-            f.capsules
-                .iter()
-                .any(|(c, _)| segment_distance(c.a, c.b, v) <= c.radius * (1.0 + 1e-9) + 1e-9)
-                || !f.capsules.iter().all(|(c, _)| c.radius.is_finite()),
-            "vertex {v:?} outside"
-        );
-    }
+    // The importer's promise: every vertex within its capsule's radius plus the 1 um it adds.
+    assert!(
+        f.encloses(vertices) || !f.capsules.iter().all(|(c, _)| c.radius.is_finite()),
+        "a vertex outside"
+    );
 });
