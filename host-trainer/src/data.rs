@@ -19,6 +19,18 @@ pub struct Rejection {
     pub margin: Option<f32>,
 }
 
+impl Rejection {
+    /// Whether configuration `q` of `scene` is kept: collision-free, and clear by the margin
+    /// when there is one.
+    pub fn keeps(&self, scene: &dyn DynCheck, q: &[f32]) -> bool {
+        match self.margin {
+            None => scene.is_free(q),
+            // The exact check too: a margin clearance may leave pairs out.
+            Some(m) => scene.margin_clearance(q) > m && scene.is_free(q),
+        }
+    }
+}
+
 /// `n` configurations drawn uniformly and kept when collision-free (and clear by the margin),
 /// flat (`n * joints` values), in draw order; `progress` is called with the count kept so far.
 ///
@@ -50,12 +62,7 @@ pub fn rejection_sample(
         }
         scene.uniform(rng, &mut q);
         draws += 1;
-        let ok = match opts.margin {
-            None => scene.is_free(&q),
-            // The exact check too: a margin clearance may leave pairs out.
-            Some(m) => scene.margin_clearance(&q) > m && scene.is_free(&q),
-        };
-        if ok {
+        if opts.keeps(scene, &q) {
             out[kept * d..(kept + 1) * d].copy_from_slice(&q);
             kept += 1;
             if kept % every == 0 {

@@ -19,7 +19,7 @@
 //! assert_eq!(pick(&[m(0.02, 0.03), m(0.01, 0.008), m(0.0, 0.0)]), 1);
 //! ```
 
-use crate::data::{Rejection, rejection_sample, uniform_free_share};
+use crate::data::{Rejection, rejection_sample};
 use crate::evaluation::Baseline;
 use crate::scene::LoadedScene;
 use crate::seeds::{Stream, derive};
@@ -139,19 +139,14 @@ pub fn choose(scene: &LoadedScene, seed: u64) -> Result<MarginChoice> {
 
 /// The share of [`SHARE_DRAWS`] uniform draws that `opts` keeps.
 fn kept_share(scene: &LoadedScene, opts: Rejection, rng: &mut Prng) -> f64 {
-    match opts.margin {
-        None => uniform_free_share(&*scene.check, SHARE_DRAWS, rng, |_| {}),
-        Some(m) => {
-            let mut q = vec![0.0f32; scene.joints()];
-            let kept = (0..SHARE_DRAWS)
-                .filter(|_| {
-                    scene.check.uniform(rng, &mut q);
-                    scene.check.margin_clearance(&q) > m && scene.check.is_free(&q)
-                })
-                .count();
-            kept as f64 / SHARE_DRAWS as f64
-        }
-    }
+    let mut q = vec![0.0f32; scene.joints()];
+    let kept = (0..SHARE_DRAWS)
+        .filter(|_| {
+            scene.check.uniform(rng, &mut q);
+            opts.keeps(&*scene.check, &q)
+        })
+        .count();
+    kept as f64 / SHARE_DRAWS as f64
 }
 
 #[cfg(test)]

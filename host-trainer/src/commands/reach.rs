@@ -115,7 +115,7 @@ pub type Kept = (usize, Vec<f32>);
 
 /// Where a request's candidates come from.
 enum Starts<'a> {
-    /// A goal-conditioned model, its sampler, and the goal encoding's width.
+    /// A goal-conditioned model and its sampler.
     Model(&'a LoadedWeights, armflow_core::Sampler),
     /// Uniform draws inside the limits.
     Uniform,
@@ -187,7 +187,6 @@ fn run_request(
     request: &Request,
     seed: u64,
 ) -> Result<(ReachReport, Vec<Kept>)> {
-    let d = scene.joints();
     let limits = scene.check.limits();
     let mut kept = Vec::new();
     let (mut raw_p, mut raw_r) = (Vec::new(), Vec::new());
@@ -269,7 +268,6 @@ fn run_request(
             request.refine.iterations,
         ],
     };
-    debug_assert!(kept.iter().all(|(_, q)| q.len() == d));
     Ok((report, kept))
 }
 
