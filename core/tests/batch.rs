@@ -2,14 +2,19 @@
 //! `Model::velocity_lanes` give the bits of `Sampler::sample_into` and `velocity`, for plain,
 //! mixture, limited and baked models, every solver and several block widths, and leave the
 //! generator where repeated `sample` calls leave it.
+//!
+//! The models hold their sizes at run time (`DynModel`), but for one shipped file held in a
+//! fixed-size `Model` as firmware holds it: both run the same arithmetic (`tests/shapes.rs`
+//! checks them against each other bit for bit), and every fixed shape is another copy of the
+//! whole batch path to compile.
 
 mod common;
 
-use armflow_core::model::{LANES, Lanes};
+use armflow_core::model::{LANES, Lanes, Shape};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{
-    Activation, Arch, Features, InferenceError, Limits, Model, Sampler, Solver, Start,
-    TimeConditioning, VelocityField, format,
+    Activation, Arch, DynModel, Features, InferenceError, Limits, Model, ModelInner, Sampler,
+    Solver, Start, TimeConditioning, VelocityField, format,
 };
 use common::{random_params, small_arch};
 use rand_core::Rng;
@@ -46,15 +51,8 @@ fn with_table(arch: Arch, k: u32, extra: u32, seed: u64) -> (Arch, Vec<f32>) {
 
 /// Asserts that `sample_batch` at several block widths gives `sample_into`'s bits and leaves
 /// the generator in the same state, for `sampler`.
-fn same_as_single<
-    S,
-    const D: usize,
-    const F: usize,
-    const C: usize,
-    const E: usize,
-    const L: usize,
->(
-    model: &Model<S, D, F, C, E, L>,
+fn same_as_single<S, Z: Shape, const D: usize>(
+    model: &ModelInner<S, D, Z>,
     sampler: Sampler,
     cond: &[f32],
     what: &str,
@@ -95,11 +93,8 @@ fn same_as_single<
     check(&many, rng, 16);
 }
 
-fn every_solver<S, const D: usize, const F: usize, const C: usize, const E: usize, const L: usize>(
-    model: &Model<S, D, F, C, E, L>,
-    cond: &[f32],
-    what: &str,
-) where
+fn every_solver<S, Z: Shape, const D: usize>(model: &ModelInner<S, D, Z>, cond: &[f32], what: &str)
+where
     S: AsRef<[f32]>,
 {
     for (solver, steps) in [
@@ -116,7 +111,7 @@ fn every_solver<S, const D: usize, const F: usize, const C: usize, const E: usiz
 fn plain_models_match_bit_for_bit_with_every_solver() {
     // Periodic features (a dot of length 4), SiLU, residual, a 4-wide embedding.
     let arch = small_arch();
-    let m: Model<_, 2, 4, 8, 4, 2> = Model::new(arch, random_params(&arch, 1)).unwrap();
+    let m: DynModel<_, 2> = DynModel::new(arch, random_params(&arch, 1)).unwrap();
     every_solver(&m, &[], "small");
     // Raw features (length 2 and 3), ReLU, no residual, 12 channels (8 and a tail of 4), 6-wide
     // embedding.
@@ -131,10 +126,10 @@ fn plain_models_match_bit_for_bit_with_every_solver() {
         },
         ..small_arch()
     };
-    let m: Model<_, 2, 2, 12, 6, 2> = Model::new(raw, random_params(&raw, 2)).unwrap();
+    let m: DynModel<_, 2> = DynModel::new(raw, random_params(&raw, 2)).unwrap();
     every_solver(&m, &[], "raw 2");
     let raw3 = Arch { joints: 3, ..raw };
-    let m: Model<_, 3, 3, 12, 6, 2> = Model::new(raw3, random_params(&raw3, 3)).unwrap();
+    let m: DynModel<_, 3> = DynModel::new(raw3, random_params(&raw3, 3)).unwrap();
     every_solver(&m, &[], "raw 3");
     // Seven joints: a dot of length 14 (8 and a tail of 6), 20 channels.
     let seven = Arch {
@@ -142,27 +137,27 @@ fn plain_models_match_bit_for_bit_with_every_solver() {
         channels: 20,
         ..small_arch()
     };
-    let m: Model<_, 7, 14, 20, 4, 2> = Model::new(seven, random_params(&seven, 4)).unwrap();
+    let m: DynModel<_, 7> = DynModel::new(seven, random_params(&seven, 4)).unwrap();
     every_solver(&m, &[], "seven");
 }
 
 #[test]
 fn mixture_models_match_with_the_code_and_the_callers_inputs() {
     let (arch, p) = with_table(small_arch(), 3, 0, 5);
-    let m: Model<_, 2, 7, 8, 4, 2> = Model::new(arch, p).unwrap();
+    let m: DynModel<_, 2> = DynModel::new(arch, p).unwrap();
     assert!(m.component_table().is_some());
     every_solver(&m, &[], "mixture");
     // Two inputs of the caller's behind the code, one of them zero (skipped, as the single
     // path skips it).
     let (arch, p) = with_table(small_arch(), 3, 2, 6);
-    let m: Model<_, 2, 9, 8, 4, 2> = Model::new(arch, p).unwrap();
+    let m: DynModel<_, 2> = DynModel::new(arch, p).unwrap();
     every_solver(&m, &[0.7, 0.0], "mixture + cond");
     // Conditioning inputs without a table.
     let arch = Arch {
         cond: 2,
         ..small_arch()
     };
-    let m: Model<_, 2, 6, 8, 4, 2> = Model::new(arch, random_params(&arch, 7)).unwrap();
+    let m: DynModel<_, 2> = DynModel::new(arch, random_params(&arch, 7)).unwrap();
     every_solver(&m, &[-0.25, 1.5], "cond, no table");
 }
 
@@ -173,7 +168,7 @@ fn limited_and_baked_models_match() {
         ..small_arch()
     };
     let (arch, p) = with_table(limited, 4, 0, 8);
-    let m: Model<_, 2, 8, 8, 4, 2> = Model::new(arch, p).unwrap();
+    let m: DynModel<_, 2> = DynModel::new(arch, p).unwrap();
     every_solver(&m, &[], "limited mixture");
     for (solver, steps) in [
         (Solver::Euler, 4),
@@ -182,7 +177,7 @@ fn limited_and_baked_models_match() {
         (Solver::Heun, 3),
     ] {
         let (baked_arch, baked) = m.bake_time_table(solver, steps).unwrap();
-        let b: Model<_, 2, 8, 8, 0, 2> = Model::new(baked_arch, baked).unwrap();
+        let b: DynModel<_, 2> = DynModel::new(baked_arch, baked).unwrap();
         same_as_single(&b, Sampler::new(solver, steps).unwrap(), &[], "baked");
         // A grid the table lacks is the same error both ways.
         let wrong = Sampler::new(solver, steps + 1).unwrap();
@@ -204,7 +199,7 @@ fn limited_and_baked_models_match() {
 fn shipped_weights_match_at_their_defaults_and_on_their_grid() {
     let bytes = include_bytes!("../../weights/two-link.postcard");
     let arch = format::read_header(bytes).unwrap().arch;
-    let m: Model<_, 2, 8, 40, 0, 3> = format::decode(bytes, vec![0.0; arch.param_count()]).unwrap();
+    let m: DynModel<_, 2> = format::decode(bytes, vec![0.0; arch.param_count()]).unwrap();
     same_as_single(&m, Sampler::for_model(m.arch()).unwrap(), &[], "two-link");
     let bytes = include_bytes!("../../weights/two-link-embedding.postcard");
     let arch = format::read_header(bytes).unwrap().arch;
@@ -213,15 +208,14 @@ fn shipped_weights_match_at_their_defaults_and_on_their_grid() {
     every_solver(&m, &[], "two-link embedding");
     let bytes = include_bytes!("../../weights/eight-link.postcard");
     let arch = format::read_header(bytes).unwrap().arch;
-    let m: Model<_, 8, 32, 40, 0, 3> =
-        format::decode(bytes, vec![0.0; arch.param_count()]).unwrap();
+    let m: DynModel<_, 8> = format::decode(bytes, vec![0.0; arch.param_count()]).unwrap();
     same_as_single(&m, Sampler::for_model(m.arch()).unwrap(), &[], "eight-link");
 }
 
 #[test]
 fn velocity_lanes_is_velocity_lane_by_lane() {
     let (arch, p) = with_table(small_arch(), 3, 1, 10);
-    let m: Model<_, 2, 8, 8, 4, 2> = Model::new(arch, p).unwrap();
+    let m: DynModel<_, 2> = DynModel::new(arch, p).unwrap();
     let x = [[0.5f32, -3.0, 2.0, 0.0, 7.5], [-0.5, 0.25, 1.0, 3.0, -9.0]];
     // Lane 4's index is past the table: no bit of the code is set, as `integrate_start` does.
     let ks = [0usize, 2, 1, 2, 5];
@@ -265,7 +259,7 @@ fn velocity_lanes_is_velocity_lane_by_lane() {
 #[test]
 fn integrate_batch_takes_the_starts_of_sample_and_mixed_blocks() {
     let (arch, p) = with_table(small_arch(), 3, 0, 11);
-    let m: Model<_, 2, 7, 8, 4, 2> = Model::new(arch, p).unwrap();
+    let m: DynModel<_, 2> = DynModel::new(arch, p).unwrap();
     let s = Sampler::new(Solver::Midpoint, 3).unwrap();
     let mut rng = Prng::seed_from_u64(12);
     let mut starts: Vec<Start<2>> = (0..20).map(|_| Sampler::start(&m, &mut rng)).collect();

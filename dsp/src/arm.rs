@@ -5,105 +5,42 @@
 use crate::Init;
 use core::arch::asm;
 
-/// The text of one row's products with eight activations, which the caller loaded into `r0`
-/// to `r3`: one `LDRD` of the row's eight weights at `$addr` into `$wa`/`$wb`, then four
-/// `SXTB16` (into `$t`) and four `SMLAD` into `$acc`. The one copy of the block.
-macro_rules! row8 {
-    ($acc:literal, $wa:literal, $wb:literal, $t:literal, $addr:literal) => {
+/// The text of the products of four weights packed in `$w` with the four activations in
+/// `$lo` and `$hi` (two 16-bit values each): two `SXTB16` (into `$t`: the even bytes, then the
+/// odd ones) and two `SMLAD` into `$acc`. The one copy of the block; one instruction a line.
+#[rustfmt::skip]
+macro_rules! quad {
+    ($acc:literal, $w:literal, $t:literal, $lo:literal, $hi:literal) => {
         concat!(
-            "ldrd {",
-            $wa,
-            "}, {",
-            $wb,
-            "}, ",
-            $addr,
-            "\n",
-            "sxtb16 {",
-            $t,
-            "}, {",
-            $wa,
-            "}\n",
-            "smlad {",
-            $acc,
-            "}, {",
-            $t,
-            "}, r0, {",
-            $acc,
-            "}\n",
-            "sxtb16 {",
-            $t,
-            "}, {",
-            $wa,
-            "}, ror #8\n",
-            "smlad {",
-            $acc,
-            "}, {",
-            $t,
-            "}, r1, {",
-            $acc,
-            "}\n",
-            "sxtb16 {",
-            $t,
-            "}, {",
-            $wb,
-            "}\n",
-            "smlad {",
-            $acc,
-            "}, {",
-            $t,
-            "}, r2, {",
-            $acc,
-            "}\n",
-            "sxtb16 {",
-            $t,
-            "}, {",
-            $wb,
-            "}, ror #8\n",
-            "smlad {",
-            $acc,
-            "}, {",
-            $t,
-            "}, r3, {",
-            $acc,
-            "}\n",
+            "sxtb16 {", $t, "}, {", $w, "}\n",
+            "smlad {", $acc, "}, {", $t, "}, ", $lo, ", {", $acc, "}\n",
+            "sxtb16 {", $t, "}, {", $w, "}, ror #8\n",
+            "smlad {", $acc, "}, {", $t, "}, ", $hi, ", {", $acc, "}\n",
         )
     };
 }
 
-/// [`row8`] for the last four activations (in `r0`, `r1`): one `LDR`, two `SXTB16`, two
-/// `SMLAD`.
+/// The text of one row's products with eight activations, which the caller loaded into `r0`
+/// to `r3`: one `LDRD` of the row's eight weights at `$addr` into `$wa`/`$wb`, then a [`quad`]
+/// of each word.
+#[rustfmt::skip]
+macro_rules! row8 {
+    ($acc:literal, $wa:literal, $wb:literal, $t:literal, $addr:literal) => {
+        concat!(
+            "ldrd {", $wa, "}, {", $wb, "}, ", $addr, "\n",
+            quad!($acc, $wa, $t, "r0", "r1"),
+            quad!($acc, $wb, $t, "r2", "r3"),
+        )
+    };
+}
+
+/// [`row8`] for the last four activations (in `r0`, `r1`): one `LDR`, one [`quad`].
+#[rustfmt::skip]
 macro_rules! row4 {
     ($acc:literal, $wa:literal, $t:literal, $addr:literal) => {
         concat!(
-            "ldr {",
-            $wa,
-            "}, ",
-            $addr,
-            "\n",
-            "sxtb16 {",
-            $t,
-            "}, {",
-            $wa,
-            "}\n",
-            "smlad {",
-            $acc,
-            "}, {",
-            $t,
-            "}, r0, {",
-            $acc,
-            "}\n",
-            "sxtb16 {",
-            $t,
-            "}, {",
-            $wa,
-            "}, ror #8\n",
-            "smlad {",
-            $acc,
-            "}, {",
-            $t,
-            "}, r1, {",
-            $acc,
-            "}\n",
+            "ldr {", $wa, "}, ", $addr, "\n",
+            quad!($acc, $wa, $t, "r0", "r1"),
         )
     };
 }

@@ -209,49 +209,28 @@ impl<T: Lit> Lit for Option<T> {
     }
 }
 
-impl Lit for DhJoint {
-    fn lit(&self) -> String {
-        format!(
-            "armflow_core::spatial::DhJoint {{ a: {}, alpha: {}, d: {}, offset: {} }}",
-            self.a.lit(),
-            self.alpha.lit(),
-            self.d.lit(),
-            self.offset.lit()
-        )
-    }
+/// `impl Lit` for a struct of the core's `spatial` module with these fields: its literal,
+/// `armflow_core::spatial::Name { field: value, ... }`.
+macro_rules! lit_struct {
+    ($name:ident { $($field:ident),* }) => {
+        impl Lit for $name {
+            fn lit(&self) -> String {
+                let fields = [$(format!("{}: {}", stringify!($field), self.$field.lit())),*];
+                format!("armflow_core::spatial::{} {{ {} }}", stringify!($name), fields.join(", "))
+            }
+        }
+    };
 }
 
-impl Lit for Origin {
-    fn lit(&self) -> String {
-        format!(
-            "armflow_core::spatial::Origin {{ xyz: {}, rpy: {} }}",
-            self.xyz.lit(),
-            self.rpy.lit()
-        )
-    }
-}
-
-impl Lit for UrdfJoint {
-    fn lit(&self) -> String {
-        format!(
-            "armflow_core::spatial::UrdfJoint {{ origin: {}, axis: {} }}",
-            self.origin.lit(),
-            self.axis.lit()
-        )
-    }
-}
-
-impl Lit for Capsule {
-    fn lit(&self) -> String {
-        format!(
-            "armflow_core::spatial::Capsule {{ link: {}, a: {}, b: {}, radius: {} }}",
-            self.link.lit(),
-            self.a.lit(),
-            self.b.lit(),
-            self.radius.lit()
-        )
-    }
-}
+lit_struct!(DhJoint {
+    a,
+    alpha,
+    d,
+    offset
+});
+lit_struct!(Origin { xyz, rpy });
+lit_struct!(UrdfJoint { origin, axis });
+lit_struct!(Capsule { link, a, b, radius });
 
 impl Lit for Obstacle {
     fn lit(&self) -> String {

@@ -279,30 +279,14 @@ where
                 self.stats.first_try_valid += 1;
             }
             self.stats.retries_histogram[tries as usize - 1] += 1;
-            self.stats.valid += 1;
-            self.finish(nfe, checks);
-            return Ok(Handoff {
-                q,
-                tries,
-                fallback: false,
-                nfe,
-                checks,
-            });
+            return Ok(self.hand_on(q, tries, false, (nfe, checks)));
         }
         self.stats.fallbacks += 1;
         for _ in 0..self.budget.fallback_draws {
             let q: [f32; N] = self.check.uniform(&mut self.rng);
             checks += 1;
             if Self::validate(self.check, &q, probe) {
-                self.stats.valid += 1;
-                self.finish(nfe, checks);
-                return Ok(Handoff {
-                    q,
-                    tries,
-                    fallback: true,
-                    nfe,
-                    checks,
-                });
+                return Ok(self.hand_on(q, tries, true, (nfe, checks)));
             }
         }
         self.stats.exhausted += 1;
@@ -320,6 +304,21 @@ where
         free
     }
 
+    /// Counts `q` as handed on and closes the tick that spent `nfe` evaluations and `checks`
+    /// collision checks on it.
+    fn hand_on(&mut self, q: [f32; N], tries: u8, fallback: bool, cost: (u32, u32)) -> Handoff<N> {
+        let (nfe, checks) = cost;
+        self.stats.valid += 1;
+        self.finish(nfe, checks);
+        Handoff {
+            q,
+            tries,
+            fallback,
+            nfe,
+            checks,
+        }
+    }
+
     fn finish(&mut self, nfe: u32, checks: u32) {
         self.stats.collision_checks += checks as u64;
         self.stats.max_nfe_per_tick = self.stats.max_nfe_per_tick.max(nfe);
@@ -330,6 +329,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use armflow_core::Velocity;
 
     /// The codes are telemetry: a receiver decodes them, so they never move.
     #[test]
@@ -354,12 +354,7 @@ mod tests {
     struct Still(armflow_core::Limits);
 
     impl VelocityField<2> for Still {
-        fn velocity(
-            &self,
-            _: &nalgebra::SVector<f32, 2>,
-            _: &[f32],
-            _: f32,
-        ) -> Result<nalgebra::SVector<f32, 2>, InferenceError> {
+        fn velocity(&self, _: &nalgebra::SVector<f32, 2>, _: &[f32], _: f32) -> Velocity<2> {
             Ok(nalgebra::SVector::zeros())
         }
         fn limits(&self) -> armflow_core::Limits {

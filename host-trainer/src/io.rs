@@ -71,6 +71,23 @@ pub fn to_stdout(write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()>
     Ok(())
 }
 
+/// Prints a command's result on stdout (through [`to_stdout`]): one line of JSON with `json`,
+/// else the text `text` writes for it.
+pub fn report<R: serde::Serialize>(
+    r: &R,
+    json: bool,
+    text: impl FnOnce(&mut dyn Write, &R) -> Result<()>,
+) -> Result<()> {
+    to_stdout(|out| {
+        if json {
+            writeln!(out, "{}", serde_json::to_string(r)?)?;
+            Ok(())
+        } else {
+            text(out, r)
+        }
+    })
+}
+
 /// Reads a whole file, with an input error naming it when it cannot be read.
 pub fn read(path: &Path) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(|e| input(format!("{}: cannot read: {e}", path.display())))

@@ -27,35 +27,15 @@ use nalgebra::SVector;
 #[macro_export]
 macro_rules! with_joints {
     ($joints:expr, $D:ident => $body:expr) => {
+        $crate::with_joints!(@counts $joints, $D, $body, 2 3 4 5 6 7 8)
+    };
+    // One arm a joint count, each with its own `const`.
+    (@counts $joints:expr, $D:ident, $body:expr, $($n:literal)*) => {
         match $joints {
-            2 => {
-                const $D: usize = 2;
+            $($n => {
+                const $D: usize = $n;
                 $body
-            }
-            3 => {
-                const $D: usize = 3;
-                $body
-            }
-            4 => {
-                const $D: usize = 4;
-                $body
-            }
-            5 => {
-                const $D: usize = 5;
-                $body
-            }
-            6 => {
-                const $D: usize = 6;
-                $body
-            }
-            7 => {
-                const $D: usize = 7;
-                $body
-            }
-            8 => {
-                const $D: usize = 8;
-                $body
-            }
+            })*
             d => ::anyhow::bail!("{d} joints: the core runs arms of 2 to 8"),
         }
     };

@@ -23,8 +23,7 @@ use armflow_core::mixture::Components;
 use armflow_core::quant::{self, QuantArch, QuantParams};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{
-    Activation, Arch, Features, InferenceError, Sampler, Tensor, TimeConditioning, VelocityField,
-    format,
+    Activation, Arch, Features, Sampler, Tensor, TimeConditioning, Velocity, VelocityField, format,
 };
 use nalgebra::SVector;
 use std::cell::RefCell;
@@ -99,12 +98,7 @@ struct Recorder<'a, const D: usize> {
 }
 
 impl<const D: usize> VelocityField<D> for Recorder<'_, D> {
-    fn velocity(
-        &self,
-        x: &SVector<f32, D>,
-        cond: &[f32],
-        t: f32,
-    ) -> Result<SVector<f32, D>, InferenceError> {
+    fn velocity(&self, x: &SVector<f32, D>, cond: &[f32], t: f32) -> Velocity<D> {
         self.log.borrow_mut().push(Eval {
             x: x.as_slice().to_vec(),
             cond: cond.to_vec(),

@@ -111,7 +111,7 @@ impl SpatialSpec {
             })
             .collect();
         CoreParts {
-            convention: self.convention.core(),
+            convention: self.convention,
             rows: if urdf {
                 Vec::new()
             } else {

@@ -83,34 +83,9 @@ pub struct Circle {
     pub radius: f32,
 }
 
-/// How a spatial arm's joint parameters chain its frames.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Convention {
-    /// `"dh"`, standard Denavit-Hartenberg:
-    /// `T_i = Rz(q_i + offset_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`.
-    Dh,
-    /// `"mdh"`, modified (Craig): `T_i = Rx(alpha_i) Tx(a_i) Rz(q_i + offset_i) Tz(d_i)`.
-    Mdh,
-    /// `"urdf"`: `T_i = T_origin_i Rot(axis_i, q_i)`, the origin `xyz` then `rpy` (roll about
-    /// x, pitch about y, yaw about z, fixed axes) as URDF defines them.
-    Urdf,
-}
-
-impl Convention {
-    /// The core's name for it.
-    ///
-    /// ```
-    /// use armflow_scene_file::{spatial, Convention};
-    /// assert_eq!(Convention::Urdf.core(), spatial::Convention::Urdf);
-    /// ```
-    pub const fn core(self) -> armflow_core::spatial::Convention {
-        match self {
-            Self::Dh => armflow_core::spatial::Convention::Dh,
-            Self::Mdh => armflow_core::spatial::Convention::Mdh,
-            Self::Urdf => armflow_core::spatial::Convention::Urdf,
-        }
-    }
-}
+/// How a spatial arm's joint parameters chain its frames: the core's own type, which a scene
+/// file names `"dh"`, `"mdh"` or `"urdf"`.
+pub use armflow_core::spatial::Convention;
 
 /// One revolute joint of a spatial arm: a Denavit-Hartenberg row and the capsule of the link
 /// it ends, or (in a URDF scene) its origin and axis; and its limits.

@@ -97,16 +97,8 @@ fn dot_lanes<const N: usize, A: Accumulate>(m: A, row: &[f32], x: &[[f32; N]]) -
             // Eight named partial sums, each updated by a loop over the lanes only: the
             // compiler then vectorises across lanes (with a loop over the eight it may
             // vectorise across them instead, gathering every lane).
-            let [
-                mut a0,
-                mut a1,
-                mut a2,
-                mut a3,
-                mut a4,
-                mut a5,
-                mut a6,
-                mut a7,
-            ] = [[0.0f32; N]; 8];
+            let [mut a0, mut a1, mut a2, mut a3] = [[0.0f32; N]; 4];
+            let [mut a4, mut a5, mut a6, mut a7] = [[0.0f32; N]; 4];
             let full = n - n % 8;
             for (w8, x8) in row[..full].chunks_exact(8).zip(x[..full].chunks_exact(8)) {
                 mul_acc(m, &mut a0, w8[0], &x8[0]);

@@ -39,16 +39,8 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
         _ => {
             // Eight named partial sums (not an array): registers, however far the compiler
             // unrolls, on every target.
-            let [
-                mut a0,
-                mut a1,
-                mut a2,
-                mut a3,
-                mut a4,
-                mut a5,
-                mut a6,
-                mut a7,
-            ] = [0.0f32; 8];
+            let [mut a0, mut a1, mut a2, mut a3] = [0.0f32; 4];
+            let [mut a4, mut a5, mut a6, mut a7] = [0.0f32; 4];
             let full = n - n % 8;
             for (x, y) in a[..full].chunks_exact(8).zip(b[..full].chunks_exact(8)) {
                 a0 += x[0] * y[0];

@@ -9,25 +9,39 @@ use nalgebra::SVector;
 
 mod batch;
 pub mod dense;
-mod shape;
+pub(crate) mod shape;
 pub use batch::{Accumulate, Exact, LANES, Lanes};
 pub use shape::{
     BlockScratch, Dyn, DynBlocks, DynLanes, DynScratch, Fixed, FixedBlocks, FixedLanes,
     FixedScratch, MAX_INPUT, Scratch, Shape, Storage,
 };
 
+/// What [`VelocityField::velocity`] returns: the velocity of each of `D` joints, or why the
+/// field has none for its inputs.
+///
+/// # Example
+/// ```
+/// use armflow_core::{InferenceError, Velocity};
+/// use nalgebra::SVector;
+/// let v: Velocity<2> = Err(InferenceError::NonFinite);
+/// assert!(v.is_err());
+/// let _: Velocity<2> = Ok(SVector::zeros());
+/// ```
+pub type Velocity<const D: usize> = Result<SVector<f32, D>, InferenceError>;
+
 /// Anything that gives a velocity for a configuration, conditioning inputs and a time: the
 /// sampler's view of a model.
 ///
 /// # Example
 /// ```
-/// use armflow_core::{InferenceError, VelocityField};
+/// use armflow_core::{InferenceError, Velocity, VelocityField};
 /// use nalgebra::SVector;
 /// /// Moves every angle towards zero.
 /// struct Shrink;
 /// impl VelocityField<2> for Shrink {
-///     fn velocity(&self, x: &SVector<f32, 2>, _c: &[f32], _t: f32)
-///         -> Result<SVector<f32, 2>, InferenceError> { Ok(-x) }
+///     fn velocity(&self, x: &SVector<f32, 2>, _c: &[f32], _t: f32) -> Velocity<2> {
+///         Ok(-x)
+///     }
 /// }
 /// let v = Shrink.velocity(&SVector::from([1.0, -2.0]), &[], 0.5)?;
 /// assert_eq!(v, SVector::from([-1.0, 2.0]));
@@ -35,12 +49,7 @@ pub use shape::{
 /// ```
 pub trait VelocityField<const D: usize> {
     /// The velocity at configuration `x`, conditioning `cond` and time `t`.
-    fn velocity(
-        &self,
-        x: &SVector<f32, D>,
-        cond: &[f32],
-        t: f32,
-    ) -> Result<SVector<f32, D>, InferenceError>;
+    fn velocity(&self, x: &SVector<f32, D>, cond: &[f32], t: f32) -> Velocity<D>;
 
     /// The mixture the sampler starts from, when the field has one: the sampler then draws a
     /// component, starts from its shifted noise and passes its one-hot code in front of the
@@ -367,12 +376,7 @@ where
     S: AsRef<[f32]>,
 {
     /// Evaluates the network once: one network evaluation.
-    fn velocity(
-        &self,
-        x: &SVector<f32, D>,
-        cond: &[f32],
-        t: f32,
-    ) -> Result<SVector<f32, D>, InferenceError> {
+    fn velocity(&self, x: &SVector<f32, D>, cond: &[f32], t: f32) -> Velocity<D> {
         self.check_inputs(x.iter(), cond, t)?;
         let mut storage = Z::Scratch::empty();
         let Scratch {

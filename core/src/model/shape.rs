@@ -124,8 +124,9 @@ mod sealed {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Fixed<const F: usize, const C: usize, const E: usize, const L: usize>;
 
-/// `Ok` when a file's `found` equals the type's `expected`.
-fn fits(field: &'static str, expected: usize, found: u32) -> Result<(), DecodeError> {
+/// `Ok` when a file's `found` equals the type's `expected`: whether a file fits a fixed shape
+/// (the `f32` model's and the quantised model's).
+pub(crate) fn fits(field: &'static str, expected: usize, found: u32) -> Result<(), DecodeError> {
     if expected as u64 == found as u64 {
         Ok(())
     } else {
@@ -133,6 +134,20 @@ fn fits(field: &'static str, expected: usize, found: u32) -> Result<(), DecodeEr
             field,
             expected: expected as u32,
             found,
+        })
+    }
+}
+
+/// `found` when it is at most `max` (a run-time shape's buffer holds it), else
+/// [`DecodeError::Unsupported`]: whether a file fits a [`Dyn`] shape (the `f32` model's and the
+/// quantised model's).
+pub(crate) fn within(field: &'static str, found: u32, max: usize) -> Result<u32, DecodeError> {
+    if found as usize <= max {
+        Ok(found)
+    } else {
+        Err(DecodeError::Unsupported {
+            field,
+            value: found,
         })
     }
 }
@@ -353,20 +368,14 @@ impl Shape for Dyn {
     type Lanes<const N: usize> = DynLanes<N>;
 
     fn of(arch: &Arch) -> Result<Self, DecodeError> {
-        let within = |field, found: u32, max: u32| {
-            if found <= max {
-                Ok(found)
-            } else {
-                Err(DecodeError::Unsupported {
-                    field,
-                    value: found,
-                })
-            }
-        };
         Ok(Self {
-            input: within("input width", arch.input_width(), MAX_INPUT as u32)?,
-            channels: within("channel count", arch.channels, MAX_CHANNELS)?,
-            embedding: within("time embedding width", arch.time_dim(), MAX_EMBEDDING)?,
+            input: within("input width", arch.input_width(), MAX_INPUT)?,
+            channels: within("channel count", arch.channels, MAX_CHANNELS as usize)?,
+            embedding: within(
+                "time embedding width",
+                arch.time_dim(),
+                MAX_EMBEDDING as usize,
+            )?,
             blocks: arch.blocks,
         })
     }

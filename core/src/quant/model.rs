@@ -7,7 +7,7 @@ use super::trig;
 use crate::arch::Arch;
 use crate::error::{DecodeError, InferenceError};
 use crate::mixture::Components;
-use crate::model::VelocityField;
+use crate::model::{Velocity, VelocityField};
 use crate::solver::Solver;
 use nalgebra::SVector;
 
@@ -427,12 +427,7 @@ where
     S: AsRef<[u8]>,
 {
     /// One network evaluation in integers (see [`QuantInner`]).
-    fn velocity(
-        &self,
-        x: &SVector<f32, D>,
-        cond: &[f32],
-        t: f32,
-    ) -> Result<SVector<f32, D>, InferenceError> {
+    fn velocity(&self, x: &SVector<f32, D>, cond: &[f32], t: f32) -> Velocity<D> {
         self.run(&(*x).into(), cond, t, None)
     }
 

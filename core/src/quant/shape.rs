@@ -22,6 +22,7 @@ use super::format::QuantArch;
 use super::kernel::{Activations, Init, MAX_WIDTH, dense, dense_fixed, matvec, matvec_fixed};
 use crate::arch::{MAX_BLOCKS, MAX_COMPONENTS};
 use crate::error::DecodeError;
+use crate::model::shape::{fits, within};
 use core::fmt::Debug;
 
 /// `i32`s or `f32`s in one contiguous run: what a quantised model keeps per channel.
@@ -136,18 +137,6 @@ mod sealed {
 /// components (0 without a table); every buffer is an array of its own length.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Fixed<const F: usize, const C: usize, const H: usize, const K: usize>;
-
-fn fits(field: &'static str, expected: usize, found: u32) -> Result<(), DecodeError> {
-    if expected as u64 == found as u64 {
-        Ok(())
-    } else {
-        Err(DecodeError::ShapeMismatch {
-            field,
-            expected: expected as u32,
-            found,
-        })
-    }
-}
 
 impl<const F: usize, const C: usize, const H: usize, const K: usize> QuantShape
     for Fixed<F, C, H, K>
@@ -270,16 +259,6 @@ impl QuantShape for Dyn {
     fn of(q: &QuantArch) -> Result<Self, DecodeError> {
         // `QuantArch::validate` bounds features and channels by MAX_WIDTH, layers by
         // MAX_BLOCKS and components by MAX_COMPONENTS: every file that checks fits.
-        let within = |field, found: u32, max: usize| {
-            if found as usize <= max {
-                Ok(found)
-            } else {
-                Err(DecodeError::Unsupported {
-                    field,
-                    value: found,
-                })
-            }
-        };
         Ok(Self {
             features: within("feature count (quantised)", q.features(), MAX_WIDTH)?,
             channels: within("channel count (quantised)", q.arch.channels, MAX_WIDTH)?,

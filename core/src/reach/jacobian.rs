@@ -34,7 +34,11 @@ impl<const N: usize> Jacobian<N> {
     /// The tool frame and the Jacobian of `chain` at `q`.
     pub fn at(chain: &Chain<N>, q: &[f32; N]) -> Self {
         let frames = chain.frames(q);
-        let frame = chain.tool_frame(q);
+        let frame = match (chain.convention(), frames.last()) {
+            // A DH chain's tip is its last frame (`Chain::tip`): not computed a second time.
+            (Convention::Dh | Convention::Mdh, Some(&tip)) => chain.at_tool(tip),
+            _ => chain.tool_frame(q),
+        };
         let p = frame.translation.vector;
         let base = Vector3::from(chain.base());
         let urdf = chain.urdf_joints().map(|(rows, _)| rows);

@@ -622,7 +622,11 @@ impl<const N: usize> Chain<N> {
     /// # Ok::<(), armflow_core::SceneError>(())
     /// ```
     pub fn tool_frame(&self, q: &[f32; N]) -> Isometry3<f32> {
-        let mut tip = self.tip(q);
+        self.at_tool(self.tip(q))
+    }
+
+    /// The [`tool_frame`](Self::tool_frame) of a configuration whose [`tip`](Self::tip) is `tip`.
+    pub(crate) fn at_tool(&self, mut tip: Isometry3<f32>) -> Isometry3<f32> {
         if let Some(t) = self.tool {
             let p = tip.transform_point(&Point3::from(t));
             tip.translation = Translation3::from(p.coords);

@@ -290,39 +290,21 @@ mod tests {
     #[test]
     fn segment_segment_cases() {
         let x = ([0.0; 3], [1.0, 0.0, 0.0]);
-        // Degenerate both ways.
-        assert_eq!(
-            segment_segment_sq([0.0; 3], [0.0; 3], [0.0, 3.0, 4.0], [0.0, 3.0, 4.0]),
-            25.0
-        );
-        assert_eq!(
-            segment_segment_sq(x.0, x.1, [0.5, 2.0, 0.0], [0.5, 2.0, 0.0]),
-            4.0
-        );
-        assert_eq!(
-            segment_segment_sq([0.5, 2.0, 0.0], [0.5, 2.0, 0.0], x.0, x.1),
-            4.0
-        );
-        // Collinear and disjoint: the gap between the ends.
-        assert_eq!(
-            segment_segment_sq(x.0, x.1, [3.0, 0.0, 0.0], [2.0, 0.0, 0.0]),
-            1.0
-        );
-        // Parallel, not overlapping: end to end.
-        assert_eq!(
-            segment_segment_sq(x.0, x.1, [2.0, 1.0, 0.0], [4.0, 1.0, 0.0]),
-            2.0
-        );
-        // Crossing.
-        assert_eq!(
-            segment_segment_sq(x.0, x.1, [0.5, -1.0, 0.0], [0.5, 1.0, 0.0]),
-            0.0
-        );
-        // Lines cross outside one segment: the end of the other is closest.
-        assert_eq!(
-            segment_segment_sq(x.0, x.1, [2.0, -1.0, 1.0], [2.0, 1.0, 1.0]),
-            2.0
-        );
+        let p = [0.5, 2.0, 0.0];
+        // (what, first segment, second segment, squared distance): a table, one case a line.
+        #[rustfmt::skip]
+        let cases = [
+            ("both degenerate", ([0.0; 3], [0.0; 3]), ([0.0, 3.0, 4.0], [0.0, 3.0, 4.0]), 25.0),
+            ("second degenerate", x, (p, p), 4.0),
+            ("first degenerate", (p, p), x, 4.0),
+            ("collinear, disjoint: the gap", x, ([3.0, 0.0, 0.0], [2.0, 0.0, 0.0]), 1.0),
+            ("parallel, end to end", x, ([2.0, 1.0, 0.0], [4.0, 1.0, 0.0]), 2.0),
+            ("crossing", x, ([0.5, -1.0, 0.0], [0.5, 1.0, 0.0]), 0.0),
+            ("lines cross outside one", x, ([2.0, -1.0, 1.0], [2.0, 1.0, 1.0]), 2.0),
+        ];
+        for (what, (p0, p1), (q0, q1), want) in cases {
+            assert_eq!(segment_segment_sq(p0, p1, q0, q1), want, "{what}");
+        }
         // Nearly parallel and crossing: 1e-4 rad apart, meeting at x = 0.5.
         let e = 1e-4f32;
         let d2 = segment_segment_sq(x.0, x.1, [0.0, -0.5 * e, 0.0], [1.0, 0.5 * e, 0.0]);
@@ -331,59 +313,41 @@ mod tests {
 
     #[test]
     fn segment_box_cases() {
-        assert_eq!(
-            segment_aabb_sq([-3.0, 0.0, 2.0], [3.0, 0.0, 2.0], &UNIT),
-            1.0
-        );
-        // Past a vertical edge: closest to the edge x = 1, y = 1.
-        assert_eq!(
-            segment_aabb_sq([3.0, 0.0, 0.0], [0.0, 3.0, 0.0], &UNIT),
-            0.5
-        );
-        // Along x + y = 2, which touches that edge.
-        assert_eq!(
-            segment_aabb_sq([3.0, -1.0, 0.0], [-1.0, 3.0, 0.0], &UNIT),
-            0.0
-        );
-        // Entirely inside, and a point inside.
-        assert_eq!(segment_aabb_sq([0.1; 3], [-0.2; 3], &UNIT), 0.0);
-        assert_eq!(segment_aabb_sq([0.5; 3], [0.5; 3], &UNIT), 0.0);
-        // A point outside: its own distance.
-        assert_eq!(segment_aabb_sq([2.0; 3], [2.0; 3], &UNIT), 3.0);
-        // Entering through a face and stopping inside.
-        assert_eq!(
-            segment_aabb_sq([0.0, 0.0, 5.0], [0.0, 0.0, 0.5], &UNIT),
-            0.0
-        );
         // A flat box (zero thickness in z) is still a box.
         let flat = Aabb {
             center: [0.0; 3],
             half_extents: [1.0, 1.0, 0.0],
         };
-        assert_eq!(
-            segment_aabb_sq([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], &flat),
-            0.0
-        );
-        assert_eq!(
-            segment_aabb_sq([2.0, 0.0, 1.0], [2.0, 0.0, -1.0], &flat),
-            1.0
-        );
+        // (what, segment, box, squared distance)
+        #[rustfmt::skip]
+        let cases = [
+            ("above a face", [-3.0, 0.0, 2.0], [3.0, 0.0, 2.0], &UNIT, 1.0),
+            ("past the edge x = y = 1", [3.0, 0.0, 0.0], [0.0, 3.0, 0.0], &UNIT, 0.5),
+            ("along x + y = 2, touching it", [3.0, -1.0, 0.0], [-1.0, 3.0, 0.0], &UNIT, 0.0),
+            ("entirely inside", [0.1; 3], [-0.2; 3], &UNIT, 0.0),
+            ("a point inside", [0.5; 3], [0.5; 3], &UNIT, 0.0),
+            ("a point outside", [2.0; 3], [2.0; 3], &UNIT, 3.0),
+            ("in through a face", [0.0, 0.0, 5.0], [0.0, 0.0, 0.5], &UNIT, 0.0),
+            ("through a flat box", [0.0, 0.0, 1.0], [0.0, 0.0, -1.0], &flat, 0.0),
+            ("beside a flat box", [2.0, 0.0, 1.0], [2.0, 0.0, -1.0], &flat, 1.0),
+        ];
+        for (what, a, b, aabb, want) in cases {
+            assert_eq!(segment_aabb_sq(a, b, aabb), want, "{what}");
+        }
     }
 
     #[test]
     fn depth_cases() {
-        // Through the centre along a diagonal: depth 1 at the centre.
-        assert_eq!(segment_aabb_depth([-2.0; 3], [2.0; 3], &UNIT), 1.0);
-        // Stopping at x = 0.5 inside, along the x axis.
-        assert_eq!(
-            segment_aabb_depth([3.0, 0.0, 0.0], [0.5, 0.0, 0.0], &UNIT),
-            0.5
-        );
-        // Grazing an edge only.
-        assert_eq!(
-            segment_aabb_depth([3.0, -1.0, 0.0], [-1.0, 3.0, 0.0], &UNIT),
-            0.0
-        );
+        // (what, segment, depth)
+        #[rustfmt::skip]
+        let cases = [
+            ("through the centre, diagonally", [-2.0; 3], [2.0; 3], 1.0),
+            ("stopping at x = 0.5 inside", [3.0, 0.0, 0.0], [0.5, 0.0, 0.0], 0.5),
+            ("grazing an edge only", [3.0, -1.0, 0.0], [-1.0, 3.0, 0.0], 0.0),
+        ];
+        for (what, a, b, want) in cases {
+            assert_eq!(segment_aabb_depth(a, b, &UNIT), want, "{what}");
+        }
         // A skew path through: the deepest point balances two axes.
         // x = -2 + 4t, y = 0.8 (1 - t): 1 - |x| = 1 - |y| at t = 7/12, margin 2/3.
         let d = segment_aabb_depth([-2.0, 0.8, 0.0], [2.0, 0.0, 0.0], &UNIT);

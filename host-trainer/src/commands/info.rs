@@ -36,6 +36,23 @@ fn read_named(args: &InfoArgs) -> Result<(Vec<u8>, String)> {
     })
 }
 
+/// `fields` (a JSON object) with what `armflow info --json` says of every weight file first:
+/// its name, length, format version and checksum.
+pub(crate) fn file_json(
+    name: &str,
+    h: &Header,
+    mut fields: serde_json::Value,
+) -> serde_json::Value {
+    if let Some(map) = fields.as_object_mut() {
+        map.insert("file".into(), name.into());
+        map.insert("file_bytes".into(), h.file_len.into());
+        map.insert("format_version".into(), h.version.into());
+        map.insert("crc32".into(), format!("{:#010x}", h.crc).into());
+        map.insert("checksum".into(), "verified".into());
+    }
+    fields
+}
+
 /// What `armflow info` says of an `f32` weight file, read from its header (and its component
 /// table, if it has one).
 struct Description {
@@ -96,12 +113,7 @@ impl Description {
     /// The description as one JSON object (`--json`).
     fn json(&self) -> serde_json::Value {
         let (h, a) = (&self.h, &self.h.arch);
-        serde_json::json!({
-            "file": self.name,
-            "file_bytes": h.file_len,
-            "format_version": h.version,
-            "crc32": format!("{:#010x}", h.crc),
-            "checksum": "verified",
+        let fields = serde_json::json!({
             "skipped_extensions": h.skipped_extensions,
             "joints": a.joints,
             "cond": a.cond,
@@ -126,7 +138,8 @@ impl Description {
             "nfe": a.solver.nfe(a.steps),
             "shape": self.shape,
             "supported": self.supported,
-        })
+        });
+        file_json(&self.name, h, fields)
     }
 
     /// The text lines about the file and what the network is conditioned on: file, format,

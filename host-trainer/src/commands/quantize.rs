@@ -139,12 +139,7 @@ impl<'a> Description<'a> {
     fn json(&self) -> serde_json::Value {
         let (h, q) = (&self.l.header, &self.l.quant);
         let a = &q.arch;
-        serde_json::json!({
-            "file": self.name,
-            "file_bytes": h.file_len,
-            "format_version": h.version,
-            "crc32": format!("{:#010x}", h.crc),
-            "checksum": "verified",
+        let fields = serde_json::json!({
             "quantized": true,
             "weight_bits": quant::format::WEIGHT_BITS,
             "act_bits": q.act_bits,
@@ -166,7 +161,8 @@ impl<'a> Description<'a> {
             "hidden_weight_scale": self.hidden,
             "output_weight_scale": self.out_w,
             "supported": self.supported,
-        })
+        });
+        super::info::file_json(self.name, h, fields)
     }
 
     /// The text lines about the file and the network: file, format, quantisation, network,

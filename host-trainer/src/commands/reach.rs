@@ -299,10 +299,7 @@ pub fn run(args: &ReachArgs) -> Result<()> {
             Ok(())
         })?;
     }
-    let mut out = std::io::stdout().lock();
-    if args.json {
-        writeln!(out, "{}", serde_json::to_string(&r)?)?;
-    } else {
+    crate::io::report(&r, args.json, |out, r| {
         writeln!(
             out,
             "{} goals ({} starts, {} draws of up to {} iterations, up to {} solutions each): {} solved ({:.1}%), {} of {} draws valid ({:.1}%), {} collided, {} kept",
@@ -337,8 +334,8 @@ pub fn run(args: &ReachArgs) -> Result<()> {
                 r.seconds
             )?;
         }
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Runs `armflow goals`: the tool goals of `--n` fresh free configurations.

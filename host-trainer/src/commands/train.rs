@@ -14,7 +14,6 @@ use anyhow::{Context, Result};
 use armflow_core::reach::{Goal, GoalEncoding, GoalKind};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{Solver, format};
-use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -319,10 +318,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
 /// `armflow train`: trains and prints a summary (or one JSON object with `--json`).
 pub fn run(args: &TrainArgs) -> Result<()> {
     let r = train_to_files(args)?;
-    let mut out = std::io::stdout().lock();
-    if args.json {
-        writeln!(out, "{}", serde_json::to_string(&r)?)?;
-    } else {
+    crate::io::report(&r, args.json, |out, r| {
         writeln!(
             out,
             "trained {} steps on {} configurations{} in {:.1} s: final loss {:.4}\nwrote {} ({} parameters, {} bytes) and {}",
@@ -351,6 +347,6 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         if let Some(p) = &r.int8 {
             writeln!(out, "wrote {} (quantised)", p.display())?;
         }
-    }
-    Ok(())
+        Ok(())
+    })
 }

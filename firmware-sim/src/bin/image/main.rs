@@ -393,29 +393,20 @@ mod firmware {
 
     impl Costs {
         fn of(probe: &ImageProbe, overhead_milli: u64, stats: &Stats) -> Self {
-            let draws = probe.draws.max(1);
-            let sample_milli = icount::ticks_to_insns(probe.sample_ticks) * 1000;
-            let per_sample_milli =
-                sample_milli.saturating_sub(probe.draws * overhead_milli) / draws;
-            let tick_max =
-                icount::ticks_to_insns(probe.tick_max).saturating_sub(overhead_milli / 1000);
-            let tick_mean =
-                icount::ticks_to_insns(probe.tick_total) / u64::from(stats.ticks.max(1));
-            let check_milli = icount::ticks_to_insns(probe.check_ticks) * 1000;
-            let per_check_milli =
-                check_milli.saturating_sub(probe.checks * overhead_milli) / probe.checks.max(1);
-            let free_milli = icount::ticks_to_insns(probe.free_ticks) * 1000;
-            let per_free_milli = free_milli.saturating_sub(probe.free_checks * overhead_milli)
-                / probe.free_checks.max(1);
-            let check_max =
-                icount::ticks_to_insns(probe.check_max).saturating_sub(overhead_milli / 1000);
+            // A span's mean over its `n` readings in 1/1000 instruction, and its largest
+            // reading in instructions, each less the readings' overhead.
+            let mean_milli = |ticks: u64, n: u64| {
+                (icount::ticks_to_insns(ticks) * 1000).saturating_sub(n * overhead_milli) / n.max(1)
+            };
+            let max =
+                |ticks: u64| icount::ticks_to_insns(ticks).saturating_sub(overhead_milli / 1000);
             Self {
-                per_sample_milli,
-                tick_max,
-                tick_mean,
-                per_check_milli,
-                per_free_milli,
-                check_max,
+                per_sample_milli: mean_milli(probe.sample_ticks, probe.draws),
+                tick_max: max(probe.tick_max),
+                tick_mean: icount::ticks_to_insns(probe.tick_total) / u64::from(stats.ticks.max(1)),
+                per_check_milli: mean_milli(probe.check_ticks, probe.checks),
+                per_free_milli: mean_milli(probe.free_ticks, probe.free_checks),
+                check_max: max(probe.check_max),
             }
         }
     }
