@@ -24,10 +24,8 @@ out="${CAPACITY_OUT:-$root/target/capacity}"
 n="${CAPACITY_N:-10000}"
 mkdir -p "$out"
 
-if [[ -z "${ARMFLOW:-}" ]]; then
-  cargo build --release -j 2 -p armflow-trainer >&2
-  ARMFLOW="$root/target/release/armflow"
-fi
+source bench/cli.sh
+use_armflow
 
 # scene:channels:blocks:data:steps. Width at 3 blocks on every scene; depth, data and steps
 # around the 96-channel point on one planar and one spatial scene.

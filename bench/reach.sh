@@ -12,10 +12,8 @@ cd "$(dirname "$0")/.."
 root="$(pwd)"
 out="${REACH_OUT:-$root/target/bench-report/reach}"
 mkdir -p "$out"
-if [[ -z "${ARMFLOW:-}" ]]; then
-  cargo build --release -j 2 -p armflow-trainer >&2
-  ARMFLOW="$root/target/release/armflow"
-fi
+source bench/cli.sh
+use_armflow
 for scene in panda-shelf ur5-cell; do
   goals="$out/$scene-goals.csv"
   "$ARMFLOW" goals --scene "scenes/$scene.toml" --n 1000 --seed 1 --out "$goals"
