@@ -68,22 +68,26 @@ done
 
 stamp "components: every shipped scene model at 1, 2, 4, 8 evaluations (n = $n per row)"
 mkdir -p "$out/scenes"
+eval_low() { # dir scene weights prefix: each of the low counts, into dir/prefix-solver-steps.json
+  local dir="$1" scene="$2" w="$3" prefix="$4" r s k
+  for r in "${low[@]}"; do
+    s="${r%%:*}" k="${r##*:}"
+    "$armflow" eval --json --scene "scenes/$scene.toml" --weights "$w" --solver "$s" --steps "$k" \
+      --n "$n" > "$dir/$prefix-$s-$k.json"
+  done
+}
+eval_scene() { # dir scene weights: the weights' own solver, then eval_low, named after the scene
+  local dir="$1" scene="$2" w="$3"
+  "$armflow" eval --json --scene "scenes/$scene.toml" --weights "$w" --n "$n" \
+    > "$dir/$scene-default.json"
+  eval_low "$dir" "$scene" "$w" "$scene"
+}
 for sc in "${scenes[@]}"; do
   name="${sc%%:*}" w="${sc##*:}"
   "$armflow" info --json "$w" > "$out/scenes/$name-info.json"
-  "$armflow" eval --json --scene "scenes/$name.toml" --weights "$w" --n "$n" \
-    > "$out/scenes/$name-default.json"
-  for r in "${low[@]}"; do
-    s="${r%%:*}" k="${r##*:}"
-    "$armflow" eval --json --scene "scenes/$name.toml" --weights "$w" --solver "$s" --steps "$k" \
-      --n "$n" > "$out/scenes/$name-$s-$k.json"
-  done
+  eval_scene "$out/scenes" "$name" "$w"
 done
-for r in "${low[@]}"; do
-  s="${r%%:*}" k="${r##*:}"
-  "$armflow" eval --json --scene scenes/three-link.toml --weights weights/three-link-one-gaussian.postcard \
-    --solver "$s" --steps "$k" --n "$n" > "$out/scenes/three-link-single-$s-$k.json"
-done
+eval_low "$out/scenes" three-link weights/three-link-one-gaussian.postcard three-link-single
 
 stamp "spatial arms: one check, rejection vs the model per valid configuration (criterion)"
 cargo bench -j 2 -p armflow-trainer --bench spatial -- \
@@ -94,13 +98,7 @@ mkdir -p "$out/spatial"
 for name in ur5-cell panda-shelf iiwa-cell; do
   w="weights/$name.postcard"
   [[ -f "$w" ]] || continue
-  "$armflow" eval --json --scene "scenes/$name.toml" --weights "$w" --n "$n" \
-    > "$out/spatial/$name-default.json"
-  for r in "${low[@]}"; do
-    s="${r%%:*}" k="${r##*:}"
-    "$armflow" eval --json --scene "scenes/$name.toml" --weights "$w" --solver "$s" --steps "$k" \
-      --n "$n" > "$out/spatial/$name-$s-$k.json"
-  done
+  eval_scene "$out/spatial" "$name" "$w"
 done
 
 stamp "int8 and batched sampling: host rates, quality, Cortex-M4F and M0 images"
