@@ -30,6 +30,14 @@ SEED_RERUN = [
 ]
 
 
+def table_head(w, titles, align):
+    """Writes a Markdown table's header: the line of `titles` ("| a | b |"), then the rule under
+    it, one letter of `align` a column: l left-aligned, r right-aligned."""
+    assert len(align) == titles.count(" | ") + 1, titles
+    w(titles)
+    w("|" + "".join({"l": "---|", "r": "---:|"}[a] for a in align))
+
+
 def load_json(path):
     with open(path) as f:
         return json.load(f)
@@ -131,8 +139,7 @@ def spatial_section(out, get):
             "counted over 5,000 valid configurations outside the timed loops."
         )
         w("")
-        w("| scene | sampler | checks per valid | ns per check | network evaluations per valid | time per valid | vs rejection |")
-        w("|---|---|---:|---:|---:|---:|---:|")
+        table_head(w, "| scene | sampler | checks per valid | ns per check | network evaluations per valid | time per valid | vs rejection |", "llrrrrr")
         for scene in ("ur5-cell", "panda-shelf"):
             check = get(f"spatial/one collision check, {scene}")
             rej = get(f"spatial/uniform rejection per valid, {scene}")
@@ -160,8 +167,7 @@ def spatial_section(out, get):
             "the defaults, untuned."
         )
         w("")
-        w("| scene (uniform free) | evaluations | free | mean pair TV | worst pair TV | pair coverage | outside limits |")
-        w("|---|---|---:|---:|---:|---:|---:|")
+        table_head(w, "| scene (uniform free) | evaluations | free | mean pair TV | worst pair TV | pair coverage | outside limits |", "llrrrrr")
         for scene in ("ur5-cell", "panda-shelf", "iiwa-cell"):
             for key, label in [(f"{scene}-euler-{k}", f"{k} (Euler)") for k in (1, 2, 4, 8)] + [
                 (f"{scene}-default", "8 (shipped, midpoint 4)")
@@ -211,8 +217,7 @@ def int8_section(out, get, peak_gmac):
         "configuration is (draw + check) / first-try valid rate."
     )
     w("")
-    w("| image | build | instructions per sample | per check | model per valid | rejection per valid | flash bytes | static RAM + peak stack |")
-    w("|---|---|---:|---:|---:|---:|---:|---:|")
+    table_head(w, "| image | build | instructions per sample | per check | model per valid | rejection per valid | flash bytes | static RAM + peak stack |", "llrrrrrr")
     for key, label, build in (
         ("seed-m4", "seed, Cortex-M4F", "`firmware` (size)"),
         ("seed-m4-speed", "seed, Cortex-M4F", "`firmware-speed` (`--speed`)"),
@@ -245,8 +250,7 @@ def int8_section(out, get, peak_gmac):
             "machine section's AVX-512 peak."
         )
         w("")
-        w("| path | batch 16 | 64 | 256 | 1,024 | vs single at 256 | share of FMA peak at 256 |")
-        w("|---|---:|---:|---:|---:|---:|---:|")
+        table_head(w, "| path | batch 16 | 64 | 256 | 1,024 | vs single at 256 | share of FMA peak at 256 |", "lrrrrrr")
         single = get("host batch shipped two-link/single/256")
         for path in ("single", "core baseline", "dispatch avx2 exact", "dispatch avx512 exact",
                      "dispatch avx2 fused", "dispatch avx512 fused", "matrixmultiply", "gemm"):
@@ -351,8 +355,7 @@ def capacity_section(cap):
         return p
     w("![capacity](bench/capacity.png)")
     w("")
-    w("| scene | channels x blocks | data | steps | parameters | int8 bytes | train s | free 1 eval | free 2 | free 8 | int8 free 8 | TV - floor (8) | coverage - floor (8) | uniform |")
-    w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    table_head(w, "| scene | channels x blocks | data | steps | parameters | int8 bytes | train s | free 1 eval | free 2 | free 8 | int8 free 8 | TV - floor (8) | coverage - floor (8) | uniform |", "llrrrrrrrrrrrr")
 
     def fr(f):
         if f is None:
@@ -396,8 +399,7 @@ def reach_section(reach):
     if not os.path.isdir(reach):
         w("Not run: `bench/reach.sh`.")
         return p
-    w("| scene | starts | evaluations | iterations | valid per draw | goals solved | raw error (median) | us per valid solution | spread (rad) |")
-    w("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    table_head(w, "| scene | starts | evaluations | iterations | valid per draw | goals solved | raw error (median) | us per valid solution | spread (rad) |", "llrrrrrrr")
 
     def runs(prefix):
         out = []
@@ -439,8 +441,7 @@ def reach_section(reach):
           "the f32 model in flash, the first 100 Panda goals, image seed 7), bit for bit the "
           "host's solutions (`tests/firmware.rs`):")
         w("")
-        w("| starts | goals solved | valid per draw | refinement iterations | instructions per valid solution | worst request (instructions) |")
-        w("|---|---:|---:|---:|---:|---:|")
+        table_head(w, "| starts | goals solved | valid per draw | refinement iterations | instructions per valid solution | worst request (instructions) |", "lrrrrr")
         for r in rows:
             w(f"| {r['reach']} | {r['solved']} of {r['goals']} | {100 * r['valid_draws'] / max(r['draws'], 1):.1f}% | "
               f"{r['iterations']:,} | {r['instructions_per_valid_solution']:,} | {r['worst_request_instructions']:,} |")
@@ -493,8 +494,7 @@ def main():
     w("")
     w("## Machine")
     w("")
-    w("| | |")
-    w("|---|---|")
+    table_head(w, "| | |", "ll")
     w(f"| CPU (`lscpu` model name) | {m.get('model_name')} |")
     w(f"| cores | {m.get('cpus')} ({m.get('threads_per_core')} thread per core); every benchmark is single-threaded |")
     w(f"| clock (`/proc/cpuinfo` cpu MHz, the TSC rate) | {mhz:.0f} MHz |")
@@ -523,8 +523,7 @@ def main():
         "values), run with the seed's solver (Euler on linspace, 100 steps)."
     )
     w("")
-    w("| model | solver | network evaluations per sample | MACs per evaluation | batch | time per sample | samples/s | time per sample, `target-cpu=native` build |")
-    w("|---|---|---:|---:|---:|---:|---:|---:|")
+    table_head(w, "| model | solver | network evaluations per sample | MACs per evaluation | batch | time per sample | samples/s | time per sample, `target-cpu=native` build |", "llrrrrrr")
     sample_rows = [
         ("shipped mixture 40x3", "midpoint 4", ship, "sample/shipped mixture 40x3, midpoint 4, batch 1", 1),
         ("one Gaussian 48x3 (previous release)", "midpoint 4", single, "sample/one Gaussian 48x3, midpoint 4, batch 1", 1),
@@ -563,8 +562,7 @@ def main():
 
     w("### One network evaluation against the f32 FMA peak")
     w("")
-    w("| model | build | MACs per evaluation | time per evaluation | ns per MAC | GMAC/s | fraction of one core's AVX-512 peak |")
-    w("|---|---|---:|---:|---:|---:|---:|")
+    table_head(w, "| model | build | MACs per evaluation | time per evaluation | ns per MAC | GMAC/s | fraction of one core's AVX-512 peak |", "llrrrrr")
     ship_nat = get("one network evaluation/shipped mixture 40x3/MACs", native=True)
     seed_nat = get("one network evaluation/seed 512x5/MACs", native=True)
     for name, c, r in (
@@ -631,8 +629,7 @@ def main():
         "configuration."
     )
     w("")
-    w("| sampler | scene | free share of its draws | collision checks per valid configuration | time per valid configuration | vs rejection on the same scene |")
-    w("|---|---|---:|---:|---:|---:|")
+    table_head(w, "| sampler | scene | free share of its draws | collision checks per valid configuration | time per valid configuration | vs rejection on the same scene |", "llrrrr")
     rej_seed = get("valid configuration/uniform rejection, seed scene")
     rej_clut = get("valid configuration/uniform rejection, cluttered scene")
     mod_seed = get("valid configuration/shipped model + validation, seed scene")
@@ -667,8 +664,7 @@ def main():
         w("")
         n1 = get("dense 64x64/nalgebra view tr_mul", native=True)
         n2 = get("dense 64x64/plain loop, one accumulator per row", native=True)
-        w("| kernel | time | GMAC/s | time, `target-cpu=native` | GMAC/s, `target-cpu=native` |")
-        w("|---|---:|---:|---:|---:|")
+        table_head(w, "| kernel | time | GMAC/s | time, `target-cpu=native` | GMAC/s, `target-cpu=native` |", "lrrrr")
         for name, r, rn in (("nalgebra view `tr_mul` (what the core uses)", k1, n1), ("plain loop, one accumulator per row", k2, n2)):
             nat = f"{fmt_ns(rn['ns'])} | {4096 / rn['ns']:.2f}" if rn else "not run | "
             w(f"| {name} | {fmt_ns(r['ns'])} | {4096 / r['ns']:.2f} | {nat} |")
@@ -702,8 +698,7 @@ def main():
         f"of that baked blob on the Cortex-M4F image (next section)."
     )
     w("")
-    w("| weights | solver | steps | network evaluations | free (95% CI) | TV | TV floor | coverage | exact sampler's coverage | host cost per sample | M4 instructions per sample |")
-    w("|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|")
+    table_head(w, "| weights | solver | steps | network evaluations | free (95% CI) | TV | TV floor | coverage | exact sampler's coverage | host cost per sample | M4 instructions per sample |", "llrrlrrrrrr")
 
     def qrow(label, key, m4key):
         e = evals.get(key)
@@ -757,8 +752,7 @@ def main():
             "one-Gaussian models are the rows marked so."
         )
         w("")
-        w("| scene | model | components (pieces found) | 1 evaluation | 2 | 4 | 8 | file default (evaluations) | weight bytes |")
-        w("|---|---|---|---|---|---|---|---|---:|")
+        table_head(w, "| scene | model | components (pieces found) | 1 evaluation | 2 | 4 | 8 | file default (evaluations) | weight bytes |", "llllllllr")
 
         def cell(e):
             if e is None:
@@ -804,8 +798,7 @@ def main():
         "100 steps (the figure is a mean per sample; fewer ticks keep QEMU short)."
     )
     w("")
-    w("| blob | solver | steps | network evaluations | instructions per sample | instructions per evaluation | first-try valid rate | flash bytes | stack peak bytes |")
-    w("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    table_head(w, "| blob | solver | steps | network evaluations | instructions per sample | instructions per evaluation | first-try valid rate | flash bytes | stack peak bytes |", "llrrrrrrr")
     keys = ["shipped", "single-shipped"] + [f"{s}-{k}" for s, k in ROWS]
     for key in keys:
         r = m4.get(key)
