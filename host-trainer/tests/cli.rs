@@ -1,20 +1,17 @@
 //! The `armflow` binary itself: exit codes, one-line errors, nothing half written.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+/// `armflow` run in the trainer's package folder (where cargo runs the tests).
 fn armflow(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armflow"))
-        .args(args)
-        .output()
-        .unwrap()
+    common::armflow_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armflow-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("cli", name)
 }
 
 fn stderr(o: &Output) -> String {

@@ -4,22 +4,41 @@
 use armflow_core::reach::Tolerance;
 use armflow_trainer::commands::reach::read_goals;
 use armflow_trainer::scene::LoadedScene;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+/// `armflow` run in the repository's root, where the scenes and weights are.
 fn armflow(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armflow"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .output()
-        .unwrap()
+    common::armflow_in(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")), args)
+}
+
+/// `armflow <command> --scene <UR5> <args>`.
+fn on_ur5(command: &str, args: &[&str]) -> Output {
+    armflow(&[&[command, "--scene", UR5], args].concat())
+}
+
+/// Asserts that the run succeeded, showing its stderr if not, and hands it back.
+fn ok(o: Output) -> Output {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+/// The run's stdout, read as JSON.
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_slice(&o.stdout).unwrap()
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armflow-reach-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("reach", name)
+}
+
+/// `armflow goals` on the UR5 scene with `args`, into `g.csv` in the folder `d`: its path.
+fn ur5_goals(d: &Path, args: &[&str]) -> PathBuf {
+    let g = d.join("g.csv");
+    ok(on_ur5("goals", &[args, &["--out", s(&g)]].concat()));
+    g
 }
 
 fn s(p: &Path) -> &str {
@@ -40,35 +59,21 @@ const UR5: &str = "scenes/ur5-cell.toml";
 #[test]
 fn baseline_solutions_reach_their_goals_free_and_distinct() {
     let d = scratch("baseline");
-    let goals = d.join("g.csv");
-    let o = armflow(&[
-        "goals",
-        "--scene",
-        UR5,
-        "--n",
-        "12",
-        "--seed",
-        "3",
-        "--out",
-        s(&goals),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let goals = ur5_goals(&d, &["--n", "12", "--seed", "3"]);
     let out = d.join("o.csv");
-    let o = armflow(&[
+    let r = json(&ok(on_ur5(
         "reach",
-        "--scene",
-        UR5,
-        "--goals",
-        s(&goals),
-        "--baseline",
-        "--iterations",
-        "30",
-        "--out",
-        s(&out),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        &[
+            "--goals",
+            s(&goals),
+            "--baseline",
+            "--iterations",
+            "30",
+            "--out",
+            s(&out),
+            "--json",
+        ],
+    )));
     assert_eq!(r["goals"], 12);
     assert_eq!(r["starts"], "baseline");
     assert!(r["raw_position_error_median_m"].is_null());
@@ -124,45 +129,30 @@ fn baseline_solutions_reach_their_goals_free_and_distinct() {
 fn a_goal_model_trains_loads_and_draws() {
     let d = scratch("model");
     let w = d.join("w.postcard");
-    let o = armflow(&[
+    ok(on_ur5(
         "train",
-        "--scene",
-        UR5,
-        "--goal",
-        "pose",
-        "--steps",
-        "40",
-        "--data",
-        "3000",
-        "--channels",
-        "16",
-        "--margin",
-        "0",
-        "--out",
-        s(&w),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let info = armflow(&["info", "--weights", s(&w), "--json"]);
-    assert!(info.status.success());
-    let goals = d.join("g.csv");
-    assert!(
-        armflow(&["goals", "--scene", UR5, "--n", "4", "--out", s(&goals)])
-            .status
-            .success()
-    );
-    let o = armflow(&[
+        &[
+            "--goal",
+            "pose",
+            "--steps",
+            "40",
+            "--data",
+            "3000",
+            "--channels",
+            "16",
+            "--margin",
+            "0",
+            "--out",
+            s(&w),
+            "--json",
+        ],
+    ));
+    ok(armflow(&["info", "--weights", s(&w), "--json"]));
+    let goals = ur5_goals(&d, &["--n", "4"]);
+    let r = json(&ok(on_ur5(
         "reach",
-        "--scene",
-        UR5,
-        "--weights",
-        s(&w),
-        "--goals",
-        s(&goals),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        &["--weights", s(&w), "--goals", s(&goals), "--json"],
+    )));
     assert_eq!(r["starts"], "model");
     assert!(r["raw_position_error_median_m"].as_f64().unwrap() > 0.0);
     assert!(r["raw_rotation_error_median_rad"].as_f64().is_some());
@@ -170,15 +160,7 @@ fn a_goal_model_trains_loads_and_draws() {
     // Position goals against a pose model: refused, naming both kinds.
     let pos = d.join("p.csv");
     std::fs::write(&pos, "x,y,z\n0.3,0.1,0.4\n").unwrap();
-    let o = armflow(&[
-        "reach",
-        "--scene",
-        UR5,
-        "--weights",
-        s(&w),
-        "--goals",
-        s(&pos),
-    ]);
+    let o = on_ur5("reach", &["--weights", s(&w), "--goals", s(&pos)]);
     refused(&o, "takes pose goals but");
     // A planar scene cannot take a goal.
     let o = armflow(&[
@@ -201,16 +183,7 @@ fn bad_goal_files_are_one_line_naming_the_row_and_write_nothing() {
     let run = |text: &str| {
         let g = d.join("g.csv");
         std::fs::write(&g, text).unwrap();
-        armflow(&[
-            "reach",
-            "--scene",
-            UR5,
-            "--goals",
-            s(&g),
-            "--baseline",
-            "--out",
-            s(&out),
-        ])
+        on_ur5("reach", &["--goals", s(&g), "--baseline", "--out", s(&out)])
     };
     refused(
         &run("x,y,z,qx,qy,qz,qw\n0.3,0.1,0.4,0,0,0,1\n0.3,0.1,0.4,0,0,0,2\n"),
@@ -230,33 +203,19 @@ fn bad_goal_files_are_one_line_naming_the_row_and_write_nothing() {
     // An unconditioned model, and no model without --baseline.
     let g = d.join("ok.csv");
     std::fs::write(&g, "x,y,z,qx,qy,qz,qw\n0.3,0.1,0.4,0,0,0,1\n").unwrap();
-    let o = armflow(&[
+    let o = on_ur5(
         "reach",
-        "--scene",
-        UR5,
-        "--weights",
-        "weights/ur5-cell.postcard",
-        "--goals",
-        s(&g),
-    ]);
-    refused(&o, "not a goal-conditioned model");
-    refused(
-        &armflow(&["reach", "--scene", UR5, "--goals", s(&g)]),
-        "--weights",
+        &["--weights", "weights/ur5-cell.postcard", "--goals", s(&g)],
     );
+    refused(&o, "not a goal-conditioned model");
+    refused(&on_ur5("reach", &["--goals", s(&g)]), "--weights");
     refused(
         &armflow(&["reach", "--goals", s(&g), "--baseline"]),
         "needs a spatial arm",
     );
-    let o = armflow(&[
+    let o = on_ur5(
         "reach",
-        "--scene",
-        UR5,
-        "--goals",
-        s(&g),
-        "--baseline",
-        "--solutions",
-        "65",
-    ]);
+        &["--goals", s(&g), "--baseline", "--solutions", "65"],
+    );
     assert_eq!(o.status.code(), Some(2));
 }
