@@ -93,6 +93,33 @@ fn host_built(spatial: Option<&Spatial>, args: &[&str]) -> Output {
     out
 }
 
+/// The host runner on the images' run, seed 7 for `ticks` ticks, then `args`; built as
+/// [`host_built`] builds it for `spatial`.
+fn host_like_image(spatial: Option<&Spatial>, ticks: &str, args: &[&str]) -> Output {
+    host_built(
+        spatial,
+        &[&["--seed", "7", "--ticks", ticks], args].concat(),
+    )
+}
+
+/// The host runner's report on the images' run with their first 100 samples, as
+/// [`host_like_image`]; the runner must succeed.
+fn host_sampled_report(spatial: Option<&Spatial>, ticks: &str) -> Value {
+    let h = host_like_image(spatial, ticks, &["--samples", "100", "--json"]);
+    assert!(h.status.success(), "host runner failed");
+    last_json(&h)
+}
+
+/// The first samples and the report of an image run (`what` names it) that must succeed.
+fn image_ran(img: &Output, what: &str) -> (Vec<String>, Value) {
+    assert!(
+        img.status.success(),
+        "{what} failed:\n{}",
+        text(&img.stdout)
+    );
+    (image_samples(img), last_json(img))
+}
+
 /// The image for seed 7 and 1,000 ticks under `-icount shift=0`, embedding `weights` (the
 /// shipped blob when `None`).
 fn image(weights: Option<&Path>) -> Output {
@@ -206,22 +233,9 @@ fn assert_same(img_report: &Value, host_report: &Value, keys: &[&str]) {
 fn image_draws_the_host_bits_and_counts_the_same() {
     require_qemu();
     let _guard = lock();
-    let img = image(None);
-    assert!(img.status.success(), "image failed:\n{}", text(&img.stdout));
-    let img_samples = image_samples(&img);
-    let img_report = last_json(&img);
+    let (img_samples, img_report) = image_ran(&image(None), "image");
 
-    let h = host(&[
-        "--seed",
-        "7",
-        "--ticks",
-        "1000",
-        "--samples",
-        "100",
-        "--json",
-    ]);
-    assert!(h.status.success(), "host runner failed");
-    let host_report = last_json(&h);
+    let host_report = host_sampled_report(None, "1000");
     let host_samples = hex_list(&host_report["first_samples_hex"]);
 
     assert_same_samples(&img_samples, &host_samples);
@@ -246,15 +260,11 @@ fn image_draws_the_host_bits_and_counts_the_same() {
     assert_eq!(img_report["cpu"], "cortex-m4f");
     // The seed scene read from its TOML by the trainer's parser is the one build.rs baked.
     let seed_scene = root().join("scenes/seed.toml");
-    let h = host(&[
-        "--seed",
-        "7",
-        "--ticks",
+    let h = host_like_image(
+        None,
         "1000",
-        "--json",
-        "--scene",
-        seed_scene.to_str().unwrap(),
-    ]);
+        &["--json", "--scene", seed_scene.to_str().unwrap()],
+    );
     assert_eq!(last_json(&h)["telemetry_fnv"], img_report["telemetry_fnv"]);
 
     let num = |k: &str| count(&img_report, k);
@@ -367,26 +377,9 @@ fn ram_copy_variant_computes_the_same_and_moves_the_weights_to_ram() {
 fn m0_image_draws_the_host_bits() {
     require_qemu();
     let _guard = lock();
-    let img = image_on(None, false, true);
-    assert!(
-        img.status.success(),
-        "M0 image failed:\n{}",
-        text(&img.stdout)
-    );
-    let img_samples = image_samples(&img);
-    let r = last_json(&img);
+    let (img_samples, r) = image_ran(&image_on(None, false, true), "M0 image");
     assert_eq!(r["cpu"], "cortex-m0", "{r}");
-    let h = host(&[
-        "--seed",
-        "7",
-        "--ticks",
-        "1000",
-        "--samples",
-        "100",
-        "--json",
-    ]);
-    assert!(h.status.success(), "host runner failed");
-    let host_report = last_json(&h);
+    let host_report = host_sampled_report(None, "1000");
     assert_eq!(img_samples, hex_list(&host_report["first_samples_hex"]));
     let keys = [
         "samples_drawn",
@@ -578,25 +571,11 @@ fn spatial_image_draws_the_host_bits(panda: &Spatial, ticks_n: u32) {
         if panda.shipped { "shipped" } else { "stand-in" }
     );
     let ticks = ticks_n.to_string();
-    let img = spatial_image(panda, ticks_n);
-    assert!(img.status.success(), "image failed:\n{}", text(&img.stdout));
-    let img_samples = image_samples(&img);
-    let img_report = last_json(&img);
+    let (img_samples, img_report) = image_ran(&spatial_image(panda, ticks_n), "image");
     assert_eq!(img_report["scene_kind"], "spatial", "{img_report}");
     assert_eq!(img_report["joints"], 7, "{img_report}");
 
-    let args = [
-        "--seed",
-        "7",
-        "--ticks",
-        &ticks,
-        "--samples",
-        "100",
-        "--json",
-    ];
-    let h = host_built(Some(panda), &args);
-    assert!(h.status.success(), "host runner failed");
-    let host_report = last_json(&h);
+    let host_report = host_sampled_report(Some(panda), &ticks);
     assert_eq!(host_report["scene_kind"], "spatial", "{host_report}");
     let host_samples = hex_list(&host_report["first_samples_hex"]);
 
@@ -608,13 +587,10 @@ fn spatial_image_draws_the_host_bits(panda: &Spatial, ticks_n: u32) {
     // The scene and weights read from their files at run time are the ones the build baked.
     let weights = panda.weights.to_str().unwrap();
     let scene = root().join(panda.scene);
-    let h = host_built(
+    let h = host_like_image(
         Some(panda),
+        &ticks,
         &[
-            "--seed",
-            "7",
-            "--ticks",
-            &ticks,
             "--json",
             "--weights",
             weights,
