@@ -11,59 +11,87 @@ use armflow_core::rng::{Prng, SeedableRng};
 use armflow_trainer::weights::LoadedWeights;
 use std::path::Path;
 
-/// The other solvers and step counts each unbaked file is also run with.
-const OTHERS: [(Solver, u32); 4] = [
-    (Solver::Euler, 3),
-    (Solver::Heun, 2),
-    (Solver::Midpoint, 5),
-    (Solver::LinspaceEuler, 7),
-];
-
-/// (file, FNV-1a of the samples' bits with the file's own solver, and for an unbaked file
-/// those with each of [`OTHERS`] in turn).
-const RECORDED: &[(&str, u64, &[u64])] = &[
-    ("weights/cluttered.int8.postcard", 0xcdcad80776f0ef5a, &[]),
-    ("weights/cluttered.postcard", 0xa30195d5bdaf3b86, &[]),
-    ("weights/eight-link.postcard", 0xaa304fd0115f5d32, &[]),
-    ("weights/four-link.postcard", 0x9bb487e98178eded, &[]),
-    ("weights/iiwa-cell.postcard", 0x5d4b2b1dc1e7153f, &[]),
-    ("weights/panda-shelf.pose.postcard", 0xac1e6a4801d44fbe, &[]),
-    ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3, &[]),
-    ("weights/panda-urdf.postcard", 0x890252a91708f9e7, &[]),
-    ("weights/ur5-cell.pose.postcard", 0x94883b7bc93ae8aa, &[]),
-    ("weights/ur5-urdf.int8.postcard", 0x7a9bde1ea0b44177, &[]),
-    ("weights/ur5-urdf.postcard", 0x3b0585a93adec9ab, &[]),
+/// (file, FNV-1a of the samples' bits with the file's own solver).
+const RECORDED: &[(&str, u64)] = &[
+    ("weights/cluttered.int8.postcard", 0xcdcad80776f0ef5a),
+    ("weights/cluttered.postcard", 0xa30195d5bdaf3b86),
+    ("weights/eight-link.postcard", 0xaa304fd0115f5d32),
+    ("weights/four-link.postcard", 0x9bb487e98178eded),
+    ("weights/iiwa-cell.postcard", 0x5d4b2b1dc1e7153f),
+    ("weights/panda-shelf.pose.postcard", 0xac1e6a4801d44fbe),
+    ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3),
+    ("weights/panda-urdf.postcard", 0x890252a91708f9e7),
+    ("weights/ur5-cell.pose.postcard", 0x94883b7bc93ae8aa),
+    ("weights/ur5-urdf.int8.postcard", 0x7a9bde1ea0b44177),
+    ("weights/ur5-urdf.postcard", 0x3b0585a93adec9ab),
     (
         "weights/one-gaussian-embedding.postcard",
         0xa3b8f3f10ac273e2,
-        &[
-            0x7875647fdec3f066,
-            0x8e980b5138044ad8,
-            0x865287be32eee24e,
-            0xa6c373d068c6d5a7,
-        ],
     ),
-    ("weights/one-gaussian.postcard", 0xa3b8f3f10ac273e2, &[]),
-    ("weights/panda-shelf.postcard", 0x9bf0f263e662746c, &[]),
+    ("weights/one-gaussian.postcard", 0xa3b8f3f10ac273e2),
+    ("weights/panda-shelf.postcard", 0x9bf0f263e662746c),
     (
         "weights/three-link-one-gaussian.postcard",
         0xf31be8d34fe56a86,
-        &[],
     ),
-    ("weights/three-link.postcard", 0x4019d30296aa0c99, &[]),
+    ("weights/three-link.postcard", 0x4019d30296aa0c99),
+    ("weights/two-link-embedding.postcard", 0xbee25e99802b46b8),
+    ("weights/two-link.int8.postcard", 0x27242628a6a075f3),
+    ("weights/two-link.postcard", 0xbee25e99802b46b8),
+    ("weights/ur5-cell.postcard", 0x562d3a165b0140af),
+];
+
+/// (unbaked file of [`RECORDED`], another solver and step count it is also run with, FNV-1a of
+/// the samples' bits with them): each unbaked file with the same four others.
+const RECORDED_OTHERS: &[(&str, Solver, u32, u64)] = &[
+    (
+        "weights/one-gaussian-embedding.postcard",
+        Solver::Euler,
+        3,
+        0x7875647fdec3f066,
+    ),
+    (
+        "weights/one-gaussian-embedding.postcard",
+        Solver::Heun,
+        2,
+        0x8e980b5138044ad8,
+    ),
+    (
+        "weights/one-gaussian-embedding.postcard",
+        Solver::Midpoint,
+        5,
+        0x865287be32eee24e,
+    ),
+    (
+        "weights/one-gaussian-embedding.postcard",
+        Solver::LinspaceEuler,
+        7,
+        0xa6c373d068c6d5a7,
+    ),
     (
         "weights/two-link-embedding.postcard",
-        0xbee25e99802b46b8,
-        &[
-            0xa0ad78886016f6d4,
-            0x689e21aad0bd4245,
-            0x805171ac09f1ef16,
-            0x2e3f2b9ddf058d9b,
-        ],
+        Solver::Euler,
+        3,
+        0xa0ad78886016f6d4,
     ),
-    ("weights/two-link.int8.postcard", 0x27242628a6a075f3, &[]),
-    ("weights/two-link.postcard", 0xbee25e99802b46b8, &[]),
-    ("weights/ur5-cell.postcard", 0x562d3a165b0140af, &[]),
+    (
+        "weights/two-link-embedding.postcard",
+        Solver::Heun,
+        2,
+        0x689e21aad0bd4245,
+    ),
+    (
+        "weights/two-link-embedding.postcard",
+        Solver::Midpoint,
+        5,
+        0x805171ac09f1ef16,
+    ),
+    (
+        "weights/two-link-embedding.postcard",
+        Solver::LinspaceEuler,
+        7,
+        0x2e3f2b9ddf058d9b,
+    ),
 ];
 
 const SAMPLES: usize = 3000;
@@ -84,11 +112,13 @@ fn fingerprint(values: impl IntoIterator<Item = f32>) -> u64 {
 #[test]
 fn every_shipped_file_samples_the_recorded_bits_single_and_batched() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let runs = RECORDED.iter().flat_map(|&(file, own, others)| {
-        assert!(others.is_empty() || others.len() == OTHERS.len(), "{file}");
-        let others = OTHERS.iter().zip(others);
+    for &(file, ..) in RECORDED_OTHERS {
+        assert!(RECORDED.iter().any(|r| r.0 == file), "{file}");
+    }
+    let runs = RECORDED.iter().flat_map(|&(file, own)| {
+        let others = RECORDED_OTHERS.iter().filter(move |r| r.0 == file);
         let others =
-            others.map(move |(&(solver, steps), &want)| (file, Some(solver), Some(steps), want));
+            others.map(|&(file, solver, steps, want)| (file, Some(solver), Some(steps), want));
         std::iter::once((file, None, None, own)).chain(others)
     });
     for (file, solver, steps, want) in runs {
