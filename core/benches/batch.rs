@@ -16,12 +16,7 @@ use armflow_core::model::Lanes;
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{Model, Sampler};
 use criterion::measurement::WallTime;
-use criterion::{
-    BenchmarkGroup, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main,
-};
-use models::{seven, shipped};
-
-const BATCHES: [usize; 5] = [1, 16, 64, 256, 1024];
+use criterion::{BenchmarkGroup, BenchmarkId, Criterion};
 
 /// Times `sample_batch` in blocks of `K` samples, as "core lanes K", on batches of `n`.
 fn lanes<const K: usize, const D: usize, const F: usize, const C: usize, const L: usize>(
@@ -56,25 +51,12 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
         "armflow-bench {{\"model\":\"{name}\",\"macs_per_sample\":{macs},\"nfe\":{}}}",
         sampler.nfe()
     );
-    let mut g = c.benchmark_group(format!("batch {name}"));
-    for n in BATCHES {
-        g.throughput(Throughput::Elements(n as u64));
-        let mut out = vec![[0.0f32; D]; n];
-        g.bench_with_input(BenchmarkId::new("single", n), &n, |b, _| {
-            let mut rng = Prng::seed_from_u64(2);
-            b.iter(|| sampler.sample_into(model, &mut rng, &[], &mut out).unwrap())
-        });
-        lanes::<4, D, F, C, L>(&mut g, n, &sampler, model, &mut out);
-        lanes::<8, D, F, C, L>(&mut g, n, &sampler, model, &mut out);
-        lanes::<16, D, F, C, L>(&mut g, n, &sampler, model, &mut out);
-    }
-    g.finish();
+    let group = format!("batch {name}");
+    models::time_batches(c, group, &sampler, model, |g, n, out| {
+        lanes::<4, D, F, C, L>(g, n, &sampler, model, out);
+        lanes::<8, D, F, C, L>(g, n, &sampler, model, out);
+        lanes::<16, D, F, C, L>(g, n, &sampler, model, out);
+    });
 }
 
-fn bench_batch(c: &mut Criterion) {
-    run(c, "shipped two-link", &shipped());
-    run(c, "synthetic seven-joint", &seven());
-}
-
-criterion_group!(benches, bench_batch);
-criterion_main!(benches);
+models::main_on_both_models!(run);

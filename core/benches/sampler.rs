@@ -14,7 +14,10 @@ use armflow_core::{
     VelocityField, format,
     rng::{Prng, SeedableRng, uniform, uniform_config},
 };
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{
+    BenchmarkGroup, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main,
+};
 use nalgebra::{SMatrixView, SVector};
 use std::hint::black_box;
 
@@ -141,6 +144,27 @@ fn report(name: &str, nfe: u32, checks: u64, valid: usize, macs: usize) {
     );
 }
 
+/// Times `batch` samples of `model` through `sampler` (seed 2) as `id`, `batch` elements a
+/// run: one through `Sampler::sample`, more through `Sampler::sample_into`.
+fn time_batch<V: VelocityField<2>>(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    id: &str,
+    sampler: &Sampler,
+    model: &V,
+    batch: usize,
+) {
+    g.throughput(Throughput::Elements(batch as u64));
+    g.bench_function(id, |b| {
+        let mut rng = Prng::seed_from_u64(2);
+        if batch == 1 {
+            b.iter(|| sampler.sample::<_, _, 2>(model, &mut rng, &[]).unwrap())
+        } else {
+            let mut out = vec![[0.0f32; 2]; batch];
+            b.iter(|| sampler.sample_into(model, &mut rng, &[], &mut out).unwrap())
+        }
+    });
+}
+
 fn bench_sampling(c: &mut Criterion) {
     let ship = shipped();
     let ship_sampler = Sampler::for_model(ship.arch()).unwrap();
@@ -155,64 +179,26 @@ fn bench_sampling(c: &mut Criterion) {
     let s8 = Sampler::new(Solver::Euler, 8).unwrap();
 
     let mut g = c.benchmark_group("sample");
-    g.throughput(Throughput::Elements(1));
-    g.bench_function("shipped mixture 40x3, midpoint 4, batch 1", |b| {
-        let mut rng = Prng::seed_from_u64(2);
-        b.iter(|| {
-            ship_sampler
-                .sample::<_, _, 2>(&ship, &mut rng, &[])
-                .unwrap()
-        })
-    });
-    g.bench_function("one Gaussian 48x3, midpoint 4, batch 1", |b| {
-        let mut rng = Prng::seed_from_u64(2);
-        b.iter(|| {
-            ship_sampler
-                .sample::<_, _, 2>(&single, &mut rng, &[])
-                .unwrap()
-        })
-    });
-    g.bench_function("64x3 embedding, euler 8, batch 1", |b| {
-        let mut rng = Prng::seed_from_u64(2);
-        b.iter(|| s8.sample::<_, _, 2>(&embedded, &mut rng, &[]).unwrap())
-    });
-    g.throughput(Throughput::Elements(1000));
-    g.bench_function("shipped mixture 40x3, midpoint 4, batch 1000", |b| {
-        let mut rng = Prng::seed_from_u64(2);
-        let mut out = vec![[0.0f32; 2]; 1000];
-        b.iter(|| {
-            ship_sampler
-                .sample_into(&ship, &mut rng, &[], &mut out)
-                .unwrap()
-        })
-    });
+    let id = "shipped mixture 40x3, midpoint 4, batch 1";
+    time_batch(&mut g, id, &ship_sampler, &ship, 1);
+    let id = "one Gaussian 48x3, midpoint 4, batch 1";
+    time_batch(&mut g, id, &ship_sampler, &single, 1);
+    let id = "64x3 embedding, euler 8, batch 1";
+    time_batch(&mut g, id, &s8, &embedded, 1);
+    let id = "shipped mixture 40x3, midpoint 4, batch 1000";
+    time_batch(&mut g, id, &ship_sampler, &ship, 1000);
     g.finish();
 
     let mut g = c.benchmark_group("sample seed shape");
     g.sample_size(10);
-    g.throughput(Throughput::Elements(1));
-    g.bench_function("512x5, linspace-euler 100, batch 1", |b| {
-        let mut rng = Prng::seed_from_u64(2);
-        b.iter(|| {
-            seed_sampler
-                .sample::<_, _, 2>(&seed, &mut rng, &[])
-                .unwrap()
-        })
-    });
+    let id = "512x5, linspace-euler 100, batch 1";
+    time_batch(&mut g, id, &seed_sampler, &seed, 1);
     // About 40 s an iteration and at least 11 of them: only when asked for
     // (`ARMFLOW_BENCH_FULL=1`). `sample_into` is a loop over `sample`, so batch 1 gives the same
     // cost per sample.
     if std::env::var_os("ARMFLOW_BENCH_FULL").is_some_and(|v| v == "1") {
-        g.throughput(Throughput::Elements(1000));
-        g.bench_function("512x5, linspace-euler 100, batch 1000", |b| {
-            let mut rng = Prng::seed_from_u64(2);
-            let mut out = vec![[0.0f32; 2]; 1000];
-            b.iter(|| {
-                seed_sampler
-                    .sample_into(&seed, &mut rng, &[], &mut out)
-                    .unwrap()
-            })
-        });
+        let id = "512x5, linspace-euler 100, batch 1000";
+        time_batch(&mut g, id, &seed_sampler, &seed, 1000);
     }
     g.finish();
 
@@ -233,27 +219,21 @@ fn bench_sampling(c: &mut Criterion) {
     });
     g.finish();
 
-    report(
-        "shipped",
-        ship_sampler.nfe(),
-        0,
-        1,
-        ship.arch().macs_per_eval(),
-    );
-    report(
-        "one-gaussian",
-        ship_sampler.nfe(),
-        0,
-        1,
-        single.arch().macs_per_eval(),
-    );
-    report(
-        "seed-shape",
-        seed_sampler.nfe(),
-        0,
-        1,
-        seed.arch().macs_per_eval(),
-    );
+    for (name, nfe, macs) in [
+        ("shipped", ship_sampler.nfe(), ship.arch().macs_per_eval()),
+        (
+            "one-gaussian",
+            ship_sampler.nfe(),
+            single.arch().macs_per_eval(),
+        ),
+        (
+            "seed-shape",
+            seed_sampler.nfe(),
+            seed.arch().macs_per_eval(),
+        ),
+    ] {
+        report(name, nfe, 0, 1, macs);
+    }
 }
 
 /// Valid configurations: uniform rejection on the seed scene and the cluttered one, and the

@@ -28,10 +28,7 @@ use armflow_core::model::Lanes;
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{DynModel, Model, Sampler, Solver, Start, Tensor};
 use armflow_trainer::batch::{Arithmetic, Isa, integrate_with};
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use models::{seven, shipped};
-
-const BATCHES: [usize; 5] = [1, 16, 64, 256, 1024];
+use criterion::{BenchmarkId, Criterion};
 
 /// A GEMM crate: `C = A B` for row-major `A` (`m x k`) and `B` given by its strides (`k x n`),
 /// `C` row-major `m x n`, in one call of that crate.
@@ -287,19 +284,13 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
         dev[1]
     );
 
-    let mut g = c.benchmark_group(format!("host batch {name}"));
-    for n in BATCHES {
-        g.throughput(Throughput::Elements(n as u64));
-        let mut out = vec![[0.0f32; D]; n];
-        g.bench_with_input(BenchmarkId::new("single", n), &n, |b, _| {
-            let mut rng = Prng::seed_from_u64(2);
-            b.iter(|| sampler.sample_into(model, &mut rng, &[], &mut out).unwrap())
-        });
+    let group = format!("host batch {name}");
+    models::time_batches(c, group, &sampler, model, |g, n, out| {
         g.bench_with_input(BenchmarkId::new("core baseline", n), &n, |b, _| {
             let mut rng = Prng::seed_from_u64(2);
             b.iter(|| {
                 sampler
-                    .sample_batch(model, &mut rng, &[], &mut out, Lanes::<8>)
+                    .sample_batch(model, &mut rng, &[], out, Lanes::<8>)
                     .unwrap()
             })
         });
@@ -311,18 +302,14 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
                     let mut buf = Vec::with_capacity(n);
                     b.iter(|| {
                         starts(model, &mut rng, &mut buf, n);
-                        integrate_with(isa, arith, model, &sampler, &buf, &[], &mut out).unwrap()
+                        integrate_with(isa, arith, model, &sampler, &buf, &[], out).unwrap()
                     })
                 });
             }
         }
         g.bench_with_input(BenchmarkId::new("run-time single", n), &n, |b, _| {
             let mut rng = Prng::seed_from_u64(2);
-            b.iter(|| {
-                sampler
-                    .sample_into(&dynamic, &mut rng, &[], &mut out)
-                    .unwrap()
-            })
+            b.iter(|| sampler.sample_into(&dynamic, &mut rng, &[], out).unwrap())
         });
         for isa in Isa::available().into_iter().filter(|&i| i != Isa::Baseline) {
             let id = BenchmarkId::new(format!("run-time dispatch {} exact", isa.name()), n);
@@ -332,7 +319,7 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
                 b.iter(|| {
                     starts(&dynamic, &mut rng, &mut buf, n);
                     let exact = Arithmetic::Exact;
-                    integrate_with(isa, exact, &dynamic, &sampler, &buf, &[], &mut out).unwrap()
+                    integrate_with(isa, exact, &dynamic, &sampler, &buf, &[], out).unwrap()
                 })
             });
         }
@@ -346,18 +333,11 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
                 let mut path = GemmPath::new(model, gemm, n);
                 b.iter(|| {
                     starts(model, &mut rng, &mut buf, n);
-                    path.integrate(&sampler, &buf, &mut out)
+                    path.integrate(&sampler, &buf, out)
                 })
             });
         }
-    }
-    g.finish();
+    });
 }
 
-fn bench_batch(c: &mut Criterion) {
-    run(c, "shipped two-link", &shipped());
-    run(c, "synthetic seven-joint", &seven());
-}
-
-criterion_group!(benches, bench_batch);
-criterion_main!(benches);
+models::main_on_both_models!(run);

@@ -3,7 +3,12 @@
 //! model and a synthetic 7-joint mixture model of the trainer's preset shape.
 
 use armflow_core::rng::{Prng, SeedableRng, uniform};
-use armflow_core::{Arch, Model, Solver, TimeConditioning, format};
+use armflow_core::{Arch, Model, Sampler, Solver, TimeConditioning, format};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, BenchmarkId, Criterion, Throughput};
+
+/// The batch sizes the benches time.
+pub const BATCHES: [usize; 5] = [1, 16, 64, 256, 1024];
 
 static SHIPPED: &[u8] = include_bytes!("../../../weights/two-link.postcard");
 static EIGHT_LINK: &[u8] = include_bytes!("../../../weights/eight-link.postcard");
@@ -48,3 +53,41 @@ pub fn seven() -> Seven {
     let (baked_arch, baked) = embedded.bake_time_table(Solver::Midpoint, 4).expect("bake");
     Model::new(baked_arch, baked).expect("baked model")
 }
+
+/// The criterion group `group`, over each of [`BATCHES`]: its throughput, `single`
+/// (`Sampler::sample_into`, one sample at a time, into an output of the batch's size, seed 2),
+/// then `more(group, batch size, output)` for the bench's other paths.
+pub fn time_batches<const D: usize, const F: usize, const C: usize, const L: usize>(
+    c: &mut Criterion,
+    group: String,
+    sampler: &Sampler,
+    model: &Model<Vec<f32>, D, F, C, 0, L>,
+    mut more: impl FnMut(&mut BenchmarkGroup<'_, WallTime>, usize, &mut [[f32; D]]),
+) {
+    let mut g = c.benchmark_group(group);
+    for n in BATCHES {
+        g.throughput(Throughput::Elements(n as u64));
+        let mut out = vec![[0.0f32; D]; n];
+        g.bench_with_input(BenchmarkId::new("single", n), &n, |b, _| {
+            let mut rng = Prng::seed_from_u64(2);
+            b.iter(|| sampler.sample_into(model, &mut rng, &[], &mut out).unwrap())
+        });
+        more(&mut g, n, &mut out);
+    }
+    g.finish();
+}
+
+/// A batch bench's `main`: its `run` on each of the two models, under the names the report
+/// reads ("batch shipped two-link", "batch synthetic seven-joint").
+macro_rules! main_on_both_models {
+    ($run:ident) => {
+        fn bench_batch(c: &mut criterion::Criterion) {
+            $run(c, "shipped two-link", &models::shipped());
+            $run(c, "synthetic seven-joint", &models::seven());
+        }
+
+        criterion::criterion_group!(benches, bench_batch);
+        criterion::criterion_main!(benches);
+    };
+}
+pub(crate) use main_on_both_models;
