@@ -63,6 +63,16 @@ pub fn random_params(arch: &Arch, seed: u64) -> Vec<f32> {
         .collect()
 }
 
+/// Encodes `arch` with [`random_params`] of `seed`, decodes the file as [`Small`] and asserts
+/// that the architecture came back: (the parameters, the file, the model).
+pub fn round_trip_small(arch: &Arch, seed: u64) -> (Vec<f32>, Vec<u8>, Small<Vec<f32>>) {
+    let params = random_params(arch, seed);
+    let bytes = format::encode(arch, &params).unwrap();
+    let model = decode_small(&bytes).unwrap();
+    assert_eq!(model.arch(), arch);
+    (params, bytes, model)
+}
+
 /// Rewrites a weight file's length field and CRC after an edit, so a test reaches the checks
 /// behind them.
 pub fn reseal(mut bytes: Vec<u8>) -> Vec<u8> {

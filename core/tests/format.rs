@@ -8,7 +8,7 @@ use armflow_core::{
 };
 use common::{
     Small, assert_every_truncation_and_bit_flip_fails, decode_small, random_params, reseal,
-    small_arch,
+    round_trip_small, small_arch,
 };
 use proptest::prelude::*;
 
@@ -19,10 +19,7 @@ fn small_file() -> Vec<u8> {
 #[test]
 fn round_trip_keeps_every_bit() {
     let arch = small_arch();
-    let params = random_params(&arch, 9);
-    let bytes = format::encode(&arch, &params).unwrap();
-    let model = decode_small(&bytes).unwrap();
-    assert_eq!(model.arch(), &arch);
+    let (params, bytes, model) = round_trip_small(&arch, 9);
     assert_eq!(model.params(), &params[..]);
     let h = format::read_header(&bytes).unwrap();
     assert_eq!(h.file_len, bytes.len());

@@ -7,7 +7,7 @@ use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{Arch, DecodeError, Limits, Sampler, Solver, format};
 use common::{
     Small, assert_every_truncation_and_bit_flip_fails, decode_small, random_params, reseal,
-    small_arch,
+    round_trip_small, small_arch,
 };
 
 fn limited_arch() -> Arch {
@@ -20,10 +20,7 @@ fn limited_arch() -> Arch {
 #[test]
 fn limits_round_trip_and_planar_files_are_unchanged() {
     let arch = limited_arch();
-    let params = random_params(&arch, 4);
-    let bytes = format::encode(&arch, &params).unwrap();
-    let model = decode_small(&bytes).unwrap();
-    assert_eq!(model.arch(), &arch);
+    let (params, bytes, model) = round_trip_small(&arch, 4);
     assert_eq!(model.arch().limits.get(1), Some([-0.0698, 3.7525]));
     // Without limits the file has no extension: byte for byte what the encoder always wrote.
     let plain = format::encode(&small_arch(), &params).unwrap();

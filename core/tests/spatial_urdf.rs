@@ -65,32 +65,19 @@ fn urdf_points_agree_with_nalgebra_and_frames() {
 fn several_capsules_a_link_touch_once_per_obstacle_and_pair() {
     let chain = chain();
     // Link 2 has two capsules, both through the ball at q = 0.
+    // (link, the segment's ends on the link's z axis, radius)
     let capsules = [
-        Capsule {
-            link: 1,
-            a: [0.0; 3],
-            b: [0.0, 0.0, 0.16],
-            radius: 0.05,
-        },
-        Capsule {
-            link: 2,
-            a: [0.0; 3],
-            b: [0.0, 0.0, 0.2],
-            radius: 0.04,
-        },
-        Capsule {
-            link: 2,
-            a: [0.0, 0.0, 0.2],
-            b: [0.0, 0.0, 0.43],
-            radius: 0.04,
-        },
-        Capsule {
-            link: 4,
-            a: [0.0; 3],
-            b: [0.0, 0.0, 0.06],
-            radius: 0.03,
-        },
-    ];
+        (1, 0.0, 0.16, 0.05),
+        (2, 0.0, 0.2, 0.04),
+        (2, 0.2, 0.43, 0.04),
+        (4, 0.0, 0.06, 0.03),
+    ]
+    .map(|(link, from, to, radius)| Capsule {
+        link,
+        a: [0.0, 0.0, from],
+        b: [0.0, 0.0, to],
+        radius,
+    });
     let world = {
         let s: SpatialScene<6, 1> =
             SpatialScene::with_capsules(chain, &capsules, [None; 6], &[], &[]).unwrap();
