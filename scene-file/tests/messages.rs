@@ -1,6 +1,10 @@
 //! The shipped scenes parse, and every refusal is one line naming the file, the field and the
 //! problem: the messages the trainer and the firmware's host runner both print.
 
+mod common;
+
+use common::assert_refusals;
+
 use armflow_scene_file::{
     Circle, MAX_OBSTACLES, PlanarSpec, Problem, SceneFileError, SceneSpec, parse_planar, read,
     read_planar, read_spatial,
@@ -76,53 +80,58 @@ fn every_shipped_scene_parses() {
 fn each_error_names_file_field_and_problem() {
     let obstacles = "[[obstacles]]\ncenter = [0.0, 1.0]\nradius = 0.5\n".repeat(2);
     let neg = format!("{ARM}{obstacles}[[obstacles]]\ncenter = [1.0, 1.0]\nradius = -1.0\n");
-    assert_eq!(
-        err(&neg),
-        "scenes/bad.toml: obstacles[2].radius: must be positive, got -1"
-    );
     let zero = format!("{ARM}[[obstacles]]\ncenter = [1.0, 1.0]\nradius = 0.0\n");
-    assert_eq!(
-        err(&zero),
-        "scenes/bad.toml: obstacles[0].radius: must be positive, got 0"
-    );
     let inf = format!("{ARM}[[obstacles]]\ncenter = [1.0, inf]\nradius = 1.0\n");
-    assert_eq!(
-        err(&inf),
-        "scenes/bad.toml: obstacles[0].center[1]: must be finite, got inf"
-    );
     let huge = format!("{ARM}[[obstacles]]\ncenter = [1.0, 1.0]\nradius = 1e300\n");
-    assert_eq!(
-        err(&huge),
-        "scenes/bad.toml: obstacles[0].radius: must be finite, got 1e300"
-    );
     let tiny = format!("{ARM}[[obstacles]]\ncenter = [1.0, 1.0]\nradius = 1e-50\n");
-    assert_eq!(
-        err(&tiny),
-        "scenes/bad.toml: obstacles[0].radius: must be positive, got 1e-50"
-    );
-    assert_eq!(
-        err("[arm]\nlinks = [1.0, -0.5]\n"),
-        "scenes/bad.toml: arm.links[1]: must be positive, got -0.5"
-    );
-    assert_eq!(
-        err("[arm]\nlinks = [1.0, nan]\n"),
-        "scenes/bad.toml: arm.links[1]: must be finite, got NaN"
-    );
-    assert_eq!(
-        err("[arm]\nlinks = [1.0]\n"),
-        "scenes/bad.toml: arm.links: needs 2 to 8 links, got 1"
-    );
-    assert_eq!(
-        err(&format!("[arm]\nlinks = [{}]\n", ["1.0"; 9].join(", "))),
-        "scenes/bad.toml: arm.links: needs 2 to 8 links, got 9"
-    );
     let many = format!(
         "{ARM}{}",
         "[[obstacles]]\ncenter = [3.0, 3.0]\nradius = 0.1\n".repeat(MAX_OBSTACLES + 1)
     );
-    assert_eq!(
-        err(&many),
-        "scenes/bad.toml: obstacles: at most 32 obstacles are supported, got 33"
+    assert_refusals(
+        err,
+        &[
+            (
+                &neg,
+                "scenes/bad.toml: obstacles[2].radius: must be positive, got -1",
+            ),
+            (
+                &zero,
+                "scenes/bad.toml: obstacles[0].radius: must be positive, got 0",
+            ),
+            (
+                &inf,
+                "scenes/bad.toml: obstacles[0].center[1]: must be finite, got inf",
+            ),
+            (
+                &huge,
+                "scenes/bad.toml: obstacles[0].radius: must be finite, got 1e300",
+            ),
+            (
+                &tiny,
+                "scenes/bad.toml: obstacles[0].radius: must be positive, got 1e-50",
+            ),
+            (
+                "[arm]\nlinks = [1.0, -0.5]\n",
+                "scenes/bad.toml: arm.links[1]: must be positive, got -0.5",
+            ),
+            (
+                "[arm]\nlinks = [1.0, nan]\n",
+                "scenes/bad.toml: arm.links[1]: must be finite, got NaN",
+            ),
+            (
+                "[arm]\nlinks = [1.0]\n",
+                "scenes/bad.toml: arm.links: needs 2 to 8 links, got 1",
+            ),
+            (
+                &format!("[arm]\nlinks = [{}]\n", ["1.0"; 9].join(", ")),
+                "scenes/bad.toml: arm.links: needs 2 to 8 links, got 9",
+            ),
+            (
+                &many,
+                "scenes/bad.toml: obstacles: at most 32 obstacles are supported, got 33",
+            ),
+        ],
     );
 }
 

@@ -15,14 +15,25 @@ fn read(name: &str) -> SpatialSpec {
     read_spatial(&scene(name)).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The scene `name`, once its convention and its (joints, links, obstacles) are as given.
+fn read_arm(name: &str, convention: Convention, counts: (usize, usize, usize)) -> SpatialSpec {
+    let s = read(name);
+    assert_eq!(s.convention, convention, "{name}");
+    assert_eq!((s.joints(), s.links(), s.obstacles.len()), counts, "{name}");
+    s
+}
+
+/// One value of each of the scene's joints.
+fn per_joint(s: &SpatialSpec, value: impl Fn(&armflow_scene_file::Joint) -> f32) -> Vec<f32> {
+    s.joints.iter().map(value).collect()
+}
+
 #[test]
 fn the_ur5_cell_parses() {
-    let s = read("ur5-cell");
-    assert_eq!(s.convention, Convention::Dh);
-    assert_eq!((s.joints(), s.links(), s.obstacles.len()), (6, 6, 3));
-    let d: Vec<f32> = s.joints.iter().map(|j| j.d).collect();
+    let s = read_arm("ur5-cell", Convention::Dh, (6, 6, 3));
+    let d = per_joint(&s, |j| j.d);
     assert_eq!(d, [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823]);
-    let a: Vec<f32> = s.joints.iter().map(|j| j.a).collect();
+    let a = per_joint(&s, |j| j.a);
     assert_eq!(a, [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0]);
     assert!(s.joints.iter().all(|j| j.limits.is_none()));
     assert!(s.skip.is_empty());
@@ -30,9 +41,7 @@ fn the_ur5_cell_parses() {
 
 #[test]
 fn the_panda_shelf_parses() {
-    let s = read("panda-shelf");
-    assert_eq!(s.convention, Convention::Mdh);
-    assert_eq!((s.joints(), s.links(), s.obstacles.len()), (7, 8, 9));
+    let s = read_arm("panda-shelf", Convention::Mdh, (7, 8, 9));
     assert_eq!(s.tool.unwrap().point, [0.0, 0.0, 0.107]);
     assert_eq!(s.joints[3].limits, Some([-3.0718, -0.0698]));
     assert_eq!(s.joints[5].limits, Some([-0.0175, 3.7525]));
@@ -41,16 +50,10 @@ fn the_panda_shelf_parses() {
 
 #[test]
 fn the_iiwa_cell_parses() {
-    let s = read("iiwa-cell");
-    assert_eq!(s.convention, Convention::Dh);
-    assert_eq!((s.joints(), s.links(), s.obstacles.len()), (7, 8, 7));
-    let d: Vec<f32> = s.joints.iter().map(|j| j.d).collect();
+    let s = read_arm("iiwa-cell", Convention::Dh, (7, 8, 7));
+    let d = per_joint(&s, |j| j.d);
     assert_eq!(d, [0.34, 0.0, 0.40, 0.0, 0.40, 0.0, 0.126]);
-    let deg: Vec<f32> = s
-        .joints
-        .iter()
-        .map(|j| j.limits.unwrap()[1].to_degrees().round())
-        .collect();
+    let deg = per_joint(&s, |j| j.limits.unwrap()[1].to_degrees().round());
     assert_eq!(deg, [170.0, 120.0, 170.0, 120.0, 170.0, 120.0, 175.0]);
     assert_eq!(s.skip, [[0, 2], [2, 4], [4, 6]]);
 }
@@ -105,12 +108,7 @@ fn the_skipped_pairs_are_needed() {
 /// (43.0% and 38.3% free over 100,000 draws, against 50.1% and 36.5% for the DH bodies).
 #[test]
 fn the_imported_scenes_parse() {
-    let panda = read("panda-urdf");
-    assert_eq!(panda.convention, Convention::Urdf);
-    assert_eq!(
-        (panda.joints(), panda.links(), panda.obstacles.len()),
-        (7, 8, 9)
-    );
+    let panda = read_arm("panda-urdf", Convention::Urdf, (7, 8, 9));
     assert_eq!(panda.link_name(7), "panda_link7");
     assert_eq!(panda.obstacles, read("panda-shelf").obstacles);
     let ur5 = read("ur5-urdf");

@@ -1,6 +1,10 @@
 //! Spatial scenes: the schema's defaults, and every refusal as one line naming the file, the
 //! field and the problem.
 
+mod common;
+
+use common::assert_refusals;
+
 use armflow_scene_file::{
     Convention, Joint, MAX_OBSTACLES, Obstacle, Problem, SceneFileError, SceneSpec, SpatialSpec,
     Tool, parse, parse_planar, parse_spatial,
@@ -111,49 +115,57 @@ fn every_key_of_the_schema_is_read() {
 
 #[test]
 fn arm_refusals_name_the_field() {
-    assert_eq!(
-        err(&two("", "").replace("\"dh\"", "\"craig\"")),
-        "scenes/x.toml: arm.convention: must be \"dh\", \"mdh\" or \"urdf\""
+    assert_refusals(
+        err,
+        &[
+            (
+                &two("", "").replace("\"dh\"", "\"craig\""),
+                "scenes/x.toml: arm.convention: must be \"dh\", \"mdh\" or \"urdf\"",
+            ),
+            (
+                &format!("[arm]\n{J0}{J1}"),
+                "scenes/x.toml: arm.convention: is required",
+            ),
+            (ARM, "scenes/x.toml: arm.joints: needs 2 to 8 joints, got 0"),
+            (
+                &format!("{ARM}{J0}"),
+                "scenes/x.toml: arm.joints: needs 2 to 8 joints, got 1",
+            ),
+            (
+                &format!("{ARM}{}", J1.repeat(9)),
+                "scenes/x.toml: arm.joints: needs 2 to 8 joints, got 9",
+            ),
+        ],
     );
-    assert_eq!(
-        err(&format!("[arm]\n{J0}{J1}")),
-        "scenes/x.toml: arm.convention: is required"
-    );
-    assert_eq!(
-        err(&two("base = [0, inf, 0]\n", "")),
-        "scenes/x.toml: arm.base[1]: must be finite, got inf"
-    );
-    assert_eq!(
-        err(&two("tool = [0, 0, 1e300]\n", "")),
-        "scenes/x.toml: arm.tool[2]: must be finite, got 1e300"
-    );
-    assert_eq!(
-        err(&two("base = [0, 0]\n", "")),
-        "scenes/x.toml: arm.base: needs 3 values, got 2"
-    );
-    assert_eq!(
-        err(&two("tool = [0, 0, 0.1, 1]\n", "")),
-        "scenes/x.toml: arm.tool: needs 3 values, got 4"
-    );
-    assert_eq!(
-        err(&two("tool = [0, 0, 0.1]\nradius_tool = -0.01\n", "")),
-        "scenes/x.toml: arm.radius_tool: must not be negative, got -0.01"
-    );
-    assert_eq!(
-        err(&two("radius_tool = 0.01\n", "")),
-        "scenes/x.toml: arm.radius_tool: needs arm.tool, the point whose link it sizes"
-    );
-    assert_eq!(
-        err(ARM),
-        "scenes/x.toml: arm.joints: needs 2 to 8 joints, got 0"
-    );
-    assert_eq!(
-        err(&format!("{ARM}{J0}")),
-        "scenes/x.toml: arm.joints: needs 2 to 8 joints, got 1"
-    );
-    assert_eq!(
-        err(&format!("{ARM}{}", J1.repeat(9))),
-        "scenes/x.toml: arm.joints: needs 2 to 8 joints, got 9"
+    // A key of [arm] (given first) and the message it gets.
+    assert_refusals(
+        |extra| err(&two(extra, "")),
+        &[
+            (
+                "base = [0, inf, 0]\n",
+                "scenes/x.toml: arm.base[1]: must be finite, got inf",
+            ),
+            (
+                "tool = [0, 0, 1e300]\n",
+                "scenes/x.toml: arm.tool[2]: must be finite, got 1e300",
+            ),
+            (
+                "base = [0, 0]\n",
+                "scenes/x.toml: arm.base: needs 3 values, got 2",
+            ),
+            (
+                "tool = [0, 0, 0.1, 1]\n",
+                "scenes/x.toml: arm.tool: needs 3 values, got 4",
+            ),
+            (
+                "tool = [0, 0, 0.1]\nradius_tool = -0.01\n",
+                "scenes/x.toml: arm.radius_tool: must not be negative, got -0.01",
+            ),
+            (
+                "radius_tool = 0.01\n",
+                "scenes/x.toml: arm.radius_tool: needs arm.tool, the point whose link it sizes",
+            ),
+        ],
     );
     assert!(parse(&format!("{ARM}{}", J1.repeat(8)), "x").is_ok());
 }
@@ -236,59 +248,62 @@ fn joint_refusals_name_the_joint_and_key() {
 
 #[test]
 fn obstacle_refusals_name_the_obstacle_and_key() {
-    assert_eq!(
-        obstacle_err("type = \"cone\"\ncenter = [0, 0, 0]\nradius = 1\n"),
-        "scenes/x.toml: obstacles[0].type: must be \"sphere\" or \"box\""
-    );
-    assert_eq!(
-        obstacle_err("center = [0, 0, 0]\nradius = 1\n"),
-        "scenes/x.toml: obstacles[0].type: is required"
-    );
-    assert_eq!(
-        obstacle_err("type = \"sphere\"\nradius = 1\n"),
-        "scenes/x.toml: obstacles[0].center: is required"
-    );
-    assert_eq!(
-        obstacle_err("type = \"sphere\"\ncenter = [0, 0, nan]\nradius = 1\n"),
-        "scenes/x.toml: obstacles[0].center[2]: must be finite, got NaN"
-    );
-    assert_eq!(
-        obstacle_err("type = \"sphere\"\ncenter = [2, 0]\nradius = 1\n"),
-        "scenes/x.toml: obstacles[0].center: needs 3 values, got 2"
-    );
-    assert_eq!(
-        obstacle_err("type = \"box\"\ncenter = [2, 0, 0]\nhalf_extents = [1, 1, 1, 1]\n"),
-        "scenes/x.toml: obstacles[0].half_extents: needs 3 values, got 4"
-    );
-    assert_eq!(
-        obstacle_err("type = \"sphere\"\ncenter = [2, 0, 0]\n"),
-        "scenes/x.toml: obstacles[0].radius: is required"
-    );
-    assert_eq!(
-        obstacle_err("type = \"sphere\"\ncenter = [2, 0, 0]\nradius = 0\n"),
-        "scenes/x.toml: obstacles[0].radius: must be positive, got 0"
-    );
-    assert_eq!(
-        obstacle_err("type = \"sphere\"\ncenter = [2, 0, 0]\nradius = -0.5\n"),
-        "scenes/x.toml: obstacles[0].radius: must be positive, got -0.5"
-    );
-    assert_eq!(
-        obstacle_err(
-            "type = \"sphere\"\ncenter = [2, 0, 0]\nradius = 1\nhalf_extents = [1, 1, 1]\n"
-        ),
-        "scenes/x.toml: obstacles[0].half_extents: a sphere does not take this key"
-    );
-    assert_eq!(
-        obstacle_err("type = \"box\"\ncenter = [2, 0, 0]\nradius = 1\n"),
-        "scenes/x.toml: obstacles[0].radius: a box does not take this key"
-    );
-    assert_eq!(
-        obstacle_err("type = \"box\"\ncenter = [2, 0, 0]\n"),
-        "scenes/x.toml: obstacles[0].half_extents: is required"
-    );
-    assert_eq!(
-        obstacle_err("type = \"box\"\ncenter = [2, 0, 0]\nhalf_extents = [0.1, 0.1, -0.1]\n"),
-        "scenes/x.toml: obstacles[0].half_extents[2]: must not be negative, got -0.1"
+    assert_refusals(
+        obstacle_err,
+        &[
+            (
+                "type = \"cone\"\ncenter = [0, 0, 0]\nradius = 1\n",
+                "scenes/x.toml: obstacles[0].type: must be \"sphere\" or \"box\"",
+            ),
+            (
+                "center = [0, 0, 0]\nradius = 1\n",
+                "scenes/x.toml: obstacles[0].type: is required",
+            ),
+            (
+                "type = \"sphere\"\nradius = 1\n",
+                "scenes/x.toml: obstacles[0].center: is required",
+            ),
+            (
+                "type = \"sphere\"\ncenter = [0, 0, nan]\nradius = 1\n",
+                "scenes/x.toml: obstacles[0].center[2]: must be finite, got NaN",
+            ),
+            (
+                "type = \"sphere\"\ncenter = [2, 0]\nradius = 1\n",
+                "scenes/x.toml: obstacles[0].center: needs 3 values, got 2",
+            ),
+            (
+                "type = \"box\"\ncenter = [2, 0, 0]\nhalf_extents = [1, 1, 1, 1]\n",
+                "scenes/x.toml: obstacles[0].half_extents: needs 3 values, got 4",
+            ),
+            (
+                "type = \"sphere\"\ncenter = [2, 0, 0]\n",
+                "scenes/x.toml: obstacles[0].radius: is required",
+            ),
+            (
+                "type = \"sphere\"\ncenter = [2, 0, 0]\nradius = 0\n",
+                "scenes/x.toml: obstacles[0].radius: must be positive, got 0",
+            ),
+            (
+                "type = \"sphere\"\ncenter = [2, 0, 0]\nradius = -0.5\n",
+                "scenes/x.toml: obstacles[0].radius: must be positive, got -0.5",
+            ),
+            (
+                "type = \"sphere\"\ncenter = [2, 0, 0]\nradius = 1\nhalf_extents = [1, 1, 1]\n",
+                "scenes/x.toml: obstacles[0].half_extents: a sphere does not take this key",
+            ),
+            (
+                "type = \"box\"\ncenter = [2, 0, 0]\nradius = 1\n",
+                "scenes/x.toml: obstacles[0].radius: a box does not take this key",
+            ),
+            (
+                "type = \"box\"\ncenter = [2, 0, 0]\n",
+                "scenes/x.toml: obstacles[0].half_extents: is required",
+            ),
+            (
+                "type = \"box\"\ncenter = [2, 0, 0]\nhalf_extents = [0.1, 0.1, -0.1]\n",
+                "scenes/x.toml: obstacles[0].half_extents[2]: must not be negative, got -0.1",
+            ),
+        ],
     );
     let sphere = "[[obstacles]]\ntype = \"sphere\"\ncenter = [3, 3, 3]\nradius = 0.1\n";
     assert_eq!(
@@ -309,17 +324,22 @@ fn obstacle_refusals_name_the_obstacle_and_key() {
 #[test]
 fn skipped_pairs_must_be_links_the_arm_has() {
     let skip = |pairs: &str| two("", &format!("[self_collision]\nskip = {pairs}\n"));
-    assert_eq!(
-        err(&skip("[[0, 1], [0, 2]]")),
-        "scenes/x.toml: self_collision.skip[1]: link index must be 0 to 1 (the arm has 2 links), got 2"
-    );
-    assert_eq!(
-        err(&skip("[[-1, 1]]")),
-        "scenes/x.toml: self_collision.skip[0]: link index must be 0 to 1 (the arm has 2 links), got -1"
-    );
-    assert_eq!(
-        err(&skip("[[1, 1]]")),
-        "scenes/x.toml: self_collision.skip[0]: a pair needs two different links, got [1, 1]"
+    assert_refusals(
+        err,
+        &[
+            (
+                &skip("[[0, 1], [0, 2]]"),
+                "scenes/x.toml: self_collision.skip[1]: link index must be 0 to 1 (the arm has 2 links), got 2",
+            ),
+            (
+                &skip("[[-1, 1]]"),
+                "scenes/x.toml: self_collision.skip[0]: link index must be 0 to 1 (the arm has 2 links), got -1",
+            ),
+            (
+                &skip("[[1, 1]]"),
+                "scenes/x.toml: self_collision.skip[0]: a pair needs two different links, got [1, 1]",
+            ),
+        ],
     );
     // A tool is one more link.
     let with_tool = two(

@@ -1,6 +1,10 @@
 //! URDF scenes: the schema's keys, its refusals as one line naming the field, link names in
 //! the skip list, and the core's check built from it.
 
+mod common;
+
+use common::assert_refusals;
+
 use armflow_scene_file::{Convention, Problem, SceneFileError, parse, parse_spatial};
 
 /// Two joints about z and y, a capsule on each moving link.
@@ -48,34 +52,36 @@ fn every_key_of_a_urdf_scene_is_read() {
 #[test]
 fn urdf_refusals_name_the_field() {
     let no_axis = ARM.replace("axis = [0, 0, 1]\n", "");
-    assert_eq!(
-        err(&no_axis),
-        "scenes/u.toml: arm.joints[0].axis: is required"
-    );
     let long = ARM.replace("axis = [0, 0, 1]", "axis = [0, 0, 2]");
-    assert_eq!(
-        err(&long),
-        "scenes/u.toml: arm.joints[0].axis: must be a unit vector, got length 2"
-    );
     let dh_key = ARM.replace("name = \"j1\"\n", "a = 0.3\n");
-    assert_eq!(
-        err(&dh_key),
-        "scenes/u.toml: arm.joints[0].a: a convention = \"urdf\" scene does not take this key"
-    );
     let short = ARM.replace("[[arm.links]]\nname = \"base\"\n", "");
-    assert_eq!(
-        err(&short),
-        "scenes/u.toml: arm.links: needs 3 links (the base link, then one per joint), got 2"
-    );
     let bad_radius = ARM.replace("radius = 0.04", "radius = -0.04");
-    assert_eq!(
-        err(&bad_radius),
-        "scenes/u.toml: arm.links[2].capsules[0].radius: must not be negative, got -0.04"
-    );
     let unknown = format!("{ARM}[self_collision]\nskip = [[\"base\", \"hand\"]]\n");
-    assert_eq!(
-        err(&unknown),
-        "scenes/u.toml: self_collision.skip[0]: names a link that no [[arm.links]] table has"
+    assert_refusals(
+        err,
+        &[
+            (&no_axis, "scenes/u.toml: arm.joints[0].axis: is required"),
+            (
+                &long,
+                "scenes/u.toml: arm.joints[0].axis: must be a unit vector, got length 2",
+            ),
+            (
+                &dh_key,
+                "scenes/u.toml: arm.joints[0].a: a convention = \"urdf\" scene does not take this key",
+            ),
+            (
+                &short,
+                "scenes/u.toml: arm.links: needs 3 links (the base link, then one per joint), got 2",
+            ),
+            (
+                &bad_radius,
+                "scenes/u.toml: arm.links[2].capsules[0].radius: must not be negative, got -0.04",
+            ),
+            (
+                &unknown,
+                "scenes/u.toml: self_collision.skip[0]: names a link that no [[arm.links]] table has",
+            ),
+        ],
     );
     let tool_radius = ARM.replace(
         "tool = [0, 0, 0.05]\n",
