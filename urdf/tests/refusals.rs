@@ -53,6 +53,12 @@ fn refusal(urdf: &Path, base: &str, tip: &str) -> String {
 
 const SPHERE: &str = r#"<sphere radius="0.05"/>"#;
 
+/// The refusal of importing, from `base` to `fore`, [`ARM`] with a revolute elbow and the
+/// other placeholders as given (see [`arm`]).
+fn revolute_refusal(dir: &Path, xyz: &str, mesh: &str, upper: &str) -> String {
+    refusal(&arm(dir, "revolute", xyz, mesh, upper), "base", "fore")
+}
+
 #[test]
 fn a_good_arm_imports() {
     let d = dir("good");
@@ -106,87 +112,66 @@ fn joints_armflow_does_not_take() {
 #[test]
 fn non_finite_numbers() {
     let d = dir("numbers");
-    let line = refusal(
-        &arm(&d, "revolute", "nan 0 0.4", SPHERE, "2"),
-        "base",
-        "fore",
-    );
+    let line = revolute_refusal(&d, "nan 0 0.4", SPHERE, "2");
     assert!(
         line.ends_with("joint `elbow`: origin holds a non-finite number"),
         "{line}"
     );
-    let line = refusal(
-        &arm(&d, "revolute", "0 0 0.4", SPHERE, "inf"),
-        "base",
-        "fore",
-    );
-    assert!(
-        line.contains("joint `shoulder`: limit lower or upper is not finite"),
-        "{line}"
-    );
-    let line = refusal(
-        &arm(&d, "revolute", "0 0 0.4", SPHERE, "-3"),
-        "base",
-        "fore",
-    );
-    assert!(
-        line.contains("joint `shoulder`: limit lower -2 is not below upper -3"),
-        "{line}"
-    );
-    let bad = r#"<sphere radius="NaN"/>"#;
-    let line = refusal(&arm(&d, "revolute", "0 0 0.4", bad, "2"), "base", "fore");
-    assert!(
-        line.contains("link `upper` collision 0: sphere radius must be finite"),
-        "{line}"
-    );
-    let scaled = r#"<mesh filename="m.stl" scale="1 inf 1"/>"#;
-    let line = refusal(&arm(&d, "revolute", "0 0 0.4", scaled, "2"), "base", "fore");
-    assert!(
-        line.contains("link `upper` collision 0: mesh scale holds a non-finite number"),
-        "{line}"
-    );
+    // (the upper link's collision geometry, the shoulder's upper bound, what the line says)
+    for (mesh, upper, says) in [
+        (
+            SPHERE,
+            "inf",
+            "joint `shoulder`: limit lower or upper is not finite",
+        ),
+        (
+            SPHERE,
+            "-3",
+            "joint `shoulder`: limit lower -2 is not below upper -3",
+        ),
+        (
+            r#"<sphere radius="NaN"/>"#,
+            "2",
+            "link `upper` collision 0: sphere radius must be finite",
+        ),
+        (
+            r#"<mesh filename="m.stl" scale="1 inf 1"/>"#,
+            "2",
+            "link `upper` collision 0: mesh scale holds a non-finite number",
+        ),
+    ] {
+        let line = revolute_refusal(&d, "0 0 0.4", mesh, upper);
+        assert!(line.contains(says), "{line}");
+    }
 }
 
 #[test]
 fn meshes_that_cannot_be_read() {
     let d = dir("meshes");
-    // The refusal of an arm whose upper link's collision is the mesh file `name`.
+    // The refusal of an arm whose upper link's collision is the mesh file `name`, and how a
+    // line about that file starts: its path, then `: mesh: `.
     let mesh_refusal = |name: &str| {
         let mesh = format!(r#"<mesh filename="{name}"/>"#);
-        refusal(&arm(&d, "revolute", "0 0 0.4", &mesh, "2"), "base", "fore")
+        let line = revolute_refusal(&d, "0 0 0.4", &mesh, "2");
+        (line, format!("{}: mesh: ", d.join(name).display()))
     };
     // Missing.
-    let line = mesh_refusal("gone.stl");
-    assert!(
-        line.starts_with(&format!(
-            "{}: mesh: cannot read: ",
-            d.join("gone.stl").display()
-        )),
-        "{line}"
-    );
+    let (line, mesh) = mesh_refusal("gone.stl");
+    assert!(line.starts_with(&format!("{mesh}cannot read: ")), "{line}");
     // A format mesh-loader does not read.
     std::fs::write(d.join("cloud.ply"), "ply\nformat ascii 1.0\nend_header\n").unwrap();
-    let line = mesh_refusal("cloud.ply");
-    assert!(
-        line.starts_with(&format!(
-            "{}: mesh: cannot load: ",
-            d.join("cloud.ply").display()
-        )),
-        "{line}"
-    );
+    let (line, mesh) = mesh_refusal("cloud.ply");
+    assert!(line.starts_with(&format!("{mesh}cannot load: ")), "{line}");
     // Empty.
     std::fs::write(d.join("empty.stl"), "solid empty\nendsolid empty\n").unwrap();
-    let line = mesh_refusal("empty.stl");
-    assert_eq!(
-        line,
-        format!("{}: mesh: has no vertices", d.join("empty.stl").display())
-    );
+    let (line, mesh) = mesh_refusal("empty.stl");
+    assert_eq!(line, format!("{mesh}has no vertices"));
     // Garbage in a binary STL's clothing.
     std::fs::write(d.join("short.stl"), [0u8; 90]).unwrap();
-    let line = mesh_refusal("short.stl");
+    let (line, _) = mesh_refusal("short.stl");
     assert!(line.contains("short.stl: mesh: "), "{line}");
     // An unknown package.
-    let line = mesh_refusal("package://robots/x.stl");
+    let (line, _) = mesh_refusal("package://robots/x.stl");
     assert!(
         line.ends_with("package `robots` is unknown: give --package robots=DIR"),
         "{line}"
