@@ -309,7 +309,7 @@ impl Sampler {
     {
         // One storage for every block: a run-time shape's buffers are large, and building
         // them for each evaluation cost more than the arithmetic on a small model.
-        let mut storage = (Z::BlockScratch::<N>::empty(), Z::Lanes::<N>::empty());
+        let mut storage = (Z::Scratch::<[f32; N]>::empty(), Z::Lanes::<N>::empty());
         for (block, dst) in starts.chunks(N.max(1)).zip(out.chunks_mut(N.max(1))) {
             self.integrate_block::<S, A, Z, D, N>(m, model, block, cond, dst, &mut storage)?;
         }
@@ -326,7 +326,7 @@ impl Sampler {
         block: &[Start<D>],
         cond: &[f32],
         dst: &mut [[f32; D]],
-        (storage, lanes): &mut (Z::BlockScratch<N>, Z::Lanes<N>),
+        (storage, lanes): &mut (Z::Scratch<[f32; N]>, Z::Lanes<N>),
     ) -> Result<(), InferenceError>
     where
         S: AsRef<[f32]>,

@@ -4,8 +4,8 @@
 mod common;
 
 use armflow_core::{
-    Arch, ArchError, DecodeError, InferenceError, Model, Sampler, Solver, Tensor, VelocityField,
-    format,
+    Arch, ArchError, DecodeError, InferenceError, Model, Sampler, Solver, Tensor, Velocity,
+    VelocityField, format,
     rng::{Prng, SeedableRng},
 };
 use common::{random_params, reseal, small_arch};
@@ -110,12 +110,7 @@ fn sampling_draws_components_in_proportion_and_starts_at_their_centres() {
     /// A field that does not move: the sample is its wrapped start.
     struct Still<'a>(&'a Mix<Vec<f32>>);
     impl VelocityField<2> for Still<'_> {
-        fn velocity(
-            &self,
-            _: &SVector<f32, 2>,
-            cond: &[f32],
-            _: f32,
-        ) -> Result<SVector<f32, 2>, InferenceError> {
+        fn velocity(&self, _: &SVector<f32, 2>, cond: &[f32], _: f32) -> Velocity<2> {
             assert_eq!(
                 cond.iter().filter(|&&c| c == 1.0).count(),
                 1,

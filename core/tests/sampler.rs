@@ -3,7 +3,7 @@
 mod common;
 
 use armflow_core::{
-    InferenceError, Model, Sampler, Solver, VelocityField,
+    InferenceError, Model, Sampler, Solver, Velocity, VelocityField,
     rng::{Prng, SeedableRng},
 };
 use common::{random_params, small_arch};
@@ -17,12 +17,7 @@ struct Linear {
 }
 
 impl VelocityField<2> for Linear {
-    fn velocity(
-        &self,
-        x: &SVector<f32, 2>,
-        _: &[f32],
-        _: f32,
-    ) -> Result<SVector<f32, 2>, InferenceError> {
+    fn velocity(&self, x: &SVector<f32, 2>, _: &[f32], _: f32) -> Velocity<2> {
         self.calls.set(self.calls.get() + 1);
         Ok(x * self.a)
     }

@@ -208,39 +208,26 @@ mod tests {
     }
 
     #[test]
-    fn the_cheapest_that_matches_the_best_is_chosen() {
-        let all = [
-            m(Solver::Euler, 1, 1, 0.990, 0.050, 0.99),
-            m(Solver::Euler, 2, 2, 0.9985, 0.052, 0.99),
-            m(Solver::Euler, 4, 4, 0.999, 0.050, 0.99),
+    fn the_cheapest_that_matches_the_best_wins_and_fidelity_is_not_traded() {
+        let (e, mid) = (Solver::Euler, Solver::Midpoint);
+        // (what, candidates as (solver, steps, nfe, free rate, TV, coverage), chosen)
+        #[rustfmt::skip]
+        let cases: [(&str, &[_], usize); 5] = [
+            ("the cheapest that matches the best",
+             &[(e, 1, 1, 0.990, 0.050, 0.99), (e, 2, 2, 0.9985, 0.052, 0.99), (e, 4, 4, 0.999, 0.050, 0.99)], 1),
+            // Euler x 2 is inside the free-rate interval but its TV is 0.01 above the best.
+            ("TV not traded for free rate", &[(e, 2, 2, 0.999, 0.060, 0.99), (e, 4, 4, 0.999, 0.050, 0.99)], 1),
+            ("coverage not traded for free rate", &[(e, 2, 2, 0.999, 0.050, 0.98), (e, 4, 4, 0.999, 0.050, 0.99)], 1),
+            ("equal costs keep the listed order", &[(e, 4, 4, 0.999, 0.050, 0.99), (mid, 2, 4, 0.999, 0.050, 0.99)], 0),
+            ("nothing to choose from", &[], 0),
         ];
-        assert_eq!(pick(&all), 1);
-    }
-
-    #[test]
-    fn fidelity_is_not_traded_for_free_rate() {
-        // Euler x 2 is inside the free-rate interval but its TV is 0.01 above the best.
-        let all = [
-            m(Solver::Euler, 2, 2, 0.999, 0.060, 0.99),
-            m(Solver::Euler, 4, 4, 0.999, 0.050, 0.99),
-        ];
-        assert_eq!(pick(&all), 1);
-        // The same for coverage.
-        let all = [
-            m(Solver::Euler, 2, 2, 0.999, 0.050, 0.98),
-            m(Solver::Euler, 4, 4, 0.999, 0.050, 0.99),
-        ];
-        assert_eq!(pick(&all), 1);
-    }
-
-    #[test]
-    fn equal_costs_keep_the_listed_order() {
-        let all = [
-            m(Solver::Euler, 4, 4, 0.999, 0.050, 0.99),
-            m(Solver::Midpoint, 2, 4, 0.999, 0.050, 0.99),
-        ];
-        assert_eq!(pick(&all), 0);
-        assert_eq!(pick(&[]), 0);
+        for (what, candidates, chosen) in cases {
+            let all: Vec<Measured> = candidates
+                .iter()
+                .map(|&(s, k, n, f, tv, c)| m(s, k, n, f, tv, c))
+                .collect();
+            assert_eq!(pick(&all), chosen, "{what}");
+        }
     }
 
     #[test]

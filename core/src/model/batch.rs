@@ -188,7 +188,7 @@ where
     ) -> Result<[[f32; N]; D], InferenceError> {
         let mut lanes = Z::Lanes::<N>::empty();
         let columns = self.code_columns(code, &mut lanes);
-        let mut storage = Z::BlockScratch::<N>::empty();
+        let mut storage = Z::Scratch::<[f32; N]>::empty();
         self.velocity_coded(Exact, x, (code, columns), cond, t, &mut storage)
     }
 
@@ -229,7 +229,7 @@ where
         (code, columns): (Option<&[usize; N]>, Option<&[[f32; N]]>),
         cond: &[f32],
         t: f32,
-        storage: &mut Z::BlockScratch<N>,
+        storage: &mut Z::Scratch<[f32; N]>,
     ) -> Result<[[f32; N]; D], InferenceError> {
         let table = match code {
             Some(_) => self.arch.components as usize,
@@ -259,7 +259,7 @@ where
             z,
             time,
             embedding,
-        } = self.shape.block_scratch(storage);
+        } = self.shape.scratch(storage);
         self.time_term_into(t, time, embedding)?;
         // Two blocks used in turn, swapped by reference: a layer without a residual writes the
         // other one and no block is copied.

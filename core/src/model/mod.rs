@@ -12,8 +12,8 @@ pub mod dense;
 pub(crate) mod shape;
 pub use batch::{Accumulate, Exact, LANES, Lanes};
 pub use shape::{
-    BlockScratch, Dyn, DynBlocks, DynLanes, DynScratch, Fixed, FixedBlocks, FixedLanes,
-    FixedScratch, MAX_INPUT, Scratch, Shape, Storage,
+    BlockScratch, Dyn, DynLanes, DynScratch, Fixed, FixedLanes, FixedScratch, Lane, MAX_INPUT,
+    Scratch, Shape, Storage,
 };
 
 /// What [`VelocityField::velocity`] returns: the velocity of each of `D` joints, or why the
@@ -378,7 +378,7 @@ where
     /// Evaluates the network once: one network evaluation.
     fn velocity(&self, x: &SVector<f32, D>, cond: &[f32], t: f32) -> Velocity<D> {
         self.check_inputs(x.iter(), cond, t)?;
-        let mut storage = Z::Scratch::empty();
+        let mut storage = Z::Scratch::<f32>::empty();
         let Scratch {
             input,
             h,

@@ -27,36 +27,41 @@ use core::fmt::Debug;
 /// joints and [`MAX_COND`] conditioning inputs (every architecture that validates fits).
 pub const MAX_INPUT: usize = 2 * MAX_JOINTS as usize + MAX_COND as usize;
 
+/// What one value of an evaluation's buffers holds: an `f32` for one evaluation, `[f32; N]` for
+/// a batch of `N` lanes.
+pub trait Lane: Copy + Debug + sealed::Lane {
+    /// Zero in every lane.
+    const ZERO: Self;
+}
+
+impl Lane for f32 {
+    const ZERO: Self = 0.0;
+}
+
+impl<const N: usize> Lane for [f32; N] {
+    const ZERO: Self = [0.0; N];
+}
+
 /// The buffers one evaluation works in, lent by a [`Shape`] for the length of a call: `F`
 /// inputs, three hidden layers of `C` (the current one, the next, the time term) and the `E`
-/// values of the time embedding.
-pub struct Scratch<'a> {
+/// values of the time embedding. The inputs and the two hidden layers hold a [`Lane`] each (one
+/// value, or one per lane of a batch); the time term and the embedding, which the lanes of a
+/// batch share, one `f32`.
+pub struct Scratch<'a, T: Lane = f32> {
     /// `F` values: the input projection's input.
-    pub input: &'a mut [f32],
+    pub input: &'a mut [T],
     /// `C` values: the hidden layer.
-    pub h: &'a mut [f32],
+    pub h: &'a mut [T],
     /// `C` values: the next hidden layer.
-    pub z: &'a mut [f32],
+    pub z: &'a mut [T],
     /// `C` values: the time term.
     pub time: &'a mut [f32],
     /// `E` values: the time embedding.
     pub embedding: &'a mut [f32],
 }
 
-/// The buffers of one batched evaluation of `N` lanes: `F` input lanes, two hidden layers of
-/// `C` lanes, and the time term (`C`) and embedding (`E`) the lanes share.
-pub struct BlockScratch<'a, const N: usize> {
-    /// `F` lanes: the input projection's input.
-    pub input: &'a mut [[f32; N]],
-    /// `C` lanes: the hidden layer.
-    pub h: &'a mut [[f32; N]],
-    /// `C` lanes: the next hidden layer.
-    pub z: &'a mut [[f32; N]],
-    /// `C` values: the time term.
-    pub time: &'a mut [f32],
-    /// `E` values: the time embedding.
-    pub embedding: &'a mut [f32],
-}
+/// The buffers of one batched evaluation of `N` lanes.
+pub type BlockScratch<'a, const N: usize> = Scratch<'a, [f32; N]>;
 
 /// Storage for an evaluation's buffers that a caller holds on its stack: [`empty`](Self::empty)
 /// costs nothing for a [`Dyn`] shape (its `heapless::Vec`s start empty), and [`Shape`] fills
@@ -76,10 +81,8 @@ pub trait Storage {
 pub trait Shape: Copy + Debug + sealed::Sealed {
     /// `E` values: the time embedding's frequencies, which a model keeps.
     type Embedding: AsRef<[f32]> + AsMut<[f32]> + Clone + Debug;
-    /// The storage of [`Scratch`].
-    type Scratch: Storage;
-    /// The storage of [`BlockScratch`] for `N` lanes.
-    type BlockScratch<const N: usize>: Storage;
+    /// The storage of a [`Scratch`] of lane `T`.
+    type Scratch<T: Lane>: Storage;
     /// The storage of `C` lanes of `N` (a block's gathered code columns).
     type Lanes<const N: usize>: Storage;
 
@@ -95,14 +98,9 @@ pub trait Shape: Copy + Debug + sealed::Sealed {
     fn blocks(&self) -> usize;
     /// `E` zeros (built once, when a model is).
     fn embedding_buf(&self) -> Self::Embedding;
-    /// One evaluation's buffers in `storage` (fresh from [`Storage::empty`]), each zeroed and
-    /// of its length.
-    fn scratch<'a>(&self, storage: &'a mut Self::Scratch) -> Scratch<'a>;
-    /// One batched evaluation's buffers in `storage`, zeroed and of their lengths.
-    fn block_scratch<'a, const N: usize>(
-        &self,
-        storage: &'a mut Self::BlockScratch<N>,
-    ) -> BlockScratch<'a, N>;
+    /// One evaluation's buffers in `storage` (of one value, or of a batch's lanes), each zeroed
+    /// and of its length.
+    fn scratch<'a, T: Lane>(&self, storage: &'a mut Self::Scratch<T>) -> Scratch<'a, T>;
     /// `C` zeroed lanes in `storage`.
     fn hidden_lanes<'a, const N: usize>(
         &self,
@@ -111,6 +109,9 @@ pub trait Shape: Copy + Debug + sealed::Sealed {
 }
 
 mod sealed {
+    pub trait Lane {}
+    impl Lane for f32 {}
+    impl<const N: usize> Lane for [f32; N] {}
     pub trait Sealed {}
     impl<const F: usize, const C: usize, const E: usize, const L: usize> Sealed
         for super::Fixed<F, C, E, L>
@@ -152,48 +153,23 @@ pub(crate) fn within(field: &'static str, found: u32, max: usize) -> Result<u32,
     }
 }
 
-/// A [`Fixed`] shape's buffers: arrays of exactly their lengths.
+/// A [`Fixed`] shape's buffers of lane `T`: arrays of exactly their lengths.
 #[derive(Debug)]
-pub struct FixedScratch<const F: usize, const C: usize, const E: usize> {
-    input: [f32; F],
-    h: [f32; C],
-    z: [f32; C],
+pub struct FixedScratch<T, const F: usize, const C: usize, const E: usize> {
+    input: [T; F],
+    h: [T; C],
+    z: [T; C],
     time: [f32; C],
     embedding: [f32; E],
 }
 
-impl<const F: usize, const C: usize, const E: usize> Storage for FixedScratch<F, C, E> {
+impl<T: Lane, const F: usize, const C: usize, const E: usize> Storage for FixedScratch<T, F, C, E> {
     #[inline(always)]
     fn empty() -> Self {
         Self {
-            input: [0.0; F],
-            h: [0.0; C],
-            z: [0.0; C],
-            time: [0.0; C],
-            embedding: [0.0; E],
-        }
-    }
-}
-
-/// A [`Fixed`] shape's block buffers for `N` lanes.
-#[derive(Debug)]
-pub struct FixedBlocks<const F: usize, const C: usize, const E: usize, const N: usize> {
-    input: [[f32; N]; F],
-    h: [[f32; N]; C],
-    z: [[f32; N]; C],
-    time: [f32; C],
-    embedding: [f32; E],
-}
-
-impl<const F: usize, const C: usize, const E: usize, const N: usize> Storage
-    for FixedBlocks<F, C, E, N>
-{
-    #[inline(always)]
-    fn empty() -> Self {
-        Self {
-            input: [[0.0; N]; F],
-            h: [[0.0; N]; C],
-            z: [[0.0; N]; C],
+            input: [T::ZERO; F],
+            h: [T::ZERO; C],
+            z: [T::ZERO; C],
             time: [0.0; C],
             embedding: [0.0; E],
         }
@@ -213,8 +189,7 @@ impl<const C: usize, const N: usize> Storage for FixedLanes<C, N> {
 
 impl<const F: usize, const C: usize, const E: usize, const L: usize> Shape for Fixed<F, C, E, L> {
     type Embedding = [f32; E];
-    type Scratch = FixedScratch<F, C, E>;
-    type BlockScratch<const N: usize> = FixedBlocks<F, C, E, N>;
+    type Scratch<T: Lane> = FixedScratch<T, F, C, E>;
     type Lanes<const N: usize> = FixedLanes<C, N>;
 
     fn of(arch: &Arch) -> Result<Self, DecodeError> {
@@ -244,22 +219,9 @@ impl<const F: usize, const C: usize, const E: usize, const L: usize> Shape for F
         [0.0; E]
     }
     #[inline(always)]
-    fn scratch<'a>(&self, s: &'a mut FixedScratch<F, C, E>) -> Scratch<'a> {
+    fn scratch<'a, T: Lane>(&self, s: &'a mut FixedScratch<T, F, C, E>) -> Scratch<'a, T> {
+        *s = FixedScratch::empty();
         Scratch {
-            input: &mut s.input,
-            h: &mut s.h,
-            z: &mut s.z,
-            time: &mut s.time,
-            embedding: &mut s.embedding,
-        }
-    }
-    #[inline(always)]
-    fn block_scratch<'a, const N: usize>(
-        &self,
-        s: &'a mut FixedBlocks<F, C, E, N>,
-    ) -> BlockScratch<'a, N> {
-        *s = FixedBlocks::empty();
-        BlockScratch {
             input: &mut s.input,
             h: &mut s.h,
             z: &mut s.z,
@@ -304,40 +266,17 @@ fn fill<T: Clone, const N: usize>(out: &mut heapless::Vec<T, N>, n: usize, v: T)
 /// `MAX` values of `T`, the first ones in use.
 type Buf<T, const MAX: usize> = heapless::Vec<T, MAX>;
 
-/// A [`Dyn`] shape's buffers: `heapless::Vec`s of the format's largest lengths.
+/// A [`Dyn`] shape's buffers of lane `T`: `heapless::Vec`s of the format's largest lengths.
 #[derive(Debug)]
-pub struct DynScratch {
-    input: Buf<f32, MAX_INPUT>,
-    h: Buf<f32, { MAX_CHANNELS as usize }>,
-    z: Buf<f32, { MAX_CHANNELS as usize }>,
+pub struct DynScratch<T> {
+    input: Buf<T, MAX_INPUT>,
+    h: Buf<T, { MAX_CHANNELS as usize }>,
+    z: Buf<T, { MAX_CHANNELS as usize }>,
     time: Buf<f32, { MAX_CHANNELS as usize }>,
     embedding: Buf<f32, { MAX_EMBEDDING as usize }>,
 }
 
-impl Storage for DynScratch {
-    #[inline(always)]
-    fn empty() -> Self {
-        Self {
-            input: Buf::new(),
-            h: Buf::new(),
-            z: Buf::new(),
-            time: Buf::new(),
-            embedding: Buf::new(),
-        }
-    }
-}
-
-/// A [`Dyn`] shape's block buffers for `N` lanes.
-#[derive(Debug)]
-pub struct DynBlocks<const N: usize> {
-    input: Buf<[f32; N], MAX_INPUT>,
-    h: Buf<[f32; N], { MAX_CHANNELS as usize }>,
-    z: Buf<[f32; N], { MAX_CHANNELS as usize }>,
-    time: Buf<f32, { MAX_CHANNELS as usize }>,
-    embedding: Buf<f32, { MAX_EMBEDDING as usize }>,
-}
-
-impl<const N: usize> Storage for DynBlocks<N> {
+impl<T: Lane> Storage for DynScratch<T> {
     #[inline(always)]
     fn empty() -> Self {
         Self {
@@ -363,8 +302,7 @@ impl<const N: usize> Storage for DynLanes<N> {
 
 impl Shape for Dyn {
     type Embedding = Buf<f32, { MAX_EMBEDDING as usize }>;
-    type Scratch = DynScratch;
-    type BlockScratch<const N: usize> = DynBlocks<N>;
+    type Scratch<T: Lane> = DynScratch<T>;
     type Lanes<const N: usize> = DynLanes<N>;
 
     fn of(arch: &Arch) -> Result<Self, DecodeError> {
@@ -401,30 +339,14 @@ impl Shape for Dyn {
         e
     }
     #[inline(always)]
-    fn scratch<'a>(&self, s: &'a mut DynScratch) -> Scratch<'a> {
+    fn scratch<'a, T: Lane>(&self, s: &'a mut DynScratch<T>) -> Scratch<'a, T> {
         let c = self.channels();
-        fill(&mut s.input, self.input(), 0.0);
-        fill(&mut s.h, c, 0.0);
-        fill(&mut s.z, c, 0.0);
+        fill(&mut s.input, self.input(), T::ZERO);
+        fill(&mut s.h, c, T::ZERO);
+        fill(&mut s.z, c, T::ZERO);
         fill(&mut s.time, c, 0.0);
         fill(&mut s.embedding, self.embedding(), 0.0);
         Scratch {
-            input: &mut s.input,
-            h: &mut s.h,
-            z: &mut s.z,
-            time: &mut s.time,
-            embedding: &mut s.embedding,
-        }
-    }
-    #[inline(always)]
-    fn block_scratch<'a, const N: usize>(&self, s: &'a mut DynBlocks<N>) -> BlockScratch<'a, N> {
-        let c = self.channels();
-        fill(&mut s.input, self.input(), [0.0; N]);
-        fill(&mut s.h, c, [0.0; N]);
-        fill(&mut s.z, c, [0.0; N]);
-        fill(&mut s.time, c, 0.0);
-        fill(&mut s.embedding, self.embedding(), 0.0);
-        BlockScratch {
             input: &mut s.input,
             h: &mut s.h,
             z: &mut s.z,
