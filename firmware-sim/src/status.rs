@@ -13,8 +13,21 @@
 //! two went wrong.
 //!
 //! ```
-//! use armflow_firmware_sim::status::{TELEMETRY_MISMATCH, UNUSABLE_INPUT};
-//! assert_eq!((UNUSABLE_INPUT, TELEMETRY_MISMATCH), (64, 70));
+//! use armflow_core::{DecodeError, InferenceError};
+//! use armflow_firmware_sim::boot::BootError;
+//! use armflow_firmware_sim::status::{HARD_FAULT, TELEMETRY_MISMATCH, UNUSABLE_INPUT};
+//! assert_eq!((UNUSABLE_INPUT, TELEMETRY_MISMATCH, HARD_FAULT), (64, 70, 99));
+//! // `BootError::code` gives 1 to 15 (`DecodeError::code`) and 32 to 35: no status is one.
+//! let boot = [
+//!     BootError::Decode(DecodeError::Truncated { expected: 1, found: 0 }),
+//!     BootError::JointMismatch { weights: 3, arm: 2 },
+//!     BootError::Sampler(InferenceError::ZeroSteps),
+//!     BootError::PrebuiltMismatch { prebuilt: 0, blob: 1 },
+//!     BootError::LimitsMismatch { joint: 0, weights: None, arm: Some([0.0, 1.0]) },
+//! ];
+//! for status in [UNUSABLE_INPUT, TELEMETRY_MISMATCH, HARD_FAULT] {
+//!     assert!(status > 35 && boot.iter().all(|e| e.code() != status), "{status}");
+//! }
 //! ```
 
 /// A scene or argument the firmware cannot use: an unreadable file, a scene the scene-file
@@ -27,36 +40,3 @@ pub const TELEMETRY_MISMATCH: u8 = 70;
 
 /// The image's hard-fault handler printed the fault registers and stopped.
 pub const HARD_FAULT: u8 = 99;
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::boot::BootError;
-    use armflow_core::{DecodeError, InferenceError};
-
-    #[test]
-    fn statuses_are_not_boot_error_codes() {
-        let boot = [
-            BootError::Decode(DecodeError::Truncated {
-                expected: 1,
-                found: 0,
-            }),
-            BootError::JointMismatch { weights: 3, arm: 2 },
-            BootError::Sampler(InferenceError::ZeroSteps),
-            BootError::PrebuiltMismatch {
-                prebuilt: 0,
-                blob: 1,
-            },
-            BootError::LimitsMismatch {
-                joint: 0,
-                weights: None,
-                arm: Some([0.0, 1.0]),
-            },
-        ];
-        // `BootError::code` documents 1 to 15 (`DecodeError::code`) and 32 to 35.
-        for status in [UNUSABLE_INPUT, TELEMETRY_MISMATCH, HARD_FAULT] {
-            assert!(status > 35, "{status}");
-            assert!(boot.iter().all(|e| e.code() != status), "{status}");
-        }
-    }
-}

@@ -27,7 +27,7 @@ mod models;
 use armflow_core::model::Lanes;
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{DynModel, Model, Sampler, Solver, Start, Tensor};
-use armflow_trainer::batch::{Arithmetic, Isa, integrate_with};
+use armflow_trainer::batch::{Arithmetic, Batch, Isa};
 use criterion::{BenchmarkId, Criterion};
 
 /// A GEMM crate: `C = A B` for row-major `A` (`m x k`) and `B` given by its strides (`k x n`),
@@ -257,16 +257,9 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
     let mut buf = Vec::new();
     starts(model, &mut Prng::seed_from_u64(3), &mut buf, check);
     let mut fused = vec![[0.0f32; D]; check];
-    integrate_with(
-        Isa::detect(),
-        Arithmetic::Fused,
-        model,
-        &sampler,
-        &buf,
-        &[],
-        &mut fused,
-    )
-    .unwrap();
+    Batch::new(model, &sampler, &buf, &[])
+        .integrate_with(Isa::detect(), Arithmetic::Fused, &mut fused)
+        .unwrap();
     let dev_fused = max_deviation(&fused, &single);
     let mut dev = [0.0f32; 2];
     for (d, g) in dev.iter_mut().zip([Gemm::MatrixMultiply, Gemm::Gemm]) {
@@ -302,7 +295,8 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
                     let mut buf = Vec::with_capacity(n);
                     b.iter(|| {
                         starts(model, &mut rng, &mut buf, n);
-                        integrate_with(isa, arith, model, &sampler, &buf, &[], out).unwrap()
+                        let batch = Batch::new(model, &sampler, &buf, &[]);
+                        batch.integrate_with(isa, arith, out).unwrap()
                     })
                 });
             }
@@ -318,8 +312,8 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
                 let mut buf = Vec::with_capacity(n);
                 b.iter(|| {
                     starts(&dynamic, &mut rng, &mut buf, n);
-                    let exact = Arithmetic::Exact;
-                    integrate_with(isa, exact, &dynamic, &sampler, &buf, &[], out).unwrap()
+                    let batch = Batch::new(&dynamic, &sampler, &buf, &[]);
+                    batch.integrate_with(isa, Arithmetic::Exact, out).unwrap()
                 })
             });
         }

@@ -1,4 +1,4 @@
-//! Batched sampling on the host: the core's block integrator ([`Sampler::integrate_batch`]),
+//! Batched sampling on the host ([`Batch`]): the core's block integrator ([`Sampler::integrate_batch`]),
 //! compiled for the widest vector instructions this CPU has and chosen at run time.
 //!
 //! The core's batch code is portable Rust whose inner loops run across a block's lanes; built
@@ -91,71 +91,106 @@ impl Accumulate for Fused {
     }
 }
 
-/// Integrates `starts` into `out` with the core's block integrator on the best instruction set
-/// of this CPU: bit for bit what [`Sampler::integrate_start`] gives for each start.
-pub fn integrate<S: AsRef<[f32]>, Z: Shape, const D: usize>(
-    model: &ModelInner<S, D, Z>,
-    sampler: &Sampler,
-    starts: &[Start<D>],
-    cond: &[f32],
-    out: &mut [[f32; D]],
-) -> Result<(), InferenceError> {
-    // Straight to the exact kernels: going through `integrate_with` would compile the fused
-    // ones too, though only benchmarks and tests ask for them.
-    dispatch(Isa::detect(), Exact, model, sampler, starts, cond, out)
+/// What one call of the block integrator integrates: `starts` of `model` with `sampler` and
+/// the caller's conditioning inputs `cond`.
+///
+/// ```
+/// use armflow_core::rng::{Prng, SeedableRng};
+/// use armflow_core::{DynModel, Sampler, Start, format};
+/// use armflow_trainer::batch::Batch;
+/// let bytes = include_bytes!("../../weights/two-link.postcard");
+/// let arch = format::read_header(bytes)?.arch;
+/// let model: DynModel<_, 2> = format::decode(bytes, vec![0.0; arch.param_count()])?;
+/// let sampler = Sampler::for_model(model.arch())?;
+/// let mut rng = Prng::seed_from_u64(1);
+/// let starts: Vec<Start<2>> = (0..20).map(|_| Sampler::start(&model, &mut rng)).collect();
+/// let mut out = vec![[0.0f32; 2]; 20];
+/// Batch::new(&model, &sampler, &starts, &[]).integrate(&mut out)?;
+/// let one = sampler.integrate_start(&model, &starts[7], &[], |_, _| {})?;
+/// assert_eq!(out[7], one);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub struct Batch<'a, S, Z: Shape, const D: usize> {
+    model: &'a ModelInner<S, D, Z>,
+    sampler: &'a Sampler,
+    starts: &'a [Start<D>],
+    cond: &'a [f32],
 }
 
-/// As [`integrate`], on instruction set `isa` (one this CPU lacks falls back to the baseline)
-/// with `arithmetic`.
-#[allow(clippy::too_many_arguments)] // the integrator's inputs plus the two choices it is run with
-pub fn integrate_with<S: AsRef<[f32]>, Z: Shape, const D: usize>(
-    isa: Isa,
-    arithmetic: Arithmetic,
-    model: &ModelInner<S, D, Z>,
-    sampler: &Sampler,
-    starts: &[Start<D>],
-    cond: &[f32],
-    out: &mut [[f32; D]],
-) -> Result<(), InferenceError> {
-    match arithmetic {
-        Arithmetic::Exact => dispatch(isa, Exact, model, sampler, starts, cond, out),
-        Arithmetic::Fused => dispatch(isa, Fused, model, sampler, starts, cond, out),
+impl<S, Z: Shape, const D: usize> Clone for Batch<'_, S, Z, D> {
+    fn clone(&self) -> Self {
+        *self
     }
 }
 
-#[allow(clippy::too_many_arguments)] // as `integrate_with`
-fn dispatch<S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize>(
-    isa: Isa,
-    m: A,
-    model: &ModelInner<S, D, Z>,
-    sampler: &Sampler,
-    starts: &[Start<D>],
-    cond: &[f32],
-    out: &mut [[f32; D]],
-) -> Result<(), InferenceError> {
-    let job = Job::<_, A, Z, D, 8> {
-        m,
-        model,
-        sampler,
-        starts,
-        cond,
-        out,
-    };
-    #[cfg(target_arch = "x86_64")]
-    match isa {
-        Isa::Avx512 => {
-            if let Some(simd) = pulp::x86::V4::try_new() {
-                return pulp::Simd::vectorize(simd, job.lanes::<16>());
-            }
+impl<S, Z: Shape, const D: usize> Copy for Batch<'_, S, Z, D> {}
+
+impl<'a, S: AsRef<[f32]>, Z: Shape, const D: usize> Batch<'a, S, Z, D> {
+    /// The batch of `starts` of `model` with `sampler` and the conditioning inputs `cond`.
+    pub fn new(
+        model: &'a ModelInner<S, D, Z>,
+        sampler: &'a Sampler,
+        starts: &'a [Start<D>],
+        cond: &'a [f32],
+    ) -> Self {
+        Self {
+            model,
+            sampler,
+            starts,
+            cond,
         }
-        Isa::Avx2 => {
-            if let Some(simd) = pulp::x86::V3::try_new() {
-                return pulp::Simd::vectorize(simd, job);
-            }
-        }
-        Isa::Baseline => {}
     }
-    job.run()
+
+    /// Integrates the starts into `out` (one configuration per start, up to the shorter of the
+    /// two) on the best instruction set of this CPU: bit for bit what
+    /// [`Sampler::integrate_start`] gives for each start.
+    pub fn integrate(&self, out: &mut [[f32; D]]) -> Result<(), InferenceError> {
+        // Straight to the exact kernels: going through `integrate_with` would compile the
+        // fused ones too, though only benchmarks and tests ask for them.
+        self.dispatch(Isa::detect(), Exact, out)
+    }
+
+    /// As [`integrate`](Self::integrate), on instruction set `isa` (one this CPU lacks falls
+    /// back to the baseline) with `arithmetic`.
+    pub fn integrate_with(
+        &self,
+        isa: Isa,
+        arithmetic: Arithmetic,
+        out: &mut [[f32; D]],
+    ) -> Result<(), InferenceError> {
+        match arithmetic {
+            Arithmetic::Exact => self.dispatch(isa, Exact, out),
+            Arithmetic::Fused => self.dispatch(isa, Fused, out),
+        }
+    }
+
+    fn dispatch<A: Accumulate>(
+        &self,
+        isa: Isa,
+        m: A,
+        out: &mut [[f32; D]],
+    ) -> Result<(), InferenceError> {
+        let job = Job::<_, A, Z, D, 8> {
+            m,
+            batch: *self,
+            out,
+        };
+        #[cfg(target_arch = "x86_64")]
+        match isa {
+            Isa::Avx512 => {
+                if let Some(simd) = pulp::x86::V4::try_new() {
+                    return pulp::Simd::vectorize(simd, job.lanes::<16>());
+                }
+            }
+            Isa::Avx2 => {
+                if let Some(simd) = pulp::x86::V3::try_new() {
+                    return pulp::Simd::vectorize(simd, job);
+                }
+            }
+            Isa::Baseline => {}
+        }
+        job.run()
+    }
 }
 
 /// One call of the block integrator, for `pulp` to run inside a function compiled for an
@@ -163,10 +198,7 @@ fn dispatch<S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize>(
 /// that set (a closure would be compiled once, for the baseline, and called from there).
 struct Job<'a, S, A, Z: Shape, const D: usize, const N: usize> {
     m: A,
-    model: &'a ModelInner<S, D, Z>,
-    sampler: &'a Sampler,
-    starts: &'a [Start<D>],
-    cond: &'a [f32],
+    batch: Batch<'a, S, Z, D>,
     out: &'a mut [[f32; D]],
 }
 
@@ -178,10 +210,7 @@ impl<'a, S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize, const N: usiz
     fn lanes<const M: usize>(self) -> Job<'a, S, A, Z, D, M> {
         Job {
             m: self.m,
-            model: self.model,
-            sampler: self.sampler,
-            starts: self.starts,
-            cond: self.cond,
+            batch: self.batch,
             out: self.out,
         }
     }
@@ -189,14 +218,13 @@ impl<'a, S: AsRef<[f32]>, A: Accumulate, Z: Shape, const D: usize, const N: usiz
     /// Runs the block integrator on `N` lanes, compiled for the instruction set of the caller.
     #[inline(always)]
     fn run(self) -> Result<(), InferenceError> {
-        self.sampler.integrate_batch_with(
-            self.model,
-            self.starts,
-            self.cond,
-            self.out,
-            Lanes::<N>,
-            self.m,
-        )
+        let Batch {
+            model,
+            sampler,
+            starts,
+            cond,
+        } = self.batch;
+        sampler.integrate_batch_with(model, starts, cond, self.out, Lanes::<N>, self.m)
     }
 }
 
@@ -240,27 +268,14 @@ mod tests {
         let mut fused_first: Option<Vec<[f32; D]>> = None;
         for isa in Isa::available() {
             let mut out = vec![[0.0f32; D]; n];
-            integrate_with(
-                isa,
-                Arithmetic::Exact,
-                model,
-                &sampler,
-                &starts,
-                cond,
-                &mut out,
-            )
-            .unwrap();
+            let batch = Batch::new(model, &sampler, &starts, cond);
+            batch
+                .integrate_with(isa, Arithmetic::Exact, &mut out)
+                .unwrap();
             assert_eq!(bits(&out), bits(&single), "{} {sampler:?}", isa.name());
-            integrate_with(
-                isa,
-                Arithmetic::Fused,
-                model,
-                &sampler,
-                &starts,
-                cond,
-                &mut out,
-            )
-            .unwrap();
+            batch
+                .integrate_with(isa, Arithmetic::Fused, &mut out)
+                .unwrap();
             for (a, b) in out.iter().zip(&single) {
                 for j in 0..D {
                     let err = if limits.is_limited(j) {

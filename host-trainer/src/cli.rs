@@ -7,7 +7,7 @@ use crate::components::Method;
 use crate::weights::parse_solver;
 use armflow_core::Solver;
 use armflow_core::arch::{MAX_BLOCKS, MAX_CHANNELS, MAX_COMPONENTS};
-use armflow_core::reach::{GoalKind, Refine};
+use armflow_core::reach::{Goal, GoalKind, Refine};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -52,6 +52,29 @@ fn parse_blocks(s: &str) -> Result<u32, String> {
 /// The caller's conditioning inputs, as `--cond` gives them: comma-separated finite numbers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cond(pub Vec<f32>);
+
+/// Parses `--goal`: `x,y,z,qx,qy,qz,qw` (a pose) or `x,y,z` (a position).
+fn parse_goal(s: &str) -> Result<Goal, String> {
+    let v = s
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f32>()
+                .map_err(|_| format!("`{v}` is not a number"))
+        })
+        .collect::<Result<Vec<f32>, String>>()?;
+    let goal = match v[..] {
+        [x, y, z] => Goal::position([x, y, z]),
+        [x, y, z, qx, qy, qz, qw] => Goal::pose([x, y, z], [qx, qy, qz, qw]),
+        _ => {
+            return Err(format!(
+                "{} numbers: a goal is x,y,z,qx,qy,qz,qw (a pose) or x,y,z (a position)",
+                v.len()
+            ));
+        }
+    };
+    goal.map_err(|e| e.to_string())
+}
 
 /// Parses `--cond`.
 fn parse_cond(s: &str) -> Result<Cond, String> {
@@ -298,7 +321,7 @@ pub struct ModelArgs {
     pub solver: Option<Solver>,
     /// The model's conditioning inputs beyond its component code, comma-separated (for a
     /// model that takes some; the shipped ones take none).
-    #[arg(long, value_name = "C1,C2,...", value_parser = parse_cond, allow_negative_numbers = true)]
+    #[arg(long, value_name = "C1,C2,...", value_parser = parse_cond, allow_hyphen_values = true)]
     pub cond: Option<Cond>,
 }
 
@@ -459,6 +482,13 @@ pub struct PlotArgs {
     /// Training loss CSV `step,loss` (default: `<weights>.loss.csv` when it exists).
     #[arg(long, value_name = "CSV")]
     pub loss: Option<PathBuf>,
+    /// For a goal-conditioned model: the goal, `x,y,z,qx,qy,qz,qw` (a pose: metres and a unit
+    /// quaternion, world frame) or `x,y,z` (a position). The figures then show the model's
+    /// samples for it, and `7-reach.png` its solutions (as `armflow reach` finds them with its
+    /// defaults), the target marked.
+    #[arg(long, value_name = "X,Y,Z[,QX,QY,QZ,QW]", value_parser = parse_goal,
+          allow_hyphen_values = true, conflicts_with = "cond")]
+    pub goal: Option<Goal>,
 }
 
 /// `armflow bake`.
@@ -542,7 +572,7 @@ pub struct VelocityArgs {
     #[arg(long, value_name = "K")]
     pub component: Option<usize>,
     /// The model's conditioning inputs beyond its component code, comma-separated.
-    #[arg(long, value_name = "C1,C2,...", value_parser = parse_cond, allow_negative_numbers = true)]
+    #[arg(long, value_name = "C1,C2,...", value_parser = parse_cond, allow_hyphen_values = true)]
     pub cond: Option<Cond>,
 }
 

@@ -88,6 +88,14 @@ pub fn report<R: serde::Serialize>(
     })
 }
 
+/// What `write` writes, as text: a command's output in a unit test.
+#[cfg(test)]
+pub(crate) fn written(write: impl FnOnce(&mut dyn Write) -> Result<()>) -> String {
+    let mut out = Vec::new();
+    write(&mut out).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
 /// Reads a whole file, with an input error naming it when it cannot be read.
 pub fn read(path: &Path) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(|e| input(format!("{}: cannot read: {e}", path.display())))

@@ -146,7 +146,7 @@ impl<const D: usize> CoreModel<D> for DynModel<Vec<f32>, D> {
         cond: &[f32],
         out: &mut [[f32; D]],
     ) -> Result<(), InferenceError> {
-        crate::batch::integrate(self, sampler, starts, cond, out)
+        crate::batch::Batch::new(self, sampler, starts, cond).integrate(out)
     }
 }
 

@@ -118,8 +118,7 @@ impl LoadedWeights {
             ))),
             Some(c) if c.len() == want => Ok(c.to_vec()),
             Some(c) => Err(input(format!(
-                "--cond: {} gives {} values but the model {} takes {want}",
-                c.len(),
+                "--cond gives {} values but the model {} takes {want}",
                 c.len(),
                 self.name
             ))),

@@ -187,6 +187,7 @@ fn plot_writes_every_figure_and_no_temporary_file() {
         out_dir: d.clone(),
         n: 200,
         loss: None,
+        goal: None,
     };
     let written = armflow_trainer::commands::plot::render(&args).unwrap();
     // The default weights carry their loss curve built in, so all six figures are drawn.
@@ -242,6 +243,7 @@ fn wider_arms_run_end_to_end() {
         out_dir: out,
         n: 100,
         loss: None,
+        goal: None,
     };
     assert_eq!(
         armflow_trainer::commands::plot::render(&args)

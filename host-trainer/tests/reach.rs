@@ -219,3 +219,50 @@ fn bad_goal_files_are_one_line_naming_the_row_and_write_nothing() {
     );
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// `plot --goal` with the shipped UR5 pose model: the usual figures for that goal's samples,
+/// and `7-reach.png`, the solutions drawn with the target frame; a goal the model does not
+/// take, or one on a model without goals, is refused in one line.
+#[test]
+fn plot_draws_the_solutions_of_one_goal() {
+    let d = scratch("plot");
+    let g = ur5_goals(&d, &["--n", "1", "--seed", "4"]);
+    let text = std::fs::read_to_string(&g).unwrap();
+    let goal = text.lines().nth(1).unwrap();
+    let figs = d.join("figs");
+    let weights = "weights/ur5-cell.pose.postcard";
+    let plot = |extra: &[&str]| {
+        let base = ["--weights", weights, "--n", "200", "--out-dir", s(&figs)];
+        on_ur5("plot", &[&base[..], extra].concat())
+    };
+    ok(plot(&["--goal", goal]));
+    let png = std::fs::read(figs.join("7-reach.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 30_000);
+    assert!(figs.join("1-arm-poses.png").exists());
+    // A position goal (its first number negative: a value, not a flag) on a pose model.
+    refused(
+        &plot(&["--goal", "-0.3,0.2,0.5"]),
+        "the model takes pose goals",
+    );
+    let plain = on_ur5(
+        "plot",
+        &[
+            "--weights",
+            "weights/ur5-cell.postcard",
+            "--out-dir",
+            s(&figs),
+            "--goal",
+            goal,
+        ],
+    );
+    refused(&plain, "not a goal-conditioned model");
+    // A malformed goal is clap's usage error: the problem on the first line, exit 2.
+    let bad = plot(&["--goal", "1,2"]);
+    assert_eq!(bad.status.code(), Some(2));
+    let first = String::from_utf8_lossy(&bad.stderr)
+        .lines()
+        .next()
+        .map(str::to_owned);
+    assert!(first.unwrap().contains("a goal is x,y,z,qx,qy,qz,qw"));
+    std::fs::remove_dir_all(&d).unwrap();
+}

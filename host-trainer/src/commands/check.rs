@@ -44,20 +44,10 @@ mod tests {
 
     #[test]
     fn checks_with_the_core() {
+        use core::f32::consts::FRAC_PI_2;
         let scene = LoadedScene::load(None).unwrap();
-        let mut out = Vec::new();
-        write_checks(
-            &scene,
-            &[
-                core::f32::consts::FRAC_PI_2,
-                0.0,
-                0.0,
-                core::f32::consts::FRAC_PI_2,
-            ],
-            &mut out,
-        )
-        .unwrap();
-        let text = String::from_utf8(out).unwrap();
+        let q = [FRAC_PI_2, 0.0, 0.0, FRAC_PI_2];
+        let text = crate::io::written(|out| write_checks(&scene, &q, out));
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0], "free,clearance");
         let field = |l: &str| -> f32 { l.split(',').nth(1).unwrap().parse().unwrap() };

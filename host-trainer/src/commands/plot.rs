@@ -41,7 +41,14 @@ pub fn render(args: &PlotArgs) -> Result<Vec<PathBuf>> {
     let sampler = weights.sampler(args.model.solver, args.model.steps)?;
     let loss = loss_for(args.loss.as_deref(), args.model.weights.as_deref())?;
     let seed = args.model.seed;
-    let cond = weights.cond(crate::cli::Cond::values(&args.model.cond))?;
+    let cond = match &args.goal {
+        Some(goal) => {
+            scene.require_spatial("--goal")?;
+            crate::commands::reach::takes_goals(&weights, goal.kind(), "--goal")?;
+            crate::commands::reach::goal_cond(&weights, goal)?
+        }
+        None => weights.cond(crate::cli::Cond::values(&args.model.cond))?,
+    };
     let samples = crate::sampling::draw(&weights, &sampler, &cond, args.n, seed)?;
     let figures = Figures {
         scene: &scene,
@@ -53,7 +60,24 @@ pub fn render(args: &PlotArgs) -> Result<Vec<PathBuf>> {
         uniform_free_rate: crate::evaluation::uniform_free_rate(&scene, seed),
         loss: loss.as_ref().map(|(l, s)| (&l[..], s.as_str())),
     };
-    render_all(&figures, &args.out_dir)
+    let mut written = render_all(&figures, &args.out_dir)?;
+    if let Some(goal) = &args.goal {
+        let (r, kept) = crate::commands::reach::reach_one(&scene, &weights, sampler, goal, seed)?;
+        let solutions: Vec<Vec<f32>> = kept.into_iter().map(|(_, q)| q).collect();
+        let [x, y, z] = goal.point();
+        let title = format!(
+            "{}: {} solutions from {} model draws for the {} goal ({x:.2}, {y:.2}, {z:.2}) m, each refined and collision-free",
+            scene.name,
+            solutions.len(),
+            r.draws,
+            goal.kind().name(),
+        );
+        let path = args.out_dir.join("7-reach.png");
+        crate::plot::reach_figure(&scene, goal, &solutions, &title, &path)?;
+        eprintln!("wrote {}", path.display());
+        written.push(path);
+    }
+    Ok(written)
 }
 
 /// Runs `armflow plot`.

@@ -139,24 +139,7 @@ pub fn reach(args: &ReachArgs) -> Result<(ReachReport, Vec<Kept>)> {
     };
     if let Some(w) = &weights {
         w.check_scene(&scene)?;
-        match w.arch().goal {
-            None => {
-                return Err(input(format!(
-                    "{}: not a goal-conditioned model (train one with armflow train --goal)",
-                    w.name
-                )));
-            }
-            Some(g) if g.kind != kind => {
-                return Err(input(format!(
-                    "{}: the model takes {} goals but {} holds {} goals",
-                    w.name,
-                    g.kind.name(),
-                    args.goals.display(),
-                    kind.name()
-                )));
-            }
-            Some(_) => {}
-        }
+        takes_goals(w, kind, &args.goals.display().to_string())?;
     }
     let starts = match (&weights, args.baseline) {
         (Some(w), false) => Starts::Model(w, w.sampler(args.solver, args.steps)?),
@@ -179,6 +162,53 @@ pub fn reach(args: &ReachArgs) -> Result<(ReachReport, Vec<Kept>)> {
     run_request(&scene, &goals, &starts, &request, args.seed)
 }
 
+/// `Ok` when `w` is a goal-conditioned model of `kind` goals, else an input error naming
+/// `source`, where the goals come from.
+pub(crate) fn takes_goals(w: &LoadedWeights, kind: GoalKind, source: &str) -> Result<()> {
+    match w.arch().goal {
+        None => Err(input(format!(
+            "{}: not a goal-conditioned model (train one with armflow train --goal)",
+            w.name
+        ))),
+        Some(g) if g.kind != kind => Err(input(format!(
+            "{}: the model takes {} goals but {source} holds {} goals",
+            w.name,
+            g.kind.name(),
+            kind.name()
+        ))),
+        Some(_) => Ok(()),
+    }
+}
+
+/// The model's conditioning input for `goal` (the weights' goal encoding of it).
+pub(crate) fn goal_cond(w: &LoadedWeights, goal: &Goal) -> Result<Vec<f32>> {
+    let mut cond = vec![0.0f32; goal.kind().encoded_width()];
+    if let Some(enc) = w.arch().goal {
+        enc.encode(goal, &mut cond)
+            .map_err(|e| input(e.to_string()))?;
+    }
+    Ok(cond)
+}
+
+/// One goal's request with candidates from `w` (what `plot --goal` draws): the report and
+/// the kept solutions.
+pub(crate) fn reach_one(
+    scene: &LoadedScene,
+    w: &LoadedWeights,
+    sampler: armflow_core::Sampler,
+    goal: &Goal,
+    seed: u64,
+) -> Result<(ReachReport, Vec<Kept>)> {
+    let starts = Starts::Model(w, sampler);
+    run_request(
+        scene,
+        std::slice::from_ref(goal),
+        &starts,
+        &Request::default(),
+        seed,
+    )
+}
+
 /// Every goal's request, in order, timed as a whole.
 fn run_request(
     scene: &LoadedScene,
@@ -197,13 +227,12 @@ fn run_request(
     let start = Instant::now();
     for (row, goal) in goals.iter().enumerate() {
         let mut rng = Prng::seed_from_u64(request_seed(seed, row as u64));
-        let mut cond = vec![0.0f32; goal.kind().encoded_width()];
-        if let Starts::Model(w, _) = starts
-            && let Some(enc) = w.arch().goal
-        {
-            enc.encode(goal, &mut cond)
-                .map_err(|e| input(format!("goal row {row}: {e}")))?;
-        }
+        let cond = match starts {
+            Starts::Model(w, _) => {
+                goal_cond(w, goal).map_err(|e| input(format!("goal row {row}: {e}")))?
+            }
+            Starts::Uniform => Vec::new(),
+        };
         let mut draw = |q: &mut [f32]| -> Result<(), armflow_core::reach::ReachError> {
             match starts {
                 Starts::Model(w, sampler) => Ok(w.field.sample(sampler, &mut rng, &cond, q)?),

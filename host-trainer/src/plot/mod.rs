@@ -91,6 +91,30 @@ pub fn render_all(f: &Figures<'_>, dir: &Path) -> Result<Vec<PathBuf>> {
 
 use canvas::{Background, cspace_grid};
 
+/// The reach figure (`armflow plot --goal`): a spatial arm's solutions for one goal drawn in
+/// 3-D among the obstacles, the target marked (its frame's axes for a pose goal). Solutions
+/// past eight are not drawn.
+///
+/// Errors when `scene` is not spatial, or on a drawing failure.
+pub fn reach_figure(
+    scene: &LoadedScene,
+    goal: &armflow_core::reach::Goal,
+    solutions: &[Vec<f32>],
+    title: &str,
+    path: &Path,
+) -> Result<()> {
+    scene.require_spatial("the reach figure")?;
+    let Some(spec) = scene.spatial() else {
+        return Ok(());
+    };
+    let poses: Vec<spatial::Pose> = solutions
+        .iter()
+        .map(|q| spatial::Pose::of(&*scene.check, q))
+        .collect();
+    let target = spatial::Target::of(goal);
+    spatial::arm_poses(path, title, &poses, &spec.obstacles, Some(&target))
+}
+
 /// Rejection samples the pair-marginal figure compares the model's with.
 const SPATIAL_REFERENCE: usize = 20_000;
 /// Model samples the 3-D pose figure picks its poses from, in draw order.
@@ -130,6 +154,7 @@ fn render_spatial(
         &format!("{}: model samples (blue free, red colliding)", f.scene.name),
         &free,
         solids,
+        None,
     )?;
     let pb = crate::progress::bar(SPATIAL_REFERENCE as u64, "reference");
     let mut rng = Prng::seed_from_u64(crate::seeds::derive(

@@ -24,6 +24,36 @@ pub(crate) use poses::arm_poses;
 /// An obstacle of a spatial scene, in metres: the scene file's own sphere or box.
 pub(crate) use armflow_scene_file::Obstacle as Solid;
 
+/// A target the pose figure marks: a tool point, with the axes of the frame asked for (each a
+/// unit vector in the world) for a pose goal.
+pub(crate) struct Target {
+    /// The point, metres.
+    pub point: [f32; 3],
+    /// The frame's x, y and z axes; `None` for a position goal.
+    pub axes: Option<[[f32; 3]; 3]>,
+}
+
+impl Target {
+    /// The target of `goal`.
+    pub(crate) fn of(goal: &armflow_core::reach::Goal) -> Self {
+        use armflow_core::reach::Goal;
+        match goal {
+            Goal::Pose { position, rotation } => {
+                let m = rotation.to_rotation_matrix();
+                let col = |j: usize| [m[(0, j)], m[(1, j)], m[(2, j)]];
+                Self {
+                    point: *position,
+                    axes: Some([col(0), col(1), col(2)]),
+                }
+            }
+            Goal::Position(p) => Self {
+                point: *p,
+                axes: None,
+            },
+        }
+    }
+}
+
 /// One arm pose: its joints and capsules, and whether it collides.
 pub(crate) struct Pose {
     /// The frame origins in metres, base first, drawn as joints.

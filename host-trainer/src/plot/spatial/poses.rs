@@ -4,7 +4,7 @@
 #![allow(clippy::wildcard_imports)]
 use super::render::*;
 use super::text::*;
-use super::{Pose, Solid};
+use super::{Pose, Solid, Target};
 use crate::plot::canvas::{Area, COLLIDING, OBSTACLE, pe, render_png};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -22,10 +22,22 @@ use std::path::Path;
 /// edges; the oblique view shows the poses' shadows on a ground grid at the lowest height
 /// anything reaches (or 0). Axes are in metres with equal aspect ratio.
 ///
+/// With a `target`, its point is marked and, for a pose, its frame's axes drawn (x red, y
+/// green, z blue), over everything else.
+///
 /// Errors on a drawing failure.
-pub(crate) fn arm_poses(path: &Path, title: &str, poses: &[Pose], solids: &[Solid]) -> Result<()> {
+pub(crate) fn arm_poses(
+    path: &Path,
+    title: &str,
+    poses: &[Pose],
+    solids: &[Solid],
+    target: Option<&Target>,
+) -> Result<()> {
     let shown = choose_poses(poses);
-    let world = World::new(&shown, solids);
+    let mut world = World::new(&shown, solids);
+    if let Some(t) = target {
+        world.mark(t);
+    }
     let (w, h) = (1600u32, 820u32);
     let (top, bottom) = (48u32, 44u32);
     render_png(path, (w, h), |root| {
@@ -177,6 +189,8 @@ pub(crate) struct World {
     pub(crate) colliding_shown: usize,
     pub(crate) spheres: usize,
     pub(crate) boxes: usize,
+    /// A marked target: whether it has axes.
+    pub(crate) target: Option<bool>,
 }
 
 impl World {
@@ -289,7 +303,22 @@ impl World {
             colliding_shown,
             spheres,
             boxes,
+            target: None,
         }
+    }
+
+    /// Adds `target`'s marker, its axes a tenth of the ground's larger side long.
+    pub(crate) fn mark(&mut self, target: &Target) {
+        let g = &self.ground;
+        let len = 0.1 * (g.x.1 - g.x.0).max(g.y.1 - g.y.0);
+        let p = v3(target.point);
+        self.prims.push(Prim::Target {
+            p,
+            axes: target.axes.map(|a| a.map(v3)),
+            len,
+        });
+        self.extent.push((p, len));
+        self.target = Some(target.axes.is_some());
     }
 
     /// Draws one view filling `panel`: the ground, shadows (oblique only), the solids and poses
@@ -527,6 +556,11 @@ impl World {
         if !poses.is_empty() {
             items.push((Swatch::Joint, "joints".to_string()));
         }
+        match self.target {
+            Some(true) => items.push((Swatch::Target, "target frame (x, y, z)".to_string())),
+            Some(false) => items.push((Swatch::Target, "target point".to_string())),
+            None => {}
+        }
         if self.spheres > 0 {
             items.push((Swatch::Ball, plural(self.spheres, "sphere")));
         }
@@ -581,6 +615,7 @@ pub(crate) enum Swatch {
     Ball,
     Box,
     Shadow,
+    Target,
     None,
 }
 
@@ -619,6 +654,18 @@ impl Swatch {
                 .map_err(pe)
             }
             Self::Shadow => line(mix(SHADOW, WHITE, 0.5), 6),
+            Self::Target => {
+                for (i, colour) in AXIS_COLOURS.iter().enumerate() {
+                    let dx = 7 * i as i32;
+                    area.draw(&PathElement::new(
+                        vec![(x + 4 + dx, y + 6), (x + 8 + dx, y - 7)],
+                        colour.stroke_width(3),
+                    ))
+                    .map_err(pe)?;
+                }
+                area.draw(&Circle::new((x + 5, y + 6), 4, BLACK.filled()))
+                    .map_err(pe)
+            }
             Self::None => Ok(()),
         }
     }

@@ -175,7 +175,20 @@ pub(crate) enum Prim {
         corners: [V3; 4],
         normal: V3,
     },
+    /// A target: its point, and its frame's axes (x, y, z) when it has an orientation.
+    Target {
+        p: V3,
+        axes: Option<[V3; 3]>,
+        len: f64,
+    },
 }
+
+/// The colours of a frame's x, y and z axes.
+pub(crate) const AXIS_COLOURS: [RGBColor; 3] = [
+    RGBColor(215, 40, 40),
+    RGBColor(30, 160, 60),
+    RGBColor(40, 80, 220),
+];
 
 /// The ground grid: `x` and `y` ranges (multiples of `step`), its height and the top of the
 /// z axis.
@@ -301,6 +314,8 @@ pub(crate) fn prim_depth(p: &Prim, cam: &Camera) -> f64 {
         Prim::Joint { p, r } => cam.depth(p) + r,
         Prim::Ball { c, .. } => cam.depth(c),
         Prim::Face { corners, .. } => corners.iter().map(|&q| cam.depth(q)).sum::<f64>() / 4.0,
+        // Over everything: a marker no obstacle may hide.
+        Prim::Target { .. } => f64::INFINITY,
     }
 }
 
@@ -365,6 +380,7 @@ pub(crate) fn draw_prim(area: &Area, s: &Screen, p: &Prim, k: f64) -> Result<()>
             }
             Ok(())
         }
+        Prim::Target { p, axes, len } => target(area, s, p, axes, len, k),
         Prim::Face { corners, normal } => {
             let pts: Vec<(i32, i32)> = corners.iter().map(|&q| ip(s.px(q))).collect();
             let facing = dot(normal, s.cam.toward);
@@ -397,6 +413,31 @@ pub(crate) fn draw_prim(area: &Area, s: &Screen, p: &Prim, k: f64) -> Result<()>
             .map_err(pe)
         }
     }
+}
+
+/// A target marker: a ringed dot at `p`, and its frame's axes as arrows of length `len` (in
+/// [`AXIS_COLOURS`]) when it has an orientation.
+fn target(area: &Area, s: &Screen, p: V3, axes: Option<[V3; 3]>, len: f64, k: f64) -> Result<()> {
+    let c = ip(s.px(p));
+    if let Some(axes) = axes {
+        for (axis, colour) in axes.iter().zip(AXIS_COLOURS) {
+            let tip = ip(s.px(add(p, axis.map(|v| v * len))));
+            area.draw(&PathElement::new(
+                vec![c, tip],
+                WHITE.stroke_width((6.0 * k) as u32),
+            ))
+            .map_err(pe)?;
+            area.draw(&PathElement::new(
+                vec![c, tip],
+                colour.stroke_width((3.0 * k) as u32),
+            ))
+            .map_err(pe)?;
+            disc(area, tip, 3.5 * k, colour.filled())?;
+        }
+    }
+    disc(area, c, 7.0 * k, WHITE.filled())?;
+    disc(area, c, 5.5 * k, BLACK.filled())?;
+    disc(area, c, 2.5 * k, RGBColor(250, 200, 40).filled())
 }
 
 pub(crate) fn disc(area: &Area, c: (i32, i32), r: f64, style: ShapeStyle) -> Result<()> {

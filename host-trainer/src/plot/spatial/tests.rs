@@ -7,7 +7,7 @@ use super::pairs::*;
 use super::poses::*;
 use super::render::*;
 use super::text::*;
-use super::{Pose, Solid};
+use super::{Pose, Solid, Target};
 use crate::pairs::Range;
 use crate::plot::canvas::SAMPLE;
 use armflow_core::spatial::{
@@ -146,26 +146,42 @@ fn keep(path: &Path) {
     }
 }
 
+/// Draws a figure into `path` with `draw`, checks it is a PNG of some size and keeps it.
+fn render(path: &Path, draw: impl FnOnce(&Path) -> anyhow::Result<()>) {
+    draw(path).unwrap();
+    check_png(path);
+    keep(path);
+}
+
 #[test]
 fn renders_arm_poses_among_obstacles() {
     let solids = scene();
     let poses = poses();
     let dir = out_dir("spatial-poses");
-    let path = dir.join("arm-poses.png");
-    arm_poses(
-        &path,
-        "made-up 6-joint arm: 6 free and 2 colliding poses",
-        &poses,
-        &solids,
-    )
-    .unwrap();
-    check_png(&path);
-    keep(&path);
+    let title = "made-up 6-joint arm: 6 free and 2 colliding poses";
+    render(&dir.join("arm-poses.png"), |p| {
+        arm_poses(p, title, &poses, &solids, None)
+    });
     // No poses at all still draws the scene.
-    let empty = dir.join("arm-poses-empty.png");
-    arm_poses(&empty, "no poses", &[], &solids).unwrap();
-    check_png(&empty);
-    keep(&empty);
+    render(&dir.join("arm-poses-empty.png"), |p| {
+        arm_poses(p, "no poses", &[], &solids, None)
+    });
+    // A pose target and a position target, marked over the free poses.
+    let free: Vec<Pose> = poses.into_iter().filter(|p| !p.colliding).collect();
+    let tip = *free[0].joints.last().unwrap();
+    let turn = armflow_core::reach::Goal::pose(tip, [0.0, 0.0, 0.38268343, 0.9238795]).unwrap();
+    for (name, goal) in [
+        ("arm-poses-pose-target.png", turn),
+        (
+            "arm-poses-point-target.png",
+            armflow_core::reach::Goal::position(tip).unwrap(),
+        ),
+    ] {
+        let target = Target::of(&goal);
+        render(&dir.join(name), |p| {
+            arm_poses(p, "free poses and a target", &free, &solids, Some(&target))
+        });
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -201,30 +217,16 @@ fn renders_pair_marginals() {
     let reference = draw(100_000, 1.0);
     let dir = out_dir("spatial-pairs");
     let path = dir.join("pair-marginals.png");
-    pair_marginals(
-        &path,
-        "pair marginals: made-up 6-joint arm",
-        &samples,
-        &reference,
-        d,
-        &ranges,
-    )
-    .unwrap();
-    check_png(&path);
-    keep(&path);
+    let title = "pair marginals: made-up 6-joint arm";
+    render(&path, |p| {
+        pair_marginals(p, title, &samples, &reference, d, &ranges)
+    });
     // Two joints: one pair, one cell on each side of the diagonal.
     let two = |flat: &[f32]| -> Vec<f32> { flat.chunks(d).flat_map(|q| [q[1], q[2]]).collect() };
-    let small = dir.join("two-joints.png");
-    pair_marginals(
-        &small,
-        "two joints",
-        &two(&samples),
-        &two(&reference),
-        2,
-        &ranges[1..3],
-    )
-    .unwrap();
-    check_png(&small);
+    let (s2, r2) = (two(&samples), two(&reference));
+    render(&dir.join("two-joints.png"), |p| {
+        pair_marginals(p, "two joints", &s2, &r2, 2, &ranges[1..3])
+    });
     assert!(pair_marginals(&path, "bad", &samples, &reference, d, &ranges[..5]).is_err());
     let empty = [Range::new(1.0, 1.0); 6];
     assert!(pair_marginals(&path, "bad", &samples, &reference, d, &empty).is_err());
