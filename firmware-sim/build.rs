@@ -385,26 +385,7 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
         ),
     ];
     items.extend(scene::items(&inputs.scene, &inputs.scene_path));
-    let goals: Vec<String> = inputs
-        .goals
-        .iter()
-        .map(|g| {
-            let v: Vec<String> = g
-                .iter()
-                .map(|x| format!("f32::from_bits({:#010x})", x.to_bits()))
-                .collect();
-            format!("[{}]", v.join(", "))
-        })
-        .collect();
-    items.push((
-        "Pose goals `x, y, z, qx, qy, qz, qw` the image serves reach requests for
-         (`ARMFLOW_IMAGE_GOALS` at build time, cfg `armflow_reach`; none by default)."
-            .into(),
-        format!(
-            "pub const GOALS: &[[f32; 7]] = &[{}];",
-            goals.join(",\n    ")
-        ),
-    ));
+    items.push(goals_item(&inputs.goals));
     for (s, v) in SETTINGS.iter().zip(inputs.settings) {
         items.push((
             format!(
@@ -415,6 +396,29 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
         ));
     }
     items
+}
+
+/// The item of the pose goals the image serves reach requests for, each number by its bits.
+fn goals_item(goals: &[[f32; 7]]) -> (String, String) {
+    let goals: Vec<String> = goals
+        .iter()
+        .map(|g| {
+            let v: Vec<String> = g
+                .iter()
+                .map(|x| format!("f32::from_bits({:#010x})", x.to_bits()))
+                .collect();
+            format!("[{}]", v.join(", "))
+        })
+        .collect();
+    (
+        "Pose goals `x, y, z, qx, qy, qz, qw` the image serves reach requests for
+         (`ARMFLOW_IMAGE_GOALS` at build time, cfg `armflow_reach`; none by default)."
+            .into(),
+        format!(
+            "pub const GOALS: &[[f32; 7]] = &[{}];",
+            goals.join(",\n    ")
+        ),
+    )
 }
 
 /// `weights.rs`: the blob's parameters as one `static`, eight to a line.

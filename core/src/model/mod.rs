@@ -297,27 +297,6 @@ where
         }
         Ok(())
     }
-
-    /// Refuses a conditioning input of the wrong length and non-finite inputs, as every
-    /// evaluation does first.
-    fn check_inputs<'a>(
-        &self,
-        x: impl IntoIterator<Item = &'a f32>,
-        cond: &'a [f32],
-        t: f32,
-    ) -> Result<(), InferenceError> {
-        let want = self.arch.cond as usize;
-        if cond.len() != want {
-            return Err(InferenceError::CondLength {
-                expected: want,
-                found: cond.len(),
-            });
-        }
-        if !t.is_finite() || x.into_iter().chain(cond).any(|v| !v.is_finite()) {
-            return Err(InferenceError::NonFinite);
-        }
-        Ok(())
-    }
 }
 
 #[cfg(feature = "alloc")]
@@ -371,13 +350,33 @@ where
     }
 }
 
+/// Refuses a conditioning input that is not `want` long and non-finite inputs, as every
+/// evaluation does first (the `f32` model's and the quantised model's).
+pub(crate) fn check_inputs(
+    want: usize,
+    x: &[f32],
+    cond: &[f32],
+    t: f32,
+) -> Result<(), InferenceError> {
+    if cond.len() != want {
+        return Err(InferenceError::CondLength {
+            expected: want,
+            found: cond.len(),
+        });
+    }
+    if !t.is_finite() || x.iter().chain(cond).any(|v| !v.is_finite()) {
+        return Err(InferenceError::NonFinite);
+    }
+    Ok(())
+}
+
 impl<S, const D: usize, Z: Shape> VelocityField<D> for ModelInner<S, D, Z>
 where
     S: AsRef<[f32]>,
 {
     /// Evaluates the network once: one network evaluation.
     fn velocity(&self, x: &SVector<f32, D>, cond: &[f32], t: f32) -> Velocity<D> {
-        self.check_inputs(x.iter(), cond, t)?;
+        check_inputs(self.arch.cond as usize, x.as_slice(), cond, t)?;
         let mut storage = Z::Scratch::<f32>::empty();
         let Scratch {
             input,

@@ -348,16 +348,7 @@ where
         t: f32,
         mut layer: Option<LayerObserver<'_>>,
     ) -> Result<SVector<f32, D>, InferenceError> {
-        let k = self.shape.components();
-        if cond.len() != k {
-            return Err(InferenceError::CondLength {
-                expected: k,
-                found: cond.len(),
-            });
-        }
-        if !t.is_finite() || x.iter().chain(cond).any(|v| !v.is_finite()) {
-            return Err(InferenceError::NonFinite);
-        }
+        crate::model::check_inputs(self.shape.components(), x, cond, t)?;
         let p = self.time_row(t)?;
         let mut feat = self.shape.feature_buf();
         self.features(x, feat.as_mut());

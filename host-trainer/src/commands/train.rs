@@ -166,31 +166,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         // Both would pair across goals: a goal model starts from one Gaussian, paired fresh.
         recipe.ot_chunk = 1;
     }
-
-    let bar = progress::bar(args.data as u64, "data");
-    let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Data));
-    let margin_choice = match args.margin {
-        Some(_) => None,
-        None => {
-            let spinner = progress::spinner("margin choice".to_string());
-            let c = crate::margin_choice::choose(&scene, args.seed)?;
-            spinner.finish_and_clear();
-            Some(c)
-        }
-    };
-    let margin = args
-        .margin
-        .or(margin_choice.as_ref().map(|c| c.margin()))
-        .unwrap_or(0.0);
-    let opts = Rejection {
-        margin: (margin > 0.0).then_some(margin),
-    };
-    let data = data::rejection_sample(&*scene.check, args.data, &mut rng, opts, |k| {
-        bar.set_position(k as u64)
-    })
-    .map_err(|e| input(format!("{}: {e}", scene.name)))?;
-    bar.finish_and_clear();
-
+    let (data, margin, margin_choice) = training_data(args, &scene)?;
     let (k, method) = match (args.components, args.goal) {
         (_, Some(_)) => (1, args.component_method),
         (ComponentCount::Auto, None) => (AUTO_COMPONENTS, AUTO_METHOD),
@@ -248,71 +224,118 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     pairing.finish_and_clear();
     steps.finish_and_clear();
 
-    let mut choice = None;
-    let (arch, values) = if args.no_bake {
-        (trained.arch, trained.params)
-    } else {
-        // A goal model's samples depend on the goal, so no goal-free measurement can choose
-        // its solver: it is baked for the default grid, which reach runs at 1, 2, 4 or 8.
-        let measure = args.goal.is_none() && !measure_given(args);
-        let (solver, steps) = if measure {
-            let embedded = format::encode(&trained.arch, &trained.params)?;
-            let w = crate::weights::LoadedWeights::from_bytes(&embedded, "the trained model")?;
-            let c = solver_choice::choose(&scene, &w, args.seed, solver_choice::CHOICE_SAMPLES)?;
-            let chosen = c.solver();
-            choice = Some(c);
-            chosen
-        } else {
-            (recipe.solver, recipe.solver_steps)
-        };
-        let model =
-            crate::model::from_params(trained.arch, trained.params).context("the trained model")?;
-        let (mut arch, values) = model.bake(solver, steps)?;
-        if args.goal.is_some() && !measure_given(args) {
-            // The table holds the midpoint-4 grid, on which Euler 1, 2, 4 and 8 all run; the
-            // default is Euler x 2, the cheapest per valid solution on panda-shelf (README,
-            // "Reaching a pose").
-            (arch.solver, arch.steps) = GOAL_DEFAULT_SOLVER;
-        }
-        (arch, values)
-    };
-    let bytes = format::encode(&arch, &values)?;
-    let params = arch.param_count();
-
+    let final_loss = trained.loss.last().map_or(f32::NAN, |l| l.1);
     let loss_csv = crate::weights::loss_path(&args.out);
     let mut curve = String::from("step,loss\n");
     for (s, l) in &trained.loss {
         curve.push_str(&format!("{s},{l}\n"));
     }
+    let (arch, values, choice) = baked(args, &scene, &recipe, trained)?;
+    let bytes = format::encode(&arch, &values)?;
     crate::io::write_atomic(&loss_csv, curve.as_bytes())?;
     crate::io::write_atomic(&args.out, &bytes)?;
-    let int8 = if args.int8 {
-        let name = args.out.display().to_string();
-        let w = crate::weights::LoadedWeights::from_bytes(&bytes, &name)?;
-        let (q, _) = crate::quantize::quantize(&w, &crate::quantize::Options::default())?;
-        let path = crate::quantize::int8_path(&args.out);
-        crate::io::write_atomic(&path, &armflow_core::quant::encode(&q)?)?;
-        Some(path)
-    } else {
-        None
-    };
     Ok(Report {
         steps: recipe.steps,
-        final_loss: trained.loss.last().map_or(f32::NAN, |l| l.1),
+        final_loss,
         wall_seconds: start.elapsed().as_secs_f64(),
         data: args.data,
-        params,
+        params: arch.param_count(),
         weight_bytes: bytes.len(),
         out: args.out.clone(),
         loss_csv,
         components: mixture.as_ref().map_or(0, |m| m.k),
         component_method: partition.as_ref().map(|_| method.name()),
         pieces: partition.as_ref().map(|p| p.pieces),
-        int8,
+        int8: write_int8(args, &bytes)?,
         margin,
         margin_choice,
         solver_choice: choice,
     })
+}
+
+/// The training configurations: `--data` free ones, rejection-sampled clear of the obstacles
+/// by the margin (`--margin`, or the one chosen on held-out data); with the margin and its
+/// choice.
+fn training_data(
+    args: &TrainArgs,
+    scene: &LoadedScene,
+) -> Result<(Vec<f32>, f32, Option<crate::margin_choice::MarginChoice>)> {
+    let bar = progress::bar(args.data as u64, "data");
+    let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Data));
+    let margin_choice = match args.margin {
+        Some(_) => None,
+        None => {
+            let spinner = progress::spinner("margin choice".to_string());
+            let c = crate::margin_choice::choose(scene, args.seed)?;
+            spinner.finish_and_clear();
+            Some(c)
+        }
+    };
+    let margin = args
+        .margin
+        .or(margin_choice.as_ref().map(|c| c.margin()))
+        .unwrap_or(0.0);
+    let opts = Rejection {
+        margin: (margin > 0.0).then_some(margin),
+    };
+    let data = data::rejection_sample(&*scene.check, args.data, &mut rng, opts, |k| {
+        bar.set_position(k as u64)
+    })
+    .map_err(|e| input(format!("{}: {e}", scene.name)))?;
+    bar.finish_and_clear();
+    Ok((data, margin, margin_choice))
+}
+
+/// The trained model as it is written: its time term baked into a table (unless `--no-bake`)
+/// for the solver given, measured (`solver_choice`) or, for a goal model, the default; with the
+/// measured choice.
+fn baked(
+    args: &TrainArgs,
+    scene: &LoadedScene,
+    recipe: &Recipe,
+    trained: train::Trained,
+) -> Result<(armflow_core::Arch, Vec<f32>, Option<solver_choice::Choice>)> {
+    if args.no_bake {
+        return Ok((trained.arch, trained.params, None));
+    }
+    let mut choice = None;
+    // A goal model's samples depend on the goal, so no goal-free measurement can choose its
+    // solver: it is baked for the default grid, which reach runs at 1, 2, 4 or 8.
+    let measure = args.goal.is_none() && !measure_given(args);
+    let (solver, steps) = if measure {
+        let embedded = format::encode(&trained.arch, &trained.params)?;
+        let w = crate::weights::LoadedWeights::from_bytes(&embedded, "the trained model")?;
+        let c = solver_choice::choose(scene, &w, args.seed, solver_choice::CHOICE_SAMPLES)?;
+        let chosen = c.solver();
+        choice = Some(c);
+        chosen
+    } else {
+        (recipe.solver, recipe.solver_steps)
+    };
+    let model =
+        crate::model::from_params(trained.arch, trained.params).context("the trained model")?;
+    let (mut arch, values) = model.bake(solver, steps)?;
+    if args.goal.is_some() && !measure_given(args) {
+        // The table holds the midpoint-4 grid, on which Euler 1, 2, 4 and 8 all run; the
+        // default is Euler x 2, the cheapest per valid solution on panda-shelf (README,
+        // "Reaching a pose").
+        (arch.solver, arch.steps) = GOAL_DEFAULT_SOLVER;
+    }
+    Ok((arch, values, choice))
+}
+
+/// With `--int8`: the quantised copy of the weight file `bytes`, written beside `--out`; its
+/// path.
+fn write_int8(args: &TrainArgs, bytes: &[u8]) -> Result<Option<PathBuf>> {
+    if !args.int8 {
+        return Ok(None);
+    }
+    let name = args.out.display().to_string();
+    let w = crate::weights::LoadedWeights::from_bytes(bytes, &name)?;
+    let (q, _) = crate::quantize::quantize(&w, &crate::quantize::Options::default())?;
+    let path = crate::quantize::int8_path(&args.out);
+    crate::io::write_atomic(&path, &armflow_core::quant::encode(&q)?)?;
+    Ok(Some(path))
 }
 
 /// `armflow train`: trains and prints a summary (or one JSON object with `--json`).
