@@ -111,11 +111,11 @@ impl LoadedScene {
         }
     }
 
-    /// Refuses a planar scene for `what` (a tool goal needs a spatial arm): the one-line
-    /// input error every goal command gives.
-    pub fn require_spatial(&self, what: &str) -> anyhow::Result<()> {
+    /// The spatial scene, or for a planar one the one-line input error every goal command
+    /// gives (`what`, a tool goal, needs a spatial arm).
+    pub fn require_spatial(&self, what: &str) -> anyhow::Result<&SpatialSpec> {
         match self.spatial() {
-            Some(_) => Ok(()),
+            Some(spec) => Ok(spec),
             None => Err(crate::error::input(format!(
                 "{}: {what} needs a spatial arm (a planar arm's tool has no pose to reach)",
                 self.name

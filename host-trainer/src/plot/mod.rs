@@ -103,10 +103,7 @@ pub fn reach_figure(
     title: &str,
     path: &Path,
 ) -> Result<()> {
-    scene.require_spatial("the reach figure")?;
-    let Some(spec) = scene.spatial() else {
-        return Ok(());
-    };
+    let spec = scene.require_spatial("the reach figure")?;
     let poses: Vec<spatial::Pose> = solutions
         .iter()
         .map(|q| spatial::Pose::of(&*scene.check, q))

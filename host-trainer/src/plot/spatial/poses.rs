@@ -189,8 +189,6 @@ pub(crate) struct World {
     pub(crate) colliding_shown: usize,
     pub(crate) spheres: usize,
     pub(crate) boxes: usize,
-    /// A marked target: whether it has axes.
-    pub(crate) target: Option<bool>,
 }
 
 impl World {
@@ -303,7 +301,6 @@ impl World {
             colliding_shown,
             spheres,
             boxes,
-            target: None,
         }
     }
 
@@ -318,7 +315,6 @@ impl World {
             len,
         });
         self.extent.push((p, len));
-        self.target = Some(target.axes.is_some());
     }
 
     /// Draws one view filling `panel`: the ground, shadows (oblique only), the solids and poses
@@ -556,7 +552,12 @@ impl World {
         if !poses.is_empty() {
             items.push((Swatch::Joint, "joints".to_string()));
         }
-        match self.target {
+        // A marked target, and whether it has axes.
+        let target = self.prims.iter().find_map(|p| match p {
+            Prim::Target { axes, .. } => Some(axes.is_some()),
+            _ => None,
+        });
+        match target {
             Some(true) => items.push((Swatch::Target, "target frame (x, y, z)".to_string())),
             Some(false) => items.push((Swatch::Target, "target point".to_string())),
             None => {}
