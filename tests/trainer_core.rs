@@ -1,4 +1,4 @@
-//! Trainer against core: the candle network the trainer optimises and the core's evaluation of the
+//! Trainer against core: the network the trainer optimises and the core's evaluation of the
 //! exported weights agree, for 2-, 3- and 4-link models; training is reproducible to the byte;
 //! baking keeps the velocities bit for bit.
 
@@ -72,12 +72,12 @@ fn trainer_forward_matches_the_core_for_2_3_and_4_links_with_and_without_compone
         {
             row[(uniform(&mut rng, 0.0, 1.0) * width as f32) as usize % width] = 1.0;
         }
-        let candle = forward_batch(&arch, field.params(), &x, &cond, &t).unwrap();
+        let trainer = forward_batch(&arch, field.params(), &x, &cond, &t).unwrap();
         let (mut num, mut den) = (0.0f64, 0.0f64);
         for i in 0..n {
             let c = &cond[i * width..(i + 1) * width];
             let core = field.velocity(&x[i * d..(i + 1) * d], c, t[i]).unwrap();
-            for (a, b) in core.iter().zip(&candle[i * d..(i + 1) * d]) {
+            for (a, b) in core.iter().zip(&trainer[i * d..(i + 1) * d]) {
                 num += ((a - b) as f64).powi(2);
                 den += (*a as f64).powi(2);
             }

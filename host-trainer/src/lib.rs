@@ -24,7 +24,7 @@
 //! | [`quantize`] | post-training quantisation into the core's integer model, and loading it |
 //! | [`sampling`] | drawing many configurations through the core's sampler, on every core |
 //! | [`torch`] | converting the seed's `PyTorch` `safetensors` into the core's format |
-//! | [`train`] | conditional flow matching on candle: the recipe, OT pairing, the training loop |
+//! | [`train`] | conditional flow matching: the recipe, OT pairing, the network and its gradient, `AdamW`, the training loop |
 //! | [`plot`] | the PNG figures |
 //! | [`seeds`] | deriving independent seeds from one user seed |
 //! | [`solver_choice`] | a model's default solver, chosen by measuring every candidate |

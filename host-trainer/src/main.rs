@@ -5,12 +5,6 @@ use armflow_trainer::{commands, error};
 use clap::Parser;
 
 fn main() {
-    // Candle's CPU matrix products size their thread pool from RAYON_NUM_THREADS; for this
-    // project's small matrices one thread measured faster than two (less synchronisation).
-    if std::env::var_os("RAYON_NUM_THREADS").is_none() {
-        // SAFETY: nothing else runs yet, so no other thread can read the environment meanwhile.
-        unsafe { std::env::set_var("RAYON_NUM_THREADS", "1") };
-    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bake(a) => commands::bake::run(&a),

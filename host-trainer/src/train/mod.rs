@@ -1,4 +1,5 @@
-//! Training the velocity field with conditional flow matching, on candle's CPU backend.
+//! Training the velocity field with conditional flow matching: the network, its gradient and
+//! `AdamW` on the CPU, single-threaded.
 //!
 //! The loss, interpolant and target are the seed's: `x_t = (1 - t) x0 + t x1`, regress
 //! `v(x_t, t)` on `x1 - x0` with a mean squared error, `AdamW`. What this adds, each measured in
@@ -20,6 +21,7 @@
 //! embedding) are computed by the core's own functions, so a seed gives the same bytes on every
 //! run and the trained network is the one the core evaluates.
 
+mod adamw;
 mod net;
 mod pairing;
 mod recipe;
@@ -30,12 +32,11 @@ pub use recipe::{
     MIXTURE_CHANNELS, Mixture, PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING, Recipe,
 };
 
+use adamw::AdamW;
 use anyhow::{Result, ensure};
 use armflow_core::rng::{Prng, SeedableRng, uniform01};
 use armflow_core::{Arch, TimeConditioning};
-use candle_core::{DType, Device, Tensor};
-use candle_nn::{AdamW, Optimizer, ParamsAdamW};
-use net::Net;
+use net::{Net, Tape};
 use pairing::{index, normals};
 
 /// A trained model: the architecture (time embedded), its parameters in the core's tensor order,
@@ -139,33 +140,33 @@ pub fn train(
         arch.goal = Some(g.encoding);
     }
     let periodic = recipe.periodic(d);
-    let dev = Device::Cpu;
     let mut rng = Prng::seed_from_u64(recipe.seed);
-    let net = Net::new(&arch, &mut rng, &dev)?;
-    let mut opt = optimizer(&net, recipe)?;
-    let mut ema = copy_vars(&net)?;
+    let mut net = Net::new(&arch, &mut rng);
+    let mut opt = AdamW::new(net.zeros(), recipe.lr, recipe.weight_decay);
+    let mut ema = net.tensors.clone();
+    let mut grads = net.zeros();
+    let mut tape = Tape::default();
     let pairs = fixed_pairs(data, d, recipe, mixture, &periodic, &mut rng, &mut pairing);
     let mut batch = Batch::new(recipe.batch, d, k, w);
     let mut log = LossLog::new(recipe);
     let goals = goal.map(|g| g.cond.as_slice());
     for step in 0..recipe.steps {
-        opt.set_learning_rate(recipe.lr_at(step));
+        opt.lr = recipe.lr_at(step);
         batch.draw(&mut rng, data, pairs.as_ref(), goals);
         batch.interpolate(&periodic);
-        let l = batch.loss(&arch, &net, &dev)?;
-        opt.backward_step(&l)?;
+        let l = batch.loss(&arch, &net, &mut tape, &mut grads)?;
+        opt.step(&mut net.tensors, &grads);
         if recipe.ema > 0.0 {
-            for (e, v) in ema.iter_mut().zip(&net.vars) {
-                *e = ((&*e * recipe.ema)? + (v.as_tensor().detach() * (1.0 - recipe.ema))?)?;
+            let (keep, take) = (recipe.ema as f32, (1.0 - recipe.ema) as f32);
+            for (e, v) in ema.iter_mut().zip(&net.tensors) {
+                for (e, &v) in e.iter_mut().zip(v) {
+                    *e = *e * keep + v * take;
+                }
             }
         }
-        log.add(step, l.to_scalar::<f32>()?, &mut progress);
+        log.add(step, l, &mut progress);
     }
-    let finals: Vec<Tensor> = if recipe.ema > 0.0 {
-        ema
-    } else {
-        net.vars.iter().map(|v| v.as_tensor().clone()).collect()
-    };
+    let finals = if recipe.ema > 0.0 { ema } else { net.tensors };
     let table = mixture.map(|m| [&m.weights[..], &m.means[..], &m.scales[..]]);
     let params = net::export(&arch, &finals, table)?;
     Ok(Trained {
@@ -192,29 +193,6 @@ fn check_data(data: &[f32], d: usize, recipe: &Recipe, mixture: Option<&Mixture>
         );
     }
     Ok(())
-}
-
-/// `AdamW` over the network's variables at the recipe's learning rate and weight decay.
-fn optimizer(net: &Net, recipe: &Recipe) -> Result<AdamW> {
-    Ok(AdamW::new(
-        net.vars.clone(),
-        ParamsAdamW {
-            lr: recipe.lr,
-            beta1: 0.9,
-            beta2: 0.999,
-            eps: 1e-8,
-            weight_decay: recipe.weight_decay,
-        },
-    )?)
-}
-
-/// A copy of the network's variables (the EMA's starting point).
-fn copy_vars(net: &Net) -> Result<Vec<Tensor>> {
-    Ok(net
-        .vars
-        .iter()
-        .map(|v| v.as_tensor().copy())
-        .collect::<candle_core::Result<_>>()?)
 }
 
 /// `(noise, data, component)` for every pair, fixed for the whole run (no components: empty).
@@ -331,21 +309,17 @@ impl Batch {
         }
     }
 
-    /// The mean squared error of the network's velocity against the target.
-    fn loss(&self, arch: &Arch, net: &Net, dev: &Device) -> Result<Tensor> {
-        let (b, d) = (self.b, self.d);
+    /// The mean squared error of the network's velocity against the target, with its
+    /// gradient written into `grads`.
+    fn loss(&self, arch: &Arch, net: &Net, tape: &mut Tape, grads: &mut [Vec<f32>]) -> Result<f32> {
         let cond = if self.w > 0 {
             self.goals.clone()
         } else {
             one_hot(&self.labels, self.k)
         };
         let (feat, emb) = inputs(arch, &self.xt, &cond, &self.t)?;
-        let feat = Tensor::from_vec(feat, (b, arch.input_width() as usize), dev)?;
-        let emb = Tensor::from_vec(emb, (b, arch.time_dim() as usize), dev)?;
-        let target_t = Tensor::from_slice(&self.target, (b, d), dev)?;
-        let p: Vec<Tensor> = net.vars.iter().map(|v| v.as_tensor().clone()).collect();
-        let out = net.forward(&p, &feat, &emb)?;
-        Ok((out - target_t)?.sqr()?.mean_all()?)
+        net.forward(&feat, &emb, tape);
+        Ok(net.backward(&feat, &emb, &self.target, tape, grads))
     }
 }
 
@@ -379,6 +353,3 @@ impl LossLog {
         }
     }
 }
-
-/// Zero-sized check that the tensor type used is f32 throughout.
-const _: DType = DType::F32;

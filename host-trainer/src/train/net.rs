@@ -1,11 +1,18 @@
-//! The candle network the trainer optimises: the core's architecture, one `Var` per Linear
-//! weight and bias, and the one mapping between its layers and the core's tensor roles.
+//! The network the trainer optimises: the core's architecture as plain `f32` tensors (one per
+//! Linear weight and bias), its forward pass and its gradient written out over ndarray's matrix
+//! products, and the one mapping between its layers and the core's tensor roles.
+//!
+//! The gradient is the chain rule through the four layer kinds the architecture has (a Linear,
+//! the activation, the residual sum, the mean squared error), so no automatic differentiation
+//! is needed; `tests/trainer_core.rs` checks the forward pass against the core and
+//! `gradient_matches_finite_differences` below checks the backward pass.
 
 use super::inputs;
 use anyhow::{Result, bail, ensure};
 use armflow_core::rng::{Prng, uniform01};
 use armflow_core::{Activation, Arch, Tensor as Role};
-use candle_core::{Device, Tensor, Var};
+use ndarray::linalg::general_mat_mul;
+use ndarray::{ArrayView2, ArrayViewMut2};
 
 /// `PyTorch`'s default initialisation of a Linear: uniform in `+-1/sqrt(fan_in)`.
 fn init(rng: &mut Prng, len: usize, fan_in: usize) -> Vec<f32> {
@@ -13,7 +20,7 @@ fn init(rng: &mut Prng, len: usize, fan_in: usize) -> Vec<f32> {
     (0..len).map(|_| (2.0 * uniform01(rng) - 1.0) * b).collect()
 }
 
-/// A Linear layer of the network, in the order its `Var`s are created and initialised.
+/// A Linear layer of the network, in the order its tensors are created and initialised.
 #[derive(Clone, Copy)]
 enum Layer {
     /// The input projection of `[features, conditioning]`.
@@ -26,7 +33,8 @@ enum Layer {
     Out,
 }
 
-/// Where a layer's weight sits in [`Net::vars`] (its bias is the next one), for `blocks` blocks.
+/// Where a layer's weight sits in [`Net::tensors`] (its bias is the next one), for `blocks`
+/// blocks.
 const fn slot(layer: Layer, blocks: usize) -> usize {
     match layer {
         Layer::In => 0,
@@ -36,9 +44,69 @@ const fn slot(layer: Layer, blocks: usize) -> usize {
     }
 }
 
-/// The candle network: the core's architecture, one `Var` per tensor, Linear weights `[out, in]`.
+/// `c = alpha a b + beta c` for row-major `a` (`m x k`, or `k x m` read transposed when
+/// `ta`), `b` (`k x n`, or `n x k` when `tb`) and `c` (`m x n`).
+#[allow(clippy::too_many_arguments)]
+fn gemm(
+    (m, k, n): (usize, usize, usize),
+    a: &[f32],
+    ta: bool,
+    b: &[f32],
+    tb: bool,
+    beta: f32,
+    c: &mut [f32],
+) {
+    let view = |v, rows, cols, t| {
+        let shape = if t { (cols, rows) } else { (rows, cols) };
+        let x = ArrayView2::from_shape(shape, v).expect("internal: a matrix's length");
+        if t { x.reversed_axes() } else { x }
+    };
+    let (a, b) = (view(a, m, k, ta), view(b, k, n, tb));
+    let mut c = ArrayViewMut2::from_shape((m, n), c).expect("internal: a matrix's length");
+    general_mat_mul(1.0, &a, &b, beta, &mut c);
+}
+
+/// Adds each column of `g` (`rows x cols`, row-major) into `out` (`cols`).
+fn column_sums(g: &[f32], cols: usize, out: &mut [f32]) {
+    out.fill(0.0);
+    for row in g.chunks_exact(cols) {
+        for (o, x) in out.iter_mut().zip(row) {
+            *o += x;
+        }
+    }
+}
+
+/// The logistic function `s(x) = 1 / (1 + e^-x)`; `SiLU` is `x s(x)`.
+fn sigmoid(x: f32) -> f32 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+/// The activations and gradients of one batch: every buffer the forward and backward passes
+/// write, kept between steps so that a step allocates nothing.
+#[derive(Default)]
+pub(crate) struct Tape {
+    /// Rows of the batch the buffers are sized for.
+    rows: usize,
+    /// The hidden state entering each block, then the last block's output (`blocks + 1`).
+    hidden: Vec<Vec<f32>>,
+    /// Each block's pre-activation.
+    pre: Vec<Vec<f32>>,
+    /// The velocities.
+    pub(crate) out: Vec<f32>,
+    /// The gradient of the loss with respect to the velocities, then to the hidden state.
+    grad_out: Vec<f32>,
+    grad_hidden: Vec<f32>,
+    grad_pre: Vec<f32>,
+    grad_in: Vec<f32>,
+}
+
+/// The network: the core's architecture, one tensor per Linear weight (`[out, in]`, row-major)
+/// and bias, in [`slot`] order.
 pub(crate) struct Net {
-    pub(crate) vars: Vec<Var>,
+    /// The weights and biases.
+    pub(crate) tensors: Vec<Vec<f32>>,
+    /// `(out, in)` of each Linear, in order.
+    shapes: Vec<(usize, usize)>,
     blocks: usize,
     activation: Activation,
     residual: bool,
@@ -46,7 +114,17 @@ pub(crate) struct Net {
 
 impl Net {
     /// A freshly initialised network (`PyTorch`'s Linear initialisation, from `rng`).
-    pub(crate) fn new(arch: &Arch, rng: &mut Prng, dev: &Device) -> Result<Self> {
+    pub(crate) fn new(arch: &Arch, rng: &mut Prng) -> Self {
+        let mut net = Self::shaped(arch, Vec::new());
+        for &(o, i) in &net.shapes {
+            net.tensors.push(init(rng, o * i, i));
+            net.tensors.push(init(rng, o, i));
+        }
+        net
+    }
+
+    /// A network of `arch` holding `tensors` (empty, to be filled in [`slot`] order).
+    fn shaped(arch: &Arch, tensors: Vec<Vec<f32>>) -> Self {
         let (c, f, e, d) = (
             arch.channels as usize,
             arch.input_width() as usize,
@@ -56,77 +134,216 @@ impl Net {
         let mut shapes = vec![(c, f), (c, e)];
         shapes.extend((0..arch.blocks).map(|_| (c, c)));
         shapes.push((d, c));
-        let mut vars = Vec::new();
-        for (o, i) in shapes {
-            let w = Tensor::from_vec(init(rng, o * i, i), (o, i), dev)?;
-            let b = Tensor::from_vec(init(rng, o, i), o, dev)?;
-            vars.push(Var::from_tensor(&w)?);
-            vars.push(Var::from_tensor(&b)?);
-        }
-        Ok(Self::shaped(arch, vars))
-    }
-
-    fn shaped(arch: &Arch, vars: Vec<Var>) -> Self {
         Self {
-            vars,
+            tensors,
+            shapes,
             blocks: arch.blocks as usize,
             activation: arch.activation,
             residual: arch.residual,
         }
     }
 
-    /// The velocities of a batch, with the layers' tensors `p` in [`Net::vars`] order.
-    pub(crate) fn forward(&self, p: &[Tensor], feat: &Tensor, emb: &Tensor) -> Result<Tensor> {
-        let lin = |x: &Tensor, layer: Layer| -> Result<Tensor> {
-            let i = slot(layer, self.blocks);
-            Ok(x.matmul(&p[i].t()?)?.broadcast_add(&p[i + 1])?)
-        };
-        let mut h = (lin(feat, Layer::In)? + lin(emb, Layer::Time)?)?;
-        for l in 0..self.blocks {
-            let z = lin(&h, Layer::Block(l))?;
-            let a = match self.activation {
-                Activation::Relu => z.relu()?,
-                Activation::Silu | Activation::SiluFast => candle_nn::ops::silu(&z)?,
-            };
-            h = if self.residual { (h + a)? } else { a };
+    /// Zeroed tensors of the network's shapes (gradients, optimiser moments).
+    pub(crate) fn zeros(&self) -> Vec<Vec<f32>> {
+        self.tensors.iter().map(|t| vec![0.0; t.len()]).collect()
+    }
+
+    /// `out = x W^T + b` for the Linear `layer` on `rows` rows, added to `out` when
+    /// `add`.
+    fn linear(&self, layer: Layer, x: &[f32], rows: usize, add: bool, out: &mut [f32]) {
+        let i = slot(layer, self.blocks);
+        let (o, inp) = self.shapes[i / 2];
+        if !add {
+            for row in out.chunks_exact_mut(o) {
+                row.copy_from_slice(&self.tensors[i + 1]);
+            }
+        } else {
+            for row in out.chunks_exact_mut(o) {
+                for (y, b) in row.iter_mut().zip(&self.tensors[i + 1]) {
+                    *y += b;
+                }
+            }
         }
-        lin(&h, Layer::Out)
+        gemm((rows, inp, o), x, false, &self.tensors[i], true, 1.0, out);
+    }
+
+    /// The velocities of a batch (`feat`, `emb` flat, one row each) into `tape.out`; `tape` keeps what [`Net::backward`] needs.
+    pub(crate) fn forward(&self, feat: &[f32], emb: &[f32], tape: &mut Tape) {
+        let (c, _) = self.shapes[0];
+        let d = self.shapes[self.shapes.len() - 1].0;
+        let rows = feat.len() / self.shapes[0].1.max(1);
+        if tape.rows != rows || tape.hidden.len() != self.blocks + 1 {
+            *tape = Tape {
+                rows,
+                hidden: vec![vec![0.0; rows * c]; self.blocks + 1],
+                pre: vec![vec![0.0; rows * c]; self.blocks],
+                out: vec![0.0; rows * d],
+                grad_out: vec![0.0; rows * d],
+                grad_hidden: vec![0.0; rows * c],
+                grad_pre: vec![0.0; rows * c],
+                grad_in: vec![0.0; rows * c],
+            };
+        }
+        self.linear(Layer::In, feat, rows, false, &mut tape.hidden[0]);
+        self.linear(Layer::Time, emb, rows, true, &mut tape.hidden[0]);
+        for l in 0..self.blocks {
+            let (before, after) = tape.hidden.split_at_mut(l + 1);
+            let (h, next) = (&before[l], &mut after[0]);
+            let z = &mut tape.pre[l];
+            self.linear(Layer::Block(l), h, rows, false, z);
+            for ((y, &z), &h) in next.iter_mut().zip(z.iter()).zip(h) {
+                let a = match self.activation {
+                    Activation::Relu => z.max(0.0),
+                    Activation::Silu | Activation::SiluFast => z * sigmoid(z),
+                };
+                *y = if self.residual { h + a } else { a };
+            }
+        }
+        self.linear(
+            Layer::Out,
+            &tape.hidden[self.blocks],
+            rows,
+            false,
+            &mut tape.out,
+        );
+    }
+
+    /// The mean squared error of the velocities the last [`Net::forward`] left in `tape`
+    /// against `target`, with its gradient with respect to every tensor written into `grads`
+    /// (shaped as [`Net::zeros`]).
+    pub(crate) fn backward(
+        &self,
+        feat: &[f32],
+        emb: &[f32],
+        target: &[f32],
+        tape: &mut Tape,
+        grads: &mut [Vec<f32>],
+    ) -> f32 {
+        let rows = tape.rows;
+        let (c, f) = self.shapes[0];
+        let e = self.shapes[1].1;
+        let d = self.shapes[self.shapes.len() - 1].0;
+        let n = target.len() as f64;
+        let mut sum = 0.0f64;
+        for ((g, &y), &t) in tape.grad_out.iter_mut().zip(&tape.out).zip(target) {
+            let r = y - t;
+            sum += f64::from(r) * f64::from(r);
+            *g = (2.0 / n) as f32 * r;
+        }
+        let out = slot(Layer::Out, self.blocks);
+        gemm(
+            (d, rows, c),
+            &tape.grad_out,
+            true,
+            &tape.hidden[self.blocks],
+            false,
+            0.0,
+            &mut grads[out],
+        );
+        column_sums(&tape.grad_out, d, &mut grads[out + 1]);
+        gemm(
+            (rows, d, c),
+            &tape.grad_out,
+            false,
+            &self.tensors[out],
+            false,
+            0.0,
+            &mut tape.grad_hidden,
+        );
+        for l in (0..self.blocks).rev() {
+            for ((g, &h), &z) in tape
+                .grad_pre
+                .iter_mut()
+                .zip(&tape.grad_hidden)
+                .zip(&tape.pre[l])
+            {
+                let slope = match self.activation {
+                    Activation::Relu => f32::from(u8::from(z > 0.0)),
+                    Activation::Silu | Activation::SiluFast => {
+                        let s = sigmoid(z);
+                        s * (1.0 + z * (1.0 - s))
+                    }
+                };
+                *g = h * slope;
+            }
+            let i = slot(Layer::Block(l), self.blocks);
+            gemm(
+                (c, rows, c),
+                &tape.grad_pre,
+                true,
+                &tape.hidden[l],
+                false,
+                0.0,
+                &mut grads[i],
+            );
+            column_sums(&tape.grad_pre, c, &mut grads[i + 1]);
+            let beta = if self.residual { 1.0 } else { 0.0 };
+            tape.grad_in.copy_from_slice(&tape.grad_hidden);
+            gemm(
+                (rows, c, c),
+                &tape.grad_pre,
+                false,
+                &self.tensors[i],
+                false,
+                beta,
+                &mut tape.grad_in,
+            );
+            core::mem::swap(&mut tape.grad_in, &mut tape.grad_hidden);
+        }
+        let (i, t) = (slot(Layer::In, self.blocks), slot(Layer::Time, self.blocks));
+        gemm(
+            (c, rows, f),
+            &tape.grad_hidden,
+            true,
+            feat,
+            false,
+            0.0,
+            &mut grads[i],
+        );
+        column_sums(&tape.grad_hidden, c, &mut grads[i + 1]);
+        gemm(
+            (c, rows, e),
+            &tape.grad_hidden,
+            true,
+            emb,
+            false,
+            0.0,
+            &mut grads[t],
+        );
+        column_sums(&tape.grad_hidden, c, &mut grads[t + 1]);
+        (sum / n) as f32
     }
 }
 
-/// The tensors of a network (`tensors` in [`Net::vars`] order) as the core's parameters, in
+/// The tensors of a network (`tensors` in [`slot`] order) as the core's parameters, in
 /// [`Arch::tensors`] order, with `table` (weights, centres, scales) for a component table.
 pub(crate) fn export(
     arch: &Arch,
-    tensors: &[Tensor],
+    tensors: &[Vec<f32>],
     table: Option<[&[f32]; 3]>,
 ) -> Result<Vec<f32>> {
     let blocks = arch.blocks as usize;
-    let flat = |layer: Layer, bias: usize| -> Result<Vec<f32>> {
-        Ok(tensors[slot(layer, blocks) + bias]
-            .flatten_all()?
-            .to_vec1::<f32>()?)
-    };
+    let flat = |layer: Layer, bias: usize| &tensors[slot(layer, blocks) + bias][..];
     let mut params = Vec::with_capacity(arch.param_count());
     for (role, _) in arch.tensors() {
         match role {
-            Role::InWeight => params.extend(flat(Layer::In, 0)?),
-            Role::InBias => params.extend(flat(Layer::In, 1)?),
-            Role::TimeWeight => params.extend(flat(Layer::Time, 0)?),
-            Role::TimeBias => params.extend(flat(Layer::Time, 1)?),
-            // Candle holds one Var per Linear; the core stores all block weights, then all biases.
+            Role::InWeight => params.extend_from_slice(flat(Layer::In, 0)),
+            Role::InBias => params.extend_from_slice(flat(Layer::In, 1)),
+            Role::TimeWeight => params.extend_from_slice(flat(Layer::Time, 0)),
+            Role::TimeBias => params.extend_from_slice(flat(Layer::Time, 1)),
+            // The network holds one tensor per Linear; the core stores all block weights, then all biases.
             Role::BlockWeights => {
                 for l in 0..blocks {
-                    params.extend(flat(Layer::Block(l), 0)?);
+                    params.extend_from_slice(flat(Layer::Block(l), 0));
                 }
             }
             Role::BlockBiases => {
                 for l in 0..blocks {
-                    params.extend(flat(Layer::Block(l), 1)?);
+                    params.extend_from_slice(flat(Layer::Block(l), 1));
                 }
             }
-            Role::OutWeight => params.extend(flat(Layer::Out, 0)?),
-            Role::OutBias => params.extend(flat(Layer::Out, 1)?),
+            Role::OutWeight => params.extend_from_slice(flat(Layer::Out, 0)),
+            Role::OutBias => params.extend_from_slice(flat(Layer::Out, 1)),
             Role::ComponentWeights | Role::ComponentMeans | Role::ComponentScales => {
                 let Some(t) = table else {
                     bail!("internal: a component tensor without a table");
@@ -143,9 +360,9 @@ pub(crate) fn export(
     Ok(params)
 }
 
-/// Evaluates the candle network of trained parameters on a batch, for cross-checks against the
-/// core: `x` flat (`n * D`), `cond` flat (`n * arch.cond`: component codes), one `t` per row;
-/// returns the velocities flat.
+/// Evaluates the trainer's network of trained parameters on a batch, for cross-checks against
+/// the core: `x` flat (`n * D`), `cond` flat (`n * arch.cond`: component codes), one `t` per
+/// row; returns the velocities flat.
 pub fn forward_batch(
     arch: &Arch,
     params: &[f32],
@@ -157,37 +374,107 @@ pub fn forward_batch(
         arch.param_count() == params.len(),
         "parameters do not fit the architecture"
     );
-    let dev = Device::Cpu;
-    let (c, f, e, d) = (
-        arch.channels as usize,
-        arch.input_width() as usize,
-        arch.time_dim() as usize,
-        arch.joints as usize,
+    let (c, d) = (arch.channels as usize, arch.joints as usize);
+    ensure!(
+        arch.time_dim() > 0,
+        "forward_batch needs a model that embeds time"
     );
-    ensure!(e > 0, "forward_batch needs a model that embeds time");
     let blocks = arch.blocks as usize;
     let part = |role: Role| arch.tensor_range(role).map_or(&[][..], |r| &params[r]);
-    let tensor = |v: &[f32], shape: &[usize]| Tensor::from_slice(v, shape, &dev);
     let mut tensors = vec![
-        tensor(part(Role::InWeight), &[c, f])?,
-        tensor(part(Role::InBias), &[c])?,
-        tensor(part(Role::TimeWeight), &[c, e])?,
-        tensor(part(Role::TimeBias), &[c])?,
+        part(Role::InWeight).to_vec(),
+        part(Role::InBias).to_vec(),
+        part(Role::TimeWeight).to_vec(),
+        part(Role::TimeBias).to_vec(),
     ];
     let (ws, bs) = (part(Role::BlockWeights), part(Role::BlockBiases));
     for l in 0..blocks {
-        tensors.push(tensor(&ws[l * c * c..(l + 1) * c * c], &[c, c])?);
-        tensors.push(tensor(&bs[l * c..(l + 1) * c], &[c])?);
+        tensors.push(ws[l * c * c..(l + 1) * c * c].to_vec());
+        tensors.push(bs[l * c..(l + 1) * c].to_vec());
     }
-    tensors.push(tensor(part(Role::OutWeight), &[d, c])?);
-    tensors.push(tensor(part(Role::OutBias), &[d])?);
-    let net = Net::shaped(arch, Vec::new());
-    let n = t.len();
+    tensors.push(part(Role::OutWeight).to_vec());
+    tensors.push(part(Role::OutBias).to_vec());
+    let net = Net::shaped(arch, tensors);
     let (feat, emb) = inputs(arch, x, cond, t)?;
-    let feat = Tensor::from_vec(feat, (n, f), &dev)?;
-    let emb = Tensor::from_vec(emb, (n, e), &dev)?;
-    Ok(net
-        .forward(&tensors, &feat, &emb)?
-        .flatten_all()?
-        .to_vec1()?)
+    let mut tape = Tape::default();
+    net.forward(&feat, &emb, &mut tape);
+    ensure!(
+        tape.out.len() == t.len() * d,
+        "internal: velocities of the batch"
+    );
+    Ok(tape.out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Net, Tape};
+    use crate::train::Recipe;
+    use armflow_core::Activation;
+    use armflow_core::rng::{Prng, SeedableRng, uniform};
+
+    /// The loss of `net` on one batch.
+    fn loss(net: &Net, feat: &[f32], emb: &[f32], target: &[f32]) -> f64 {
+        let mut tape = Tape::default();
+        net.forward(feat, emb, &mut tape);
+        let mut grads = net.zeros();
+        f64::from(net.backward(feat, emb, target, &mut tape, &mut grads))
+    }
+
+    #[test]
+    fn gradient_matches_finite_differences() {
+        for (activation, residual) in [
+            (Activation::Relu, false),
+            (Activation::Silu, true),
+            (Activation::Silu, false),
+        ] {
+            let recipe = Recipe {
+                channels: 7,
+                blocks: 2,
+                embedding: 4,
+                activation,
+                residual,
+                ..Recipe::default()
+            };
+            let arch = recipe.arch(3, 0);
+            let mut rng = Prng::seed_from_u64(5);
+            let mut net = Net::new(&arch, &mut rng);
+            let rows = 9;
+            let mut draw =
+                |n: usize| -> Vec<f32> { (0..n).map(|_| uniform(&mut rng, -1.0, 1.0)).collect() };
+            let feat = draw(rows * arch.input_width() as usize);
+            let emb = draw(rows * 4);
+            let target = draw(rows * 3);
+            let mut tape = Tape::default();
+            net.forward(&feat, &emb, &mut tape);
+            let mut grads = net.zeros();
+            net.backward(&feat, &emb, &target, &mut tape, &mut grads);
+            // Tensor by tensor, along a random direction u: (L(p + h u) - L(p - h u)) / 2h
+            // against g . u.
+            let h = 1e-3f32;
+            for (i, g) in grads.iter().enumerate() {
+                let u = draw(g.len());
+                let along: f64 = g
+                    .iter()
+                    .zip(&u)
+                    .map(|(&g, &u)| f64::from(g) * f64::from(u))
+                    .sum();
+                let base = net.tensors[i].clone();
+                let mut at = |sign: f32| {
+                    for ((x, &b), &u) in net.tensors[i].iter_mut().zip(&base).zip(&u) {
+                        *x = b + sign * h * u;
+                    }
+                    loss(&net, &feat, &emb, &target)
+                };
+                let numeric = (at(1.0) - at(-1.0)) / (2.0 * f64::from(h));
+                net.tensors[i] = base;
+                let err = (numeric - along).abs();
+                assert!(
+                    err < 2e-2 * along.abs() + 1e-4,
+                    "{activation:?}, residual {residual}, tensor {i}: numeric {numeric}, \
+                     gradient {along}"
+                );
+                assert!(along.abs() > 1e-4, "tensor {i}: no gradient");
+            }
+        }
+    }
 }

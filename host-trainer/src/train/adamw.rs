@@ -1,0 +1,104 @@
+//! `AdamW`: Adam with decoupled weight decay (Loshchilov and Hutter), over the network's
+//! tensors.
+//!
+//! The update of every parameter `theta` with gradient `g` at step `t` (from 1):
+//! `m = b1 m + (1 - b1) g`, `v = b2 v + (1 - b2) g^2`,
+//! `theta = theta (1 - lr wd) - lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps)`,
+//! as `PyTorch`'s `AdamW` computes it, biases and weights alike.
+
+/// The optimiser's settings and state: both moments of every tensor, and the step count.
+pub(crate) struct AdamW {
+    /// The learning rate of the next step.
+    pub(crate) lr: f64,
+    weight_decay: f64,
+    beta1: f64,
+    beta2: f64,
+    eps: f64,
+    step: i32,
+    m: Vec<Vec<f32>>,
+    v: Vec<Vec<f32>>,
+}
+
+impl AdamW {
+    /// An optimiser for tensors shaped as `zeros` (moments start at zero), with the usual
+    /// betas `0.9`, `0.999` and `eps = 1e-8`.
+    pub(crate) fn new(zeros: Vec<Vec<f32>>, lr: f64, weight_decay: f64) -> Self {
+        Self {
+            lr,
+            weight_decay,
+            beta1: 0.9,
+            beta2: 0.999,
+            eps: 1e-8,
+            step: 0,
+            v: zeros.clone(),
+            m: zeros,
+        }
+    }
+
+    /// One step: moves every tensor of `params` against its gradient in `grads`.
+    pub(crate) fn step(&mut self, params: &mut [Vec<f32>], grads: &[Vec<f32>]) {
+        self.step = self.step.saturating_add(1);
+        let (b1, b2) = (self.beta1, self.beta2);
+        let scale_m = (1.0 / (1.0 - b1.powi(self.step))) as f32;
+        let scale_v = (1.0 / (1.0 - b2.powi(self.step))) as f32;
+        let decay = (1.0 - self.lr * self.weight_decay) as f32;
+        let (lr, eps) = (self.lr as f32, self.eps as f32);
+        let (b1, b2) = (b1 as f32, b2 as f32);
+        let tensors = params
+            .iter_mut()
+            .zip(grads)
+            .zip(self.m.iter_mut().zip(&mut self.v));
+        for ((theta, g), (m, v)) in tensors {
+            for (((x, &g), m), v) in theta.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+                *m = b1 * *m + (1.0 - b1) * g;
+                *v = b2 * *v + (1.0 - b2) * g * g;
+                let step = (*m * scale_m) / ((*v * scale_v).sqrt() + eps);
+                *x = *x * decay - lr * step;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::AdamW;
+
+    #[test]
+    fn the_first_step_moves_every_parameter_by_the_learning_rate_against_its_gradient() {
+        // At step 1 the bias-corrected moments are g and g^2, so the step is lr g / (|g| + eps).
+        let mut opt = AdamW::new(vec![vec![0.0; 3]], 0.1, 0.0);
+        let mut p = vec![vec![1.0f32, -2.0, 0.5]];
+        opt.step(&mut p, &[vec![4.0, -0.5, 0.0]]);
+        assert!((p[0][0] - 0.9).abs() < 1e-6, "{:?}", p);
+        assert!((p[0][1] + 1.9).abs() < 1e-6, "{:?}", p);
+        assert_eq!(p[0][2], 0.5, "a zero gradient leaves the parameter");
+    }
+
+    #[test]
+    fn weight_decay_shrinks_a_parameter_without_gradient() {
+        let mut opt = AdamW::new(vec![vec![0.0]], 0.1, 0.5);
+        let mut p = vec![vec![2.0f32]];
+        opt.step(&mut p, &[vec![0.0]]);
+        assert!((p[0][0] - 2.0 * (1.0 - 0.05)).abs() < 1e-6, "{:?}", p);
+    }
+
+    #[test]
+    fn minimises_a_quadratic() {
+        let mut opt = AdamW::new(vec![vec![0.0; 2]], 0.05, 0.0);
+        let mut p = vec![vec![3.0f32, -1.0]];
+        for _ in 0..2_000 {
+            let g = vec![
+                p[0].iter()
+                    .zip([1.0f32, -2.0])
+                    .map(|(x, c)| 2.0 * (x - c))
+                    .collect(),
+            ];
+            opt.step(&mut p, &g);
+        }
+        assert!(
+            (p[0][0] - 1.0).abs() < 1e-2 && (p[0][1] + 2.0).abs() < 1e-2,
+            "{:?}",
+            p
+        );
+    }
+}
