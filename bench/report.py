@@ -243,9 +243,9 @@ def int8_section(out, get, peak_gmac):
             "Host, one thread (`cargo bench -p armflow-trainer --bench batch`): samples per second "
             f"of the shipped seed-scene model ({d['macs_per_sample']:,} multiply-accumulates per "
             f"sample, {d['nfe']} evaluations; instruction set detected: {d['isa']}). `exact` paths "
-            "give `Sampler::sample`'s bits; `fused` (one FMA per product) and the GEMM crates "
+            "give `Sampler::sample`'s bits; `fused` (one FMA per product) and the GEMM crate "
             f"differ by rounding (largest deviation seen: fused {d['max_dev_fused']:.2e}, "
-            f"matrixmultiply {d['max_dev_matrixmultiply']:.2e}, gemm {d['max_dev_gemm']:.2e}). "
+            f"matrixmultiply {d['max_dev_matrixmultiply']:.2e}). "
             "The share of the FMA peak counts 2 flops a multiply-accumulate against the "
             "machine section's AVX-512 peak."
         )
@@ -253,7 +253,7 @@ def int8_section(out, get, peak_gmac):
         table_head(w, "| path | batch 16 | 64 | 256 | 1,024 | vs single at 256 | share of FMA peak at 256 |", "lrrrrrr")
         single = get("host batch shipped two-link/single/256")
         for path in ("single", "core baseline", "dispatch avx2 exact", "dispatch avx512 exact",
-                     "dispatch avx2 fused", "dispatch avx512 fused", "matrixmultiply", "gemm"):
+                     "dispatch avx2 fused", "dispatch avx512 fused", "matrixmultiply"):
             cells, at256 = [], None
             for n in (16, 64, 256, 1024):
                 r = get(f"host batch shipped two-link/{path}/{n}")

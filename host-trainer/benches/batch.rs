@@ -10,10 +10,10 @@
 //! - `run-time single`, `run-time dispatch ...`: the same two on the model with its shape read
 //!   from the file (`DynModel`), which is what `armflow sample` and `eval` run (the best
 //!   instruction set this CPU has); the same bits again;
-//! - `matrixmultiply`, `gemm`: the same network and midpoint integration with every layer one
-//!   `sgemm` call of those crates over the whole batch (row-major `[B][C]`; they fuse
-//!   multiply-adds and sum in their own order, so their results differ from `single` by
-//!   rounding; the bench prints the largest difference it saw).
+//! - `matrixmultiply`: the same network and midpoint integration with every layer one `sgemm`
+//!   call of that crate over the whole batch (row-major `[B][C]`; it fuses multiply-adds and
+//!   sums in its own order, so its results differ from `single` by rounding; the bench prints
+//!   the largest difference it saw).
 //!
 //! Every path draws its starts from the generator in sample order, as `sample` does.
 //!
@@ -30,82 +30,46 @@ use armflow_core::{DynModel, Model, Sampler, Solver, Start, Tensor};
 use armflow_trainer::batch::{Arithmetic, Batch, Isa};
 use criterion::{BenchmarkId, Criterion};
 
-/// A GEMM crate: `C = A B` for row-major `A` (`m x k`) and `B` given by its strides (`k x n`),
-/// `C` row-major `m x n`, in one call of that crate.
-#[derive(Clone, Copy)]
-enum Gemm {
-    MatrixMultiply,
-    Gemm,
-}
-
-impl Gemm {
-    #[allow(clippy::too_many_arguments)] // a GEMM's shape, operands and strides
-    fn sgemm(
-        self,
-        m: usize,
-        k: usize,
-        n: usize,
-        a: &[f32],
-        b: &[f32],
-        rsb: isize,
-        csb: isize,
-        c: &mut [f32],
-    ) {
-        assert!(a.len() >= m * k && c.len() >= m * n);
-        match self {
-            // SAFETY: `a` holds m x k values (row stride k), `c` m x n (row stride n), and the
-            // caller's strides keep `b`'s k x n reads inside it (weights of a layer).
-            Self::MatrixMultiply => unsafe {
-                matrixmultiply::sgemm(
-                    m,
-                    k,
-                    n,
-                    1.0,
-                    a.as_ptr(),
-                    k as isize,
-                    1,
-                    b.as_ptr(),
-                    rsb,
-                    csb,
-                    0.0,
-                    c.as_mut_ptr(),
-                    n as isize,
-                    1,
-                );
-            },
-            // SAFETY: as for `MatrixMultiply`; `read_dst` is false, so `c` is only written.
-            Self::Gemm => unsafe {
-                gemm::gemm(
-                    m,
-                    n,
-                    k,
-                    c.as_mut_ptr(),
-                    1,
-                    n as isize,
-                    false,
-                    a.as_ptr(),
-                    1,
-                    k as isize,
-                    b.as_ptr(),
-                    csb,
-                    rsb,
-                    0.0,
-                    1.0,
-                    false,
-                    false,
-                    false,
-                    gemm::Parallelism::None,
-                );
-            },
-        }
+/// `C = A B` for row-major `A` (`m x k`) and `B` given by its strides (`k x n`), `C` row-major
+/// `m x n`, in one `matrixmultiply::sgemm` call.
+#[allow(clippy::too_many_arguments)] // a GEMM's shape, operands and strides
+fn sgemm(
+    m: usize,
+    k: usize,
+    n: usize,
+    a: &[f32],
+    b: &[f32],
+    rsb: isize,
+    csb: isize,
+    c: &mut [f32],
+) {
+    assert!(a.len() >= m * k && c.len() >= m * n);
+    // SAFETY: `a` holds m x k values (row stride k), `c` m x n (row stride n), and the
+    // caller's strides keep `b`'s k x n reads inside it (weights of a layer).
+    unsafe {
+        matrixmultiply::sgemm(
+            m,
+            k,
+            n,
+            1.0,
+            a.as_ptr(),
+            k as isize,
+            1,
+            b.as_ptr(),
+            rsb,
+            csb,
+            0.0,
+            c.as_mut_ptr(),
+            n as isize,
+            1,
+        );
     }
 }
 
 /// The network and the midpoint rule over a whole batch with one GEMM per layer: the same
-/// operations as the core's, but every product summed by the GEMM crate.
+/// operations as the core's, but every product summed by `matrixmultiply`.
 struct GemmPath<'a, const D: usize, const F: usize, const C: usize, const L: usize> {
     model: &'a Model<Vec<f32>, D, F, C, 0, L>,
-    gemm: Gemm,
     feat: Vec<f32>,
     h: Vec<f32>,
     z: Vec<f32>,
@@ -113,10 +77,9 @@ struct GemmPath<'a, const D: usize, const F: usize, const C: usize, const L: usi
 }
 
 impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPath<'a, D, F, C, L> {
-    fn new(model: &'a Model<Vec<f32>, D, F, C, 0, L>, gemm: Gemm, n: usize) -> Self {
+    fn new(model: &'a Model<Vec<f32>, D, F, C, 0, L>, n: usize) -> Self {
         Self {
             model,
-            gemm,
             feat: vec![0.0; n * F],
             h: vec![0.0; n * C],
             z: vec![0.0; n * C],
@@ -146,8 +109,7 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
             .time_term_into(t, &mut tt, &mut [])
             .expect("time on the grid");
         let (w_in, b_in) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
-        self.gemm
-            .sgemm(n, F, C, &self.feat, w_in, 1, F as isize, &mut self.h);
+        sgemm(n, F, C, &self.feat, w_in, 1, F as isize, &mut self.h);
         for row in self.h[..n * C].chunks_exact_mut(C) {
             for ((a, &b), &t) in row.iter_mut().zip(b_in).zip(tt.iter()) {
                 *a = *a + b + t;
@@ -158,7 +120,7 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
             self.tensor(Tensor::BlockBiases),
         );
         for l in 0..L {
-            self.gemm.sgemm(
+            sgemm(
                 n,
                 C,
                 C,
@@ -179,8 +141,7 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
             }
         }
         let (w_out, b_out) = (self.tensor(Tensor::OutWeight), self.tensor(Tensor::OutBias));
-        self.gemm
-            .sgemm(n, C, D, &self.h, w_out, 1, C as isize, &mut self.v);
+        sgemm(n, C, D, &self.h, w_out, 1, C as isize, &mut self.v);
         for row in self.v[..n * D].chunks_exact_mut(D) {
             for (a, &b) in row.iter_mut().zip(b_out) {
                 *a += b;
@@ -261,20 +222,16 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
         .integrate_with(Isa::detect(), Arithmetic::Fused, &mut fused)
         .unwrap();
     let dev_fused = max_deviation(&fused, &single);
-    let mut dev = [0.0f32; 2];
-    for (d, g) in dev.iter_mut().zip([Gemm::MatrixMultiply, Gemm::Gemm]) {
-        let mut out = vec![[0.0f32; D]; check];
-        GemmPath::new(model, g, check).integrate(&sampler, &buf, &mut out);
-        *d = max_deviation(&out, &single);
-    }
+    let mut out = vec![[0.0f32; D]; check];
+    GemmPath::new(model, check).integrate(&sampler, &buf, &mut out);
+    let dev_gemm = max_deviation(&out, &single);
     println!(
         "armflow-bench {{\"model\":\"{name}\",\"macs_per_sample\":{macs},\"nfe\":{},\"isa\":\"{}\",\
-         \"max_dev_fused\":{:e},\"max_dev_matrixmultiply\":{:e},\"max_dev_gemm\":{:e}}}",
+         \"max_dev_fused\":{:e},\"max_dev_matrixmultiply\":{:e}}}",
         sampler.nfe(),
         Isa::detect().name(),
         dev_fused,
-        dev[0],
-        dev[1]
+        dev_gemm
     );
 
     let group = format!("host batch {name}");
@@ -317,20 +274,15 @@ fn run<const D: usize, const F: usize, const C: usize, const L: usize>(
                 })
             });
         }
-        for (gname, gemm) in [
-            ("matrixmultiply", Gemm::MatrixMultiply),
-            ("gemm", Gemm::Gemm),
-        ] {
-            g.bench_with_input(BenchmarkId::new(gname, n), &n, |b, _| {
-                let mut rng = Prng::seed_from_u64(2);
-                let mut buf = Vec::with_capacity(n);
-                let mut path = GemmPath::new(model, gemm, n);
-                b.iter(|| {
-                    starts(model, &mut rng, &mut buf, n);
-                    path.integrate(&sampler, &buf, out)
-                })
-            });
-        }
+        g.bench_with_input(BenchmarkId::new("matrixmultiply", n), &n, |b, _| {
+            let mut rng = Prng::seed_from_u64(2);
+            let mut buf = Vec::with_capacity(n);
+            let mut path = GemmPath::new(model, n);
+            b.iter(|| {
+                starts(model, &mut rng, &mut buf, n);
+                path.integrate(&sampler, &buf, out)
+            })
+        });
     });
 }
 
