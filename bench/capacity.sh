@@ -13,6 +13,9 @@
 #        CAPACITY_N     samples per evaluation (default 10000)
 #        ARMFLOW        the CLI to use (default: target/release/armflow, built first)
 #
+# Every point is baked for Euler x 8, whose time grid holds those of 1, 2 and 4 steps too (the
+# cheapest solver `train` would choose may not: a table for Euler x 2 cannot serve Euler x 4).
+#
 # Cost, measured on the 2-core machine the project is developed on: a training run is about
 # 90 s of data, components and OT pairing (200k configurations) plus 7 / 14 / 40 ms a step at
 # 48 / 96 / 192 channels and 3 blocks; the 24 evaluations of a point about a minute. The
@@ -68,8 +71,14 @@ for p in "${points[@]}"; do
   mkdir -p "$dir"
   t0=$(date +%s)
   echo "[$i/$total] $name: training" >&2
+  # The sweep's clearance margin is fixed, so that its points differ in capacity alone: the
+  # defaults of the first points, 0.02 on a planar arm and 0.05 m on a spatial one (`train`
+  # now chooses a margin on held-out data when none is given).
+  margin=0.02
+  grep -q '^convention *=' "scenes/$scene.toml" && margin=0.05
   "$ARMFLOW" train --json --int8 --scene "scenes/$scene.toml" --channels "$c" --blocks "$l" \
-    --data "$data" --steps "$steps" --out "$dir/w.postcard" > "$dir/train.json.part"
+    --data "$data" --steps "$steps" --margin "$margin" --solver euler --sample-steps 8 \
+    --out "$dir/w.postcard" > "$dir/train.json.part"
   mv "$dir/train.json.part" "$dir/train.json"
   echo "[$i/$total] $name: evaluating (trained in $(( $(date +%s) - t0 )) s)" >&2
   evaluate "$dir" "$scene" "$dir/w.postcard" f32

@@ -167,6 +167,32 @@ impl Net {
         gemm((rows, inp, o), x, false, &self.tensors[i], true, 1.0, out);
     }
 
+    /// The gradients of the Linear `layer`'s weight (`g^T x`) and bias (the column sums of `g`)
+    /// into `grads`, for the gradient `g` of its output on `rows` rows of input `x`.
+    fn linear_grads(
+        &self,
+        layer: Layer,
+        g: &[f32],
+        x: &[f32],
+        rows: usize,
+        grads: &mut [Vec<f32>],
+    ) {
+        let i = slot(layer, self.blocks);
+        let (o, inp) = self.shapes[i / 2];
+        let (w, b) = grads[i..].split_at_mut(1);
+        gemm((o, rows, inp), g, true, x, false, 0.0, &mut w[0]);
+        column_sums(g, o, &mut b[0]);
+    }
+
+    /// The gradient with respect to the Linear `layer`'s input, `g W`, for the gradient `g` of
+    /// its output on `rows` rows: into `out`, or added to it when `add`.
+    fn input_grad(&self, layer: Layer, g: &[f32], rows: usize, add: bool, out: &mut [f32]) {
+        let i = slot(layer, self.blocks);
+        let (o, inp) = self.shapes[i / 2];
+        let beta = if add { 1.0 } else { 0.0 };
+        gemm((rows, o, inp), g, false, &self.tensors[i], false, beta, out);
+    }
+
     /// The velocities of a batch (`feat`, `emb` flat, one row each) into `tape.out`; `tape` keeps what [`Net::backward`] needs.
     pub(crate) fn forward(&self, feat: &[f32], emb: &[f32], tape: &mut Tape) {
         let (c, _) = self.shapes[0];
@@ -220,9 +246,6 @@ impl Net {
         grads: &mut [Vec<f32>],
     ) -> f32 {
         let rows = tape.rows;
-        let (c, f) = self.shapes[0];
-        let e = self.shapes[1].1;
-        let d = self.shapes[self.shapes.len() - 1].0;
         let n = target.len() as f64;
         let mut sum = 0.0f64;
         for ((g, &y), &t) in tape.grad_out.iter_mut().zip(&tape.out).zip(target) {
@@ -230,24 +253,13 @@ impl Net {
             sum += f64::from(r) * f64::from(r);
             *g = (2.0 / n) as f32 * r;
         }
-        let out = slot(Layer::Out, self.blocks);
-        gemm(
-            (d, rows, c),
+        let last = &tape.hidden[self.blocks];
+        self.linear_grads(Layer::Out, &tape.grad_out, last, rows, grads);
+        self.input_grad(
+            Layer::Out,
             &tape.grad_out,
-            true,
-            &tape.hidden[self.blocks],
+            rows,
             false,
-            0.0,
-            &mut grads[out],
-        );
-        column_sums(&tape.grad_out, d, &mut grads[out + 1]);
-        gemm(
-            (rows, d, c),
-            &tape.grad_out,
-            false,
-            &self.tensors[out],
-            false,
-            0.0,
             &mut tape.grad_hidden,
         );
         for l in (0..self.blocks).rev() {
@@ -266,51 +278,23 @@ impl Net {
                 };
                 *g = h * slope;
             }
-            let i = slot(Layer::Block(l), self.blocks);
-            gemm(
-                (c, rows, c),
+            let block = Layer::Block(l);
+            self.linear_grads(block, &tape.grad_pre, &tape.hidden[l], rows, grads);
+            // Through a residual block the gradient also flows past it, unchanged.
+            if self.residual {
+                tape.grad_in.copy_from_slice(&tape.grad_hidden);
+            }
+            self.input_grad(
+                block,
                 &tape.grad_pre,
-                true,
-                &tape.hidden[l],
-                false,
-                0.0,
-                &mut grads[i],
-            );
-            column_sums(&tape.grad_pre, c, &mut grads[i + 1]);
-            let beta = if self.residual { 1.0 } else { 0.0 };
-            tape.grad_in.copy_from_slice(&tape.grad_hidden);
-            gemm(
-                (rows, c, c),
-                &tape.grad_pre,
-                false,
-                &self.tensors[i],
-                false,
-                beta,
+                rows,
+                self.residual,
                 &mut tape.grad_in,
             );
             core::mem::swap(&mut tape.grad_in, &mut tape.grad_hidden);
         }
-        let (i, t) = (slot(Layer::In, self.blocks), slot(Layer::Time, self.blocks));
-        gemm(
-            (c, rows, f),
-            &tape.grad_hidden,
-            true,
-            feat,
-            false,
-            0.0,
-            &mut grads[i],
-        );
-        column_sums(&tape.grad_hidden, c, &mut grads[i + 1]);
-        gemm(
-            (c, rows, e),
-            &tape.grad_hidden,
-            true,
-            emb,
-            false,
-            0.0,
-            &mut grads[t],
-        );
-        column_sums(&tape.grad_hidden, c, &mut grads[t + 1]);
+        self.linear_grads(Layer::In, &tape.grad_hidden, feat, rows, grads);
+        self.linear_grads(Layer::Time, &tape.grad_hidden, emb, rows, grads);
         (sum / n) as f32
     }
 }
