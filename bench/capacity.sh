@@ -17,9 +17,10 @@
 # cheapest solver `train` would choose may not: a table for Euler x 2 cannot serve Euler x 4).
 #
 # Cost, measured on the 2-core machine the project is developed on: a training run is about
-# 90 s of data, components and OT pairing (200k configurations) plus 7 / 14 / 40 ms a step at
-# 48 / 96 / 192 channels and 3 blocks; the 24 evaluations of a point about a minute. The
-# default grid (19 points) takes about 3 hours.
+# 80-90 s of data, components and OT pairing (200k configurations) plus, with the trainer's own
+# gradient, about 1.5 ms a step at 96 channels and 3 blocks on four-link (111 s at 20,000 steps,
+# 172 s at 60,000; candle took 236 s for the first); the 24 evaluations of a point 15 s on a
+# planar arm, about a minute on a spatial one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"

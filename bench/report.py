@@ -340,10 +340,16 @@ def capacity_section(cap):
     points = capacity_points(cap)
     w(
         "`bench/capacity.sh` trains each point (`armflow train --channels C --blocks L --data N "
-        "--steps T --int8`, the margins of the time, 0.02 planar and 0.05 m spatial), then "
+        "--steps T --int8 --margin M --solver euler --sample-steps 8`, M 0.02 planar and "
+        "0.05 m spatial), then "
         "evaluates the f32 and the int8 file at 1, 2, 4 and 8 Euler steps with sampling seeds "
         "0, 1 and 2 (10,000 samples each; `ARMFLOW_BENCH_CAPACITY=1 bench/run.sh` runs it "
-        "first, about 3 hours for the 19 points on two cores; it resumes where it stopped). "
+        "first; it resumes where it stopped). The points with 20,000 steps at 3 and 6 blocks "
+        "were trained with candle, the 60,000-step points by the trainer's own gradient "
+        "(2026-12-17), which trains a step about twice as fast: `train s` is not comparable "
+        "across the two. Re-trained the new way, four-link 96 x 3 at 20,000 steps gave 85.06% "
+        "(84.80-85.19) / 85.54% / 85.06% free at 1 / 2 / 8 evaluations, TV +0.0065 and "
+        "coverage +0.0035 from the floors, in 111 s (the row below: candle, 236 s). "
         "Free rates are the mean over the seeds with their range; TV and coverage are the "
         "seeds' mean distance from their floors (pair figures on arms of more than two joints). "
         "Figure: `bench/capacity.png` "
