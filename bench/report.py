@@ -345,7 +345,7 @@ def capacity_section(cap):
         "evaluates the f32 and the int8 file at 1, 2, 4 and 8 Euler steps with sampling seeds "
         "0, 1 and 2 (10,000 samples each; `ARMFLOW_BENCH_CAPACITY=1 bench/run.sh` runs it "
         "first; it resumes where it stopped). The points with 20,000 steps at 3 and 6 blocks "
-        "were trained with candle, the 60,000-step points by the trainer's own gradient "
+        "were trained with candle, the points with more steps by the trainer's own gradient "
         "(2026-12-17), which trains a step about twice as fast: `train s` is not comparable "
         "across the two. Re-trained the new way, four-link 96 x 3 at 20,000 steps gave 85.06% "
         "(84.80-85.19) / 85.54% / 85.06% free at 1 / 2 / 8 evaluations, TV +0.0065 and "
