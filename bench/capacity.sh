@@ -75,8 +75,9 @@ for p in "${points[@]}"; do
   # The sweep's clearance margin is fixed, so that its points differ in capacity alone: the
   # defaults of the first points, 0.02 on a planar arm and 0.05 m on a spatial one (`train`
   # now chooses a margin on held-out data when none is given).
+  # Spatial as the scene parser decides it: a `convention` key or `[[arm.joints]]`.
   margin=0.02
-  grep -q '^convention *=' "scenes/$scene.toml" && margin=0.05
+  grep -Eq '^(convention *=|\[\[arm\.joints\]\])' "scenes/$scene.toml" && margin=0.05
   "$ARMFLOW" train --json --int8 --scene "scenes/$scene.toml" --channels "$c" --blocks "$l" \
     --data "$data" --steps "$steps" --margin "$margin" --solver euler --sample-steps 8 \
     --out "$dir/w.postcard" > "$dir/train.json.part"

@@ -29,41 +29,16 @@ use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{DynModel, Model, Sampler, Solver, Start, Tensor};
 use armflow_trainer::batch::{Arithmetic, Batch, Isa};
 use criterion::{BenchmarkId, Criterion};
+use ndarray::linalg::general_mat_mul;
+use ndarray::{ArrayView2, ArrayViewMut2};
 
-/// `C = A B` for row-major `A` (`m x k`) and `B` given by its strides (`k x n`), `C` row-major
-/// `m x n`, in one `matrixmultiply::sgemm` call.
-#[allow(clippy::too_many_arguments)] // a GEMM's shape, operands and strides
-fn sgemm(
-    m: usize,
-    k: usize,
-    n: usize,
-    a: &[f32],
-    b: &[f32],
-    rsb: isize,
-    csb: isize,
-    c: &mut [f32],
-) {
-    assert!(a.len() >= m * k && c.len() >= m * n);
-    // SAFETY: `a` holds m x k values (row stride k), `c` m x n (row stride n), and the
-    // caller's strides keep `b`'s k x n reads inside it (weights of a layer).
-    unsafe {
-        matrixmultiply::sgemm(
-            m,
-            k,
-            n,
-            1.0,
-            a.as_ptr(),
-            k as isize,
-            1,
-            b.as_ptr(),
-            rsb,
-            csb,
-            0.0,
-            c.as_mut_ptr(),
-            n as isize,
-            1,
-        );
-    }
+/// `C = A W^T` for row-major `A` (`m x k`), a layer's weights `W` (row-major `n x k`) and `C`
+/// (`m x n`), in one product of ndarray's over safe views (matrixmultiply's `sgemm` beneath).
+fn sgemm(m: usize, k: usize, n: usize, a: &[f32], w: &[f32], c: &mut [f32]) {
+    let a = ArrayView2::from_shape((m, k), &a[..m * k]).expect("A is m x k");
+    let w = ArrayView2::from_shape((n, k), &w[..n * k]).expect("W is n x k");
+    let mut c = ArrayViewMut2::from_shape((m, n), &mut c[..m * n]).expect("C is m x n");
+    general_mat_mul(1.0, &a, &w.t(), 0.0, &mut c);
 }
 
 /// The network and the midpoint rule over a whole batch with one GEMM per layer: the same
@@ -109,7 +84,7 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
             .time_term_into(t, &mut tt, &mut [])
             .expect("time on the grid");
         let (w_in, b_in) = (self.tensor(Tensor::InWeight), self.tensor(Tensor::InBias));
-        sgemm(n, F, C, &self.feat, w_in, 1, F as isize, &mut self.h);
+        sgemm(n, F, C, &self.feat, w_in, &mut self.h);
         for row in self.h[..n * C].chunks_exact_mut(C) {
             for ((a, &b), &t) in row.iter_mut().zip(b_in).zip(tt.iter()) {
                 *a = *a + b + t;
@@ -120,16 +95,7 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
             self.tensor(Tensor::BlockBiases),
         );
         for l in 0..L {
-            sgemm(
-                n,
-                C,
-                C,
-                &self.h,
-                &w[l * C * C..],
-                1,
-                C as isize,
-                &mut self.z,
-            );
+            sgemm(n, C, C, &self.h, &w[l * C * C..], &mut self.z);
             for (zr, hr) in self.z[..n * C]
                 .chunks_exact(C)
                 .zip(self.h.chunks_exact_mut(C))
@@ -141,7 +107,7 @@ impl<'a, const D: usize, const F: usize, const C: usize, const L: usize> GemmPat
             }
         }
         let (w_out, b_out) = (self.tensor(Tensor::OutWeight), self.tensor(Tensor::OutBias));
-        sgemm(n, C, D, &self.h, w_out, 1, C as isize, &mut self.v);
+        sgemm(n, C, D, &self.h, w_out, &mut self.v);
         for row in self.v[..n * D].chunks_exact_mut(D) {
             for (a, &b) in row.iter_mut().zip(b_out) {
                 *a += b;

@@ -6,14 +6,18 @@
 //! `theta = theta (1 - lr wd) - lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps)`,
 //! as `PyTorch`'s `AdamW` computes it, biases and weights alike.
 
+/// The decay of the first moment.
+const BETA1: f64 = 0.9;
+/// The decay of the second moment.
+const BETA2: f64 = 0.999;
+/// Added to the second moment's root, against division by zero.
+const EPS: f32 = 1e-8;
+
 /// The optimiser's settings and state: both moments of every tensor, and the step count.
 pub(crate) struct AdamW {
     /// The learning rate of the next step.
     pub(crate) lr: f64,
     weight_decay: f64,
-    beta1: f64,
-    beta2: f64,
-    eps: f64,
     step: i32,
     m: Vec<Vec<f32>>,
     v: Vec<Vec<f32>>,
@@ -21,14 +25,11 @@ pub(crate) struct AdamW {
 
 impl AdamW {
     /// An optimiser for tensors shaped as `zeros` (moments start at zero), with the usual
-    /// betas `0.9`, `0.999` and `eps = 1e-8`.
+    /// [`BETA1`], [`BETA2`] and [`EPS`].
     pub(crate) fn new(zeros: Vec<Vec<f32>>, lr: f64, weight_decay: f64) -> Self {
         Self {
             lr,
             weight_decay,
-            beta1: 0.9,
-            beta2: 0.999,
-            eps: 1e-8,
             step: 0,
             v: zeros.clone(),
             m: zeros,
@@ -38,12 +39,11 @@ impl AdamW {
     /// One step: moves every tensor of `params` against its gradient in `grads`.
     pub(crate) fn step(&mut self, params: &mut [Vec<f32>], grads: &[Vec<f32>]) {
         self.step = self.step.saturating_add(1);
-        let (b1, b2) = (self.beta1, self.beta2);
-        let scale_m = (1.0 / (1.0 - b1.powi(self.step))) as f32;
-        let scale_v = (1.0 / (1.0 - b2.powi(self.step))) as f32;
+        let scale_m = (1.0 / (1.0 - BETA1.powi(self.step))) as f32;
+        let scale_v = (1.0 / (1.0 - BETA2.powi(self.step))) as f32;
         let decay = (1.0 - self.lr * self.weight_decay) as f32;
-        let (lr, eps) = (self.lr as f32, self.eps as f32);
-        let (b1, b2) = (b1 as f32, b2 as f32);
+        let (lr, eps) = (self.lr as f32, EPS);
+        let (b1, b2) = (BETA1 as f32, BETA2 as f32);
         let tensors = params
             .iter_mut()
             .zip(grads)

@@ -44,9 +44,8 @@ const fn slot(layer: Layer, blocks: usize) -> usize {
     }
 }
 
-/// `c = alpha a b + beta c` for row-major `a` (`m x k`, or `k x m` read transposed when
-/// `ta`), `b` (`k x n`, or `n x k` when `tb`) and `c` (`m x n`).
-#[allow(clippy::too_many_arguments)]
+/// `c = a b + beta c` for row-major `a` (`m x k`, or `k x m` read transposed when `ta`), `b`
+/// (`k x n`, or `n x k` when `tb`) and `c` (`m x n`).
 fn gemm(
     (m, k, n): (usize, usize, usize),
     a: &[f32],
@@ -82,7 +81,7 @@ fn sigmoid(x: f32) -> f32 {
 }
 
 /// The activations and gradients of one batch: every buffer the forward and backward passes
-/// write, kept between steps so that a step allocates nothing.
+/// write, kept between steps so that the passes allocate nothing.
 #[derive(Default)]
 pub(crate) struct Tape {
     /// Rows of the batch the buffers are sized for.
@@ -195,10 +194,14 @@ impl Net {
 
     /// The velocities of a batch (`feat`, `emb` flat, one row each) into `tape.out`; `tape` keeps what [`Net::backward`] needs.
     pub(crate) fn forward(&self, feat: &[f32], emb: &[f32], tape: &mut Tape) {
-        let (c, _) = self.shapes[0];
+        let c = self.shapes[0].0;
         let d = self.shapes[self.shapes.len() - 1].0;
         let rows = feat.len() / self.shapes[0].1.max(1);
-        if tape.rows != rows || tape.hidden.len() != self.blocks + 1 {
+        let fits = tape.rows == rows
+            && tape.hidden.len() == self.blocks + 1
+            && tape.grad_hidden.len() == rows * c
+            && tape.out.len() == rows * d;
+        if !fits {
             *tape = Tape {
                 rows,
                 hidden: vec![vec![0.0; rows * c]; self.blocks + 1],
