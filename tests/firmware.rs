@@ -126,8 +126,9 @@ fn image(weights: Option<&Path>) -> Output {
     image_variant(weights, false)
 }
 
-/// As [`image`]; `ram` builds the variant that copies the weights into RAM at boot (in a
-/// target directory of its own, so switching variants rebuilds nothing).
+/// As [`image`]; `ram` builds the variant that copies the weights into RAM at boot (in the
+/// same target directory: switching variants rebuilds the firmware crate alone, about 5 s,
+/// where a directory of its own cost a cold build of every dependency, about 55 s).
 fn image_variant(weights: Option<&Path>, ram: bool) -> Output {
     image_on(weights, ram, false)
 }
@@ -143,12 +144,7 @@ fn image_on(weights: Option<&Path>, ram: bool, m0: bool) -> Output {
     if m0 {
         cmd.arg("--m0");
     }
-    let dir = if ram {
-        root().join("target").join("firmware-ram")
-    } else {
-        target_dir()
-    };
-    cmd.env("CARGO_TARGET_DIR", dir)
+    cmd.env("CARGO_TARGET_DIR", target_dir())
         .env("ARMFLOW_IMAGE_SEED", "7")
         .env("ARMFLOW_IMAGE_TICKS", "1000")
         .env("ARMFLOW_IMAGE_SAMPLES", "100");

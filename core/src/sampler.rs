@@ -354,30 +354,40 @@ impl Sampler {
         let k_max = self.steps;
         let dt = 1.0 / k_max as f32;
         let half = 0.5 * dt;
+        // One call site of the (inlined) velocity for every stage of every solver: each site is
+        // a whole copy of the network across the lanes, so a site per solver arm tripled the
+        // code to compile for no difference in what runs.
+        let stages = match self.solver {
+            Solver::Euler | Solver::LinspaceEuler => 1,
+            Solver::Midpoint | Solver::Heun => 2,
+        };
         for k in 0..k_max {
-            let t = self.solver.time(k, k_max);
-            let k1 = model.velocity_coded(m, &x, (code, columns), cond, t, storage)?;
-            match self.solver {
-                Solver::Euler | Solver::LinspaceEuler => axpy(&mut x, &k1, dt),
-                Solver::Midpoint => {
-                    let mut mid = x;
-                    axpy(&mut mid, &k1, half);
-                    let t = half_grid(k, k_max);
-                    let k2 = model.velocity_coded(m, &mid, (code, columns), cond, t, storage)?;
-                    axpy(&mut x, &k2, dt);
-                }
-                Solver::Heun => {
-                    let mut end = x;
-                    axpy(&mut end, &k1, dt);
-                    let t = grid(k + 1, k_max);
-                    let mut k2 =
-                        model.velocity_coded(m, &end, (code, columns), cond, t, storage)?;
-                    for (b, a) in k2.iter_mut().zip(&k1) {
-                        for (v, &u) in b.iter_mut().zip(a) {
-                            *v += u; // k1 + k2: addition commutes exactly
-                        }
+            let mut k1 = [[0.0f32; N]; D];
+            let mut point = x;
+            let mut t = self.solver.time(k, k_max);
+            for stage in 0..stages {
+                let v = model.velocity_coded(m, &point, (code, columns), cond, t, storage)?;
+                match (self.solver, stage) {
+                    (Solver::Euler | Solver::LinspaceEuler, _) => axpy(&mut x, &v, dt),
+                    (Solver::Midpoint, 0) => {
+                        axpy(&mut point, &v, half);
+                        t = half_grid(k, k_max);
                     }
-                    axpy(&mut x, &k2, half);
+                    (Solver::Heun, 0) => {
+                        axpy(&mut point, &v, dt);
+                        t = grid(k + 1, k_max);
+                        k1 = v;
+                    }
+                    (Solver::Midpoint, _) => axpy(&mut x, &v, dt),
+                    (Solver::Heun, _) => {
+                        let mut k2 = v;
+                        for (b, a) in k2.iter_mut().zip(&k1) {
+                            for (v, &u) in b.iter_mut().zip(a) {
+                                *v += u; // k1 + k2: addition commutes exactly
+                            }
+                        }
+                        axpy(&mut x, &k2, half);
+                    }
                 }
             }
         }

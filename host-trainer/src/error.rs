@@ -46,16 +46,3 @@ pub fn one_line(err: &anyhow::Error) -> String {
     let parts: Vec<String> = err.chain().map(|e| e.to_string()).collect();
     parts.join(": ").replace('\n', " ")
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn input_errors_exit_with_two() {
-        let e = input("bad scene").context("while loading");
-        assert_eq!(exit_code(&e), 2);
-        assert_eq!(one_line(&e), "while loading: bad scene");
-        assert_eq!(exit_code(&anyhow::anyhow!("inference failed")), 1);
-    }
-}

@@ -88,54 +88,7 @@ pub fn report<R: serde::Serialize>(
     })
 }
 
-/// What `write` writes, as text: a command's output in a unit test.
-#[cfg(test)]
-pub(crate) fn written(write: impl FnOnce(&mut dyn Write) -> Result<()>) -> String {
-    let mut out = Vec::new();
-    write(&mut out).unwrap();
-    String::from_utf8(out).unwrap()
-}
-
 /// Reads a whole file, with an input error naming it when it cannot be read.
 pub fn read(path: &Path) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(|e| input(format!("{}: cannot read: {e}", path.display())))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn scratch(name: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("armflow-io-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&d).unwrap();
-        d
-    }
-
-    #[test]
-    fn writes_whole_file_and_leaves_no_temp() {
-        let d = scratch("ok");
-        let p = d.join("a.csv");
-        write_atomic(&p, b"hello").unwrap();
-        assert_eq!(std::fs::read(&p).unwrap(), b"hello");
-        write_atomic(&p, b"again").unwrap();
-        assert_eq!(std::fs::read(&p).unwrap(), b"again");
-        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
-    }
-
-    #[test]
-    fn failure_leaves_old_file_and_no_temp() {
-        let d = scratch("fail");
-        let p = d.join("a.csv");
-        write_atomic(&p, b"old").unwrap();
-        let r = write_atomic_with(&p, |w| {
-            w.write_all(b"half")?;
-            anyhow::bail!("boom")
-        });
-        assert!(r.is_err());
-        assert_eq!(std::fs::read(&p).unwrap(), b"old");
-        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
-        let missing = d.join("nope").join("x.csv");
-        let e = write_atomic(&missing, b"x").unwrap_err();
-        assert_eq!(crate::error::exit_code(&e), 2);
-    }
 }

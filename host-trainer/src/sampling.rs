@@ -98,25 +98,3 @@ pub const BATCH: usize = 1024;
 /// The smallest sample count that shows a progress bar (about a tenth of a second of work on
 /// one core; below it a bar would only flicker).
 pub const PROGRESS_FROM: usize = 50_000;
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn draw_is_repeated_sample_bit_for_bit() {
-        let w = LoadedWeights::load(None).unwrap();
-        let s = w.sampler(None, None).unwrap();
-        // Not a multiple of a batch, a block or the thread split.
-        let n = BATCH + 37;
-        let (flat, labels) = draw_with_components(&w, &s, &[], n, 5).unwrap();
-        let mut rng = Prng::seed_from_u64(5);
-        let mut q = vec![0.0f32; w.joints()];
-        for got in flat.chunks_exact(w.joints()) {
-            w.field.sample(&s, &mut rng, &[], &mut q).unwrap();
-            let bits = |v: &[f32]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(got), bits(&q));
-        }
-        assert_eq!(labels.map(|l| l.len()), Some(n));
-    }
-}

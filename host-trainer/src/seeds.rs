@@ -37,31 +37,3 @@ const fn mix(mut z: u64) -> u64 {
 pub const fn derive(seed: u64, stream: Stream) -> u64 {
     mix(seed ^ mix(0x9e37_79b9_7f4a_7c15u64.wrapping_mul(stream as u64)))
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn streams_differ() {
-        let s = [
-            Stream::Uniform,
-            Stream::Reference,
-            Stream::Floor,
-            Stream::Plot,
-            Stream::Data,
-            Stream::Train,
-            Stream::Components,
-            Stream::Choice,
-            Stream::Margin,
-            Stream::Goals,
-        ];
-        for (i, a) in s.iter().enumerate() {
-            assert_ne!(derive(7, *a), 7);
-            for b in &s[i + 1..] {
-                assert_ne!(derive(7, *a), derive(7, *b));
-            }
-        }
-        assert_eq!(derive(7, Stream::Floor), derive(7, Stream::Floor));
-    }
-}

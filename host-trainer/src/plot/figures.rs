@@ -18,8 +18,10 @@ pub const SNAPSHOT_TIMES: [f32; 6] = [0.0, 0.1, 0.25, 0.5, 0.75, 1.0];
 /// Times of the velocity-field panels.
 pub const FIELD_TIMES: [f32; 4] = [0.0, 0.25, 0.5, 0.75];
 
-/// The observation nearest each wanted time (ties go to the later one, so t = 1 is the end).
-fn nearest_snapshots(obs: &[(f32, Vec<f32>)], wanted: &[f32]) -> Vec<usize> {
+/// The index of the observation (`(t, samples)` along the ODE) nearest each wanted time: the
+/// snapshot the transport figure shows for each of [`SNAPSHOT_TIMES`]. Ties go to the later
+/// one, so t = 1 is the end.
+pub fn nearest_snapshots(obs: &[(f32, Vec<f32>)], wanted: &[f32]) -> Vec<usize> {
     wanted
         .iter()
         .map(|&w| {
@@ -323,21 +325,4 @@ pub(crate) fn free_rate_bars(inp: &Figures<'_>, path: &Path) -> Result<()> {
         }
         Ok(())
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn snapshots_pick_the_nearest_time_and_the_end() {
-        let obs: Vec<(f32, Vec<f32>)> = [0.0, 0.25, 0.5, 0.75, 1.0, 1.0]
-            .iter()
-            .map(|&t| (t, vec![t]))
-            .collect();
-        assert_eq!(
-            nearest_snapshots(&obs, &[0.0, 0.1, 0.6, 1.0]),
-            vec![0, 0, 2, 5]
-        );
-    }
 }

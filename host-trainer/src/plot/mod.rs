@@ -10,7 +10,7 @@
 //! | `5-collisions.png` | free and colliding samples in C-space, colliding poses in the workspace |
 //! | `6-free-rate.png` | uniform versus model free rate, beside the seed's published figures |
 //! | [`capacity`] | the capacity sweep's curve (`bench/capacity.sh`; not part of `armflow plot`) |
-//! | `spatial.rs` figures | spatial arms: poses in 3-D from two views; joint-pair marginals, model against reference |
+//! | [`spatial`] figures | spatial arms: poses in 3-D from two views; joint-pair marginals, model against reference |
 //!
 //! For arms of more than two joints the C-space panels show joints 1 and 2; the free/obstacle
 //! background is the slice with every other joint at 0.
@@ -19,9 +19,9 @@ mod canvas;
 pub mod capacity;
 mod figures;
 mod loss;
-mod spatial;
+pub mod spatial;
 
-pub use figures::{FIELD_TIMES, SNAPSHOT_TIMES};
+pub use figures::{FIELD_TIMES, SNAPSHOT_TIMES, nearest_snapshots};
 pub use loss::{parse_loss, read_loss};
 
 use crate::error::input;

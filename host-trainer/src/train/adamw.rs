@@ -7,16 +7,16 @@
 //! as `PyTorch`'s `AdamW` computes it, biases and weights alike.
 
 /// The decay of the first moment.
-const BETA1: f64 = 0.9;
+pub const BETA1: f64 = 0.9;
 /// The decay of the second moment.
-const BETA2: f64 = 0.999;
+pub const BETA2: f64 = 0.999;
 /// Added to the second moment's root, against division by zero.
-const EPS: f32 = 1e-8;
+pub const EPS: f32 = 1e-8;
 
 /// The optimiser's settings and state: both moments of every tensor, and the step count.
-pub(crate) struct AdamW {
+pub struct AdamW {
     /// The learning rate of the next step.
-    pub(crate) lr: f64,
+    pub lr: f64,
     weight_decay: f64,
     step: i32,
     m: Vec<Vec<f32>>,
@@ -26,7 +26,7 @@ pub(crate) struct AdamW {
 impl AdamW {
     /// An optimiser for tensors shaped as `zeros` (moments start at zero), with the usual
     /// [`BETA1`], [`BETA2`] and [`EPS`].
-    pub(crate) fn new(zeros: Vec<Vec<f32>>, lr: f64, weight_decay: f64) -> Self {
+    pub fn new(zeros: Vec<Vec<f32>>, lr: f64, weight_decay: f64) -> Self {
         Self {
             lr,
             weight_decay,
@@ -37,7 +37,7 @@ impl AdamW {
     }
 
     /// One step: moves every tensor of `params` against its gradient in `grads`.
-    pub(crate) fn step(&mut self, params: &mut [Vec<f32>], grads: &[Vec<f32>]) {
+    pub fn step(&mut self, params: &mut [Vec<f32>], grads: &[Vec<f32>]) {
         self.step = self.step.saturating_add(1);
         let scale_m = (1.0 / (1.0 - BETA1.powi(self.step))) as f32;
         let scale_v = (1.0 / (1.0 - BETA2.powi(self.step))) as f32;
@@ -56,49 +56,5 @@ impl AdamW {
                 *x = *x * decay - lr * step;
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::AdamW;
-
-    #[test]
-    fn the_first_step_moves_every_parameter_by_the_learning_rate_against_its_gradient() {
-        // At step 1 the bias-corrected moments are g and g^2, so the step is lr g / (|g| + eps).
-        let mut opt = AdamW::new(vec![vec![0.0; 3]], 0.1, 0.0);
-        let mut p = vec![vec![1.0f32, -2.0, 0.5]];
-        opt.step(&mut p, &[vec![4.0, -0.5, 0.0]]);
-        assert!((p[0][0] - 0.9).abs() < 1e-6, "{:?}", p);
-        assert!((p[0][1] + 1.9).abs() < 1e-6, "{:?}", p);
-        assert_eq!(p[0][2], 0.5, "a zero gradient leaves the parameter");
-    }
-
-    #[test]
-    fn weight_decay_shrinks_a_parameter_without_gradient() {
-        let mut opt = AdamW::new(vec![vec![0.0]], 0.1, 0.5);
-        let mut p = vec![vec![2.0f32]];
-        opt.step(&mut p, &[vec![0.0]]);
-        assert!((p[0][0] - 2.0 * (1.0 - 0.05)).abs() < 1e-6, "{:?}", p);
-    }
-
-    #[test]
-    fn minimises_a_quadratic() {
-        let mut opt = AdamW::new(vec![vec![0.0; 2]], 0.05, 0.0);
-        let mut p = vec![vec![3.0f32, -1.0]];
-        for _ in 0..2_000 {
-            let g = vec![
-                p[0].iter()
-                    .zip([1.0f32, -2.0])
-                    .map(|(x, c)| 2.0 * (x - c))
-                    .collect(),
-            ];
-            opt.step(&mut p, &g);
-        }
-        assert!(
-            (p[0][0] - 1.0).abs() < 1e-2 && (p[0][1] + 2.0).abs() < 1e-2,
-            "{:?}",
-            p
-        );
     }
 }

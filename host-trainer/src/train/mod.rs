@@ -21,8 +21,8 @@
 //! embedding) are computed by the core's own functions, so a seed gives the same bytes on every
 //! run and the trained network is the one the core evaluates.
 
-mod adamw;
-mod net;
+pub mod adamw;
+pub mod net;
 mod pairing;
 mod recipe;
 

@@ -5,7 +5,8 @@
 //! The gradient is the chain rule through the four layer kinds the architecture has (a Linear,
 //! the activation, the residual sum, the mean squared error), so no automatic differentiation
 //! is needed; `tests/trainer_core.rs` checks the forward pass against the core and
-//! `gradient_matches_finite_differences` below checks the backward pass.
+//! `gradient_matches_finite_differences` (in `host-trainer/tests/unit/train_net.rs`) checks the
+//! backward pass.
 
 use super::inputs;
 use anyhow::{Result, bail, ensure};
@@ -83,7 +84,7 @@ fn sigmoid(x: f32) -> f32 {
 /// The activations and gradients of one batch: every buffer the forward and backward passes
 /// write, kept between steps so that the passes allocate nothing.
 #[derive(Default)]
-pub(crate) struct Tape {
+pub struct Tape {
     /// Rows of the batch the buffers are sized for.
     rows: usize,
     /// The hidden state entering each block, then the last block's output (`blocks + 1`).
@@ -100,10 +101,11 @@ pub(crate) struct Tape {
 }
 
 /// The network: the core's architecture, one tensor per Linear weight (`[out, in]`, row-major)
-/// and bias, in [`slot`] order.
-pub(crate) struct Net {
-    /// The weights and biases.
-    pub(crate) tensors: Vec<Vec<f32>>,
+/// and bias, each weight followed by its bias: the input projection, the time embedding's
+/// projection, the hidden blocks in order, the output projection.
+pub struct Net {
+    /// The weights and biases, in that order.
+    pub tensors: Vec<Vec<f32>>,
     /// `(out, in)` of each Linear, in order.
     shapes: Vec<(usize, usize)>,
     blocks: usize,
@@ -113,7 +115,7 @@ pub(crate) struct Net {
 
 impl Net {
     /// A freshly initialised network (`PyTorch`'s Linear initialisation, from `rng`).
-    pub(crate) fn new(arch: &Arch, rng: &mut Prng) -> Self {
+    pub fn new(arch: &Arch, rng: &mut Prng) -> Self {
         let mut net = Self::shaped(arch, Vec::new());
         for &(o, i) in &net.shapes {
             net.tensors.push(init(rng, o * i, i));
@@ -143,7 +145,7 @@ impl Net {
     }
 
     /// Zeroed tensors of the network's shapes (gradients, optimiser moments).
-    pub(crate) fn zeros(&self) -> Vec<Vec<f32>> {
+    pub fn zeros(&self) -> Vec<Vec<f32>> {
         self.tensors.iter().map(|t| vec![0.0; t.len()]).collect()
     }
 
@@ -193,7 +195,7 @@ impl Net {
     }
 
     /// The velocities of a batch (`feat`, `emb` flat, one row each) into `tape.out`; `tape` keeps what [`Net::backward`] needs.
-    pub(crate) fn forward(&self, feat: &[f32], emb: &[f32], tape: &mut Tape) {
+    pub fn forward(&self, feat: &[f32], emb: &[f32], tape: &mut Tape) {
         let c = self.shapes[0].0;
         let d = self.shapes[self.shapes.len() - 1].0;
         let rows = feat.len() / self.shapes[0].1.max(1);
@@ -240,7 +242,7 @@ impl Net {
     /// The mean squared error of the velocities the last [`Net::forward`] left in `tape`
     /// against `target`, with its gradient with respect to every tensor written into `grads`
     /// (shaped as [`Net::zeros`]).
-    pub(crate) fn backward(
+    pub fn backward(
         &self,
         feat: &[f32],
         emb: &[f32],
@@ -390,78 +392,4 @@ pub fn forward_batch(
         "internal: velocities of the batch"
     );
     Ok(tape.out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{Net, Tape};
-    use crate::train::Recipe;
-    use armflow_core::Activation;
-    use armflow_core::rng::{Prng, SeedableRng, uniform};
-
-    /// The loss of `net` on one batch.
-    fn loss(net: &Net, feat: &[f32], emb: &[f32], target: &[f32]) -> f64 {
-        let mut tape = Tape::default();
-        net.forward(feat, emb, &mut tape);
-        let mut grads = net.zeros();
-        f64::from(net.backward(feat, emb, target, &mut tape, &mut grads))
-    }
-
-    #[test]
-    fn gradient_matches_finite_differences() {
-        for (activation, residual) in [
-            (Activation::Relu, false),
-            (Activation::Silu, true),
-            (Activation::Silu, false),
-        ] {
-            let recipe = Recipe {
-                channels: 7,
-                blocks: 2,
-                embedding: 4,
-                activation,
-                residual,
-                ..Recipe::default()
-            };
-            let arch = recipe.arch(3, 0);
-            let mut rng = Prng::seed_from_u64(5);
-            let mut net = Net::new(&arch, &mut rng);
-            let rows = 9;
-            let mut draw =
-                |n: usize| -> Vec<f32> { (0..n).map(|_| uniform(&mut rng, -1.0, 1.0)).collect() };
-            let feat = draw(rows * arch.input_width() as usize);
-            let emb = draw(rows * 4);
-            let target = draw(rows * 3);
-            let mut tape = Tape::default();
-            net.forward(&feat, &emb, &mut tape);
-            let mut grads = net.zeros();
-            net.backward(&feat, &emb, &target, &mut tape, &mut grads);
-            // Tensor by tensor, along a random direction u: (L(p + h u) - L(p - h u)) / 2h
-            // against g . u.
-            let h = 1e-3f32;
-            for (i, g) in grads.iter().enumerate() {
-                let u = draw(g.len());
-                let along: f64 = g
-                    .iter()
-                    .zip(&u)
-                    .map(|(&g, &u)| f64::from(g) * f64::from(u))
-                    .sum();
-                let base = net.tensors[i].clone();
-                let mut at = |sign: f32| {
-                    for ((x, &b), &u) in net.tensors[i].iter_mut().zip(&base).zip(&u) {
-                        *x = b + sign * h * u;
-                    }
-                    loss(&net, &feat, &emb, &target)
-                };
-                let numeric = (at(1.0) - at(-1.0)) / (2.0 * f64::from(h));
-                net.tensors[i] = base;
-                let err = (numeric - along).abs();
-                assert!(
-                    err < 2e-2 * along.abs() + 1e-4,
-                    "{activation:?}, residual {residual}, tensor {i}: numeric {numeric}, \
-                     gradient {along}"
-                );
-                assert!(along.abs() > 1e-4, "tensor {i}: no gradient");
-            }
-        }
-    }
 }

@@ -11,22 +11,20 @@
 //! | [`pairs`] | the pair-marginal figure |
 //! | [`text`] | tick steps and labels, counts |
 
-mod pairs;
-mod poses;
-mod render;
-#[cfg(test)]
-mod tests;
-mod text;
+pub mod pairs;
+pub mod poses;
+pub mod render;
+pub mod text;
 
 pub(crate) use pairs::pair_marginals;
 pub(crate) use poses::arm_poses;
 
 /// An obstacle of a spatial scene, in metres: the scene file's own sphere or box.
-pub(crate) use armflow_scene_file::Obstacle as Solid;
+pub use armflow_scene_file::Obstacle as Solid;
 
 /// A target the pose figure marks: a tool point, with the axes of the frame asked for (each a
 /// unit vector in the world) for a pose goal.
-pub(crate) struct Target {
+pub struct Target {
     /// The point, metres.
     pub point: [f32; 3],
     /// The frame's x, y and z axes; `None` for a position goal.
@@ -35,7 +33,7 @@ pub(crate) struct Target {
 
 impl Target {
     /// The target of `goal`.
-    pub(crate) fn of(goal: &armflow_core::reach::Goal) -> Self {
+    pub fn of(goal: &armflow_core::reach::Goal) -> Self {
         use armflow_core::reach::Goal;
         match goal {
             Goal::Pose { position, rotation } => {
@@ -55,7 +53,7 @@ impl Target {
 }
 
 /// One arm pose: its joints and capsules, and whether it collides.
-pub(crate) struct Pose {
+pub struct Pose {
     /// The frame origins in metres, base first, drawn as joints.
     pub joints: Vec<[f32; 3]>,
     /// The links' capsules in the world: `(a, b, radius)`, several to a link where the scene

@@ -12,7 +12,7 @@ use plotters::style::text_anchor::{HPos, VPos};
 use std::path::Path;
 
 /// The viridis colour map at `t` in [0, 1] (nine anchors, linear between).
-pub(crate) fn viridis(t: f64) -> RGBColor {
+pub fn viridis(t: f64) -> RGBColor {
     const A: [RGBColor; 9] = [
         RGBColor(68, 1, 84),
         RGBColor(71, 44, 122),
@@ -67,7 +67,7 @@ pub(crate) fn range_label(r: &Range, hi: bool) -> String {
 ///
 /// `samples` and `reference` are flat (`n * d`). Errors when `d < 2`, `ranges.len() != d`, a
 /// range is empty, or on a drawing failure.
-pub(crate) fn pair_marginals(
+pub fn pair_marginals(
     path: &Path,
     title: &str,
     samples: &[f32],

@@ -26,7 +26,7 @@ use std::path::Path;
 /// green, z blue), over everything else.
 ///
 /// Errors on a drawing failure.
-pub(crate) fn arm_poses(
+pub fn arm_poses(
     path: &Path,
     title: &str,
     poses: &[Pose],
@@ -80,15 +80,15 @@ pub(crate) fn arm_poses(
 }
 
 /// Elevation of the oblique view, degrees.
-pub(crate) const ELEVATION: f64 = 25.0;
+pub const ELEVATION: f64 = 25.0;
 /// Azimuths the oblique view is chosen from, degrees, the preferred first: from the front
 /// right of an arm facing +x, then round; each 30 degrees off an axis, so no wall or ground edge
 /// is seen edge-on.
-pub(crate) const AZIMUTHS: [f64; 8] = [-60.0, -30.0, -120.0, -150.0, 150.0, 120.0, 60.0, 30.0];
+pub const AZIMUTHS: [f64; 8] = [-60.0, -30.0, -120.0, -150.0, 150.0, 120.0, 60.0, 30.0];
 
 /// The azimuth of [`AZIMUTHS`] (at [`ELEVATION`]) from which the fewest of the poses' joints
 /// and link midpoints are behind an obstacle; the first on ties.
-pub(crate) fn least_occluded_azimuth(poses: &[(&Pose, RGBColor)], solids: &[Solid]) -> f64 {
+pub fn least_occluded_azimuth(poses: &[(&Pose, RGBColor)], solids: &[Solid]) -> f64 {
     let probes: Vec<V3> = poses
         .iter()
         .flat_map(|(p, _)| {
@@ -120,7 +120,7 @@ pub(crate) fn least_occluded_azimuth(poses: &[(&Pose, RGBColor)], solids: &[Soli
 
 /// Whether the ray from `p` along the unit direction `d` meets the solid (a point inside it
 /// counts).
-pub(crate) fn ray_hits(o: &Solid, p: V3, d: V3) -> bool {
+pub fn ray_hits(o: &Solid, p: V3, d: V3) -> bool {
     match *o {
         Solid::Sphere { center, radius } => {
             let (c, r) = (v3(center), radius as f64);
@@ -155,7 +155,7 @@ pub(crate) fn ray_hits(o: &Solid, p: V3, d: V3) -> bool {
 
 /// The poses drawn: up to [`MAX_COLLIDING`] colliding ones, then free ones up to
 /// [`MAX_POSES`] in all, each with its colour.
-pub(crate) fn choose_poses(poses: &[Pose]) -> Vec<(&Pose, RGBColor)> {
+pub fn choose_poses(poses: &[Pose]) -> Vec<(&Pose, RGBColor)> {
     let colliding = poses
         .iter()
         .filter(|p| p.colliding)

@@ -10,9 +10,10 @@ use plotters::element::BitMapElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// Most poses [`arm_poses`] draws, and most of them colliding ones.
-pub(crate) const MAX_POSES: usize = 8;
-pub(crate) const MAX_COLLIDING: usize = 2;
+/// Most poses [`arm_poses`](super::poses::arm_poses) draws.
+pub const MAX_POSES: usize = 8;
+/// Most colliding poses [`arm_poses`](super::poses::arm_poses) draws.
+pub const MAX_COLLIDING: usize = 2;
 
 /// Supersampling factor of the 3-D layer.
 pub(crate) const SS: u32 = 2;
@@ -33,7 +34,8 @@ pub(crate) const GRID_LINE: RGBColor = RGBColor(218, 218, 224);
 pub(crate) const SHADOW: RGBColor = RGBColor(150, 150, 160);
 pub(crate) const AXIS: RGBColor = RGBColor(110, 110, 118);
 
-pub(crate) type V3 = [f64; 3];
+/// A point or direction in the world, metres.
+pub type V3 = [f64; 3];
 
 pub(crate) fn v3(p: [f32; 3]) -> V3 {
     [p[0] as f64, p[1] as f64, p[2] as f64]
@@ -58,15 +60,18 @@ pub(crate) fn cross(a: V3, b: V3) -> V3 {
 /// An orthographic camera: the screen's right and up directions and the direction towards the
 /// viewer (larger depth is nearer).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Camera {
-    pub(crate) right: V3,
-    pub(crate) up: V3,
-    pub(crate) toward: V3,
+pub struct Camera {
+    /// The screen's right direction, a unit vector in the world.
+    pub right: V3,
+    /// The screen's up direction, a unit vector in the world.
+    pub up: V3,
+    /// The unit direction from the scene towards the viewer.
+    pub toward: V3,
 }
 
 impl Camera {
     /// Looking at the scene from azimuth `az` (from +x towards +y) and elevation `el`, degrees.
-    pub(crate) fn orbit(az: f64, el: f64) -> Self {
+    pub fn orbit(az: f64, el: f64) -> Self {
         let (a, e) = (az.to_radians(), el.to_radians());
         let toward = [e.cos() * a.cos(), e.cos() * a.sin(), e.sin()];
         let right = [-a.sin(), a.cos(), 0.0];
@@ -85,7 +90,7 @@ impl Camera {
 /// World to pixel: `x = ox + u * scale`, `y = oy - v * scale` for the screen coordinates
 /// `(u, v)` of a point.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Screen {
+pub struct Screen {
     pub(crate) cam: Camera,
     pub(crate) scale: f64,
     pub(crate) ox: f64,
@@ -95,7 +100,7 @@ pub(crate) struct Screen {
 impl Screen {
     /// The screen that fits every `(point, radius)` into the pixel rectangle `rect`
     /// (`x0, y0, x1, y1`), centred.
-    pub(crate) fn fit(cam: Camera, extent: &[(V3, f64)], rect: [f64; 4]) -> Self {
+    pub fn fit(cam: Camera, extent: &[(V3, f64)], rect: [f64; 4]) -> Self {
         let (mut u0, mut u1, mut v0, mut v1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for &(p, r) in extent {
             let (u, v) = (dot(p, cam.right), dot(p, cam.up));
@@ -115,7 +120,8 @@ impl Screen {
         }
     }
 
-    pub(crate) fn px(&self, p: V3) -> (f64, f64) {
+    /// The pixel position of the point `p`.
+    pub fn px(&self, p: V3) -> (f64, f64) {
         (
             self.ox + dot(p, self.cam.right) * self.scale,
             self.oy - dot(p, self.cam.up) * self.scale,
@@ -133,7 +139,8 @@ impl Screen {
     }
 }
 
-pub(crate) fn ip((x, y): (f64, f64)) -> (i32, i32) {
+/// A pixel position rounded to the nearest whole pixel.
+pub fn ip((x, y): (f64, f64)) -> (i32, i32) {
     (x.round() as i32, y.round() as i32)
 }
 
@@ -275,7 +282,7 @@ pub(crate) fn anchor(dir: (f64, f64)) -> Pos {
 
 /// The six faces of the box at `c` with half extents `h`: corners in order round the face, and
 /// its outward normal.
-pub(crate) fn box_faces(c: V3, h: V3) -> Vec<([V3; 4], V3)> {
+pub fn box_faces(c: V3, h: V3) -> Vec<([V3; 4], V3)> {
     let mut out = Vec::with_capacity(6);
     for axis in 0..3 {
         let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);

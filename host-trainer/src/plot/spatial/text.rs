@@ -1,7 +1,7 @@
 //! Numbers as the figures print them: tick steps and labels, counts.
 
 /// A tick step of 1, 2, 2.5 or 5 times a power of ten giving about `n` intervals over `span`.
-pub(crate) fn nice_step(span: f64, n: f64) -> f64 {
+pub fn nice_step(span: f64, n: f64) -> f64 {
     let raw = (span / n).max(1e-9);
     let p = 10f64.powf(raw.log10().floor());
     [1.0, 2.0, 2.5, 5.0, 10.0]
@@ -12,13 +12,15 @@ pub(crate) fn nice_step(span: f64, n: f64) -> f64 {
 }
 
 /// Multiples of `step` in `[lo, hi]`.
-pub(crate) fn ticks(lo: f64, hi: f64, step: f64) -> Vec<f64> {
+pub fn ticks(lo: f64, hi: f64, step: f64) -> Vec<f64> {
     let first = (lo / step - 1e-9).ceil() as i64;
     let last = (hi / step + 1e-9).floor() as i64;
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
-pub(crate) fn tick_label(x: f64, step: f64) -> String {
+/// The label of tick `x` on an axis ticked every `step`: no decimals for a step of 1 or more,
+/// one for a step in whole tenths, two otherwise; never `-0`.
+pub fn tick_label(x: f64, step: f64) -> String {
     let decimals = if step >= 1.0 {
         0
     } else if (step * 10.0 - (step * 10.0).round()).abs() < 1e-9 {
@@ -39,7 +41,7 @@ pub(crate) fn plural(n: usize, what: &str) -> String {
     }
 }
 /// `12345` as `"12,345"`.
-pub(crate) fn thousands(n: u64) -> String {
+pub fn thousands(n: u64) -> String {
     let s = n.to_string();
     let mut out = String::with_capacity(s.len() + s.len() / 3);
     for (i, ch) in s.chars().enumerate() {

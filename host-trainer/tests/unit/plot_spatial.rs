@@ -1,20 +1,27 @@
-//! The figures drawn from the core's own kinematics and collision check.
+//! Tests of `armflow_trainer::plot::spatial`: its figures and its renderer's helpers.
 
 use armflow_core::rng::{Prng, SeedableRng, normal_pair, uniform};
 use std::f32::consts::PI;
 
-use super::pairs::*;
-use super::poses::*;
-use super::render::*;
-use super::text::*;
-use super::{Pose, Solid, Target};
-use crate::pairs::Range;
-use crate::plot::canvas::SAMPLE;
 use armflow_core::spatial::{
     Aabb, Capsule, Chain, Obstacle, Origin, SpatialScene, Sphere, UrdfJoint,
 };
-use plotters::prelude::*;
+use armflow_trainer::pairs::Range;
+use armflow_trainer::plot::spatial::pairs::{pair_marginals, viridis};
+use armflow_trainer::plot::spatial::poses::{
+    ELEVATION, arm_poses, choose_poses, least_occluded_azimuth, ray_hits,
+};
+use armflow_trainer::plot::spatial::render::{
+    Camera, MAX_COLLIDING, MAX_POSES, Screen, box_faces, ip,
+};
+use armflow_trainer::plot::spatial::text::{nice_step, thousands, tick_label, ticks};
+use armflow_trainer::plot::spatial::{Pose, Solid, Target};
+use plotters::style::RGBColor;
 use std::path::Path;
+
+/// The colour the figures draw free samples in (the plot module's `SAMPLE`); the view's
+/// choice does not depend on it.
+const SAMPLE: RGBColor = RGBColor(30, 90, 200);
 
 /// A made-up 6-joint arm: yaw, pitch, pitch, roll, pitch, roll, each link a capsule along
 /// its z (the upper arm two), through the core's URDF chain.

@@ -1,0 +1,72 @@
+//! Tests of `armflow_trainer::train::net`.
+
+use armflow_core::Activation;
+use armflow_core::rng::{Prng, SeedableRng, uniform};
+use armflow_trainer::train::Recipe;
+use armflow_trainer::train::net::{Net, Tape};
+
+/// The loss of `net` on one batch.
+fn loss(net: &Net, feat: &[f32], emb: &[f32], target: &[f32]) -> f64 {
+    let mut tape = Tape::default();
+    net.forward(feat, emb, &mut tape);
+    let mut grads = net.zeros();
+    f64::from(net.backward(feat, emb, target, &mut tape, &mut grads))
+}
+
+#[test]
+fn gradient_matches_finite_differences() {
+    for (activation, residual) in [
+        (Activation::Relu, false),
+        (Activation::Silu, true),
+        (Activation::Silu, false),
+    ] {
+        let recipe = Recipe {
+            channels: 7,
+            blocks: 2,
+            embedding: 4,
+            activation,
+            residual,
+            ..Recipe::default()
+        };
+        let arch = recipe.arch(3, 0);
+        let mut rng = Prng::seed_from_u64(5);
+        let mut net = Net::new(&arch, &mut rng);
+        let rows = 9;
+        let mut draw =
+            |n: usize| -> Vec<f32> { (0..n).map(|_| uniform(&mut rng, -1.0, 1.0)).collect() };
+        let feat = draw(rows * arch.input_width() as usize);
+        let emb = draw(rows * 4);
+        let target = draw(rows * 3);
+        let mut tape = Tape::default();
+        net.forward(&feat, &emb, &mut tape);
+        let mut grads = net.zeros();
+        net.backward(&feat, &emb, &target, &mut tape, &mut grads);
+        // Tensor by tensor, along a random direction u: (L(p + h u) - L(p - h u)) / 2h
+        // against g . u.
+        let h = 1e-3f32;
+        for (i, g) in grads.iter().enumerate() {
+            let u = draw(g.len());
+            let along: f64 = g
+                .iter()
+                .zip(&u)
+                .map(|(&g, &u)| f64::from(g) * f64::from(u))
+                .sum();
+            let base = net.tensors[i].clone();
+            let mut at = |sign: f32| {
+                for ((x, &b), &u) in net.tensors[i].iter_mut().zip(&base).zip(&u) {
+                    *x = b + sign * h * u;
+                }
+                loss(&net, &feat, &emb, &target)
+            };
+            let numeric = (at(1.0) - at(-1.0)) / (2.0 * f64::from(h));
+            net.tensors[i] = base;
+            let err = (numeric - along).abs();
+            assert!(
+                err < 2e-2 * along.abs() + 1e-4,
+                "{activation:?}, residual {residual}, tensor {i}: numeric {numeric}, \
+                 gradient {along}"
+            );
+            assert!(along.abs() > 1e-4, "tensor {i}: no gradient");
+        }
+    }
+}
