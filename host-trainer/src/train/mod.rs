@@ -27,7 +27,7 @@ mod pairing;
 mod recipe;
 
 pub use net::forward_batch;
-pub use pairing::{joint_diff, ot_pairs, ot_pairs_by_component};
+pub use pairing::{distance_sq, joint_diff, ot_pairs, ot_pairs_by_component};
 pub use recipe::{
     MIXTURE_CHANNELS, Mixture, PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING, Recipe,
 };

@@ -24,8 +24,17 @@ pub fn joint_diff(a: f32, b: f32, periodic: bool) -> f32 {
     if periodic { angle::diff(a, b) } else { b - a }
 }
 
-/// Squared distance between two configurations, wrapped on the joints `periodic` marks.
-fn distance_sq(a: &[f32], b: &[f32], periodic: &[bool]) -> f64 {
+/// Squared distance between two configurations, wrapped on the joints `periodic` marks: the
+/// cost the pairing minimises.
+///
+/// ```
+/// use armflow_trainer::train::distance_sq;
+/// assert_eq!(distance_sq(&[0.0, 1.0], &[3.0, 1.0], &[false, false]), 9.0);
+/// // Wrapped on a periodic joint: 3.0 - (-3.0) is 6.0, or 6.0 - 2 pi the short way round.
+/// let d = 6.0f32 - core::f32::consts::TAU;
+/// assert!((distance_sq(&[-3.0], &[3.0], &[true]) - (d as f64).powi(2)).abs() < 1e-9);
+/// ```
+pub fn distance_sq(a: &[f32], b: &[f32], periodic: &[bool]) -> f64 {
     a.iter()
         .zip(b)
         .zip(periodic)

@@ -1,20 +1,7 @@
 //! Tests of `armflow_trainer::train::pairing`.
 
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_trainer::train::{joint_diff, ot_pairs};
-
-/// Squared distance between two configurations, wrapped on the joints `periodic` marks: the
-/// cost the pairing minimises.
-fn distance_sq(a: &[f32], b: &[f32], periodic: &[bool]) -> f64 {
-    a.iter()
-        .zip(b)
-        .zip(periodic)
-        .map(|((&x, &y), &p)| {
-            let d = joint_diff(x, y, p);
-            (d as f64) * (d as f64)
-        })
-        .sum()
-}
+use armflow_trainer::train::{distance_sq, ot_pairs};
 
 #[test]
 fn ot_pairing_is_a_permutation_that_shortens_paths() {
