@@ -14,9 +14,7 @@ pub fn written(write: impl FnOnce(&mut dyn Write) -> Result<()>) -> String {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armflow-io-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::common::scratch("io", name)
 }
 
 #[test]

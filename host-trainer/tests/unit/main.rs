@@ -8,6 +8,11 @@
 //! One crate rather than one per module links the library, and compiles the shared test
 //! helpers, once.
 
+/// The scratch folders the command-line suites use (`scratch`); running the binary is theirs.
+#[path = "../common/mod.rs"]
+#[allow(dead_code)]
+mod common;
+
 mod batch;
 mod commands_check;
 mod commands_fk;

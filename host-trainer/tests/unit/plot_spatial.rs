@@ -16,12 +16,8 @@ use armflow_trainer::plot::spatial::render::{
 };
 use armflow_trainer::plot::spatial::text::{nice_step, thousands, tick_label, ticks};
 use armflow_trainer::plot::spatial::{Pose, Solid, Target};
-use plotters::style::RGBColor;
+use plotters::style::{BLUE, RGBColor};
 use std::path::Path;
-
-/// The colour the figures draw free samples in (the plot module's `SAMPLE`); the view's
-/// choice does not depend on it.
-const SAMPLE: RGBColor = RGBColor(30, 90, 200);
 
 /// A made-up 6-joint arm: yaw, pitch, pitch, roll, pitch, roll, each link a capsule along
 /// its z (the upper arm two), through the core's URDF chain.
@@ -139,9 +135,7 @@ fn check_png(path: &Path) {
 }
 
 fn out_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("armflow-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::common::scratch("plot", name)
 }
 
 /// Copies a figure into `$ARMFLOW_KEEP_FIGS` when set, to look at.
@@ -296,7 +290,8 @@ fn rays_meet_solids_and_the_view_avoids_a_wall() {
         ],
         colliding: false,
     };
-    let shown = [(&pose, SAMPLE)];
+    // Any colour: the view's choice does not depend on it.
+    let shown = [(&pose, BLUE)];
     assert_eq!(least_occluded_azimuth(&shown, &[]), -60.0);
     let az = least_occluded_azimuth(&shown, &[wall]);
     assert!(Camera::orbit(az, ELEVATION).toward[1] > 0.0, "{az}");
