@@ -162,7 +162,7 @@ pub enum Command {
     /// Quantise a model: int8 weights, integer layers (weight format version 2).
     Quantize(QuantizeArgs),
     /// Import a robot's URDF (and SRDF) as a spatial scene: its chain, capsules fitted to its
-    /// collision meshes, its disabled pairs.
+    /// collision meshes, its disabled pairs (built with `--features urdf`).
     ImportUrdf(ImportUrdfArgs),
     /// Forward kinematics: the tool frame (or every capsule) of configurations from a CSV.
     Fk(FkArgs),
@@ -261,7 +261,22 @@ pub struct GoalsArgs {
     pub out: Option<PathBuf>,
 }
 
+/// `armflow import-urdf`, in a build without the `urdf` feature: any arguments, refused with
+/// a one-line error that says how to build it.
+#[cfg(not(feature = "urdf"))]
+#[derive(Debug, Clone, Args)]
+pub struct ImportUrdfArgs {
+    /// The arguments of a build with the importer (`--features urdf`).
+    #[arg(
+        trailing_var_arg = true,
+        allow_hyphen_values = true,
+        value_name = "ARGS"
+    )]
+    pub args: Vec<std::ffi::OsString>,
+}
+
 /// `armflow import-urdf`.
+#[cfg(feature = "urdf")]
 #[derive(Debug, Clone, Args)]
 pub struct ImportUrdfArgs {
     /// The robot's URDF.

@@ -7,6 +7,7 @@ pub mod demo;
 pub mod eval;
 pub mod fk;
 pub mod import_torch;
+#[cfg(feature = "urdf")]
 pub mod import_urdf;
 pub mod info;
 pub mod plot;

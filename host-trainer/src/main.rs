@@ -18,7 +18,12 @@ fn main() {
         Command::Info(a) => commands::info::run(&a),
         Command::Velocity(a) => commands::velocity::run(&a),
         Command::Quantize(a) => commands::quantize::run(&a),
+        #[cfg(feature = "urdf")]
         Command::ImportUrdf(a) => commands::import_urdf::run(&a),
+        #[cfg(not(feature = "urdf"))]
+        Command::ImportUrdf(_) => Err(error::input(
+            "this armflow was built without URDF import: build it with `--features urdf`",
+        )),
         Command::Fk(a) => commands::fk::run(&a),
         Command::Reach(a) => commands::reach::run(&a),
         Command::Goals(a) => commands::reach::run_goals(&a),

@@ -254,6 +254,7 @@ fn files_of_shapes_no_build_compiled_load_sample_and_quantise() {
 
 /// `armflow import-urdf`: a malformed robot is one line naming the file and the element, exit
 /// 2, nothing written; a good one writes a scene `armflow fk` reads.
+#[cfg(feature = "urdf")]
 #[test]
 fn import_urdf_refuses_in_one_line_and_fk_reads_what_it_writes() {
     let d = scratch("urdf");

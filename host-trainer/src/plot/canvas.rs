@@ -43,12 +43,14 @@ pub(crate) fn render_png(
         .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.{}.tmp.png", std::process::id()));
     let result = (|| -> Result<()> {
+        let mut rgb = vec![0u8; 3 * size.0 as usize * size.1 as usize];
         {
-            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+            let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
             root.fill(&WHITE).map_err(pe)?;
             draw(&root)?;
             root.present().map_err(pe)?;
         }
+        write_png(&tmp, size, &rgb)?;
         std::fs::rename(&tmp, path)
             .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
     })();
@@ -56,6 +58,25 @@ pub(crate) fn render_png(
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// Encodes an 8-bit RGB image (`size.0 x size.1` pixels, rows top to bottom) as a PNG file.
+///
+/// The `png` crate directly, not plotters' `bitmap_encoder`: that feature encodes through the
+/// whole `image` crate (its JPEG decoder included), the largest dependency of the CLI's build
+/// after the URDF importer's, for the one format armflow writes.
+fn write_png(path: &Path, size: (u32, u32), rgb: &[u8]) -> Result<()> {
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size.0, size.1);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let written = (|| {
+        let mut writer = encoder.write_header()?;
+        writer.write_image_data(rgb)?;
+        writer.finish()
+    })();
+    written.with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// The C-space background grid of a scene, computed once for every figure.
