@@ -352,9 +352,11 @@ pub struct DemoArgs {
     /// Number of model samples evaluated.
     #[arg(long, default_value_t = 10_000, value_parser = parse_n)]
     pub n: usize,
-    /// Seed of all randomness.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    /// Sampling seeds: every figure is reported as the mean and range over them (one seed
+    /// overstates or understates a free rate by a few tenths of a point); the figures show the
+    /// first seed's samples.
+    #[arg(long, alias = "seed", value_name = "S1,S2,...", value_delimiter = ',', num_args = 1.., default_value = "0,1,2")]
+    pub seeds: Vec<u64>,
     /// Directory for the PNG figures and `report.json` (created if missing).
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out_dir: PathBuf,
@@ -474,6 +476,10 @@ pub struct EvalArgs {
     /// Number of model samples.
     #[arg(long, default_value_t = 10_000, value_parser = parse_n)]
     pub n: usize,
+    /// Evaluate with each of these sampling seeds and report the mean and range over them
+    /// (instead of `--seed`; JSON: the summary with every seed's report under `runs`).
+    #[arg(long, value_name = "S1,S2,...", value_delimiter = ',', num_args = 1.., conflicts_with = "seed")]
+    pub seeds: Option<Vec<u64>>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,

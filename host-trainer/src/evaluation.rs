@@ -262,6 +262,162 @@ fn contact_counts(scene: &LoadedScene, samples: &[f32]) -> Option<Vec<ContactCou
     Some(list)
 }
 
+/// A figure measured once per sampling seed: its mean and its range over the seeds.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Spread {
+    /// The mean over the seeds.
+    pub mean: f64,
+    /// The smallest value.
+    pub min: f64,
+    /// The largest value.
+    pub max: f64,
+}
+
+impl Spread {
+    /// The spread of `values` (all zero for none).
+    ///
+    /// ```
+    /// use armflow_trainer::evaluation::Spread;
+    /// let s = Spread::of([0.9955, 0.9938, 0.9935]);
+    /// assert_eq!((s.min, s.max), (0.9935, 0.9955));
+    /// assert!((s.mean - 0.9942667).abs() < 1e-6);
+    /// ```
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Self {
+        let (mut sum, mut n) = (0.0, 0usize);
+        let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in values {
+            sum += v;
+            n += 1;
+            min = min.min(v);
+            max = max.max(v);
+        }
+        if n == 0 {
+            return Self {
+                mean: 0.0,
+                min: 0.0,
+                max: 0.0,
+            };
+        }
+        Self {
+            mean: sum / n as f64,
+            min,
+            max,
+        }
+    }
+
+    /// As a percentage with its range: `99.43% (99.35-99.55)`.
+    pub fn percent(&self) -> String {
+        format!(
+            "{:.2}% ({:.2}-{:.2})",
+            100.0 * self.mean,
+            100.0 * self.min,
+            100.0 * self.max
+        )
+    }
+
+    /// As a signed difference with its range: `+0.0150 (+0.0120 to +0.0180)`.
+    pub fn signed(&self) -> String {
+        format!("{:+.4} ({:+.4} to {:+.4})", self.mean, self.min, self.max)
+    }
+}
+
+/// One model evaluated with several sampling seeds: each seed's report, and the figures people
+/// compare as their mean and range (one seed overstates or understates a free rate by a few
+/// tenths of a point).
+#[derive(Clone, Debug, Serialize)]
+pub struct SeedSummary {
+    /// The sampling seeds, in the order of `runs`.
+    pub seeds: Vec<u64>,
+    /// Share of the model's samples that are collision-free.
+    pub free_rate: Spread,
+    /// Share of uniform draws that are collision-free.
+    pub uniform_free_rate: Spread,
+    /// The TV distance minus its noise floor: of joints 1-2 on a two-joint arm, the mean pair
+    /// TV on more joints.
+    pub tv_above_floor: Spread,
+    /// The coverage minus its floor (pair coverage on more than two joints).
+    pub coverage_above_floor: Spread,
+    /// The report of each seed.
+    pub runs: Vec<EvalReport>,
+}
+
+impl SeedSummary {
+    /// The summary of `runs` (one per seed, the same model, scene and sample count).
+    pub fn of(runs: Vec<EvalReport>) -> Self {
+        let tv = |r: &EvalReport| match &r.pairs {
+            Some(p) => p.model.mean_tv - p.floor.mean_tv,
+            None => r.tv - r.tv_floor,
+        };
+        let coverage = |r: &EvalReport| match &r.pairs {
+            Some(p) => p.model.coverage - p.floor.coverage,
+            None => r.coverage - r.coverage_floor,
+        };
+        Self {
+            seeds: runs.iter().map(|r| r.seed).collect(),
+            free_rate: Spread::of(runs.iter().map(|r| r.free_rate)),
+            uniform_free_rate: Spread::of(runs.iter().map(|r| r.uniform_free_rate)),
+            tv_above_floor: Spread::of(runs.iter().map(tv)),
+            coverage_above_floor: Spread::of(runs.iter().map(coverage)),
+            runs,
+        }
+    }
+}
+
+/// Writes a summary over seeds as a table (the figures' mean and range, then a line per seed),
+/// or as one JSON object.
+pub fn write_seed_summary(s: &SeedSummary, json: bool, out: &mut dyn Write) -> Result<()> {
+    if json {
+        writeln!(out, "{}", serde_json::to_string(s)?)?;
+        return Ok(());
+    }
+    let Some(first) = s.runs.first() else {
+        return Ok(());
+    };
+    let seeds: Vec<String> = s.seeds.iter().map(u64::to_string).collect();
+    let (tv, cov) = if first.pairs.is_some() {
+        ("pair TV - floor", "pair cov. - floor")
+    } else {
+        ("TV - floor", "coverage - floor")
+    };
+    writeln!(out, "scene              {}", first.scene)?;
+    writeln!(out, "weights            {}", first.weights)?;
+    writeln!(
+        out,
+        "sampler            {}, {} steps, {} network evaluations per sample",
+        first.solver, first.steps, first.nfe
+    )?;
+    writeln!(
+        out,
+        "samples            {} per seed, seeds {}",
+        first.n,
+        seeds.join(", ")
+    )?;
+    writeln!(
+        out,
+        "free rate          {}  (mean and range over the seeds)",
+        s.free_rate.percent()
+    )?;
+    writeln!(out, "uniform free rate  {}", s.uniform_free_rate.percent())?;
+    writeln!(out, "{tv:<19}{}", s.tv_above_floor.signed())?;
+    writeln!(out, "{cov:<19}{}", s.coverage_above_floor.signed())?;
+    for r in &s.runs {
+        writeln!(
+            out,
+            "  seed {:<12} {:.2}% free (95% CI {:.2}-{:.2}), TV {:.4} (floor {:.4}), coverage {:.2}% (floor {:.2}%), {:.1} us per sample",
+            r.seed,
+            100.0 * r.free_rate,
+            100.0 * r.free_rate_ci95[0],
+            100.0 * r.free_rate_ci95[1],
+            r.tv,
+            r.tv_floor,
+            100.0 * r.coverage,
+            100.0 * r.coverage_floor,
+            1e6 * r.sample_seconds / r.n.max(1) as f64
+        )?;
+    }
+    Ok(())
+}
+
 /// Writes a report as a table, or as one JSON object.
 pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<()> {
     if json {

@@ -328,3 +328,91 @@ fn import_urdf_refuses_in_one_line_and_fk_reads_what_it_writes() {
         "{text}"
     );
 }
+
+/// `armflow eval --seeds`: each seed's report is the one `--seed` gives alone, and the summary
+/// is their mean and range; `--seed` with `--seeds` is a usage error.
+#[test]
+fn eval_over_seeds_summarises_the_single_seed_reports() {
+    let json = |args: &[&str]| {
+        let o = armflow(args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let summary = json(&["eval", "--n", "500", "--seeds", "4,5,6", "--json"]);
+    assert_eq!(summary["seeds"], serde_json::json!([4, 5, 6]));
+    let runs = summary["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 3);
+    let mut free = Vec::new();
+    for (run, seed) in runs.iter().zip(["4", "5", "6"]) {
+        let alone = json(&["eval", "--n", "500", "--seed", seed, "--json"]);
+        for key in [
+            "free_rate",
+            "tv",
+            "tv_floor",
+            "coverage",
+            "uniform_free_rate",
+        ] {
+            assert_eq!(run[key], alone[key], "seed {seed}, {key}");
+        }
+        free.push(run["free_rate"].as_f64().unwrap());
+    }
+    let f = &summary["free_rate"];
+    let mean = free.iter().sum::<f64>() / 3.0;
+    assert!((f["mean"].as_f64().unwrap() - mean).abs() < 1e-12);
+    assert_eq!(
+        f["min"].as_f64().unwrap(),
+        free.iter().copied().fold(1.0, f64::min)
+    );
+    assert_eq!(
+        f["max"].as_f64().unwrap(),
+        free.iter().copied().fold(0.0, f64::max)
+    );
+
+    let o = armflow(&["eval", "--n", "10", "--seed", "1", "--seeds", "2,3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+}
+
+/// `armflow demo`, the README's first command, on fewer samples: the table beside the seed's,
+/// every figure and the report, its figures the mean over the sampling seeds.
+#[test]
+fn demo_reports_over_seeds_and_writes_the_figures() {
+    let d = scratch("demo");
+    let out = d.join("out");
+    let o = armflow(&[
+        "demo",
+        "--n",
+        "300",
+        "--seeds",
+        "0,1",
+        "--out-dir",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("seed (published)"), "{text}");
+    assert!(text.contains("mean over sampling seeds 0, 1"), "{text}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["eval"]["seeds"], serde_json::json!([0, 1]));
+    assert_eq!(report["eval"]["runs"].as_array().unwrap().len(), 2);
+    let f = &report["eval"]["free_rate"];
+    let (lo, mean, hi) = (
+        f["min"].as_f64().unwrap(),
+        f["mean"].as_f64().unwrap(),
+        f["max"].as_f64().unwrap(),
+    );
+    assert!(lo <= mean && mean <= hi && hi <= 1.0 && lo > 0.9, "{f}");
+    let figures = report["figures"].as_array().unwrap();
+    assert_eq!(figures.len(), 6);
+    for f in figures {
+        let png = std::fs::read(f.as_str().unwrap()).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}

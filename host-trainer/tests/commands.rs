@@ -80,6 +80,7 @@ fn eval_json_has_the_promised_keys_and_is_deterministic() {
         scene: None,
         model: model(3),
         n: 400,
+        seeds: None,
         json: true,
     };
     let run = || {
@@ -129,6 +130,7 @@ fn mismatched_joints_and_bad_input_are_input_errors() {
         scene: Some(scene("three-link.toml")),
         model: model(0),
         n: 10,
+        seeds: None,
         json: false,
     };
     let e = eval::evaluate(&args).unwrap_err();
@@ -231,6 +233,7 @@ fn wider_arms_run_end_to_end() {
         scene: Some(scene("eight-link.toml")),
         model: m.clone(),
         n: 100,
+        seeds: None,
         json: true,
     };
     let r = eval::evaluate(&args).unwrap();

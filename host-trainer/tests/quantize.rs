@@ -96,6 +96,7 @@ fn eval_and_info_take_a_quantised_file() {
             cond: None,
         },
         n: 2_000,
+        seeds: None,
         json: true,
     })
     .unwrap();

@@ -3,7 +3,7 @@
 //! published ones, and writes the PNG figures and a JSON report.
 
 use crate::cli::DemoArgs;
-use crate::evaluation::{Baseline, EvalReport, evaluate, write_report};
+use crate::evaluation::{Baseline, SeedSummary, evaluate, write_seed_summary};
 use crate::plot::{Figures, render_all};
 use crate::published;
 use crate::scene::LoadedScene;
@@ -17,8 +17,8 @@ use std::time::Instant;
 /// What `demo` reports, also written as `report.json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct DemoReport {
-    /// The evaluation of the model.
-    pub eval: EvalReport,
+    /// The evaluation of the model with each sampling seed, and their mean and range.
+    pub eval: SeedSummary,
     /// Parameters of the model.
     pub params: usize,
     /// Bytes of its weight file.
@@ -50,21 +50,36 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
     }
     let arch = *w.arch();
     let weight_bytes = w.header.file_len;
+    if args.seeds.is_empty() {
+        return Err(crate::error::input("--seeds needs at least one seed"));
+    }
     let sampler = w.sampler(None, None)?;
-    let start = Instant::now();
     let cond = w.cond(None)?;
-    let samples = crate::sampling::draw(&w, &sampler, &cond, args.n, args.seed)?;
-    let seconds = start.elapsed().as_secs_f64();
-    let baseline = Baseline::compute(&scene, args.seed)?;
-    let eval = evaluate(&scene, &w, &sampler, &samples, seconds, &baseline)?;
-    // The figures show the first PLOT_SAMPLES of the same stream (drawn again only when the
-    // evaluation took fewer).
     let d = scene.joints();
+    // Every seed's samples are evaluated; the figures show the first PLOT_SAMPLES of the first
+    // seed's stream (drawn again only when the evaluation took fewer).
+    let mut runs = Vec::with_capacity(args.seeds.len());
+    let mut first = None;
+    for &seed in &args.seeds {
+        let start = Instant::now();
+        let samples = crate::sampling::draw(&w, &sampler, &cond, args.n, seed)?;
+        let seconds = start.elapsed().as_secs_f64();
+        let baseline = Baseline::compute(&scene, seed)?;
+        runs.push(evaluate(
+            &scene, &w, &sampler, &samples, seconds, &baseline,
+        )?);
+        if first.is_none() {
+            first = Some((samples, baseline.uniform_free_rate));
+        }
+    }
+    let eval = SeedSummary::of(runs);
+    let (samples, uniform_free_rate) = first.unwrap_or_default();
+    let seed = args.seeds[0];
     let few;
     let shown: &[f32] = if args.n >= PLOT_SAMPLES {
         &samples[..PLOT_SAMPLES * d]
     } else {
-        few = crate::sampling::draw(&w, &sampler, &cond, PLOT_SAMPLES, args.seed)?;
+        few = crate::sampling::draw(&w, &sampler, &cond, PLOT_SAMPLES, seed)?;
         &few
     };
     let loss = super::plot::loss_for(None, args.weights.as_deref())?;
@@ -75,8 +90,8 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
             sampler: &sampler,
             cond: &cond,
             samples: shown,
-            seed: args.seed,
-            uniform_free_rate: baseline.uniform_free_rate,
+            seed,
+            uniform_free_rate,
             loss: loss.as_ref().map(|(l, s)| (&l[..], s.as_str())),
         },
         &args.out_dir,
@@ -84,7 +99,7 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
     let report = DemoReport {
         params: arch.param_count(),
         weight_bytes,
-        macs_per_sample: arch.macs_per_eval() * eval.nfe as usize,
+        macs_per_sample: arch.macs_per_eval() * sampler.nfe() as usize,
         seed_free_rate: published::FREE_RATE,
         seed_uniform_free_rate: published::UNIFORM_FREE_RATE,
         seed_nfe: published::NFE,
@@ -99,7 +114,7 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
     )?;
     write_comparison(&report, out)?;
     writeln!(out)?;
-    write_report(&report.eval, false, out)?;
+    write_seed_summary(&report.eval, false, out)?;
     writeln!(out)?;
     writeln!(out, "figures written to {}:", args.out_dir.display())?;
     for f in &report.figures {
@@ -109,34 +124,34 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
     Ok(report)
 }
 
-/// The side-by-side table.
+/// The side-by-side table: armflow's figures as the mean and range over the sampling seeds.
 fn write_comparison(r: &DemoReport, out: &mut dyn Write) -> Result<()> {
     let e = &r.eval;
     let pct = |x: f64| format!("{:.1}%", 100.0 * x);
+    let nfe = e.runs.first().map_or(0, |r| r.nfe);
+    let seeds: Vec<String> = e.seeds.iter().map(u64::to_string).collect();
     writeln!(
         out,
-        "{:<34}{:>22}{:>18}",
+        "{:<34}{:>26}{:>18}",
         "", "armflow (shipped)", "seed (published)"
     )?;
+    let mean = |f: fn(&crate::evaluation::EvalReport) -> f64| {
+        e.runs.iter().map(f).sum::<f64>() / e.runs.len().max(1) as f64
+    };
     let rows = [
         (
             "collision-free samples".to_string(),
-            format!(
-                "{} [{:.1}-{:.1}]",
-                pct(e.free_rate),
-                100.0 * e.free_rate_ci95[0],
-                100.0 * e.free_rate_ci95[1]
-            ),
+            e.free_rate.percent(),
             pct(r.seed_free_rate),
         ),
         (
             "uniform sampling, same check".to_string(),
-            pct(e.uniform_free_rate),
+            pct(e.uniform_free_rate.mean),
             pct(r.seed_uniform_free_rate),
         ),
         (
             "network evaluations per sample".to_string(),
-            e.nfe.to_string(),
+            nfe.to_string(),
             r.seed_nfe.to_string(),
         ),
         (
@@ -156,18 +171,27 @@ fn write_comparison(r: &DemoReport, out: &mut dyn Write) -> Result<()> {
         ),
         (
             "TV to free space (floor)".to_string(),
-            format!("{:.3} ({:.3})", e.tv, e.tv_floor),
+            format!("{:.3} ({:.3})", mean(|r| r.tv), mean(|r| r.tv_floor)),
             "not published".to_string(),
         ),
         (
             "coverage of free space (floor)".to_string(),
-            format!("{} ({})", pct(e.coverage), pct(e.coverage_floor)),
+            format!(
+                "{} ({})",
+                pct(mean(|r| r.coverage)),
+                pct(mean(|r| r.coverage_floor))
+            ),
             "not published".to_string(),
         ),
     ];
     for (what, ours, theirs) in rows {
-        writeln!(out, "{what:<34}{ours:>22}{theirs:>18}")?;
+        writeln!(out, "{what:<34}{ours:>26}{theirs:>18}")?;
     }
+    writeln!(
+        out,
+        "(armflow: the mean over sampling seeds {}; the free rate with its range over them)",
+        seeds.join(", ")
+    )?;
     Ok(())
 }
 

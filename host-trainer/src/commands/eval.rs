@@ -1,14 +1,27 @@
-//! `armflow eval`: parses, loads the scene and the model once, evaluates, prints.
+//! `armflow eval`: parses, loads the scene and the model once, evaluates (with one sampling
+//! seed, or with each of `--seeds` and their summary), prints.
 
 use crate::cli::EvalArgs;
-use crate::evaluation::{Baseline, EvalReport, write_report};
+use crate::evaluation::{Baseline, EvalReport, SeedSummary, write_report, write_seed_summary};
 use crate::scene::LoadedScene;
 use crate::weights::LoadedWeights;
 use anyhow::Result;
 use std::time::Instant;
 
-/// The evaluation the arguments describe.
+/// The evaluation the arguments describe, with `--seed` (the first of `--seeds` when given).
 pub fn evaluate(args: &EvalArgs) -> Result<EvalReport> {
+    let seed = args
+        .seeds
+        .as_ref()
+        .and_then(|s| s.first().copied())
+        .unwrap_or(args.model.seed);
+    let mut runs = evaluate_seeds(args, &[seed])?;
+    Ok(runs.remove(0))
+}
+
+/// The evaluation the arguments describe, once with each of `seeds` (the scene and the model
+/// loaded once).
+pub fn evaluate_seeds(args: &EvalArgs, seeds: &[u64]) -> Result<Vec<EvalReport>> {
     let scene = LoadedScene::load(args.scene.as_deref())?;
     let w = LoadedWeights::load(args.model.weights.as_deref())?;
     w.check_scene(&scene)?;
@@ -16,17 +29,27 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalReport> {
         return Err(crate::error::input("--n must be at least 1"));
     }
     let sampler = w.sampler(args.model.solver, args.model.steps)?;
-    let start = Instant::now();
     let cond = w.cond(crate::cli::Cond::values(&args.model.cond))?;
-    let samples = crate::sampling::draw(&w, &sampler, &cond, args.n, args.model.seed)?;
-    let seconds = start.elapsed().as_secs_f64();
-    let baseline = Baseline::compute(&scene, args.model.seed)?;
-    crate::evaluation::evaluate(&scene, &w, &sampler, &samples, seconds, &baseline)
+    seeds
+        .iter()
+        .map(|&seed| {
+            let start = Instant::now();
+            let samples = crate::sampling::draw(&w, &sampler, &cond, args.n, seed)?;
+            let seconds = start.elapsed().as_secs_f64();
+            let baseline = Baseline::compute(&scene, seed)?;
+            crate::evaluation::evaluate(&scene, &w, &sampler, &samples, seconds, &baseline)
+        })
+        .collect()
 }
 
 /// Runs `armflow eval` to stdout.
 pub fn run(args: &EvalArgs) -> Result<()> {
-    let r = evaluate(args)?;
     let mut out = std::io::stdout().lock();
-    write_report(&r, args.json, &mut out)
+    match &args.seeds {
+        Some(seeds) => {
+            let summary = SeedSummary::of(evaluate_seeds(args, seeds)?);
+            write_seed_summary(&summary, args.json, &mut out)
+        }
+        None => write_report(&evaluate(args)?, args.json, &mut out),
+    }
 }
