@@ -39,8 +39,41 @@ def table_head(w, titles, align):
 
 
 def load_json(path):
+    """A JSON file; an `armflow eval --seeds` summary comes back shaped as one run's report
+    whose figures are the means over the seeds, with `seeds` and the free rate's
+    `free_rate_range` beside them."""
     with open(path) as f:
-        return json.load(f)
+        d = json.load(f)
+    if isinstance(d, dict) and "runs" in d and d["runs"]:
+        return mean_report(d)
+    return d
+
+
+def mean_report(summary):
+    """The report of `armflow eval --seeds` as one run's: every figure the mean over the seeds
+    (a pair summary's worst pair is the first seed's), the free rate's range beside it."""
+    runs = summary["runs"]
+    mean = lambda xs: sum(xs) / len(xs)
+    r = json.loads(json.dumps(runs[0]))
+    for key in ("free_rate", "uniform_free_rate", "tv", "tv_floor", "coverage", "coverage_floor",
+                "sample_seconds"):
+        r[key] = mean([x[key] for x in runs])
+    if r.get("pairs"):
+        for side in ("model", "floor"):
+            for key in ("mean_tv", "worst_tv", "coverage"):
+                r["pairs"][side][key] = mean([x["pairs"][side][key] for x in runs])
+    r["seeds"] = summary["seeds"]
+    r["free_rate_range"] = [summary["free_rate"]["min"], summary["free_rate"]["max"]]
+    return r
+
+
+def free_cell(e):
+    """A report's free rate as a table shows it: the mean over seeds with their range when it
+    is a summary (`99.37% (99.22-99.55)`), else the one run's."""
+    rng = e.get("free_rate_range")
+    if rng:
+        return f"{100 * e['free_rate']:.2f}% ({100 * rng[0]:.2f}-{100 * rng[1]:.2f})"
+    return f"{100 * e['free_rate']:.2f}%"
 
 
 def machine(out):
@@ -178,7 +211,7 @@ def spatial_section(out, get):
                 pr = r.get("pairs") or {}
                 mo, fl = pr.get("model", {}), pr.get("floor", {})
                 w(
-                    f"| {scene} ({100 * r['uniform_free_rate']:.1f}%) | {label} | {100 * r['free_rate']:.2f}% | "
+                    f"| {scene} ({100 * r['uniform_free_rate']:.1f}%) | {label} | {free_cell(r)} | "
                     f"{mo.get('mean_tv', 0) - fl.get('mean_tv', 0):+.4f} | {mo.get('worst_tv', 0) - fl.get('worst_tv', 0):+.4f} | "
                     f"{mo.get('coverage', 0) - fl.get('coverage', 0):+.4f} | {r.get('outside_limits', 0)} |"
                 )
@@ -206,8 +239,8 @@ def int8_section(out, get, peak_gmac):
         w(
             "Quality on the seed scene (`armflow eval`, "
             f"{e8.get('n', 10000):,} samples, 8 evaluations): int8 (`weights/two-link.int8.postcard`) "
-            f"{100 * e8['free_rate']:.2f}% free, TV {e8['tv']:.4f}; the f32 model it was quantised from "
-            f"{100 * e32['free_rate']:.2f}%, TV {e32['tv']:.4f}."
+            f"{free_cell(e8)} free, TV {e8['tv']:.4f}; the f32 model it was quantised from "
+            f"{free_cell(e32)}, TV {e32['tv']:.4f} (means over sampling seeds, ranges in brackets)."
         )
         w("")
     w(
@@ -682,6 +715,8 @@ def main():
     evals = {}
     for name in os.listdir(os.path.join(out, "eval")):
         evals[name[:-5]] = load_json(os.path.join(out, "eval", name))
+    seeds_used = evals.get("shipped", {}).get("seeds") or [0]
+    seeds_text = ", ".join(str(x) for x in seeds_used)
     m4 = {}
     for name in os.listdir(os.path.join(out, "m4")):
         try:
@@ -696,27 +731,26 @@ def main():
         f"`armflow eval --json --weights weights/two-link-embedding.postcard --solver S --steps K "
         f"--n {n_eval}` per row (the shipped model before baking: its time embedding allows any "
         f"solver and step count; baking `midpoint 4` from it gives `weights/two-link.postcard` byte "
-        f"for byte), and the shipped file itself. Free = collision-free rate (95% Wilson "
-        f"interval); TV = total-variation distance to uniform-on-free-space samples, against "
+        f"for byte), and the shipped file itself. Free = collision-free rate, the mean over "
+        f"sampling seeds {seeds_text} (their range in brackets; TV and coverage are means too); TV = total-variation distance to uniform-on-free-space samples, against "
         f"its floor (the TV of an exact sampler of the same size); coverage = share of free "
         f"grid cells reached, against that of an exact sampler of the same size. Host cost = network evaluations x the "
         f"shipped model's ns per evaluation above (one thread); M4 = instructions per sample "
         f"of that baked blob on the Cortex-M4F image (next section)."
     )
     w("")
-    table_head(w, "| weights | solver | steps | network evaluations | free (95% CI) | TV | TV floor | coverage | exact sampler's coverage | host cost per sample | M4 instructions per sample |", "llrrlrrrrrr")
+    table_head(w, "| weights | solver | steps | network evaluations | free (range over seeds) | TV | TV floor | coverage | exact sampler's coverage | host cost per sample | M4 instructions per sample |", "llrrlrrrrrr")
 
     def qrow(label, key, m4key):
         e = evals.get(key)
         if e is None:
             w(f"| {label} | | | | not measured | | | | | | |")
             return
-        lo, hi = e["free_rate_ci95"]
         host = fmt_ns(e["nfe"] * ns_eval) if ns_eval else ""
         ins = m4.get(m4key, {}).get("instructions_per_sample")
         w(
-            f"| {label} | {e['solver']} | {e['steps']} | {e['nfe']} | {100 * e['free_rate']:.2f}% "
-            f"({100 * lo:.1f}-{100 * hi:.1f}) | {e['tv']:.3f} | {e['tv_floor']:.3f} | "
+            f"| {label} | {e['solver']} | {e['steps']} | {e['nfe']} | {free_cell(e)} "
+            f"| {e['tv']:.3f} | {e['tv_floor']:.3f} | "
             f"{e['coverage']:.3f} | {e['coverage_floor']:.3f} | {host} | {fmt_int(ins)} |"
         )
 
@@ -764,8 +798,8 @@ def main():
             if e is None:
                 return "not measured"
             return (
-                f"{100 * e['free_rate']:.2f}% (TV {e['tv'] - e['tv_floor']:+.3f}, "
-                f"cov {e['coverage'] - e['coverage_floor']:+.4f})"
+                f"{free_cell(e)}; TV {e['tv'] - e['tv_floor']:+.3f}, "
+                f"cov {e['coverage'] - e['coverage_floor']:+.4f}"
             )
 
         for name in ("seed", "three-link", "four-link", "eight-link", "cluttered"):

@@ -10,11 +10,13 @@
 #                                its results (target/capacity) are reported whenever present
 #        BENCH_OUT               where the raw results go (default target/bench-report)
 #        BENCH_N                 samples per quality row (default 10000)
+#        BENCH_SEEDS             sampling seeds every quality row is the mean of (default 0,1,2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
 out="${BENCH_OUT:-$root/target/bench-report}"
 n="${BENCH_N:-10000}"
+seeds="${BENCH_SEEDS:-0,1,2}"
 rm -rf "$out"
 mkdir -p "$out/blobs" "$out/eval" "$out/m4"
 date -u +%Y-%m-%dT%H:%M:%SZ > "$out/started"
@@ -52,17 +54,17 @@ CARGO_TARGET_DIR="$root/target/bench-native" RUSTFLAGS="-C target-cpu=native" \
   --warm-up-time 0.5 --measurement-time 1 --noplot \
   '^(one network evaluation|sample|dense)' 2>&1 | tee "$out/criterion-native.log"
 
-stamp "quality versus cost on the seed scene (n = $n per row)"
-"$armflow" eval --json --weights "$shipped" --n "$n" > "$out/eval/shipped.json"
+stamp "quality versus cost on the seed scene (n = $n per row, seeds $seeds)"
+"$armflow" eval --json --seeds "$seeds" --weights "$shipped" --n "$n" > "$out/eval/shipped.json"
 for r in "${rows[@]}"; do
   s="${r%%:*}" k="${r##*:}"
-  "$armflow" eval --json --weights "$embedding" --solver "$s" --steps "$k" --n "$n" \
+  "$armflow" eval --json --seeds "$seeds" --weights "$embedding" --solver "$s" --steps "$k" --n "$n" \
     > "$out/eval/$s-$k.json"
 done
 
 for r in "${rows[@]}"; do
   s="${r%%:*}" k="${r##*:}"
-  "$armflow" eval --json --weights "$single" --solver "$s" --steps "$k" --n "$n" \
+  "$armflow" eval --json --seeds "$seeds" --weights "$single" --solver "$s" --steps "$k" --n "$n" \
     > "$out/eval/single-$s-$k.json"
 done
 
@@ -72,13 +74,13 @@ eval_low() { # dir scene weights prefix: each of the low counts, into dir/prefix
   local dir="$1" scene="$2" w="$3" prefix="$4" r s k
   for r in "${low[@]}"; do
     s="${r%%:*}" k="${r##*:}"
-    "$armflow" eval --json --scene "scenes/$scene.toml" --weights "$w" --solver "$s" --steps "$k" \
+    "$armflow" eval --json --seeds "$seeds" --scene "scenes/$scene.toml" --weights "$w" --solver "$s" --steps "$k" \
       --n "$n" > "$dir/$prefix-$s-$k.json"
   done
 }
 eval_scene() { # dir scene weights: the weights' own solver, then eval_low, named after the scene
   local dir="$1" scene="$2" w="$3"
-  "$armflow" eval --json --scene "scenes/$scene.toml" --weights "$w" --n "$n" \
+  "$armflow" eval --json --seeds "$seeds" --scene "scenes/$scene.toml" --weights "$w" --n "$n" \
     > "$dir/$scene-default.json"
   eval_low "$dir" "$scene" "$w" "$scene"
 }
@@ -107,8 +109,8 @@ cargo bench -j 2 -p armflow-core --bench quant -- \
   --warm-up-time 0.5 --measurement-time 1 --noplot 2>&1 | tee "$out/quant.log"
 cargo bench -j 2 -p armflow-trainer --bench batch -- \
   --warm-up-time 0.5 --measurement-time 1 --noplot 2>&1 | tee "$out/batch.log"
-"$armflow" eval --json --weights weights/two-link.int8.postcard --n "$n" > "$out/int8/eval-int8.json"
-"$armflow" eval --json --weights "$shipped" --n "$n" > "$out/int8/eval-f32.json"
+"$armflow" eval --json --seeds "$seeds" --weights weights/two-link.int8.postcard --n "$n" > "$out/int8/eval-int8.json"
+"$armflow" eval --json --seeds "$seeds" --weights "$shipped" --n "$n" > "$out/int8/eval-f32.json"
 image() { # name scene blob qemu.sh-options...
   local name="$1" scene="$2" blob="$3"
   shift 3
