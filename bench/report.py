@@ -870,8 +870,10 @@ def main():
     w("## CI")
     w("")
     w(
-        "`.ci/run` does not run the benchmarks; the line that builds them there is "
-        "`cargo bench --no-run -p armflow-core --locked`."
+        "`.ci/run` neither runs nor builds the benchmarks: its `cargo clippy --workspace "
+        "--all-targets` type-checks them (`cargo bench -p armflow-core --no-run` builds them). "
+        "How long CI takes, and what it builds, is measured by hand and kept below this line "
+        "(the script does not time builds)."
     )
     print("\n".join(p))
 
