@@ -418,6 +418,53 @@ def capacity_section(cap):
     return p
 
 
+def ceiling_section(ceil):
+    """The "Ceiling" section: bench/ceiling.sh's measurements of where the colliding samples
+    are, per model."""
+    p = []
+    w = p.append
+    w("## Ceiling: where the colliding samples are")
+    w("")
+    w(
+        "`bench/ceiling.sh` runs the trainer's `ceiling` example (`cargo run --release -p "
+        "armflow-trainer --example ceiling -- SCENE W 8`) on shipped models and on the largest "
+        "points of the capacity sweep: 10,000 samples at Euler x 8 with each of sampling seeds "
+        "0, 1 and 2 (the means are shown). Depth: how far the colliding samples go into what "
+        "they hit (the exact check's signed clearance, negated; metres on a spatial arm), the "
+        "median and 90th percentile, beside the same for the collisions among 10,000 uniform "
+        "draws. Gap: the C-space distance (radians, periodic joints wrapped) from each colliding "
+        "sample to its nearest neighbour among 50,000 rejection samples of the free space; the "
+        "free spacing is that distance for fresh free samples, the resolution at which the "
+        "reference sees the free space, and `within` is the share of the model's collisions "
+        "closer to free space than the median spacing. Collisions that are shallow and within "
+        "the spacing are a blur of the free space's boundary; deep ones as far out as uniform "
+        "draws' are mass where there is no free space."
+    )
+    w("")
+    if not os.path.isdir(ceil):
+        w("Not run: `bench/ceiling.sh`.")
+        return p
+    rows = []
+    for fn in sorted(os.listdir(ceil)):
+        if fn.endswith(".json"):
+            rows.append((fn[:-5], load_json(os.path.join(ceil, fn))))
+    if not rows:
+        w("Not run: `bench/ceiling.sh`.")
+        return p
+    table_head(w, "| model | free | depth, model (median / p90) | depth, uniform | gap, model (median / p90) | gap, uniform | free spacing (median) | within the spacing |", "lrrrrrrr")
+    q = lambda d: f"{d['median']:.3f} / {d['p90']:.3f}"
+    for name, r in rows:
+        free = [s["free_rate"] for s in r["seeds"]]
+        w(
+            f"| {name} | {100 * r['free_rate']:.2f}% ({100 * min(free):.2f}-{100 * max(free):.2f}) | "
+            f"{q(r['model_depth'])} | {q(r['uniform_depth'])} | {q(r['model_gap'])} | "
+            f"{q(r['uniform_gap'])} | {r['free_spacing']['median']:.3f} | "
+            f"{100 * r['within_spacing']:.1f}% |"
+        )
+    w("")
+    return p
+
+
 def reach_section(reach):
     """The "Reach" section: bench/reach.sh's model and baseline runs, per scene."""
     p = []
@@ -867,6 +914,7 @@ def main():
     w("")
     p.extend(reach_section(os.path.join(out, "reach")))
     p.extend(capacity_section(os.environ.get("CAPACITY_OUT", os.path.join(ROOT, "target", "capacity"))))
+    p.extend(ceiling_section(os.environ.get("CEILING_OUT", os.path.join(ROOT, "target", "ceiling"))))
     w("## CI")
     w("")
     w(
@@ -881,6 +929,8 @@ def main():
 if __name__ == "__main__":
     if len(sys.argv) == 3 and sys.argv[1] == "--capacity":
         print("\n".join(capacity_section(sys.argv[2])))
+    elif len(sys.argv) == 3 and sys.argv[1] == "--ceiling":
+        print("\n".join(ceiling_section(sys.argv[2])))
     elif len(sys.argv) == 3 and sys.argv[1] == "--reach":
         print("\n".join(reach_section(sys.argv[2])))
     else:

@@ -8,6 +8,8 @@
 # Env:   ARMFLOW_BENCH_FULL=1    also time the seed-shaped model at batch 1,000 (adds ~7 min)
 #        ARMFLOW_BENCH_CAPACITY=1  run the capacity sweep first (bench/capacity.sh, ~3 hours);
 #                                its results (target/capacity) are reported whenever present
+#        ARMFLOW_BENCH_CEILING=1   measure where the models' collisions are (bench/ceiling.sh,
+#                                ~10 min); its results (target/ceiling) are reported whenever present
 #        BENCH_OUT               where the raw results go (default target/bench-report)
 #        BENCH_N                 samples per quality row (default 10000)
 #        BENCH_SEEDS             sampling seeds every quality row is the mean of (default 0,1,2)
@@ -171,6 +173,12 @@ if [[ -d "$capacity" ]]; then
   cargo run --release -j 2 -p armflow-trainer --example capacity_figure -- "$capacity" bench/capacity.png
 fi
 
+ceiling="${CEILING_OUT:-$root/target/ceiling}"
+if [[ "${ARMFLOW_BENCH_CEILING:-0}" == 1 ]]; then
+  stamp "ceiling: where the collisions are (bench/ceiling.sh)"
+  CEILING_OUT="$ceiling" CAPACITY_OUT="$capacity" bench/ceiling.sh
+fi
+
 stamp "report"
-CAPACITY_OUT="$capacity" python3 bench/report.py "$out" > BENCHMARKS.md
+CAPACITY_OUT="$capacity" CEILING_OUT="$ceiling" python3 bench/report.py "$out" > BENCHMARKS.md
 stamp "wrote BENCHMARKS.md"

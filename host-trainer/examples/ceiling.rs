@@ -207,7 +207,8 @@ fn run() -> Result<Report> {
         .map(|&s| measure(&scene, &w, steps, s))
         .collect::<Result<Vec<_>>>()?;
     let mean = |f: fn(&Seed) -> f64| seeds.iter().map(f).sum::<f64>() / seeds.len() as f64;
-    let quantiles = |f: fn(&Seed) -> Quantiles| Quantiles::mean(&seeds.iter().map(f).collect::<Vec<_>>());
+    let quantiles =
+        |f: fn(&Seed) -> Quantiles| Quantiles::mean(&seeds.iter().map(f).collect::<Vec<_>>());
     Ok(Report {
         scene: scene.name.clone(),
         weights: w.name.clone(),
