@@ -164,7 +164,7 @@ impl<'a, S: AsRef<[f32]>, Z: Shape, const D: usize> Batch<'a, S, Z, D> {
         }
     }
 
-    fn dispatch<A: Accumulate>(
+    fn dispatch<A: Baseline>(
         &self,
         isa: Isa,
         m: A,
@@ -189,6 +189,54 @@ impl<'a, S: AsRef<[f32]>, Z: Shape, const D: usize> Batch<'a, S, Z, D> {
             }
             Isa::Baseline => {}
         }
+        A::baseline(job)
+    }
+}
+
+/// What a batch runs on the build's baseline instruction set, per arithmetic.
+///
+/// On x86-64 the exact arithmetic integrates one sample at a time there (the same bits): only a
+/// CPU without AVX2 (from before 2013) takes that path, and a baseline copy of the block
+/// integrator for every joint count cost this crate's release build about a tenth (41 and
+/// 44 s against 37 and 41 s without it, alternated, `CARGO_INCREMENTAL=0`). Fused arithmetic, which only tests and benchmarks ask for, keeps
+/// its block integrator, so its bits stay the same on every instruction set. On other targets
+/// (an aarch64 host, whose baseline has NEON) every arithmetic runs the block integrator.
+trait Baseline: Accumulate {
+    /// Runs `job` on the baseline instruction set.
+    fn baseline<S: AsRef<[f32]>, Z: Shape, const D: usize>(
+        job: Job<'_, S, Self, Z, D, 8>,
+    ) -> Result<(), InferenceError>;
+}
+
+impl Baseline for Exact {
+    #[cfg(target_arch = "x86_64")]
+    fn baseline<S: AsRef<[f32]>, Z: Shape, const D: usize>(
+        job: Job<'_, S, Self, Z, D, 8>,
+    ) -> Result<(), InferenceError> {
+        let Batch {
+            model,
+            sampler,
+            starts,
+            cond,
+        } = job.batch;
+        for (q, start) in job.out.iter_mut().zip(starts) {
+            *q = sampler.integrate_start(model, start, cond, |_, _| {})?;
+        }
+        Ok(())
+    }
+
+    #[cfg(not(target_arch = "x86_64"))]
+    fn baseline<S: AsRef<[f32]>, Z: Shape, const D: usize>(
+        job: Job<'_, S, Self, Z, D, 8>,
+    ) -> Result<(), InferenceError> {
+        job.run()
+    }
+}
+
+impl Baseline for Fused {
+    fn baseline<S: AsRef<[f32]>, Z: Shape, const D: usize>(
+        job: Job<'_, S, Self, Z, D, 8>,
+    ) -> Result<(), InferenceError> {
         job.run()
     }
 }
