@@ -392,6 +392,10 @@ pub struct TrainArgs {
     /// Collision-free configurations to rejection-sample as training data.
     #[arg(long, default_value_t = 60_000, value_parser = parse_n)]
     pub data: usize,
+    /// Also sample this many configurations that training never sees, and report the trained
+    /// network's loss on them beside its loss on as many training ones (0: none).
+    #[arg(long, default_value_t = 0, value_parser = parse_n)]
+    pub held_out: usize,
     /// Keep only training configurations whose clearance exceeds this (0: every free one);
     /// default: chosen on held-out data, the largest of 0.02, 0.01, 0.005, 0 (planar) or 0.05,
     /// 0.02, 0.01, 0 metres (spatial) whose data stay within 0.01 of the TV and coverage

@@ -50,6 +50,8 @@ pub struct Report {
     pub margin_choice: Option<crate::margin_choice::MarginChoice>,
     /// The measurement the baked solver was chosen by (absent when the arguments named it).
     pub solver_choice: Option<solver_choice::Choice>,
+    /// The loss on configurations training never saw, beside the training loss (`--held-out`).
+    pub held_out: Option<train::HeldOut>,
 }
 
 /// Refuses `--goal` where it cannot apply: a planar scene, `--int8` (quantisation calibrates
@@ -151,6 +153,7 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
         solver: args.solver.unwrap_or(DEFAULT_SOLVER.0),
         solver_steps: args.sample_steps.unwrap_or(DEFAULT_SOLVER.1),
         seed: derive(args.seed, Stream::Train),
+        held_out: args.held_out,
         ..Recipe::default()
     })
 }
@@ -207,7 +210,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         }
     }
 
-    let pairing = progress::bar(args.data as u64, "OT pairing");
+    let pairing = progress::bar((args.data + args.held_out) as u64, "OT pairing");
     let steps = progress::bar(recipe.steps as u64, "training");
     let trained = train::train(
         &latent,
@@ -225,6 +228,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     steps.finish_and_clear();
 
     let final_loss = trained.loss.last().map_or(f32::NAN, |l| l.1);
+    let held_out = trained.held_out;
     let loss_csv = crate::weights::loss_path(&args.out);
     let mut curve = String::from("step,loss\n");
     for (s, l) in &trained.loss {
@@ -250,6 +254,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         margin,
         margin_choice,
         solver_choice: choice,
+        held_out,
     })
 }
 
@@ -260,7 +265,8 @@ fn training_data(
     args: &TrainArgs,
     scene: &LoadedScene,
 ) -> Result<(Vec<f32>, f32, Option<crate::margin_choice::MarginChoice>)> {
-    let bar = progress::bar(args.data as u64, "data");
+    let total = args.data + args.held_out;
+    let bar = progress::bar(total as u64, "data");
     let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Data));
     let margin_choice = match args.margin {
         Some(_) => None,
@@ -278,7 +284,7 @@ fn training_data(
     let opts = Rejection {
         margin: (margin > 0.0).then_some(margin),
     };
-    let data = data::rejection_sample(&*scene.check, args.data, &mut rng, opts, |k| {
+    let data = data::rejection_sample(&*scene.check, total, &mut rng, opts, |k| {
         bar.set_position(k as u64)
     })
     .map_err(|e| input(format!("{}: {e}", scene.name)))?;
@@ -361,6 +367,13 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             r.weight_bytes,
             r.loss_csv.display()
         )?;
+        if let Some(h) = &r.held_out {
+            writeln!(
+                out,
+                "loss on {} held-out configurations {:.4}, on as many training ones {:.4}",
+                h.configurations, h.held_out_loss, h.training_loss
+            )?;
+        }
         if let Some(c) = &r.margin_choice {
             write!(out, "{}", c.table())?;
         }

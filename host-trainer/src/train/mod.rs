@@ -49,6 +49,24 @@ pub struct Trained {
     pub params: Vec<f32>,
     /// `(step, mean loss over the steps since the previous point)`.
     pub loss: Vec<(usize, f32)>,
+    /// The trained network's loss on held-out configurations and on training ones, when the
+    /// recipe held some out.
+    pub held_out: Option<HeldOut>,
+}
+
+/// The flow-matching loss of the trained network on configurations it never trained on,
+/// beside the same measurement on as many it did train on: equal losses say the network
+/// generalises and is limited by what it can represent; a held-out loss above the training one
+/// says it memorises.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct HeldOut {
+    /// Configurations in each of the two sets.
+    pub configurations: usize,
+    /// Mean loss on the held-out configurations.
+    pub held_out_loss: f32,
+    /// Mean loss on the last `configurations` training configurations, with the same noise
+    /// and times.
+    pub training_loss: f32,
 }
 
 /// The network's inputs for a batch, computed by the core: features followed by the
@@ -146,13 +164,30 @@ pub fn train(
     let mut ema = net.tensors.clone();
     let mut grads = net.zeros();
     let mut tape = Tape::default();
-    let pairs = fixed_pairs(data, d, recipe, mixture, &periodic, &mut rng, &mut pairing);
+    // The held-out configurations (the last ones) are paired apart from the training ones,
+    // so that no training pair depends on them.
+    let n_train = data.len() / d - recipe.held_out;
+    let split = |m: &Mixture, rows: core::ops::Range<usize>| Mixture {
+        labels: m.labels[rows].to_vec(),
+        ..m.clone()
+    };
+    let train_mixture = mixture.map(|m| split(m, 0..n_train));
+    let train_data = &data[..n_train * d];
+    let pairs = fixed_pairs(
+        train_data,
+        d,
+        recipe,
+        train_mixture.as_ref(),
+        &periodic,
+        &mut rng,
+        &mut pairing,
+    );
     let mut batch = Batch::new(recipe.batch, d, k, w);
     let mut log = LossLog::new(recipe);
     let goals = goal.map(|g| g.cond.as_slice());
     for step in 0..recipe.steps {
         opt.lr = recipe.lr_at(step);
-        batch.draw(&mut rng, data, pairs.as_ref(), goals);
+        batch.draw(&mut rng, train_data, pairs.as_ref(), goals);
         batch.interpolate(&periodic);
         let l = batch.loss(&arch, &net, &mut tape, &mut grads)?;
         opt.step(&mut net.tensors, &grads);
@@ -166,15 +201,105 @@ pub fn train(
         }
         log.add(step, l, &mut progress);
     }
-    let finals = if recipe.ema > 0.0 { ema } else { net.tensors };
+    if recipe.ema > 0.0 {
+        net.tensors = ema;
+    }
+    let held_out = (recipe.held_out > 0)
+        .then(|| {
+            let mut rng = Prng::seed_from_u64(recipe.seed ^ HELD_OUT_STREAM);
+            let held_mixture = mixture.map(|m| split(m, n_train..data.len() / d));
+            let held_data = &data[n_train * d..];
+            let held_pairs = fixed_pairs(
+                held_data,
+                d,
+                recipe,
+                held_mixture.as_ref(),
+                &periodic,
+                &mut rng,
+                &mut |_| {},
+            );
+            let w = goal.map_or(0, |g| g.encoding.kind.encoded_width());
+            let trained_on = Sets {
+                data: train_data,
+                pairs: pairs.as_ref(),
+                goals,
+            };
+            let unseen = Sets {
+                data: held_data,
+                pairs: held_pairs.as_ref(),
+                goals: goals.map(|g| &g[n_train * w..]),
+            };
+            held_out_losses(
+                &arch,
+                &net,
+                [&trained_on, &unseen],
+                (k, w),
+                recipe,
+                &periodic,
+            )
+        })
+        .transpose()?;
     let table = mixture.map(|m| [&m.weights[..], &m.means[..], &m.scales[..]]);
-    let params = net::export(&arch, &finals, table)?;
+    let params = net::export(&arch, &net.tensors, table)?;
     Ok(Trained {
         arch,
         params,
         loss: log.points,
+        held_out,
     })
 }
+
+/// Where a batch's rows come from: the data, the run's fixed pairs, the goals.
+struct Sets<'a> {
+    data: &'a [f32],
+    pairs: Option<&'a Pairs>,
+    goals: Option<&'a [f32]>,
+}
+
+/// The trained network's mean loss on every held-out configuration (`sets[1]`) and on as
+/// many training rows (`sets[0]`, evenly spaced: the fixed pairs are grouped by component), each
+/// row with the same noise (rows without fixed pairs) and time in both sets, drawn from a
+/// stream of their own; `(k, w)` are the component count and goal width of the run's batches.
+fn held_out_losses(
+    arch: &Arch,
+    net: &Net,
+    sets: [&Sets<'_>; 2],
+    (k, w): (usize, usize),
+    recipe: &Recipe,
+    periodic: &[bool],
+) -> Result<HeldOut> {
+    let d = arch.joints as usize;
+    let [trained_on, unseen] = sets;
+    let h = unseen.data.len() / d;
+    let n_train = trained_on.data.len() / d;
+    let mut tape = Tape::default();
+    let mut grads = net.zeros();
+    let mut mean = |set: &Sets<'_>, row: &dyn Fn(usize) -> usize| -> Result<f32> {
+        let mut rng = Prng::seed_from_u64(recipe.seed ^ HELD_OUT_STREAM ^ 1);
+        let b = recipe.batch.max(1);
+        let (mut sum, mut rows) = (0.0f64, 0usize);
+        for start in (0..h).step_by(b) {
+            let end = (start + b).min(h);
+            let mut batch = Batch::new(end - start, d, k, w);
+            for (i, r) in (start..end).enumerate() {
+                batch.set_row(i, row(r), &mut rng, set);
+            }
+            batch.interpolate(periodic);
+            let l = batch.loss(arch, net, &mut tape, &mut grads)?;
+            sum += f64::from(l) * (end - start) as f64;
+            rows += end - start;
+        }
+        Ok((sum / rows.max(1) as f64) as f32)
+    };
+    Ok(HeldOut {
+        configurations: h,
+        held_out_loss: mean(unseen, &|r| r)?,
+        training_loss: mean(trained_on, &|r| r * n_train / h.max(1))?,
+    })
+}
+
+/// Seeds the held-out measurement's noise and times, apart from the training run's.
+const HELD_OUT_STREAM: u64 = 0x4845_4c44_4f55_5421;
 
 /// Refuses empty data, a zero batch or step count, and labels that do not fit the data.
 fn check_data(data: &[f32], d: usize, recipe: &Recipe, mixture: Option<&Mixture>) -> Result<()> {
@@ -185,6 +310,10 @@ fn check_data(data: &[f32], d: usize, recipe: &Recipe, mixture: Option<&Mixture>
     ensure!(
         recipe.batch > 0 && recipe.steps > 0,
         "batch and steps must be positive"
+    );
+    ensure!(
+        recipe.held_out < data.len() / d,
+        "the held-out configurations must leave some to train on"
     );
     if let Some(m) = mixture {
         ensure!(
@@ -269,10 +398,20 @@ impl Batch {
     /// Draws each row's endpoints (a fixed pair, or a data point, its goal and fresh noise)
     /// and time.
     fn draw(&mut self, rng: &mut Prng, data: &[f32], pairs: Option<&Pairs>, goals: Option<&[f32]>) {
-        let (d, w) = (self.d, self.w);
-        let n = data.len() / d;
+        let sets = Sets { data, pairs, goals };
+        let n = data.len() / self.d;
         for i in 0..self.b {
             let kidx = index(rng, n);
+            self.set_row(i, kidx, rng, &sets);
+        }
+    }
+
+    /// Row `i` from configuration `kidx` (its fixed pair, or it with its goal and fresh noise),
+    /// at a time drawn from `rng`.
+    fn set_row(&mut self, i: usize, kidx: usize, rng: &mut Prng, sets: &Sets<'_>) {
+        let (d, w) = (self.d, self.w);
+        let (data, pairs, goals) = (sets.data, sets.pairs, sets.goals);
+        {
             let row = kidx * d..(kidx + 1) * d;
             match pairs {
                 Some((p0, p1, labels)) => {

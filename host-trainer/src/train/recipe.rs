@@ -59,6 +59,11 @@ pub struct Recipe {
     pub seed: u64,
     /// Steps between two points of the loss curve.
     pub log_every: usize,
+    /// Configurations at the end of the data kept out of training: after it, the loss on them
+    /// is measured beside the loss on as many training configurations ([`HeldOut`]).
+    ///
+    /// [`HeldOut`]: super::HeldOut
+    pub held_out: usize,
 }
 
 /// The component table a mixture model is trained with: every configuration's component and
@@ -114,6 +119,7 @@ impl Default for Recipe {
             solver_steps: 4,
             seed: 0,
             log_every: 100,
+            held_out: 0,
         }
     }
 }

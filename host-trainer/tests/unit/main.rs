@@ -32,6 +32,7 @@ mod scene;
 mod seeds;
 mod solver_choice;
 mod torch;
+mod train;
 mod train_adamw;
 mod train_net;
 mod train_pairing;
