@@ -76,12 +76,10 @@ impl Quantiles {
     }
 }
 
-/// What one seed shows.
-#[derive(Clone, Debug, Serialize)]
-struct Seed {
-    seed: u64,
+/// The figures, of one seed or as the mean over the seeds.
+#[derive(Clone, Copy, Debug, Serialize)]
+struct Figures {
     free_rate: f64,
-    colliding: usize,
     model_depth: Quantiles,
     uniform_depth: Quantiles,
     model_gap: Quantiles,
@@ -90,20 +88,24 @@ struct Seed {
     within_spacing: f64,
 }
 
-/// The whole report.
+/// What one seed shows.
+#[derive(Clone, Debug, Serialize)]
+struct Seed {
+    seed: u64,
+    colliding: usize,
+    #[serde(flatten)]
+    figures: Figures,
+}
+
+/// The whole report: the mean over the seeds, then each seed.
 #[derive(Clone, Debug, Serialize)]
 struct Report {
     scene: String,
     weights: String,
     euler_steps: u32,
     samples_per_seed: usize,
-    free_rate: f64,
-    model_depth: Quantiles,
-    uniform_depth: Quantiles,
-    model_gap: Quantiles,
-    uniform_gap: Quantiles,
-    free_spacing: Quantiles,
-    within_spacing: f64,
+    #[serde(flatten)]
+    mean: Figures,
     seeds: Vec<Seed>,
 }
 
@@ -175,14 +177,16 @@ fn measure(scene: &LoadedScene, w: &LoadedWeights, steps: u32, seed: u64) -> Res
         .count();
     Ok(Seed {
         seed,
-        free_rate: 1.0 - colliding.len() as f64 / SAMPLES as f64,
         colliding: colliding.len(),
-        model_depth: depth(&colliding),
-        uniform_depth: depth(&uniform),
-        within_spacing: within as f64 / colliding.len().max(1) as f64,
-        model_gap: Quantiles::of(model_gaps),
-        uniform_gap: Quantiles::of(gaps(&uniform, &reference, d, &periodic)),
-        free_spacing,
+        figures: Figures {
+            free_rate: 1.0 - colliding.len() as f64 / SAMPLES as f64,
+            model_depth: depth(&colliding),
+            uniform_depth: depth(&uniform),
+            within_spacing: within as f64 / colliding.len().max(1) as f64,
+            model_gap: Quantiles::of(model_gaps),
+            uniform_gap: Quantiles::of(gaps(&uniform, &reference, d, &periodic)),
+            free_spacing,
+        },
     })
 }
 
@@ -206,21 +210,24 @@ fn run() -> Result<Report> {
         .iter()
         .map(|&s| measure(&scene, &w, steps, s))
         .collect::<Result<Vec<_>>>()?;
-    let mean = |f: fn(&Seed) -> f64| seeds.iter().map(f).sum::<f64>() / seeds.len() as f64;
+    let all: Vec<Figures> = seeds.iter().map(|s| s.figures).collect();
+    let mean = |f: fn(&Figures) -> f64| all.iter().map(f).sum::<f64>() / all.len() as f64;
     let quantiles =
-        |f: fn(&Seed) -> Quantiles| Quantiles::mean(&seeds.iter().map(f).collect::<Vec<_>>());
+        |f: fn(&Figures) -> Quantiles| Quantiles::mean(&all.iter().map(f).collect::<Vec<_>>());
     Ok(Report {
         scene: scene.name.clone(),
         weights: w.name.clone(),
         euler_steps: steps,
         samples_per_seed: SAMPLES,
-        free_rate: mean(|s| s.free_rate),
-        model_depth: quantiles(|s| s.model_depth),
-        uniform_depth: quantiles(|s| s.uniform_depth),
-        model_gap: quantiles(|s| s.model_gap),
-        uniform_gap: quantiles(|s| s.uniform_gap),
-        free_spacing: quantiles(|s| s.free_spacing),
-        within_spacing: mean(|s| s.within_spacing),
+        mean: Figures {
+            free_rate: mean(|s| s.free_rate),
+            model_depth: quantiles(|s| s.model_depth),
+            uniform_depth: quantiles(|s| s.uniform_depth),
+            model_gap: quantiles(|s| s.model_gap),
+            uniform_gap: quantiles(|s| s.uniform_gap),
+            free_spacing: quantiles(|s| s.free_spacing),
+            within_spacing: mean(|s| s.within_spacing),
+        },
         seeds,
     })
 }

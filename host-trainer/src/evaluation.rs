@@ -379,13 +379,7 @@ pub fn write_seed_summary(s: &SeedSummary, json: bool, out: &mut dyn Write) -> R
     } else {
         ("TV - floor", "coverage - floor")
     };
-    writeln!(out, "scene              {}", first.scene)?;
-    writeln!(out, "weights            {}", first.weights)?;
-    writeln!(
-        out,
-        "sampler            {}, {} steps, {} network evaluations per sample",
-        first.solver, first.steps, first.nfe
-    )?;
+    write_what(first, out)?;
     writeln!(
         out,
         "samples            {} per seed, seeds {}",
@@ -418,12 +412,8 @@ pub fn write_seed_summary(s: &SeedSummary, json: bool, out: &mut dyn Write) -> R
     Ok(())
 }
 
-/// Writes a report as a table, or as one JSON object.
-pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<()> {
-    if json {
-        writeln!(out, "{}", serde_json::to_string(r)?)?;
-        return Ok(());
-    }
+/// The lines naming what a report measured: the scene, the weights and the sampler.
+fn write_what(r: &EvalReport, out: &mut dyn Write) -> Result<()> {
     writeln!(out, "scene              {}", r.scene)?;
     writeln!(out, "weights            {}", r.weights)?;
     writeln!(
@@ -431,6 +421,16 @@ pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<(
         "sampler            {}, {} steps, {} network evaluations per sample",
         r.solver, r.steps, r.nfe
     )?;
+    Ok(())
+}
+
+/// Writes a report as a table, or as one JSON object.
+pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<()> {
+    if json {
+        writeln!(out, "{}", serde_json::to_string(r)?)?;
+        return Ok(());
+    }
+    write_what(r, out)?;
     writeln!(out, "samples            {} (seed {})", r.n, r.seed)?;
     writeln!(
         out,
