@@ -193,7 +193,8 @@ def spatial_section(out, get):
         w("")
         w(
             "Quality against evaluations (`armflow eval --scene S --weights W [--solver euler "
-            "--steps K]`, 10,000 samples): free rate, then the pair figures as distances from "
+            "--steps K] --seeds 0,1,2`, 10,000 samples a seed): free rate (the mean over the seeds, "
+            "their range in brackets), then the pair figures as distances from "
             "their floors (mean and worst TV of the 16 x 16 pair histograms, pooled coverage); "
             "samples outside a limit are counted too (0 by construction). `iiwa-cell` is the "
             "held-out arm: scene built once from KUKA's published parameters and trained with "
@@ -237,7 +238,7 @@ def int8_section(out, get, peak_gmac):
     e8, e32 = rep.get("eval-int8"), rep.get("eval-f32")
     if e8 and e32:
         w(
-            "Quality on the seed scene (`armflow eval`, "
+            "Quality on the seed scene (`armflow eval --seeds 0,1,2`, "
             f"{e8.get('n', 10000):,} samples, 8 evaluations): int8 (`weights/two-link.int8.postcard`) "
             f"{free_cell(e8)} free, TV {e8['tv']:.4f}; the f32 model it was quantised from "
             f"{free_cell(e32)}, TV {e32['tv']:.4f} (means over sampling seeds, ranges in brackets)."
@@ -775,7 +776,7 @@ def main():
     w("## Quality versus cost on the seed scene")
     w("")
     w(
-        f"`armflow eval --json --weights weights/two-link-embedding.postcard --solver S --steps K "
+        f"`armflow eval --json --seeds 0,1,2 --weights weights/two-link-embedding.postcard --solver S --steps K "
         f"--n {n_eval}` per row (the shipped model before baking: its time embedding allows any "
         f"solver and step count; baking `midpoint 4` from it gives `weights/two-link.postcard` byte "
         f"for byte), and the shipped file itself. Free = collision-free rate, the mean over "
@@ -831,7 +832,7 @@ def main():
         w("## Mixture components: every shipped scene at 1, 2, 4 and 8 evaluations")
         w("")
         w(
-            "`armflow eval --json --scene scenes/NAME.toml --weights weights/NAME.postcard "
+            "`armflow eval --json --seeds 0,1,2 --scene scenes/NAME.toml --weights weights/NAME.postcard "
             f"--solver euler --steps K --n {n_eval}` (and the file's own default solver) for every "
             "shipped scene model. Each cell is the collision-free rate, then TV and coverage as "
             "differences from their floors (an exact sampler of the same size): TV above its floor "
