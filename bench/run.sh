@@ -4,7 +4,7 @@
 # count offered, the Cortex-M4F instructions per sample of each of those (QEMU, -icount), and
 # the report itself (bench/report.py, Python 3 standard library only).
 #
-# Usage: bench/run.sh            (about 6 to 10 minutes on two cores)
+# Usage: bench/run.sh            (about 19 minutes on two cores from a warm host build, 2026-12-18)
 # Env:   ARMFLOW_BENCH_FULL=1    also time the seed-shaped model at batch 1,000 (adds ~7 min)
 #        ARMFLOW_BENCH_CAPACITY=1  run the capacity sweep first (bench/capacity.sh, ~3 hours);
 #                                its results (target/capacity) are reported whenever present
