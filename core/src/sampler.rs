@@ -361,19 +361,24 @@ impl Sampler {
             Solver::Euler | Solver::LinspaceEuler => 1,
             Solver::Midpoint | Solver::Heun => 2,
         };
+        // A two-stage solver's second point and first slope, written at its first stage: one
+        // pair of blocks for the whole integration, and none copied for Euler.
+        let mut point = [[0.0f32; N]; D];
+        let mut k1 = [[0.0f32; N]; D];
         for k in 0..k_max {
-            let mut k1 = [[0.0f32; N]; D];
-            let mut point = x;
             let mut t = self.solver.time(k, k_max);
             for stage in 0..stages {
-                let v = model.velocity_coded(m, &point, (code, columns), cond, t, storage)?;
+                let at = if stage == 0 { &x } else { &point };
+                let v = model.velocity_coded(m, at, (code, columns), cond, t, storage)?;
                 match (self.solver, stage) {
                     (Solver::Euler | Solver::LinspaceEuler, _) => axpy(&mut x, &v, dt),
                     (Solver::Midpoint, 0) => {
+                        point = x;
                         axpy(&mut point, &v, half);
                         t = half_grid(k, k_max);
                     }
                     (Solver::Heun, 0) => {
+                        point = x;
                         axpy(&mut point, &v, dt);
                         t = grid(k + 1, k_max);
                         k1 = v;

@@ -198,9 +198,10 @@ impl<'a, S: AsRef<[f32]>, Z: Shape, const D: usize> Batch<'a, S, Z, D> {
 /// On x86-64 the exact arithmetic integrates one sample at a time there (the same bits): only a
 /// CPU without AVX2 (from before 2013) takes that path, and a baseline copy of the block
 /// integrator for every joint count cost this crate's release build about a tenth (41 and
-/// 44 s against 37 and 41 s without it, alternated, `CARGO_INCREMENTAL=0`). Fused arithmetic, which only tests and benchmarks ask for, keeps
-/// its block integrator, so its bits stay the same on every instruction set. On other targets
-/// (an aarch64 host, whose baseline has NEON) every arithmetic runs the block integrator.
+/// 44 s against 37 and 41 s without it, alternated, `CARGO_INCREMENTAL=0`). Fused arithmetic,
+/// which only tests and benchmarks ask for, keeps its block integrator, so its bits stay the
+/// same on every instruction set. On other targets (an aarch64 host, whose baseline has NEON)
+/// every arithmetic runs the block integrator.
 trait Baseline: Accumulate {
     /// Runs `job` on the baseline instruction set.
     fn baseline<S: AsRef<[f32]>, Z: Shape, const D: usize>(

@@ -228,6 +228,32 @@ pub fn evaluate(
     })
 }
 
+/// `n` samples of `weights` with `sampler` (and the conditioning inputs `cond`) for each of
+/// `seeds`, each timed and evaluated against its own seed's [`Baseline`]; with the first
+/// seed's samples (empty without seeds), for figures of the same draw.
+pub fn evaluate_seeds(
+    scene: &LoadedScene,
+    weights: &LoadedWeights,
+    sampler: &Sampler,
+    cond: &[f32],
+    n: usize,
+    seeds: &[u64],
+) -> Result<(Vec<EvalReport>, Vec<f32>)> {
+    let mut runs = Vec::with_capacity(seeds.len());
+    let mut first = None;
+    for &seed in seeds {
+        let start = std::time::Instant::now();
+        let samples = crate::sampling::draw(weights, sampler, cond, n, seed)?;
+        let seconds = start.elapsed().as_secs_f64();
+        let baseline = Baseline::compute(scene, seed)?;
+        runs.push(evaluate(
+            scene, weights, sampler, &samples, seconds, &baseline,
+        )?);
+        first.get_or_insert(samples);
+    }
+    Ok((runs, first.unwrap_or_default()))
+}
+
 /// The axis range of each of the scene's joints: its limits, or [-pi, pi) when periodic.
 pub fn ranges(scene: &LoadedScene) -> Vec<Range> {
     let limits = scene.check.limits();

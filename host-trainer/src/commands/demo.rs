@@ -3,7 +3,7 @@
 //! published ones, and writes the PNG figures and a JSON report.
 
 use crate::cli::DemoArgs;
-use crate::evaluation::{Baseline, SeedSummary, evaluate, write_seed_summary};
+use crate::evaluation::{SeedSummary, evaluate_seeds, write_seed_summary};
 use crate::plot::{Figures, render_all};
 use crate::published;
 use crate::scene::LoadedScene;
@@ -12,7 +12,6 @@ use anyhow::Result;
 use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
-use std::time::Instant;
 
 /// What `demo` reports, also written as `report.json`.
 #[derive(Clone, Debug, Serialize)]
@@ -58,22 +57,9 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
     let d = scene.joints();
     // Every seed's samples are evaluated; the figures show the first PLOT_SAMPLES of the first
     // seed's stream (drawn again only when the evaluation took fewer).
-    let mut runs = Vec::with_capacity(args.seeds.len());
-    let mut first = None;
-    for &seed in &args.seeds {
-        let start = Instant::now();
-        let samples = crate::sampling::draw(&w, &sampler, &cond, args.n, seed)?;
-        let seconds = start.elapsed().as_secs_f64();
-        let baseline = Baseline::compute(&scene, seed)?;
-        runs.push(evaluate(
-            &scene, &w, &sampler, &samples, seconds, &baseline,
-        )?);
-        if first.is_none() {
-            first = Some((samples, baseline.uniform_free_rate));
-        }
-    }
+    let (runs, samples) = evaluate_seeds(&scene, &w, &sampler, &cond, args.n, &args.seeds)?;
+    let uniform_free_rate = runs[0].uniform_free_rate;
     let eval = SeedSummary::of(runs);
-    let (samples, uniform_free_rate) = first.unwrap_or_default();
     let seed = args.seeds[0];
     let few;
     let shown: &[f32] = if args.n >= PLOT_SAMPLES {

@@ -2,20 +2,14 @@
 //! seed, or with each of `--seeds` and their summary), prints.
 
 use crate::cli::EvalArgs;
-use crate::evaluation::{Baseline, EvalReport, SeedSummary, write_report, write_seed_summary};
+use crate::evaluation::{self, EvalReport, SeedSummary, write_report, write_seed_summary};
 use crate::scene::LoadedScene;
 use crate::weights::LoadedWeights;
 use anyhow::Result;
-use std::time::Instant;
 
-/// The evaluation the arguments describe, with `--seed` (the first of `--seeds` when given).
+/// The evaluation the arguments describe, with `--seed`.
 pub fn evaluate(args: &EvalArgs) -> Result<EvalReport> {
-    let seed = args
-        .seeds
-        .as_ref()
-        .and_then(|s| s.first().copied())
-        .unwrap_or(args.model.seed);
-    let mut runs = evaluate_seeds(args, &[seed])?;
+    let mut runs = evaluate_seeds(args, &[args.model.seed])?;
     Ok(runs.remove(0))
 }
 
@@ -30,16 +24,8 @@ pub fn evaluate_seeds(args: &EvalArgs, seeds: &[u64]) -> Result<Vec<EvalReport>>
     }
     let sampler = w.sampler(args.model.solver, args.model.steps)?;
     let cond = w.cond(crate::cli::Cond::values(&args.model.cond))?;
-    seeds
-        .iter()
-        .map(|&seed| {
-            let start = Instant::now();
-            let samples = crate::sampling::draw(&w, &sampler, &cond, args.n, seed)?;
-            let seconds = start.elapsed().as_secs_f64();
-            let baseline = Baseline::compute(&scene, seed)?;
-            crate::evaluation::evaluate(&scene, &w, &sampler, &samples, seconds, &baseline)
-        })
-        .collect()
+    let (runs, _) = evaluation::evaluate_seeds(&scene, &w, &sampler, &cond, args.n, seeds)?;
+    Ok(runs)
 }
 
 /// Runs `armflow eval` to stdout.

@@ -64,8 +64,8 @@ pub struct HeldOut {
     pub configurations: usize,
     /// Mean loss on the held-out configurations.
     pub held_out_loss: f32,
-    /// Mean loss on the last `configurations` training configurations, with the same noise
-    /// and times.
+    /// Mean loss on as many training configurations, spread evenly over the training data,
+    /// with the same noise and times.
     pub training_loss: f32,
 }
 
@@ -168,8 +168,11 @@ pub fn train(
     // so that no training pair depends on them.
     let n_train = data.len() / d - recipe.held_out;
     let split = |m: &Mixture, rows: core::ops::Range<usize>| Mixture {
+        k: m.k,
         labels: m.labels[rows].to_vec(),
-        ..m.clone()
+        weights: m.weights.clone(),
+        means: m.means.clone(),
+        scales: m.scales.clone(),
     };
     let train_mixture = mixture.map(|m| split(m, 0..n_train));
     let train_data = &data[..n_train * d];
@@ -185,9 +188,14 @@ pub fn train(
     let mut batch = Batch::new(recipe.batch, d, k, w);
     let mut log = LossLog::new(recipe);
     let goals = goal.map(|g| g.cond.as_slice());
+    let trained_on = Sets {
+        data: train_data,
+        pairs: pairs.as_ref(),
+        goals,
+    };
     for step in 0..recipe.steps {
         opt.lr = recipe.lr_at(step);
-        batch.draw(&mut rng, train_data, pairs.as_ref(), goals);
+        batch.draw(&mut rng, &trained_on);
         batch.interpolate(&periodic);
         let l = batch.loss(&arch, &net, &mut tape, &mut grads)?;
         opt.step(&mut net.tensors, &grads);
@@ -218,12 +226,6 @@ pub fn train(
                 &mut rng,
                 &mut |_| {},
             );
-            let w = goal.map_or(0, |g| g.encoding.kind.encoded_width());
-            let trained_on = Sets {
-                data: train_data,
-                pairs: pairs.as_ref(),
-                goals,
-            };
             let unseen = Sets {
                 data: held_data,
                 pairs: held_pairs.as_ref(),
@@ -397,12 +399,11 @@ impl Batch {
 
     /// Draws each row's endpoints (a fixed pair, or a data point, its goal and fresh noise)
     /// and time.
-    fn draw(&mut self, rng: &mut Prng, data: &[f32], pairs: Option<&Pairs>, goals: Option<&[f32]>) {
-        let sets = Sets { data, pairs, goals };
-        let n = data.len() / self.d;
+    fn draw(&mut self, rng: &mut Prng, sets: &Sets<'_>) {
+        let n = sets.data.len() / self.d;
         for i in 0..self.b {
             let kidx = index(rng, n);
-            self.set_row(i, kidx, rng, &sets);
+            self.set_row(i, kidx, rng, sets);
         }
     }
 
@@ -410,28 +411,24 @@ impl Batch {
     /// at a time drawn from `rng`.
     fn set_row(&mut self, i: usize, kidx: usize, rng: &mut Prng, sets: &Sets<'_>) {
         let (d, w) = (self.d, self.w);
-        let (data, pairs, goals) = (sets.data, sets.pairs, sets.goals);
-        {
-            let row = kidx * d..(kidx + 1) * d;
-            match pairs {
-                Some((p0, p1, labels)) => {
-                    self.x0[i * d..(i + 1) * d].copy_from_slice(&p0[row.clone()]);
-                    self.x1[i * d..(i + 1) * d].copy_from_slice(&p1[row]);
-                    if let Some(l) = self.labels.get_mut(i) {
-                        *l = labels[kidx];
-                    }
-                }
-                None => {
-                    self.x1[i * d..(i + 1) * d].copy_from_slice(&data[row]);
-                    if let Some(g) = goals {
-                        self.goals[i * w..(i + 1) * w]
-                            .copy_from_slice(&g[kidx * w..(kidx + 1) * w]);
-                    }
-                    normals(rng, &mut self.x0[i * d..(i + 1) * d]);
+        let row = kidx * d..(kidx + 1) * d;
+        match sets.pairs {
+            Some((p0, p1, labels)) => {
+                self.x0[i * d..(i + 1) * d].copy_from_slice(&p0[row.clone()]);
+                self.x1[i * d..(i + 1) * d].copy_from_slice(&p1[row]);
+                if let Some(l) = self.labels.get_mut(i) {
+                    *l = labels[kidx];
                 }
             }
-            self.t[i] = uniform01(rng);
+            None => {
+                self.x1[i * d..(i + 1) * d].copy_from_slice(&sets.data[row]);
+                if let Some(g) = sets.goals {
+                    self.goals[i * w..(i + 1) * w].copy_from_slice(&g[kidx * w..(kidx + 1) * w]);
+                }
+                normals(rng, &mut self.x0[i * d..(i + 1) * d]);
+            }
         }
+        self.t[i] = uniform01(rng);
     }
 
     /// The state at each row's time on the path from `x0` to the image of `x1` nearest it
