@@ -4,7 +4,8 @@
 # the image's report (instructions per sample and per collision check among it) plus
 # `flash_bytes` and `ram_bytes` from llvm-size.
 #
-# Usage: firmware-sim/qemu.sh [--icount | --no-icount] [--ram-weights] [--m0] [--speed] [--timeout SECS]
+# Usage: firmware-sim/qemu.sh [--icount | --no-icount] [--ram-weights] [--m0] [--speed]
+#                             [--profile NAME] [--timeout SECS]
 #   --icount       run under `-icount shift=0` (the default): SysTick counts instructions, so
 #                  the instruction figures are exact (to the 40-instruction SysTick quantum)
 #   --no-icount    run on QEMU's real-time clock (faster); instruction figures become null
@@ -14,6 +15,11 @@
 #                  --speed
 #   --speed        build with the `firmware-speed` profile (opt-level 3) instead of `firmware`
 #                  (optimised for size; see the workspace Cargo.toml for the measured trade)
+#   --profile NAME build with cargo profile NAME instead (over --m0's and --speed's): the
+#                  cross-checks in tests/firmware.rs use `release`, which shares its host-side
+#                  build (the build script and its dependencies, the proc macros) with the host
+#                  runner's `--release` build and links without LTO; the figures the README and
+#                  BENCHMARKS.md quote come from the default profiles
 #   --timeout S    give up after S seconds (default 600)
 # Env: ARMFLOW_WEIGHTS (blob to embed), ARMFLOW_SCENE (scene to build for, default the seed
 #      scene; e.g. ARMFLOW_WEIGHTS=weights/panda-shelf.postcard
@@ -32,6 +38,7 @@ machine=(-M mps2-an386 -cpu cortex-m4)
 icount=(-icount shift=0)
 features=()
 profile=firmware
+profile_named=
 timeout_s=600
 
 while [[ $# -gt 0 ]]; do
@@ -41,10 +48,13 @@ while [[ $# -gt 0 ]]; do
     --ram-weights) features=(--features ram-weights); shift ;;
     --m0) target=thumbv6m-none-eabi; machine=(-M microbit -cpu cortex-m0); profile=firmware-speed; shift ;;
     --speed) profile=firmware-speed; shift ;;
+    --profile) profile_named="$2"; shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     *) echo "qemu.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
+
+[[ -n "$profile_named" ]] && profile="$profile_named"
 
 command -v "${QEMU:-qemu-system-arm}" >/dev/null 2>&1 || {
   echo "qemu.sh: ${QEMU:-qemu-system-arm} not found: install qemu-system-arm (.ci/test does)" >&2

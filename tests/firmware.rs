@@ -11,7 +11,10 @@
 //! imported from its URDF (`scenes/panda-urdf.toml`: a URDF chain, capsules fitted to its
 //! meshes). Switching between the
 //! two rebuilds only the firmware crate (about 10 s), far less than a second target directory
-//! would cost to build from nothing. QEMU is required: when it is missing these tests fail and
+//! would cost to build from nothing. The seed scene's Cortex-M4F images are built with the
+//! shipped profile (`firmware`), whose budgets they are held to; the Cortex-M0 and the spatial
+//! images with `release`, which shares its host-side build with the host runner (see `qemu`).
+//! QEMU is required: when it is missing these tests fail and
 //! say to run `.ci/test`, which installs it.
 
 use armflow_core::{Activation, Arch, Features, Limits, Solver, Tensor, TimeConditioning};
@@ -110,6 +113,27 @@ fn host_sampled_report(spatial: Option<&Spatial>, ticks: &str) -> Value {
     last_json(&h)
 }
 
+/// `firmware-sim/qemu.sh --icount`, building with cargo profile `profile`.
+///
+/// The seed scene's images use the shipped profile, [`SHIPPED`], whose budgets
+/// `image_draws_the_host_bits_and_counts_the_same` holds them to. The others use [`SHARED`]:
+/// `release` builds its host side (the firmware crate's build script and its dependencies,
+/// the proc macros) once for the images and the host runner's `--release` build, where every
+/// profile of its own builds that side again, and links without LTO, so a variant rebuilds in
+/// seconds. The bits do not depend on the profile (no fast-math anywhere); these tests check
+/// the bits.
+fn qemu(profile: &str) -> Command {
+    let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
+    cmd.args(["--icount", "--profile", profile]);
+    cmd
+}
+
+/// The profile the README's figures and the budgets come from (optimised for size, fat LTO).
+const SHIPPED: &str = "firmware";
+
+/// The profile of the cross-checks that hold no budget (see [`qemu`]).
+const SHARED: &str = "release";
+
 /// The first samples and the report of an image run (`what` names it) that must succeed.
 fn image_ran(img: &Output, what: &str) -> (Vec<String>, Value) {
     assert!(
@@ -136,8 +160,7 @@ fn image_variant(weights: Option<&Path>, ram: bool) -> Output {
 /// As [`image_variant`]; `m0` builds for ARMv6-M and runs on QEMU's `microbit` (Cortex-M0).
 fn image_on(weights: Option<&Path>, ram: bool, m0: bool) -> Output {
     require_qemu();
-    let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
-    cmd.arg("--icount");
+    let mut cmd = qemu(if m0 { SHARED } else { SHIPPED });
     if ram {
         cmd.arg("--ram-weights");
     }
@@ -525,9 +548,8 @@ fn write_if_changed(path: &Path, bytes: &[u8]) {
 /// A spatial image under `-icount shift=0`, seed 7, `ticks` ticks.
 fn spatial_image(spatial: &Spatial, ticks: u32) -> Output {
     require_qemu();
-    let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
-    cmd.arg("--icount")
-        .env("ARMFLOW_IMAGE_SEED", "7")
+    let mut cmd = qemu(SHARED);
+    cmd.env("ARMFLOW_IMAGE_SEED", "7")
         .env("ARMFLOW_IMAGE_TICKS", ticks.to_string())
         .env("ARMFLOW_IMAGE_SAMPLES", "100");
     spatial.env(&mut cmd);
@@ -693,9 +715,8 @@ fn panda_reach_image_keeps_the_host_solutions() {
     let goals = target_dir().join("reach-goals.csv");
     panda_goals(&goals, 10);
     let weights = root().join(PANDA_POSE);
-    let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
-    cmd.arg("--icount")
-        .env("CARGO_TARGET_DIR", target_dir())
+    let mut cmd = qemu(SHARED);
+    cmd.env("CARGO_TARGET_DIR", target_dir())
         .env("ARMFLOW_IMAGE_SEED", "7")
         .env("ARMFLOW_SCENE", PANDA_SCENE)
         .env("ARMFLOW_WEIGHTS", &weights)
