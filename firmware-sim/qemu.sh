@@ -16,10 +16,8 @@
 #   --speed        build with the `firmware-speed` profile (opt-level 3) instead of `firmware`
 #                  (optimised for size; see the workspace Cargo.toml for the measured trade)
 #   --profile NAME build with cargo profile NAME instead (over --m0's and --speed's): the
-#                  cross-checks in tests/firmware.rs use `release`, which shares its host-side
-#                  build (the build script and its dependencies, the proc macros) with the host
-#                  runner's `--release` build and links without LTO; the figures the README and
-#                  BENCHMARKS.md quote come from the default profiles
+#                  cross-checks in tests/firmware.rs build the M0 with `firmware`, so that both
+#                  cores share one host-side build (build script, its dependencies, proc macros)
 #   --timeout S    give up after S seconds (default 600)
 # Env: ARMFLOW_WEIGHTS (blob to embed), ARMFLOW_SCENE (scene to build for, default the seed
 #      scene; e.g. ARMFLOW_WEIGHTS=weights/panda-shelf.postcard

@@ -11,10 +11,8 @@
 //! imported from its URDF (`scenes/panda-urdf.toml`: a URDF chain, capsules fitted to its
 //! meshes). Switching between the
 //! two rebuilds only the firmware crate (about 10 s), far less than a second target directory
-//! would cost to build from nothing. The seed scene's Cortex-M4F images are built with the
-//! shipped profile (`firmware`), whose budgets they are held to; the Cortex-M0 and the spatial
-//! images with `release`, which shares its host-side build with the host runner (see `qemu`).
-//! QEMU is required: when it is missing these tests fail and
+//! would cost to build from nothing. Every image is built with the shipped profile, the
+//! Cortex-M0's too (see `qemu`). QEMU is required: when it is missing these tests fail and
 //! say to run `.ci/test`, which installs it.
 
 use armflow_core::{Activation, Arch, Features, Limits, Solver, Tensor, TimeConditioning};
@@ -113,26 +111,17 @@ fn host_sampled_report(spatial: Option<&Spatial>, ticks: &str) -> Value {
     last_json(&h)
 }
 
-/// `firmware-sim/qemu.sh --icount`, building with cargo profile `profile`.
-///
-/// The seed scene's images use the shipped profile, [`SHIPPED`], whose budgets
-/// `image_draws_the_host_bits_and_counts_the_same` holds them to. The others use [`SHARED`]:
-/// `release` builds its host side (the firmware crate's build script and its dependencies,
-/// the proc macros) once for the images and the host runner's `--release` build, where every
-/// profile of its own builds that side again, and links without LTO, so a variant rebuilds in
-/// seconds. The bits do not depend on the profile (no fast-math anywhere); these tests check
-/// the bits.
-fn qemu(profile: &str) -> Command {
+/// `firmware-sim/qemu.sh --icount`, building with the shipped, size-optimised `firmware`
+/// profile for either core: the Cortex-M0's default (`firmware-speed`, opt-level 3) would
+/// build the firmware crate's host side (its build script, the script's dependencies, the proc
+/// macros) a second time in a profile of its own. The README's M0 figures come from
+/// `qemu.sh --m0`; the bits do not depend on the profile (no fast-math anywhere), and the bits
+/// are what these tests check.
+fn qemu() -> Command {
     let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
-    cmd.args(["--icount", "--profile", profile]);
+    cmd.args(["--icount", "--profile", "firmware"]);
     cmd
 }
-
-/// The profile the README's figures and the budgets come from (optimised for size, fat LTO).
-const SHIPPED: &str = "firmware";
-
-/// The profile of the cross-checks that hold no budget (see [`qemu`]).
-const SHARED: &str = "release";
 
 /// The first samples and the report of an image run (`what` names it) that must succeed.
 fn image_ran(img: &Output, what: &str) -> (Vec<String>, Value) {
@@ -160,7 +149,7 @@ fn image_variant(weights: Option<&Path>, ram: bool) -> Output {
 /// As [`image_variant`]; `m0` builds for ARMv6-M and runs on QEMU's `microbit` (Cortex-M0).
 fn image_on(weights: Option<&Path>, ram: bool, m0: bool) -> Output {
     require_qemu();
-    let mut cmd = qemu(if m0 { SHARED } else { SHIPPED });
+    let mut cmd = qemu();
     if ram {
         cmd.arg("--ram-weights");
     }
@@ -548,7 +537,7 @@ fn write_if_changed(path: &Path, bytes: &[u8]) {
 /// A spatial image under `-icount shift=0`, seed 7, `ticks` ticks.
 fn spatial_image(spatial: &Spatial, ticks: u32) -> Output {
     require_qemu();
-    let mut cmd = qemu(SHARED);
+    let mut cmd = qemu();
     cmd.env("ARMFLOW_IMAGE_SEED", "7")
         .env("ARMFLOW_IMAGE_TICKS", ticks.to_string())
         .env("ARMFLOW_IMAGE_SAMPLES", "100");
@@ -715,7 +704,7 @@ fn panda_reach_image_keeps_the_host_solutions() {
     let goals = target_dir().join("reach-goals.csv");
     panda_goals(&goals, 10);
     let weights = root().join(PANDA_POSE);
-    let mut cmd = qemu(SHARED);
+    let mut cmd = qemu();
     cmd.env("CARGO_TARGET_DIR", target_dir())
         .env("ARMFLOW_IMAGE_SEED", "7")
         .env("ARMFLOW_SCENE", PANDA_SCENE)
