@@ -204,11 +204,13 @@ def spatial_section(out, get):
         table_head(w, "| scene (uniform free) | evaluations | free | mean pair TV | worst pair TV | pair coverage | outside limits |", "llrrrrr")
         for scene in ("ur5-cell", "panda-shelf", "iiwa-cell"):
             for key, label in [(f"{scene}-euler-{k}", f"{k} (Euler)") for k in (1, 2, 4, 8)] + [
-                (f"{scene}-default", "8 (shipped, midpoint 4)")
+                (f"{scene}-default", None)
             ]:
                 r = sev.get(key)
                 if not r:
                     continue
+                if label is None:
+                    label = f"{r['nfe']} (shipped default, {r['solver']} x {r['steps']})"
                 pr = r.get("pairs") or {}
                 mo, fl = pr.get("model", {}), pr.get("floor", {})
                 w(
@@ -256,6 +258,11 @@ def int8_section(out, get, peak_gmac):
         ("seed-m4", "seed, Cortex-M4F", "`firmware` (size)"),
         ("seed-m4-speed", "seed, Cortex-M4F", "`firmware-speed` (`--speed`)"),
         ("cluttered-m4", "cluttered, Cortex-M4F", "`firmware` (size)"),
+        ("three-link-m4", "three-link, Cortex-M4F", "`firmware` (size)"),
+        ("four-link-m4", "four-link, Cortex-M4F", "`firmware` (size)"),
+        ("panda-shelf-m4", "panda-shelf, Cortex-M4F", "`firmware` (size)"),
+        ("ur5-cell-m4", "ur5-cell, Cortex-M4F", "`firmware` (size)"),
+        ("iiwa-cell-m4", "iiwa-cell, Cortex-M4F", "`firmware` (size)"),
         ("seed-m0", "seed, Cortex-M0", "`firmware-speed` (`--m0`)"),
         ("cluttered-m0", "cluttered, Cortex-M0", "`firmware-speed` (`--m0`)"),
     ):
@@ -844,7 +851,7 @@ def main():
 
         def cell(e):
             if e is None:
-                return "not measured"
+                return "not in its table"
             return (
                 f"{free_cell(e)}; TV {e['tv'] - e['tv_floor']:+.3f}, "
                 f"cov {e['coverage'] - e['coverage_floor']:+.4f}"

@@ -76,8 +76,14 @@ eval_low() { # dir scene weights prefix: each of the low counts, into dir/prefix
   local dir="$1" scene="$2" w="$3" prefix="$4" r s k
   for r in "${low[@]}"; do
     s="${r%%:*}" k="${r##*:}"
-    "$armflow" eval --json --seeds "$seeds" --scene "scenes/$scene.toml" --weights "$w" --solver "$s" --steps "$k" \
-      --n "$n" > "$dir/$prefix-$s-$k.json"
+    # A table baked for fewer time points (Euler x 2 holds 0 and 1/2) does not hold every
+    # count: the eval refuses it in one line, and the report leaves the cell out.
+    if "$armflow" eval --json --seeds "$seeds" --scene "scenes/$scene.toml" --weights "$w" --solver "$s" --steps "$k" \
+      --n "$n" > "$dir/$prefix-$s-$k.json.tmp" 2> "$dir/$prefix-$s-$k.err"; then
+      mv "$dir/$prefix-$s-$k.json.tmp" "$dir/$prefix-$s-$k.json"
+    else
+      rm -f "$dir/$prefix-$s-$k.json.tmp" "$dir/$prefix-$s-$k.json"
+    fi
   done
 }
 eval_scene() { # dir scene weights: the weights' own solver, then eval_low, named after the scene
@@ -125,6 +131,12 @@ image seed-m4-speed scenes/seed.toml weights/two-link.int8.postcard --speed
 image seed-m0 scenes/seed.toml weights/two-link.int8.postcard --m0
 image cluttered-m4 scenes/cluttered.toml weights/cluttered.int8.postcard
 image cluttered-m0 scenes/cluttered.toml weights/cluttered.int8.postcard --m0
+# Every other scene shipped with an int8 file, on the Cortex-M4F (model against rejection per
+# valid configuration, measured in the same image).
+for name in three-link four-link panda-shelf ur5-cell iiwa-cell; do
+  [[ -f "weights/$name.int8.postcard" ]] || continue
+  image "$name-m4" "scenes/$name.toml" "weights/$name.int8.postcard"
+done
 
 stamp "Cortex-M4F instructions per sample (QEMU -icount)"
 m4() { # name blob ticks

@@ -371,13 +371,14 @@ pub struct TrainArgs {
     /// The weight file to write; the loss curve goes beside it as `<out>.loss.csv`.
     #[arg(long, value_name = "W.postcard", default_value = "armflow.postcard")]
     pub out: PathBuf,
-    /// Optimiser steps.
-    #[arg(long, default_value_t = 100_000, value_parser = parse_positive)]
-    pub steps: usize,
+    /// Optimiser steps (default: 100,000 for two joints, 60,000 for more).
+    #[arg(long, value_parser = parse_positive)]
+    pub steps: Option<usize>,
     /// Noise-data pairs per step.
     #[arg(long, default_value_t = 256, value_parser = parse_positive)]
     pub batch: usize,
-    /// Hidden width, 1 to 1024 (default: 40 with a component table, 48 without).
+    /// Hidden width, 1 to 1024 (default: for two joints 40 with a component table and 48
+    /// without, for more joints 96).
     #[arg(long, value_parser = parse_channels)]
     pub channels: Option<u32>,
     /// Hidden blocks, 0 to 64.
@@ -389,9 +390,10 @@ pub struct TrainArgs {
     /// Seed of all randomness.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Collision-free configurations to rejection-sample as training data.
-    #[arg(long, default_value_t = 60_000, value_parser = parse_n)]
-    pub data: usize,
+    /// Collision-free configurations to rejection-sample as training data (default: 60,000 for
+    /// two joints, 200,000 for more).
+    #[arg(long, value_parser = parse_n)]
+    pub data: Option<usize>,
     /// Also sample this many configurations that training never sees, and report the trained
     /// network's loss on them beside its loss on as many training ones (0: none).
     #[arg(long, default_value_t = 0, value_parser = parse_n)]

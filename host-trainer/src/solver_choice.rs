@@ -7,8 +7,14 @@
 //! joints). The best free rate sets the bar: a candidate qualifies when its free rate lies
 //! inside the best's 95% interval and its TV and coverage are within [`QUALITY_SLACK`] of the
 //! best of each. The chosen one is the qualifying candidate with the fewest network
-//! evaluations (the first in the list among equals); when none qualifies, the one with the
-//! best free rate.
+//! evaluations (the first in the list among equals).
+//!
+//! When none qualifies, fidelity is not traded for free rate: among the *faithful* candidates
+//! (TV and coverage within the slack of the best of each) the same rule runs against the best
+//! free rate among them; when no candidate is faithful on both, the one that misses the best
+//! TV or coverage by least wins (ties: the better free rate). Measured 2026-12-18 on the UR5
+//! cell at 96 channels: Euler x 1 had the best free rate (93.3%) with a pair TV 0.036 above
+//! the best; the rule takes midpoint x 2 (88.8%, within 0.001 of the best TV and coverage).
 //!
 //! ## Example
 //! ```
@@ -134,27 +140,46 @@ impl Choice {
     }
 }
 
-/// Index of the cheapest candidate in `all` that qualifies (see the module text); when none
-/// does (each misses the best TV or the best coverage by more than the slack), the one with
-/// the best free rate; 0 when `all` is empty.
+/// Index of the cheapest candidate in `all` that qualifies, else of the cheapest faithful one
+/// that matches the best faithful free rate, else of the one that misses the best TV or
+/// coverage by least (see the module text); 0 when `all` is empty.
 pub fn pick(all: &[Measured]) -> usize {
-    let Some((best_at, best)) = all
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.free_rate.total_cmp(&b.1.free_rate))
-    else {
-        return 0;
-    };
-    let floor = best.free_rate_ci95[0];
     let tv = all.iter().map(|c| c.tv).fold(f64::INFINITY, f64::min);
     let coverage = all.iter().map(|c| c.coverage).fold(0.0, f64::max);
-    let ok = |c: &Measured| {
-        c.free_rate >= floor && c.tv <= tv + QUALITY_SLACK && c.coverage >= coverage - QUALITY_SLACK
-    };
+    // How far a candidate is from the best TV or the best coverage, whichever is further.
+    let miss = |c: &Measured| (c.tv - tv).max(coverage - c.coverage);
+    let faithful: Vec<usize> = (0..all.len())
+        .filter(|&i| miss(&all[i]) <= QUALITY_SLACK)
+        .collect();
+    let everyone: Vec<usize> = (0..all.len()).collect();
+    for pool in [&everyone, &faithful] {
+        if let Some(i) = cheapest_matching_best(all, pool, &faithful) {
+            return i;
+        }
+    }
     (0..all.len())
-        .filter(|&i| ok(&all[i]))
+        .min_by(|&a, &b| {
+            let (ca, cb) = (&all[a], &all[b]);
+            miss(ca)
+                .total_cmp(&miss(cb))
+                .then(cb.free_rate.total_cmp(&ca.free_rate))
+        })
+        .unwrap_or(0)
+}
+
+/// The cheapest candidate of `eligible` (the first listed among equals) whose free rate lies
+/// inside the 95% interval of the best free rate in `pool`; `None` when there is none.
+fn cheapest_matching_best(all: &[Measured], pool: &[usize], eligible: &[usize]) -> Option<usize> {
+    let best = pool
+        .iter()
+        .map(|&i| &all[i])
+        .max_by(|a, b| a.free_rate.total_cmp(&b.free_rate))?;
+    let floor = best.free_rate_ci95[0];
+    eligible
+        .iter()
+        .copied()
+        .filter(|&i| all[i].free_rate >= floor)
         .min_by_key(|&i| (all[i].nfe, i))
-        .unwrap_or(best_at)
 }
 
 /// Measures every candidate the weights' time conditioning can run (an embedding runs all; a

@@ -157,6 +157,44 @@ fn component_flags_are_checked_and_info_prints_the_table() {
     );
 }
 
+/// On an arm of more than two joints `train` defaults to the wide preset (96 channels); an
+/// explicit `--channels` wins.
+#[test]
+fn more_joints_train_the_wide_preset_unless_told() {
+    let d = scratch("preset");
+    let wide = d.join("three.postcard");
+    for (channels, expect) in [(None, "96"), (Some("24"), "24")] {
+        let mut args = vec![
+            "train",
+            "--scene",
+            "../scenes/three-link.toml",
+            "--steps",
+            "20",
+            "--data",
+            "2000",
+            "--components",
+            "1",
+            "--margin",
+            "0",
+            "--solver",
+            "euler",
+            "--sample-steps",
+            "2",
+            "--out",
+            wide.to_str().unwrap(),
+        ];
+        if let Some(c) = channels {
+            args.extend(["--channels", c]);
+        }
+        let o = armflow(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let o = armflow(&["info", "--weights", wide.to_str().unwrap()]);
+        let info = String::from_utf8_lossy(&o.stdout);
+        let line = info.lines().find(|l| l.starts_with("channels")).unwrap();
+        assert_eq!(line.split_whitespace().nth(1), Some(expect), "{info}");
+    }
+}
+
 /// A weight file of `arch` with small random weights and a valid component table (even
 /// weights, centres in [-2, 2], scales 0.5), its time table baked for midpoint x 2.
 fn random_file(arch: armflow_core::Arch, seed: u64) -> Vec<u8> {

@@ -8,7 +8,7 @@ use crate::progress;
 use crate::scene::LoadedScene;
 use crate::seeds::{Stream, derive};
 use crate::solver_choice;
-use crate::train::{self, Recipe};
+use crate::train::{self, Preset, Recipe};
 use crate::train::{GoalData, Mixture};
 use anyhow::{Context, Result};
 use armflow_core::reach::{Goal, GoalEncoding, GoalKind};
@@ -118,8 +118,8 @@ fn measure_given(args: &TrainArgs) -> bool {
 /// The solver a table is baked for when only one of `--solver` and `--sample-steps` is given.
 pub const DEFAULT_SOLVER: (Solver, u32) = (Solver::Midpoint, 4);
 
-/// The recipe `args` ask for.
-pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
+/// The recipe `args` ask for, on an arm whose defaults are `preset`.
+pub fn recipe(args: &TrainArgs, preset: Preset) -> Result<Recipe> {
     if !(args.lr.is_finite() && args.lr > 0.0) {
         return Err(input(format!(
             "--lr must be positive and finite, got {}",
@@ -135,18 +135,17 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
             args.spread
         )));
     }
-    if args.data == 0 {
+    if args.data == Some(0) {
         return Err(input("--data must be at least 1"));
     }
     if args.sample_steps == Some(0) {
         return Err(input("--sample-steps must be at least 1"));
     }
-    let preset = Recipe::default();
     Ok(Recipe {
         channels: args.channels.unwrap_or(preset.channels),
         mixture_channels: args.channels.unwrap_or(preset.mixture_channels),
         blocks: args.blocks,
-        steps: args.steps,
+        steps: args.steps.unwrap_or(preset.steps),
         batch: args.batch,
         lr: args.lr,
         ot_chunk: args.ot_chunk,
@@ -162,14 +161,16 @@ pub fn recipe(args: &TrainArgs) -> Result<Recipe> {
 pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     let start = Instant::now();
     let scene = LoadedScene::load(args.scene.as_deref())?;
-    let mut recipe = recipe(args)?;
     let d = scene.joints();
+    let preset = Preset::for_joints(d);
+    let mut recipe = recipe(args, preset)?;
+    let n_data = args.data.unwrap_or(preset.data);
     if let Some(kind) = args.goal {
         check_goal_args(args, &scene, kind)?;
         // Both would pair across goals: a goal model starts from one Gaussian, paired fresh.
         recipe.ot_chunk = 1;
     }
-    let (data, margin, margin_choice) = training_data(args, &scene)?;
+    let (data, margin, margin_choice) = training_data(args, &scene, n_data)?;
     let (k, method) = match (args.components, args.goal) {
         (_, Some(_)) => (1, args.component_method),
         (ComponentCount::Auto, None) => (AUTO_COMPONENTS, AUTO_METHOD),
@@ -210,7 +211,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         }
     }
 
-    let pairing = progress::bar((args.data + args.held_out) as u64, "OT pairing");
+    let pairing = progress::bar((n_data + args.held_out) as u64, "OT pairing");
     let steps = progress::bar(recipe.steps as u64, "training");
     let trained = train::train(
         &latent,
@@ -242,7 +243,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         steps: recipe.steps,
         final_loss,
         wall_seconds: start.elapsed().as_secs_f64(),
-        data: args.data,
+        data: n_data,
         params: arch.param_count(),
         weight_bytes: bytes.len(),
         out: args.out.clone(),
@@ -258,14 +259,15 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     })
 }
 
-/// The training configurations: `--data` free ones, rejection-sampled clear of the obstacles
-/// by the margin (`--margin`, or the one chosen on held-out data); with the margin and its
-/// choice.
+/// The training configurations: `n_data` free ones (`--data` or the preset's),
+/// rejection-sampled clear of the obstacles by the margin (`--margin`, or the one chosen on
+/// held-out data); with the margin and its choice.
 fn training_data(
     args: &TrainArgs,
     scene: &LoadedScene,
+    n_data: usize,
 ) -> Result<(Vec<f32>, f32, Option<crate::margin_choice::MarginChoice>)> {
-    let total = args.data + args.held_out;
+    let total = n_data + args.held_out;
     let bar = progress::bar(total as u64, "data");
     let mut rng = Prng::seed_from_u64(derive(args.seed, Stream::Data));
     let margin_choice = match args.margin {

@@ -29,7 +29,8 @@ mod recipe;
 pub use net::forward_batch;
 pub use pairing::{distance_sq, joint_diff, ot_pairs, ot_pairs_by_component};
 pub use recipe::{
-    MIXTURE_CHANNELS, Mixture, PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING, Recipe,
+    MIXTURE_CHANNELS, Mixture, PRESET_BLOCKS, PRESET_CHANNELS, PRESET_EMBEDDING, Preset, Recipe,
+    WIDE_CHANNELS,
 };
 
 use adamw::AdamW;

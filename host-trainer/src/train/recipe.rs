@@ -9,10 +9,62 @@ pub const PRESET_CHANNELS: u32 = 48;
 /// component inputs (`K x C` weights) still leave the file within 32 KiB up to 8 joints and 32
 /// components (measured: quality at 40 channels matches 48 on the seed scene).
 pub const MIXTURE_CHANNELS: u32 = 40;
+/// Hidden width of arms of more than two joints, with or without a component table: the knee
+/// of the capacity curve (`BENCHMARKS.md`, "Capacity": at 200,000 configurations and 60,000
+/// steps, 96 x 3 gave four-link 87.1% free at 8 evaluations against 80.0% for 40 x 3 and
+/// 87.6% for 192 x 3, the Panda 89.0% against 81.7% and 89.2%, in 3 to 4 minutes).
+pub const WIDE_CHANNELS: u32 = 96;
 /// Hidden blocks of the presets.
 pub const PRESET_BLOCKS: u32 = 3;
 /// Time-embedding width used in training (baked into a table at export).
 pub const PRESET_EMBEDDING: u32 = 32;
+
+/// The defaults of a training run that depend on the arm: its width, data and steps.
+///
+/// Two joints (the planar scenes, the seed's among them): the narrow presets, 60,000
+/// configurations, 100,000 steps. More joints: [`WIDE_CHANNELS`] with or without a component
+/// table, 200,000 configurations, 60,000 steps: their free rate rose with width and data up to
+/// there and little beyond (eight-link's not at all), and the network stays within 64 KiB in
+/// int8 up to 8 joints and 32 components.
+///
+/// # Example
+/// ```
+/// use armflow_trainer::train::Preset;
+/// assert_eq!(Preset::for_joints(2).channels, 48);
+/// assert_eq!(Preset::for_joints(7).data, 200_000);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Preset {
+    /// Hidden width of a model without a component table.
+    pub channels: u32,
+    /// Hidden width of a mixture model.
+    pub mixture_channels: u32,
+    /// Collision-free configurations to train on.
+    pub data: usize,
+    /// Optimiser steps.
+    pub steps: usize,
+}
+
+impl Preset {
+    /// The preset of an arm of `joints` joints.
+    pub const fn for_joints(joints: usize) -> Self {
+        if joints <= 2 {
+            Self {
+                channels: PRESET_CHANNELS,
+                mixture_channels: MIXTURE_CHANNELS,
+                data: 60_000,
+                steps: 100_000,
+            }
+        } else {
+            Self {
+                channels: WIDE_CHANNELS,
+                mixture_channels: WIDE_CHANNELS,
+                data: 200_000,
+                steps: 60_000,
+            }
+        }
+    }
+}
 
 /// Everything that decides a training run, with the shipped defaults.
 #[derive(Clone, Debug, PartialEq)]
