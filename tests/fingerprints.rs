@@ -4,7 +4,8 @@
 //! runs, for the file's own solver and, for the unbaked files, four others. A change in any
 //! bit of any sample changes its fingerprint. The URDF scenes' files, trained on a branch that
 //! still compiled its shapes, were recorded there (`armflow sample --n 3000 --seed 11`); the
-//! goal-conditioned `.pose` files when they were trained, with a fixed conditioning input.
+//! goal-conditioned `.pose` files when they were trained, with a fixed conditioning input; the
+//! files of more than two joints retrained at 96 x 3 (2026-12-18) when they were trained.
 
 use armflow_core::Solver;
 use armflow_core::rng::{Prng, SeedableRng};
@@ -13,11 +14,16 @@ use std::path::Path;
 
 /// (file, FNV-1a of the samples' bits with the file's own solver).
 const RECORDED: &[(&str, u64)] = &[
+    ("weights/iiwa-cell.int8.postcard", 0x11f6df3380e53d82),
+    ("weights/ur5-cell.int8.postcard", 0x109e5c6503f472eb),
+    ("weights/panda-shelf.int8.postcard", 0x22173e98ff72d571),
+    ("weights/four-link.int8.postcard", 0xf87e2e1e899db25a),
+    ("weights/three-link.int8.postcard", 0x528a571952b8727f),
     ("weights/cluttered.int8.postcard", 0xcdcad80776f0ef5a),
     ("weights/cluttered.postcard", 0xa30195d5bdaf3b86),
     ("weights/eight-link.postcard", 0xaa304fd0115f5d32),
-    ("weights/four-link.postcard", 0x9bb487e98178eded),
-    ("weights/iiwa-cell.postcard", 0x5d4b2b1dc1e7153f),
+    ("weights/four-link.postcard", 0x54759161b21ef5b2),
+    ("weights/iiwa-cell.postcard", 0xa1bc79385497d6ad),
     ("weights/panda-shelf.pose.postcard", 0xac1e6a4801d44fbe),
     ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3),
     ("weights/panda-urdf.postcard", 0x890252a91708f9e7),
@@ -29,16 +35,16 @@ const RECORDED: &[(&str, u64)] = &[
         0xa3b8f3f10ac273e2,
     ),
     ("weights/one-gaussian.postcard", 0xa3b8f3f10ac273e2),
-    ("weights/panda-shelf.postcard", 0x9bf0f263e662746c),
+    ("weights/panda-shelf.postcard", 0x3e434ef67863c786),
     (
         "weights/three-link-one-gaussian.postcard",
         0xf31be8d34fe56a86,
     ),
-    ("weights/three-link.postcard", 0x4019d30296aa0c99),
+    ("weights/three-link.postcard", 0x9f4fa5dd9de8b02d),
     ("weights/two-link-embedding.postcard", 0xbee25e99802b46b8),
     ("weights/two-link.int8.postcard", 0x27242628a6a075f3),
     ("weights/two-link.postcard", 0xbee25e99802b46b8),
-    ("weights/ur5-cell.postcard", 0x562d3a165b0140af),
+    ("weights/ur5-cell.postcard", 0x45114d338a1b8568),
 ];
 
 /// (unbaked file of [`RECORDED`], another solver and step count it is also run with, FNV-1a of
@@ -121,6 +127,8 @@ fn every_shipped_file_samples_the_recorded_bits_single_and_batched() {
             others.map(|&(file, solver, steps, want)| (file, Some(solver), Some(steps), want));
         std::iter::once((file, None, None, own)).chain(others)
     });
+    // Every drifted fingerprint is listed, not only the first.
+    let mut drifted = Vec::new();
     for (file, solver, steps, want) in runs {
         let w = LoadedWeights::load(Some(&root.join(file))).unwrap();
         let s = w.sampler(solver, steps).unwrap();
@@ -134,9 +142,18 @@ fn every_shipped_file_samples_the_recorded_bits_single_and_batched() {
         }
         let batched = armflow_trainer::sampling::draw(&w, &s, &cond, SAMPLES, SEED).unwrap();
         let what = format!("{file} {solver:?} {steps:?}");
-        assert_eq!(fingerprint(single), want, "single path, {what}");
-        assert_eq!(fingerprint(batched), want, "batched path, {what}");
+        for (path, got) in [
+            ("single", fingerprint(single)),
+            ("batched", fingerprint(batched)),
+        ] {
+            if got != want {
+                drifted.push(format!(
+                    "{path} path, {what}: {got:#018x}, recorded {want:#018x}"
+                ));
+            }
+        }
     }
+    assert!(drifted.is_empty(), "{}", drifted.join("\n"));
 }
 
 /// The caller's conditioning inputs a file is fingerprinted with: none for an unconditioned
