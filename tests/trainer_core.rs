@@ -142,10 +142,26 @@ fn shipped_weights_are_what_the_readme_promises() {
     assert!(h.arch.solver.nfe(h.arch.steps) <= 8);
     // A mixture of the seed scene's three pieces (padded to the compiled table of four).
     assert_eq!((h.arch.components, h.arch.cond), (4, 4));
-    for name in ["three-link", "four-link", "eight-link", "cluttered"] {
-        let path = format!("{}/weights/{name}.postcard", env!("CARGO_MANIFEST_DIR"));
-        let bytes = std::fs::read(&path).unwrap();
-        assert!(bytes.len() <= 32 * 1024, "{name}: {} bytes", bytes.len());
+    // The 40 x 3 files within 32 KiB; the 96 x 3 ones (arms of 3 to 7 joints, since
+    // 2026-12-18) ship an int8 file within 64 KiB beside the f32 one.
+    let root = env!("CARGO_MANIFEST_DIR");
+    for name in [
+        "three-link",
+        "four-link",
+        "eight-link",
+        "cluttered",
+        "ur5-cell",
+        "panda-shelf",
+        "iiwa-cell",
+    ] {
+        let bytes = std::fs::read(format!("{root}/weights/{name}.postcard")).unwrap();
+        let int8 = std::fs::read(format!("{root}/weights/{name}.int8.postcard"));
+        match int8 {
+            Ok(q) if bytes.len() > 32 * 1024 => {
+                assert!(q.len() <= 64 * 1024, "{name}: int8 {} bytes", q.len())
+            }
+            _ => assert!(bytes.len() <= 32 * 1024, "{name}: {} bytes", bytes.len()),
+        }
         let (h, model) = model::decode(&bytes).unwrap();
         assert!(h.arch.components > 1, "{name} is a mixture");
         let t = model.components().unwrap();
