@@ -4,7 +4,7 @@
 # count offered, the Cortex-M4F instructions per sample of each of those (QEMU, -icount), and
 # the report itself (bench/report.py, Python 3 standard library only).
 #
-# Usage: bench/run.sh            (about 19 minutes on two cores from a warm host build, 2026-12-18)
+# Usage: bench/run.sh            (about 15 minutes on two cores from a warm host build, 2026-12-18)
 # Env:   ARMFLOW_BENCH_FULL=1    also time the seed-shaped model at batch 1,000 (adds ~7 min)
 #        ARMFLOW_BENCH_CAPACITY=1  run the capacity sweep first (bench/capacity.sh, ~3 hours);
 #                                its results (target/capacity) are reported whenever present
@@ -34,7 +34,8 @@ single=weights/one-gaussian-embedding.postcard
 scenes=(seed:weights/two-link.postcard three-link:weights/three-link.postcard
         four-link:weights/four-link.postcard eight-link:weights/eight-link.postcard
         cluttered:weights/cluttered.postcard)
-# Low evaluation counts every baked table allows (midpoint x 4 bakes k/8: Euler 1, 2, 4, 8).
+# Low evaluation counts (a table baked for midpoint x 4 holds k/8, so all four; one baked for
+# Euler x 2 holds 0 and 1/2, so Euler x 1 and x 2: eval_low skips the rest).
 low=(euler:1 euler:2 euler:4 euler:8)
 # Every (solver, steps) the table offers.
 rows=(euler:1 euler:2 euler:4 euler:8 euler:16 euler:100
