@@ -258,11 +258,9 @@ def int8_section(out, get, peak_gmac):
         ("seed-m4", "seed, Cortex-M4F", "`firmware` (size)"),
         ("seed-m4-speed", "seed, Cortex-M4F", "`firmware-speed` (`--speed`)"),
         ("cluttered-m4", "cluttered, Cortex-M4F", "`firmware` (size)"),
-        ("three-link-m4", "three-link, Cortex-M4F", "`firmware` (size)"),
-        ("four-link-m4", "four-link, Cortex-M4F", "`firmware` (size)"),
-        ("panda-shelf-m4", "panda-shelf, Cortex-M4F", "`firmware` (size)"),
-        ("ur5-cell-m4", "ur5-cell, Cortex-M4F", "`firmware` (size)"),
-        ("iiwa-cell-m4", "iiwa-cell, Cortex-M4F", "`firmware` (size)"),
+        # Every other scene bench/run.sh images with its int8 file.
+        *((f"{n}-m4", f"{n}, Cortex-M4F", "`firmware` (size)")
+          for n in ("three-link", "four-link", "panda-shelf", "ur5-cell", "iiwa-cell")),
         ("seed-m0", "seed, Cortex-M0", "`firmware-speed` (`--m0`)"),
         ("cluttered-m0", "cluttered, Cortex-M0", "`firmware-speed` (`--m0`)"),
     ):

@@ -14,37 +14,37 @@ use std::path::Path;
 
 /// (file, FNV-1a of the samples' bits with the file's own solver).
 const RECORDED: &[(&str, u64)] = &[
-    ("weights/iiwa-cell.int8.postcard", 0x11f6df3380e53d82),
-    ("weights/ur5-cell.int8.postcard", 0x109e5c6503f472eb),
-    ("weights/panda-shelf.int8.postcard", 0x22173e98ff72d571),
-    ("weights/four-link.int8.postcard", 0xf87e2e1e899db25a),
-    ("weights/three-link.int8.postcard", 0x528a571952b8727f),
     ("weights/cluttered.int8.postcard", 0xcdcad80776f0ef5a),
     ("weights/cluttered.postcard", 0xa30195d5bdaf3b86),
     ("weights/eight-link.postcard", 0xaa304fd0115f5d32),
+    ("weights/four-link.int8.postcard", 0xf87e2e1e899db25a),
     ("weights/four-link.postcard", 0x54759161b21ef5b2),
+    ("weights/iiwa-cell.int8.postcard", 0x11f6df3380e53d82),
     ("weights/iiwa-cell.postcard", 0xa1bc79385497d6ad),
-    ("weights/panda-shelf.pose.postcard", 0xac1e6a4801d44fbe),
-    ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3),
-    ("weights/panda-urdf.postcard", 0x890252a91708f9e7),
-    ("weights/ur5-cell.pose.postcard", 0x94883b7bc93ae8aa),
-    ("weights/ur5-urdf.int8.postcard", 0x7a9bde1ea0b44177),
-    ("weights/ur5-urdf.postcard", 0x3b0585a93adec9ab),
     (
         "weights/one-gaussian-embedding.postcard",
         0xa3b8f3f10ac273e2,
     ),
     ("weights/one-gaussian.postcard", 0xa3b8f3f10ac273e2),
+    ("weights/panda-shelf.int8.postcard", 0x22173e98ff72d571),
+    ("weights/panda-shelf.pose.postcard", 0xac1e6a4801d44fbe),
     ("weights/panda-shelf.postcard", 0x3e434ef67863c786),
+    ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3),
+    ("weights/panda-urdf.postcard", 0x890252a91708f9e7),
     (
         "weights/three-link-one-gaussian.postcard",
         0xf31be8d34fe56a86,
     ),
+    ("weights/three-link.int8.postcard", 0x528a571952b8727f),
     ("weights/three-link.postcard", 0x9f4fa5dd9de8b02d),
     ("weights/two-link-embedding.postcard", 0xbee25e99802b46b8),
     ("weights/two-link.int8.postcard", 0x27242628a6a075f3),
     ("weights/two-link.postcard", 0xbee25e99802b46b8),
+    ("weights/ur5-cell.int8.postcard", 0x109e5c6503f472eb),
+    ("weights/ur5-cell.pose.postcard", 0x94883b7bc93ae8aa),
     ("weights/ur5-cell.postcard", 0x45114d338a1b8568),
+    ("weights/ur5-urdf.int8.postcard", 0x7a9bde1ea0b44177),
+    ("weights/ur5-urdf.postcard", 0x3b0585a93adec9ab),
 ];
 
 /// (unbaked file of [`RECORDED`], another solver and step count it is also run with, FNV-1a of

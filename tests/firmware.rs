@@ -111,13 +111,14 @@ fn host_sampled_report(spatial: Option<&Spatial>, ticks: &str) -> Value {
     last_json(&h)
 }
 
-/// `firmware-sim/qemu.sh --icount`, building with the shipped, size-optimised `firmware`
+/// `firmware-sim/qemu.sh --icount` (QEMU required), building with the shipped, size-optimised `firmware`
 /// profile for either core: the Cortex-M0's default (`firmware-speed`, opt-level 3) would
 /// build the firmware crate's host side (its build script, the script's dependencies, the proc
 /// macros) a second time in a profile of its own. The README's M0 figures come from
 /// `qemu.sh --m0`; the bits do not depend on the profile (no fast-math anywhere), and the bits
 /// are what these tests check.
 fn qemu() -> Command {
+    require_qemu();
     let mut cmd = Command::new(root().join("firmware-sim/qemu.sh"));
     cmd.args(["--icount", "--profile", "firmware"]);
     cmd
@@ -148,7 +149,6 @@ fn image_variant(weights: Option<&Path>, ram: bool) -> Output {
 
 /// As [`image_variant`]; `m0` builds for ARMv6-M and runs on QEMU's `microbit` (Cortex-M0).
 fn image_on(weights: Option<&Path>, ram: bool, m0: bool) -> Output {
-    require_qemu();
     let mut cmd = qemu();
     if ram {
         cmd.arg("--ram-weights");
@@ -536,7 +536,6 @@ fn write_if_changed(path: &Path, bytes: &[u8]) {
 
 /// A spatial image under `-icount shift=0`, seed 7, `ticks` ticks.
 fn spatial_image(spatial: &Spatial, ticks: u32) -> Output {
-    require_qemu();
     let mut cmd = qemu();
     cmd.env("ARMFLOW_IMAGE_SEED", "7")
         .env("ARMFLOW_IMAGE_TICKS", ticks.to_string())
@@ -699,7 +698,6 @@ fn spatial_host_loop_hands_on_only_free_configurations_inside_the_limits() {
 fn panda_reach_image_keeps_the_host_solutions() {
     use common::reach::{PANDA_POSE, host_solutions, panda_goals};
     let _guard = lock();
-    require_qemu();
     std::fs::create_dir_all(target_dir()).unwrap();
     let goals = target_dir().join("reach-goals.csv");
     panda_goals(&goals, 10);

@@ -148,16 +148,19 @@ impl Mixture {
 }
 
 impl Default for Recipe {
-    /// The recipe of the shipped weights (see the README for the command that made them).
+    /// The recipe `armflow train` runs by default on a two-joint arm ([`Preset::for_joints`]
+    /// gives the sizes of longer arms; see the README for the commands that made the shipped
+    /// weights).
     fn default() -> Self {
+        let preset = Preset::for_joints(2);
         Self {
-            channels: PRESET_CHANNELS,
-            mixture_channels: MIXTURE_CHANNELS,
+            channels: preset.channels,
+            mixture_channels: preset.mixture_channels,
             blocks: PRESET_BLOCKS,
             embedding: PRESET_EMBEDDING,
             activation: Activation::Relu,
             residual: false,
-            steps: 100_000,
+            steps: preset.steps,
             batch: 256,
             lr: 3e-3,
             warmup: 500,
