@@ -22,6 +22,9 @@ for scene in panda-shelf ur5-cell; do
       "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --weights "weights/$scene.pose.postcard" \
         --goals "$goals" --solver euler --steps "$k" --seed "$seed" > "$out/$scene-model-euler-$k-seed-$seed.json"
     done
+    # The quantised copy (what the firmware links), at its default solver (Euler x 2).
+    "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --weights "weights/$scene.pose.int8.postcard" \
+      --goals "$goals" --seed "$seed" > "$out/$scene-model-int8-euler-2-seed-$seed.json"
     for it in 10 30; do
       "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --baseline --iterations "$it" \
         --goals "$goals" --seed "$seed" > "$out/$scene-baseline-$it-seed-$seed.json"
@@ -30,10 +33,15 @@ for scene in panda-shelf ur5-cell; do
   echo "reach $scene: done" >&2
 done
 
-# The Cortex-M4F image (QEMU, -icount shift=0): the Panda's first 100 goals, model and baseline.
+# The Cortex-M4F image (QEMU, -icount shift=0): the Panda's first 100 goals, model and baseline,
+# with the quantised model (the firmware's default) and with the f32 one.
 head -n 101 "$out/panda-shelf-goals.csv" > "$out/panda-shelf-goals-100.csv"
-ARMFLOW_IMAGE_SEED=7 ARMFLOW_SCENE=scenes/panda-shelf.toml \
-  ARMFLOW_WEIGHTS=weights/panda-shelf.pose.postcard ARMFLOW_IMAGE_GOALS="$out/panda-shelf-goals-100.csv" \
-  firmware-sim/qemu.sh --icount | grep '^{"reach"' > "$out/panda-shelf-m4.jsonl"
+for kind in int8 f32; do
+  weights=weights/panda-shelf.pose.postcard
+  [[ $kind == int8 ]] && weights=weights/panda-shelf.pose.int8.postcard
+  ARMFLOW_IMAGE_SEED=7 ARMFLOW_SCENE=scenes/panda-shelf.toml \
+    ARMFLOW_WEIGHTS="$weights" ARMFLOW_IMAGE_GOALS="$out/panda-shelf-goals-100.csv" \
+    firmware-sim/qemu.sh --icount | grep '^{"reach"' > "$out/panda-shelf-m4-$kind.jsonl"
+done
 echo "reach panda-shelf on the Cortex-M4F: done" >&2
 

@@ -509,13 +509,14 @@ def reach_section(reach):
 
     for scene in ("panda-shelf", "ur5-cell"):
         rows = [(f"{scene}-model-euler-{k}", "model", str(k), "10") for k in (1, 2, 4, 8)]
+        rows += [(f"{scene}-model-int8-euler-2", "model, int8", "2", "10")]
         rows += [(f"{scene}-baseline-{it}", "baseline", "", str(it)) for it in (10, 30)]
         for prefix, starts, nfe, it in rows:
             rs = runs(prefix)
             if not rs:
                 continue
             raw = ""
-            if starts == "model":
+            if starts.startswith("model"):
                 mm = sum(r["raw_position_error_median_m"] for r in rs) / len(rs) * 1e3
                 deg = sum(r["raw_rotation_error_median_rad"] for r in rs) / len(rs) * 57.29578
                 raw = f"{mm:.0f} mm, {deg:.0f} deg"
@@ -526,21 +527,27 @@ def reach_section(reach):
                 f"{stat(rs, 'mean_pairwise_distance_rad', 1, '{:.2f}')} |"
             )
     w("")
-    m4 = os.path.join(reach, "panda-shelf-m4.jsonl")
-    if os.path.isfile(m4):
-        rows = [json.loads(line) for line in open(m4) if line.strip()]
+    images = [(kind, os.path.join(reach, f"panda-shelf-m4-{kind}.jsonl")) for kind in ("int8", "f32")]
+    images = [(kind, [json.loads(line) for line in open(f) if line.strip()]) for kind, f in images if os.path.isfile(f)]
+    if images:
         w("On the Cortex-M4F image (`firmware-sim/qemu.sh --icount`, QEMU `-icount shift=0`, "
-          "the f32 model in flash, the first 100 Panda goals, image seed 7), bit for bit the "
-          "host's solutions (`tests/firmware.rs`):")
+          "the weights in flash, the first 100 Panda goals, image seed 7), bit for bit the "
+          "host's solutions with the same file (`tests/firmware.rs`, the int8 file), with the "
+          "quantised model (`weights/panda-shelf.pose.int8.postcard`, the firmware's default) and "
+          "with the f32 one:")
         w("")
-        table_head(w, "| starts | goals solved | valid per draw | refinement iterations | instructions per valid solution | worst request (instructions) |", "lrrrrr")
-        for r in rows:
-            w(f"| {r['reach']} | {r['solved']} of {r['goals']} | {100 * r['valid_draws'] / max(r['draws'], 1):.1f}% | "
-              f"{r['iterations']:,} | {r['instructions_per_valid_solution']:,} | {r['worst_request_instructions']:,} |")
-        if len(rows) == 2 and rows[0]["instructions_per_valid_solution"]:
-            ratio = rows[1]["instructions_per_valid_solution"] / rows[0]["instructions_per_valid_solution"]
-            w("")
-            w(f"The model needs {ratio:.2f}x fewer instructions per valid solution than random restarts.")
+        table_head(w, "| weights | starts | goals solved | valid per draw | refinement iterations | instructions per valid solution | worst request (instructions) | flash bytes |", "llrrrrrr")
+        for kind, rows in images:
+            for r in rows:
+                w(f"| {kind} | {r['reach']} | {r['solved']} of {r['goals']} | {100 * r['valid_draws'] / max(r['draws'], 1):.1f}% | "
+                  f"{r['iterations']:,} | {r['instructions_per_valid_solution']:,} | {r['worst_request_instructions']:,} | "
+                  f"{rows[-1].get('flash_bytes', 0):,} |")
+        w("")
+        for kind, rows in images:
+            if len(rows) == 2 and rows[0]["instructions_per_valid_solution"]:
+                ratio = rows[1]["instructions_per_valid_solution"] / rows[0]["instructions_per_valid_solution"]
+                w(f"With the {kind} model the image needs {ratio:.2f}x fewer instructions per valid "
+                  "solution than random restarts.")
         w("")
     return p
 

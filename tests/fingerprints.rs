@@ -5,7 +5,8 @@
 //! bit of any sample changes its fingerprint. The URDF scenes' files, trained on a branch that
 //! still compiled its shapes, were recorded there (`armflow sample --n 3000 --seed 11`); the
 //! goal-conditioned `.pose` files when they were trained, with a fixed conditioning input; the
-//! files of more than two joints retrained at 96 x 3 (2026-12-18) when they were trained.
+//! files of more than two joints retrained at 96 x 3 (2026-12-18) when they were trained; the
+//! quantised `.pose.int8` files when they were first written (2026-12-18).
 
 use armflow_core::Solver;
 use armflow_core::rng::{Prng, SeedableRng};
@@ -27,6 +28,7 @@ const RECORDED: &[(&str, u64)] = &[
     ),
     ("weights/one-gaussian.postcard", 0xa3b8f3f10ac273e2),
     ("weights/panda-shelf.int8.postcard", 0x22173e98ff72d571),
+    ("weights/panda-shelf.pose.int8.postcard", 0xe0bfb1c57c725fa0),
     ("weights/panda-shelf.pose.postcard", 0xac1e6a4801d44fbe),
     ("weights/panda-shelf.postcard", 0x3e434ef67863c786),
     ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3),
@@ -41,6 +43,7 @@ const RECORDED: &[(&str, u64)] = &[
     ("weights/two-link.int8.postcard", 0x27242628a6a075f3),
     ("weights/two-link.postcard", 0xbee25e99802b46b8),
     ("weights/ur5-cell.int8.postcard", 0x109e5c6503f472eb),
+    ("weights/ur5-cell.pose.int8.postcard", 0x980144a58e0ca33b),
     ("weights/ur5-cell.pose.postcard", 0x94883b7bc93ae8aa),
     ("weights/ur5-cell.postcard", 0x45114d338a1b8568),
     ("weights/ur5-urdf.int8.postcard", 0x7a9bde1ea0b44177),

@@ -691,17 +691,19 @@ fn spatial_host_loop_hands_on_only_free_configurations_inside_the_limits() {
     );
 }
 
-/// The Panda's goal-conditioned model in the Cortex-M4F image: reach requests for built-in pose
-/// goals (`ARMFLOW_IMAGE_GOALS`), from the model and from uniform starts, keep the solutions the
-/// host's `armflow reach` keeps, bit for bit, and report instructions per valid solution.
+/// The Panda's goal-conditioned model, quantised (the firmware's default), in the Cortex-M4F
+/// image: reach requests for built-in pose goals (`ARMFLOW_IMAGE_GOALS`), from the model and
+/// from uniform starts, keep the solutions the host's `armflow reach` keeps with the same file,
+/// bit for bit, and report instructions per valid solution. (`tests/reach.rs` checks the `f32`
+/// model through the firmware loop on the host.)
 #[test]
 fn panda_reach_image_keeps_the_host_solutions() {
-    use common::reach::{PANDA_POSE, host_solutions, panda_goals};
+    use common::reach::{PANDA_POSE_INT8, host_solutions, panda_goals};
     let _guard = lock();
     std::fs::create_dir_all(target_dir()).unwrap();
     let goals = target_dir().join("reach-goals.csv");
     panda_goals(&goals, 10);
-    let weights = root().join(PANDA_POSE);
+    let weights = root().join(PANDA_POSE_INT8);
     let mut cmd = qemu();
     cmd.env("CARGO_TARGET_DIR", target_dir())
         .env("ARMFLOW_IMAGE_SEED", "7")
@@ -719,7 +721,7 @@ fn panda_reach_image_keeps_the_host_solutions() {
         .collect();
     assert_eq!(reports.len(), 2, "{stdout}");
     for (report, baseline) in reports.iter().zip([false, true]) {
-        let host: Vec<String> = host_solutions(&goals, baseline, 7)
+        let host: Vec<String> = host_solutions(&goals, PANDA_POSE_INT8, baseline, 7)
             .iter()
             .map(|(row, q)| {
                 let hex: Vec<String> = q.iter().map(|b| format!("{b:08x}")).collect();

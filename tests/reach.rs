@@ -1,15 +1,17 @@
 //! Reach, host against firmware: `armflow reach` (the trainer's CLI, a run-time-shaped model)
 //! and the firmware loop's [`Reacher`] (the same file decoded by the core) keep the same
-//! solutions for the same goals and seed, bit for bit, with model starts and with the baseline.
+//! solutions for the same goals and seed, bit for bit, with model starts and with the baseline,
+//! for the Panda's f32 goal model and its quantised copy.
 
 use armflow_core::model::Dyn;
+use armflow_core::quant::{self, DynQuantModel};
 use armflow_core::reach::{Request, request_seed};
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_core::{DynModel, Sampler, format};
+use armflow_core::{DynModel, Sampler, VelocityField, format};
 use armflow_firmware_sim::reach::{ReachFailure, Reacher, Starts};
 use armflow_trainer::commands::reach::read_goals;
-use common::reach::{PANDA, PANDA_POSE, host_solutions, panda_goals};
-use std::path::PathBuf;
+use common::reach::{PANDA, PANDA_POSE, PANDA_POSE_INT8, host_solutions, panda_goals};
+use std::path::{Path, PathBuf};
 
 mod common {
     pub mod reach;
@@ -25,27 +27,34 @@ fn host_and_firmware_keep_the_same_solutions() {
     std::fs::create_dir_all(&dir).unwrap();
     let goals = dir.join("g.csv");
     panda_goals(&goals, 12);
-    let weights = PANDA_POSE;
-    let scene_path = PANDA;
-    let bytes = std::fs::read(root().join(weights)).unwrap();
+    let bytes = std::fs::read(root().join(PANDA_POSE)).unwrap();
     let header = format::read_header(&bytes).unwrap();
     let model: DynModel<Vec<f32>, 7> =
         format::decode::<_, 7, Dyn>(&bytes, vec![0.0; header.arch.param_count()]).unwrap();
-    let spec = armflow_scene_file::read_spatial(&root().join(scene_path)).unwrap();
+    same_solutions(&model, PANDA_POSE, &goals);
+    // The quantised copy, as the firmware links it by default.
+    let bytes = std::fs::read(root().join(PANDA_POSE_INT8)).unwrap();
+    let model: DynQuantModel<Vec<u8>, 7> = quant::decode(bytes).unwrap();
+    same_solutions(&model, PANDA_POSE_INT8, &goals);
+}
+
+/// The firmware loop's solutions with `model` (decoded from the file `weights`) for `goals`,
+/// against `armflow reach`'s with the same file: equal, bit for bit, from model starts and
+/// from uniform ones.
+fn same_solutions(model: &impl VelocityField<7>, weights: &str, goals: &Path) {
+    let spec = armflow_scene_file::read_spatial(&root().join(PANDA)).unwrap();
     let scene = spec
         .build::<7, { armflow_scene_file::MAX_OBSTACLES }>()
         .unwrap();
-    let sampler = Sampler::for_model(model.arch()).unwrap();
-    let reacher = Reacher::new(
-        &model,
-        &scene,
-        sampler,
-        model.arch().goal,
-        Request::default(),
-    );
-    let list = read_goals(&goals).unwrap();
+    let arch = armflow_trainer::weights::LoadedWeights::load(Some(&root().join(weights)))
+        .unwrap()
+        .header
+        .arch;
+    let sampler = Sampler::for_model(&arch).unwrap();
+    let reacher = Reacher::new(model, &scene, sampler, arch.goal, Request::default());
+    let list = read_goals(goals).unwrap();
     for (starts, baseline) in [(Starts::Model, false), (Starts::Uniform, true)] {
-        let host = host_solutions(&goals, baseline, 4);
+        let host = host_solutions(goals, weights, baseline, 4);
         let mut firmware = Vec::new();
         for (row, goal) in list.iter().enumerate() {
             let mut rng = Prng::seed_from_u64(request_seed(4, row as u64));
@@ -57,10 +66,13 @@ fn host_and_firmware_keep_the_same_solutions() {
                         .map(|q| (row, q.iter().map(|v| v.to_bits()).collect::<Vec<_>>())),
                 ),
                 Err(ReachFailure::Unsolved { .. }) => {}
-                Err(e) => panic!("goal {row}: {e}"),
+                Err(e) => panic!("{weights}, goal {row}: {e}"),
             }
         }
-        assert!(!host.is_empty(), "{starts:?}: no solutions at all");
-        assert_eq!(host, firmware, "{starts:?}");
+        assert!(
+            !host.is_empty(),
+            "{weights}, {starts:?}: no solutions at all"
+        );
+        assert_eq!(host, firmware, "{weights}, {starts:?}");
     }
 }

@@ -612,6 +612,10 @@ pub struct QuantizeArgs {
     /// The quantised weight file to write.
     #[arg(long, value_name = "W8.postcard")]
     pub out: PathBuf,
+    /// For a goal-conditioned model: the scene whose tool goals (of fresh free configurations)
+    /// calibrate it. Needed for such a model, refused for any other.
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
     /// Activation width in bits: 16 or 8.
     #[arg(long, default_value_t = 16, value_parser = parse_act_bits)]
     pub act_bits: u8,

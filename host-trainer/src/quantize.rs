@@ -10,10 +10,12 @@
 //! 2. **Calibrate** on the model's own evaluations: the `f32` sampler draws
 //!    [`Options::calibration`] samples and every network input it evaluates (configuration,
 //!    component code, time) is run through the folded network in `f64`; each activation
-//!    tensor's scale is its largest value times [`Options::headroom`] over the grid's top.
+//!    tensor's scale is its largest value times [`Options::headroom`] over the grid's top. A
+//!    goal-conditioned model draws each sample for a goal of its own
+//!    ([`calibration_goals`]: the tool goals of fresh free configurations).
 //! 3. **Round**: weights per output channel symmetric onto `[-127, 127]`, biases, time rows
-//!    and component columns onto the `i32` accumulator grid of their channel, output bias in
-//!    `f32`.
+//!    and conditioning columns (the component code's, a goal encoding's) onto the `i32`
+//!    accumulator grid of their channel, output bias in `f32`.
 
 use crate::error::input;
 use crate::model::HostModel;
@@ -21,6 +23,7 @@ use crate::weights::LoadedWeights;
 use anyhow::Result;
 use armflow_core::mixture::Components;
 use armflow_core::quant::{self, QuantArch, QuantParams};
+use armflow_core::reach::{Goal, GoalKind};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{
     Activation, Arch, Features, Sampler, Tensor, TimeConditioning, Velocity, VelocityField, format,
@@ -120,23 +123,76 @@ fn record<const D: usize>(
     sampler: &Sampler,
     n: usize,
     seed: u64,
+    goals: &[Vec<f32>],
 ) -> Result<Vec<Eval>> {
     let rec = Recorder::<D> {
         model,
         log: RefCell::new(Vec::new()),
     };
     let mut rng = Prng::seed_from_u64(seed);
-    for _ in 0..n {
-        let _: [f32; D] = sampler.sample(&rec, &mut rng, &[])?;
+    for i in 0..n {
+        let cond = goals
+            .get(i % goals.len().max(1))
+            .map_or(&[][..], Vec::as_slice);
+        let _: [f32; D] = sampler.sample(&rec, &mut rng, cond)?;
     }
     Ok(rec.log.into_inner())
 }
 
-/// The evaluations `n` samples of `model` make with its default sampler.
-fn calibration_evals(model: &dyn HostModel, n: usize, seed: u64) -> Result<Vec<Eval>> {
+/// The evaluations `n` samples of `model` make with its default sampler, sample `i` for the
+/// conditioning input `goals[i]` (cycled; none when `goals` is empty).
+fn calibration_evals(
+    model: &dyn HostModel,
+    n: usize,
+    seed: u64,
+    goals: &[Vec<f32>],
+) -> Result<Vec<Eval>> {
     let arch = model.arch();
     let sampler = Sampler::for_model(arch)?;
-    crate::with_joints!(arch.joints, D => record::<D>(model, &sampler, n, seed))
+    crate::with_joints!(arch.joints, D => record::<D>(model, &sampler, n, seed, goals))
+}
+
+/// The conditioning inputs a goal-conditioned model of `arch` is calibrated on: the tool goals
+/// of `n` fresh free configurations of `scene` (drawn as `armflow goals` draws, on a stream of
+/// their own), encoded as the model encodes its goals. Empty for a model without goals.
+///
+/// # Errors
+/// A planar scene, or a scene whose free space the rejection sampler cannot find.
+pub fn calibration_goals(
+    scene: &crate::scene::LoadedScene,
+    arch: &Arch,
+    n: usize,
+    seed: u64,
+) -> Result<Vec<Vec<f32>>> {
+    let Some(enc) = arch.goal else {
+        return Ok(Vec::new());
+    };
+    scene.require_spatial("quantising a goal-conditioned model")?;
+    let mut rng = Prng::seed_from_u64(crate::seeds::derive(
+        seed,
+        crate::seeds::Stream::Calibration,
+    ));
+    let q = crate::data::rejection_sample(
+        &*scene.check,
+        n,
+        &mut rng,
+        crate::data::Rejection::default(),
+        |_| {},
+    )?;
+    q.chunks_exact(scene.joints())
+        .map(|c| {
+            let (point, xyzw) = scene.check.tool_pose(c);
+            let goal = match enc.kind {
+                GoalKind::Pose => Goal::pose(point, xyzw),
+                GoalKind::Position => Goal::position(point),
+            }
+            .map_err(|e| anyhow::anyhow!("a calibration goal: {e}"))?;
+            let mut cond = vec![0.0f32; enc.kind.encoded_width()];
+            enc.encode(&goal, &mut cond)
+                .map_err(|e| anyhow::anyhow!("a calibration goal: {e}"))?;
+            Ok(cond)
+        })
+        .collect()
 }
 
 /// The network a quantised file describes, in `f64` before rounding.
@@ -145,7 +201,8 @@ struct RealNet {
     input: Vec<f64>,
     /// `P x C`.
     table: Vec<f64>,
-    /// `K x C`.
+    /// `N x C`: the column of each conditioning input (the component code, then a goal's
+    /// encoding).
     columns: Vec<f64>,
     /// Each hidden layer: `C x C` weights and `C` biases.
     hidden: Vec<(Vec<f64>, Vec<f64>)>,
@@ -165,8 +222,8 @@ pub fn check_quantizable(arch: &Arch) -> Result<()> {
         Some("residual blocks")
     } else if !matches!(arch.time, TimeConditioning::Table { .. }) {
         Some("a time embedding (bake it first: armflow bake)")
-    } else if arch.cond != arch.components {
-        Some("conditioning inputs beyond the component code")
+    } else if arch.cond != arch.components && arch.goal.is_none() {
+        Some("conditioning inputs beyond the component code that are not a goal")
     } else {
         None
     };
@@ -186,7 +243,7 @@ impl RealNet {
         let (c, l, k) = (
             arch.channels as usize,
             arch.blocks as usize,
-            arch.components as usize,
+            arch.cond as usize,
         );
         let f = arch.features.width(arch.joints) as usize;
         let fin = arch.input_width() as usize;
@@ -199,7 +256,7 @@ impl RealNet {
             .tensor_range(Tensor::TableTimes)
             .map_or(Vec::new(), |r| params[r].to_vec());
         let p = times.len();
-        // The linear input layer: features, time rows (with the bias), component columns.
+        // The linear input layer: features, time rows (with the bias), conditioning columns.
         let mut input = vec![0.0; c * f];
         let mut table = vec![0.0; p * c];
         let mut columns = vec![0.0; k * c];
@@ -356,15 +413,31 @@ fn round_i32(v: f64, step: f64) -> i32 {
 }
 
 /// Quantises the model `w` (an `f32` file) as `opts` asks: the parameters and what the
-/// calibration measured of the result.
-pub fn quantize(w: &LoadedWeights, opts: &Options) -> Result<(QuantParams, Report)> {
+/// calibration measured of the result. A goal-conditioned model is calibrated on `goals`
+/// (its conditioning inputs, see [`calibration_goals`]), any other on none.
+///
+/// # Errors
+/// An input error for a model the quantised core cannot run, options out of range, or a
+/// goal-conditioned model without goals.
+pub fn quantize(
+    w: &LoadedWeights,
+    opts: &Options,
+    goals: &[Vec<f32>],
+) -> Result<(QuantParams, Report)> {
     check_options(w, opts)?;
     let arch = *w.arch();
     check_quantizable(&arch)?;
+    let width = (arch.cond - arch.components) as usize;
+    if goals.is_empty() != (width == 0) || goals.iter().any(|g| g.len() != width) {
+        return Err(input(format!(
+            "{}: a goal-conditioned model is calibrated on goals of its own encoding (--scene names the scene they come from); a model without goals on none",
+            w.name
+        )));
+    }
     let params = w.field.params();
     let fold = opts.fold && arch.blocks >= 1;
     let net = RealNet::of(&arch, params, fold);
-    let evals = calibration_evals(&*w.field, opts.calibration, opts.seed)?;
+    let evals = calibration_evals(&*w.field, opts.calibration, opts.seed, goals)?;
 
     let q = QuantArch {
         arch,
@@ -519,7 +592,7 @@ impl InputLayer {
     fn round(net: &RealNet, arch: &Arch, input_scale: &[f32]) -> Self {
         let (d, c) = (arch.joints as usize, arch.channels as usize);
         let f = 2 * d;
-        let (p, k) = (net.times.len(), arch.components as usize);
+        let (p, k) = (net.times.len(), arch.cond as usize);
         let per_unit: Vec<f64> = net
             .input
             .iter()

@@ -24,6 +24,8 @@ pub enum Stream {
     Margin = 9,
     /// The configurations `armflow goals` takes tool goals from.
     Goals = 10,
+    /// The configurations whose tool goals calibrate a goal-conditioned model's quantisation.
+    Calibration = 11,
 }
 
 /// `SplitMix64`'s finaliser: a bijection that scatters nearby inputs.

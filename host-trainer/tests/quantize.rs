@@ -29,6 +29,7 @@ fn args(weights: Option<&Path>, out: &Path) -> QuantizeArgs {
         headroom: 1.25,
         no_fold: false,
         json: false,
+        scene: None,
     }
 }
 
@@ -136,4 +137,53 @@ fn what_cannot_be_quantised_is_an_input_error() {
     assert_eq!(armflow_trainer::error::exit_code(&e), 2);
     assert!(e.to_string().contains("time embedding"), "{e}");
     assert!(!out.exists(), "nothing written");
+}
+
+#[test]
+fn a_goal_conditioned_model_is_calibrated_on_its_scenes_goals() {
+    let d = scratch("goal");
+    let out = d.join("pose8.postcard");
+    let pose = root().join("weights/panda-shelf.pose.postcard");
+    let mut a = args(Some(&pose), &out);
+    // Without the scene the goals would come from, and with a scene for a goal-free model:
+    // one-line input errors, nothing written.
+    let e = commands::quantize::run_quantize(&a).unwrap_err();
+    assert_eq!(armflow_trainer::error::exit_code(&e), 2);
+    assert!(e.to_string().contains("give --scene"), "{e}");
+    let mut plain = args(None, &out);
+    plain.scene = Some(root().join("scenes/seed.toml"));
+    let e = commands::quantize::run_quantize(&plain).unwrap_err();
+    assert!(e.to_string().contains("takes no goal"), "{e}");
+    assert!(!out.exists(), "nothing written");
+
+    a.scene = Some(root().join("scenes/panda-shelf.toml"));
+    let report = commands::quantize::run_quantize(&a).unwrap();
+    assert!(
+        report.velocity_rms_error < 0.05 * report.velocity_rms,
+        "{report:?}"
+    );
+    let f32_arch = LoadedWeights::load(Some(&pose)).unwrap().header.arch;
+    let w = LoadedWeights::load(Some(&out)).unwrap();
+    assert_eq!(w.header.version, format::QUANTIZED_VERSION);
+    assert_eq!(
+        w.header.arch.goal, f32_arch.goal,
+        "the goal encoding is kept"
+    );
+    assert_eq!(w.header.arch.cond, 9);
+    // The run-time-shaped model and the fixed-size one give the same bits for a goal.
+    let bytes = std::fs::read(&out).unwrap();
+    let any: quant::DynQuantModel<_, 7> = quant::decode(&bytes[..]).unwrap();
+    let fixed: QuantModel<_, 7, 14, 64, 2, 0> = quant::decode(&bytes[..]).unwrap();
+    let sampler = armflow_core::Sampler::for_model(any.arch()).unwrap();
+    let goal = [0.3f32, -0.2, 0.5, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+    let mut r1 = Prng::seed_from_u64(3);
+    let mut r2 = Prng::seed_from_u64(3);
+    for _ in 0..20 {
+        let q1: [f32; 7] = sampler.sample(&any, &mut r1, &goal).unwrap();
+        let q2: [f32; 7] = sampler.sample(&fixed, &mut r2, &goal).unwrap();
+        assert_eq!(q1.map(f32::to_bits), q2.map(f32::to_bits));
+    }
+    // A goal of the wrong width is a typed error, not a panic.
+    let short: Result<[f32; 7], _> = sampler.sample(&any, &mut r1, &goal[..3]);
+    assert!(short.is_err());
 }

@@ -142,6 +142,7 @@ fn a_goal_model_trains_loads_and_draws() {
             "16",
             "--margin",
             "0",
+            "--int8",
             "--out",
             s(&w),
             "--json",
@@ -149,13 +150,16 @@ fn a_goal_model_trains_loads_and_draws() {
     ));
     ok(armflow(&["info", "--weights", s(&w), "--json"]));
     let goals = ur5_goals(&d, &["--n", "4"]);
-    let r = json(&ok(on_ur5(
-        "reach",
-        &["--weights", s(&w), "--goals", s(&goals), "--json"],
-    )));
-    assert_eq!(r["starts"], "model");
-    assert!(r["raw_position_error_median_m"].as_f64().unwrap() > 0.0);
-    assert!(r["raw_rotation_error_median_rad"].as_f64().is_some());
+    // The f32 model and its quantised copy (calibrated on the scene's goals) both draw.
+    for file in [w.clone(), d.join("w.int8.postcard")] {
+        let r = json(&ok(on_ur5(
+            "reach",
+            &["--weights", s(&file), "--goals", s(&goals), "--json"],
+        )));
+        assert_eq!(r["starts"], "model");
+        assert!(r["raw_position_error_median_m"].as_f64().unwrap() > 0.0);
+        assert!(r["raw_rotation_error_median_rad"].as_f64().is_some());
+    }
 
     // Position goals against a pose model: refused, naming both kinds.
     let pos = d.join("p.csv");

@@ -8,8 +8,12 @@ use std::path::{Path, PathBuf};
 
 /// The Panda's scene.
 pub const PANDA: &str = "scenes/panda-shelf.toml";
-/// Its shipped goal-conditioned model.
+/// Its shipped goal-conditioned model (`tests/reach.rs` uses it; `tests/firmware.rs`, which
+/// includes this file too, runs only the quantised copy).
+#[allow(dead_code)]
 pub const PANDA_POSE: &str = "weights/panda-shelf.pose.postcard";
+/// The same model quantised (`armflow quantize --scene`): what the firmware links by default.
+pub const PANDA_POSE_INT8: &str = "weights/panda-shelf.pose.int8.postcard";
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -27,12 +31,17 @@ pub fn panda_goals(path: &Path, n: usize) {
     .unwrap();
 }
 
-/// The solutions `armflow reach` keeps for `goals` with the shipped Panda model (or, with
+/// The solutions `armflow reach` keeps for `goals` with the Panda model `weights` (or, with
 /// `baseline`, from uniform starts) and the default budget: `(goal row, bits of each angle)`.
-pub fn host_solutions(goals: &Path, baseline: bool, seed: u64) -> Vec<(usize, Vec<u32>)> {
+pub fn host_solutions(
+    goals: &Path,
+    weights: &str,
+    baseline: bool,
+    seed: u64,
+) -> Vec<(usize, Vec<u32>)> {
     let args = ReachArgs {
         scene: Some(root().join(PANDA)),
-        weights: Some(root().join(PANDA_POSE)),
+        weights: Some(root().join(weights)),
         goals: goals.to_path_buf(),
         solutions: 8,
         draws: 16,

@@ -44,7 +44,8 @@ pub enum QTensor {
     InputWeightScale,
     /// `input.table`, `P x C` `i32`: each time point's term (biases folded in), accumulator units.
     InputTable,
-    /// `input.components`, `K x C` `i32`: each component's code column, accumulator units.
+    /// `input.components`, `N x C` `i32`: the column of each conditioning input (`N` =
+    /// [`Arch::cond`]: the component code's `K`, then a goal's encoding), accumulator units.
     InputComponents,
     /// `hidden.weight`, `H x C x C` `i8`: the hidden layers, layer 0 first.
     HiddenWeight,
@@ -195,13 +196,14 @@ impl QuantArch {
 
     /// The tensors and their lengths, in file order.
     pub fn tensors(&self) -> [(QTensor, usize); QTENSORS] {
-        let (d, f, c, h, p, k) = (
+        let (d, f, c, h, p, k, n) = (
             self.arch.joints as usize,
             self.features() as usize,
             self.arch.channels as usize,
             self.hidden() as usize,
             self.points() as usize,
             self.arch.components as usize,
+            self.arch.cond as usize,
         );
         QTensor::ALL.map(|t| {
             let len = match t {
@@ -210,7 +212,7 @@ impl QuantArch {
                 QTensor::InputWeight => c * f,
                 QTensor::InputWeightScale => c,
                 QTensor::InputTable => p * c,
-                QTensor::InputComponents => k * c,
+                QTensor::InputComponents => n * c,
                 QTensor::HiddenWeight => h * c * c,
                 QTensor::HiddenWeightScale | QTensor::HiddenBias => h * c,
                 QTensor::ActScale => h + 1,
@@ -236,8 +238,7 @@ impl QuantArch {
     }
 
     /// Checks what a quantised model supports beyond [`Arch::validate`]: periodic features,
-    /// `ReLU`, no residual, a baked time table, no conditioning beyond the component code,
-    /// widths up to [`MAX_WIDTH`], 8- or 16-bit activations, and a block to fold when folded.
+    /// `ReLU`, no residual, a baked time table, widths up to [`MAX_WIDTH`], 8- or 16-bit activations, and a block to fold when folded.
     pub fn validate(&self) -> Result<(), DecodeError> {
         let a = &self.arch;
         a.validate()?;
@@ -268,11 +269,6 @@ impl QuantArch {
             matches!(a.time, TimeConditioning::Table { .. }),
             "time conditioning (quantised models need a baked table)",
             0,
-        )?;
-        check(
-            a.cond == a.components,
-            "conditioning width (quantised: the component code only)",
-            a.cond,
         )?;
         check(
             a.channels as usize <= MAX_WIDTH,

@@ -24,8 +24,8 @@ type LayerObserver<'a> = &'a mut dyn FnMut(usize, &[i16]);
 /// the sampler draws from).
 ///
 /// One evaluation: the features become `i16` (the integer sine, see [`trig`]); the input
-/// layer's accumulators start from the time point's row and the drawn component's column and
-/// add `W_in q`; requantised (through the `ReLU` when the first block is folded in) they feed
+/// layer's accumulators start from the time point's row and the drawn component's column (and,
+/// for a goal-conditioned model, the goal encoding's columns times its values) and add `W_in q`; requantised (through the `ReLU` when the first block is folded in) they feed
 /// the hidden layers, each `relu(requantize(b + W a))`; the output layer's accumulators,
 /// times the output scales plus the output bias, are the velocity in `f32`. Features of
 /// limited joints go through `f32` (`tanh`) before rounding.
@@ -317,7 +317,10 @@ where
     }
 
     /// The input layer's starting accumulators for a conditioning input that is not a one-hot
-    /// code: the time row plus each nonzero entry times its column, scaled in `f32`.
+    /// code (a goal's encoding after the code, say): the time row plus each nonzero entry times
+    /// its column, scaled in `f32`, each term at most [`MAX_TABLE`] and the sum at most twice
+    /// that in magnitude (saturating), so that the layer's dot product cannot take it out of
+    /// `i32` however far out of its training range the input is.
     fn input_words(&self, p: usize, cond: &[f32]) -> Z::Channels {
         let c = self.shape.channels();
         let table = self.tensor(QTensor::InputTable);
@@ -335,8 +338,11 @@ where
             let column = columns.get(4 * k * c..4 * (k + 1) * c).unwrap_or(&[]);
             for (r, a) in words_mut.iter_mut().enumerate() {
                 let add = ((word(column, r) as f32 * v) as i32).clamp(-MAX_TABLE, MAX_TABLE);
-                *a = a.wrapping_add(add);
+                *a = a.saturating_add(add);
             }
+        }
+        for a in words_mut.iter_mut() {
+            *a = (*a).clamp(-2 * MAX_TABLE, 2 * MAX_TABLE);
         }
         words
     }
@@ -348,7 +354,7 @@ where
         t: f32,
         mut layer: Option<LayerObserver<'_>>,
     ) -> Result<SVector<f32, D>, InferenceError> {
-        crate::model::check_inputs(self.shape.components(), x, cond, t)?;
+        crate::model::check_inputs(self.layout.quant.arch.cond as usize, x, cond, t)?;
         let p = self.time_row(t)?;
         let mut feat = self.shape.feature_buf();
         self.features(x, feat.as_mut());

@@ -4,7 +4,7 @@
 use crate::cli::QuantizeArgs;
 use crate::commands::info::{Table, supported_word, write_cost_lines};
 use crate::error::input;
-use crate::quantize::{Options, Report, quantize};
+use crate::quantize::{Options, Report, calibration_goals, quantize};
 use crate::weights::LoadedWeights;
 use anyhow::Result;
 use armflow_core::quant::{self, Layout, QTensor};
@@ -20,7 +20,26 @@ pub fn run_quantize(args: &QuantizeArgs) -> Result<Report> {
         seed: args.seed,
         headroom: args.headroom,
     };
-    let (params, report) = quantize(&w, &opts)?;
+    let goals = match (&args.scene, w.arch().goal) {
+        (Some(path), Some(_)) => {
+            let scene = crate::scene::LoadedScene::load(Some(path))?;
+            calibration_goals(&scene, w.arch(), opts.calibration, opts.seed)?
+        }
+        (None, Some(_)) => {
+            return Err(input(format!(
+                "{}: a goal-conditioned model is calibrated on goals: give --scene",
+                w.name
+            )));
+        }
+        (Some(_), None) => {
+            return Err(input(format!(
+                "{}: --scene is for goal-conditioned models (this one takes no goal)",
+                w.name
+            )));
+        }
+        (None, None) => Vec::new(),
+    };
+    let (params, report) = quantize(&w, &opts, &goals)?;
     let bytes = quant::encode(&params)?;
     crate::io::write_atomic(&args.out, &bytes)?;
     Ok(report)

@@ -54,15 +54,9 @@ pub struct Report {
     pub held_out: Option<train::HeldOut>,
 }
 
-/// Refuses `--goal` where it cannot apply: a planar scene, `--int8` (quantisation calibrates
-/// on goal-free samples), or explicit components.
+/// Refuses `--goal` where it cannot apply: a planar scene, or explicit components.
 fn check_goal_args(args: &TrainArgs, scene: &LoadedScene, kind: GoalKind) -> Result<()> {
     scene.require_spatial(&format!("--goal {}", kind.name()))?;
-    if args.int8 {
-        return Err(input(
-            "--int8 with --goal: quantising a goal-conditioned model is not supported yet; quantise without --goal",
-        ));
-    }
     if args.components != ComponentCount::Auto {
         return Err(input(
             "--components with --goal: a goal-conditioned model starts from one Gaussian",
@@ -251,7 +245,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         components: mixture.as_ref().map_or(0, |m| m.k),
         component_method: partition.as_ref().map(|_| method.name()),
         pieces: partition.as_ref().map(|p| p.pieces),
-        int8: write_int8(args, &bytes)?,
+        int8: write_int8(args, &scene, &bytes)?,
         margin,
         margin_choice,
         solver_choice: choice,
@@ -332,15 +326,17 @@ fn baked(
     Ok((arch, values, choice))
 }
 
-/// With `--int8`: the quantised copy of the weight file `bytes`, written beside `--out`; its
-/// path.
-fn write_int8(args: &TrainArgs, bytes: &[u8]) -> Result<Option<PathBuf>> {
+/// With `--int8`: the quantised copy of the weight file `bytes`, written beside `--out` (a
+/// goal-conditioned model calibrated on goals of `scene`); its path.
+fn write_int8(args: &TrainArgs, scene: &LoadedScene, bytes: &[u8]) -> Result<Option<PathBuf>> {
     if !args.int8 {
         return Ok(None);
     }
     let name = args.out.display().to_string();
     let w = crate::weights::LoadedWeights::from_bytes(bytes, &name)?;
-    let (q, _) = crate::quantize::quantize(&w, &crate::quantize::Options::default())?;
+    let opts = crate::quantize::Options::default();
+    let goals = crate::quantize::calibration_goals(scene, w.arch(), opts.calibration, opts.seed)?;
+    let (q, _) = crate::quantize::quantize(&w, &opts, &goals)?;
     let path = crate::quantize::int8_path(&args.out);
     crate::io::write_atomic(&path, &armflow_core::quant::encode(&q)?)?;
     Ok(Some(path))

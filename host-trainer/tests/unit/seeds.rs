@@ -15,6 +15,7 @@ fn streams_differ() {
         Stream::Choice,
         Stream::Margin,
         Stream::Goals,
+        Stream::Calibration,
     ];
     for (i, a) in s.iter().enumerate() {
         assert_ne!(derive(7, *a), 7);
