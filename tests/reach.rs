@@ -23,9 +23,11 @@ fn root() -> PathBuf {
 
 #[test]
 fn host_and_firmware_keep_the_same_solutions() {
-    let dir = std::env::temp_dir().join(format!("armflow-reach-x-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let goals = dir.join("g.csv");
+    let dir = tempfile::Builder::new()
+        .prefix("armflow-reach-x-")
+        .tempdir()
+        .unwrap();
+    let goals = dir.path().join("g.csv");
     panda_goals(&goals, 12);
     let bytes = std::fs::read(root().join(PANDA_POSE)).unwrap();
     let header = format::read_header(&bytes).unwrap();

@@ -2,7 +2,7 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
 
 /// `armflow` run in the trainer's package folder (where cargo runs the tests).
@@ -10,7 +10,7 @@ fn armflow(args: &[&str]) -> Output {
     common::armflow_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
 }
 
-fn scratch(name: &str) -> PathBuf {
+fn scratch(name: &str) -> common::Scratch {
     common::scratch("cli", name)
 }
 

@@ -19,11 +19,12 @@ fn model(seed: u64) -> ModelArgs {
     }
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armflow-cmd-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// An empty folder of its own for the test `name`, removed when dropped.
+fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("armflow-cmd-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 fn scene(name: &str) -> PathBuf {
@@ -64,7 +65,7 @@ fn sample_is_the_cores_sampler_and_deterministic() {
     }
     // --out writes the same bytes atomically.
     let d = scratch("sample");
-    let out = d.join("s.csv");
+    let out = d.path().join("s.csv");
     sample::run(&SampleArgs {
         out: Some(out.clone()),
         ..args
@@ -138,7 +139,7 @@ fn mismatched_joints_and_bad_input_are_input_errors() {
     assert!(one_line(&e).contains("has 3 joints but the model"), "{e}");
 
     let d = scratch("check");
-    let input = d.join("x.csv");
+    let input = d.path().join("x.csv");
     std::fs::write(&input, "theta1,theta2\n0.1,0.2\n0.1,0.2,0.3\n").unwrap();
     let args = CheckArgs {
         scene: None,
@@ -186,7 +187,7 @@ fn plot_writes_every_figure_and_no_temporary_file() {
     let args = PlotArgs {
         scene: None,
         model: model(1),
-        out_dir: d.clone(),
+        out_dir: d.path().to_path_buf(),
         n: 200,
         loss: None,
         goal: None,
@@ -211,7 +212,7 @@ fn plot_writes_every_figure_and_no_temporary_file() {
         ]
     );
     for n in &names {
-        let bytes = std::fs::read(d.join(n)).unwrap();
+        let bytes = std::fs::read(d.path().join(n)).unwrap();
         assert_eq!(&bytes[1..4], b"PNG", "{n}");
     }
 }
@@ -219,7 +220,7 @@ fn plot_writes_every_figure_and_no_temporary_file() {
 #[test]
 fn wider_arms_run_end_to_end() {
     let d = scratch("eight");
-    let w = d.join("w8.postcard");
+    let w = d.path().join("w8.postcard");
     let bytes = armflow_trainer::weights::random_preset(8, 8, 16).unwrap();
     armflow_trainer::io::write_atomic(&w, &bytes).unwrap();
     let m = ModelArgs {
@@ -239,7 +240,7 @@ fn wider_arms_run_end_to_end() {
     let r = eval::evaluate(&args).unwrap();
     assert_eq!(r.nfe, 16);
     assert!((r.uniform_free_rate - 0.444).abs() < 0.01);
-    let out = d.join("plots");
+    let out = d.path().join("plots");
     let args = PlotArgs {
         scene: Some(scene("eight-link.toml")),
         model: m,
@@ -291,9 +292,9 @@ fn import_torch_of_the_seed_shape_runs_through_the_cli() {
         })
         .collect();
     let dir = scratch("torch");
-    let st = dir.join("seed.safetensors");
+    let st = dir.path().join("seed.safetensors");
     std::fs::write(&st, safetensors::serialize(views, None).unwrap()).unwrap();
-    let out = dir.join("two-link.postcard");
+    let out = dir.path().join("two-link.postcard");
     armflow_trainer::commands::import_torch::run(&armflow_trainer::cli::ImportTorchArgs {
         safetensors: st,
         out: out.clone(),

@@ -12,11 +12,12 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armflow-quant-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// An empty folder of its own for the test `name`, removed when dropped.
+fn scratch(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("armflow-quant-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 fn args(weights: Option<&Path>, out: &Path) -> QuantizeArgs {
@@ -36,7 +37,7 @@ fn args(weights: Option<&Path>, out: &Path) -> QuantizeArgs {
 #[test]
 fn the_shipped_int8_file_is_what_quantize_writes() {
     let d = scratch("shipped");
-    let out = d.join("w8.postcard");
+    let out = d.path().join("w8.postcard");
     let report = commands::quantize::run_quantize(&args(None, &out)).unwrap();
     let shipped = std::fs::read(root().join("weights/two-link.int8.postcard")).unwrap();
     assert_eq!(
@@ -52,7 +53,7 @@ fn the_shipped_int8_file_is_what_quantize_writes() {
         "{report:?}"
     );
     // 8-bit activations and an unfolded network are quantisable too.
-    let mut eight = args(None, &d.join("w8-8.postcard"));
+    let mut eight = args(None, &d.path().join("w8-8.postcard"));
     eight.act_bits = 8;
     eight.no_fold = true;
     let r = commands::quantize::run_quantize(&eight).unwrap();
@@ -127,7 +128,7 @@ fn eval_and_info_take_a_quantised_file() {
 #[test]
 fn what_cannot_be_quantised_is_an_input_error() {
     let d = scratch("refuse");
-    let out = d.join("x.postcard");
+    let out = d.path().join("x.postcard");
     let int8 = root().join("weights/two-link.int8.postcard");
     let e = commands::quantize::run_quantize(&args(Some(&int8), &out)).unwrap_err();
     assert_eq!(armflow_trainer::error::exit_code(&e), 2);
@@ -142,7 +143,7 @@ fn what_cannot_be_quantised_is_an_input_error() {
 #[test]
 fn a_goal_conditioned_model_is_calibrated_on_its_scenes_goals() {
     let d = scratch("goal");
-    let out = d.join("pose8.postcard");
+    let out = d.path().join("pose8.postcard");
     let pose = root().join("weights/panda-shelf.pose.postcard");
     let mut a = args(Some(&pose), &out);
     // Without the scene the goals would come from, and with a scene for a goal-free model:

@@ -30,7 +30,7 @@ fn json(o: &Output) -> serde_json::Value {
     serde_json::from_slice(&o.stdout).unwrap()
 }
 
-fn scratch(name: &str) -> PathBuf {
+fn scratch(name: &str) -> common::Scratch {
     common::scratch("reach", name)
 }
 
@@ -268,5 +268,4 @@ fn plot_draws_the_solutions_of_one_goal() {
         .next()
         .map(str::to_owned);
     assert!(first.unwrap().contains("a goal is x,y,z,qx,qy,qz,qw"));
-    std::fs::remove_dir_all(&d).unwrap();
 }

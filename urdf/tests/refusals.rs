@@ -8,11 +8,12 @@ mod common;
 use armflow_urdf::{ImportError, Options, import};
 use std::path::{Path, PathBuf};
 
-/// A folder of its own for each test.
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armflow-urdf-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A folder of its own for each test, removed when dropped.
+fn dir(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("armflow-urdf-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 /// A two-joint arm; `{J2}` is the second joint's type, `{XYZ}` its origin, `{MESH}` the upper
@@ -62,7 +63,7 @@ fn revolute_refusal(dir: &Path, xyz: &str, mesh: &str, upper: &str) -> String {
 #[test]
 fn a_good_arm_imports() {
     let d = dir("good");
-    let urdf = arm(&d, "revolute", "0 0 0.4", SPHERE, "2");
+    let urdf = arm(d.path(), "revolute", "0 0 0.4", SPHERE, "2");
     assert_eq!(
         import(&Options::new(&urdf, "base", "fore"))
             .unwrap()
@@ -75,7 +76,7 @@ fn a_good_arm_imports() {
 #[test]
 fn links_and_chains() {
     let d = dir("chains");
-    let urdf = arm(&d, "revolute", "0 0 0.4", SPHERE, "2");
+    let urdf = arm(d.path(), "revolute", "0 0 0.4", SPHERE, "2");
     let u = urdf.display().to_string();
     assert_eq!(
         refusal(&urdf, "nope", "fore"),
@@ -97,7 +98,7 @@ fn links_and_chains() {
 fn joints_armflow_does_not_take() {
     let d = dir("joints");
     for kind in ["prismatic", "floating", "planar"] {
-        let urdf = arm(&d, kind, "0 0 0.4", SPHERE, "2");
+        let urdf = arm(d.path(), kind, "0 0 0.4", SPHERE, "2");
         let line = refusal(&urdf, "base", "fore");
         assert!(
             line.ends_with(&format!(
@@ -112,7 +113,7 @@ fn joints_armflow_does_not_take() {
 #[test]
 fn non_finite_numbers() {
     let d = dir("numbers");
-    let line = revolute_refusal(&d, "nan 0 0.4", SPHERE, "2");
+    let line = revolute_refusal(d.path(), "nan 0 0.4", SPHERE, "2");
     assert!(
         line.ends_with("joint `elbow`: origin holds a non-finite number"),
         "{line}"
@@ -140,7 +141,7 @@ fn non_finite_numbers() {
             "link `upper` collision 0: mesh scale holds a non-finite number",
         ),
     ] {
-        let line = revolute_refusal(&d, "0 0 0.4", mesh, upper);
+        let line = revolute_refusal(d.path(), "0 0 0.4", mesh, upper);
         assert!(line.contains(says), "{line}");
     }
 }
@@ -152,22 +153,26 @@ fn meshes_that_cannot_be_read() {
     // line about that file starts: its path, then `: mesh: `.
     let mesh_refusal = |name: &str| {
         let mesh = format!(r#"<mesh filename="{name}"/>"#);
-        let line = revolute_refusal(&d, "0 0 0.4", &mesh, "2");
-        (line, format!("{}: mesh: ", d.join(name).display()))
+        let line = revolute_refusal(d.path(), "0 0 0.4", &mesh, "2");
+        (line, format!("{}: mesh: ", d.path().join(name).display()))
     };
     // Missing.
     let (line, mesh) = mesh_refusal("gone.stl");
     assert!(line.starts_with(&format!("{mesh}cannot read: ")), "{line}");
     // A format mesh-loader does not read.
-    std::fs::write(d.join("cloud.ply"), "ply\nformat ascii 1.0\nend_header\n").unwrap();
+    std::fs::write(
+        d.path().join("cloud.ply"),
+        "ply\nformat ascii 1.0\nend_header\n",
+    )
+    .unwrap();
     let (line, mesh) = mesh_refusal("cloud.ply");
     assert!(line.starts_with(&format!("{mesh}cannot load: ")), "{line}");
     // Empty.
-    std::fs::write(d.join("empty.stl"), "solid empty\nendsolid empty\n").unwrap();
+    std::fs::write(d.path().join("empty.stl"), "solid empty\nendsolid empty\n").unwrap();
     let (line, mesh) = mesh_refusal("empty.stl");
     assert_eq!(line, format!("{mesh}has no vertices"));
     // Garbage in a binary STL's clothing.
-    std::fs::write(d.join("short.stl"), [0u8; 90]).unwrap();
+    std::fs::write(d.path().join("short.stl"), [0u8; 90]).unwrap();
     let (line, _) = mesh_refusal("short.stl");
     assert!(line.contains("short.stl: mesh: "), "{line}");
     // An unknown package.
@@ -181,17 +186,17 @@ fn meshes_that_cannot_be_read() {
 #[test]
 fn files_that_are_not_urdf() {
     let d = dir("files");
-    let path = d.join("not.urdf");
+    let path = d.path().join("not.urdf");
     std::fs::write(&path, "<robot name='x'><link name='a'></robot>").unwrap();
     assert!(refusal(&path, "a", "a").starts_with(&format!("{}: urdf: ", path.display())));
-    let missing = d.join("missing.urdf");
+    let missing = d.path().join("missing.urdf");
     assert!(
         refusal(&missing, "a", "b")
             .starts_with(&format!("{}: urdf: cannot read: ", missing.display()))
     );
     // An SRDF that is not XML.
-    let urdf = arm(&d, "revolute", "0 0 0.4", SPHERE, "2");
-    let srdf = d.join("bad.srdf");
+    let urdf = arm(d.path(), "revolute", "0 0 0.4", SPHERE, "2");
+    let srdf = d.path().join("bad.srdf");
     std::fs::write(&srdf, "<robot><disable_collisions link1='a'/>").unwrap();
     let mut o = Options::new(&urdf, "base", "fore");
     o.srdf = Some(srdf.clone());

@@ -4,7 +4,6 @@ use anyhow::Result;
 use armflow_trainer::error::exit_code;
 use armflow_trainer::io::{write_atomic, write_atomic_with};
 use std::io::Write;
-use std::path::PathBuf;
 
 /// What `write` writes, as text: a command's output in a unit test.
 pub fn written(write: impl FnOnce(&mut dyn Write) -> Result<()>) -> String {
@@ -13,7 +12,7 @@ pub fn written(write: impl FnOnce(&mut dyn Write) -> Result<()>) -> String {
     String::from_utf8(out).unwrap()
 }
 
-fn scratch(name: &str) -> PathBuf {
+fn scratch(name: &str) -> crate::common::Scratch {
     crate::common::scratch("io", name)
 }
 

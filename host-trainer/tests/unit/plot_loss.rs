@@ -4,8 +4,7 @@ use armflow_trainer::plot::read_loss;
 
 #[test]
 fn loss_csv_errors_name_the_line() {
-    let d = std::env::temp_dir().join(format!("armflow-loss-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
+    let d = crate::common::scratch("loss", "csv");
     let p = d.join("l.csv");
     std::fs::write(&p, "step,loss\n0,1.5\n10,0.5\n").unwrap();
     assert_eq!(read_loss(&p).unwrap(), vec![(0.0, 1.5), (10.0, 0.5)]);

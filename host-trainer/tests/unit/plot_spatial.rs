@@ -134,7 +134,7 @@ fn check_png(path: &Path) {
     );
 }
 
-fn out_dir(name: &str) -> std::path::PathBuf {
+fn out_dir(name: &str) -> crate::common::Scratch {
     crate::common::scratch("plot", name)
 }
 
@@ -183,7 +183,6 @@ fn renders_arm_poses_among_obstacles() {
             arm_poses(p, "free poses and a target", &free, &solids, Some(&target))
         });
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -231,7 +230,6 @@ fn renders_pair_marginals() {
     assert!(pair_marginals(&path, "bad", &samples, &reference, d, &ranges[..5]).is_err());
     let empty = [Range::new(1.0, 1.0); 6];
     assert!(pair_marginals(&path, "bad", &samples, &reference, d, &empty).is_err());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

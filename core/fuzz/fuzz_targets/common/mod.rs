@@ -96,8 +96,10 @@ fn quant_model<const D: usize>(bytes: &[u8]) {
     let Some(s) = sampler(|s| m.check_grid(s.solver(), s.steps()).is_ok(), own) else {
         return;
     };
+    // The caller's conditioning inputs a goal-conditioned file takes (none otherwise).
+    let cond = vec![0.25f32; (m.arch().cond - m.arch().components) as usize];
     let mut out = [[0.0f32; D]; 5];
-    if s.sample_into(&m, &mut Prng::seed_from_u64(5), &[], &mut out).is_ok() {
+    if s.sample_into(&m, &mut Prng::seed_from_u64(5), &cond, &mut out).is_ok() {
         assert!(out.iter().flatten().all(|v| v.is_finite()));
     }
 }
