@@ -4,7 +4,7 @@
 # the same refinement, check and budget, three sampling seeds. bench/report.py renders the
 # results as the "Reach" section of BENCHMARKS.md.
 #
-# Usage: bench/reach.sh    (about 3 minutes on two cores, QEMU included; bench/run.sh runs it)
+# Usage: bench/reach.sh    (1 to 3 minutes on two cores, QEMU included; bench/run.sh runs it)
 # Env:   REACH_OUT   where the results go (default target/bench-report/reach)
 #        ARMFLOW     the CLI (default target/release/armflow, built first)
 set -euo pipefail
@@ -33,15 +33,17 @@ for scene in panda-shelf ur5-cell; do
   echo "reach $scene: done" >&2
 done
 
-# The Cortex-M4F image (QEMU, -icount shift=0): the Panda's first 100 goals, model and baseline,
-# with the quantised model (the firmware's default) and with the f32 one.
-head -n 101 "$out/panda-shelf-goals.csv" > "$out/panda-shelf-goals-100.csv"
-for kind in int8 f32; do
-  weights=weights/panda-shelf.pose.postcard
-  [[ $kind == int8 ]] && weights=weights/panda-shelf.pose.int8.postcard
-  ARMFLOW_IMAGE_SEED=7 ARMFLOW_SCENE=scenes/panda-shelf.toml \
-    ARMFLOW_WEIGHTS="$weights" ARMFLOW_IMAGE_GOALS="$out/panda-shelf-goals-100.csv" \
-    firmware-sim/qemu.sh --icount | grep '^{"reach"' > "$out/panda-shelf-m4-$kind.jsonl"
+# The Cortex-M4F image (QEMU, -icount shift=0): each scene's first 100 goals, model and
+# baseline, with the quantised model (the firmware's default) and with the f32 one.
+for scene in panda-shelf ur5-cell; do
+  head -n 101 "$out/$scene-goals.csv" > "$out/$scene-goals-100.csv"
+  for kind in int8 f32; do
+    weights="weights/$scene.pose.postcard"
+    [[ $kind == int8 ]] && weights="weights/$scene.pose.int8.postcard"
+    ARMFLOW_IMAGE_SEED=7 ARMFLOW_SCENE="scenes/$scene.toml" \
+      ARMFLOW_WEIGHTS="$weights" ARMFLOW_IMAGE_GOALS="$out/$scene-goals-100.csv" \
+      firmware-sim/qemu.sh --icount | grep '^{"reach"' > "$out/$scene-m4-$kind.jsonl"
+  done
+  echo "reach $scene on the Cortex-M4F: done" >&2
 done
-echo "reach panda-shelf on the Cortex-M4F: done" >&2
 

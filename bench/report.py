@@ -527,27 +527,29 @@ def reach_section(reach):
                 f"{stat(rs, 'mean_pairwise_distance_rad', 1, '{:.2f}')} |"
             )
     w("")
-    images = [(kind, os.path.join(reach, f"panda-shelf-m4-{kind}.jsonl")) for kind in ("int8", "f32")]
-    images = [(kind, [json.loads(line) for line in open(f) if line.strip()]) for kind, f in images if os.path.isfile(f)]
+    images = [(scene, kind, os.path.join(reach, f"{scene}-m4-{kind}.jsonl"))
+              for scene in ("panda-shelf", "ur5-cell") for kind in ("int8", "f32")]
+    images = [(scene, kind, [json.loads(line) for line in open(f) if line.strip()])
+              for scene, kind, f in images if os.path.isfile(f)]
     if images:
         w("On the Cortex-M4F image (`firmware-sim/qemu.sh --icount`, QEMU `-icount shift=0`, "
-          "the weights in flash, the first 100 Panda goals, image seed 7), bit for bit the "
-          "host's solutions with the same file (`tests/firmware.rs`, the int8 file), with the "
-          "quantised model (`weights/panda-shelf.pose.int8.postcard`, the firmware's default) and "
+          "the weights in flash, each scene's first 100 goals, image seed 7), bit for bit the "
+          "host's solutions with the same file (`tests/firmware.rs`: the Panda's int8 file), with "
+          "the quantised model (`weights/<scene>.pose.int8.postcard`, the firmware's default) and "
           "with the f32 one:")
         w("")
-        table_head(w, "| weights | starts | goals solved | valid per draw | refinement iterations | instructions per valid solution | worst request (instructions) | flash bytes |", "llrrrrrr")
-        for kind, rows in images:
+        table_head(w, "| scene | weights | starts | goals solved | valid per draw | refinement iterations | instructions per valid solution | worst request (instructions) | flash bytes |", "lllrrrrrr")
+        for scene, kind, rows in images:
             for r in rows:
-                w(f"| {kind} | {r['reach']} | {r['solved']} of {r['goals']} | {100 * r['valid_draws'] / max(r['draws'], 1):.1f}% | "
+                w(f"| {scene} | {kind} | {r['reach']} | {r['solved']} of {r['goals']} | {100 * r['valid_draws'] / max(r['draws'], 1):.1f}% | "
                   f"{r['iterations']:,} | {r['instructions_per_valid_solution']:,} | {r['worst_request_instructions']:,} | "
                   f"{rows[-1].get('flash_bytes', 0):,} |")
         w("")
-        for kind, rows in images:
+        for scene, kind, rows in images:
             if len(rows) == 2 and rows[0]["instructions_per_valid_solution"]:
                 ratio = rows[1]["instructions_per_valid_solution"] / rows[0]["instructions_per_valid_solution"]
-                w(f"With the {kind} model the image needs {ratio:.2f}x fewer instructions per valid "
-                  "solution than random restarts.")
+                w(f"{scene}, {kind} model: {ratio:.2f}x fewer instructions per valid solution than "
+                  "random restarts.")
         w("")
     return p
 
