@@ -157,7 +157,8 @@ fn calibration_evals(
 /// their own), encoded as the model encodes its goals. Empty for a model without goals.
 ///
 /// # Errors
-/// A planar scene, or a scene whose free space the rejection sampler cannot find.
+/// An input error for a planar scene or one of another joint count than the model's; a scene
+/// whose free space the rejection sampler cannot find.
 pub fn calibration_goals(
     scene: &crate::scene::LoadedScene,
     arch: &Arch,
@@ -168,6 +169,14 @@ pub fn calibration_goals(
         return Ok(Vec::new());
     };
     scene.require_spatial("quantising a goal-conditioned model")?;
+    if scene.joints() != arch.joints as usize {
+        return Err(input(format!(
+            "{}: the scene's arm has {} joints but the model {}",
+            scene.name,
+            scene.joints(),
+            arch.joints
+        )));
+    }
     let mut rng = Prng::seed_from_u64(crate::seeds::derive(
         seed,
         crate::seeds::Stream::Calibration,

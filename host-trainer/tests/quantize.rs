@@ -157,6 +157,15 @@ fn a_goal_conditioned_model_is_calibrated_on_its_scenes_goals() {
     assert!(e.to_string().contains("takes no goal"), "{e}");
     assert!(!out.exists(), "nothing written");
 
+    // The goals must come from the model's own arm.
+    a.scene = Some(root().join("scenes/ur5-cell.toml"));
+    let e = commands::quantize::run_quantize(&a).unwrap_err();
+    assert!(
+        e.to_string().contains("has 6 joints but the model 7"),
+        "{e}"
+    );
+    assert!(!out.exists(), "nothing written");
+
     a.scene = Some(root().join("scenes/panda-shelf.toml"));
     let report = commands::quantize::run_quantize(&a).unwrap();
     assert!(

@@ -238,7 +238,8 @@ impl QuantArch {
     }
 
     /// Checks what a quantised model supports beyond [`Arch::validate`]: periodic features,
-    /// `ReLU`, no residual, a baked time table, widths up to [`MAX_WIDTH`], 8- or 16-bit activations, and a block to fold when folded.
+    /// `ReLU`, no residual, a baked time table, widths up to [`MAX_WIDTH`], 8- or 16-bit
+    /// activations, and a block to fold when folded.
     pub fn validate(&self) -> Result<(), DecodeError> {
         let a = &self.arch;
         a.validate()?;

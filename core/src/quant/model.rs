@@ -25,8 +25,9 @@ type LayerObserver<'a> = &'a mut dyn FnMut(usize, &[i16]);
 ///
 /// One evaluation: the features become `i16` (the integer sine, see [`trig`]); the input
 /// layer's accumulators start from the time point's row and the drawn component's column (and,
-/// for a goal-conditioned model, the goal encoding's columns times its values) and add `W_in q`; requantised (through the `ReLU` when the first block is folded in) they feed
-/// the hidden layers, each `relu(requantize(b + W a))`; the output layer's accumulators,
+/// for a goal-conditioned model, the goal encoding's columns times its values) and add
+/// `W_in q`; requantised (through the `ReLU` when the first block is folded in) they feed the
+/// hidden layers, each `relu(requantize(b + W a))`; the output layer's accumulators,
 /// times the output scales plus the output bias, are the velocity in `f32`. Features of
 /// limited joints go through `f32` (`tanh`) before rounding.
 #[derive(Clone, Debug)]
