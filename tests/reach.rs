@@ -7,7 +7,7 @@ use armflow_core::model::Dyn;
 use armflow_core::quant::{self, DynQuantModel};
 use armflow_core::reach::{Request, request_seed};
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_core::{DynModel, Sampler, VelocityField, format};
+use armflow_core::{Arch, DynModel, Sampler, VelocityField, format};
 use armflow_firmware_sim::reach::{ReachFailure, Reacher, Starts};
 use armflow_trainer::commands::reach::read_goals;
 use common::reach::{PANDA, PANDA_POSE, PANDA_POSE_INT8, host_solutions, panda_goals};
@@ -33,26 +33,22 @@ fn host_and_firmware_keep_the_same_solutions() {
     let header = format::read_header(&bytes).unwrap();
     let model: DynModel<Vec<f32>, 7> =
         format::decode::<_, 7, Dyn>(&bytes, vec![0.0; header.arch.param_count()]).unwrap();
-    same_solutions(&model, PANDA_POSE, &goals);
+    same_solutions(&model, model.arch(), PANDA_POSE, &goals);
     // The quantised copy, as the firmware links it by default.
     let bytes = std::fs::read(root().join(PANDA_POSE_INT8)).unwrap();
     let model: DynQuantModel<Vec<u8>, 7> = quant::decode(bytes).unwrap();
-    same_solutions(&model, PANDA_POSE_INT8, &goals);
+    same_solutions(&model, model.arch(), PANDA_POSE_INT8, &goals);
 }
 
-/// The firmware loop's solutions with `model` (decoded from the file `weights`) for `goals`,
-/// against `armflow reach`'s with the same file: equal, bit for bit, from model starts and
-/// from uniform ones.
-fn same_solutions(model: &impl VelocityField<7>, weights: &str, goals: &Path) {
+/// The firmware loop's solutions with `model` (of architecture `arch`, decoded from the file
+/// `weights`) for `goals`, against `armflow reach`'s with the same file: equal, bit for bit,
+/// from model starts and from uniform ones.
+fn same_solutions(model: &impl VelocityField<7>, arch: &Arch, weights: &str, goals: &Path) {
     let spec = armflow_scene_file::read_spatial(&root().join(PANDA)).unwrap();
     let scene = spec
         .build::<7, { armflow_scene_file::MAX_OBSTACLES }>()
         .unwrap();
-    let arch = armflow_trainer::weights::LoadedWeights::load(Some(&root().join(weights)))
-        .unwrap()
-        .header
-        .arch;
-    let sampler = Sampler::for_model(&arch).unwrap();
+    let sampler = Sampler::for_model(arch).unwrap();
     let reacher = Reacher::new(model, &scene, sampler, arch.goal, Request::default());
     let list = read_goals(goals).unwrap();
     for (starts, baseline) in [(Starts::Model, false), (Starts::Uniform, true)] {

@@ -23,7 +23,6 @@ use crate::weights::LoadedWeights;
 use anyhow::Result;
 use armflow_core::mixture::Components;
 use armflow_core::quant::{self, QuantArch, QuantParams};
-use armflow_core::reach::{Goal, GoalKind};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{
     Activation, Arch, Features, Sampler, Tensor, TimeConditioning, Velocity, VelocityField, format,
@@ -188,20 +187,16 @@ pub fn calibration_goals(
         crate::data::Rejection::default(),
         |_| {},
     )?;
-    q.chunks_exact(scene.joints())
-        .map(|c| {
-            let (point, xyzw) = scene.check.tool_pose(c);
-            let goal = match enc.kind {
-                GoalKind::Pose => Goal::pose(point, xyzw),
-                GoalKind::Position => Goal::position(point),
-            }
-            .map_err(|e| anyhow::anyhow!("a calibration goal: {e}"))?;
-            let mut cond = vec![0.0f32; enc.kind.encoded_width()];
-            enc.encode(&goal, &mut cond)
-                .map_err(|e| anyhow::anyhow!("a calibration goal: {e}"))?;
-            Ok(cond)
-        })
-        .collect()
+    let poses: Vec<_> = q
+        .chunks_exact(scene.joints())
+        .map(|c| scene.check.tool_pose(c))
+        .collect();
+    let cond = crate::commands::train::encode_poses(&poses, &enc)
+        .map_err(|e| anyhow::anyhow!("{}: a calibration goal: {e}", scene.name))?;
+    Ok(cond
+        .chunks_exact(enc.kind.encoded_width())
+        .map(<[f32]>::to_vec)
+        .collect())
 }
 
 /// The network a quantised file describes, in `f64` before rounding.

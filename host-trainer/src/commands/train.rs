@@ -11,7 +11,7 @@ use crate::solver_choice;
 use crate::train::{self, Preset, Recipe};
 use crate::train::{GoalData, Mixture};
 use anyhow::{Context, Result};
-use armflow_core::reach::{Goal, GoalEncoding, GoalKind};
+use armflow_core::reach::{Goal, GoalEncoding, GoalKind, ReachError};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_core::{Solver, format};
 use std::path::PathBuf;
@@ -83,21 +83,38 @@ pub fn goal_data(scene: &LoadedScene, data: &[f32], kind: GoalKind) -> Result<Go
         .map(|(p, _)| dist(*p))
         .fold(f32::MIN_POSITIVE, f32::max);
     let encoding = GoalEncoding { kind, base, reach };
-    let w = kind.encoded_width();
+    let cond = encode_poses(&poses, &encoding).map_err(|e| {
+        input(format!(
+            "{}: a training configuration's goal: {e}",
+            scene.name
+        ))
+    })?;
+    Ok(GoalData { encoding, cond })
+}
+
+/// The tool goals `poses` (a tool point and an orientation each, as
+/// [`DynCheck::tool_pose`](crate::scene::DynCheck::tool_pose) gives them) encoded as `encoding`
+/// says: one row of [`GoalKind::encoded_width`] values per pose, flat (a position goal takes
+/// the point alone). What training pairs its configurations with and what quantisation
+/// calibrates on.
+///
+/// # Errors
+/// The core's [`ReachError`] for a pose that is not a goal (a non-finite value, a quaternion
+/// off unit length).
+pub fn encode_poses(
+    poses: &[([f32; 3], [f32; 4])],
+    encoding: &GoalEncoding,
+) -> Result<Vec<f32>, ReachError> {
+    let w = encoding.kind.encoded_width();
     let mut cond = vec![0.0f32; poses.len() * w];
     for ((p, r), row) in poses.iter().zip(cond.chunks_exact_mut(w)) {
-        let goal = match kind {
+        let goal = match encoding.kind {
             GoalKind::Pose => Goal::pose(*p, *r),
             GoalKind::Position => Goal::position(*p),
-        };
-        goal.and_then(|g| encoding.encode(&g, row)).map_err(|e| {
-            input(format!(
-                "{}: a training configuration's goal: {e}",
-                scene.name
-            ))
-        })?;
+        }?;
+        encoding.encode(&goal, row)?;
     }
-    Ok(GoalData { encoding, cond })
+    Ok(cond)
 }
 
 /// The default solver of a goal-conditioned model (its table is baked on [`DEFAULT_SOLVER`]'s
