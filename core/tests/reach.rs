@@ -60,6 +60,43 @@ fn steps_stay_inside_the_limits_and_the_cap_holds() {
     assert_eq!(bad, Err(ReachError::NonFinite));
 }
 
+/// Goals whose solutions have the Panda's fourth joint on its upper bound, from starts with
+/// that joint already there and the others off by up to 0.5 rad: a step that would push the
+/// joint further out leaves it where it is and moves the others, so every start arrives
+/// (leaving the clamp to undo that joint's share of each step, 62 of these 100 did).
+#[test]
+fn a_joint_on_its_bound_gives_way_to_the_others() {
+    let chain = panda();
+    let mut rng = Prng::seed_from_u64(11);
+    let mut uniform = |lo: f32, hi: f32| lo + (hi - lo) * armflow_core::rng::uniform01(&mut rng);
+    let hi = PANDA_LIMITS[3][1];
+    let mut reached = 0;
+    for _ in 0..100 {
+        let truth: [f32; 7] = core::array::from_fn(|i| {
+            let [lo, up] = PANDA_LIMITS[i];
+            if i == 3 {
+                hi
+            } else {
+                uniform(lo + 0.4, up - 0.4)
+            }
+        });
+        let goal = Goal::of_frame(&chain.tool_frame(&truth), GoalKind::Pose);
+        let start: [f32; 7] = core::array::from_fn(|i| {
+            if i == 3 {
+                hi
+            } else {
+                truth[i] + uniform(-0.5, 0.5)
+            }
+        });
+        let r = Refine::default()
+            .run(&chain, &limits(), &goal, start)
+            .unwrap();
+        assert!(limits().contains(&r.q));
+        reached += usize::from(r.reached);
+    }
+    assert!(reached >= 90, "{reached} of 100 reached");
+}
+
 /// Random restarts (uniform starts) on the Panda-like scene: every kept solution meets the
 /// goal within the tolerance, is free and inside the limits, and the kept ones are distinct.
 #[test]

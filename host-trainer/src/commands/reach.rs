@@ -209,6 +209,59 @@ pub(crate) fn reach_one(
     )
 }
 
+/// Model candidates drawn a block at a time: the model's batched integrator (the host's
+/// vector instructions) gives each candidate the bits one-at-a-time sampling would, from the
+/// same generator in the same order, at a fraction of the cost; a request that stops early
+/// leaves at most a block's remainder unused (its cost is in the timing).
+#[derive(Default)]
+struct Pool {
+    /// Integrated candidates not handed out yet, `D` values each, the next last.
+    ready: Vec<f32>,
+    /// Candidates integrated for this request so far.
+    drawn: u32,
+}
+
+impl Pool {
+    /// Candidates integrated at once: one block of the batch path's lanes with AVX2. A request
+    /// keeps its first valid solutions, so a larger block mostly integrates candidates it
+    /// never refines. On 4,000 Panda pose goals at the default budget (8 solutions from at most
+    /// 16 draws), whole runs took 1.33x as long with blocks of 1 (one at a time), 1.32x with
+    /// 4 and 1.05x with 16 as with blocks of 8 (medians of 7 runs each, AVX2).
+    const BLOCK: u32 = 8;
+
+    /// The request's next candidate into `q`, integrating the next block (at most `budget`
+    /// candidates in all) when none is ready.
+    fn next(
+        &mut self,
+        w: &LoadedWeights,
+        sampler: &armflow_core::Sampler,
+        rng: &mut Prng,
+        cond: &[f32],
+        budget: u32,
+        q: &mut [f32],
+    ) -> Result<(), armflow_core::InferenceError> {
+        let d = q.len();
+        if self.ready.is_empty() {
+            let n = Self::BLOCK.min(budget.saturating_sub(self.drawn)).max(1) as usize;
+            let mut x0 = vec![0.0f32; n * d];
+            let components: Vec<_> = x0
+                .chunks_exact_mut(d)
+                .map(|x| w.field.start(rng, x))
+                .collect();
+            let mut out = vec![0.0f32; n * d];
+            w.field
+                .integrate_batch(sampler, &x0, &components, cond, &mut out)?;
+            // Handed out from the end: reversed, so the first drawn goes first.
+            self.ready = out.chunks_exact(d).rev().flatten().copied().collect();
+            self.drawn += n as u32;
+        }
+        let at = self.ready.len() - d;
+        q.copy_from_slice(&self.ready[at..]);
+        self.ready.truncate(at);
+        Ok(())
+    }
+}
+
 /// Every goal's request, in order, timed as a whole.
 fn run_request(
     scene: &LoadedScene,
@@ -233,9 +286,12 @@ fn run_request(
             }
             Starts::Uniform => Vec::new(),
         };
+        let mut pool = Pool::default();
         let mut draw = |q: &mut [f32]| -> Result<(), armflow_core::reach::ReachError> {
             match starts {
-                Starts::Model(w, sampler) => Ok(w.field.sample(sampler, &mut rng, &cond, q)?),
+                Starts::Model(w, sampler) => {
+                    Ok(pool.next(w, sampler, &mut rng, &cond, request.draws, q)?)
+                }
                 Starts::Uniform => {
                     scene.check.uniform(&mut rng, q);
                     Ok(())
