@@ -123,11 +123,12 @@ impl Refine {
             for _ in 0..N {
                 let mut blocked = false;
                 for (i, (qi, d)) in q.iter().zip(&dq).enumerate() {
-                    if let Some([lo, hi]) = limits.get(i) {
-                        if free[i] && ((*qi <= lo && *d < 0.0) || (*qi >= hi && *d > 0.0)) {
-                            free[i] = false;
-                            blocked = true;
-                        }
+                    if let Some([lo, hi]) = limits.get(i)
+                        && free[i]
+                        && ((*qi <= lo && *d < 0.0) || (*qi >= hi && *d > 0.0))
+                    {
+                        free[i] = false;
+                        blocked = true;
                     }
                 }
                 if !blocked {
