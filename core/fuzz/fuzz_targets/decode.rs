@@ -5,6 +5,8 @@
 
 use libfuzzer_sys::fuzz_target;
 
+// The raw-bytes target uses only the decode-and-sample half of the shared module.
+#[allow(dead_code)]
 mod common;
 
 fuzz_target!(|data: &[u8]| {
