@@ -69,7 +69,18 @@ fn f32_model<const D: usize>(bytes: &[u8]) {
         return;
     };
     let m: DynModel<Vec<f32>, D> = m;
-    assert_eq!(format::encode(m.arch(), m.params()).unwrap(), bytes);
+    let again = format::encode(m.arch(), m.params()).unwrap();
+    if h.skipped_extensions == 0 {
+        assert_eq!(again, bytes);
+    } else {
+        // Optional extensions a reader does not know are skipped (FORMAT.md) and not written
+        // back: the re-encoded file is the same model without them.
+        let h2 = format::read_header(&again).unwrap();
+        assert_eq!((h2.arch, h2.skipped_extensions), (h.arch, 0));
+        let m2: DynModel<Vec<f32>, D> =
+            format::decode(&again[..], vec![0.0f32; h.arch.param_count()]).unwrap();
+        assert!(m2.params().iter().zip(m.params()).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
     let own = Sampler::new(m.arch().solver, m.arch().steps.min(4)).unwrap();
     let Some(s) = sampler(|s| m.check_grid(s.solver(), s.steps()).is_ok(), own) else {
         return;
