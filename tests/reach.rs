@@ -7,7 +7,7 @@ use armflow_core::model::Dyn;
 use armflow_core::quant::{self, DynQuantModel};
 use armflow_core::reach::{Request, request_seed};
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_core::{Arch, DynModel, Sampler, VelocityField, format};
+use armflow_core::{Arch, Condition, DynModel, Sampler, format};
 use armflow_firmware_sim::reach::{ReachFailure, Reacher, Starts};
 use armflow_trainer::commands::reach::read_goals;
 use common::reach::{PANDA, PANDA_POSE, PANDA_POSE_INT8, host_solutions, panda_goals};
@@ -43,7 +43,7 @@ fn host_and_firmware_keep_the_same_solutions() {
 /// The firmware loop's solutions with `model` (of architecture `arch`, decoded from the file
 /// `weights`) for `goals`, against `armflow reach`'s with the same file: equal, bit for bit,
 /// from model starts and from uniform ones.
-fn same_solutions(model: &impl VelocityField<7>, arch: &Arch, weights: &str, goals: &Path) {
+fn same_solutions(model: &impl Condition<7>, arch: &Arch, weights: &str, goals: &Path) {
     let spec = armflow_scene_file::read_spatial(&root().join(PANDA)).unwrap();
     let scene = spec
         .build::<7, { armflow_scene_file::MAX_OBSTACLES }>()

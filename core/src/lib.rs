@@ -84,7 +84,7 @@ pub use collision::{ArmScene, CollisionCheck};
 pub use error::{ArchError, DecodeError, InferenceError, ReachError, SceneError};
 pub use kinematics::{Arm, Point};
 pub use limits::Limits;
-pub use model::{DynModel, Model, ModelInner, Velocity, VelocityField};
+pub use model::{Condition, DynModel, Model, ModelInner, Velocity, VelocityField};
 pub use sampler::{Sampler, Start};
 pub use scene::{Circle, Scene};
 pub use solver::Solver;

@@ -5,7 +5,7 @@
 //! seed give the same solutions bit for bit.
 
 use armflow_core::reach::{Goal, GoalEncoding, ReachError, Request, Solutions};
-use armflow_core::{Sampler, SpatialScene, VelocityField};
+use armflow_core::{Condition, Sampler, SpatialScene};
 use core::fmt;
 use rand_core::Rng;
 
@@ -61,7 +61,7 @@ pub struct Reacher<'a, V: ?Sized, const N: usize, const M: usize> {
 
 impl<'a, V, const N: usize, const M: usize> Reacher<'a, V, N, M>
 where
-    V: VelocityField<N> + ?Sized,
+    V: Condition<N> + ?Sized,
 {
     /// A server drawing from `field` with `sampler`, which takes its goals as `encoding`
     /// says (the weight file's, `Arch::goal`; `None` serves only [`Starts::Uniform`]).
@@ -105,15 +105,22 @@ where
             enc.encode(goal, &mut cond[..width])
                 .map_err(ReachFailure::Refused)?;
         }
-        let (field, sampler, scene) = (self.field, &self.sampler, self.scene);
-        let draw = || match starts {
-            Starts::Model => Ok(sampler.sample(field, rng, &cond[..width])?),
-            Starts::Uniform => Ok(armflow_core::CollisionCheck::uniform(scene, rng)),
-        };
-        let found = self
-            .request
-            .solve::<N, M, K>(scene, goal, draw)
-            .map_err(ReachFailure::Refused)?;
+        let (sampler, scene) = (&self.sampler, self.scene);
+        let found = match starts {
+            Starts::Model => {
+                // The goal's terms are summed once for all of the request's evaluations.
+                let fixed = self
+                    .field
+                    .condition(&cond[..width])
+                    .map_err(|e| ReachFailure::Refused(e.into()))?;
+                self.request
+                    .solve::<N, M, K>(scene, goal, || Ok(sampler.sample(&fixed, rng, &[])?))
+            }
+            Starts::Uniform => self.request.solve::<N, M, K>(scene, goal, || {
+                Ok(armflow_core::CollisionCheck::uniform(scene, rng))
+            }),
+        }
+        .map_err(ReachFailure::Refused)?;
         if found.kept.is_empty() {
             return Err(ReachFailure::Unsolved {
                 draws: found.draws,

@@ -8,9 +8,11 @@ use crate::solver::Solver;
 use nalgebra::SVector;
 
 mod batch;
+mod condition;
 pub mod dense;
 pub(crate) mod shape;
 pub use batch::{Accumulate, Exact, LANES, Lanes};
+pub use condition::{Appended, Condition};
 pub use shape::{
     BlockScratch, Dyn, DynLanes, DynScratch, Fixed, FixedLanes, FixedScratch, Lane, MAX_INPUT,
     Scratch, Shape, Storage,
@@ -368,6 +370,23 @@ pub(crate) fn check_inputs(
         return Err(InferenceError::NonFinite);
     }
     Ok(())
+}
+
+impl<S, const D: usize, Z: Shape> Condition<D> for ModelInner<S, D, Z>
+where
+    S: AsRef<[f32]>,
+{
+    type Fixed<'a>
+        = Appended<'a, Self>
+    where
+        Self: 'a;
+
+    /// A copy of `cond` appended at each evaluation (an `f32` model sums its inputs in the
+    /// file's order, so nothing is summed ahead).
+    fn condition(&self, cond: &[f32]) -> Result<Appended<'_, Self>, InferenceError> {
+        let width = (self.arch.cond as usize).saturating_sub(self.arch.components as usize);
+        Appended::new(self, cond, width)
+    }
 }
 
 impl<S, const D: usize, Z: Shape> VelocityField<D> for ModelInner<S, D, Z>

@@ -44,7 +44,7 @@ mod shape;
 pub mod trig;
 
 pub use format::{Layout, QTensor, QuantArch, multiplier, validate};
-pub use model::{DynQuantModel, QuantInner, QuantModel, decode};
+pub use model::{Conditioned, DynQuantModel, QuantInner, QuantModel, decode};
 #[cfg(feature = "alloc")]
 pub use params::{QuantParams, encode};
 pub use shape::{Dyn, Fixed, QuantShape, Run};

@@ -7,7 +7,7 @@ use super::trig;
 use crate::arch::Arch;
 use crate::error::{DecodeError, InferenceError};
 use crate::mixture::Components;
-use crate::model::{Velocity, VelocityField};
+use crate::model::{Condition, Velocity, VelocityField};
 use crate::solver::Solver;
 use nalgebra::SVector;
 
@@ -277,7 +277,7 @@ where
         t: f32,
         mut layer: impl FnMut(usize, &[i16]),
     ) -> Result<SVector<f32, D>, InferenceError> {
-        self.run(x, cond, t, Some(&mut layer))
+        self.run(x, Input::Cond(cond), t, Some(&mut layer))
     }
 
     /// The input layer from accumulators starting at `init`, into `h`.
@@ -317,45 +317,102 @@ where
         }
     }
 
-    /// The input layer's starting accumulators for a conditioning input that is not a one-hot
-    /// code (a goal's encoding after the code, say): the time row plus each nonzero entry times
-    /// its column, scaled in `f32`, each term at most [`MAX_TABLE`] and the sum at most twice
-    /// that in magnitude (saturating), so that the layer's dot product cannot take it out of
-    /// `i32` however far out of its training range the input is.
-    fn input_words(&self, p: usize, cond: &[f32]) -> Z::Channels {
+    /// Adds each nonzero entry of `cond` times its column of the input layer to `sums`, the
+    /// columns counted from `first`: each product scaled in `f32`, truncated and clamped to
+    /// [`MAX_TABLE`], the sum in `i64` (exact in any order, for any input).
+    fn add_columns(&self, cond: &[f32], first: usize, sums: &mut Z::Wide) {
         let c = self.shape.channels();
-        let table = self.tensor(QTensor::InputTable);
-        let row = table.get(4 * p * c..4 * (p + 1) * c).unwrap_or(&[]);
         let columns = self.tensor(QTensor::InputComponents);
-        let mut words = self.shape.channels_zero();
-        let words_mut = words.values_mut();
-        for (r, a) in words_mut.iter_mut().enumerate() {
-            *a = word(row, r);
-        }
         for (k, &v) in cond.iter().enumerate() {
             if v == 0.0 {
                 continue;
             }
-            let column = columns.get(4 * k * c..4 * (k + 1) * c).unwrap_or(&[]);
-            for (r, a) in words_mut.iter_mut().enumerate() {
+            let at = first + k;
+            let column = columns.get(4 * at * c..4 * (at + 1) * c).unwrap_or(&[]);
+            for (r, a) in sums.values_mut().iter_mut().enumerate() {
                 let add = ((word(column, r) as f32 * v) as i32).clamp(-MAX_TABLE, MAX_TABLE);
-                *a = a.saturating_add(add);
+                *a += i64::from(add);
             }
         }
-        for a in words_mut.iter_mut() {
-            *a = (*a).clamp(-2 * MAX_TABLE, 2 * MAX_TABLE);
+    }
+
+    /// The input layer's starting accumulators for a conditioning input that is not a one-hot
+    /// code (a goal's encoding after the code, say): time point `p`'s row plus `sums` (the
+    /// conditioning terms of [`add_columns`](Self::add_columns)), clamped to twice
+    /// [`MAX_TABLE`] in magnitude, so that the layer's dot product cannot take it out of `i32`
+    /// however far out of its training range the input is.
+    fn start_words(&self, p: usize, sums: &Z::Wide) -> Z::Channels {
+        let c = self.shape.channels();
+        let table = self.tensor(QTensor::InputTable);
+        let row = table.get(4 * p * c..4 * (p + 1) * c).unwrap_or(&[]);
+        let bound = 2 * i64::from(MAX_TABLE);
+        let mut words = self.shape.channels_zero();
+        for (r, (a, s)) in words.values_mut().iter_mut().zip(sums.values()).enumerate() {
+            *a = (i64::from(word(row, r)) + s).clamp(-bound, bound) as i32;
         }
         words
+    }
+
+    /// The model with the caller's conditioning inputs (those after a component's code: a goal
+    /// encoding, say) fixed to `cond`: their terms in the input layer are summed once, here,
+    /// instead of at every evaluation. The [`Conditioned`] field takes only the component's
+    /// code (none for a model without a table) and gives this model's bits for the same full
+    /// input.
+    ///
+    /// # Errors
+    /// [`InferenceError::CondLength`] when `cond` is not the file's conditioning width less its
+    /// component count, [`InferenceError::NonFinite`] for a non-finite value.
+    pub fn condition(&self, cond: &[f32]) -> Result<Conditioned<'_, S, D, Z>, InferenceError> {
+        let k = self.shape.components();
+        let want = (self.layout.quant.arch.cond as usize).saturating_sub(k);
+        if cond.len() != want {
+            return Err(InferenceError::CondLength {
+                expected: want,
+                found: cond.len(),
+            });
+        }
+        if cond.iter().any(|v| !v.is_finite()) {
+            return Err(InferenceError::NonFinite);
+        }
+        let mut sums = self.shape.wide_zero();
+        self.add_columns(cond, k, &mut sums);
+        // Inputs that are all zero, or one 1.0 among zeros, can make the whole input a one-hot
+        // code, whose column the model adds exactly, not through `f32`: those are evaluated
+        // with the whole input (a copy is kept), so that the bits stay the model's.
+        let mut nonzero = cond.iter().filter(|&&v| v != 0.0);
+        let plain = match (nonzero.next(), nonzero.next()) {
+            (None, _) => true,
+            (Some(&v), None) => v == 1.0,
+            _ => false,
+        };
+        let kept = heapless::Vec::from_slice(cond).map_err(|_| InferenceError::CondLength {
+            expected: crate::arch::MAX_COND as usize,
+            found: cond.len(),
+        })?;
+        Ok(Conditioned {
+            model: self,
+            sums,
+            cond: kept,
+            plain,
+        })
     }
 
     fn run(
         &self,
         x: &[f32; D],
-        cond: &[f32],
+        input: Input<'_, Z::Wide>,
         t: f32,
         mut layer: Option<LayerObserver<'_>>,
     ) -> Result<SVector<f32, D>, InferenceError> {
-        crate::model::check_inputs(self.layout.quant.arch.cond as usize, x, cond, t)?;
+        let (cond, fixed) = match input {
+            Input::Cond(cond) => (cond, None),
+            Input::Fixed { code, sums } => (code, Some(sums)),
+        };
+        let want = match fixed {
+            None => self.layout.quant.arch.cond as usize,
+            Some(_) => self.shape.components(),
+        };
+        crate::model::check_inputs(want, x, cond, t)?;
         let p = self.time_row(t)?;
         let mut feat = self.shape.feature_buf();
         self.features(x, feat.as_mut());
@@ -363,10 +420,24 @@ where
         let mut ping = self.shape.hidden_buf();
         let mut pong = self.shape.hidden_buf();
         let (mut h, mut next) = (&mut ping, &mut pong);
-        match self.input_init(p, cond) {
-            Some(init) => self.input_layer(init, &feat, h),
-            None => {
-                let words = self.input_words(p, cond);
+        match (fixed, self.input_init(p, cond)) {
+            (None, Some(init)) => self.input_layer(init, &feat, h),
+            (None, None) => {
+                let mut sums = self.shape.wide_zero();
+                self.add_columns(cond, 0, &mut sums);
+                let words = self.start_words(p, &sums);
+                self.input_layer(Init::Words(words.values()), &feat, h);
+            }
+            (Some(sums), _) => {
+                // The code's columns join the fixed inputs' sums; without a code (or a zero
+                // one) the sums are used as they are.
+                let words = if cond.iter().all(|&v| v == 0.0) {
+                    self.start_words(p, sums)
+                } else {
+                    let mut all = sums.clone();
+                    self.add_columns(cond, 0, &mut all);
+                    self.start_words(p, &all)
+                };
                 self.input_layer(Init::Words(words.values()), &feat, h);
             }
         }
@@ -426,7 +497,7 @@ where
 {
     /// One network evaluation in integers (see [`QuantInner`]).
     fn velocity(&self, x: &SVector<f32, D>, cond: &[f32], t: f32) -> Velocity<D> {
-        self.run(&(*x).into(), cond, t, None)
+        self.run(&(*x).into(), Input::Cond(cond), t, None)
     }
 
     fn components(&self) -> Option<Components<'_>> {
@@ -435,5 +506,106 @@ where
 
     fn limits(&self) -> crate::limits::Limits {
         self.layout.quant.arch.limits
+    }
+}
+
+impl<S, const D: usize, Z: QuantShape> Condition<D> for QuantInner<S, D, Z>
+where
+    S: AsRef<[u8]>,
+{
+    type Fixed<'a>
+        = Conditioned<'a, S, D, Z>
+    where
+        Self: 'a;
+
+    /// [`QuantInner::condition`]: the fixed inputs' terms summed once.
+    fn condition(&self, cond: &[f32]) -> Result<Conditioned<'_, S, D, Z>, InferenceError> {
+        Self::condition(self, cond)
+    }
+}
+
+/// What an evaluation's input layer starts from besides the time point.
+enum Input<'a, W> {
+    /// The whole conditioning input (a component's code, then the caller's inputs).
+    Cond(&'a [f32]),
+    /// A component's code (empty without a table) and the caller's inputs summed already.
+    Fixed {
+        /// The code.
+        code: &'a [f32],
+        /// The sums [`QuantInner::condition`] made.
+        sums: &'a W,
+    },
+}
+
+/// A quantised model with the caller's conditioning inputs fixed ([`QuantInner::condition`]):
+/// what a reach request samples its candidates from, the goal's terms in the input layer summed
+/// once for all its evaluations (at 64 channels and a pose goal's 9 inputs, 576 scaled products
+/// an evaluation fewer). Its conditioning slice is the component's code only (the sampler's;
+/// empty for a model without a table); its velocities are the model's, bit for bit, for the
+/// code followed by the fixed inputs.
+///
+/// # Example
+/// ```
+/// use armflow_core::{quant, reach::{Goal, GoalEncoding}, rng::{Prng, SeedableRng}, Sampler};
+/// let bytes = include_bytes!("../../../weights/panda-shelf.pose.int8.postcard");
+/// let model: quant::DynQuantModel<_, 7> = quant::decode(&bytes[..])?;
+/// let encoding: GoalEncoding = model.arch().goal.unwrap();
+/// let goal = Goal::pose([0.4, 0.1, 0.5], [0.0, 1.0, 0.0, 0.0])?;
+/// let mut cond = [0.0f32; 9];
+/// encoding.encode(&goal, &mut cond)?;
+/// let sampler = Sampler::for_model(model.arch())?;
+/// let fixed = model.condition(&cond)?;
+/// let a: [f32; 7] = sampler.sample(&model, &mut Prng::seed_from_u64(3), &cond)?;
+/// let b: [f32; 7] = sampler.sample(&fixed, &mut Prng::seed_from_u64(3), &[])?;
+/// assert_eq!(a, b);
+/// # Ok::<(), Box<dyn core::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct Conditioned<'m, S, const D: usize, Z: QuantShape> {
+    model: &'m QuantInner<S, D, Z>,
+    /// The fixed inputs' terms of the input layer, per channel.
+    sums: Z::Wide,
+    /// The fixed inputs.
+    cond: heapless::Vec<f32, { crate::arch::MAX_COND as usize }>,
+    /// Whether they are all zero or one 1.0 among zeros (evaluated with the whole input).
+    plain: bool,
+}
+
+impl<S, const D: usize, Z: QuantShape> VelocityField<D> for Conditioned<'_, S, D, Z>
+where
+    S: AsRef<[u8]>,
+{
+    /// One network evaluation of the model for `code` (a component's one-hot code, or empty)
+    /// followed by the fixed inputs.
+    fn velocity(&self, x: &SVector<f32, D>, code: &[f32], t: f32) -> Velocity<D> {
+        if self.plain {
+            let width = code.len() + self.cond.len();
+            let mut full = [0.0f32; crate::arch::MAX_COND as usize];
+            let Some(slots) = full.get_mut(..width) else {
+                return Err(InferenceError::CondLength {
+                    expected: crate::arch::MAX_COND as usize,
+                    found: width,
+                });
+            };
+            let (head, tail) = slots.split_at_mut(code.len());
+            head.copy_from_slice(code);
+            tail.copy_from_slice(&self.cond);
+            return self
+                .model
+                .run(&(*x).into(), Input::Cond(&full[..width]), t, None);
+        }
+        let input = Input::Fixed {
+            code,
+            sums: &self.sums,
+        };
+        self.model.run(&(*x).into(), input, t, None)
+    }
+
+    fn components(&self) -> Option<Components<'_>> {
+        self.model.component_table()
+    }
+
+    fn limits(&self) -> crate::limits::Limits {
+        self.model.layout.quant.arch.limits
     }
 }

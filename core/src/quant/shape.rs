@@ -67,6 +67,8 @@ impl<T: Clone + Debug, const N: usize> Run<T> for heapless::Vec<T, N> {
 pub trait QuantShape: Copy + Debug + sealed::Sealed {
     /// `C` multipliers: the input layer's.
     type Channels: Run<i32>;
+    /// `C` wide sums: the input layer's conditioning terms, added exactly.
+    type Wide: Run<i64>;
     /// `H x C` multipliers: the hidden layers', layer 0 first.
     type Hidden: Run<i32>;
     /// `K` component weights.
@@ -90,6 +92,8 @@ pub trait QuantShape: Copy + Debug + sealed::Sealed {
     fn components(&self) -> usize;
     /// `C` zeros.
     fn channels_zero(&self) -> Self::Channels;
+    /// `C` wide zeros.
+    fn wide_zero(&self) -> Self::Wide;
     /// `H x C` zeros.
     fn hidden_zero(&self) -> Self::Hidden;
     /// `K` zeros.
@@ -142,6 +146,7 @@ impl<const F: usize, const C: usize, const H: usize, const K: usize> QuantShape
     for Fixed<F, C, H, K>
 {
     type Channels = [i32; C];
+    type Wide = [i64; C];
     type Hidden = [[i32; C]; H];
     type Weights = [f32; K];
     type Table<const D: usize> = [[f32; D]; K];
@@ -172,6 +177,9 @@ impl<const F: usize, const C: usize, const H: usize, const K: usize> QuantShape
         K
     }
     fn channels_zero(&self) -> [i32; C] {
+        [0; C]
+    }
+    fn wide_zero(&self) -> [i64; C] {
         [0; C]
     }
     fn hidden_zero(&self) -> [[i32; C]; H] {
@@ -250,6 +258,7 @@ fn zeros<T: Clone, const N: usize>(n: usize, v: T) -> heapless::Vec<T, N> {
 
 impl QuantShape for Dyn {
     type Channels = heapless::Vec<i32, MAX_WIDTH>;
+    type Wide = heapless::Vec<i64, MAX_WIDTH>;
     type Hidden = heapless::Vec<i32, MAX_HIDDEN_MULT>;
     type Weights = heapless::Vec<f32, { MAX_COMPONENTS as usize }>;
     type Table<const D: usize> = heapless::Vec<[f32; D], { MAX_COMPONENTS as usize }>;
@@ -283,6 +292,9 @@ impl QuantShape for Dyn {
         self.components as usize
     }
     fn channels_zero(&self) -> Self::Channels {
+        zeros(self.channels(), 0)
+    }
+    fn wide_zero(&self) -> Self::Wide {
         zeros(self.channels(), 0)
     }
     fn hidden_zero(&self) -> Self::Hidden {

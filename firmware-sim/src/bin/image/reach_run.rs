@@ -5,8 +5,8 @@
 //! then the angles), the counts, instructions per valid solution and the worst request.
 
 use crate::{exit, icount};
+use armflow_core::Condition;
 use armflow_core::Sampler;
-use armflow_core::VelocityField;
 use armflow_core::reach::{Goal, Request, request_seed};
 use armflow_core::rng::{Prng, SeedableRng};
 use armflow_firmware_sim::built::{self, JOINTS, OBSTACLE_CAPACITY};
@@ -21,7 +21,7 @@ const KEEP: usize = 8;
 /// Serves every goal of [`built::GOALS`] with model and with uniform starts, prints the two
 /// reports and exits (0; 1 when a goal or a request is refused). `overhead_milli` is the cost
 /// of an empty pair of readings (1/1000 instruction), taken off every request.
-pub fn run_and_exit<V: VelocityField<JOINTS>>(
+pub fn run_and_exit<V: Condition<JOINTS>>(
     model: &V,
     scene: &armflow_core::SpatialScene<JOINTS, OBSTACLE_CAPACITY>,
     (sampler, goal): (Sampler, Option<armflow_core::reach::GoalEncoding>),
