@@ -61,6 +61,17 @@ struct Reader<'a> {
     at: usize,
 }
 
+/// The bytes of `v`'s shortest varint: seven bits a byte.
+pub(crate) const fn varint_len(v: u32) -> usize {
+    match v {
+        0..=0x7f => 1,
+        0x80..=0x3fff => 2,
+        0x4000..=0x1f_ffff => 3,
+        0x20_0000..=0x0fff_ffff => 4,
+        _ => 5,
+    }
+}
+
 /// One typed read per postcard primitive the format uses; the types are named here so the core
 /// needs no direct serde dependency.
 macro_rules! reads {
@@ -83,11 +94,31 @@ macro_rules! reads {
 impl Reader<'_> {
     reads! {
         byte -> u8,
-        varint16 -> u16,
-        varint32 -> u32,
         flag -> bool,
         float -> f32,
         quad -> [u8; 4],
+    }
+
+    /// A `u16` varint in its shortest form (see [`varint32`](Self::varint32)).
+    fn varint16(&mut self, what: &'static str) -> Result<u16, DecodeError> {
+        let at = self.at;
+        let v = self.varint32(what)?;
+        u16::try_from(v).map_err(|_| DecodeError::Malformed { offset: at, what })
+    }
+
+    /// A `u32` varint in its shortest form: postcard reads a varint padded with `0x80`
+    /// bytes as the same number, which would give one file two encodings; the encoder writes
+    /// the shortest, so the decoder refuses any other.
+    fn varint32(&mut self, what: &'static str) -> Result<u32, DecodeError> {
+        let at = self.at;
+        let rest = self.bytes.get(at..).unwrap_or(&[]);
+        match postcard::take_from_bytes::<u32>(rest) {
+            Ok((v, tail)) if rest.len() - tail.len() == varint_len(v) => {
+                self.at = self.bytes.len() - tail.len();
+                Ok(v)
+            }
+            _ => Err(DecodeError::Malformed { offset: at, what }),
+        }
     }
 
     fn code<T>(

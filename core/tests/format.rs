@@ -304,3 +304,30 @@ fn the_goal_extension_round_trips_and_is_checked() {
     bad[at + 13..at + 17].copy_from_slice(&(-1.0f32).to_le_bytes());
     assert!(format::read_header(&reseal(bad)).is_err());
 }
+
+/// A varint padded with `0x80` bytes reads as the same number in postcard; the format takes
+/// only the shortest form, so that no model has two files (the fuzz targets' round trip found
+/// one: a `1` written `0x81 0x00`).
+#[test]
+fn a_varint_not_in_its_shortest_form_is_refused() {
+    let good = small_file();
+    assert_eq!(good[9], 2, "the joint count, the header's first field");
+    for padded in [&[0x82u8, 0x00][..], &[0x82, 0x80, 0x00]] {
+        let bad = reseal([&good[..9], padded, &good[10..]].concat());
+        assert_eq!(
+            decode_small(&bad).unwrap_err(),
+            DecodeError::Malformed {
+                offset: 9,
+                what: "joint count"
+            }
+        );
+    }
+    // The same for a quantised file's header and for its tensor lengths' reader.
+    let int8 = include_bytes!("../../weights/two-link.int8.postcard");
+    assert_eq!(int8[9], 2);
+    let bad = reseal([&int8[..9], &[0x82, 0x00], &int8[10..]].concat());
+    assert!(matches!(
+        armflow_core::quant::validate(&bad),
+        Err(DecodeError::Malformed { offset: 9, .. })
+    ));
+}

@@ -350,14 +350,15 @@ impl Cursor<'_> {
         Ok(b)
     }
 
+    /// A `u32` varint in its shortest form (as the `f32` format's reader).
     fn varint32(&mut self, what: &'static str) -> Result<u32, DecodeError> {
         let rest = self.bytes.get(self.at..).unwrap_or(&[]);
         match postcard::take_from_bytes::<u32>(rest) {
-            Ok((v, tail)) => {
+            Ok((v, tail)) if rest.len() - tail.len() == crate::format::varint_len(v) => {
                 self.at = self.bytes.len() - tail.len();
                 Ok(v)
             }
-            Err(_) => Err(self.malformed(what)),
+            _ => Err(self.malformed(what)),
         }
     }
 }
