@@ -353,6 +353,28 @@ where
         words
     }
 
+    /// The input layer's starting accumulators for `cond` when they are not a plain one-hot
+    /// code's: `cond`'s terms, after `fixed`'s sums when the other inputs are fixed. Out of line,
+    /// so that a model that never takes this path (a mixture's, with its code only) does not
+    /// carry its buffers on its stack (448 bytes on the seed image).
+    #[inline(never)]
+    fn conditioned_words(&self, p: usize, cond: &[f32], fixed: Option<&Z::Wide>) -> Z::Channels {
+        match fixed {
+            None => {
+                let mut sums = self.shape.wide_zero();
+                self.add_columns(cond, 0, &mut sums);
+                self.start_words(p, &sums)
+            }
+            // Without a code (or with a zero one) the fixed sums are used as they are.
+            Some(sums) if cond.iter().all(|&v| v == 0.0) => self.start_words(p, sums),
+            Some(sums) => {
+                let mut all = sums.clone();
+                self.add_columns(cond, 0, &mut all);
+                self.start_words(p, &all)
+            }
+        }
+    }
+
     /// The model with the caller's conditioning inputs (those after a component's code: a goal
     /// encoding, say) fixed to `cond`: their terms in the input layer are summed once, here,
     /// instead of at every evaluation. The [`Conditioned`] field takes only the component's
@@ -420,24 +442,14 @@ where
         let mut ping = self.shape.hidden_buf();
         let mut pong = self.shape.hidden_buf();
         let (mut h, mut next) = (&mut ping, &mut pong);
-        match (fixed, self.input_init(p, cond)) {
-            (None, Some(init)) => self.input_layer(init, &feat, h),
-            (None, None) => {
-                let mut sums = self.shape.wide_zero();
-                self.add_columns(cond, 0, &mut sums);
-                let words = self.start_words(p, &sums);
-                self.input_layer(Init::Words(words.values()), &feat, h);
-            }
-            (Some(sums), _) => {
-                // The code's columns join the fixed inputs' sums; without a code (or a zero
-                // one) the sums are used as they are.
-                let words = if cond.iter().all(|&v| v == 0.0) {
-                    self.start_words(p, sums)
-                } else {
-                    let mut all = sums.clone();
-                    self.add_columns(cond, 0, &mut all);
-                    self.start_words(p, &all)
-                };
+        let init = match fixed {
+            None => self.input_init(p, cond),
+            Some(_) => None,
+        };
+        match init {
+            Some(init) => self.input_layer(init, &feat, h),
+            None => {
+                let words = self.conditioned_words(p, cond, fixed);
                 self.input_layer(Init::Words(words.values()), &feat, h);
             }
         }
