@@ -61,6 +61,28 @@ pub fn dense(w: &[u8], init: Init<'_>, mult: &[i32], x: &[i16], out: &mut [i16],
     }
 }
 
+/// `a * m` exactly, from four 32-bit products of 16-bit halves: what a core without a 32 x 32
+/// -> 64-bit multiply (a Cortex-M0) runs in [`requantize`] in place of the compiler's 64-bit
+/// multiply routine; every term fits its type, so it equals `a as i64 * m as i64` for every
+/// input (tested on every target against it).
+///
+/// ```
+/// use armflow_dsp::portable::product_by_halves;
+/// for (a, m) in [(i32::MIN, i32::MIN), (i32::MAX, i32::MIN), (-1, i32::MAX), (12345, -678)] {
+///     assert_eq!(product_by_halves(a, m), a as i64 * m as i64);
+/// }
+/// ```
+#[inline(always)]
+pub const fn product_by_halves(a: i32, m: i32) -> i64 {
+    let (ah, al) = (a >> 16, a & 0xffff);
+    let (mh, ml) = (m >> 16, m & 0xffff);
+    // |ah mh| <= 2^30; |ah ml| and |al mh| < 2^31; al ml < 2^32 (unsigned).
+    let high = (ah * mh) as i64;
+    let middle = (ah * ml) as i64 + (al * mh) as i64;
+    let low = (al as u32 * ml as u32) as i64;
+    (high << 32) + (middle << 16) + low
+}
+
 /// Requantises an accumulator: `round(acc * m / 2^32)` (half up: `(acc * m + 2^31) >> 32` in
 /// `i64`, a Cortex-M4's `SMMULR`), clamped into `[lo, hi]` (plain comparisons: `Ord::clamp`
 /// would link a panic for `lo > hi`).
@@ -75,12 +97,54 @@ pub fn dense(w: &[u8], init: Init<'_>, mult: &[i32], x: &[i16], out: &mut [i16],
 /// ```
 #[inline(always)]
 pub const fn requantize(acc: i32, m: i32, lo: i32, hi: i32) -> i32 {
-    let v = ((acc as i64 * m as i64 + (1 << 31)) >> 32) as i32;
+    #[cfg(not(armflow_dsp_halves))]
+    let p = acc as i64 * m as i64;
+    #[cfg(armflow_dsp_halves)]
+    let p = product_by_halves(acc, m);
+    let v = ((p + (1 << 31)) >> 32) as i32;
     if v < lo {
         lo
     } else if v > hi {
         hi
     } else {
         v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::product_by_halves;
+
+    /// The halves give the 64-bit product for the extremes and for a million pseudo-random
+    /// pairs (`SplitMix64`).
+    #[test]
+    fn the_halves_give_the_64_bit_product() {
+        let edges = [
+            i32::MIN,
+            i32::MIN + 1,
+            -65537,
+            -65536,
+            -1,
+            0,
+            1,
+            65535,
+            65536,
+            i32::MAX,
+        ];
+        for a in edges {
+            for m in edges {
+                assert_eq!(product_by_halves(a, m), a as i64 * m as i64, "{a} {m}");
+            }
+        }
+        let mut z = 0x1234_5678_u64;
+        for _ in 0..1_000_000 {
+            z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut x = z;
+            x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            x ^= x >> 31;
+            let (a, m) = (x as i32, (x >> 32) as i32);
+            assert_eq!(product_by_halves(a, m), a as i64 * m as i64, "{a} {m}");
+        }
     }
 }
