@@ -184,16 +184,10 @@ impl<const D: usize> CoreModel<D> for Quantized<D> {
         cond: &[f32],
         out: &mut [[f32; D]],
     ) -> Result<(), InferenceError> {
-        if !cond.is_empty() {
-            // Inputs shared by the whole batch (a goal): their terms summed once, same bits.
-            let fixed = self.model.condition(cond)?;
-            for (q, s) in out.iter_mut().zip(starts) {
-                *q = sampler.integrate_start(&fixed, s, &[], |_, _| {})?;
-            }
-            return Ok(());
-        }
+        // Inputs shared by the whole batch (a goal) have their terms summed once: same bits.
+        let fixed = self.model.condition(cond)?;
         for (q, s) in out.iter_mut().zip(starts) {
-            *q = sampler.integrate_start(&self.model, s, cond, |_, _| {})?;
+            *q = sampler.integrate_start(&fixed, s, &[], |_, _| {})?;
         }
         Ok(())
     }

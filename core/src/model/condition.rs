@@ -55,6 +55,54 @@ pub struct Appended<'a, V: ?Sized> {
     cond: heapless::Vec<f32, { MAX_COND as usize }>,
 }
 
+/// Fixed conditioning inputs, checked: `width` values (at most [`MAX_COND`]), all finite.
+///
+/// # Errors
+/// As [`Condition::condition`].
+pub(crate) fn fixed_inputs(
+    cond: &[f32],
+    width: usize,
+) -> Result<heapless::Vec<f32, { MAX_COND as usize }>, InferenceError> {
+    let wrong = InferenceError::CondLength {
+        expected: width,
+        found: cond.len(),
+    };
+    if cond.len() != width {
+        return Err(wrong);
+    }
+    if cond.iter().any(|v| !v.is_finite()) {
+        return Err(InferenceError::NonFinite);
+    }
+    heapless::Vec::from_slice(cond).map_err(|_| wrong)
+}
+
+/// Calls `f` with `head` followed by `tail` (on the stack, at most [`MAX_COND`] values; `head`
+/// itself when `tail` is empty).
+///
+/// # Errors
+/// [`InferenceError::CondLength`] when the two are longer than [`MAX_COND`], else `f`'s.
+pub(crate) fn with_joined<R>(
+    head: &[f32],
+    tail: &[f32],
+    f: impl FnOnce(&[f32]) -> Result<R, InferenceError>,
+) -> Result<R, InferenceError> {
+    if tail.is_empty() {
+        return f(head);
+    }
+    let width = head.len() + tail.len();
+    let mut full = [0.0f32; MAX_COND as usize];
+    let Some(slots) = full.get_mut(..width) else {
+        return Err(InferenceError::CondLength {
+            expected: MAX_COND as usize,
+            found: width,
+        });
+    };
+    let (h, t) = slots.split_at_mut(head.len());
+    h.copy_from_slice(head);
+    t.copy_from_slice(tail);
+    f(slots)
+}
+
 impl<'a, V: ?Sized> Appended<'a, V> {
     /// `field` with `cond` appended to its conditioning inputs; checks that `cond` is finite
     /// and that it is `width` values (at most [`MAX_COND`]).
@@ -62,36 +110,17 @@ impl<'a, V: ?Sized> Appended<'a, V> {
     /// # Errors
     /// As [`Condition::condition`].
     pub fn new(field: &'a V, cond: &[f32], width: usize) -> Result<Self, InferenceError> {
-        let wrong = InferenceError::CondLength {
-            expected: width,
-            found: cond.len(),
-        };
-        if cond.len() != width {
-            return Err(wrong);
-        }
-        if cond.iter().any(|v| !v.is_finite()) {
-            return Err(InferenceError::NonFinite);
-        }
-        let cond = heapless::Vec::from_slice(cond).map_err(|_| wrong)?;
-        Ok(Self { field, cond })
+        Ok(Self {
+            field,
+            cond: fixed_inputs(cond, width)?,
+        })
     }
 }
 
 impl<V: VelocityField<D> + ?Sized, const D: usize> VelocityField<D> for Appended<'_, V> {
     /// The field's velocity for `code` followed by the fixed inputs.
     fn velocity(&self, x: &SVector<f32, D>, code: &[f32], t: f32) -> Velocity<D> {
-        let width = code.len() + self.cond.len();
-        let mut full = [0.0f32; MAX_COND as usize];
-        let Some(slots) = full.get_mut(..width) else {
-            return Err(InferenceError::CondLength {
-                expected: MAX_COND as usize,
-                found: width,
-            });
-        };
-        let (head, tail) = slots.split_at_mut(code.len());
-        head.copy_from_slice(code);
-        tail.copy_from_slice(&self.cond);
-        self.field.velocity(x, &full[..width], t)
+        with_joined(code, &self.cond, |full| self.field.velocity(x, full, t))
     }
 
     fn components(&self) -> Option<Components<'_>> {

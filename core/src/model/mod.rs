@@ -8,7 +8,7 @@ use crate::solver::Solver;
 use nalgebra::SVector;
 
 mod batch;
-mod condition;
+pub(crate) mod condition;
 pub mod dense;
 pub(crate) mod shape;
 pub use batch::{Accumulate, Exact, LANES, Lanes};

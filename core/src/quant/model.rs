@@ -277,7 +277,7 @@ where
         t: f32,
         mut layer: impl FnMut(usize, &[i16]),
     ) -> Result<SVector<f32, D>, InferenceError> {
-        self.run(x, Input::Cond(cond), t, Some(&mut layer))
+        self.run(x, cond, None, t, Some(&mut layer))
     }
 
     /// The input layer from accumulators starting at `init`, into `h`.
@@ -387,49 +387,40 @@ where
     pub fn condition(&self, cond: &[f32]) -> Result<Conditioned<'_, S, D, Z>, InferenceError> {
         let k = self.shape.components();
         let want = (self.layout.quant.arch.cond as usize).saturating_sub(k);
-        if cond.len() != want {
-            return Err(InferenceError::CondLength {
-                expected: want,
-                found: cond.len(),
-            });
-        }
-        if cond.iter().any(|v| !v.is_finite()) {
-            return Err(InferenceError::NonFinite);
-        }
-        let mut sums = self.shape.wide_zero();
-        self.add_columns(cond, k, &mut sums);
+        let kept = crate::model::condition::fixed_inputs(cond, want)?;
         // Inputs that are all zero, or one 1.0 among zeros, can make the whole input a one-hot
         // code, whose column the model adds exactly, not through `f32`: those are evaluated
-        // with the whole input (a copy is kept), so that the bits stay the model's.
+        // with the whole input, so that the bits stay the model's.
         let mut nonzero = cond.iter().filter(|&&v| v != 0.0);
-        let plain = match (nonzero.next(), nonzero.next()) {
+        let whole = match (nonzero.next(), nonzero.next()) {
             (None, _) => true,
             (Some(&v), None) => v == 1.0,
             _ => false,
         };
-        let kept = heapless::Vec::from_slice(cond).map_err(|_| InferenceError::CondLength {
-            expected: crate::arch::MAX_COND as usize,
-            found: cond.len(),
-        })?;
+        let inputs = if whole {
+            Kept::Whole(kept)
+        } else {
+            let mut sums = self.shape.wide_zero();
+            self.add_columns(cond, k, &mut sums);
+            Kept::Sums(sums)
+        };
         Ok(Conditioned {
             model: self,
-            sums,
-            cond: kept,
-            plain,
+            inputs,
         })
     }
 
+    /// One evaluation for the conditioning input `cond`: the whole input, or, with `fixed`
+    /// (the sums [`condition`](Self::condition) made of the caller's inputs), the component's
+    /// code alone.
     fn run(
         &self,
         x: &[f32; D],
-        input: Input<'_, Z::Wide>,
+        cond: &[f32],
+        fixed: Option<&Z::Wide>,
         t: f32,
         mut layer: Option<LayerObserver<'_>>,
     ) -> Result<SVector<f32, D>, InferenceError> {
-        let (cond, fixed) = match input {
-            Input::Cond(cond) => (cond, None),
-            Input::Fixed { code, sums } => (code, Some(sums)),
-        };
         let want = match fixed {
             None => self.layout.quant.arch.cond as usize,
             Some(_) => self.shape.components(),
@@ -509,7 +500,7 @@ where
 {
     /// One network evaluation in integers (see [`QuantInner`]).
     fn velocity(&self, x: &SVector<f32, D>, cond: &[f32], t: f32) -> Velocity<D> {
-        self.run(&(*x).into(), Input::Cond(cond), t, None)
+        self.run(&(*x).into(), cond, None, t, None)
     }
 
     fn components(&self) -> Option<Components<'_>> {
@@ -536,17 +527,16 @@ where
     }
 }
 
-/// What an evaluation's input layer starts from besides the time point.
-enum Input<'a, W> {
-    /// The whole conditioning input (a component's code, then the caller's inputs).
-    Cond(&'a [f32]),
-    /// A component's code (empty without a table) and the caller's inputs summed already.
-    Fixed {
-        /// The code.
-        code: &'a [f32],
-        /// The sums [`QuantInner::condition`] made.
-        sums: &'a W,
-    },
+/// What a [`Conditioned`] field keeps of its fixed inputs.
+// One value a request, on the stack: the core has no heap to box the larger variant in.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug)]
+enum Kept<W> {
+    /// Their terms of the input layer, per channel.
+    Sums(W),
+    /// The inputs themselves, when they could make the whole input a one-hot code (see
+    /// [`QuantInner::condition`]).
+    Whole(heapless::Vec<f32, { crate::arch::MAX_COND as usize }>),
 }
 
 /// A quantised model with the caller's conditioning inputs fixed ([`QuantInner::condition`]):
@@ -575,12 +565,7 @@ enum Input<'a, W> {
 #[derive(Clone, Debug)]
 pub struct Conditioned<'m, S, const D: usize, Z: QuantShape> {
     model: &'m QuantInner<S, D, Z>,
-    /// The fixed inputs' terms of the input layer, per channel.
-    sums: Z::Wide,
-    /// The fixed inputs.
-    cond: heapless::Vec<f32, { crate::arch::MAX_COND as usize }>,
-    /// Whether they are all zero or one 1.0 among zeros (evaluated with the whole input).
-    plain: bool,
+    inputs: Kept<Z::Wide>,
 }
 
 impl<S, const D: usize, Z: QuantShape> VelocityField<D> for Conditioned<'_, S, D, Z>
@@ -590,27 +575,13 @@ where
     /// One network evaluation of the model for `code` (a component's one-hot code, or empty)
     /// followed by the fixed inputs.
     fn velocity(&self, x: &SVector<f32, D>, code: &[f32], t: f32) -> Velocity<D> {
-        if self.plain {
-            let width = code.len() + self.cond.len();
-            let mut full = [0.0f32; crate::arch::MAX_COND as usize];
-            let Some(slots) = full.get_mut(..width) else {
-                return Err(InferenceError::CondLength {
-                    expected: crate::arch::MAX_COND as usize,
-                    found: width,
-                });
-            };
-            let (head, tail) = slots.split_at_mut(code.len());
-            head.copy_from_slice(code);
-            tail.copy_from_slice(&self.cond);
-            return self
-                .model
-                .run(&(*x).into(), Input::Cond(&full[..width]), t, None);
+        let x = (*x).into();
+        match &self.inputs {
+            Kept::Sums(sums) => self.model.run(&x, code, Some(sums), t, None),
+            Kept::Whole(cond) => crate::model::condition::with_joined(code, cond, |full| {
+                self.model.run(&x, full, None, t, None)
+            }),
         }
-        let input = Input::Fixed {
-            code,
-            sums: &self.sums,
-        };
-        self.model.run(&(*x).into(), input, t, None)
     }
 
     fn components(&self) -> Option<Components<'_>> {

@@ -215,8 +215,10 @@ pub(crate) fn reach_one(
 /// leaves at most a block's remainder unused (its cost is in the timing).
 #[derive(Default)]
 struct Pool {
-    /// Integrated candidates not handed out yet, `D` values each, the next last.
-    ready: Vec<f32>,
+    /// The last block integrated, `D` values a candidate.
+    block: Vec<f32>,
+    /// Candidates of it handed out.
+    used: usize,
     /// Candidates integrated for this request so far.
     drawn: u32,
 }
@@ -230,7 +232,7 @@ impl Pool {
     const BLOCK: u32 = 8;
 
     /// The request's next candidate into `q`, integrating the next block (at most `budget`
-    /// candidates in all) when none is ready.
+    /// candidates in all) when this one is used up.
     fn next(
         &mut self,
         w: &LoadedWeights,
@@ -241,23 +243,21 @@ impl Pool {
         q: &mut [f32],
     ) -> Result<(), armflow_core::InferenceError> {
         let d = q.len();
-        if self.ready.is_empty() {
+        if self.used * d == self.block.len() {
             let n = Self::BLOCK.min(budget.saturating_sub(self.drawn)).max(1) as usize;
             let mut x0 = vec![0.0f32; n * d];
             let components: Vec<_> = x0
                 .chunks_exact_mut(d)
                 .map(|x| w.field.start(rng, x))
                 .collect();
-            let mut out = vec![0.0f32; n * d];
+            self.block = vec![0.0f32; n * d];
             w.field
-                .integrate_batch(sampler, &x0, &components, cond, &mut out)?;
-            // Handed out from the end: reversed, so the first drawn goes first.
-            self.ready = out.chunks_exact(d).rev().flatten().copied().collect();
+                .integrate_batch(sampler, &x0, &components, cond, &mut self.block)?;
+            self.used = 0;
             self.drawn += n as u32;
         }
-        let at = self.ready.len() - d;
-        q.copy_from_slice(&self.ready[at..]);
-        self.ready.truncate(at);
+        q.copy_from_slice(&self.block[self.used * d..(self.used + 1) * d]);
+        self.used += 1;
         Ok(())
     }
 }
