@@ -4,6 +4,7 @@
 Usage: bench/report.py OUT_DIR > BENCHMARKS.md    (Python 3, standard library only)
        bench/report.py --capacity CAPACITY_DIR      (the capacity section alone)
        bench/report.py --reach REACH_DIR            (the reach section alone)
+       bench/report.py --screen SCREEN_DIR          (the screening section alone)
 
 Reads OUT_DIR/machine.txt, OUT_DIR/criterion.log (the `armflow-bench {json}` lines),
 OUT_DIR/eval/*.json (`armflow eval --json`), OUT_DIR/m4/*.json (`firmware-sim/qemu.sh`), and
@@ -928,6 +929,7 @@ def main():
     )
     w("")
     p.extend(reach_section(os.path.join(out, "reach")))
+    p.extend(screen_section(os.path.join(out, "screen")))
     p.extend(capacity_section(os.environ.get("CAPACITY_OUT", os.path.join(ROOT, "target", "capacity"))))
     p.extend(ceiling_section(os.environ.get("CEILING_OUT", os.path.join(ROOT, "target", "ceiling"))))
     w("## CI")
@@ -941,6 +943,88 @@ def main():
     print("\n".join(p))
 
 
+SCREEN_SCENES = [
+    ("seed", "two-link"), ("three-link", "three-link"), ("four-link", "four-link"),
+    ("eight-link", "eight-link"), ("cluttered", "cluttered"), ("panda-shelf", "panda-shelf"),
+    ("ur5-cell", "ur5-cell"), ("iiwa-cell", "iiwa-cell"),
+]
+
+
+def screen_section(d):
+    """The "Screening" section: bench/screen.sh's screens and each model with and without one."""
+    p = []
+    w = p.append
+    w("## Screening: a collision classifier in front of the sampler")
+    w("")
+    w(
+        "`bench/screen.sh`: for each shipped model, `armflow screen` trains a collision screen "
+        "(64 x 2, ReLU, 400,000 labelled configurations, half uniform and half the model's own "
+        "samples, 10,000 steps; its probability threshold chosen on 20,000 fresh model samples as "
+        "the highest of 0.3-0.9 whose passed samples keep the TV and coverage within 0.02 of "
+        "their floors), then `armflow eval --seeds 0,1,2` (10,000 samples a seed) runs the model "
+        "without it and with it (`--screen`, at most 8 candidates a sample). Free rate: mean over "
+        "the three seeds, range in brackets; TV and coverage are the pair figures on more than "
+        "two joints, each minus its floor. Cost: network evaluations and screen scores per "
+        "sample handed out, in multiply-accumulates."
+    )
+    w("")
+    table_head(
+        w,
+        "| scene | weights | screen (params, p) | free, plain | free, screened | "
+        "TV - floor, plain / screened | cov. - floor, plain / screened | "
+        "candidates per sample | MACs per sample, plain / screened |",
+        "lllrrllrr",
+    )
+    def spread(s):
+        return f"{100 * s['mean']:.2f}% ({100 * s['min']:.2f}-{100 * s['max']:.2f})"
+    for scene, stem in SCREEN_SCENES:
+        sj = os.path.join(d, f"{stem}-screen.json")
+        if not os.path.exists(sj):
+            continue
+        sr = json.load(open(sj))
+        for kind in ("f32", "int8"):
+            pj = os.path.join(d, f"{stem}-{kind}-plain.json")
+            qj = os.path.join(d, f"{stem}-{kind}-screened.json")
+            try:
+                a, b = json.load(open(pj)), json.load(open(qj))
+            except (OSError, ValueError):
+                continue
+            run = b["runs"][0]
+            nfe = run["nfe"]
+            sc = run["screen"]
+            c = b["candidates_per_sample"]["mean"]
+            plain_macs = nfe * sc["model_macs"]
+            screened_macs = c * (nfe * sc["model_macs"] + sc["macs"])
+            w(
+                f"| {scene} | {kind} | {sr['params']:,}, {sr['threshold']} | {spread(a['free_rate'])} | "
+                f"{spread(b['free_rate'])} | {a['tv_above_floor']['mean']:+.4f} / {b['tv_above_floor']['mean']:+.4f} | "
+                f"{a['coverage_above_floor']['mean']:+.4f} / {b['coverage_above_floor']['mean']:+.4f} | "
+                f"{c:.3f} | {plain_macs:,.0f} / {screened_macs:,.0f} |"
+            )
+    w("")
+    w("The screens themselves (`armflow screen --json`, judged on 20,000 fresh configurations of each kind):")
+    w("")
+    table_head(
+        w,
+        "| scene | training s | accuracy, uniform | accuracy, model samples | "
+        "model samples free | kept / kept free at the chosen p |",
+        "lrrrrl",
+    )
+    for scene, stem in SCREEN_SCENES:
+        sj = os.path.join(d, f"{stem}-screen.json")
+        if not os.path.exists(sj):
+            continue
+        sr = json.load(open(sj))
+        row = next((t for t in sr["thresholds"] if t["threshold"] == sr["threshold"]), None)
+        kept = f"{100 * row['kept']:.1f}% / {100 * row['kept_free']:.2f}%" if row else ""
+        w(
+            f"| {scene} | {sr['train_seconds']:.0f} | {100 * sr['uniform_accuracy']:.2f}% | "
+            f"{100 * sr['model_accuracy']:.2f}% | {100 * sr['model_free']:.2f}% | {kept} |"
+        )
+    w("")
+    return p
+
+
 if __name__ == "__main__":
     if len(sys.argv) == 3 and sys.argv[1] == "--capacity":
         print("\n".join(capacity_section(sys.argv[2])))
@@ -948,5 +1032,7 @@ if __name__ == "__main__":
         print("\n".join(ceiling_section(sys.argv[2])))
     elif len(sys.argv) == 3 and sys.argv[1] == "--reach":
         print("\n".join(reach_section(sys.argv[2])))
+    elif len(sys.argv) == 3 and sys.argv[1] == "--screen":
+        print("\n".join(screen_section(sys.argv[2])))
     else:
         main()

@@ -175,6 +175,7 @@ stamp "machine facts"
 
 stamp "reach: goal-conditioned models against random-restart damped least squares"
 REACH_OUT="$out/reach" ARMFLOW="$armflow" bench/reach.sh
+SCREEN_OUT="$out/screen" ARMFLOW="$armflow" bench/screen.sh
 
 capacity="${CAPACITY_OUT:-$root/target/capacity}"
 if [[ "${ARMFLOW_BENCH_CAPACITY:-0}" == 1 ]]; then

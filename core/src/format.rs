@@ -56,9 +56,9 @@ pub struct Header {
 }
 
 /// A cursor over the file's bytes that turns postcard errors into [`DecodeError::Malformed`].
-struct Reader<'a> {
-    bytes: &'a [u8],
-    at: usize,
+pub(crate) struct Reader<'a> {
+    pub(crate) bytes: &'a [u8],
+    pub(crate) at: usize,
 }
 
 /// The bytes of `v`'s shortest varint: seven bits a byte.
@@ -77,7 +77,7 @@ pub(crate) const fn varint_len(v: u32) -> usize {
 macro_rules! reads {
     ($($name:ident -> $t:ty),* $(,)?) => {
         $(
-            fn $name(&mut self, what: &'static str) -> Result<$t, DecodeError> {
+            pub(crate) fn $name(&mut self, what: &'static str) -> Result<$t, DecodeError> {
                 let rest = self.bytes.get(self.at..).unwrap_or(&[]);
                 match postcard::take_from_bytes::<$t>(rest) {
                     Ok((v, tail)) => {
@@ -109,7 +109,7 @@ impl Reader<'_> {
     /// A `u32` varint in its shortest form: postcard reads a varint padded with `0x80`
     /// bytes as the same number, which would give one file two encodings; the encoder writes
     /// the shortest, so the decoder refuses any other.
-    fn varint32(&mut self, what: &'static str) -> Result<u32, DecodeError> {
+    pub(crate) fn varint32(&mut self, what: &'static str) -> Result<u32, DecodeError> {
         let at = self.at;
         let rest = self.bytes.get(at..).unwrap_or(&[]);
         match postcard::take_from_bytes::<u32>(rest) {
@@ -121,7 +121,7 @@ impl Reader<'_> {
         }
     }
 
-    fn code<T>(
+    pub(crate) fn code<T>(
         &mut self,
         field: &'static str,
         parse: impl Fn(u8) -> Option<T>,
@@ -135,7 +135,7 @@ impl Reader<'_> {
 
     /// Refuses a payload the reads have not consumed to its end, naming `what` is off.
     #[inline(always)]
-    fn expect_end(&self, what: &'static str) -> Result<(), DecodeError> {
+    pub(crate) fn expect_end(&self, what: &'static str) -> Result<(), DecodeError> {
         if self.at != self.bytes.len() {
             return Err(DecodeError::Malformed {
                 offset: self.at,
@@ -192,19 +192,19 @@ fn read_header_of(bytes: &[u8], expected: u16) -> Result<Header, DecodeError> {
 
 /// What [`check_envelope`] finds around the header: the preamble's fields and the CRC-checked
 /// body (the file without its four-byte trailer).
-struct Envelope<'a> {
-    version: u16,
-    file_len: usize,
-    crc: u32,
-    body: &'a [u8],
+pub(crate) struct Envelope<'a> {
+    pub(crate) version: u16,
+    pub(crate) file_len: usize,
+    pub(crate) crc: u32,
+    pub(crate) body: &'a [u8],
     /// Byte offset of the header's first field, just past the preamble.
-    header_at: usize,
+    pub(crate) header_at: usize,
 }
 
 /// Checks the magic, version and length in front of the header and the CRC over the whole
 /// file, so that no header field is trusted before the checksum is.
 #[inline(always)]
-fn check_envelope(bytes: &[u8], expected: u16) -> Result<Envelope<'_>, DecodeError> {
+pub(crate) fn check_envelope(bytes: &[u8], expected: u16) -> Result<Envelope<'_>, DecodeError> {
     const PREAMBLE: usize = 4 + 1 + 4; // magic, one-byte version varint, length
     check_magic(bytes)?;
     let truncated = DecodeError::Truncated {
@@ -619,13 +619,13 @@ pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, crate:
 
 /// Appends postcard encodings to a buffer, one concrete type per method (no serde bound named).
 #[cfg(feature = "alloc")]
-struct Writer(alloc::vec::Vec<u8>);
+pub(crate) struct Writer(pub(crate) alloc::vec::Vec<u8>);
 
 #[cfg(feature = "alloc")]
 macro_rules! writes {
     ($($name:ident($t:ty)),* $(,)?) => {
         $(
-            fn $name(&mut self, v: $t) {
+            pub(crate) fn $name(&mut self, v: $t) {
                 // Writing into a growable buffer cannot fail for these types.
                 if let Ok(b) = postcard::to_extend(&v, core::mem::take(&mut self.0)) {
                     self.0 = b;

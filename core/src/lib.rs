@@ -25,6 +25,7 @@
 //! | [`mixture`] | the component table: drawing a component and its shifted noise |
 //! | [`solver`] | fixed-step ODE schemes and their time grids |
 //! | [`sampler`] | drawing configurations: one, or a batch into a slice |
+//! | [`screen`] | the collision screen: a classifier that sends samples it predicts to collide back for another draw |
 //! | [`format`] | the postcard weight file: decode (no heap), encode (`alloc`) |
 //! | [`quant`] | the quantised model: `i8` weights, integer layers, run in place from its file (version 2) |
 //! | [`crc`] | the weight file's CRC-32 |
@@ -75,6 +76,7 @@ pub mod reach;
 pub mod rng;
 pub mod sampler;
 pub mod scene;
+pub mod screen;
 pub mod solver;
 pub mod spatial;
 pub mod time;

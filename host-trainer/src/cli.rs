@@ -161,6 +161,9 @@ pub enum Command {
     Velocity(VelocityArgs),
     /// Quantise a model: int8 weights, integer layers (weight format version 2).
     Quantize(QuantizeArgs),
+    /// Train a collision screen for a scene: a classifier that sends samples it predicts to
+    /// collide back for another draw (a screen file, format version 3)
+    Screen(ScreenArgs),
     /// Import a robot's URDF (and SRDF) as a spatial scene: its chain, capsules fitted to its
     /// collision meshes, its disabled pairs (built with `--features urdf`).
     ImportUrdf(ImportUrdfArgs),
@@ -468,6 +471,10 @@ pub struct SampleArgs {
     /// Output CSV (default: stdout).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// A collision screen for the model's scene (`armflow screen`): candidates it refuses are
+    /// drawn again, up to its cap.
+    #[arg(long, value_name = "S.screen")]
+    pub screen: Option<PathBuf>,
 }
 
 /// `armflow eval`.
@@ -486,6 +493,13 @@ pub struct EvalArgs {
     /// (instead of `--seed`; JSON: the summary with every seed's report under `runs`).
     #[arg(long, value_name = "S1,S2,...", value_delimiter = ',', num_args = 1.., conflicts_with = "seed")]
     pub seeds: Option<Vec<u64>>,
+    /// A collision screen for the scene (`armflow screen`): the model's samples are screened
+    /// and the report gives the candidates drawn per sample.
+    #[arg(long, value_name = "S.screen")]
+    pub screen: Option<PathBuf>,
+    /// With `--screen`: its probability threshold instead of the file's (0 to 1, exclusive).
+    #[arg(long, value_name = "P", value_parser = parse_probability, requires = "screen")]
+    pub threshold: Option<f64>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -642,5 +656,71 @@ fn parse_act_bits(s: &str) -> Result<u8, String> {
         "8" => Ok(8),
         "16" => Ok(16),
         _ => Err(format!("`{s}`: expected 8 or 16")),
+    }
+}
+
+/// `armflow screen`.
+#[derive(Debug, Clone, Args)]
+pub struct ScreenArgs {
+    /// Scene file (default: the seed scene built into this binary).
+    #[arg(long, value_name = "SCENE.toml")]
+    pub scene: Option<PathBuf>,
+    /// The model whose samples make part of the training data and on whose fresh samples the
+    /// screen is judged (default: the weights built into this binary).
+    #[arg(long, value_name = "W")]
+    pub weights: Option<PathBuf>,
+    /// The screen file to write.
+    #[arg(long, value_name = "S.screen")]
+    pub out: PathBuf,
+    /// Channels of every hidden layer (1 to 256).
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub channels: u32,
+    /// Hidden blocks after the input layer (0 to 16).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(0..=16))]
+    pub blocks: u32,
+    /// Labelled configurations to train on.
+    #[arg(long, default_value_t = 400_000, value_parser = parse_n)]
+    pub data: usize,
+    /// The share of them drawn from the model (the rest uniform in the joint ranges).
+    #[arg(long, default_value_t = 0.5, value_parser = parse_share)]
+    pub model_share: f64,
+    /// Optimiser steps.
+    #[arg(long, default_value_t = 10_000, value_parser = parse_n)]
+    pub steps: usize,
+    /// Configurations per step.
+    #[arg(long, default_value_t = 512, value_parser = parse_n)]
+    pub batch: usize,
+    /// The probability of being free at or above which a sample passes (0 to 1, exclusive).
+    /// Default: chosen by measurement on fresh model samples, the highest of 0.3, 0.5, ...,
+    /// 0.9 whose screened samples keep the TV and the coverage within 0.02 of their floors
+    /// (or within 0.005 of the unscreened model's, when it is further off already).
+    #[arg(long, value_parser = parse_probability)]
+    pub threshold: Option<f64>,
+    /// The most candidates drawn for one sample (1 to 256).
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub candidates: u32,
+    /// Seed of all randomness.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses a probability strictly between 0 and 1.
+fn parse_probability(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(p) if p > 0.0 && p < 1.0 => Ok(p),
+        _ => Err(format!(
+            "`{s}`: expected a probability strictly between 0 and 1"
+        )),
+    }
+}
+
+/// Parses a share from 0 to 1.
+fn parse_share(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(p) if (0.0..=1.0).contains(&p) => Ok(p),
+        _ => Err(format!("`{s}`: expected a share from 0 to 1")),
     }
 }

@@ -14,5 +14,6 @@ pub mod plot;
 pub mod quantize;
 pub mod reach;
 pub mod sample;
+pub mod screen;
 pub mod train;
 pub mod velocity;

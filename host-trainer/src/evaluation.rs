@@ -68,6 +68,27 @@ pub struct EvalReport {
     pub pairs: Option<PairReport>,
     /// What the colliding samples hit first, for arms whose check names it (spatial arms).
     pub contacts: Option<Vec<ContactCount>>,
+    /// How the samples were screened, when they were.
+    pub screen: Option<ScreenUse>,
+}
+
+/// How a screened evaluation's samples were drawn.
+#[derive(Clone, Debug, Serialize)]
+pub struct ScreenUse {
+    /// The screen file.
+    pub file: String,
+    /// The probability threshold.
+    pub threshold: f64,
+    /// The candidate cap.
+    pub cap: u32,
+    /// Candidates drawn (and integrated) per sample handed out.
+    pub candidates_per_sample: f64,
+    /// Share of the samples the screen passed (the rest hit the cap).
+    pub passed: f64,
+    /// Multiply-accumulates of one score, beside the model's of one evaluation.
+    pub macs: usize,
+    /// The model's multiply-accumulates of one network evaluation.
+    pub model_macs: usize,
 }
 
 /// The 16 x 16 pair-histogram figures of `eval` (each joint over its own range), each beside its
@@ -225,12 +246,14 @@ pub fn evaluate(
         outside_limits,
         pairs,
         contacts,
+        screen: None,
     })
 }
 
 /// `n` samples of `weights` with `sampler` (and the conditioning inputs `cond`) for each of
 /// `seeds`, each timed and evaluated against its own seed's [`Baseline`]; with the first
-/// seed's samples (empty without seeds), for figures of the same draw.
+/// seed's samples (empty without seeds), for figures of the same draw. With a `screen`, the
+/// samples are screened ([`crate::screen::draw_screened`]) and the time includes the screen.
 pub fn evaluate_seeds(
     scene: &LoadedScene,
     weights: &LoadedWeights,
@@ -238,17 +261,36 @@ pub fn evaluate_seeds(
     cond: &[f32],
     n: usize,
     seeds: &[u64],
+    screen: Option<&crate::screen::LoadedScreen>,
 ) -> Result<(Vec<EvalReport>, Vec<f32>)> {
     let mut runs = Vec::with_capacity(seeds.len());
     let mut first = None;
     for &seed in seeds {
         let start = std::time::Instant::now();
-        let samples = crate::sampling::draw(weights, sampler, cond, n, seed)?;
+        let (samples, used) = match screen {
+            None => (
+                crate::sampling::draw(weights, sampler, cond, n, seed)?,
+                None,
+            ),
+            Some(s) => {
+                let drawn = crate::screen::draw_screened(weights, sampler, cond, s, n, seed)?;
+                let used = ScreenUse {
+                    file: s.name.clone(),
+                    threshold: 1.0 / (1.0 + f64::from(-s.arch.threshold).exp()),
+                    cap: s.arch.candidates,
+                    candidates_per_sample: drawn.candidates as f64 / n.max(1) as f64,
+                    passed: drawn.passed as f64 / n.max(1) as f64,
+                    macs: s.arch.macs(),
+                    model_macs: weights.arch().macs_per_eval(),
+                };
+                (drawn.q, Some(used))
+            }
+        };
         let seconds = start.elapsed().as_secs_f64();
         let baseline = Baseline::compute(scene, seed)?;
-        runs.push(evaluate(
-            scene, weights, sampler, &samples, seconds, &baseline,
-        )?);
+        let mut report = evaluate(scene, weights, sampler, &samples, seconds, &baseline)?;
+        report.screen = used;
+        runs.push(report);
         first.get_or_insert(samples);
     }
     Ok((runs, first.unwrap_or_default()))
@@ -345,6 +387,11 @@ impl Spread {
     pub fn signed(&self) -> String {
         format!("{:+.4} ({:+.4} to {:+.4})", self.mean, self.min, self.max)
     }
+
+    /// As a plain number with its range: `1.153 (1.149-1.158)`.
+    pub fn plain(&self) -> String {
+        format!("{:.3} ({:.3}-{:.3})", self.mean, self.min, self.max)
+    }
 }
 
 /// One model evaluated with several sampling seeds: each seed's report, and the figures people
@@ -363,6 +410,8 @@ pub struct SeedSummary {
     pub tv_above_floor: Spread,
     /// The coverage minus its floor (pair coverage on more than two joints).
     pub coverage_above_floor: Spread,
+    /// Candidates drawn per sample, for screened runs.
+    pub candidates_per_sample: Option<Spread>,
     /// The report of each seed.
     pub runs: Vec<EvalReport>,
 }
@@ -384,6 +433,11 @@ impl SeedSummary {
             uniform_free_rate: Spread::of(runs.iter().map(|r| r.uniform_free_rate)),
             tv_above_floor: Spread::of(runs.iter().map(tv)),
             coverage_above_floor: Spread::of(runs.iter().map(coverage)),
+            candidates_per_sample: runs
+                .iter()
+                .map(|r| r.screen.as_ref().map(|s| s.candidates_per_sample))
+                .collect::<Option<Vec<f64>>>()
+                .map(Spread::of),
             runs,
         }
     }
@@ -420,6 +474,10 @@ pub fn write_seed_summary(s: &SeedSummary, json: bool, out: &mut dyn Write) -> R
     writeln!(out, "uniform free rate  {}", s.uniform_free_rate.percent())?;
     writeln!(out, "{tv:<19}{}", s.tv_above_floor.signed())?;
     writeln!(out, "{cov:<19}{}", s.coverage_above_floor.signed())?;
+    if let (Some(c), Some(screen)) = (&s.candidates_per_sample, &first.screen) {
+        write_screen(screen, out)?;
+        writeln!(out, "candidates/sample  {}", c.plain())?;
+    }
     for r in &s.runs {
         writeln!(
             out,
@@ -521,11 +579,30 @@ pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<(
             .collect();
         writeln!(out, "collisions         {}", list.join(", "))?;
     }
+    if let Some(s) = &r.screen {
+        write_screen(s, out)?;
+    }
     let per = 1e6 * r.sample_seconds / r.n.max(1) as f64;
     writeln!(
         out,
         "sampling time      {:.3} s  ({per:.1} us per sample)",
         r.sample_seconds
+    )?;
+    Ok(())
+}
+
+/// The line describing a screened draw.
+fn write_screen(s: &ScreenUse, out: &mut dyn Write) -> Result<()> {
+    writeln!(
+        out,
+        "screen             {} (p >= {}, cap {}): {:.3} candidates per sample, {:.2}% passed; a score {} MACs against {} a network evaluation",
+        s.file,
+        s.threshold,
+        s.cap,
+        s.candidates_per_sample,
+        100.0 * s.passed,
+        s.macs,
+        s.model_macs
     )?;
     Ok(())
 }

@@ -23,6 +23,7 @@
 //! | [`published`] | the seed write-up's published figures, quoted beside armflow's |
 //! | [`quantize`] | post-training quantisation into the core's integer model, and loading it |
 //! | [`sampling`] | drawing many configurations through the core's sampler, on every core |
+//! | [`screen`] | collision screens: loading a screen file, screened draws in batches |
 //! | [`torch`] | converting the seed's `PyTorch` `safetensors` into the core's format |
 //! | [`train`] | conditional flow matching: the recipe, OT pairing, the network and its gradient, `AdamW`, the training loop |
 //! | [`plot`] | the PNG figures |
@@ -67,6 +68,7 @@ pub mod published;
 pub mod quantize;
 pub mod sampling;
 pub mod scene;
+pub mod screen;
 pub mod seeds;
 pub mod solver_choice;
 pub mod torch;

@@ -18,6 +18,7 @@ fn main() {
         Command::Info(a) => commands::info::run(&a),
         Command::Velocity(a) => commands::velocity::run(&a),
         Command::Quantize(a) => commands::quantize::run(&a),
+        Command::Screen(a) => commands::screen::run(&a),
         #[cfg(feature = "urdf")]
         Command::ImportUrdf(a) => commands::import_urdf::run(&a),
         #[cfg(not(feature = "urdf"))]

@@ -35,12 +35,23 @@ pub fn draw_with_components(
     n: usize,
     seed: u64,
 ) -> Result<(Vec<f32>, Option<Vec<usize>>)> {
+    draw_from(w, sampler, cond, n, &mut Prng::seed_from_u64(seed))
+}
+
+/// As [`draw_with_components`], continuing the stream `rng` (which it leaves after the `n`
+/// starts, where the next `sample` call would begin).
+pub fn draw_from(
+    w: &LoadedWeights,
+    sampler: &Sampler,
+    cond: &[f32],
+    n: usize,
+    rng: &mut Prng,
+) -> Result<(Vec<f32>, Option<Vec<usize>>)> {
     let d = w.joints();
-    let mut rng = Prng::seed_from_u64(seed);
     let mut noise = vec![0.0f32; n * d];
     let mut labels = Vec::with_capacity(n);
     for x0 in noise.chunks_exact_mut(d) {
-        labels.push(w.field.start(&mut rng, x0));
+        labels.push(w.field.start(rng, x0));
     }
     let mut out = vec![0.0f32; n * d];
     let threads = std::thread::available_parallelism()

@@ -26,6 +26,10 @@ pub enum Stream {
     Goals = 10,
     /// The configurations whose tool goals calibrate a goal-conditioned model's quantisation.
     Calibration = 11,
+    /// The labelled configurations a collision screen is trained on.
+    ScreenData = 12,
+    /// The fresh labelled configurations a screen is judged and its threshold chosen on.
+    ScreenCheck = 13,
 }
 
 /// `SplitMix64`'s finaliser: a bijection that scatters nearby inputs.

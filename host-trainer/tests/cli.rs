@@ -454,3 +454,99 @@ fn demo_reports_over_seeds_and_writes_the_figures() {
         .collect();
     assert!(leftovers.is_empty());
 }
+
+/// `armflow screen` and `--screen`: a small screen trained on the seed scene screens the
+/// default model's samples (all free, the report says how many candidates it drew); bad input
+/// is one line, exit 2, nothing written.
+#[test]
+fn screen_trains_screens_and_refuses_bad_input_in_one_line() {
+    let d = scratch("screen");
+    let s = d.join("seed.screen");
+    let s_str = s.to_str().unwrap();
+    let o = armflow(&[
+        "screen",
+        "--out",
+        s_str,
+        "--channels",
+        "16",
+        "--blocks",
+        "1",
+        "--data",
+        "20000",
+        "--steps",
+        "4000",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["params"], 16 * 4 + 16 + 16 * 16 + 16 + 16 + 1);
+    assert!(r["uniform_accuracy"].as_f64().unwrap() > 0.85, "{r}");
+    let o = armflow(&["eval", "--screen", s_str, "--n", "2000", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = e["screen"]["candidates_per_sample"].as_f64().unwrap();
+    assert!((1.0..1.2).contains(&c), "{e}");
+    let o = armflow(&["sample", "--screen", s_str, "--n", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 6);
+    // Bad input: a missing screen, a flow file as a screen, a screen of another joint count,
+    // a threshold out of range, a goal model; each one line, exit 2, and no file written.
+    let missing = d.join("missing.screen");
+    let three = d.join("three.screen");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["eval", "--screen", missing.to_str().unwrap()],
+            "cannot read",
+        ),
+        (
+            vec!["eval", "--screen", "../weights/two-link.postcard"],
+            "version",
+        ),
+        (
+            vec!["eval", "--screen", s_str, "--threshold", "1.5"],
+            "probability",
+        ),
+        (
+            vec![
+                "screen",
+                "--out",
+                three.to_str().unwrap(),
+                "--threshold",
+                "0",
+            ],
+            "probability",
+        ),
+        (
+            vec![
+                "screen",
+                "--scene",
+                "../scenes/panda-shelf.toml",
+                "--weights",
+                "../weights/panda-shelf.pose.postcard",
+                "--out",
+                three.to_str().unwrap(),
+            ],
+            "goal-conditioned",
+        ),
+        (
+            vec![
+                "screen",
+                "--scene",
+                "../scenes/three-link.toml",
+                "--out",
+                three.to_str().unwrap(),
+            ],
+            "joints",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = armflow(&args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        // One line, or clap's usage error: its line, then its pointer to --help.
+        let usage = e.contains("For more information, try '--help'");
+        assert!(usage || e.lines().count() == 1, "{args:?}: {e}");
+        assert!(e.lines().next().unwrap().contains(needle), "{args:?}: {e}");
+        assert!(!three.exists());
+    }
+}

@@ -39,6 +39,7 @@ fn sample_is_the_cores_sampler_and_deterministic() {
         model: model(11),
         n: 50,
         out: None,
+        screen: None,
     };
     let mut a = Vec::new();
     sample::run_to(&args, &mut a).unwrap();
@@ -68,6 +69,7 @@ fn sample_is_the_cores_sampler_and_deterministic() {
     let out = d.path().join("s.csv");
     sample::run(&SampleArgs {
         out: Some(out.clone()),
+        screen: None,
         ..args
     })
     .unwrap();
@@ -83,6 +85,8 @@ fn eval_json_has_the_promised_keys_and_is_deterministic() {
         n: 400,
         seeds: None,
         json: true,
+        screen: None,
+        threshold: None,
     };
     let run = || {
         let r = eval::evaluate(&args).unwrap();
@@ -133,6 +137,8 @@ fn mismatched_joints_and_bad_input_are_input_errors() {
         n: 10,
         seeds: None,
         json: false,
+        screen: None,
+        threshold: None,
     };
     let e = eval::evaluate(&args).unwrap_err();
     assert_eq!(exit_code(&e), 2);
@@ -236,6 +242,8 @@ fn wider_arms_run_end_to_end() {
         n: 100,
         seeds: None,
         json: true,
+        screen: None,
+        threshold: None,
     };
     let r = eval::evaluate(&args).unwrap();
     assert_eq!(r.nfe, 16);
@@ -315,6 +323,7 @@ fn import_torch_of_the_seed_shape_runs_through_the_cli() {
             model: m,
             n: 3,
             out: None,
+            screen: None,
         },
         &mut csv,
     )

@@ -100,6 +100,8 @@ fn eval_and_info_take_a_quantised_file() {
         n: 2_000,
         seeds: None,
         json: true,
+        screen: None,
+        threshold: None,
     })
     .unwrap();
     assert!(r.free_rate > 0.98, "{}", r.free_rate);

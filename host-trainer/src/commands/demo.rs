@@ -57,7 +57,7 @@ pub fn demo(args: &DemoArgs, out: &mut dyn Write) -> Result<DemoReport> {
     let d = scene.joints();
     // Every seed's samples are evaluated; the figures show the first PLOT_SAMPLES of the first
     // seed's stream (drawn again only when the evaluation took fewer).
-    let (runs, samples) = evaluate_seeds(&scene, &w, &sampler, &cond, args.n, &args.seeds)?;
+    let (runs, samples) = evaluate_seeds(&scene, &w, &sampler, &cond, args.n, &args.seeds, None)?;
     let uniform_free_rate = runs[0].uniform_free_rate;
     let eval = SeedSummary::of(runs);
     let seed = args.seeds[0];

@@ -24,7 +24,19 @@ pub fn evaluate_seeds(args: &EvalArgs, seeds: &[u64]) -> Result<Vec<EvalReport>>
     }
     let sampler = w.sampler(args.model.solver, args.model.steps)?;
     let cond = w.cond(crate::cli::Cond::values(&args.model.cond))?;
-    let (runs, _) = evaluation::evaluate_seeds(&scene, &w, &sampler, &cond, args.n, seeds)?;
+    let screen = match &args.screen {
+        None => None,
+        Some(path) => {
+            let mut s = crate::screen::LoadedScreen::load(path)?;
+            s.check_weights(&w)?;
+            if let Some(p) = args.threshold {
+                s = s.with_threshold(p)?;
+            }
+            Some(s)
+        }
+    };
+    let (runs, _) =
+        evaluation::evaluate_seeds(&scene, &w, &sampler, &cond, args.n, seeds, screen.as_ref())?;
     Ok(runs)
 }
 

@@ -11,7 +11,14 @@ pub fn run_to(args: &SampleArgs, out: &mut dyn Write) -> Result<()> {
     let w = LoadedWeights::load(args.model.weights.as_deref())?;
     let sampler = w.sampler(args.model.solver, args.model.steps)?;
     let cond = w.cond(crate::cli::Cond::values(&args.model.cond))?;
-    let flat = draw(&w, &sampler, &cond, args.n, args.model.seed)?;
+    let flat = match &args.screen {
+        None => draw(&w, &sampler, &cond, args.n, args.model.seed)?,
+        Some(path) => {
+            let screen = crate::screen::LoadedScreen::load(path)?;
+            screen.check_weights(&w)?;
+            crate::screen::draw_screened(&w, &sampler, &cond, &screen, args.n, args.model.seed)?.q
+        }
+    };
     let d = w.joints();
     crate::csv::write_rows(out, &crate::csv::header("theta", d), &flat, d)
 }

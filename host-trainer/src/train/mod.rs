@@ -25,6 +25,7 @@ pub mod adamw;
 pub mod net;
 mod pairing;
 mod recipe;
+pub mod screen;
 
 pub use net::forward_batch;
 pub use pairing::{distance_sq, joint_diff, ot_pairs, ot_pairs_by_component};

@@ -47,7 +47,7 @@ const fn slot(layer: Layer, blocks: usize) -> usize {
 
 /// `c = a b + beta c` for row-major `a` (`m x k`, or `k x m` read transposed when `ta`), `b`
 /// (`k x n`, or `n x k` when `tb`) and `c` (`m x n`).
-fn gemm(
+pub(super) fn gemm(
     (m, k, n): (usize, usize, usize),
     a: &[f32],
     ta: bool,
@@ -67,7 +67,7 @@ fn gemm(
 }
 
 /// Adds each column of `g` (`rows x cols`, row-major) into `out` (`cols`).
-fn column_sums(g: &[f32], cols: usize, out: &mut [f32]) {
+pub(super) fn column_sums(g: &[f32], cols: usize, out: &mut [f32]) {
     out.fill(0.0);
     for row in g.chunks_exact(cols) {
         for (o, x) in out.iter_mut().zip(row) {

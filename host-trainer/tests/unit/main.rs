@@ -29,6 +29,7 @@ mod plot_loss;
 mod plot_spatial;
 mod sampling;
 mod scene;
+mod screen;
 mod seeds;
 mod solver_choice;
 mod torch;
