@@ -30,7 +30,10 @@
 //! 1000), `ARMFLOW_IMAGE_SAMPLES` (samples whose bits the image prints, default 100),
 //! `ARMFLOW_IMAGE_BASELINE` (free configurations of the rejection baseline, default 1000),
 //! `ARMFLOW_IMAGE_GOALS` (a pose-goal CSV: the image serves reach requests for them instead of
-//! ticks; needs goal-conditioned weights and a spatial scene).
+//! ticks; needs goal-conditioned weights and a spatial scene), `ARMFLOW_SCREEN` (a screen file,
+//! `armflow screen`: the image's loop puts every model draw to it before the exact check; sets
+//! cfg `armflow_screen` and writes `screen.rs`, its architecture and parameters decoded by the
+//! core's screen decoder into a `static` in flash; empty without it).
 use armflow_core::format::{self, Header};
 use armflow_core::quant::QuantArch;
 use armflow_core::{Arch, DecodeError};
@@ -72,7 +75,81 @@ fn main() {
     }
     fs::write(inputs.out.join("built.rs"), built_rs(&inputs, &decoded)).unwrap();
     fs::write(inputs.out.join("weights.rs"), weights_rs(&decoded.params)).unwrap();
+    println!("cargo:rustc-check-cfg=cfg(armflow_screen)");
+    let screen = screen_rs(&inputs, &decoded).unwrap_or_else(|why| {
+        eprintln!("error: ARMFLOW_SCREEN: {why}");
+        std::process::exit(1)
+    });
+    if !screen.is_empty() {
+        println!("cargo:rustc-cfg=armflow_screen");
+    }
+    fs::write(inputs.out.join("screen.rs"), screen).unwrap();
     thumb_linker(&inputs.manifest, &inputs.out);
+}
+
+/// `screen.rs`: the screen of `ARMFLOW_SCREEN` (none: empty), decoded by the core's screen
+/// decoder, as its architecture and one `static` of its parameters.
+fn screen_rs(inputs: &Inputs, decoded: &Decoded) -> Result<String, String> {
+    use armflow_core::screen::format as screen_format;
+    let root = inputs.manifest.parent().unwrap();
+    println!("cargo:rerun-if-env-changed=ARMFLOW_SCREEN");
+    let Some(path) = env::var_os("ARMFLOW_SCREEN").map(|p| root.join(p)) else {
+        return Ok(String::new());
+    };
+    println!("cargo:rerun-if-changed={}", path.display());
+    let bytes = fs::read(&path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let h = screen_format::read_header(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    let a = h.arch;
+    if a.joints != decoded.arch.joints {
+        return Err(format!(
+            "{}: a screen for {} joints, the weights have {}",
+            path.display(),
+            a.joints,
+            decoded.arch.joints
+        ));
+    }
+    if decoded.arch.goal.is_some() {
+        return Err("a goal-conditioned model's draws are refined, not screened".into());
+    }
+    let mut params = vec![0.0f32; a.param_count()];
+    screen_format::read_params(&bytes, &h, &mut params)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    a.check_params(&params)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let activation = match a.activation {
+        armflow_core::Activation::Relu => "Relu",
+        armflow_core::Activation::Silu => "Silu",
+        armflow_core::Activation::SiluFast => "SiluFast",
+    };
+    let mut p = String::new();
+    writeln!(
+        p,
+        "/// The screen of `ARMFLOW_SCREEN` ({}).",
+        path.display()
+    )
+    .unwrap();
+    writeln!(
+        p,
+        "const SCREEN_ARCH: armflow_core::screen::ScreenArch = armflow_core::screen::ScreenArch {{ joints: {}, channels: {}, blocks: {}, activation: armflow_core::Activation::{activation}, threshold: f32::from_bits({:#010x}), candidates: {} }};",
+        a.joints,
+        a.channels,
+        a.blocks,
+        a.threshold.to_bits(),
+        a.candidates
+    )
+    .unwrap();
+    writeln!(
+        p,
+        "/// Its parameters, decoded at build time: `.rodata`, no RAM copy."
+    )
+    .unwrap();
+    writeln!(p, "static SCREEN_WEIGHTS: [f32; {}] = [", params.len()).unwrap();
+    for chunk in params.chunks(8) {
+        let row: Vec<String> = chunk.iter().map(|v| format!("{v:?}")).collect();
+        writeln!(p, "    {},", row.join(", ")).unwrap();
+    }
+    writeln!(p, "];").unwrap();
+    Ok(p)
 }
 
 /// A build-time setting of the image: a `u64` or `u32` constant of `built.rs` read from the

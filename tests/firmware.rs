@@ -164,7 +164,7 @@ fn image_on(weights: Option<&Path>, ram: bool, m0: bool) -> Output {
         Some(w) => cmd.env("ARMFLOW_WEIGHTS", w),
         None => cmd.env_remove("ARMFLOW_WEIGHTS"),
     };
-    cmd.env_remove("ARMFLOW_SCENE");
+    cmd.env_remove("ARMFLOW_SCENE").env_remove("ARMFLOW_SCREEN");
     let out = cmd.output().expect("qemu.sh runs");
     eprintln!("image: {}\n{}", out.status, text(&out.stderr));
     out
@@ -470,7 +470,8 @@ impl Spatial {
     fn env(&self, cmd: &mut Command) {
         cmd.env("CARGO_TARGET_DIR", target_dir())
             .env("ARMFLOW_WEIGHTS", &self.weights)
-            .env("ARMFLOW_SCENE", self.scene);
+            .env("ARMFLOW_SCENE", self.scene)
+            .env_remove("ARMFLOW_SCREEN");
     }
 }
 
@@ -709,7 +710,8 @@ fn panda_reach_image_keeps_the_host_solutions() {
         .env("ARMFLOW_IMAGE_SEED", "7")
         .env("ARMFLOW_SCENE", PANDA_SCENE)
         .env("ARMFLOW_WEIGHTS", &weights)
-        .env("ARMFLOW_IMAGE_GOALS", &goals);
+        .env("ARMFLOW_IMAGE_GOALS", &goals)
+        .env_remove("ARMFLOW_SCREEN");
     let img = cmd.output().expect("qemu.sh runs");
     eprintln!("reach image: {}\n{}", img.status, text(&img.stderr));
     assert!(img.status.success(), "{}", text(&img.stdout));
@@ -740,4 +742,35 @@ fn panda_reach_image_keeps_the_host_solutions() {
             report["worst_request_instructions"]
         );
     }
+}
+
+/// The seed image built with the shipped screen (`ARMFLOW_SCREEN`): its loop puts every model
+/// draw to the screen before the exact check, and hands on the host runner's configurations
+/// with `--screen` (the same telemetry, bit for bit), drawing more candidates than it checks.
+#[test]
+fn screened_image_hands_on_the_host_configurations() {
+    let _guard = lock();
+    let screen = root().join("weights/two-link.screen");
+    let mut cmd = qemu();
+    cmd.env("CARGO_TARGET_DIR", target_dir())
+        .env("ARMFLOW_IMAGE_SEED", "7")
+        .env("ARMFLOW_IMAGE_TICKS", "1000")
+        .env("ARMFLOW_IMAGE_SAMPLES", "100")
+        .env("ARMFLOW_SCREEN", &screen)
+        .env_remove("ARMFLOW_WEIGHTS")
+        .env_remove("ARMFLOW_SCENE");
+    let img = cmd.output().expect("qemu.sh runs");
+    let (_, img_report) = image_ran(&img, "screened image");
+    let h = host_like_image(
+        None,
+        "1000",
+        &["--json", "--screen", screen.to_str().unwrap()],
+    );
+    assert!(h.status.success(), "host runner failed");
+    let host_report = last_json(&h);
+    assert_same(&img_report, &host_report, &COUNTERS);
+    assert_eq!(img_report["telemetry_fnv"], host_report["telemetry_fnv"]);
+    assert!(count(&img_report, "samples_drawn") > count(&img_report, "collision_checks"));
+    assert_eq!(img_report["valid_rate"], 1.0);
+    eprintln!("screened image: {img_report}");
 }

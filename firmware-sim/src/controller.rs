@@ -5,6 +5,7 @@
 //! check's own [`uniform`](CollisionCheck::uniform), so a limited joint's fallback stays inside
 //! its limits and a planar arm's draws are [`uniform_config`](armflow_core::rng::uniform_config)'s.
 
+use armflow_core::screen::Screen;
 use armflow_core::{CollisionCheck, InferenceError, Sampler, VelocityField};
 use core::fmt;
 use rand_core::Rng;
@@ -42,6 +43,43 @@ impl<const N: usize> Probe<N> for NoProbe {
         0
     }
     fn sampled(&mut self, _: &Result<[f32; N], InferenceError>, _: u64, _: u64) {}
+}
+
+/// What the controller asks before it checks a model draw: whether to check it or draw again.
+///
+/// [`NoGate`] checks every draw (and compiles away); a collision screen
+/// ([`armflow_core::screen::Screen`]) passes the draws it predicts free and refuses the others,
+/// up to its candidate cap, as [`Screen::sample`] does, so the exact check runs on fewer
+/// colliding draws and the tick's model draws are more often free.
+pub trait Gate<const N: usize> {
+    /// Whether draw `q` goes on to the exact check.
+    fn passes(&self, q: &[f32; N]) -> Result<bool, InferenceError>;
+    /// The most draws one try may make (the last is checked whether it passes or not).
+    fn candidates(&self) -> u32;
+}
+
+/// The gate that passes every draw: the loop without a screen.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoGate;
+
+impl<const N: usize> Gate<N> for NoGate {
+    #[inline(always)]
+    fn passes(&self, _: &[f32; N]) -> Result<bool, InferenceError> {
+        Ok(true)
+    }
+    #[inline(always)]
+    fn candidates(&self) -> u32 {
+        1
+    }
+}
+
+impl<S: AsRef<[f32]>, const N: usize> Gate<N> for Screen<S, N> {
+    fn passes(&self, q: &[f32; N]) -> Result<bool, InferenceError> {
+        Screen::passes(self, q)
+    }
+    fn candidates(&self) -> u32 {
+        self.arch().candidates
+    }
 }
 
 /// The most model draws a tick may make (the length of the retries histogram).
@@ -194,14 +232,17 @@ impl fmt::Display for TickError {
 
 impl core::error::Error for TickError {}
 
-/// The controller's sampling loop for an `N`-joint arm, validating with check `C`.
+/// The controller's sampling loop for an `N`-joint arm, validating with check `C`, each draw
+/// first put to gate `G` (none by default).
 ///
-/// Each [`tick`](Self::tick) costs at most `tries * nfe` network evaluations and
-/// `tries + fallback_draws` collision checks, uses no heap and a stack frame independent of
-/// the tick's history, and is deterministic given the generator's state.
-pub struct Controller<'a, V: ?Sized, C: ?Sized, R, const N: usize> {
+/// Each [`tick`](Self::tick) costs at most `tries * candidates * nfe` network evaluations (one
+/// candidate a try without a gate) and `tries + fallback_draws` collision checks, uses no heap
+/// and a stack frame independent of the tick's history, and is deterministic given the
+/// generator's state.
+pub struct Controller<'a, V: ?Sized, C: ?Sized, R, const N: usize, G: Gate<N> = NoGate> {
     field: &'a V,
     check: &'a C,
+    gate: G,
     sampler: Sampler,
     rng: R,
     budget: Budget,
@@ -220,6 +261,7 @@ where
         Self {
             field,
             check,
+            gate: NoGate,
             sampler,
             rng,
             budget: Budget { tries, ..budget },
@@ -227,6 +269,53 @@ where
         }
     }
 
+    /// The same controller with every model draw put to `gate` first (a collision screen):
+    /// each try draws until the gate passes a draw or its candidates run out, then checks it.
+    ///
+    /// # Example
+    /// ```
+    /// use armflow_core::screen::{Screen, ScreenArch};
+    /// use armflow_core::{rng::{Prng, SeedableRng}, Activation, Arm, Circle, Scene};
+    /// use armflow_firmware_sim::controller::{Budget, Controller};
+    /// # use armflow_core::{InferenceError, VelocityField};
+    /// # use nalgebra::SVector;
+    /// # struct Still;
+    /// # impl VelocityField<2> for Still {
+    /// #     fn velocity(&self, _: &SVector<f32, 2>, _: &[f32], _: f32)
+    /// #         -> Result<SVector<f32, 2>, InferenceError> { Ok(SVector::zeros()) }
+    /// # }
+    /// let scene: Scene<2, 4> = Scene::new(Arm::new([1.5, 1.0])?, &[Circle::new(1.5, 1.0, 0.5)])?;
+    /// // A screen whose score is the constant 1: it passes everything.
+    /// let arch = ScreenArch { joints: 2, channels: 1, blocks: 0, activation: Activation::Relu,
+    ///     threshold: 0.0, candidates: 4 };
+    /// let mut p = [0.0f32; 7];
+    /// p[6] = 1.0;
+    /// let screen: Screen<_, 2> = Screen::new(arch, &p[..])?;
+    /// let sampler = armflow_core::Sampler::new(armflow_core::Solver::Euler, 2)?;
+    /// let mut c = Controller::new(&Still, &scene, sampler, Prng::seed_from_u64(7), Budget::default())
+    ///     .with_gate(screen);
+    /// assert!(scene.is_free(&c.tick()?.q));
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    pub fn with_gate<G: Gate<N>>(self, gate: G) -> Controller<'a, V, C, R, N, G> {
+        Controller {
+            field: self.field,
+            check: self.check,
+            gate,
+            sampler: self.sampler,
+            rng: self.rng,
+            budget: self.budget,
+            stats: self.stats,
+        }
+    }
+}
+
+impl<V, C, R, const N: usize, G: Gate<N>> Controller<'_, V, C, R, N, G>
+where
+    V: VelocityField<N> + ?Sized,
+    C: CollisionCheck<N> + ?Sized,
+    R: Rng,
+{
     /// The statistics so far.
     pub const fn stats(&self) -> &Stats {
         &self.stats
@@ -255,17 +344,32 @@ where
         let mut tries = 0u8;
         while tries < self.budget.tries {
             tries += 1;
-            let start = probe.now();
-            let q = self.sampler.sample(self.field, &mut self.rng, &[]);
-            let end = probe.now();
-            probe.sampled(&q, start, end);
-            nfe += nfe_per_draw;
-            self.stats.samples_drawn += 1;
-            let q = match q {
-                Ok(q) => q,
-                Err(e) => {
-                    self.finish(nfe, checks);
-                    return Err(TickError::Inference(e));
+            let mut candidates = 0;
+            let q = loop {
+                let start = probe.now();
+                let q = self.sampler.sample(self.field, &mut self.rng, &[]);
+                let end = probe.now();
+                probe.sampled(&q, start, end);
+                nfe += nfe_per_draw;
+                self.stats.samples_drawn += 1;
+                candidates += 1;
+                let q = match q {
+                    Ok(q) => q,
+                    Err(e) => {
+                        self.finish(nfe, checks);
+                        return Err(TickError::Inference(e));
+                    }
+                };
+                if candidates >= self.gate.candidates() {
+                    break q;
+                }
+                match self.gate.passes(&q) {
+                    Ok(true) => break q,
+                    Ok(false) => {}
+                    Err(e) => {
+                        self.finish(nfe, checks);
+                        return Err(TickError::Inference(e));
+                    }
                 }
             };
             checks += 1;
@@ -432,5 +536,69 @@ mod tests {
         );
         assert_eq!(probe.checks, stats.collision_checks);
         assert_eq!(probe.free, u64::from(stats.valid));
+    }
+
+    /// With a screen, each try is the core's screened draw: the loop hands on the first free
+    /// one of the sequence `Screen::sample` gives on the same generator, checks only what the
+    /// screen passes (or the last of a try's candidates), and counts every candidate drawn.
+    #[test]
+    fn a_gated_loop_checks_what_the_screen_passes_and_draws_what_the_core_draws() {
+        use armflow_core::Activation;
+        use armflow_core::rng::{Prng, SeedableRng};
+        use armflow_core::screen::{Screen, ScreenArch};
+        let scene = spatial();
+        let field = Still(CollisionCheck::joint_limits(&scene));
+        let sampler = Sampler::new(armflow_core::Solver::Euler, 2).unwrap();
+        // Score 4 sin(q1) (one channel, relu(sin q1)): passes draws whose first joint is
+        // positive, of which the sphere near q1 = 0 still blocks some.
+        let arch = ScreenArch {
+            joints: 2,
+            channels: 1,
+            blocks: 0,
+            activation: Activation::Relu,
+            threshold: 0.5,
+            candidates: 3,
+        };
+        let mut p = [0.0f32; 7];
+        p[0] = 1.0;
+        p[5] = 4.0;
+        let screen: Screen<_, 2> = Screen::new(arch, &p[..]).unwrap();
+        let bounds = Budget {
+            tries: 2,
+            fallback_draws: 64,
+        };
+        let mut c = Controller::new(&field, &scene, sampler, Prng::seed_from_u64(5), bounds)
+            .with_gate(screen.clone());
+        let mut core = Prng::seed_from_u64(5);
+        let mut probe = Count::default();
+        let mut candidates = 0u32;
+        for _ in 0..300 {
+            let h = c.tick_probed(&mut probe).unwrap();
+            assert!(scene.is_free(&h.q), "{h:?}");
+            // The same tick by the core's screened draw and the exact check.
+            let mut expected = None;
+            for _ in 0..bounds.tries {
+                let s = screen.sample(&sampler, &field, &mut core, &[]).unwrap();
+                candidates += s.candidates;
+                if scene.is_free(&s.q) {
+                    expected = Some(s.q);
+                    break;
+                }
+            }
+            match expected {
+                Some(q) => assert_eq!(q.map(f32::to_bits), h.q.map(f32::to_bits)),
+                None => {
+                    assert!(h.fallback);
+                    // The fallback drew from the controller's generator: follow it.
+                    for _ in 0..h.checks - u32::from(h.tries) {
+                        let _: [f32; 2] = scene.uniform(&mut core);
+                    }
+                }
+            }
+        }
+        let stats = *c.stats();
+        assert_eq!(stats.samples_drawn, candidates);
+        assert!(stats.samples_drawn > 300 + stats.fallbacks, "{stats:?}");
+        assert_eq!(probe.checks, stats.collision_checks);
     }
 }

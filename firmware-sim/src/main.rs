@@ -19,6 +19,7 @@
 #![deny(unsafe_code)]
 
 use armflow_core::rng::{Prng, SeedableRng};
+use armflow_core::screen::{Screen, format as screen_format};
 use armflow_core::{ArmScene, CollisionCheck, InferenceError, Limits, Sampler};
 use armflow_firmware_sim::boot::{self, read_any_header};
 use armflow_firmware_sim::built::{self, FirmwareModel, JOINTS};
@@ -87,6 +88,10 @@ struct Args {
     /// Scene TOML (default: the seed scene the firmware is built for).
     #[arg(long)]
     scene: Option<PathBuf>,
+    /// A collision screen (`armflow screen`) every model draw is put to before the exact check
+    /// (the image's `ARMFLOW_SCREEN`).
+    #[arg(long)]
+    screen: Option<PathBuf>,
     /// Ticks to run.
     #[arg(long, default_value_t = built::TICKS)]
     ticks: u32,
@@ -189,6 +194,17 @@ impl Received {
 
 /// An error that ends the run, with its exit status.
 struct Fail(u8, String);
+
+/// The screen file at `path`, decoded by the core for this build's joint count.
+fn load_screen(path: &Path) -> Result<Screen<Vec<f32>, JOINTS>, Fail> {
+    let name = path.display();
+    let bytes = std::fs::read(path)
+        .map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: cannot read: {e}")))?;
+    let h = screen_format::read_header(&bytes)
+        .map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: {e}")))?;
+    screen_format::decode(&bytes, vec![0.0f32; h.arch.param_count()])
+        .map_err(|e| Fail(UNUSABLE_INPUT, format!("{name}: {e}")))
+}
 
 /// The collision check of the host runner: an arm of the build's joint count, planar or
 /// spatial, among up to as many obstacles as any scene file may hold.
@@ -297,24 +313,37 @@ fn run_loop(args: &Args, inputs: &Inputs) -> Result<Outcome, Fail> {
         &run::booted(model.arch(), params, sampler.nfe(), crc),
     );
     let mut probe = HostProbe::new(args.samples, args.ticks);
-    let mut controller = Controller::new(
+    let controller = Controller::new(
         &model,
         &inputs.scene,
         sampler,
         Prng::seed_from_u64(args.seed),
         Budget::default(),
     );
-
-    let before = counting::count();
-    run::run(&mut controller, args.ticks, &mut sink, &mut probe);
-    let heap_allocations = counting::count() - before;
+    let screen = match &args.screen {
+        None => None,
+        Some(path) => Some(load_screen(path)?),
+    };
+    let (stats, heap_allocations) = match &screen {
+        None => {
+            let mut controller = controller;
+            let before = counting::count();
+            run::run(&mut controller, args.ticks, &mut sink, &mut probe);
+            (*controller.stats(), counting::count() - before)
+        }
+        Some(screen) => {
+            let mut controller = controller.with_gate(screen.clone());
+            let before = counting::count();
+            run::run(&mut controller, args.ticks, &mut sink, &mut probe);
+            (*controller.stats(), counting::count() - before)
+        }
+    };
     // The classical baseline, as the image runs it after the loop.
     let mut rng = Prng::seed_from_u64(run::rejection_seed(args.seed));
     let start = Instant::now();
     let rejection = run::rejection::<_, _, JOINTS>(&inputs.scene, &mut rng, args.baseline);
     let rejection_ns = start.elapsed().as_nanos() as u64;
 
-    let stats = *controller.stats();
     Ok(Outcome {
         params,
         sampler,

@@ -1,7 +1,7 @@
 //! The firmware's main loop and its report, shared by the host runner and the QEMU image so
 //! that both run, count and print exactly the same thing.
 
-use crate::controller::{Controller, Probe, Stats};
+use crate::controller::{Controller, Gate, Probe, Stats};
 use crate::telemetry::{DigestSink, Frame, Sink, emit};
 use armflow_core::decimal::Ratio;
 use armflow_core::{Arch, CollisionCheck, VelocityField};
@@ -16,8 +16,8 @@ pub const REPORT_EVERY: u32 = 100;
 /// [`REPORT_EVERY`] ticks and after the last one. `probe` sees every model draw, every
 /// collision check and every tick (the tick's span covers [`Controller::tick_probed`] only, not
 /// the telemetry).
-pub fn run<V, C, R, K, P, const N: usize>(
-    controller: &mut Controller<'_, V, C, R, N>,
+pub fn run<V, C, R, K, P, G, const N: usize>(
+    controller: &mut Controller<'_, V, C, R, N, G>,
     ticks: u32,
     sink: &mut K,
     probe: &mut P,
@@ -27,6 +27,7 @@ pub fn run<V, C, R, K, P, const N: usize>(
     R: Rng,
     K: Sink + ?Sized,
     P: Probe<N> + ?Sized,
+    G: Gate<N>,
 {
     for tick in 0..ticks {
         let start = probe.now();

@@ -691,7 +691,7 @@ pub struct ScreenArgs {
     #[arg(long, default_value_t = 512, value_parser = parse_n)]
     pub batch: usize,
     /// The probability of being free at or above which a sample passes (0 to 1, exclusive).
-    /// Default: chosen by measurement on fresh model samples, the highest of 0.3, 0.5, ...,
+    /// Default: chosen by measurement on fresh model samples, the highest of 0.1, 0.2, 0.3, 0.5, ...,
     /// 0.9 whose screened samples keep the TV and the coverage within 0.02 of their floors
     /// (or within 0.005 of the unscreened model's, when it is further off already).
     #[arg(long, value_parser = parse_probability)]

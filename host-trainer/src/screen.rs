@@ -61,18 +61,16 @@ impl LoadedScreen {
         let header = format::read_header(bytes).map_err(fail)?;
         let arch = header.arch;
         let mut params = vec![0.0f32; arch.param_count()];
-        macro_rules! decode {
+        format::read_params(bytes, &header, &mut params).map_err(fail)?;
+        macro_rules! boxed {
             ($($d:literal)*) => {
                 match arch.joints {
-                    $($d => {
-                        format::decode::<_, $d>(bytes, &mut params[..]).map_err(fail)?;
-                        boxed::<$d>(arch, params.clone()).map_err(fail)?
-                    })*
+                    $($d => boxed::<$d>(arch, params.clone()).map_err(fail)?,)*
                     other => return Err(input(format!("{name}: a screen of {other} joints"))),
                 }
             };
         }
-        let inner = decode!(1 2 3 4 5 6 7 8);
+        let inner = boxed!(1 2 3 4 5 6 7 8);
         Ok(Self {
             name: name.to_string(),
             arch,

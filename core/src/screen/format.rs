@@ -101,14 +101,32 @@ where
             found: arch.joints,
         });
     }
-    let dst = storage.as_mut();
+    read_params(bytes, &header, storage.as_mut())?;
+    Screen::new(arch, storage)
+}
+
+/// Reads every tensor of a screen file whose header `header` came from [`read_header`] on the
+/// same `bytes` into `dst` (exactly [`ScreenArch::param_count`] values), in
+/// [`ScreenArch::tensors`] order, with no screen type: what [`decode`] does before checking
+/// the values.
+pub fn read_params(
+    bytes: &[u8],
+    header: &ScreenHeader,
+    dst: &mut [f32],
+) -> Result<(), DecodeError> {
+    let arch = header.arch;
     if dst.len() != arch.param_count() {
         return Err(DecodeError::StorageSize {
             expected: arch.param_count(),
             found: dst.len(),
         });
     }
-    let body = &bytes[..header.file_len - 4];
+    let Some(body) = bytes.get(..header.file_len.saturating_sub(4)) else {
+        return Err(DecodeError::Truncated {
+            expected: header.file_len,
+            found: bytes.len(),
+        });
+    };
     let mut r = Reader {
         bytes: body,
         at: header.tensors_at,
@@ -126,8 +144,7 @@ where
         }
         at += len;
     }
-    r.expect_end("end of tensors")?;
-    Screen::new(arch, storage)
+    r.expect_end("end of tensors")
 }
 
 /// Encodes a screen's architecture and parameters (in [`ScreenArch::tensors`] order).

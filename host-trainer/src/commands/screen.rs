@@ -18,16 +18,20 @@ use armflow_core::rng::{Prng, SeedableRng};
 use serde::Serialize;
 use std::io::Write;
 
-/// Fresh configurations of each kind the screen is judged on.
+/// Fresh uniform configurations the screen's accuracy is judged on.
 pub const CHECK_SAMPLES: usize = 20_000;
 
-/// Passed samples each threshold's TV and coverage are measured on (the first this many of
-/// the fresh model samples it passes; `armflow eval`'s default sample count, whose floors
-/// are the ones the bound is judged against).
+/// Fresh model samples the screen is judged and its threshold chosen on.
+pub const MODEL_CHECK_SAMPLES: usize = 40_000;
+
+/// Passed samples in each set a threshold's TV and coverage are measured on: `armflow eval`'s
+/// default sample count, whose floors are the ones the bound is judged against. The passed
+/// fresh model samples are cut into up to three such sets and the worst of them counts, so
+/// that one set's luck does not choose the threshold.
 pub const FIDELITY_SAMPLES: usize = 10_000;
 
 /// The probability thresholds the report tabulates.
-pub const THRESHOLDS: [f64; 6] = [0.3, 0.5, 0.6, 0.7, 0.8, 0.9];
+pub const THRESHOLDS: [f64; 8] = [0.1, 0.2, 0.3, 0.5, 0.6, 0.7, 0.8, 0.9];
 
 /// How the screen sorts fresh model samples at one threshold.
 #[derive(Clone, Debug, Serialize)]
@@ -223,14 +227,14 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
         &scene,
         &w,
         0,
-        CHECK_SAMPLES,
+        MODEL_CHECK_SAMPLES,
         derive(args.seed, Stream::ScreenCheck) ^ 1,
     )?;
     let su = probe.scores(&fresh_uniform.q)?;
     let sm = probe.scores(&fresh_model.q)?;
     let baseline = Baseline::compute(&scene, derive(args.seed, Stream::ScreenCheck))?;
     let sampler = w.sampler(None, None)?;
-    let fidelity = |q: &[f32]| -> Result<(f64, f64)> {
+    let one = |q: &[f32]| -> Result<(f64, f64)> {
         let r = evaluate(&scene, &w, &sampler, q, 0.0, &baseline)?;
         Ok(match &r.pairs {
             Some(p) => (
@@ -240,9 +244,20 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
             None => (r.tv - r.tv_floor, r.coverage_floor - r.coverage),
         })
     };
-    let (tv0, cov0) = fidelity(&fresh_model.q[..FIDELITY_SAMPLES.min(CHECK_SAMPLES) * d])?;
+    // The worst of up to three disjoint sets of FIDELITY_SAMPLES (one shorter set when there
+    // are fewer).
+    let fidelity = |q: &[f32]| -> Result<(f64, f64)> {
+        let (mut tv, mut cov) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let sets = (q.len() / d / FIDELITY_SAMPLES).clamp(1, 3);
+        for set in q.chunks(FIDELITY_SAMPLES * d).take(sets) {
+            let (t, c) = one(set)?;
+            (tv, cov) = (tv.max(t), cov.max(c));
+        }
+        Ok((tv, cov))
+    };
+    let (tv0, cov0) = fidelity(&fresh_model.q)?;
     let free_all = fresh_model.free.iter().filter(|&&f| f).count();
-    let model_free = free_all as f64 / CHECK_SAMPLES as f64;
+    let model_free = free_all as f64 / MODEL_CHECK_SAMPLES as f64;
     let mut thresholds = Vec::with_capacity(THRESHOLDS.len());
     for &p in &THRESHOLDS {
         let t = logit(p);
@@ -260,13 +275,13 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
         }
         let n_kept = kept.len() / d;
         let (tv, cov) = if n_kept > 0 {
-            fidelity(&kept[..n_kept.min(FIDELITY_SAMPLES) * d])?
+            fidelity(&kept)?
         } else {
             (1.0, 1.0)
         };
         thresholds.push(ThresholdRow {
             threshold: p,
-            kept: n_kept as f64 / CHECK_SAMPLES as f64,
+            kept: n_kept as f64 / MODEL_CHECK_SAMPLES as f64,
             kept_free: kept_free as f64 / n_kept.max(1) as f64,
             free_refused: 1.0 - kept_free as f64 / free_all.max(1) as f64,
             tv_above_floor: tv,

@@ -95,6 +95,10 @@ mod firmware {
     #[cfg(all(not(feature = "ram-weights"), not(armflow_quantized)))]
     include!(concat!(env!("OUT_DIR"), "/weights.rs"));
 
+    // Built with `ARMFLOW_SCREEN`: the screen's architecture and parameters, in flash.
+    #[cfg(armflow_screen)]
+    include!(concat!(env!("OUT_DIR"), "/screen.rs"));
+
     /// The quantised flash variant: the model runs from the embedded blob itself, the one copy
     /// of the weights in flash; boot checks the CRC over those bytes.
     #[cfg(all(not(feature = "ram-weights"), armflow_quantized))]
@@ -254,6 +258,7 @@ mod firmware {
             &mut out,
         );
 
+        #[cfg(not(armflow_screen))]
         let mut controller = Controller::new(
             &model,
             &scene,
@@ -261,6 +266,24 @@ mod firmware {
             Prng::seed_from_u64(built::SEED),
             Budget::default(),
         );
+        // Built with a screen: every draw is put to it before the exact check.
+        #[cfg(armflow_screen)]
+        let mut controller = {
+            let Ok(screen) =
+                armflow_core::screen::Screen::<_, JOINTS>::new(SCREEN_ARCH, &SCREEN_WEIGHTS[..])
+            else {
+                say!(out, "screen refused\n");
+                exit::with_code(u32::from(UNUSABLE_INPUT))
+            };
+            Controller::new(
+                &model,
+                &scene,
+                sampler,
+                Prng::seed_from_u64(built::SEED),
+                Budget::default(),
+            )
+            .with_gate(screen)
+        };
         let base = stack::repaint_below_sp();
         run::run(&mut controller, built::TICKS, &mut sink, &mut probe);
         let loop_stack = stack::high_water_bytes().saturating_sub(base);
