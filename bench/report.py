@@ -959,9 +959,10 @@ def screen_section(d):
     w(
         "`bench/screen.sh`: for each shipped model, `armflow screen` trains a collision screen "
         "(64 x 2, ReLU, 400,000 labelled configurations, half uniform and half the model's own "
-        "samples, 10,000 steps; its probability threshold chosen on 20,000 fresh model samples as "
-        "the highest of 0.3-0.9 whose passed samples keep the TV and coverage within 0.02 of "
-        "their floors), then `armflow eval --seeds 0,1,2` (10,000 samples a seed) runs the model "
+        "samples, 10,000 steps; its probability threshold chosen on 40,000 fresh model samples as "
+        "the highest of 0.1-0.9 whose passed samples keep the TV and coverage within 0.02 of "
+        "their floors, the worst of three sets of 10,000; a scene where none does ships no "
+        "screen), then `armflow eval --seeds 0,1,2` (10,000 samples a seed) runs the model "
         "without it and with it (`--screen`, at most 8 candidates a sample). Free rate: mean over "
         "the three seeds, range in brackets; TV and coverage are the pair figures on more than "
         "two joints, each minus its floor. Cost: network evaluations and screen scores per "
@@ -1002,7 +1003,39 @@ def screen_section(d):
                 f"{c:.3f} | {plain_macs:,.0f} / {screened_macs:,.0f} |"
             )
     w("")
-    w("The screens themselves (`armflow screen --json`, judged on 20,000 fresh configurations of each kind):")
+    m4 = []
+    for scene, stem in SCREEN_SCENES:
+        try:
+            a = json.load(open(os.path.join(d, f"{stem}-m4-plain.json")))
+            b = json.load(open(os.path.join(d, f"{stem}-m4-screened.json")))
+        except (OSError, ValueError):
+            continue
+        m4.append((scene, a, b))
+    if m4:
+        w(
+            "On the Cortex-M4F (`ARMFLOW_SCREEN=weights/S.screen ARMFLOW_SCENE=... "
+            "ARMFLOW_WEIGHTS=weights/S.int8.postcard firmware-sim/qemu.sh --icount`, seed 7, 1,000 "
+            "ticks, QEMU `-icount shift=0`; the int8 model, the screen in `f32` from flash): "
+            "instructions per valid configuration handed on (every tick hands one on), the loop "
+            "without and with the screen, beside uniform rejection with the same exact check."
+        )
+        w("")
+        table_head(
+            w,
+            "| scene | first draw free, plain / screened | candidates per tick | checks per tick | "
+            "instructions per valid, plain / screened | uniform rejection | flash, plain / screened |",
+            "lrrrrrr",
+        )
+        for scene, a, b in m4:
+            t = b["ticks"]
+            w(
+                f"| {scene} | {100 * a['first_try_valid_rate']:.1f}% / {100 * b['first_try_valid_rate']:.1f}% | "
+                f"{b['samples_drawn'] / t:.3f} | {b['collision_checks'] / t:.3f} | "
+                f"{a['instructions_per_tick_mean']:,} / {b['instructions_per_tick_mean']:,} | "
+                f"{a['rejection_instructions_per_valid']:,} | {a['flash_bytes']:,} / {b['flash_bytes']:,} |"
+            )
+        w("")
+    w("The screens themselves (`armflow screen --json`, judged on 20,000 fresh uniform draws and 40,000 fresh model samples):")
     w("")
     table_head(
         w,

@@ -4,7 +4,7 @@
 # int8, three sampling seeds of 10,000 samples, in one run. bench/report.py --screen renders
 # the results as the "Screening" section of BENCHMARKS.md.
 #
-# Usage: bench/screen.sh    (about 8 minutes on two cores)
+# Usage: bench/screen.sh    (about 6 minutes on two cores, QEMU included)
 # Env:   SCREEN_OUT  where the results go (default target/bench-report/screen)
 #        ARMFLOW     the CLI (default target/release/armflow, built first)
 #        SHIP=1      also copy each screen whose chosen threshold keeps the fidelity bound to
@@ -34,4 +34,19 @@ for pair in $pairs; do
     cp "$s" "weights/$stem.screen"
   fi
   echo "screen $stem: done" >&2
+done
+
+# The Cortex-M4F image (QEMU, -icount shift=0, seed 7, 1,000 ticks) of every scene with a
+# shipped screen and a quantised model: the loop without and with the screen (f32, from
+# flash), each beside uniform rejection with the same exact check.
+for pair in $pairs; do
+  scene="${pair%%:*}"; stem="${pair##*:}"
+  [[ -f "weights/$stem.screen" && -f "weights/$stem.int8.postcard" ]] || continue
+  for kind in plain screened; do
+    if [[ $kind == screened ]]; then export ARMFLOW_SCREEN="weights/$stem.screen"; else unset ARMFLOW_SCREEN; fi
+    ARMFLOW_SCENE="scenes/$scene.toml" ARMFLOW_WEIGHTS="weights/$stem.int8.postcard" \
+      firmware-sim/qemu.sh --icount | tail -n 1 > "$out/$stem-m4-$kind.json"
+  done
+  unset ARMFLOW_SCREEN
+  echo "screen $stem: M4 done" >&2
 done

@@ -595,7 +595,7 @@ pub fn write_report(r: &EvalReport, json: bool, out: &mut dyn Write) -> Result<(
 fn write_screen(s: &ScreenUse, out: &mut dyn Write) -> Result<()> {
     writeln!(
         out,
-        "screen             {} (p >= {}, cap {}): {:.3} candidates per sample, {:.2}% passed; a score {} MACs against {} a network evaluation",
+        "screen             {} (p >= {:.3}, cap {}): {:.3} candidates per sample, {:.2}% passed; a score {} MACs against {} a network evaluation",
         s.file,
         s.threshold,
         s.cap,
