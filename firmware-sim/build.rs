@@ -138,17 +138,11 @@ fn screen_rs(inputs: &Inputs, decoded: &Decoded) -> Result<String, String> {
         a.candidates
     )
     .unwrap();
-    writeln!(
-        p,
-        "/// Its parameters, decoded at build time: `.rodata`, no RAM copy."
-    )
-    .unwrap();
-    writeln!(p, "static SCREEN_WEIGHTS: [f32; {}] = [", params.len()).unwrap();
-    for chunk in params.chunks(8) {
-        let row: Vec<String> = chunk.iter().map(|v| format!("{v:?}")).collect();
-        writeln!(p, "    {},", row.join(", ")).unwrap();
-    }
-    writeln!(p, "];").unwrap();
+    p.push_str(&static_f32s(
+        "SCREEN_WEIGHTS",
+        "Its parameters, decoded at build time: `.rodata`, no RAM copy.",
+        &params,
+    ));
     Ok(p)
 }
 
@@ -498,15 +492,20 @@ fn goals_item(goals: &[[f32; 7]]) -> (String, String) {
     )
 }
 
-/// `weights.rs`: the blob's parameters as one `static`, eight to a line.
+/// `weights.rs`: the blob's parameters as one `static`.
 fn weights_rs(params: &[f32]) -> String {
-    let mut p = String::new();
-    writeln!(
-        p,
-        "/// The blob's parameters, decoded at build time: `.rodata`, no RAM copy."
+    static_f32s(
+        "WEIGHTS",
+        "The blob's parameters, decoded at build time: `.rodata`, no RAM copy.",
+        params,
     )
-    .unwrap();
-    writeln!(p, "static WEIGHTS: [f32; {}] = [", params.len()).unwrap();
+}
+
+/// `static NAME: [f32; N] = [...];` with its doc line, eight values (their exact bits) a line.
+fn static_f32s(name: &str, doc: &str, params: &[f32]) -> String {
+    let mut p = String::new();
+    writeln!(p, "/// {doc}").unwrap();
+    writeln!(p, "static {name}: [f32; {}] = [", params.len()).unwrap();
     for chunk in params.chunks(8) {
         let row: Vec<String> = chunk.iter().map(|v| format!("{v:?}")).collect();
         writeln!(p, "    {},", row.join(", ")).unwrap();

@@ -511,26 +511,38 @@ pub fn read_params(bytes: &[u8], header: &Header, dst: &mut [f32]) -> Result<(),
         bytes: body,
         at: header.tensors_at,
     };
+    read_tensors(&mut r, arch.tensors().map(|(_, len)| len), dst)
+}
+
+/// Reads `seq<f32>` tensors of lengths `lens`, in order, from `r` into `dst`, and requires the
+/// body to end after the last: the tensor section of every `f32` file (a model's, a screen's).
+/// Each declared length must be the one expected.
+#[inline(always)]
+pub(crate) fn read_tensors(
+    r: &mut Reader<'_>,
+    lens: impl IntoIterator<Item = usize>,
+    dst: &mut [f32],
+) -> Result<(), DecodeError> {
     let mut at = 0;
-    for (_, len) in arch.tensors() {
+    for len in lens {
         if r.varint32("tensor length")? as usize != len {
             return Err(DecodeError::Malformed {
                 offset: r.at,
                 what: "tensor length",
             });
         }
-        for v in &mut dst[at..at + len] {
+        let Some(out) = dst.get_mut(at..at + len) else {
+            return Err(DecodeError::StorageSize {
+                expected: at + len,
+                found: dst.len(),
+            });
+        };
+        for v in out {
             *v = r.float("weight")?;
         }
         at += len;
     }
-    if r.at != body.len() {
-        return Err(DecodeError::Malformed {
-            offset: r.at,
-            what: "end of tensors",
-        });
-    }
-    Ok(())
+    r.expect_end("end of tensors")
 }
 
 /// Encodes an architecture and its parameters (in [`Arch::tensors`] order) as a weight file.

@@ -12,7 +12,7 @@ use std::path::Path;
 
 /// A screen of some joint count behind a slice interface.
 trait HostScreen: Send + Sync {
-    fn score(&self, q: &[f32]) -> Result<f32, InferenceError>;
+    fn score(&self, q: &[f32]) -> Result<f32>;
     fn pick(
         &self,
         candidates: &[f32],
@@ -21,9 +21,14 @@ trait HostScreen: Send + Sync {
 }
 
 impl<const D: usize> HostScreen for Screen<Vec<f32>, D> {
-    fn score(&self, q: &[f32]) -> Result<f32, InferenceError> {
-        let x: [f32; D] = q.try_into().map_err(|_| InferenceError::NonFinite)?;
-        Self::score(self, &x)
+    fn score(&self, q: &[f32]) -> Result<f32> {
+        let x: [f32; D] = q.try_into().map_err(|_| {
+            anyhow::anyhow!(
+                "a configuration of {} values for a screen of {D} joints",
+                q.len()
+            )
+        })?;
+        Ok(Self::score(self, &x)?)
     }
 
     fn pick(
@@ -115,7 +120,7 @@ impl LoadedScreen {
 
     /// The score (a logit) of one configuration.
     pub fn score(&self, q: &[f32]) -> Result<f32> {
-        Ok(self.inner.score(q)?)
+        self.inner.score(q)
     }
 
     /// The scores of configurations `q` (flat), on every core.

@@ -19,7 +19,7 @@
 use super::{Screen, ScreenArch};
 use crate::arch::Activation;
 use crate::error::DecodeError;
-use crate::format::{OPTIONAL_EXTENSION_TAGS, Reader, check_envelope};
+use crate::format::{OPTIONAL_EXTENSION_TAGS, Reader, check_envelope, read_tensors};
 
 /// The format version of a screen file.
 pub const SCREEN_VERSION: u16 = 3;
@@ -131,20 +131,7 @@ pub fn read_params(
         bytes: body,
         at: header.tensors_at,
     };
-    let mut at = 0;
-    for (_, len) in arch.tensors() {
-        if r.varint32("tensor length")? as usize != len {
-            return Err(DecodeError::Malformed {
-                offset: r.at,
-                what: "tensor length",
-            });
-        }
-        for v in &mut dst[at..at + len] {
-            *v = r.float("weight")?;
-        }
-        at += len;
-    }
-    r.expect_end("end of tensors")
+    read_tensors(&mut r, arch.tensors().map(|(_, len)| len), dst)
 }
 
 /// Encodes a screen's architecture and parameters (in [`ScreenArch::tensors`] order).
