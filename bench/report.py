@@ -958,14 +958,18 @@ def screen_section(d):
     w("")
     w(
         "`bench/screen.sh`: for each shipped model, `armflow screen` trains a collision screen "
-        "(64 x 2, ReLU, 400,000 labelled configurations, half uniform and half the model's own "
+        "(64 x 2, ReLU, chain features on a planar arm and periodic ones on a spatial one, 400,000 labelled configurations, half uniform and half the model's own "
         "samples, 10,000 steps; its probability threshold chosen on 40,000 fresh model samples as "
         "the highest of 0.1-0.9 whose passed samples keep the TV and coverage within 0.02 of "
-        "their floors, the worst of three sets of 10,000; a scene where none does ships no "
-        "screen), then `armflow eval --seeds 0,1,2` (10,000 samples a seed) runs the model "
+        "their floors, or within 0.005 of the checked model samples' (those that pass the exact "
+        "check: what a controller that checks every sample hands on without a screen) where "
+        "those are further off already, the worst of three sets of 10,000; a scene where none "
+        "does ships no screen), then `armflow eval --seeds 0,1,2` (10,000 samples a seed) runs the model "
         "without it and with it (`--screen`, at most 8 candidates a sample). Free rate: mean over "
         "the three seeds, range in brackets; TV and coverage are the pair figures on more than "
-        "two joints, each minus its floor. Cost: network evaluations and screen scores per "
+        "two joints, each minus its floor; the plain figures count every sample, the colliding "
+        "ones too, whose cells next to the obstacles lift the coverage (the checked samples' "
+        "figures are in the last table). Cost: network evaluations and screen scores per "
         "sample handed out, in multiply-accumulates."
     )
     w("")
@@ -1040,8 +1044,9 @@ def screen_section(d):
     table_head(
         w,
         "| scene | training s | accuracy, uniform | accuracy, model samples | "
-        "model samples free | kept / kept free at the chosen p |",
-        "lrrrrl",
+        "model samples free | checked model samples, TV / cov. - floor | "
+        "kept / kept free at the chosen p | kept, TV / cov. - floor |",
+        "lrrrrlll",
     )
     for scene, stem in SCREEN_SCENES:
         sj = os.path.join(d, f"{stem}-screen.json")
@@ -1050,9 +1055,19 @@ def screen_section(d):
         sr = json.load(open(sj))
         row = next((t for t in sr["thresholds"] if t["threshold"] == sr["threshold"]), None)
         kept = f"{100 * row['kept']:.1f}% / {100 * row['kept_free']:.2f}%" if row else ""
+        kept_fid = (
+            f"{row['tv_above_floor']:+.4f} / {-row['coverage_below_floor']:+.4f}" if row else ""
+        )
+        checked = (
+            f"{sr['checked_tv_above_floor']:+.4f} / {-sr['checked_coverage_below_floor']:+.4f}"
+            if "checked_tv_above_floor" in sr
+            else ""
+        )
+        shipped = "" if sr["fidelity_kept"] else " (not shipped: outside the bound)"
         w(
-            f"| {scene} | {sr['train_seconds']:.0f} | {100 * sr['uniform_accuracy']:.2f}% | "
-            f"{100 * sr['model_accuracy']:.2f}% | {100 * sr['model_free']:.2f}% | {kept} |"
+            f"| {scene}{shipped} | {sr['train_seconds']:.0f} | {100 * sr['uniform_accuracy']:.2f}% | "
+            f"{100 * sr['model_accuracy']:.2f}% | {100 * sr['model_free']:.2f}% | {checked} | "
+            f"{kept} | {kept_fid} |"
         )
     w("")
     return p

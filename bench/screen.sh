@@ -8,7 +8,8 @@
 # Env:   SCREEN_OUT  where the results go (default target/bench-report/screen)
 #        ARMFLOW     the CLI (default target/release/armflow, built first)
 #        SHIP=1      also copy each screen whose chosen threshold keeps the fidelity bound to
-#                    weights/STEM.screen (the shipped files)
+#                    weights/STEM.screen (the shipped files), and remove that file where it
+#                    does not
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
@@ -32,6 +33,8 @@ for pair in $pairs; do
   done
   if [[ "${SHIP:-0}" == 1 ]] && python3 -c 'import json,sys; sys.exit(0 if json.load(open(sys.argv[1]))["fidelity_kept"] else 1)' "$out/$stem-screen.json"; then
     cp "$s" "weights/$stem.screen"
+  elif [[ "${SHIP:-0}" == 1 ]]; then
+    rm -f "weights/$stem.screen"
   fi
   echo "screen $stem: done" >&2
 done

@@ -116,6 +116,10 @@ fn screen_rs(inputs: &Inputs, decoded: &Decoded) -> Result<String, String> {
         .map_err(|e| format!("{}: {e}", path.display()))?;
     a.check_params(&params)
         .map_err(|e| format!("{}: {e}", path.display()))?;
+    let features = match a.features {
+        armflow_core::screen::ScreenFeatures::Periodic => "Periodic",
+        armflow_core::screen::ScreenFeatures::Chain => "Chain",
+    };
     let activation = match a.activation {
         armflow_core::Activation::Relu => "Relu",
         armflow_core::Activation::Silu => "Silu",
@@ -130,7 +134,7 @@ fn screen_rs(inputs: &Inputs, decoded: &Decoded) -> Result<String, String> {
     .unwrap();
     writeln!(
         p,
-        "const SCREEN_ARCH: armflow_core::screen::ScreenArch = armflow_core::screen::ScreenArch {{ joints: {}, channels: {}, blocks: {}, activation: armflow_core::Activation::{activation}, threshold: f32::from_bits({:#010x}), candidates: {} }};",
+        "const SCREEN_ARCH: armflow_core::screen::ScreenArch = armflow_core::screen::ScreenArch {{ joints: {}, channels: {}, blocks: {}, features: armflow_core::screen::ScreenFeatures::{features}, activation: armflow_core::Activation::{activation}, threshold: f32::from_bits({:#010x}), candidates: {} }};",
         a.joints,
         a.channels,
         a.blocks,

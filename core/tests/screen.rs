@@ -2,7 +2,7 @@
 //! loop (the generator's draws are those of plain `sample` calls).
 
 use armflow_core::rng::{Prng, SeedableRng};
-use armflow_core::screen::{Screen, ScreenArch, format};
+use armflow_core::screen::{Screen, ScreenArch, ScreenFeatures, format};
 use armflow_core::{
     Activation, Arch, DecodeError, Features, Limits, Model, Sampler, Solver, TimeConditioning,
 };
@@ -12,6 +12,7 @@ fn arch() -> ScreenArch {
         joints: 2,
         channels: 6,
         blocks: 2,
+        features: ScreenFeatures::Periodic,
         activation: Activation::Relu,
         threshold: 0.25,
         candidates: 5,
@@ -185,4 +186,69 @@ fn screened_sampling_draws_what_plain_sampling_draws() {
         .unwrap();
     assert_eq!((k, used), (300, candidates.len() / 2));
     assert!(capped > 0 && capped < 300, "{capped} capped");
+}
+
+#[test]
+fn chain_features_are_the_link_directions_of_a_planar_chain() {
+    use core::f32::consts::PI;
+    let mut rng = Prng::seed_from_u64(5);
+    let mut out = [0.0f32; 30];
+    for d in 1..=8usize {
+        assert_eq!(ScreenFeatures::Chain.width(d as u32) as usize, 4 * d - 2);
+        for _ in 0..50 {
+            let q: Vec<f32> = (0..d)
+                .map(|_| armflow_core::rng::uniform(&mut rng, -PI, PI))
+                .collect();
+            assert_eq!(ScreenFeatures::Chain.write(&q, &mut out), 4 * d - 2);
+            // The periodic part is the periodic features' bits.
+            let mut periodic = [0.0f32; 16];
+            assert_eq!(ScreenFeatures::Periodic.write(&q, &mut periodic), 2 * d);
+            assert_eq!(out[..2 * d], periodic[..2 * d]);
+            // Then sin and cos of q1 + .. + qk, k = 2..D, within f32 rounding of the sum's.
+            let mut sum = q[0] as f64;
+            for k in 1..d {
+                sum += q[k] as f64;
+                let (s, c) = (out[2 * d + k - 1], out[3 * d - 1 + k - 1]);
+                assert!((s as f64 - sum.sin()).abs() < 1e-5, "d {d} k {k}");
+                assert!((c as f64 - sum.cos()).abs() < 1e-5, "d {d} k {k}");
+            }
+        }
+    }
+    // Too short an output: nothing written.
+    assert_eq!(ScreenFeatures::Chain.write(&[0.1, 0.2], &mut out[..5]), 0);
+}
+
+#[test]
+fn a_chain_screen_round_trips_and_an_unknown_feature_code_is_refused() {
+    let a = ScreenArch {
+        joints: 3,
+        features: ScreenFeatures::Chain,
+        ..arch()
+    };
+    assert_eq!(a.input_width(), 10);
+    let p = params(&a);
+    let bytes = format::encode(&a, &p).unwrap();
+    assert_eq!(format::read_header(&bytes).unwrap().arch, a);
+    let s: Screen<_, 3> = Screen::new(a, p.clone()).unwrap();
+    let periodic = ScreenArch {
+        features: ScreenFeatures::Periodic,
+        ..a
+    };
+    assert_ne!(periodic.param_count(), a.param_count());
+    assert!(s.score(&[0.3, -0.2, 1.0]).unwrap().is_finite());
+    // The features byte follows the block count: magic (4), version, length (4), joints,
+    // channels, blocks.
+    let at = 4 + 1 + 4 + 3;
+    assert_eq!(bytes[at], ScreenFeatures::Chain.code());
+    let mut bad = bytes[..bytes.len() - 4].to_vec();
+    bad[at] = 7;
+    let crc = armflow_core::crc::crc32(&bad);
+    bad.extend_from_slice(&crc.to_le_bytes());
+    assert!(matches!(
+        format::read_header(&bad),
+        Err(DecodeError::Unsupported {
+            field: "screen features",
+            value: 7
+        })
+    ));
 }

@@ -274,7 +274,7 @@ where
     ///
     /// # Example
     /// ```
-    /// use armflow_core::screen::{Screen, ScreenArch};
+    /// use armflow_core::screen::{Screen, ScreenArch, ScreenFeatures};
     /// use armflow_core::{rng::{Prng, SeedableRng}, Activation, Arm, Circle, Scene};
     /// use armflow_firmware_sim::controller::{Budget, Controller};
     /// # use armflow_core::{InferenceError, VelocityField};
@@ -286,7 +286,8 @@ where
     /// # }
     /// let scene: Scene<2, 4> = Scene::new(Arm::new([1.5, 1.0])?, &[Circle::new(1.5, 1.0, 0.5)])?;
     /// // A screen whose score is the constant 1: it passes everything.
-    /// let arch = ScreenArch { joints: 2, channels: 1, blocks: 0, activation: Activation::Relu,
+    /// let arch = ScreenArch { joints: 2, channels: 1, blocks: 0,
+    ///     features: ScreenFeatures::Periodic, activation: Activation::Relu,
     ///     threshold: 0.0, candidates: 4 };
     /// let mut p = [0.0f32; 7];
     /// p[6] = 1.0;
@@ -555,6 +556,7 @@ mod tests {
             joints: 2,
             channels: 1,
             blocks: 0,
+            features: armflow_core::screen::ScreenFeatures::Periodic,
             activation: Activation::Relu,
             threshold: 0.5,
             candidates: 3,

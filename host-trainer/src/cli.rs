@@ -8,6 +8,7 @@ use crate::weights::parse_solver;
 use armflow_core::Solver;
 use armflow_core::arch::{MAX_BLOCKS, MAX_CHANNELS, MAX_COMPONENTS};
 use armflow_core::reach::{Goal, GoalKind, Refine};
+use armflow_core::screen::ScreenFeatures;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -678,6 +679,11 @@ pub struct ScreenArgs {
     /// Hidden blocks after the input layer (0 to 16).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(0..=16))]
     pub blocks: u32,
+    /// What the input layer sees: `periodic` (the sine and cosine of every angle) or `chain`
+    /// (those and the sine and cosine of every running sum of the angles: the link directions
+    /// of a planar chain). Default: `chain` on a planar scene, `periodic` on a spatial one.
+    #[arg(long, value_name = "periodic|chain", value_parser = parse_screen_features)]
+    pub features: Option<ScreenFeatures>,
     /// Labelled configurations to train on.
     #[arg(long, default_value_t = 400_000, value_parser = parse_n)]
     pub data: usize,
@@ -693,7 +699,7 @@ pub struct ScreenArgs {
     /// The probability of being free at or above which a sample passes (0 to 1, exclusive).
     /// Default: chosen by measurement on fresh model samples, the highest of 0.1, 0.2, 0.3, 0.5, ...,
     /// 0.9 whose screened samples keep the TV and the coverage within 0.02 of their floors
-    /// (or within 0.005 of the unscreened model's, when it is further off already).
+    /// (or within 0.005 of the checked model samples', those that pass the exact check, when those are further off already).
     #[arg(long, value_parser = parse_probability)]
     pub threshold: Option<f64>,
     /// The most candidates drawn for one sample (1 to 256).
@@ -705,6 +711,15 @@ pub struct ScreenArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Parses a screen's feature kind.
+fn parse_screen_features(s: &str) -> Result<ScreenFeatures, String> {
+    match s {
+        "periodic" => Ok(ScreenFeatures::Periodic),
+        "chain" => Ok(ScreenFeatures::Chain),
+        _ => Err(format!("`{s}`: expected periodic or chain")),
+    }
 }
 
 /// Parses a probability strictly between 0 and 1.

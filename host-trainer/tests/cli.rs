@@ -479,7 +479,9 @@ fn screen_trains_screens_and_refuses_bad_input_in_one_line() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(r["params"], 16 * 4 + 16 + 16 * 16 + 16 + 16 + 1);
+    // The seed scene is planar: chain features, the two angles' and their sum's (6 inputs).
+    assert_eq!(r["features"], "chain");
+    assert_eq!(r["params"], 16 * 6 + 16 + 16 * 16 + 16 + 16 + 1);
     assert!(r["uniform_accuracy"].as_f64().unwrap() > 0.85, "{r}");
     let o = armflow(&["eval", "--screen", s_str, "--n", "2000", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -515,6 +517,16 @@ fn screen_trains_screens_and_refuses_bad_input_in_one_line() {
                 "0",
             ],
             "probability",
+        ),
+        (
+            vec![
+                "screen",
+                "--out",
+                three.to_str().unwrap(),
+                "--features",
+                "radial",
+            ],
+            "periodic or chain",
         ),
         (
             vec![

@@ -50,6 +50,7 @@ fuzz_target!(|data: &[u8]| {
         joints: 2,
         channels: 4,
         blocks: 1,
+        features: armflow_core::screen::ScreenFeatures::Chain,
         activation: armflow_core::Activation::Relu,
         threshold: 0.0,
         candidates: 4,

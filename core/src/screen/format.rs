@@ -3,11 +3,11 @@
 //!
 //! # Example
 //! ```
-//! use armflow_core::screen::{format, Screen, ScreenArch};
+//! use armflow_core::screen::{format, Screen, ScreenArch, ScreenFeatures};
 //! use armflow_core::Activation;
 //! # #[cfg(feature = "alloc")] {
-//! let arch = ScreenArch { joints: 3, channels: 8, blocks: 2, activation: Activation::Relu,
-//!     threshold: 0.5, candidates: 8 };
+//! let arch = ScreenArch { joints: 3, channels: 8, blocks: 2, features: ScreenFeatures::Chain,
+//!     activation: Activation::Relu, threshold: 0.5, candidates: 8 };
 //! let bytes = format::encode(&arch, &vec![0.25; arch.param_count()]).unwrap();
 //! let mut storage = vec![0.0f32; format::read_header(&bytes)?.arch.param_count()];
 //! let screen: Screen<_, 3> = format::decode(&bytes, &mut storage[..])?;
@@ -16,7 +16,7 @@
 //! # Ok::<(), armflow_core::DecodeError>(())
 //! ```
 
-use super::{Screen, ScreenArch};
+use super::{Screen, ScreenArch, ScreenFeatures};
 use crate::arch::Activation;
 use crate::error::DecodeError;
 use crate::format::{OPTIONAL_EXTENSION_TAGS, Reader, check_envelope, read_tensors};
@@ -52,6 +52,7 @@ pub fn read_header(bytes: &[u8]) -> Result<ScreenHeader, DecodeError> {
         joints: r.varint32("screen joint count")?,
         channels: r.varint32("screen channel count")?,
         blocks: r.varint32("screen block count")?,
+        features: r.code("screen features", ScreenFeatures::from_code)?,
         activation: r.code("screen activation", Activation::from_code)?,
         threshold: r.float("screen threshold")?,
         candidates: r.varint32("screen candidate count")?,
@@ -154,6 +155,7 @@ pub fn encode(
     w.varint32(arch.joints);
     w.varint32(arch.channels);
     w.varint32(arch.blocks);
+    w.byte(arch.features.code());
     w.byte(arch.activation.code());
     w.float(arch.threshold);
     w.varint32(arch.candidates);

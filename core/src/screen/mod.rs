@@ -9,17 +9,19 @@
 //! (format version 3, [`format`]), trained for a scene and usable with any model of that
 //! scene's joint count (the `f32` one or its quantised file).
 //!
-//! The network: the periodic features of the configuration (`sin` of every angle, then `cos`),
-//! a linear map to `C` channels and the activation, `L` blocks of a `C x C` linear map and the
+//! The network: the configuration's features ([`ScreenFeatures`]: the periodic ones, `sin` of
+//! every angle then `cos`, and on a chain those of the running sums of the angles too), a
+//! linear map to `C` channels and the activation, `L` blocks of a `C x C` linear map and the
 //! activation, and a linear map to one score, the logit of the probability that the
 //! configuration is collision-free. Every product runs the model's kernels
 //! ([`crate::model::dense`]), so the score has the same bits on every target.
 //!
 //! # Example
 //! ```
-//! use armflow_core::screen::{Screen, ScreenArch};
+//! use armflow_core::screen::{Screen, ScreenArch, ScreenFeatures};
 //! use armflow_core::Activation;
-//! let arch = ScreenArch { joints: 2, channels: 4, blocks: 1, activation: Activation::Relu,
+//! let arch = ScreenArch { joints: 2, channels: 4, blocks: 1, features: ScreenFeatures::Periodic,
+//!     activation: Activation::Relu,
 //!     threshold: 0.0, candidates: 4 };
 //! // Every weight zero, the output bias 1: the score is 1 everywhere, above the threshold 0.
 //! let mut params = vec![0.0f32; arch.param_count()];
@@ -30,9 +32,12 @@
 //! # Ok::<(), Box<dyn core::error::Error>>(())
 //! ```
 
+mod features;
 pub mod format;
 
-use crate::arch::{Activation, Features, MAX_JOINTS};
+pub use features::ScreenFeatures;
+
+use crate::arch::{Activation, MAX_JOINTS};
 use crate::error::{ArchError, DecodeError, InferenceError};
 use crate::model::{VelocityField, dense};
 use crate::sampler::Sampler;
@@ -55,6 +60,8 @@ pub struct ScreenArch {
     pub channels: u32,
     /// Hidden `C x C` blocks `L` after the input layer (0 to [`MAX_SCREEN_BLOCKS`]).
     pub blocks: u32,
+    /// What the input layer sees of a configuration.
+    pub features: ScreenFeatures,
     /// The nonlinearity after the input layer and after each block.
     pub activation: Activation,
     /// The score at or above which a configuration passes (a logit: 0 is probability 1/2).
@@ -67,7 +74,7 @@ pub struct ScreenArch {
 /// The role of each tensor a screen file holds, in file order (see [`ScreenArch::tensors`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ScreenTensor {
-    /// `screen.in.weight`, `C x 2D` row-major: the input layer over the periodic features.
+    /// `screen.in.weight`, `C x F` row-major: the input layer over the `F` features.
     InWeight,
     /// `screen.in.bias`, `C`.
     InBias,
@@ -96,9 +103,9 @@ impl ScreenTensor {
 }
 
 impl ScreenArch {
-    /// Inputs of the input layer: the periodic features, `2D`.
+    /// Inputs of the input layer: [`ScreenFeatures::width`].
     pub const fn input_width(&self) -> usize {
-        Features::Periodic.width(self.joints) as usize
+        self.features.width(self.joints) as usize
     }
 
     /// Every tensor with its length, in file order.
@@ -250,8 +257,8 @@ impl<S: AsRef<[f32]>, const D: usize> Screen<S, D> {
         }
         const C: usize = MAX_SCREEN_CHANNELS as usize;
         let c = self.arch.channels as usize;
-        let mut features = [0.0f32; 2 * MAX_JOINTS as usize];
-        let width = Features::Periodic.write(q, &mut features);
+        let mut features = [0.0f32; 4 * MAX_JOINTS as usize];
+        let width = self.arch.features.write(q, &mut features);
         let (mut h, mut z) = ([0.0f32; C], [0.0f32; C]);
         let (mut h, mut z) = (&mut h[..c], &mut z[..c]);
         let act = self.arch.activation;
@@ -304,7 +311,7 @@ impl<S: AsRef<[f32]>, const D: usize> Screen<S, D> {
     /// ```
     /// # use armflow_core::{Activation, Arch, Features, Model, Solver, TimeConditioning, Limits};
     /// use armflow_core::rng::{Prng, SeedableRng};
-    /// use armflow_core::screen::{Screen, ScreenArch};
+    /// use armflow_core::screen::{Screen, ScreenArch, ScreenFeatures};
     /// use armflow_core::Sampler;
     /// # let arch = Arch { joints: 2, cond: 0, components: 0, features: Features::Periodic,
     /// #     channels: 8, blocks: 1, activation: Activation::Relu, residual: false,
@@ -314,7 +321,8 @@ impl<S: AsRef<[f32]>, const D: usize> Screen<S, D> {
     /// let sampler = Sampler::for_model(model.arch())?;
     /// // A screen that passes only configurations whose first angle is positive (its score is
     /// // 4 sin q1 when every other weight is zero).
-    /// let sa = ScreenArch { joints: 2, channels: 1, blocks: 0, activation: Activation::Relu,
+    /// let sa = ScreenArch { joints: 2, channels: 1, blocks: 0,
+    ///     features: ScreenFeatures::Periodic, activation: Activation::Relu,
     ///     threshold: 0.0, candidates: 32 };
     /// let mut p = vec![0.0f32; sa.param_count()];
     /// p[0] = 1.0; // channel 0 = relu(sin q1)

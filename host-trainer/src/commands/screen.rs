@@ -15,6 +15,7 @@ use crate::train::screen::{Labelled, ScreenRecipe, logit, train_screen};
 use crate::weights::LoadedWeights;
 use anyhow::Result;
 use armflow_core::rng::{Prng, SeedableRng};
+use armflow_core::screen::ScreenFeatures;
 use serde::Serialize;
 use std::io::Write;
 
@@ -63,6 +64,8 @@ pub struct ScreenReport {
     pub channels: u32,
     /// Hidden blocks.
     pub blocks: u32,
+    /// The input features (`periodic` or `chain`).
+    pub features: &'static str,
     /// Parameters.
     pub params: usize,
     /// Multiply-accumulates a score costs.
@@ -83,12 +86,18 @@ pub struct ScreenReport {
     pub threshold: f64,
     /// Whether it was chosen by the measurement (not given).
     pub threshold_chosen: bool,
-    /// Whether the screened samples keep the TV and coverage within the bound at it.
+    /// Whether the screened samples keep the TV and coverage within the bound at it ([`within`],
+    /// against the checked samples').
     pub fidelity_kept: bool,
     /// The unscreened samples' TV above its floor and coverage below it.
     pub unscreened_tv_above_floor: f64,
     /// The unscreened samples' coverage below its floor.
     pub unscreened_coverage_below_floor: f64,
+    /// The TV above its floor of the unscreened samples that pass the exact check: what a
+    /// controller that checks every sample returns without a screen.
+    pub checked_tv_above_floor: f64,
+    /// Their coverage below its floor.
+    pub checked_coverage_below_floor: f64,
     /// The candidate cap.
     pub candidates: u32,
     /// Fresh model samples sorted at each of [`THRESHOLDS`].
@@ -160,8 +169,11 @@ fn accuracy(scores: &[f32], free: &[bool], threshold: f32) -> f64 {
 pub const FIDELITY_BOUND: f64 = 0.02;
 
 /// Whether a threshold's row keeps the TV above its floor and the coverage below it within
-/// [`FIDELITY_BOUND`], or within 0.005 of the unscreened samples' (`tv0`, `cov0`) when those
-/// are further off already.
+/// [`FIDELITY_BOUND`], or within 0.005 of the reference's (`tv0`, `cov0`) when those are
+/// further off already. The reference is the model's samples that pass the exact check (what
+/// a controller that checks every sample returns without a screen), not all of them: the
+/// colliding samples sit in cells next to the obstacles that free samples must reach, so
+/// counting them credits the unscreened model with coverage that no checked output has.
 pub fn within(row: &ThresholdRow, tv0: f64, cov0: f64) -> bool {
     row.tv_above_floor <= FIDELITY_BOUND.max(tv0 + 0.005)
         && row.coverage_below_floor <= FIDELITY_BOUND.max(cov0 + 0.005)
@@ -196,9 +208,15 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
         from_model,
         derive(args.seed, Stream::ScreenData),
     )?;
+    let features = args.features.unwrap_or(if scene.planar().is_some() {
+        ScreenFeatures::Chain
+    } else {
+        ScreenFeatures::Periodic
+    });
     let recipe = ScreenRecipe {
         channels: args.channels as usize,
         blocks: args.blocks as usize,
+        features,
         steps: args.steps,
         batch: args.batch,
         seed: derive(args.seed, Stream::Train),
@@ -256,6 +274,14 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
         Ok((tv, cov))
     };
     let (tv0, cov0) = fidelity(&fresh_model.q)?;
+    let checked: Vec<f32> = fresh_model
+        .q
+        .chunks_exact(d)
+        .zip(&fresh_model.free)
+        .filter(|(_, f)| **f)
+        .flat_map(|(x, _)| x.iter().copied())
+        .collect();
+    let (tvc, covc) = fidelity(&checked)?;
     let free_all = fresh_model.free.iter().filter(|&&f| f).count();
     let model_free = free_all as f64 / MODEL_CHECK_SAMPLES as f64;
     let mut thresholds = Vec::with_capacity(THRESHOLDS.len());
@@ -288,12 +314,12 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
             coverage_below_floor: cov,
         });
     }
-    let choice = choose(&thresholds, tv0, cov0);
+    let choice = choose(&thresholds, tvc, covc);
     let fidelity_kept = match args.threshold {
         Some(p) => thresholds
             .iter()
             .find(|r| r.threshold == p)
-            .is_none_or(|r| within(r, tv0, cov0)),
+            .is_none_or(|r| within(r, tvc, covc)),
         None => choice.is_some(),
     };
     let chosen = args
@@ -302,7 +328,7 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
         .unwrap_or_else(|| thresholds.iter().map(|r| r.threshold).fold(1.0, f64::min));
     if !fidelity_kept {
         eprintln!(
-            "warning: no threshold keeps the screened samples' TV and coverage within {FIDELITY_BOUND} of their floors on this scene; the screen is written with p >= {chosen}, which costs fidelity (see its table)"
+            "warning: no threshold keeps the screened samples' TV and coverage within {FIDELITY_BOUND} of their floors (or of the checked samples') on this scene; the screen is written with p >= {chosen}, which costs fidelity (see its table)"
         );
     }
     let threshold = logit(chosen);
@@ -326,6 +352,7 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
         weights: w.name.clone(),
         channels: arch.channels,
         blocks: arch.blocks,
+        features: arch.features.name(),
         params: arch.param_count(),
         macs: arch.macs(),
         data: data.len(),
@@ -339,6 +366,8 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
         fidelity_kept,
         unscreened_tv_above_floor: tv0,
         unscreened_coverage_below_floor: cov0,
+        checked_tv_above_floor: tvc,
+        checked_coverage_below_floor: covc,
         candidates: args.candidates,
         thresholds,
         train_seconds,
@@ -351,10 +380,11 @@ pub fn run(args: &ScreenArgs) -> Result<()> {
     crate::io::report(&r, args.json, |out: &mut dyn Write, r| {
         writeln!(
             out,
-            "screen {} ({} x {}, {} parameters, {} MACs a score), trained in {:.0} s on {} configurations ({:.1}% free); loss {:.4}",
+            "screen {} ({} x {}, {} features, {} parameters, {} MACs a score), trained in {:.0} s on {} configurations ({:.1}% free); loss {:.4}",
             r.out,
             r.channels,
             r.blocks,
+            r.features,
             r.params,
             r.macs,
             r.train_seconds,
@@ -377,8 +407,11 @@ pub fn run(args: &ScreenArgs) -> Result<()> {
         )?;
         writeln!(
             out,
-            "unscreened: TV {:+.4} above its floor, coverage {:.4} below it",
-            r.unscreened_tv_above_floor, r.unscreened_coverage_below_floor
+            "unscreened: TV {:+.4} above its floor, coverage {:.4} below it; those that pass the exact check: {:+.4}, {:.4}",
+            r.unscreened_tv_above_floor,
+            r.unscreened_coverage_below_floor,
+            r.checked_tv_above_floor,
+            r.checked_coverage_below_floor
         )?;
         writeln!(
             out,

@@ -12,9 +12,9 @@ use super::adamw::AdamW;
 use super::net::{column_sums, gemm};
 use super::pairing::index;
 use anyhow::{Result, ensure};
+use armflow_core::Activation;
 use armflow_core::rng::{Prng, SeedableRng, uniform01};
-use armflow_core::screen::{ScreenArch, ScreenTensor};
-use armflow_core::{Activation, Features};
+use armflow_core::screen::{ScreenArch, ScreenFeatures, ScreenTensor};
 
 /// How a screen is trained.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,6 +23,8 @@ pub struct ScreenRecipe {
     pub channels: usize,
     /// Hidden `C x C` blocks after the input layer.
     pub blocks: usize,
+    /// What the input layer sees.
+    pub features: ScreenFeatures,
     /// Optimiser steps.
     pub steps: usize,
     /// Configurations per step.
@@ -45,6 +47,7 @@ impl Default for ScreenRecipe {
         Self {
             channels: 64,
             blocks: 2,
+            features: ScreenFeatures::Periodic,
             steps: 10_000,
             batch: 512,
             lr: 2e-3,
@@ -73,6 +76,7 @@ impl ScreenRecipe {
             joints: joints as u32,
             channels: self.channels as u32,
             blocks: self.blocks as u32,
+            features: self.features,
             activation: Activation::Relu,
             threshold,
             candidates,
@@ -104,13 +108,16 @@ impl Labelled {
     }
 }
 
-/// The periodic features of every configuration of `q` (flat, `joints` each), as the core's
+/// The `kind` features of every configuration of `q` (flat, `joints` each), as the core's
 /// screen computes them.
-pub fn features(q: &[f32], joints: usize) -> Vec<f32> {
-    let width = Features::Periodic.width(joints as u32) as usize;
-    let mut out = vec![0.0f32; q.len() / joints * width];
-    for (x, f) in q.chunks_exact(joints).zip(out.chunks_exact_mut(width)) {
-        Features::Periodic.write(x, f);
+pub fn features(kind: ScreenFeatures, q: &[f32], joints: usize) -> Vec<f32> {
+    let width = kind.width(joints as u32) as usize;
+    let mut out = vec![0.0f32; q.len() / joints.max(1) * width];
+    for (x, f) in q
+        .chunks_exact(joints.max(1))
+        .zip(out.chunks_exact_mut(width.max(1)))
+    {
+        kind.write(x, f);
     }
     out
 }
@@ -312,7 +319,7 @@ pub fn train_screen(
     arch.validate()?;
     let mut rng = Prng::seed_from_u64(recipe.seed);
     let mut net = ScreenNet::new(arch, &mut rng);
-    let feat = features(&data.q, d);
+    let feat = features(arch.features, &data.q, d);
     let width = arch.input_width();
     let labels: Vec<f32> = data.free.iter().map(|&f| f32::from(u8::from(f))).collect();
     let mut opt = AdamW::new(

@@ -1,7 +1,7 @@
 //! Tests of `armflow_trainer::train::screen` and `armflow_trainer::screen`.
 
 use armflow_core::rng::{Prng, SeedableRng, uniform};
-use armflow_core::screen::{Screen, format};
+use armflow_core::screen::{Screen, ScreenFeatures, format};
 use armflow_trainer::scene::LoadedScene;
 use armflow_trainer::screen::{LoadedScreen, draw_screened};
 use armflow_trainer::train::screen::{
@@ -23,7 +23,7 @@ fn screen_gradient_matches_finite_differences() {
     let q: Vec<f32> = (0..rows * 3)
         .map(|_| uniform(&mut rng, -3.0, 3.0))
         .collect();
-    let feat = features(&q, 3);
+    let feat = features(arch.features, &q, 3);
     let labels: Vec<f32> = (0..rows).map(|i| (i % 3 == 0) as u8 as f32).collect();
     let (_, grads) = net.loss_and_grad(&feat, &labels, rows);
     let h = 1e-3f32;
@@ -64,7 +64,7 @@ fn the_trained_network_scores_as_the_core_screen_does() {
     let core: Screen<_, 2> = Screen::new(arch, net.params()).unwrap();
     let mut rng = Prng::seed_from_u64(4);
     let q: Vec<f32> = (0..200).map(|_| uniform(&mut rng, -3.0, 3.0)).collect();
-    let host = net.scores(&features(&q, 2), 100);
+    let host = net.scores(&features(ScreenFeatures::Periodic, &q, 2), 100);
     for (x, h) in q.chunks_exact(2).zip(host) {
         let c = core.score(&[x[0], x[1]]).unwrap();
         assert!(
@@ -95,7 +95,9 @@ fn a_screen_learns_the_seed_scene() {
     let fresh: Vec<f32> = (0..2 * 5_000)
         .map(|_| uniform(&mut rng, -3.0, 3.0))
         .collect();
-    let scores = trained.net.scores(&features(&fresh, 2), 5_000);
+    let scores = trained
+        .net
+        .scores(&features(ScreenFeatures::Periodic, &fresh, 2), 5_000);
     let right = fresh
         .chunks_exact(2)
         .zip(&scores)
@@ -124,7 +126,7 @@ fn screened_draws_are_the_core_loop_s_bit_for_bit() {
     let plain = recipe.arch(2, 0.0, 3);
     let net = ScreenNet::new(plain, &mut Prng::seed_from_u64(9));
     let some = armflow_trainer::sampling::draw(&w, &sampler, &[], 1_000, 5).unwrap();
-    let mut scores = net.scores(&features(&some, 2), 1_000);
+    let mut scores = net.scores(&features(ScreenFeatures::Periodic, &some, 2), 1_000);
     scores.sort_by(f32::total_cmp);
     let arch = recipe.arch(2, scores[500], 3);
     let bytes = format::encode(&arch, &net.params()).unwrap();
