@@ -501,28 +501,37 @@ pub fn read_params(bytes: &[u8], header: &Header, dst: &mut [f32]) -> Result<(),
     }
     let arch = header.arch;
     arch.check_storage(dst.len())?;
-    let Some(body) = bytes.get(..header.file_len.saturating_sub(4)) else {
-        return Err(DecodeError::Truncated {
-            expected: header.file_len,
-            found: bytes.len(),
-        });
-    };
-    let mut r = Reader {
-        bytes: body,
-        at: header.tensors_at,
-    };
-    read_tensors(&mut r, arch.tensors().map(|(_, len)| len), dst)
+    read_tensors(
+        bytes,
+        header.file_len,
+        header.tensors_at,
+        arch.tensors().map(|(_, len)| len),
+        dst,
+    )
 }
 
-/// Reads `seq<f32>` tensors of lengths `lens`, in order, from `r` into `dst`, and requires the
-/// body to end after the last: the tensor section of every `f32` file (a model's, a screen's).
-/// Each declared length must be the one expected.
+/// Reads `seq<f32>` tensors of lengths `lens`, in order, into `dst`, from offset `tensors_at`
+/// of a file of `file_len` bytes (its CRC trailer excluded), and requires the body to end
+/// after the last: the tensor section of every `f32` file (a model's, a screen's). Each
+/// declared length must be the one expected.
 #[inline(always)]
 pub(crate) fn read_tensors(
-    r: &mut Reader<'_>,
+    bytes: &[u8],
+    file_len: usize,
+    tensors_at: usize,
     lens: impl IntoIterator<Item = usize>,
     dst: &mut [f32],
 ) -> Result<(), DecodeError> {
+    let Some(body) = bytes.get(..file_len.saturating_sub(4)) else {
+        return Err(DecodeError::Truncated {
+            expected: file_len,
+            found: bytes.len(),
+        });
+    };
+    let r = &mut Reader {
+        bytes: body,
+        at: tensors_at,
+    };
     let mut at = 0;
     for len in lens {
         if r.varint32("tensor length")? as usize != len {

@@ -122,17 +122,13 @@ pub fn read_params(
             found: dst.len(),
         });
     }
-    let Some(body) = bytes.get(..header.file_len.saturating_sub(4)) else {
-        return Err(DecodeError::Truncated {
-            expected: header.file_len,
-            found: bytes.len(),
-        });
-    };
-    let mut r = Reader {
-        bytes: body,
-        at: header.tensors_at,
-    };
-    read_tensors(&mut r, arch.tensors().map(|(_, len)| len), dst)
+    read_tensors(
+        bytes,
+        header.file_len,
+        header.tensors_at,
+        arch.tensors().map(|(_, len)| len),
+        dst,
+    )
 }
 
 /// Encodes a screen's architecture and parameters (in [`ScreenArch::tensors`] order).
