@@ -958,7 +958,7 @@ def screen_section(d):
     w("")
     w(
         "`bench/screen.sh`: for each shipped model, `armflow screen` trains a collision screen "
-        "(64 x 2, ReLU, chain features on a planar arm and periodic ones on a spatial one, 400,000 labelled configurations, half uniform and half the model's own "
+        "(64 x 2, 32 x 2 on the seed scene and three-link where it passes as many free samples, ReLU, chain features on a planar arm and periodic ones on a spatial one, 400,000 labelled configurations, half uniform and half the model's own "
         "samples, 10,000 steps; its probability threshold chosen on 40,000 fresh model samples as "
         "the highest of 0.1-0.9 whose passed samples keep the TV and coverage within 0.02 of "
         "their floors, or within 0.005 of the checked model samples' (those that pass the exact "

@@ -19,11 +19,22 @@ source bench/cli.sh
 use_armflow
 # scene file : weight stem
 pairs="seed:two-link three-link:three-link four-link:four-link eight-link:eight-link cluttered:cluttered panda-shelf:panda-shelf ur5-cell:ur5-cell iiwa-cell:iiwa-cell"
+# The screen's size where it is not the default 64 x 2: measured (one run, 40,000 fresh model
+# samples at the chosen threshold), 32 x 2 passes as many free samples on the seed scene
+# (100.00% of those kept, against 100.00%) and on three-link (99.95% against 99.99%) at a
+# quarter of the multiply-accumulates; on every other scene it loses 0.5-4 points.
+size_of() {
+  case "$1" in
+    two-link|three-link) echo "--channels 32 --blocks 2" ;;
+    *) echo "" ;;
+  esac
+}
 for pair in $pairs; do
   scene="${pair%%:*}"; stem="${pair##*:}"
   s="$out/$stem.screen"
+  # shellcheck disable=SC2046 # the size is two flags, split on purpose
   /usr/bin/time -f "%e" -o "$out/$stem-screen-seconds.txt" \
-    "$ARMFLOW" screen --json --scene "scenes/$scene.toml" --weights "weights/$stem.postcard" --out "$s" > "$out/$stem-screen.json"
+    "$ARMFLOW" screen --json --scene "scenes/$scene.toml" --weights "weights/$stem.postcard" $(size_of "$stem") --out "$s" > "$out/$stem-screen.json"
   for kind in f32 int8; do
     w="weights/$stem.postcard"
     [[ $kind == int8 ]] && w="weights/$stem.int8.postcard"
