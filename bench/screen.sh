@@ -20,9 +20,10 @@ use_armflow
 # scene file : weight stem
 pairs="seed:two-link three-link:three-link four-link:four-link eight-link:eight-link cluttered:cluttered panda-shelf:panda-shelf ur5-cell:ur5-cell iiwa-cell:iiwa-cell"
 # The screen's size where it is not the default 64 x 2: measured (one run, 40,000 fresh model
-# samples at the chosen threshold), 32 x 2 passes as many free samples on the seed scene
-# (100.00% of those kept, against 100.00%) and on three-link (99.95% against 99.99%) at a
-# quarter of the multiply-accumulates; on every other scene it loses 0.5-4 points.
+# samples at the chosen threshold, with libm's sine before the features took the integer one),
+# 32 x 2 passes as many free samples on the seed scene (100.00% of those kept, against 100.00%)
+# and on three-link (99.95% against 99.99%) at a quarter of the multiply-accumulates; on every
+# other scene it loses 0.5-4 points.
 size_of() {
   case "$1" in
     two-link|three-link) echo "--channels 32 --blocks 2" ;;

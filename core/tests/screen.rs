@@ -204,13 +204,18 @@ fn chain_features_are_the_link_directions_of_a_planar_chain() {
             let mut periodic = [0.0f32; 16];
             assert_eq!(ScreenFeatures::Periodic.write(&q, &mut periodic), 2 * d);
             assert_eq!(out[..2 * d], periodic[..2 * d]);
-            // Then sin and cos of q1 + .. + qk, k = 2..D, within f32 rounding of the sum's.
+            // Each angle's sine and cosine within the integer sine's error of the exact ones,
+            // then those of q1 + .. + qk, k = 2..D (the sum rounded in f32 besides).
+            for (j, &a) in q.iter().enumerate() {
+                assert!((out[j] as f64 - (a as f64).sin()).abs() <= 5e-5);
+                assert!((out[d + j] as f64 - (a as f64).cos()).abs() <= 5e-5);
+            }
             let mut sum = q[0] as f64;
             for k in 1..d {
                 sum += q[k] as f64;
                 let (s, c) = (out[2 * d + k - 1], out[3 * d - 1 + k - 1]);
-                assert!((s as f64 - sum.sin()).abs() < 1e-5, "d {d} k {k}");
-                assert!((c as f64 - sum.cos()).abs() < 1e-5, "d {d} k {k}");
+                assert!((s as f64 - sum.sin()).abs() < 1e-4, "d {d} k {k}");
+                assert!((c as f64 - sum.cos()).abs() < 1e-4, "d {d} k {k}");
             }
         }
     }
