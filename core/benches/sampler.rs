@@ -319,6 +319,27 @@ fn bench_kernel(c: &mut Criterion) {
             out
         })
     });
+    let (xs, b0) = (x.as_slice().to_vec(), vec![0.0f32; N]);
+    g.bench_function("armflow dense (a dot a row off 32-bit Arm)", |b| {
+        b.iter(|| {
+            let mut out = [0.0f32; N];
+            armflow_core::model::dense::dense(black_box(&w), &b0, black_box(&xs), &mut out);
+            out
+        })
+    });
+    g.bench_function("armflow dot2, two rows a pass (32-bit Arm's form)", |b| {
+        b.iter(|| {
+            let (w, xs) = (black_box(&w[..]), black_box(&xs[..]));
+            let mut out = [0.0f32; N];
+            for (o, rows) in out.chunks_exact_mut(2).zip(w.chunks_exact(2 * N)) {
+                let (r0, r1) = rows.split_at(N);
+                let (d0, d1) = armflow_core::model::dense::dot2(r0, r1, xs);
+                o[0] = d0 + b0[0];
+                o[1] = d1 + b0[1];
+            }
+            out
+        })
+    });
     g.finish();
 }
 

@@ -257,3 +257,20 @@ fn a_chain_screen_round_trips_and_an_unknown_feature_code_is_refused() {
         })
     ));
 }
+
+#[test]
+fn two_rows_a_pass_give_the_bits_of_a_dot_a_row() {
+    use armflow_core::model::dense::{dot, dot2};
+    let mut rng = Prng::seed_from_u64(17);
+    for n in 0..100usize {
+        let v = |rng: &mut Prng| -> Vec<f32> {
+            (0..n)
+                .map(|_| armflow_core::rng::uniform(rng, -3.0, 3.0))
+                .collect()
+        };
+        let (a, b, x) = (v(&mut rng), v(&mut rng), v(&mut rng));
+        let (da, db) = dot2(&a, &b, &x);
+        assert_eq!(da.to_bits(), dot(&a, &x).to_bits(), "n {n}");
+        assert_eq!(db.to_bits(), dot(&b, &x).to_bits(), "n {n}");
+    }
+}

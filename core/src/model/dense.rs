@@ -67,12 +67,106 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
 
 /// `out = W x + b` for `W` row-major with `x.len()` columns and (at least) `out.len()` rows:
 /// each output one [`dot`] of its row, then its bias.
+///
+/// On 32-bit Arm (the Cortex-M cores, which have no vector unit) two rows at a time
+/// ([`dot2`]) where the product is long, so each input is loaded once for both: the same sums
+/// in the same order, so the same bits as a [`dot`] a row, which every other target runs
+/// (on x86-64 `dot` vectorises and `dot2` does not: 0.89 against 1.37 us for 64 x 64 in one
+/// run of `cargo bench -p armflow-core --bench sampler -- "dense 64x64"`; on the Cortex-M4F `dot2` saves
+/// about a fifth of an `f32` screen's score). The firmware tests compare the image's samples
+/// and screened configurations with the host's, so the two forms are checked against each
+/// other on every run.
 #[inline(always)]
 pub fn dense(w: &[f32], b: &[f32], x: &[f32], out: &mut [f32]) {
+    #[cfg(target_arch = "arm")]
+    if !(2..=4).contains(&x.len()) {
+        dense_pairs(w, b, x, out);
+        return;
+    }
     let cols = x.len().max(1);
     for ((o, row), &bias) in out.iter_mut().zip(w.chunks_exact(cols)).zip(b) {
         *o = dot(row, x) + bias;
     }
+}
+
+/// [`dense`] two rows a pass through [`dot2`] (the last row alone through [`dot`]).
+#[cfg(target_arch = "arm")]
+#[inline(always)]
+fn dense_pairs(w: &[f32], b: &[f32], x: &[f32], out: &mut [f32]) {
+    let cols = x.len().max(1);
+    let mut rows = out.iter_mut().zip(w.chunks_exact(cols)).zip(b);
+    while let Some(((o0, r0), &b0)) = rows.next() {
+        match rows.next() {
+            Some(((o1, r1), &b1)) => {
+                let (d0, d1) = dot2(r0, r1, x);
+                *o0 = d0 + b0;
+                *o1 = d1 + b1;
+            }
+            None => *o0 = dot(r0, x) + b0,
+        }
+    }
+}
+
+/// [`dot`]`(a, x)` and [`dot`]`(b, x)` at once, for the long products (any length but 2, 3
+/// and 4, whose short forms `dot` keeps): each with its own eight partial sums, combined and
+/// followed by the tail exactly as `dot` does, so the bits are `dot`'s.
+///
+/// ```
+/// use armflow_core::model::dense::{dot, dot2};
+/// let x: Vec<f32> = (0..19).map(|i| 0.1 * i as f32 - 0.7).collect();
+/// let a: Vec<f32> = (0..19).map(|i| (i as f32 * 0.37).sin()).collect();
+/// let b: Vec<f32> = (0..19).map(|i| (i as f32 * 0.91).cos()).collect();
+/// let (da, db) = dot2(&a, &b, &x);
+/// assert_eq!((da.to_bits(), db.to_bits()), (dot(&a, &x).to_bits(), dot(&b, &x).to_bits()));
+/// ```
+#[inline(always)]
+pub fn dot2(a: &[f32], b: &[f32], x: &[f32]) -> (f32, f32) {
+    let n = a.len().min(b.len()).min(x.len());
+    if (2..=4).contains(&n) {
+        return (dot(a, x), dot(b, x));
+    }
+    let (a, b, x) = (&a[..n], &b[..n], &x[..n]);
+    let [mut a0, mut a1, mut a2, mut a3] = [0.0f32; 4];
+    let [mut a4, mut a5, mut a6, mut a7] = [0.0f32; 4];
+    let [mut b0, mut b1, mut b2, mut b3] = [0.0f32; 4];
+    let [mut b4, mut b5, mut b6, mut b7] = [0.0f32; 4];
+    let full = n - n % 8;
+    for ((p, q), y) in a[..full]
+        .chunks_exact(8)
+        .zip(b[..full].chunks_exact(8))
+        .zip(x[..full].chunks_exact(8))
+    {
+        a0 += p[0] * y[0];
+        b0 += q[0] * y[0];
+        a1 += p[1] * y[1];
+        b1 += q[1] * y[1];
+        a2 += p[2] * y[2];
+        b2 += q[2] * y[2];
+        a3 += p[3] * y[3];
+        b3 += q[3] * y[3];
+        a4 += p[4] * y[4];
+        b4 += q[4] * y[4];
+        a5 += p[5] * y[5];
+        b5 += q[5] * y[5];
+        a6 += p[6] * y[6];
+        b6 += q[6] * y[6];
+        a7 += p[7] * y[7];
+        b7 += q[7] * y[7];
+    }
+    let (mut ra, mut rb) = (0.0f32, 0.0f32);
+    ra += a0 + a4;
+    rb += b0 + b4;
+    ra += a1 + a5;
+    rb += b1 + b5;
+    ra += a2 + a6;
+    rb += b2 + b6;
+    ra += a3 + a7;
+    rb += b3 + b7;
+    for ((&p, &q), &y) in a[full..].iter().zip(&b[full..]).zip(&x[full..]) {
+        ra += p * y;
+        rb += q * y;
+    }
+    (ra, rb)
 }
 
 /// The input projection of a model with conditioning inputs: `out = W [f, c] + b` for `W`
