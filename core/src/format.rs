@@ -626,16 +626,7 @@ pub fn encode(arch: &Arch, params: &[f32]) -> Result<alloc::vec::Vec<u8>, crate:
         w.varint32(payload.len() as u32);
         w.0.extend_from_slice(&payload);
     }
-    let mut at = 0;
-    for (_, len) in arch.tensors() {
-        w.floats(&params[at..at + len]);
-        at += len;
-    }
-    let file_len = (w.0.len() + 4) as u32;
-    w.0[len_at..len_at + 4].copy_from_slice(&file_len.to_le_bytes());
-    let crc = crate::crc::crc32(&w.0);
-    w.0.extend_from_slice(&crc.to_le_bytes());
-    Ok(w.0)
+    Ok(w.finish(len_at, arch.tensors().map(|(_, len)| len), params))
 }
 
 /// Appends postcard encodings to a buffer, one concrete type per method (no serde bound named).
@@ -665,5 +656,28 @@ impl Writer {
         flag(bool),
         float(f32),
         floats(&[f32]),
+    }
+
+    /// The tensor section and the trailer of an `f32` file whose header is written: `params`
+    /// cut into tensors of lengths `lens`, in order, then the file's length at `len_at` and the
+    /// CRC-32 after everything. Returns the finished file.
+    pub(crate) fn finish(
+        mut self,
+        len_at: usize,
+        lens: impl IntoIterator<Item = usize>,
+        params: &[f32],
+    ) -> alloc::vec::Vec<u8> {
+        let mut at = 0;
+        for len in lens {
+            self.floats(params.get(at..at + len).unwrap_or(&[]));
+            at += len;
+        }
+        let file_len = (self.0.len() + 4) as u32;
+        if let Some(slot) = self.0.get_mut(len_at..len_at + 4) {
+            slot.copy_from_slice(&file_len.to_le_bytes());
+        }
+        let crc = crate::crc::crc32(&self.0);
+        self.0.extend_from_slice(&crc.to_le_bytes());
+        self.0
     }
 }

@@ -156,14 +156,5 @@ pub fn encode(
     w.float(arch.threshold);
     w.varint32(arch.candidates);
     w.varint32(0);
-    let mut at = 0;
-    for (_, len) in arch.tensors() {
-        w.floats(&params[at..at + len]);
-        at += len;
-    }
-    let file_len = (w.0.len() + 4) as u32;
-    w.0[len_at..len_at + 4].copy_from_slice(&file_len.to_le_bytes());
-    let crc = crate::crc::crc32(&w.0);
-    w.0.extend_from_slice(&crc.to_le_bytes());
-    Ok(w.0)
+    Ok(w.finish(len_at, arch.tensors().map(|(_, len)| len), params))
 }
