@@ -168,3 +168,36 @@ fn a_probability_threshold_is_its_logit() {
     let s = s.with_threshold(0.9).unwrap();
     assert!((s.arch.threshold - logit(0.9)).abs() < 1e-6);
 }
+
+/// The threshold rule: the highest threshold whose passed samples stay within 0.02 of the
+/// floors, or within 0.005 of the checked samples' figures where those are further off.
+#[test]
+fn the_threshold_is_the_highest_within_the_bound_or_the_checked_samples() {
+    use armflow_trainer::commands::screen::{FIDELITY_BOUND, ThresholdRow, choose, within};
+    let row = |threshold, tv, cov| ThresholdRow {
+        threshold,
+        kept: 0.9,
+        kept_free: 0.99,
+        free_refused: 0.01,
+        tv_above_floor: tv,
+        coverage_below_floor: cov,
+    };
+    let rows = [
+        row(0.1, 0.010, 0.012),
+        row(0.5, 0.015, 0.019),
+        row(0.7, 0.018, 0.024),
+        row(0.9, 0.030, 0.031),
+    ];
+    // Checked samples at the floors: the bound alone decides.
+    assert_eq!(choose(&rows, 0.0, 0.0), Some(0.5));
+    assert!(within(&rows[1], 0.0, 0.0) && !within(&rows[2], 0.0, 0.0));
+    // Checked samples 0.023 below the coverage floor already: up to 0.028 is allowed.
+    assert_eq!(choose(&rows, 0.0, 0.023), Some(0.7));
+    // Further off on both: the last row too.
+    assert_eq!(choose(&rows, 0.026, 0.027), Some(0.9));
+    // None within: no choice.
+    assert_eq!(
+        choose(&[row(0.1, FIDELITY_BOUND + 0.01, 0.0)], 0.0, 0.0),
+        None
+    );
+}
