@@ -73,6 +73,17 @@ impl<const N: usize> Gate<N> for NoGate {
     }
 }
 
+/// A gate that may be absent: `None` passes every draw, as [`NoGate`] does (for a loop whose
+/// screen is chosen at run time).
+impl<G: Gate<N>, const N: usize> Gate<N> for Option<G> {
+    fn passes(&self, q: &[f32; N]) -> Result<bool, InferenceError> {
+        self.as_ref().map_or(Ok(true), |g| g.passes(q))
+    }
+    fn candidates(&self) -> u32 {
+        self.as_ref().map_or(1, Gate::candidates)
+    }
+}
+
 impl<S: AsRef<[f32]>, const N: usize> Gate<N> for Screen<S, N> {
     fn passes(&self, q: &[f32; N]) -> Result<bool, InferenceError> {
         Screen::passes(self, q)

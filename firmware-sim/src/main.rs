@@ -313,31 +313,19 @@ fn run_loop(args: &Args, inputs: &Inputs) -> Result<Outcome, Fail> {
         &run::booted(model.arch(), params, sampler.nfe(), crc),
     );
     let mut probe = HostProbe::new(args.samples, args.ticks);
-    let controller = Controller::new(
+    let screen = args.screen.as_deref().map(load_screen).transpose()?;
+    let mut controller = Controller::new(
         &model,
         &inputs.scene,
         sampler,
         Prng::seed_from_u64(args.seed),
         Budget::default(),
-    );
-    let screen = match &args.screen {
-        None => None,
-        Some(path) => Some(load_screen(path)?),
-    };
-    let (stats, heap_allocations) = match &screen {
-        None => {
-            let mut controller = controller;
-            let before = counting::count();
-            run::run(&mut controller, args.ticks, &mut sink, &mut probe);
-            (*controller.stats(), counting::count() - before)
-        }
-        Some(screen) => {
-            let mut controller = controller.with_gate(screen.clone());
-            let before = counting::count();
-            run::run(&mut controller, args.ticks, &mut sink, &mut probe);
-            (*controller.stats(), counting::count() - before)
-        }
-    };
+    )
+    .with_gate(screen);
+    let before = counting::count();
+    run::run(&mut controller, args.ticks, &mut sink, &mut probe);
+    let heap_allocations = counting::count() - before;
+    let stats = *controller.stats();
     // The classical baseline, as the image runs it after the loop.
     let mut rng = Prng::seed_from_u64(run::rejection_seed(args.seed));
     let start = Instant::now();

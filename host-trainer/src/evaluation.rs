@@ -276,11 +276,11 @@ pub fn evaluate_seeds(
                 let drawn = crate::screen::draw_screened(weights, sampler, cond, s, n, seed)?;
                 let used = ScreenUse {
                     file: s.name.clone(),
-                    threshold: 1.0 / (1.0 + f64::from(-s.arch.threshold).exp()),
-                    cap: s.arch.candidates,
+                    threshold: crate::train::screen::probability(s.arch().threshold),
+                    cap: s.arch().candidates,
                     candidates_per_sample: drawn.candidates as f64 / n.max(1) as f64,
                     passed: drawn.passed as f64 / n.max(1) as f64,
-                    macs: s.arch.macs(),
+                    macs: s.arch().macs(),
                     model_macs: weights.arch().macs_per_eval(),
                 };
                 (drawn.q, Some(used))

@@ -12,6 +12,8 @@ use std::path::Path;
 
 /// A screen of some joint count behind a slice interface.
 trait HostScreen: Send + Sync {
+    fn arch(&self) -> &ScreenArch;
+    fn params(&self) -> &[f32];
     fn score(&self, q: &[f32]) -> Result<f32>;
     fn pick(
         &self,
@@ -21,6 +23,14 @@ trait HostScreen: Send + Sync {
 }
 
 impl<const D: usize> HostScreen for Screen<Vec<f32>, D> {
+    fn arch(&self) -> &ScreenArch {
+        Self::arch(self)
+    }
+
+    fn params(&self) -> &[f32] {
+        Self::params(self)
+    }
+
     fn score(&self, q: &[f32]) -> Result<f32> {
         let x: [f32; D] = q.try_into().map_err(|_| {
             anyhow::anyhow!(
@@ -44,10 +54,6 @@ impl<const D: usize> HostScreen for Screen<Vec<f32>, D> {
 pub struct LoadedScreen {
     /// The file name.
     pub name: String,
-    /// Its architecture.
-    pub arch: ScreenArch,
-    /// The parameters, in file order.
-    pub params: Vec<f32>,
     inner: Box<dyn HostScreen>,
 }
 
@@ -70,7 +76,7 @@ impl LoadedScreen {
         macro_rules! boxed {
             ($($d:literal)*) => {
                 match arch.joints {
-                    $($d => boxed::<$d>(arch, params.clone()).map_err(fail)?,)*
+                    $($d => boxed::<$d>(arch, params).map_err(fail)?,)*
                     other => return Err(input(format!("{name}: a screen of {other} joints"))),
                 }
             };
@@ -78,10 +84,18 @@ impl LoadedScreen {
         let inner = boxed!(1 2 3 4 5 6 7 8);
         Ok(Self {
             name: name.to_string(),
-            arch,
-            params,
             inner,
         })
+    }
+
+    /// Its architecture.
+    pub fn arch(&self) -> &ScreenArch {
+        self.inner.arch()
+    }
+
+    /// The parameters, in file order.
+    pub fn params(&self) -> &[f32] {
+        self.inner.params()
     }
 
     /// Loads the screen file at `path`.
@@ -99,18 +113,18 @@ impl LoadedScreen {
     pub fn with_threshold(self, p: f64) -> Result<Self> {
         let arch = ScreenArch {
             threshold: crate::train::screen::logit(p),
-            ..self.arch
+            ..*self.arch()
         };
-        Self::from_params(arch, self.params, &self.name)
+        Self::from_params(arch, self.params().to_vec(), &self.name)
     }
 
     /// Refuses a model whose joint count differs from the screen's.
     pub fn check_weights(&self, w: &LoadedWeights) -> Result<()> {
-        if self.arch.joints as usize != w.joints() {
+        if self.arch().joints as usize != w.joints() {
             return Err(input(format!(
                 "{}: a screen for {} joints cannot screen {} ({} joints)",
                 self.name,
-                self.arch.joints,
+                self.arch().joints,
                 w.name,
                 w.joints()
             )));
@@ -125,7 +139,7 @@ impl LoadedScreen {
 
     /// The scores of configurations `q` (flat), on every core.
     pub fn scores(&self, q: &[f32]) -> Result<Vec<f32>> {
-        let d = self.arch.joints as usize;
+        let d = self.arch().joints as usize;
         let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
         let per = (q.len() / d).div_ceil(threads).max(1) * d;
         std::thread::scope(|s| {

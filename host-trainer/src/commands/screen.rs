@@ -333,8 +333,7 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
     }
     let threshold = logit(chosen);
     let arch = recipe.arch(d, threshold, args.candidates);
-    let loaded = LoadedScreen::from_params(arch, trained.net.params(), &name)?;
-    let bytes = armflow_core::screen::format::encode(&arch, &loaded.params)
+    let bytes = armflow_core::screen::format::encode(&arch, &trained.net.params())
         .map_err(|e| crate::error::input(format!("{name}: {e}")))?;
     crate::io::write_atomic(&args.out, &bytes)?;
     let tail = (trained.loss.len() / 10).max(1);

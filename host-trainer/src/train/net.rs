@@ -77,7 +77,7 @@ pub(super) fn column_sums(g: &[f32], cols: usize, out: &mut [f32]) {
 }
 
 /// The logistic function `s(x) = 1 / (1 + e^-x)`; `SiLU` is `x s(x)`.
-fn sigmoid(x: f32) -> f32 {
+pub(crate) fn sigmoid(x: f32) -> f32 {
     1.0 / (1.0 + (-x).exp())
 }
 

@@ -236,7 +236,7 @@ impl ScreenNet {
         for ((d, &z), &y) in dz.iter_mut().zip(&tape.logits).zip(labels) {
             // log(1 + e^z) - y z, written to stay finite for large |z|.
             loss += f64::from(z.max(0.0) - y * z + (-z.abs()).exp().ln_1p());
-            *d = (1.0 / (1.0 + (-z).exp()) - y) / rows as f32;
+            *d = (super::net::sigmoid(z) - y) / rows as f32;
         }
         let mut grads: Vec<Vec<f32>> = self.tensors.iter().map(|t| vec![0.0; t.len()]).collect();
         // Output layer.
@@ -357,4 +357,9 @@ pub fn train_screen(
 /// The logit of probability `p` (the threshold a probability threshold stands for).
 pub fn logit(p: f64) -> f32 {
     (p / (1.0 - p)).ln() as f32
+}
+
+/// The probability of logit `z`: the inverse of [`logit`].
+pub fn probability(z: f32) -> f64 {
+    1.0 / (1.0 + (-f64::from(z)).exp())
 }

@@ -166,7 +166,7 @@ fn a_probability_threshold_is_its_logit() {
     let err = s.check_weights(&w).unwrap_err().to_string();
     assert!(err.contains("a screen for 3 joints cannot screen"), "{err}");
     let s = s.with_threshold(0.9).unwrap();
-    assert!((s.arch.threshold - logit(0.9)).abs() < 1e-6);
+    assert!((s.arch().threshold - logit(0.9)).abs() < 1e-6);
 }
 
 /// The threshold rule: the highest threshold whose passed samples stay within 0.02 of the
