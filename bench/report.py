@@ -276,48 +276,78 @@ def int8_section(out, get, peak_gmac):
             f"{r['ram_bytes']:,} + {r['stack_peak_bytes']:,} |"
         )
     w("")
-    dev = {d["model"]: d for d in bench_lines(os.path.join(out, "batch.log"))}
-    d = dev.get("shipped two-link")
-    if d:
+    p.extend(batch_section(out, get, peak_gmac))
+    q8, q32 = get("sample/int8"), get("sample/f32")
+    if q8 and q32:
         w(
-            "Host, one thread (`cargo bench -p armflow-trainer --bench batch`): samples per second "
-            f"of the shipped seed-scene model ({d['macs_per_sample']:,} multiply-accumulates per "
-            f"sample, {d['nfe']} evaluations; instruction set detected: {d['isa']}). `exact` paths "
-            "give `Sampler::sample`'s bits; `fused` (one FMA per product) and the GEMM crate "
-            f"differ by rounding (largest deviation seen: fused {d['max_dev_fused']:.2e}, "
-            f"matrixmultiply {d['max_dev_matrixmultiply']:.2e}). "
-            "The share of the FMA peak counts 2 flops a multiply-accumulate against the "
-            "machine section's AVX-512 peak."
+            "The int8 model on the host, one sample at a time (`cargo bench -p armflow-core "
+            f"--bench quant`): {1e9 / q8['ns']:,.0f} samples/s, against {1e9 / q32['ns']:,.0f} "
+            "for the f32 model through the same single-sample path."
         )
         w("")
-        table_head(w, "| path | batch 16 | 64 | 256 | 1,024 | vs single at 256 | share of FMA peak at 256 |", "lrrrrrr")
-        single = get("host batch shipped two-link/single/256")
-        for path in ("single", "core baseline", "dispatch avx2 exact", "dispatch avx512 exact",
-                     "dispatch avx2 fused", "dispatch avx512 fused", "matrixmultiply"):
-            cells, at256 = [], None
-            for n in (16, 64, 256, 1024):
-                r = get(f"host batch shipped two-link/{path}/{n}")
-                if r:
-                    rate = n / (r["ns"] * 1e-9)
-                    cells.append(f"{rate:,.0f}")
-                    if n == 256:
-                        at256 = rate
-                else:
-                    cells.append("")
-            if at256 is None:
-                continue
-            ratio = f"{at256 * single['ns'] * 1e-9 / 256:.1f}x" if single else ""
-            share = f"{100 * at256 * d['macs_per_sample'] / (peak_gmac * 1e9):.1f}%" if peak_gmac else ""
-            w(f"| {path} | {' | '.join(cells)} | {ratio} | {share} |")
-        w("")
-        q8, q32 = get("sample/int8"), get("sample/f32")
-        if q8 and q32:
-            w(
-                "The int8 model on the host, one sample at a time (`cargo bench -p armflow-core "
-                f"--bench quant`): {1e9 / q8['ns']:,.0f} samples/s, against {1e9 / q32['ns']:,.0f} "
-                "for the f32 model through the same single-sample path."
-            )
-            w("")
+    return p
+
+
+# Multiply-accumulates per cycle and core at the f32 FMA peak, by the instruction set the batch
+# benchmark detected: two FMA ports of 16 lanes (AVX-512) or 8 (AVX2), one MAC a lane a cycle.
+FMA_MACS_PER_CYCLE = {"avx512": 32, "avx2": 16}
+
+
+def batch_section(out, get, peak_gmac=None):
+    """The host batch table of `cargo bench -p armflow-trainer --bench batch` (its log in
+    `out/batch.log`): samples per second by path and batch size, against one at a time. The
+    peak defaults to the detected instruction set's at the clock of /proc/cpuinfo."""
+    p = []
+    w = p.append
+    dev = {d["model"]: d for d in bench_lines(os.path.join(out, "batch.log"))}
+    d = dev.get("shipped two-link")
+    if not d:
+        return p
+    if peak_gmac is None:
+        mhz = 0.0
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("cpu MHz"):
+                    mhz = float(line.split(":")[1])
+                    break
+        peak_gmac = FMA_MACS_PER_CYCLE.get(d["isa"], 8) * mhz / 1000 or None
+        peak_name = f"one core's {d['isa'].upper()} FMA peak ({peak_gmac:.1f} GMAC/s at the nominal clock)"
+    else:
+        peak_name = "the machine section's AVX-512 peak"
+    w(
+        "Host, one thread (`cargo bench -p armflow-trainer --bench batch`): samples per second "
+        f"of the shipped seed-scene model ({d['macs_per_sample']:,} multiply-accumulates per "
+        f"sample, {d['nfe']} evaluations; instruction set detected: {d['isa']}). `exact` paths "
+        "give `Sampler::sample`'s bits; `fused` (one FMA per product) and the GEMM crate "
+        f"differ by rounding (largest deviation seen: fused {d['max_dev_fused']:.2e}, "
+        f"matrixmultiply {d['max_dev_matrixmultiply']:.2e}). The `run-time` rows hold the "
+        "model's shape as read from its file (`DynModel`), which is what `armflow sample` and "
+        "`eval` run; the others the fixed-size type firmware links. "
+        f"The share of the FMA peak counts 2 flops a multiply-accumulate against {peak_name}."
+    )
+    w("")
+    table_head(w, "| path | batch 16 | 64 | 256 | 1,024 | vs single at 256 | share of FMA peak at 256 |", "lrrrrrr")
+    single = get("host batch shipped two-link/single/256")
+    for path in ("single", "core baseline", "dispatch avx2 exact", "dispatch avx512 exact",
+                 "dispatch avx2 fused", "dispatch avx512 fused", "run-time single",
+                 "run-time dispatch avx2 exact", "run-time dispatch avx512 exact",
+                 "matrixmultiply"):
+        cells, at256 = [], None
+        for n in (16, 64, 256, 1024):
+            r = get(f"host batch shipped two-link/{path}/{n}")
+            if r:
+                rate = n / (r["ns"] * 1e-9)
+                cells.append(f"{rate:,.0f}")
+                if n == 256:
+                    at256 = rate
+            else:
+                cells.append("")
+        if at256 is None:
+            continue
+        ratio = f"{at256 * single['ns'] * 1e-9 / 256:.1f}x" if single else ""
+        share = f"{100 * at256 * d['macs_per_sample'] / (peak_gmac * 1e9):.1f}%" if peak_gmac else ""
+        w(f"| {path} | {' | '.join(cells)} | {ratio} | {share} |")
+    w("")
     return p
 
 
@@ -1080,6 +1110,10 @@ if __name__ == "__main__":
         print("\n".join(ceiling_section(sys.argv[2])))
     elif len(sys.argv) == 3 and sys.argv[1] == "--reach":
         print("\n".join(reach_section(sys.argv[2])))
+    elif len(sys.argv) == 3 and sys.argv[1] == "--batch":
+        cr = criterion(sys.argv[2])
+        fresh = lambda full_id: (lambda r: r if r and r["fresh"] else None)(cr.get(full_id))
+        print("\n".join(batch_section(sys.argv[2], fresh)))
     elif len(sys.argv) == 3 and sys.argv[1] == "--screen":
         print("\n".join(screen_section(sys.argv[2])))
     else:

@@ -142,6 +142,22 @@ fn plain_models_match_bit_for_bit_with_every_solver() {
 }
 
 #[test]
+fn every_tail_of_a_dot_gives_the_single_sample_bits() {
+    // 8 to 15 channels: the hidden layers' dots have 0 to 7 products past their last run of
+    // eight, each summed by its own straight-line run.
+    for channels in 8..16 {
+        let arch = Arch {
+            channels,
+            ..small_arch()
+        };
+        let m: DynModel<_, 2> =
+            DynModel::new(arch, random_params(&arch, u64::from(channels))).unwrap();
+        let what = format!("{channels} channels");
+        same_as_single(&m, Sampler::new(Solver::Midpoint, 2).unwrap(), &[], &what);
+    }
+}
+
+#[test]
 fn mixture_models_match_with_the_code_and_the_callers_inputs() {
     let (arch, p) = with_table(small_arch(), 3, 0, 5);
     let m: DynModel<_, 2> = DynModel::new(arch, p).unwrap();

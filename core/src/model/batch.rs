@@ -118,8 +118,23 @@ fn dot_lanes<const N: usize, A: Accumulate>(m: A, row: &[f32], x: &[[f32; N]]) -
                 *r += acc[2][s] + acc[6][s];
                 *r += acc[3][s] + acc[7][s];
             }
-            for (&w, xk) in row[full..].iter().zip(&x[full..]) {
-                mul_acc(m, &mut res, w, xk);
+            // The last `n % 8` products, in order, as one of seven straight-line runs: a loop
+            // with a run-time count here made the compiler pack the main loop's first partial
+            // sum across lanes with shuffles (a run-time shape's batches took 1.8x as long).
+            let tail = |res: &mut [f32; N], k: usize| {
+                if let (Some(&w), Some(xk)) = (row.get(full + k), x.get(full + k)) {
+                    mul_acc(m, res, w, xk);
+                }
+            };
+            match n % 8 {
+                0 => {}
+                1 => tail(&mut res, 0),
+                2 => (0..2).for_each(|k| tail(&mut res, k)),
+                3 => (0..3).for_each(|k| tail(&mut res, k)),
+                4 => (0..4).for_each(|k| tail(&mut res, k)),
+                5 => (0..5).for_each(|k| tail(&mut res, k)),
+                6 => (0..6).for_each(|k| tail(&mut res, k)),
+                _ => (0..7).for_each(|k| tail(&mut res, k)),
             }
             res
         }
