@@ -13,7 +13,7 @@
 //! lane `s`. Stack use per evaluation is about `(F + 3C + 4D) x N x 4` bytes.
 
 use super::{BlockScratch, ModelInner, Shape, Storage, dense::activate};
-use crate::arch::{MAX_COND, Tensor};
+use crate::arch::{Activation, MAX_COND, Tensor};
 use crate::error::InferenceError;
 
 /// The block width the core's own batch entry points use: 8 lanes (two SSE registers per
@@ -142,7 +142,11 @@ fn dot_lanes<const N: usize, A: Accumulate>(m: A, row: &[f32], x: &[[f32; N]]) -
 }
 
 /// `W x + b` for every lane, `W` row-major (`out.len()` rows of `x.len()`), as
-/// [`dense::dense`](super::dense::dense) does it.
+/// [`dense::dense`](super::dense::dense) does it, then `act` of every value where given.
+///
+/// The activation is applied before the row is stored: applied in place afterwards, a ReLU
+/// became a masked store of the zeros (`vmaskmovps`), which took a sixth of a batch's time
+/// on an AMD core.
 #[inline(always)]
 fn dense_lanes<const N: usize, A: Accumulate>(
     m: A,
@@ -150,11 +154,16 @@ fn dense_lanes<const N: usize, A: Accumulate>(
     b: &[f32],
     x: &[[f32; N]],
     out: &mut [[f32; N]],
+    act: Option<Activation>,
 ) {
     let cols = x.len().max(1);
     for ((y, row), &bias) in out.iter_mut().zip(w.chunks_exact(cols)).zip(b) {
-        *y = dot_lanes::<N, A>(m, row, x);
-        add_all(y, bias);
+        let mut d = dot_lanes::<N, A>(m, row, x);
+        add_all(&mut d, bias);
+        if let Some(act) = act {
+            d = lanes(|s| activate(act, d[s]));
+        }
+        *y = d;
     }
 }
 
@@ -294,11 +303,7 @@ where
         for l in 0..self.shape.blocks() {
             let w = weights.get(l * c * c..).unwrap_or(&[]);
             let b = biases.get(l * c..).unwrap_or(&[]);
-            dense_lanes::<N, A>(m, w, b, h, z);
-            // Flat loops over every value of the block: one contiguous run to vectorise.
-            for v in z.as_flattened_mut() {
-                *v = activate(act, *v);
-            }
+            dense_lanes::<N, A>(m, w, b, h, z, Some(act));
             if self.arch.residual {
                 for (a, &b) in h.as_flattened_mut().iter_mut().zip(z.as_flattened()) {
                     *a += b;
@@ -314,6 +319,7 @@ where
             self.tensor(Tensor::OutBias),
             h,
             &mut v,
+            None,
         );
         if v.iter().flatten().all(|a| a.is_finite()) {
             Ok(v)
@@ -351,7 +357,7 @@ where
         let weights = self.tensor(Tensor::InWeight);
         let biases = self.tensor(Tensor::InBias);
         if width == 0 {
-            dense_lanes::<N, A>(m, weights, biases, feat, h);
+            dense_lanes::<N, A>(m, weights, biases, feat, h, None);
             return;
         }
         let table = code.map_or(0, |_| self.arch.components as usize);
