@@ -78,31 +78,54 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
 /// other on every run.
 #[inline(always)]
 pub fn dense(w: &[f32], b: &[f32], x: &[f32], out: &mut [f32]) {
+    dense_into(w, b, x, out, |v| v);
+}
+
+/// [`dense`], then `act` of every output, applied before the output is stored: the same
+/// bits as [`activate`] over `out` afterwards, but that in-place form compiles, on x86-64, to
+/// a masked store of the zeros (`vmaskmovps`), slow on AMD cores.
+///
+/// ```
+/// use armflow_core::Activation;
+/// use armflow_core::model::dense;
+/// let w = [1.0f32, 2.0, -3.0, -4.0]; // two rows of two
+/// let mut out = [0.0f32; 2];
+/// dense::dense_activated(&w, &[0.5, 0.5], &[1.0, 1.0], &mut out, Activation::Relu);
+/// assert_eq!(out, [3.5, 0.0]);
+/// ```
+#[inline(always)]
+pub fn dense_activated(w: &[f32], b: &[f32], x: &[f32], out: &mut [f32], act: Activation) {
+    dense_into(w, b, x, out, |v| activate(act, v));
+}
+
+/// [`dense`] with each output `finish`ed before it is stored.
+#[inline(always)]
+fn dense_into(w: &[f32], b: &[f32], x: &[f32], out: &mut [f32], finish: impl Fn(f32) -> f32) {
     #[cfg(target_arch = "arm")]
     if !(2..=4).contains(&x.len()) {
-        dense_pairs(w, b, x, out);
+        dense_pairs(w, b, x, out, finish);
         return;
     }
     let cols = x.len().max(1);
     for ((o, row), &bias) in out.iter_mut().zip(w.chunks_exact(cols)).zip(b) {
-        *o = dot(row, x) + bias;
+        *o = finish(dot(row, x) + bias);
     }
 }
 
-/// [`dense`] two rows a pass through [`dot2`] (the last row alone through [`dot`]).
+/// [`dense_into`] two rows a pass through [`dot2`] (the last row alone through [`dot`]).
 #[cfg(target_arch = "arm")]
 #[inline(always)]
-fn dense_pairs(w: &[f32], b: &[f32], x: &[f32], out: &mut [f32]) {
+fn dense_pairs(w: &[f32], b: &[f32], x: &[f32], out: &mut [f32], finish: impl Fn(f32) -> f32) {
     let cols = x.len().max(1);
     let mut rows = out.iter_mut().zip(w.chunks_exact(cols)).zip(b);
     while let Some(((o0, r0), &b0)) = rows.next() {
         match rows.next() {
             Some(((o1, r1), &b1)) => {
                 let (d0, d1) = dot2(r0, r1, x);
-                *o0 = d0 + b0;
-                *o1 = d1 + b1;
+                *o0 = finish(d0 + b0);
+                *o1 = finish(d1 + b1);
             }
-            None => *o0 = dot(r0, x) + b0,
+            None => *o0 = finish(dot(r0, x) + b0),
         }
     }
 }

@@ -426,10 +426,7 @@ where
         for l in 0..self.shape.blocks() {
             let w = weights.get(l * c * c..).unwrap_or(&[]);
             let b = biases.get(l * c..).unwrap_or(&[]);
-            dense::dense(w, b, h, z);
-            for v in z.iter_mut() {
-                *v = dense::activate(act, *v);
-            }
+            dense::dense_activated(w, b, h, z, act);
             if self.arch.residual {
                 for (a, &b) in h.iter_mut().zip(z.iter()) {
                     *a += b;

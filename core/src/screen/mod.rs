@@ -262,15 +262,13 @@ impl<S: AsRef<[f32]>, const D: usize> Screen<S, D> {
         let (mut h, mut z) = ([0.0f32; C], [0.0f32; C]);
         let (mut h, mut z) = (&mut h[..c], &mut z[..c]);
         let act = self.arch.activation;
-        dense::dense(
+        dense::dense_activated(
             self.tensor(ScreenTensor::InWeight),
             self.tensor(ScreenTensor::InBias),
             &features[..width],
             h,
+            act,
         );
-        for v in h.iter_mut() {
-            *v = dense::activate(act, *v);
-        }
         let (weights, biases) = (
             self.tensor(ScreenTensor::BlockWeights),
             self.tensor(ScreenTensor::BlockBiases),
@@ -278,10 +276,7 @@ impl<S: AsRef<[f32]>, const D: usize> Screen<S, D> {
         for l in 0..self.arch.blocks as usize {
             let w = weights.get(l * c * c..).unwrap_or(&[]);
             let b = biases.get(l * c..).unwrap_or(&[]);
-            dense::dense(w, b, h, z);
-            for v in z.iter_mut() {
-                *v = dense::activate(act, *v);
-            }
+            dense::dense_activated(w, b, h, z, act);
             core::mem::swap(&mut h, &mut z);
         }
         let mut score = [0.0f32];
