@@ -144,7 +144,7 @@ fn dot_lanes<const N: usize, A: Accumulate>(m: A, row: &[f32], x: &[[f32; N]]) -
 /// `W x + b` for every lane, `W` row-major (`out.len()` rows of `x.len()`), as
 /// [`dense::dense`](super::dense::dense) does it, then `act` of every value where given.
 ///
-/// The activation is applied before the row is stored: applied in place afterwards, a ReLU
+/// The activation is applied before the row is stored: applied in place afterwards, a rectifier
 /// became a masked store of the zeros (`vmaskmovps`), which took a sixth of a batch's time
 /// on an AMD core.
 #[inline(always)]
