@@ -118,9 +118,14 @@ fn dot_lanes<const N: usize, A: Accumulate>(m: A, row: &[f32], x: &[[f32; N]]) -
                 *r += acc[2][s] + acc[6][s];
                 *r += acc[3][s] + acc[7][s];
             }
-            // The last `n % 8` products, in order, as one of seven straight-line runs: a loop
-            // with a run-time count here made the compiler pack the main loop's first partial
-            // sum across lanes with shuffles (a run-time shape's batches took 1.8x as long).
+            // The last `n % 8` products, in order, in one of seven runs of fixed length. This
+            // form is measured, not arbitrary (x86-64, `bench batch`): a loop with a run-time
+            // count here made the compiler pack the main loop's first partial sum across lanes
+            // with shuffles (a run-time shape's batches took 1.6x as long), and so did runs
+            // with the sum passed by value, inlined or out of line, and an early return for
+            // rows without a tail. Here the runs stay calls and `res` stays in memory, and the
+            // main loop keeps one vector per partial sum. `core/tests/batch.rs` checks every
+            // tail length's bits.
             let tail = |res: &mut [f32; N], k: usize| {
                 if let (Some(&w), Some(xk)) = (row.get(full + k), x.get(full + k)) {
                     mul_acc(m, res, w, xk);
