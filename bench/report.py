@@ -603,7 +603,7 @@ def main():
     ghz = mhz / 1000
     # AVX-512: two 512-bit FMA ports (Skylake-SP Gold/Platinum and later Xeons), 16 f32 lanes
     # each, one fused multiply-add (= 1 MAC = 2 flops) per lane per cycle.
-    peak_macs_per_cycle = 2 * 16
+    peak_macs_per_cycle = FMA_MACS_PER_CYCLE["avx512"]
     peak_gmac = peak_macs_per_cycle * ghz
     sse_gmac = 2 * 4 / 2 * ghz  # baseline x86-64: SSE2, no FMA: a MAC is a mul and an add
 
@@ -1112,7 +1112,11 @@ if __name__ == "__main__":
         print("\n".join(reach_section(sys.argv[2])))
     elif len(sys.argv) == 3 and sys.argv[1] == "--batch":
         cr = criterion(sys.argv[2])
-        fresh = lambda full_id: (lambda r: r if r and r["fresh"] else None)(cr.get(full_id))
+
+        def fresh(full_id):
+            r = cr.get(full_id)
+            return r if r and r["fresh"] else None
+
         print("\n".join(batch_section(sys.argv[2], fresh)))
     elif len(sys.argv) == 3 and sys.argv[1] == "--screen":
         print("\n".join(screen_section(sys.argv[2])))

@@ -713,13 +713,13 @@ pub struct ScreenArgs {
     pub json: bool,
 }
 
-/// Parses a screen's feature kind.
+/// Parses a screen's feature kind by its name ([`ScreenFeatures::name`], every kind in code order).
 fn parse_screen_features(s: &str) -> Result<ScreenFeatures, String> {
-    match s {
-        "periodic" => Ok(ScreenFeatures::Periodic),
-        "chain" => Ok(ScreenFeatures::Chain),
-        _ => Err(format!("`{s}`: expected periodic or chain")),
-    }
+    let kinds = || (0u8..).map_while(ScreenFeatures::from_code);
+    kinds().find(|f| f.name() == s).ok_or_else(|| {
+        let names: Vec<&str> = kinds().map(ScreenFeatures::name).collect();
+        format!("`{s}`: expected {}", names.join(" or "))
+    })
 }
 
 /// Parses a probability strictly between 0 and 1.
