@@ -50,6 +50,11 @@ fn parse_blocks(s: &str) -> Result<u32, String> {
     parse_in(s, 0, MAX_BLOCKS)
 }
 
+/// A teacher's solver steps for `--reflow-steps`: 1 to 1,024.
+fn parse_reflow_steps(s: &str) -> Result<u32, String> {
+    parse_in(s, 1, 1024)
+}
+
 /// The caller's conditioning inputs, as `--cond` gives them: comma-separated finite numbers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cond(pub Vec<f32>);
@@ -446,6 +451,21 @@ pub struct TrainArgs {
     /// no components and no OT pairing (both would pair across goals).
     #[arg(long, value_parser = parse_goal_kind)]
     pub goal: Option<GoalKind>,
+    /// Reflow: train on a coupling made by this trained model (the teacher, an `f32` file of the
+    /// same scene and goal kind, without components) instead of fresh noise: each training
+    /// configuration's start is integrated by the teacher (`--reflow-steps` Euler steps) and
+    /// paired with the end, refined onto the configuration's goal for a goal model and kept
+    /// when valid there (collision-free, for a model without goals), else with the
+    /// configuration itself. The student's straight paths then need one or two evaluations.
+    #[arg(long, value_name = "TEACHER.postcard")]
+    pub reflow: Option<PathBuf>,
+    /// With `--reflow`: train the field at t = 0 only and bake it for one Euler step (the
+    /// teacher's map in one evaluation, all of the network's capacity on it).
+    #[arg(long, requires = "reflow")]
+    pub one_step: bool,
+    /// The teacher's Euler steps for `--reflow`.
+    #[arg(long, default_value_t = 8, value_parser = parse_reflow_steps, requires = "reflow")]
+    pub reflow_steps: u32,
     /// Print one JSON object at the end.
     #[arg(long)]
     pub json: bool,

@@ -21,6 +21,7 @@
 //! | [`io`] | atomic file writes |
 //! | [`progress`] | progress bars on stderr |
 //! | [`published`] | the seed write-up's published figures, quoted beside armflow's |
+//! | [`reflow`] | a training coupling made by a trained teacher model, for few-step students |
 //! | [`quantize`] | post-training quantisation into the core's integer model, and loading it |
 //! | [`sampling`] | drawing many configurations through the core's sampler, on every core |
 //! | [`screen`] | collision screens: loading a screen file, screened draws in batches |
@@ -66,6 +67,7 @@ pub mod plot;
 pub mod progress;
 pub mod published;
 pub mod quantize;
+pub mod reflow;
 pub mod sampling;
 pub mod scene;
 pub mod screen;

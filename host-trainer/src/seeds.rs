@@ -30,6 +30,8 @@ pub enum Stream {
     ScreenData = 12,
     /// The fresh labelled configurations a screen is judged and its threshold chosen on.
     ScreenCheck = 13,
+    /// The starts of a reflow's coupling.
+    Reflow = 14,
 }
 
 /// `SplitMix64`'s finaliser: a bijection that scatters nearby inputs.

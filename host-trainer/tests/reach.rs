@@ -161,6 +161,73 @@ fn a_goal_model_trains_loads_and_draws() {
         assert!(r["raw_rotation_error_median_rad"].as_f64().is_some());
     }
 
+    // A student reflowed from it: every training configuration paired with the teacher's
+    // end; a teacher of another goal kind, or a missing one, refused with nothing written.
+    let student = d.join("student.postcard");
+    let base = [
+        "--goal",
+        "pose",
+        "--steps",
+        "20",
+        "--data",
+        "500",
+        "--channels",
+        "16",
+        "--margin",
+        "0",
+    ];
+    let r = json(&ok(on_ur5(
+        "train",
+        &[
+            &base[..],
+            &[
+                "--reflow",
+                s(&w),
+                "--reflow-steps",
+                "2",
+                "--out",
+                s(&student),
+                "--json",
+            ],
+        ]
+        .concat(),
+    )));
+    assert_eq!(r["reflow"]["pairs"], 500);
+    assert_eq!(r["reflow"]["steps"], 2);
+    assert!(r["reflow"]["teacher_ends"].as_u64().unwrap() <= 500);
+    let other = d.join("other.postcard");
+    let o = on_ur5(
+        "train",
+        &[
+            "--goal",
+            "position",
+            "--steps",
+            "5",
+            "--data",
+            "200",
+            "--margin",
+            "0",
+            "--reflow",
+            s(&w),
+            "--out",
+            s(&other),
+        ],
+    );
+    refused(
+        &o,
+        "the teacher is conditioned on pose but the student on position",
+    );
+    let o = on_ur5(
+        "train",
+        &[
+            &base[..],
+            &["--reflow", s(&d.join("none.postcard")), "--out", s(&other)],
+        ]
+        .concat(),
+    );
+    refused(&o, "none.postcard");
+    assert!(!other.exists());
+
     // Position goals against a pose model: refused, naming both kinds.
     let pos = d.join("p.csv");
     std::fs::write(&pos, "x,y,z\n0.3,0.1,0.4\n").unwrap();

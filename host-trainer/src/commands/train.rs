@@ -52,6 +52,8 @@ pub struct Report {
     pub solver_choice: Option<solver_choice::Choice>,
     /// The loss on configurations training never saw, beside the training loss (`--held-out`).
     pub held_out: Option<train::HeldOut>,
+    /// The coupling the model trained on (`--reflow`).
+    pub reflow: Option<crate::reflow::Report>,
 }
 
 /// Refuses `--goal` where it cannot apply: a planar scene, or explicit components.
@@ -62,6 +64,38 @@ fn check_goal_args(args: &TrainArgs, scene: &LoadedScene, kind: GoalKind) -> Res
             "--components with --goal: a goal-conditioned model starts from one Gaussian",
         ));
     }
+    Ok(())
+}
+
+/// Refuses `--reflow` before any work where it cannot apply: explicit components (the
+/// coupling starts from the teacher's one Gaussian), a teacher of another goal kind or with a
+/// component table, one whose solver cannot take `--reflow-steps` Euler steps.
+fn check_reflow_args(args: &TrainArgs, teacher: &crate::weights::LoadedWeights) -> Result<()> {
+    if let ComponentCount::Count(k) = args.components
+        && k > 1
+    {
+        return Err(input(format!(
+            "--components {k} with --reflow: a reflowed model starts from one Gaussian, as its teacher"
+        )));
+    }
+    let arch = teacher.arch();
+    let kind = |k: Option<GoalKind>| k.map_or("no goal", GoalKind::name);
+    let (has, wants) = (arch.goal.map(|g| g.kind), args.goal);
+    if has != wants {
+        return Err(input(format!(
+            "--reflow {}: the teacher is conditioned on {} but the student on {}",
+            teacher.name,
+            kind(has),
+            kind(wants)
+        )));
+    }
+    if arch.components > 0 {
+        return Err(input(format!(
+            "--reflow {}: the teacher has a component table; reflow takes a one-Gaussian teacher",
+            teacher.name
+        )));
+    }
+    teacher.sampler(Some(Solver::Euler), Some(args.reflow_steps))?;
     Ok(())
 }
 
@@ -121,9 +155,9 @@ pub fn encode_poses(
 /// grid, which holds this one's times).
 pub const GOAL_DEFAULT_SOLVER: (Solver, u32) = (Solver::Euler, 2);
 
-/// Whether the arguments name the solver or its steps.
+/// Whether the arguments name the solver or its steps (`--one-step` names Euler x 1).
 fn measure_given(args: &TrainArgs) -> bool {
-    args.solver.is_some() || args.sample_steps.is_some()
+    args.solver.is_some() || args.sample_steps.is_some() || args.one_step
 }
 
 /// The solver a table is baked for when only one of `--solver` and `--sample-steps` is given.
@@ -152,6 +186,19 @@ pub fn recipe(args: &TrainArgs, preset: Preset) -> Result<Recipe> {
     if args.sample_steps == Some(0) {
         return Err(input("--sample-steps must be at least 1"));
     }
+    if args.one_step
+        && (args.solver.is_some_and(|s| s != Solver::Euler)
+            || args.sample_steps.is_some_and(|k| k != 1))
+    {
+        return Err(input(
+            "--one-step trains for one Euler step: --solver euler --sample-steps 1 or neither",
+        ));
+    }
+    if args.one_step && args.no_bake {
+        return Err(input(
+            "--one-step with --no-bake: a one-step model is baked for Euler x 1",
+        ));
+    }
     Ok(Recipe {
         channels: args.channels.unwrap_or(preset.channels),
         mixture_channels: args.channels.unwrap_or(preset.mixture_channels),
@@ -160,10 +207,17 @@ pub fn recipe(args: &TrainArgs, preset: Preset) -> Result<Recipe> {
         batch: args.batch,
         lr: args.lr,
         ot_chunk: args.ot_chunk,
-        solver: args.solver.unwrap_or(DEFAULT_SOLVER.0),
-        solver_steps: args.sample_steps.unwrap_or(DEFAULT_SOLVER.1),
+        solver: match args.one_step {
+            true => Solver::Euler,
+            false => args.solver.unwrap_or(DEFAULT_SOLVER.0),
+        },
+        solver_steps: match args.one_step {
+            true => 1,
+            false => args.sample_steps.unwrap_or(DEFAULT_SOLVER.1),
+        },
         seed: derive(args.seed, Stream::Train),
         held_out: args.held_out,
+        one_step: args.one_step,
         ..Recipe::default()
     })
 }
@@ -182,7 +236,19 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         recipe.ot_chunk = 1;
     }
     let (data, margin, margin_choice) = training_data(args, &scene, n_data)?;
+    let teacher = args
+        .reflow
+        .as_deref()
+        .map(|p| crate::weights::LoadedWeights::load(Some(p)))
+        .transpose()?;
+    if let Some(t) = &teacher {
+        t.check_scene(&scene)?;
+        check_reflow_args(args, t)?;
+        // The coupling is the teacher's: fixed starts from one Gaussian, no OT pairing.
+        recipe.ot_chunk = 1;
+    }
     let (k, method) = match (args.components, args.goal) {
+        _ if teacher.is_some() => (1, args.component_method),
         (_, Some(_)) => (1, args.component_method),
         (ComponentCount::Auto, None) => (AUTO_COMPONENTS, AUTO_METHOD),
         (ComponentCount::Count(k), None) => (k, args.component_method),
@@ -222,14 +288,26 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         }
     }
 
+    let coupling = teacher
+        .as_ref()
+        .map(|t| {
+            let keep = Rejection {
+                margin: (margin > 0.0).then_some(margin),
+            };
+            reflow(args, &scene, t, (&data, keep), goal.as_ref(), &mut latent)
+        })
+        .transpose()?;
     let pairing = progress::bar((n_data + args.held_out) as u64, "OT pairing");
     let steps = progress::bar(recipe.steps as u64, "training");
     let trained = train::train(
         &latent,
         d,
         &recipe,
-        mixture.as_ref(),
-        goal.as_ref(),
+        train::Given {
+            mixture: mixture.as_ref(),
+            goal: goal.as_ref(),
+            starts: coupling.as_ref().map(|c| c.starts.as_slice()),
+        },
         |k| pairing.set_position(k as u64),
         |step, loss| {
             steps.set_position(step as u64);
@@ -267,7 +345,34 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         margin_choice,
         solver_choice: choice,
         held_out,
+        reflow: coupling.map(|c| c.report),
     })
+}
+
+/// The reflow coupling of `--reflow TEACHER`: the teacher's starts, with `latent` (the
+/// training configurations in training coordinates) overwritten by the ends they are paired
+/// with; teacher ends are kept by `keep`, the rule `data` were sampled by.
+fn reflow(
+    args: &TrainArgs,
+    scene: &LoadedScene,
+    teacher: &crate::weights::LoadedWeights,
+    (data, keep): (&[f32], Rejection),
+    goal: Option<&GoalData>,
+    latent: &mut [f32],
+) -> Result<crate::reflow::Coupling> {
+    let sampler = teacher.sampler(Some(Solver::Euler), Some(args.reflow_steps))?;
+    let c = crate::reflow::couple(
+        scene,
+        teacher,
+        &sampler,
+        data,
+        goal,
+        keep,
+        derive(args.seed, Stream::Reflow),
+    )
+    .map_err(|e| input(format!("--reflow: {e:#}")))?;
+    latent.copy_from_slice(&c.ends);
+    Ok(c)
 }
 
 /// The training configurations: `n_data` free ones (`--data` or the preset's),

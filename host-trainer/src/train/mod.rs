@@ -115,6 +115,28 @@ pub struct GoalData {
     pub cond: Vec<f32>,
 }
 
+/// What a training run is given beside its configurations, each optional: the mixture its
+/// sampler starts from, each configuration's goal, and each configuration's start (a reflow's
+/// coupling, [`crate::reflow`]), which replaces fresh noise for the whole run.
+///
+/// # Example
+/// ```
+/// use armflow_trainer::train::Given;
+/// let given = Given::default();
+/// assert!(given.mixture.is_none() && given.goal.is_none() && given.starts.is_none());
+/// ```
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Given<'a> {
+    /// The mixture components, with each configuration's label.
+    pub mixture: Option<&'a Mixture>,
+    /// Each configuration's encoded goal.
+    pub goal: Option<&'a GoalData>,
+    /// Each configuration's start, flat (as many values as the configurations): training
+    /// regresses the straight path from it to its configuration instead of pairing fresh
+    /// noise. Neither a mixture nor OT pairing goes with it.
+    pub starts: Option<&'a [f32]>,
+}
+
 /// The one-hot codes of `labels` for `k` components, flat (`k` per row; empty when `k` is 0).
 fn one_hot(labels: &[u32], k: usize) -> Vec<f32> {
     let mut out = vec![0.0f32; labels.len() * k];
@@ -128,22 +150,36 @@ fn one_hot(labels: &[u32], k: usize) -> Vec<f32> {
 
 /// Trains on `data` (flat, `joints` values per configuration: the angle of a periodic joint, the
 /// latent [`Limits::to_latent`](armflow_core::Limits::to_latent) of a limited one, for the
-/// recipe's [`limits`](Recipe::limits)), with a mixture of components
-/// when `mixture` is given, conditioned on each configuration's goal when `goal` is given
-/// (then with neither a mixture nor OT pairing, which would pair across goals), calling
+/// recipe's [`limits`](Recipe::limits)), with what [`Given`] holds: a mixture of components,
+/// each configuration's goal (then with neither a mixture nor OT pairing, which would pair
+/// across goals), each configuration's start (a reflow's coupling; no mixture, no OT), calling
 /// `progress(step, loss)` every `log_every` steps and `pairing(done)` while the OT pairs are
 /// computed.
 pub fn train(
     data: &[f32],
     joints: usize,
     recipe: &Recipe,
-    mixture: Option<&Mixture>,
-    goal: Option<&GoalData>,
+    given: Given<'_>,
     mut pairing: impl FnMut(usize),
     mut progress: impl FnMut(usize, f32),
 ) -> Result<Trained> {
     let d = joints;
+    let Given {
+        mixture,
+        goal,
+        starts,
+    } = given;
     check_data(data, d, recipe, mixture)?;
+    if let Some(s) = starts {
+        ensure!(
+            mixture.is_none() && recipe.ot_chunk <= 1,
+            "a given coupling trains without components and OT pairing"
+        );
+        ensure!(
+            s.len() == data.len(),
+            "one start per training configuration"
+        );
+    }
     let k = mixture.map_or(0, |m| m.k);
     let mut arch = recipe.arch(d, k);
     let w = goal.map_or(0, |g| g.encoding.kind.encoded_width());
@@ -178,16 +214,20 @@ pub fn train(
     };
     let train_mixture = mixture.map(|m| split(m, 0..n_train));
     let train_data = &data[..n_train * d];
-    let pairs = fixed_pairs(
-        train_data,
-        d,
-        recipe,
-        train_mixture.as_ref(),
-        &periodic,
-        &mut rng,
-        &mut pairing,
-    );
+    let pairs = match starts {
+        Some(s) => Some((s[..n_train * d].to_vec(), train_data.to_vec(), Vec::new())),
+        None => fixed_pairs(
+            train_data,
+            d,
+            recipe,
+            train_mixture.as_ref(),
+            &periodic,
+            &mut rng,
+            &mut pairing,
+        ),
+    };
     let mut batch = Batch::new(recipe.batch, d, k, w);
+    batch.one_step = recipe.one_step;
     let mut log = LossLog::new(recipe);
     let goals = goal.map(|g| g.cond.as_slice());
     let trained_on = Sets {
@@ -219,15 +259,18 @@ pub fn train(
             let mut rng = Prng::seed_from_u64(recipe.seed ^ HELD_OUT_STREAM);
             let held_mixture = mixture.map(|m| split(m, n_train..data.len() / d));
             let held_data = &data[n_train * d..];
-            let held_pairs = fixed_pairs(
-                held_data,
-                d,
-                recipe,
-                held_mixture.as_ref(),
-                &periodic,
-                &mut rng,
-                &mut |_| {},
-            );
+            let held_pairs = match starts {
+                Some(s) => Some((s[n_train * d..].to_vec(), held_data.to_vec(), Vec::new())),
+                None => fixed_pairs(
+                    held_data,
+                    d,
+                    recipe,
+                    held_mixture.as_ref(),
+                    &periodic,
+                    &mut rng,
+                    &mut |_| {},
+                ),
+            };
             let unseen = Sets {
                 data: held_data,
                 pairs: held_pairs.as_ref(),
@@ -285,6 +328,7 @@ fn held_out_losses(
         for start in (0..h).step_by(b) {
             let end = (start + b).min(h);
             let mut batch = Batch::new(end - start, d, k, w);
+            batch.one_step = recipe.one_step;
             for (i, r) in (start..end).enumerate() {
                 batch.set_row(i, row(r), &mut rng, set);
             }
@@ -379,6 +423,8 @@ struct Batch {
     t: Vec<f32>,
     /// The component of each row (empty without components).
     labels: Vec<u32>,
+    /// Every row at `t = 0` ([`Recipe::one_step`]).
+    one_step: bool,
 }
 
 impl Batch {
@@ -396,6 +442,7 @@ impl Batch {
             target: vec![0.0; b * d],
             t: vec![0.0; b],
             labels: vec![0; if k > 0 { b } else { 0 }],
+            one_step: false,
         }
     }
 
@@ -424,13 +471,14 @@ impl Batch {
             }
             None => {
                 self.x1[i * d..(i + 1) * d].copy_from_slice(&sets.data[row]);
-                if let Some(g) = sets.goals {
-                    self.goals[i * w..(i + 1) * w].copy_from_slice(&g[kidx * w..(kidx + 1) * w]);
-                }
                 normals(rng, &mut self.x0[i * d..(i + 1) * d]);
             }
         }
-        self.t[i] = uniform01(rng);
+        if let Some(g) = sets.goals {
+            self.goals[i * w..(i + 1) * w].copy_from_slice(&g[kidx * w..(kidx + 1) * w]);
+        }
+        let t = uniform01(rng);
+        self.t[i] = if self.one_step { 0.0 } else { t };
     }
 
     /// The state at each row's time on the path from `x0` to the image of `x1` nearest it

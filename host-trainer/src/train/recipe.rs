@@ -111,6 +111,10 @@ pub struct Recipe {
     pub seed: u64,
     /// Steps between two points of the loss curve.
     pub log_every: usize,
+    /// Train the field at `t = 0` only: for a model sampled by one Euler step, `x0 + v(x0, 0)`,
+    /// on a coupling made by a teacher ([`crate::reflow`]); fresh noise would regress every
+    /// start onto the data's mean.
+    pub one_step: bool,
     /// Configurations at the end of the data kept out of training: after it, the loss on them
     /// is measured beside the loss on as many training configurations ([`HeldOut`]).
     ///
@@ -175,6 +179,7 @@ impl Default for Recipe {
             seed: 0,
             log_every: 100,
             held_out: 0,
+            one_step: false,
         }
     }
 }

@@ -27,6 +27,7 @@ mod pairs;
 mod plot_figures;
 mod plot_loss;
 mod plot_spatial;
+mod reflow;
 mod sampling;
 mod scene;
 mod screen;

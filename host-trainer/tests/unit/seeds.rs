@@ -16,6 +16,9 @@ fn streams_differ() {
         Stream::Margin,
         Stream::Goals,
         Stream::Calibration,
+        Stream::ScreenData,
+        Stream::ScreenCheck,
+        Stream::Reflow,
     ];
     for (i, a) in s.iter().enumerate() {
         assert_ne!(derive(7, *a), 7);

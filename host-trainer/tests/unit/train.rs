@@ -4,7 +4,7 @@ use armflow_core::rng::{Prng, SeedableRng};
 use armflow_trainer::components::{self, Method};
 use armflow_trainer::data::{Rejection, rejection_sample};
 use armflow_trainer::scene::LoadedScene;
-use armflow_trainer::train::{Mixture, Recipe, train};
+use armflow_trainer::train::{Given, Mixture, Recipe, train};
 
 /// Holding configurations out trains on the others alone, the same weights as a run given
 /// only them, and measures both losses on as many configurations; holding out all is refused.
@@ -28,8 +28,10 @@ fn held_out_configurations_are_never_trained_on_and_are_measured() {
         &data,
         d,
         &recipe(100),
-        Some(&mixture),
-        None,
+        Given {
+            mixture: Some(&mixture),
+            ..Given::default()
+        },
         |_| {},
         |_, _| {},
     )
@@ -42,8 +44,10 @@ fn held_out_configurations_are_never_trained_on_and_are_measured() {
         &data[..300 * d],
         d,
         &recipe(0),
-        Some(&first),
-        None,
+        Given {
+            mixture: Some(&first),
+            ..Given::default()
+        },
         |_| {},
         |_, _| {},
     );
@@ -65,8 +69,10 @@ fn held_out_configurations_are_never_trained_on_and_are_measured() {
         &data,
         d,
         &recipe(400),
-        Some(&mixture),
-        None,
+        Given {
+            mixture: Some(&mixture),
+            ..Given::default()
+        },
         |_| {},
         |_, _| {},
     );
