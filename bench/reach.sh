@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Reach: the shipped goal-conditioned models against random-restart damped least squares, on
+# Reach: the shipped goal-conditioned models (and the teachers they were distilled from) against
+# random-restart damped least squares, on
 # 1,000 pose goals per scene (tool poses of fresh free configurations, not the training data),
 # the same refinement, check and budget, three sampling seeds. bench/report.py renders the
 # results as the "Reach" section of BENCHMARKS.md.
@@ -17,14 +18,16 @@ use_armflow
 for scene in panda-shelf ur5-cell; do
   goals="$out/$scene-goals.csv"
   "$ARMFLOW" goals --scene "scenes/$scene.toml" --n 1000 --seed 1 --out "$goals"
+  "$ARMFLOW" info --json --weights "weights/$scene.pose.postcard" > "$out/$scene-model-info.json"
   for seed in 0 1 2; do
-    for k in 1 2 4 8; do
-      "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --weights "weights/$scene.pose.postcard" \
-        --goals "$goals" --solver euler --steps "$k" --seed "$seed" > "$out/$scene-model-euler-$k-seed-$seed.json"
-    done
-    # The quantised copy (what the firmware links), at its default solver (Euler x 2).
+    # The shipped one-step student, its quantised copy (what the firmware links), both at
+    # their own solver, and the teacher it was distilled from at Euler x 8 (the reference).
+    "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --weights "weights/$scene.pose.postcard" \
+      --goals "$goals" --seed "$seed" > "$out/$scene-model-seed-$seed.json"
     "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --weights "weights/$scene.pose.int8.postcard" \
-      --goals "$goals" --seed "$seed" > "$out/$scene-model-int8-euler-2-seed-$seed.json"
+      --goals "$goals" --seed "$seed" > "$out/$scene-model-int8-seed-$seed.json"
+    "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --weights "weights/$scene.pose-teacher.postcard" \
+      --goals "$goals" --solver euler --steps 8 --seed "$seed" > "$out/$scene-teacher-euler-8-seed-$seed.json"
     for it in 10 30; do
       "$ARMFLOW" reach --json --scene "scenes/$scene.toml" --baseline --iterations "$it" \
         --goals "$goals" --seed "$seed" > "$out/$scene-baseline-$it-seed-$seed.json"

@@ -513,7 +513,8 @@ def reach_section(reach):
         "poses of fresh free configurations), each given a budget of 16 draws and up to 8 "
         "solutions; every candidate is refined by the core's damped least squares (tolerance "
         "1 mm and 1 degree) and checked exactly. Model rows draw from the shipped "
-        "goal-conditioned file; baseline rows start from uniform draws inside the limits "
+        "goal-conditioned file (a one-step student, and its int8 copy); teacher rows from the "
+        "wider model it was distilled from, at Euler x 8; baseline rows start from uniform draws inside the limits "
         "(random-restart damped least squares, the same code). Mean over sampling seeds 0, 1, 2, "
         "range in brackets; microseconds are wall time of drawing, refining and checking on one "
         "thread, per valid draw."
@@ -539,15 +540,17 @@ def reach_section(reach):
         return (fmt + " ({}-{})").format(sum(v) / len(v), fmt.format(min(v)), fmt.format(max(v)))
 
     for scene in ("panda-shelf", "ur5-cell"):
-        rows = [(f"{scene}-model-euler-{k}", "model", str(k), "10") for k in (1, 2, 4, 8)]
-        rows += [(f"{scene}-model-int8-euler-2", "model, int8", "2", "10")]
+        info = os.path.join(reach, f"{scene}-model-info.json")
+        nfe = str(load_json(info)["nfe"]) if os.path.isfile(info) else ""
+        rows = [(f"{scene}-model", "model", nfe, "10"), (f"{scene}-model-int8", "model, int8", nfe, "10")]
+        rows += [(f"{scene}-teacher-euler-8", "teacher", "8", "10")]
         rows += [(f"{scene}-baseline-{it}", "baseline", "", str(it)) for it in (10, 30)]
         for prefix, starts, nfe, it in rows:
             rs = runs(prefix)
             if not rs:
                 continue
             raw = ""
-            if starts.startswith("model"):
+            if starts.startswith(("model", "teacher")):
                 mm = sum(r["raw_position_error_median_m"] for r in rs) / len(rs) * 1e3
                 deg = sum(r["raw_rotation_error_median_rad"] for r in rs) / len(rs) * 57.29578
                 raw = f"{mm:.0f} mm, {deg:.0f} deg"

@@ -6,7 +6,10 @@
 //! still compiled its shapes, were recorded there (`armflow sample --n 3000 --seed 11`); the
 //! goal-conditioned `.pose` files when they were trained, with a fixed conditioning input; the
 //! files of more than two joints retrained at 96 x 3 (2026-12-18) when they were trained; the
-//! quantised `.pose.int8` files when they were first written (2026-12-18).
+//! quantised `.pose.int8` files when they were first written (2026-12-18); the goal models'
+//! teachers and the one-step students distilled from them (`.pose-teacher`, `.pose` and
+//! `.pose.int8`, 2026-12-18) when they were trained, the teachers also at Euler x 8, the grid
+//! their students' couplings were integrated on.
 
 use armflow_core::Solver;
 use armflow_core::rng::{Prng, SeedableRng};
@@ -28,8 +31,12 @@ const RECORDED: &[(&str, u64)] = &[
     ),
     ("weights/one-gaussian.postcard", 0xa3b8f3f10ac273e2),
     ("weights/panda-shelf.int8.postcard", 0x22173e98ff72d571),
-    ("weights/panda-shelf.pose.int8.postcard", 0xe0bfb1c57c725fa0),
-    ("weights/panda-shelf.pose.postcard", 0xac1e6a4801d44fbe),
+    ("weights/panda-shelf.pose.int8.postcard", 0x8e7bdc968d1d7ee7),
+    ("weights/panda-shelf.pose.postcard", 0xb380b41d588931ec),
+    (
+        "weights/panda-shelf.pose-teacher.postcard",
+        0xd8876cd2565a6f69,
+    ),
     ("weights/panda-shelf.postcard", 0x3e434ef67863c786),
     ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3),
     ("weights/panda-urdf.postcard", 0x890252a91708f9e7),
@@ -43,8 +50,9 @@ const RECORDED: &[(&str, u64)] = &[
     ("weights/two-link.int8.postcard", 0x27242628a6a075f3),
     ("weights/two-link.postcard", 0xbee25e99802b46b8),
     ("weights/ur5-cell.int8.postcard", 0x109e5c6503f472eb),
-    ("weights/ur5-cell.pose.int8.postcard", 0x980144a58e0ca33b),
-    ("weights/ur5-cell.pose.postcard", 0x94883b7bc93ae8aa),
+    ("weights/ur5-cell.pose.int8.postcard", 0xa03228ebd8a43de7),
+    ("weights/ur5-cell.pose.postcard", 0x894d5e59ef072c26),
+    ("weights/ur5-cell.pose-teacher.postcard", 0x6a62741b5847ffeb),
     ("weights/ur5-cell.postcard", 0x45114d338a1b8568),
     ("weights/ur5-urdf.int8.postcard", 0x7a9bde1ea0b44177),
     ("weights/ur5-urdf.postcard", 0x3b0585a93adec9ab),
@@ -53,6 +61,18 @@ const RECORDED: &[(&str, u64)] = &[
 /// (unbaked file of [`RECORDED`], another solver and step count it is also run with, FNV-1a of
 /// the samples' bits with them): each unbaked file with the same four others.
 const RECORDED_OTHERS: &[(&str, Solver, u32, u64)] = &[
+    (
+        "weights/panda-shelf.pose-teacher.postcard",
+        Solver::Euler,
+        8,
+        0xa805b790d4b212c2,
+    ),
+    (
+        "weights/ur5-cell.pose-teacher.postcard",
+        Solver::Euler,
+        8,
+        0x8877fd5d0f3afef0,
+    ),
     (
         "weights/one-gaussian-embedding.postcard",
         Solver::Euler,

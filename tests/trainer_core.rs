@@ -8,7 +8,7 @@ use armflow_trainer::components::{self, Method};
 use armflow_trainer::data::{Rejection, rejection_sample};
 use armflow_trainer::model;
 use armflow_trainer::scene::LoadedScene;
-use armflow_trainer::train::{Mixture, Recipe, forward_batch, train};
+use armflow_trainer::train::{Given, Mixture, Recipe, forward_batch, train};
 use core::f32::consts::PI;
 
 fn scene(name: &str) -> LoadedScene {
@@ -38,7 +38,11 @@ fn trained_file(scene: &LoadedScene, recipe: &Recipe, k: usize) -> Vec<u8> {
         let p = components::find(&data, d, k, Method::PiecesKmeans, &mut rng);
         Mixture::of(&p)
     });
-    let t = train(&data, d, recipe, mixture.as_ref(), None, |_| {}, |_, _| {}).unwrap();
+    let given = Given {
+        mixture: mixture.as_ref(),
+        ..Given::default()
+    };
+    let t = train(&data, d, recipe, given, |_| {}, |_, _| {}).unwrap();
     format::encode(&t.arch, &t.params).unwrap()
 }
 
