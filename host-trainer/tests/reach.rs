@@ -226,6 +226,23 @@ fn a_goal_model_trains_loads_and_draws() {
         .concat(),
     );
     refused(&o, "none.postcard");
+    let o = on_ur5(
+        "train",
+        &[
+            &base[..],
+            &[
+                "--reflow",
+                s(&w),
+                "--one-step",
+                "--solver",
+                "midpoint",
+                "--out",
+                s(&other),
+            ],
+        ]
+        .concat(),
+    );
+    refused(&o, "--one-step trains for one Euler step");
     assert!(!other.exists());
 
     // Position goals against a pose model: refused, naming both kinds.

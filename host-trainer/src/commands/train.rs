@@ -494,6 +494,13 @@ pub fn run(args: &TrainArgs) -> Result<()> {
                 h.configurations, h.held_out_loss, h.training_loss
             )?;
         }
+        if let Some(c) = &r.reflow {
+            writeln!(
+                out,
+                "reflow of {} ({} x {}): {} of {} pairs end at the teacher's (refined) sample, the rest at their own configuration; {:.1} s",
+                c.teacher, c.solver, c.steps, c.teacher_ends, c.pairs, c.seconds
+            )?;
+        }
         if let Some(c) = &r.margin_choice {
             write!(out, "{}", c.table())?;
         }
