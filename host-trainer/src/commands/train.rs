@@ -235,7 +235,6 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         // Both would pair across goals: a goal model starts from one Gaussian, paired fresh.
         recipe.ot_chunk = 1;
     }
-    let (data, margin, margin_choice) = training_data(args, &scene, n_data)?;
     let teacher = args
         .reflow
         .as_deref()
@@ -247,6 +246,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         // The coupling is the teacher's: fixed starts from one Gaussian, no OT pairing.
         recipe.ot_chunk = 1;
     }
+    let (data, margin, margin_choice) = training_data(args, &scene, n_data)?;
     let (k, method) = match (args.components, args.goal) {
         _ if teacher.is_some() => (1, args.component_method),
         (_, Some(_)) => (1, args.component_method),
