@@ -55,6 +55,14 @@ fn parse_reflow_steps(s: &str) -> Result<u32, String> {
     parse_in(s, 1, 1024)
 }
 
+/// Parses a loss weight: a finite number from 0 to 1,000.
+fn parse_weight(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(w) if (0.0..=1000.0).contains(&w) => Ok(w),
+        _ => Err(format!("`{s}`: expected a number from 0 to 1000")),
+    }
+}
+
 /// The caller's conditioning inputs, as `--cond` gives them: comma-separated finite numbers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cond(pub Vec<f32>);
@@ -466,6 +474,15 @@ pub struct TrainArgs {
     /// The teacher's Euler steps for `--reflow`.
     #[arg(long, default_value_t = 8, value_parser = parse_reflow_steps, requires = "reflow")]
     pub reflow_steps: u32,
+    /// With `--one-step` and `--goal`: the weight of a pose loss beside the distillation's (0:
+    /// none): each sample's tool, where the one step lands, against the row's goal (the
+    /// squared position error in units of the arm's reach plus `--pose-rotation` times the
+    /// squared rotation error in radians), its gradient through the arm's Jacobian.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_weight, requires = "one_step", requires = "goal")]
+    pub pose_loss: f32,
+    /// The rotation's weight within `--pose-loss`.
+    #[arg(long, default_value_t = 0.25, value_parser = parse_weight, requires = "pose_loss")]
+    pub pose_rotation: f32,
     /// Print one JSON object at the end.
     #[arg(long)]
     pub json: bool,

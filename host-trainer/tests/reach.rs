@@ -243,6 +243,67 @@ fn a_goal_model_trains_loads_and_draws() {
         .concat(),
     );
     refused(&o, "--one-step trains for one Euler step");
+    // A one-step student with a pose loss says so; the loss needs --one-step.
+    let posed = d.join("posed.postcard");
+    let r = json(&ok(on_ur5(
+        "train",
+        &[
+            &base[..],
+            &[
+                "--reflow",
+                s(&w),
+                "--reflow-steps",
+                "2",
+                "--one-step",
+                "--pose-loss",
+                "0.3",
+                "--pose-rotation",
+                "0.05",
+                "--out",
+                s(&posed),
+                "--json",
+            ],
+        ]
+        .concat(),
+    )));
+    assert_eq!(r["pose_loss"], serde_json::json!([0.3, 0.05]));
+    let o = on_ur5(
+        "train",
+        &[
+            &base[..],
+            &["--reflow", s(&w), "--pose-loss", "1", "--out", s(&other)],
+        ]
+        .concat(),
+    );
+    // Clap's usage error: its lines name the missing flag, then point to --help.
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("--one-step") && e.contains("--help"), "{e}");
+    let o = on_ur5(
+        "train",
+        &[
+            &base[..],
+            &[
+                "--reflow",
+                s(&w),
+                "--one-step",
+                "--pose-loss",
+                "1001",
+                "--out",
+                s(&other),
+            ],
+        ]
+        .concat(),
+    );
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.lines()
+            .next()
+            .unwrap()
+            .contains("expected a number from 0 to 1000"),
+        "{e}"
+    );
     assert!(!other.exists());
 
     // Position goals against a pose model: refused, naming both kinds.

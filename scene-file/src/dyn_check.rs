@@ -14,7 +14,7 @@ use crate::error::SceneFileError;
 use crate::limits::{MAX_JOINTS, MAX_OBSTACLES, MIN_JOINTS};
 use crate::spec::{PlanarSpec, SceneSpec, SpatialSpec};
 use armflow_core::collision::{ArmScene, CollisionCheck};
-use armflow_core::reach::{Goal, Outcome, PoseError, ReachError, Request};
+use armflow_core::reach::{Goal, Jacobian, Outcome, PoseError, ReachError, Request};
 use armflow_core::rng::Prng;
 use armflow_core::spatial::{Contact, Obstacle, WorldCapsule};
 use armflow_core::{Limits, Point};
@@ -73,6 +73,13 @@ pub trait DynCheck: Send + Sync {
         draw: &mut dyn FnMut(&mut [f32]) -> Result<(), ReachError>,
         observe: &mut dyn FnMut(&PoseError, Outcome),
     ) -> Option<Result<Found, ReachError>>;
+    /// The weighted squared pose error of `q` against `goal`, `wp |e_p|^2 + wr |e_r|^2` with
+    /// `[wp, wr] = weights` (`e_p` the tool point's error in metres, `e_r` the orientation's in
+    /// radians, as [`Goal::error`] gives them; a position goal has no `e_r`), and its gradient
+    /// with respect to the joint angles written into `grad` (one value a joint): through the
+    /// geometric Jacobian, `-2 (wp J_p^T e_p + wr J_r^T e_r)`. `None` for a planar arm.
+    fn pose_loss(&self, goal: &Goal, q: &[f32], weights: [f32; 2], grad: &mut [f32])
+    -> Option<f32>;
 }
 
 /// Most solutions [`DynCheck::reach`] keeps for one goal.
@@ -345,5 +352,25 @@ impl<const N: usize> DynCheck for Built<N> {
             collided: f.collided,
             iterations: f.iterations,
         }))
+    }
+
+    fn pose_loss(
+        &self,
+        goal: &Goal,
+        q: &[f32],
+        [wp, wr]: [f32; 2],
+        grad: &mut [f32],
+    ) -> Option<f32> {
+        let s = self.scene.spatial()?;
+        let j = Jacobian::at(s.chain(), &arr::<N>(q));
+        let e = goal.error(&j.frame);
+        for (g, c) in grad.iter_mut().zip(&j.columns) {
+            let (p, r): (f32, f32) = (
+                (0..3).map(|k| c[k] * e.position[k]).sum(),
+                (0..3).map(|k| c[3 + k] * e.rotation[k]).sum(),
+            );
+            *g = -2.0 * (wp * p + wr * r);
+        }
+        Some(wp * e.position.norm_squared() + wr * e.rotation.norm_squared())
     }
 }

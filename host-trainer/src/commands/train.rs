@@ -54,6 +54,9 @@ pub struct Report {
     pub held_out: Option<train::HeldOut>,
     /// The coupling the model trained on (`--reflow`).
     pub reflow: Option<crate::reflow::Report>,
+    /// The pose loss's weight and its rotation weight (`--pose-loss`, `--pose-rotation`;
+    /// absent without one).
+    pub pose_loss: Option<[f32; 2]>,
 }
 
 /// Refuses `--goal` where it cannot apply: a planar scene, or explicit components.
@@ -117,13 +120,19 @@ pub fn goal_data(scene: &LoadedScene, data: &[f32], kind: GoalKind) -> Result<Go
         .map(|(p, _)| dist(*p))
         .fold(f32::MIN_POSITIVE, f32::max);
     let encoding = GoalEncoding { kind, base, reach };
-    let cond = encode_poses(&poses, &encoding).map_err(|e| {
+    let bad = |e: ReachError| {
         input(format!(
             "{}: a training configuration's goal: {e}",
             scene.name
         ))
-    })?;
-    Ok(GoalData { encoding, cond })
+    };
+    let goals = goals_of(&poses, kind).map_err(bad)?;
+    let cond = encode_goals(&goals, &encoding).map_err(bad)?;
+    Ok(GoalData {
+        encoding,
+        cond,
+        goals,
+    })
 }
 
 /// The tool goals `poses` (a tool point and an orientation each, as
@@ -139,14 +148,26 @@ pub fn encode_poses(
     poses: &[([f32; 3], [f32; 4])],
     encoding: &GoalEncoding,
 ) -> Result<Vec<f32>, ReachError> {
-    let w = encoding.kind.encoded_width();
-    let mut cond = vec![0.0f32; poses.len() * w];
-    for ((p, r), row) in poses.iter().zip(cond.chunks_exact_mut(w)) {
-        let goal = match encoding.kind {
+    encode_goals(&goals_of(poses, encoding.kind)?, encoding)
+}
+
+/// The goals of `kind` at the tool poses `poses`.
+fn goals_of(poses: &[([f32; 3], [f32; 4])], kind: GoalKind) -> Result<Vec<Goal>, ReachError> {
+    poses
+        .iter()
+        .map(|(p, r)| match kind {
             GoalKind::Pose => Goal::pose(*p, *r),
             GoalKind::Position => Goal::position(*p),
-        }?;
-        encoding.encode(&goal, row)?;
+        })
+        .collect()
+}
+
+/// `goals` encoded as `encoding` says, one row each, flat.
+fn encode_goals(goals: &[Goal], encoding: &GoalEncoding) -> Result<Vec<f32>, ReachError> {
+    let w = encoding.kind.encoded_width();
+    let mut cond = vec![0.0f32; goals.len() * w];
+    for (goal, row) in goals.iter().zip(cond.chunks_exact_mut(w)) {
+        encoding.encode(goal, row)?;
     }
     Ok(cond)
 }
@@ -218,6 +239,8 @@ pub fn recipe(args: &TrainArgs, preset: Preset) -> Result<Recipe> {
         seed: derive(args.seed, Stream::Train),
         held_out: args.held_out,
         one_step: args.one_step,
+        pose_loss: args.pose_loss,
+        pose_rotation: args.pose_rotation,
         ..Recipe::default()
     })
 }
@@ -307,6 +330,10 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
             mixture: mixture.as_ref(),
             goal: goal.as_ref(),
             starts: coupling.as_ref().map(|c| c.starts.as_slice()),
+            poses: goal.as_ref().map(|g| train::Poses {
+                check: &*scene.check,
+                goals: &g.goals,
+            }),
         },
         |k| pairing.set_position(k as u64),
         |step, loss| {
@@ -346,6 +373,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         solver_choice: choice,
         held_out,
         reflow: coupling.map(|c| c.report),
+        pose_loss: (recipe.pose_loss > 0.0).then_some([recipe.pose_loss, recipe.pose_rotation]),
     })
 }
 
@@ -499,6 +527,12 @@ pub fn run(args: &TrainArgs) -> Result<()> {
                 out,
                 "reflow of {} ({} x {}): {} of {} pairs end at the teacher's (refined) sample, the rest at their own configuration; {:.1} s",
                 c.teacher, c.solver, c.steps, c.teacher_ends, c.pairs, c.seconds
+            )?;
+        }
+        if let Some([w, r]) = r.pose_loss {
+            writeln!(
+                out,
+                "pose loss {w} beside the distillation's (rotation weighted {r})"
             )?;
         }
         if let Some(c) = &r.margin_choice {

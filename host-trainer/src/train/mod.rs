@@ -36,6 +36,7 @@ pub use recipe::{
 
 use adamw::AdamW;
 use anyhow::{Result, ensure};
+use armflow_core::reach::Goal;
 use armflow_core::rng::{Prng, SeedableRng, uniform01};
 use armflow_core::{Arch, TimeConditioning};
 use net::{Net, Tape};
@@ -113,6 +114,9 @@ pub struct GoalData {
     pub encoding: armflow_core::reach::GoalEncoding,
     /// The encoded goals, flat, one row per training configuration.
     pub cond: Vec<f32>,
+    /// The goals themselves, one per training configuration (what a pose loss measures
+    /// against).
+    pub goals: Vec<Goal>,
 }
 
 /// What a training run is given beside its configurations, each optional: the mixture its
@@ -135,6 +139,30 @@ pub struct Given<'a> {
     /// regresses the straight path from it to its configuration instead of pairing fresh
     /// noise. Neither a mixture nor OT pairing goes with it.
     pub starts: Option<&'a [f32]>,
+    /// Each configuration's goal itself and the arm, for the recipe's pose loss
+    /// ([`Recipe::pose_loss`]).
+    pub poses: Option<Poses<'a>>,
+}
+
+/// What a pose loss measures a sample's landing against: the arm whose tool it moves and
+/// each training configuration's goal (in data order, held-out configurations included).
+#[derive(Clone, Copy)]
+pub struct Poses<'a> {
+    /// The arm, through the core's check ([`DynCheck::pose_loss`]).
+    ///
+    /// [`DynCheck::pose_loss`]: crate::scene::DynCheck::pose_loss
+    pub check: &'a dyn crate::scene::DynCheck,
+    /// One goal per configuration.
+    pub goals: &'a [Goal],
+}
+
+impl core::fmt::Debug for Poses<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Poses")
+            .field("arm", &self.check.kind())
+            .field("goals", &self.goals.len())
+            .finish()
+    }
 }
 
 /// The one-hot codes of `labels` for `k` components, flat (`k` per row; empty when `k` is 0).
@@ -168,8 +196,29 @@ pub fn train(
         mixture,
         goal,
         starts,
+        poses,
     } = given;
     check_data(data, d, recipe, mixture)?;
+    let pose_loss = match (recipe.pose_loss > 0.0, poses, goal) {
+        (false, _, _) => None,
+        (true, Some(p), Some(g)) => {
+            ensure!(
+                p.goals.len() * d == data.len(),
+                "one goal per training configuration"
+            );
+            Some(PoseLoss {
+                check: p.check,
+                weight: recipe.pose_loss,
+                // Positions in units of the arm's reach, as the encoded goal has them.
+                weights: [
+                    1.0 / (g.encoding.reach * g.encoding.reach),
+                    recipe.pose_rotation,
+                ],
+                limits: recipe.limits,
+            })
+        }
+        (true, _, _) => anyhow::bail!("a pose loss needs each configuration's goal and the arm"),
+    };
     if let Some(s) = starts {
         ensure!(
             mixture.is_none() && recipe.ot_chunk <= 1,
@@ -234,12 +283,13 @@ pub fn train(
         data: train_data,
         pairs: pairs.as_ref(),
         goals,
+        poses: poses.map(|p| &p.goals[..n_train]),
     };
     for step in 0..recipe.steps {
         opt.lr = recipe.lr_at(step);
         batch.draw(&mut rng, &trained_on);
         batch.interpolate(&periodic);
-        let l = batch.loss(&arch, &net, &mut tape, &mut grads)?;
+        let l = batch.loss(&arch, &net, &mut tape, &mut grads, pose_loss.as_ref())?;
         opt.step(&mut net.tensors, &grads);
         if recipe.ema > 0.0 {
             let (keep, take) = (recipe.ema as f32, (1.0 - recipe.ema) as f32);
@@ -275,13 +325,14 @@ pub fn train(
                 data: held_data,
                 pairs: held_pairs.as_ref(),
                 goals: goals.map(|g| &g[n_train * w..]),
+                poses: poses.map(|p| &p.goals[n_train..]),
             };
             held_out_losses(
                 &arch,
                 &net,
                 [&trained_on, &unseen],
                 (k, w),
-                recipe,
+                (recipe, pose_loss.as_ref()),
                 &periodic,
             )
         })
@@ -296,11 +347,25 @@ pub fn train(
     })
 }
 
-/// Where a batch's rows come from: the data, the run's fixed pairs, the goals.
+/// Where a batch's rows come from: the data, the run's fixed pairs, the goals (encoded, and
+/// themselves for a pose loss).
 struct Sets<'a> {
     data: &'a [f32],
     pairs: Option<&'a Pairs>,
     goals: Option<&'a [f32]>,
+    poses: Option<&'a [Goal]>,
+}
+
+/// The pose loss of a run ([`Recipe::pose_loss`]): where each row's one-step sample lands
+/// against the row's goal, weighted.
+struct PoseLoss<'a> {
+    check: &'a dyn crate::scene::DynCheck,
+    /// The term's weight.
+    weight: f32,
+    /// The squared position and rotation errors' weights.
+    weights: [f32; 2],
+    /// The latent's map onto the joints.
+    limits: armflow_core::Limits,
 }
 
 /// The trained network's mean loss on every held-out configuration (`sets[1]`) and on as
@@ -312,7 +377,7 @@ fn held_out_losses(
     net: &Net,
     sets: [&Sets<'_>; 2],
     (k, w): (usize, usize),
-    recipe: &Recipe,
+    (recipe, pose_loss): (&Recipe, Option<&PoseLoss<'_>>),
     periodic: &[bool],
 ) -> Result<HeldOut> {
     let d = arch.joints as usize;
@@ -333,7 +398,7 @@ fn held_out_losses(
                 batch.set_row(i, row(r), &mut rng, set);
             }
             batch.interpolate(periodic);
-            let l = batch.loss(arch, net, &mut tape, &mut grads)?;
+            let l = batch.loss(arch, net, &mut tape, &mut grads, pose_loss)?;
             sum += f64::from(l) * (end - start) as f64;
             rows += end - start;
         }
@@ -425,6 +490,8 @@ struct Batch {
     labels: Vec<u32>,
     /// Every row at `t = 0` ([`Recipe::one_step`]).
     one_step: bool,
+    /// Each row's goal, for a pose loss (empty without one).
+    poses: Vec<Goal>,
 }
 
 impl Batch {
@@ -443,6 +510,7 @@ impl Batch {
             t: vec![0.0; b],
             labels: vec![0; if k > 0 { b } else { 0 }],
             one_step: false,
+            poses: Vec::new(),
         }
     }
 
@@ -477,6 +545,10 @@ impl Batch {
         if let Some(g) = sets.goals {
             self.goals[i * w..(i + 1) * w].copy_from_slice(&g[kidx * w..(kidx + 1) * w]);
         }
+        if let Some(p) = sets.poses {
+            self.poses.resize(self.b, p[kidx]);
+            self.poses[i] = p[kidx];
+        }
         let t = uniform01(rng);
         self.t[i] = if self.one_step { 0.0 } else { t };
     }
@@ -495,9 +567,16 @@ impl Batch {
         }
     }
 
-    /// The mean squared error of the network's velocity against the target, with its
-    /// gradient written into `grads`.
-    fn loss(&self, arch: &Arch, net: &Net, tape: &mut Tape, grads: &mut [Vec<f32>]) -> Result<f32> {
+    /// The mean squared error of the network's velocity against the target (plus the pose
+    /// loss, when the run has one), with its gradient written into `grads`.
+    fn loss(
+        &self,
+        arch: &Arch,
+        net: &Net,
+        tape: &mut Tape,
+        grads: &mut [Vec<f32>],
+        pose_loss: Option<&PoseLoss<'_>>,
+    ) -> Result<f32> {
         let cond = if self.w > 0 {
             self.goals.clone()
         } else {
@@ -505,7 +584,63 @@ impl Batch {
         };
         let (feat, emb) = inputs(arch, &self.xt, &cond, &self.t)?;
         net.forward(&feat, &emb, tape);
-        Ok(net.backward(&feat, &emb, &self.target, tape, grads))
+        let Some(p) = pose_loss else {
+            return Ok(net.backward(&feat, &emb, &self.target, tape, grads));
+        };
+        let (term, extra) = self.pose_term(p, &tape.out)?;
+        Ok(net.backward_with(&feat, &emb, &self.target, Some(&extra), tape, grads) + term)
+    }
+
+    /// The pose loss of the velocities `v` and its gradient with respect to them: each row's
+    /// sample after one Euler step to `t = 1`, `x_t + (1 - t) v`, mapped onto the joints, its
+    /// tool against the row's goal ([`DynCheck::pose_loss`](crate::scene::DynCheck::pose_loss)),
+    /// averaged over the rows and weighted.
+    fn pose_term(&self, p: &PoseLoss<'_>, v: &[f32]) -> Result<(f32, Vec<f32>)> {
+        let d = self.d;
+        ensure!(
+            self.poses.len() == self.b,
+            "a pose loss needs each row's goal"
+        );
+        let scale = p.weight / self.b as f32;
+        let (mut q, mut grad, mut slope) = (vec![0.0f32; d], vec![0.0f32; d], vec![0.0f32; d]);
+        let mut extra = vec![0.0f32; self.b * d];
+        let mut sum = 0.0f64;
+        for i in 0..self.b {
+            let rows = i * d..(i + 1) * d;
+            let step = 1.0 - self.t[i];
+            for ((q, &x), &v) in q
+                .iter_mut()
+                .zip(&self.xt[rows.clone()])
+                .zip(&v[rows.clone()])
+            {
+                *q = x + step * v;
+            }
+            // The slope of each joint's map: `half (1 - tanh^2)` on a limited joint, 1 on a
+            // periodic one (whose angle the forward kinematics wraps by itself).
+            p.limits.finish(&mut q);
+            // The slope of each joint's map, from its image (no second tanh): `half (1 - u^2)`
+            // with `u = (q - mid) / half` on a limited joint, 1 on a periodic one (whose angle
+            // the forward kinematics wraps by itself).
+            for (j, (s, q)) in slope.iter_mut().zip(&q).enumerate() {
+                *s = match p.limits.get(j) {
+                    Some([lo, hi]) => {
+                        let half = 0.5 * (hi - lo);
+                        let u = (q - 0.5 * (hi + lo)) / half;
+                        half * (1.0 - u * u)
+                    }
+                    None => 1.0,
+                };
+            }
+            let l = p
+                .check
+                .pose_loss(&self.poses[i], &q, p.weights, &mut grad)
+                .ok_or_else(|| anyhow::anyhow!("a pose loss needs a spatial arm"))?;
+            sum += f64::from(l);
+            for ((e, g), s) in extra[rows].iter_mut().zip(&grad).zip(&slope) {
+                *e = scale * g * s * step;
+            }
+        }
+        Ok(((sum * f64::from(scale)) as f32, extra))
     }
 }
 

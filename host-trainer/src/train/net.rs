@@ -250,6 +250,21 @@ impl Net {
         tape: &mut Tape,
         grads: &mut [Vec<f32>],
     ) -> f32 {
+        self.backward_with(feat, emb, target, None, tape, grads)
+    }
+
+    /// As [`Net::backward`], with `extra` (one value per velocity) added to the gradient with
+    /// respect to the velocities: the gradient of a further loss term the caller computed from
+    /// them (its value is the caller's to add to the returned one).
+    pub fn backward_with(
+        &self,
+        feat: &[f32],
+        emb: &[f32],
+        target: &[f32],
+        extra: Option<&[f32]>,
+        tape: &mut Tape,
+        grads: &mut [Vec<f32>],
+    ) -> f32 {
         let rows = tape.rows;
         let n = target.len() as f64;
         let mut sum = 0.0f64;
@@ -257,6 +272,11 @@ impl Net {
             let r = y - t;
             sum += f64::from(r) * f64::from(r);
             *g = (2.0 / n) as f32 * r;
+        }
+        if let Some(extra) = extra {
+            for (g, &e) in tape.grad_out.iter_mut().zip(extra) {
+                *g += e;
+            }
         }
         let last = &tape.hidden[self.blocks];
         self.linear_grads(Layer::Out, &tape.grad_out, last, rows, grads);

@@ -115,6 +115,13 @@ pub struct Recipe {
     /// on a coupling made by a teacher ([`crate::reflow`]); fresh noise would regress every
     /// start onto the data's mean.
     pub one_step: bool,
+    /// The weight of a pose loss beside the flow-matching loss (0: none): for a one-step goal
+    /// model, the squared error of where each row's sample lands against its goal (the
+    /// position in units of the arm's reach, the rotation in radians times
+    /// [`pose_rotation`](Self::pose_rotation)), through the arm's Jacobian.
+    pub pose_loss: f32,
+    /// The rotation's weight within the pose loss.
+    pub pose_rotation: f32,
     /// Configurations at the end of the data kept out of training: after it, the loss on them
     /// is measured beside the loss on as many training configurations ([`HeldOut`]).
     ///
@@ -180,6 +187,8 @@ impl Default for Recipe {
             log_every: 100,
             held_out: 0,
             one_step: false,
+            pose_loss: 0.0,
+            pose_rotation: 0.25,
         }
     }
 }

@@ -38,5 +38,6 @@ mod train;
 mod train_adamw;
 mod train_net;
 mod train_pairing;
+mod train_pose_loss;
 mod train_recipe;
 mod weights;
