@@ -9,7 +9,8 @@
 //! quantised `.pose.int8` files when they were first written (2026-12-18); the goal models'
 //! teachers and the one-step students distilled from them (`.pose-teacher`, `.pose` and
 //! `.pose.int8`, 2026-12-18) when they were trained, the teachers also at Euler x 8, the grid
-//! their students' couplings were integrated on.
+//! their students' couplings were integrated on; the students again when they were retrained
+//! with a pose loss (2026-12-25).
 
 use armflow_core::Solver;
 use armflow_core::rng::{Prng, SeedableRng};
@@ -31,8 +32,8 @@ const RECORDED: &[(&str, u64)] = &[
     ),
     ("weights/one-gaussian.postcard", 0xa3b8f3f10ac273e2),
     ("weights/panda-shelf.int8.postcard", 0x22173e98ff72d571),
-    ("weights/panda-shelf.pose.int8.postcard", 0x8e7bdc968d1d7ee7),
-    ("weights/panda-shelf.pose.postcard", 0xb380b41d588931ec),
+    ("weights/panda-shelf.pose.int8.postcard", 0x2a2a8b5da40a832f),
+    ("weights/panda-shelf.pose.postcard", 0x92d0c6a47e5b93b6),
     (
         "weights/panda-shelf.pose-teacher.postcard",
         0xd8876cd2565a6f69,
@@ -50,8 +51,8 @@ const RECORDED: &[(&str, u64)] = &[
     ("weights/two-link.int8.postcard", 0x27242628a6a075f3),
     ("weights/two-link.postcard", 0xbee25e99802b46b8),
     ("weights/ur5-cell.int8.postcard", 0x109e5c6503f472eb),
-    ("weights/ur5-cell.pose.int8.postcard", 0xa03228ebd8a43de7),
-    ("weights/ur5-cell.pose.postcard", 0x894d5e59ef072c26),
+    ("weights/ur5-cell.pose.int8.postcard", 0x585414e093a13522),
+    ("weights/ur5-cell.pose.postcard", 0x3f27c052740e21bc),
     ("weights/ur5-cell.pose-teacher.postcard", 0x6a62741b5847ffeb),
     ("weights/ur5-cell.postcard", 0x45114d338a1b8568),
     ("weights/ur5-urdf.int8.postcard", 0x7a9bde1ea0b44177),

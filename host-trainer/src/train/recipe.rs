@@ -188,7 +188,7 @@ impl Default for Recipe {
             held_out: 0,
             one_step: false,
             pose_loss: 0.0,
-            pose_rotation: 0.25,
+            pose_rotation: 0.05,
         }
     }
 }
