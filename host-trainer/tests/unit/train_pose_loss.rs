@@ -118,7 +118,10 @@ fn the_pose_loss_pulls_one_step_samples_onto_their_goals() {
         let t = train(&data, d, &recipe(pose_loss), given, |_| {}, |_, _| {}).unwrap();
         let m = from_params(t.arch, t.params).unwrap();
         let w = goal.encoding.kind.encoded_width();
-        let weights = [1.0 / goal.encoding.reach.powi(2), Recipe::default().pose_rotation];
+        let weights = [
+            1.0 / goal.encoding.reach.powi(2),
+            Recipe::default().pose_rotation,
+        ];
         let mut sum = 0.0f32;
         for (i, x0) in starts.chunks_exact(d).enumerate() {
             let v = m.velocity(x0, &goal.cond[i * w..(i + 1) * w], 0.0).unwrap();
