@@ -472,7 +472,7 @@ impl<const N: usize> Chain<N> {
         let mut p = self.base;
         let [mut x, mut y, mut z] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
         for ((joint, &[sa, ca]), &qi) in rows.iter().zip(twist_trig).zip(q) {
-            let (st, ct) = libm::sincosf(qi + joint.offset);
+            let (st, ct) = crate::angle::sin_cos(qi + joint.offset);
             if convention == Convention::Mdh {
                 // Rx(alpha), Tx(a) along the unchanged x, Rz(theta), Tz(d) along the z
                 // that Rz leaves alone.
@@ -669,7 +669,7 @@ impl<const N: usize> Chain<N> {
                         twist * turn,
                     )
                 } else {
-                    let (st, ct) = libm::sincosf(theta);
+                    let (st, ct) = crate::angle::sin_cos(theta);
                     Isometry3::from_parts(
                         Translation3::new(joint.a * ct, joint.a * st, joint.d),
                         turn * twist,
@@ -689,11 +689,11 @@ impl<const N: usize> Chain<N> {
     }
 }
 
-/// The turn by `angle` about the unit `axis`: nalgebra's `from_axis_angle` with `libm`'s
-/// `sincosf`, so that every target gets the same bits (nalgebra's trigonometry is the
-/// platform's when its `std` feature is on, as it is on the host).
+/// The turn by `angle` about the unit `axis`: nalgebra's `from_axis_angle` with the core's
+/// [`sin_cos`](crate::angle::sin_cos), so that every target gets the same bits (nalgebra's
+/// trigonometry is the platform's when its `std` feature is on, as it is on the host).
 fn turn(axis: &nalgebra::Unit<Vector3<f32>>, angle: f32) -> UnitQuaternion<f32> {
-    let (s, c) = libm::sincosf(angle * 0.5);
+    let (s, c) = crate::angle::sin_cos(angle * 0.5);
     UnitQuaternion::new_unchecked(nalgebra::Quaternion::from_parts(c, axis.into_inner() * s))
 }
 

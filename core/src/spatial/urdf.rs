@@ -93,7 +93,7 @@ impl Prepared {
     /// `R_o Rot(k, q)`, the joint's rotation relative to its parent at angle `q`.
     #[inline]
     fn rotation_at(&self, q: f32) -> M3 {
-        let (s, c) = libm::sincosf(q);
+        let (s, c) = crate::angle::sin_cos(q);
         let v = 1.0 - c;
         let mut m = [[0.0; 3]; 3];
         for (r, row) in m.iter_mut().enumerate() {
