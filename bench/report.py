@@ -5,6 +5,7 @@ Usage: bench/report.py OUT_DIR > BENCHMARKS.md    (Python 3, standard library on
        bench/report.py --capacity CAPACITY_DIR      (the capacity section alone)
        bench/report.py --reach REACH_DIR            (the reach section alone)
        bench/report.py --screen SCREEN_DIR          (the screening section alone)
+       bench/report.py --pose-loss POSE_LOSS_DIR    (the pose-loss section alone)
 
 Reads OUT_DIR/machine.txt, OUT_DIR/criterion.log (the `armflow-bench {json}` lines),
 OUT_DIR/eval/*.json (`armflow eval --json`), OUT_DIR/m4/*.json (`firmware-sim/qemu.sh`), and
@@ -398,6 +399,68 @@ def capacity_points(cap):
         })
     points.sort(key=lambda pt: (pt["scene"], pt["shape"]))
     return points
+
+
+def pose_loss_section(d):
+    """The "Reach: the pose loss" section: bench/pose-loss.sh's sweep as a table (the figure is
+    drawn by the trainer's pose_loss_figure example)."""
+    p = []
+    w = p.append
+    w("## Reach: the pose loss's trade-off")
+    w("")
+    w(
+        "`bench/pose-loss.sh` trains the goal models' one-step students (`armflow train --goal "
+        "pose --channels 64 --steps 100000 --margin 0 --reflow weights/<scene>.pose-teacher.postcard "
+        "--one-step [--pose-loss W --pose-rotation R]`) over a grid of weights and draws each "
+        "on the 1,000 goals of the Reach section with sampling seeds 0, 1 and 2 (`reach --json`, "
+        "the default budget), beside random restarts on the same goals "
+        "(`ARMFLOW_BENCH_POSE_LOSS=1 bench/run.sh` runs it; it resumes where it stopped). "
+        "Valid per draw is the mean over the seeds with their range; spread is the kept "
+        "solutions' mean pairwise distance over random restarts'; drawn error the candidates' "
+        "medians before refinement. Figure: `bench/pose-loss.png` (`cargo run --release -p "
+        "armflow-trainer --example pose_loss_figure -- target/pose-loss`)."
+    )
+    w("")
+    points = []
+    if os.path.isdir(d):
+        for name in sorted(os.listdir(d)):
+            pd = os.path.join(d, name)
+            done = os.path.join(pd, "done")
+            if not os.path.isfile(done):
+                continue
+            spec = open(done).read().strip().removeprefix("point=")
+            scene, wt, rt = spec.split(":")
+            runs = [load_json(os.path.join(pd, f"reach-seed-{s}.json")) for s in range(8)
+                    if os.path.isfile(os.path.join(pd, f"reach-seed-{s}.json"))]
+            base = [load_json(os.path.join(d, f"{scene}-baseline-seed-{s}.json")) for s in range(8)
+                    if os.path.isfile(os.path.join(d, f"{scene}-baseline-seed-{s}.json"))]
+            if not runs or not base:
+                continue
+            train = load_json(os.path.join(pd, "train.json"))
+            points.append((scene, float(rt), float(wt), runs, base, train))
+    if not points:
+        w("No pose-loss results in `target/pose-loss`: run `bench/pose-loss.sh`.")
+        return p
+    w("![pose loss](bench/pose-loss.png)")
+    w("")
+    table_head(w, "| scene | pose loss | rotation weight | valid per draw | goals solved | drawn error (median) | spread / random restarts' | train s |", "lrrrrrrr")
+
+    def mean(rs, k):
+        return sum(r[k] for r in rs) / len(rs)
+
+    for scene, rt, wt, runs, base, train in sorted(points, key=lambda t: (t[0], t[2] != 0, t[1], t[2])):
+        v = [r["valid_per_draw"] for r in runs]
+        spread = mean(runs, "mean_pairwise_distance_rad") / mean(base, "mean_pairwise_distance_rad")
+        w(
+            f"| {scene} | {'none' if wt == 0 else f'{wt:g}'} | {'' if wt == 0 else f'{rt:g}'} | "
+            f"{100 * sum(v) / len(v):.1f}% ({100 * min(v):.1f}-{100 * max(v):.1f}) | "
+            f"{100 * mean(runs, 'solved') / mean(runs, 'goals'):.1f}% | "
+            f"{1000 * mean(runs, 'raw_position_error_median_m'):.0f} mm, "
+            f"{mean(runs, 'raw_rotation_error_median_rad') * 57.29578:.0f} deg | "
+            f"{spread:.2f}x | {train.get('wall_seconds', 0):.0f} |"
+        )
+    w("")
+    return p
 
 
 def capacity_section(cap):
@@ -963,6 +1026,7 @@ def main():
     w("")
     p.extend(reach_section(os.path.join(out, "reach")))
     p.extend(screen_section(os.path.join(out, "screen")))
+    p.extend(pose_loss_section(os.environ.get("POSE_LOSS_OUT", os.path.join(ROOT, "target", "pose-loss"))))
     p.extend(capacity_section(os.environ.get("CAPACITY_OUT", os.path.join(ROOT, "target", "capacity"))))
     p.extend(ceiling_section(os.environ.get("CEILING_OUT", os.path.join(ROOT, "target", "ceiling"))))
     w("## CI")
@@ -1123,5 +1187,7 @@ if __name__ == "__main__":
         print("\n".join(batch_section(sys.argv[2], fresh)))
     elif len(sys.argv) == 3 and sys.argv[1] == "--screen":
         print("\n".join(screen_section(sys.argv[2])))
+    elif len(sys.argv) == 3 and sys.argv[1] == "--pose-loss":
+        print("\n".join(pose_loss_section(sys.argv[2])))
     else:
         main()

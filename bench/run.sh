@@ -10,6 +10,8 @@
 #                                its results (target/capacity) are reported whenever present
 #        ARMFLOW_BENCH_CEILING=1   measure where the models' collisions are (bench/ceiling.sh,
 #                                ~10 min); its results (target/ceiling) are reported whenever present
+#        ARMFLOW_BENCH_POSE_LOSS=1 sweep the goal students' pose loss (bench/pose-loss.sh, ~12
+#                                min); its results (target/pose-loss) are reported whenever present
 #        BENCH_OUT               where the raw results go (default target/bench-report)
 #        BENCH_N                 samples per quality row (default 10000)
 #        BENCH_SEEDS             sampling seeds every quality row is the mean of (default 0,1,2)
@@ -193,6 +195,16 @@ if [[ "${ARMFLOW_BENCH_CEILING:-0}" == 1 ]]; then
   CEILING_OUT="$ceiling" CAPACITY_OUT="$capacity" bench/ceiling.sh
 fi
 
+pose_loss="${POSE_LOSS_OUT:-$root/target/pose-loss}"
+if [[ "${ARMFLOW_BENCH_POSE_LOSS:-0}" == 1 ]]; then
+  stamp "pose loss sweep (bench/pose-loss.sh: about 12 minutes; resumes where it stopped)"
+  POSE_LOSS_OUT="$pose_loss" ARMFLOW="$armflow" bench/pose-loss.sh
+fi
+if [[ -d "$pose_loss" ]]; then
+  stamp "pose loss figure"
+  cargo run --release -j 2 -p armflow-trainer --example pose_loss_figure -- "$pose_loss" bench/pose-loss.png
+fi
+
 stamp "report"
-CAPACITY_OUT="$capacity" CEILING_OUT="$ceiling" python3 bench/report.py "$out" > BENCHMARKS.md
+CAPACITY_OUT="$capacity" CEILING_OUT="$ceiling" POSE_LOSS_OUT="$pose_loss" python3 bench/report.py "$out" > BENCHMARKS.md
 stamp "wrote BENCHMARKS.md"

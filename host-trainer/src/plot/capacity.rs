@@ -3,6 +3,7 @@
 //! object per precision, evaluation count and seed).
 
 use super::canvas::*;
+use super::sweep::{complete_points, not_a_point, read_json};
 use crate::error::input;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -43,21 +44,10 @@ pub struct Figures {
 
 /// Reads every complete point under `dir` (a directory with a `done` file).
 pub fn read_points(dir: &Path) -> Result<Vec<CurvePoint>> {
-    let name = dir.display().to_string();
-    let entries = std::fs::read_dir(dir).map_err(|e| input(format!("{name}: cannot read: {e}")))?;
     let mut points = Vec::new();
-    for e in entries.flatten() {
-        let p = e.path();
-        let Ok(done) = std::fs::read_to_string(p.join("done")) else {
-            continue;
-        };
-        let spec = done.trim().trim_start_matches("point=");
-        let f: Vec<&str> = spec.split(':').collect();
+    for (p, f) in complete_points(dir)? {
         let [scene, c, l, d, s] = f.as_slice() else {
-            return Err(input(format!(
-                "{}: `done` does not name a point",
-                p.display()
-            )));
+            return Err(not_a_point(&p));
         };
         let num = |v: &str| {
             v.parse::<u64>()
@@ -78,7 +68,7 @@ pub fn read_points(dir: &Path) -> Result<Vec<CurvePoint>> {
             }
         }
         points.push(CurvePoint {
-            scene: (*scene).to_string(),
+            scene: scene.clone(),
             shape: [num(c)?, num(l)?, num(d)?, num(s)?],
             params: train["params"].as_u64().unwrap_or(0),
             figures,
@@ -86,13 +76,6 @@ pub fn read_points(dir: &Path) -> Result<Vec<CurvePoint>> {
     }
     points.sort_by(|a, b| (&a.scene, a.shape).cmp(&(&b.scene, b.shape)));
     Ok(points)
-}
-
-fn read_json(path: &Path) -> Result<Value> {
-    let name = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| input(format!("{name}: cannot read: {e}")))?;
-    serde_json::from_str(&text).map_err(|e| input(format!("{name}: {e}")))
 }
 
 /// The figures of `eval --json` objects of one point, precision and evaluation count.

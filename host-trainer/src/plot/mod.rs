@@ -10,6 +10,7 @@
 //! | `5-collisions.png` | free and colliding samples in C-space, colliding poses in the workspace |
 //! | `6-free-rate.png` | uniform versus model free rate, beside the seed's published figures |
 //! | [`capacity`] | the capacity sweep's curve (`bench/capacity.sh`; not part of `armflow plot`) |
+//! | [`pose_loss`] | the pose loss's trade-off (`bench/pose-loss.sh`; not part of `armflow plot`) |
 //! | [`spatial`] figures | spatial arms: poses in 3-D from two views; joint-pair marginals, model against reference |
 //!
 //! For arms of more than two joints the C-space panels show joints 1 and 2; the free/obstacle
@@ -19,7 +20,9 @@ mod canvas;
 pub mod capacity;
 mod figures;
 mod loss;
+pub mod pose_loss;
 pub mod spatial;
+mod sweep;
 
 pub use figures::{FIELD_TIMES, SNAPSHOT_TIMES, nearest_snapshots};
 pub use loss::{parse_loss, read_loss};

@@ -26,6 +26,7 @@ mod metrics;
 mod pairs;
 mod plot_figures;
 mod plot_loss;
+mod plot_pose_loss;
 mod plot_spatial;
 mod reflow;
 mod sampling;

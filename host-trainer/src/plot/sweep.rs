@@ -1,0 +1,41 @@
+//! Reading a bench sweep's results: one directory per point, complete when it holds a `done`
+//! file naming the point (`point=a:b:c`), and JSON result files.
+
+use crate::error::input;
+use anyhow::Result;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// Every complete point under `dir`: its directory and the fields of the point it names
+/// (`done`'s `point=` value split at `:`), in directory order; directories without `done`
+/// are skipped (unfinished).
+///
+/// # Errors
+/// An unreadable `dir`.
+pub(crate) fn complete_points(dir: &Path) -> Result<Vec<(PathBuf, Vec<String>)>> {
+    let name = dir.display().to_string();
+    let entries = std::fs::read_dir(dir).map_err(|e| input(format!("{name}: cannot read: {e}")))?;
+    Ok(entries
+        .flatten()
+        .filter_map(|e| {
+            let p = e.path();
+            let done = std::fs::read_to_string(p.join("done")).ok()?;
+            let spec = done.trim().trim_start_matches("point=");
+            let fields = spec.split(':').map(str::to_string).collect();
+            Some((p, fields))
+        })
+        .collect())
+}
+
+/// The refusal for a point whose `done` file names no point of the sweep's form.
+pub(crate) fn not_a_point(dir: &Path) -> anyhow::Error {
+    input(format!("{}: `done` does not name a point", dir.display()))
+}
+
+/// A JSON result file, its name in the error when it cannot be read or parsed.
+pub(crate) fn read_json(path: &Path) -> Result<Value> {
+    let name = path.display().to_string();
+    let text =
+        std::fs::read_to_string(path).map_err(|e| input(format!("{name}: cannot read: {e}")))?;
+    serde_json::from_str(&text).map_err(|e| input(format!("{name}: {e}")))
+}
