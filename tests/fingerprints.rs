@@ -9,8 +9,8 @@
 //! quantised `.pose.int8` files when they were first written (2026-12-18); the goal models'
 //! teachers and the one-step students distilled from them (`.pose-teacher`, `.pose` and
 //! `.pose.int8`, 2026-12-18) when they were trained, the teachers also at Euler x 8, the grid
-//! their students' couplings were integrated on; the students again when they were retrained
-//! with a pose loss (2026-12-25).
+//! their students' couplings were integrated on; teachers and students again when they were
+//! retrained with a pose loss after the kinematics' `f32` sine (2026-12-25).
 
 use armflow_core::Solver;
 use armflow_core::rng::{Prng, SeedableRng};
@@ -32,11 +32,11 @@ const RECORDED: &[(&str, u64)] = &[
     ),
     ("weights/one-gaussian.postcard", 0xa3b8f3f10ac273e2),
     ("weights/panda-shelf.int8.postcard", 0x22173e98ff72d571),
-    ("weights/panda-shelf.pose.int8.postcard", 0x2a2a8b5da40a832f),
-    ("weights/panda-shelf.pose.postcard", 0x92d0c6a47e5b93b6),
+    ("weights/panda-shelf.pose.int8.postcard", 0x990d629ad96734b0),
+    ("weights/panda-shelf.pose.postcard", 0x023d099df3565f9d),
     (
         "weights/panda-shelf.pose-teacher.postcard",
-        0xd8876cd2565a6f69,
+        0x54178c5cbf76858d,
     ),
     ("weights/panda-shelf.postcard", 0x3e434ef67863c786),
     ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3),
@@ -51,9 +51,9 @@ const RECORDED: &[(&str, u64)] = &[
     ("weights/two-link.int8.postcard", 0x27242628a6a075f3),
     ("weights/two-link.postcard", 0xbee25e99802b46b8),
     ("weights/ur5-cell.int8.postcard", 0x109e5c6503f472eb),
-    ("weights/ur5-cell.pose.int8.postcard", 0x585414e093a13522),
-    ("weights/ur5-cell.pose.postcard", 0x3f27c052740e21bc),
-    ("weights/ur5-cell.pose-teacher.postcard", 0x6a62741b5847ffeb),
+    ("weights/ur5-cell.pose.int8.postcard", 0xeeb506a48106d2f7),
+    ("weights/ur5-cell.pose.postcard", 0x1221631bffdc061b),
+    ("weights/ur5-cell.pose-teacher.postcard", 0x825f7caf85d29abe),
     ("weights/ur5-cell.postcard", 0x45114d338a1b8568),
     ("weights/ur5-urdf.int8.postcard", 0x7a9bde1ea0b44177),
     ("weights/ur5-urdf.postcard", 0x3b0585a93adec9ab),
@@ -66,13 +66,13 @@ const RECORDED_OTHERS: &[(&str, Solver, u32, u64)] = &[
         "weights/panda-shelf.pose-teacher.postcard",
         Solver::Euler,
         8,
-        0xa805b790d4b212c2,
+        0xea74a010205fd817,
     ),
     (
         "weights/ur5-cell.pose-teacher.postcard",
         Solver::Euler,
         8,
-        0x8877fd5d0f3afef0,
+        0xa5b70ae5fe8c15ff,
     ),
     (
         "weights/one-gaussian-embedding.postcard",
