@@ -105,7 +105,9 @@ fn mean(runs: &[Value], key: &str) -> f64 {
 
 /// A point's label: its weight, and its rotation weight where that is not `series`'.
 fn label(p: &LossPoint, series: f64) -> String {
-    if p.weights[1] == series {
+    if p.weights[0] == 0.0 {
+        "none".to_string()
+    } else if p.weights[1] == series {
         format!("{}", p.weights[0])
     } else {
         format!("{} (rot. {})", p.weights[0], p.weights[1])
@@ -145,20 +147,26 @@ pub fn render_pose_loss(points: &[LossPoint], series: f64, path: &Path) -> Resul
         let m = (hi - lo).max(1e-9) * pad;
         (lo - m, hi + m)
     };
+    // The reach issue's targets, inside the first panel: a spread of 0.8 of random restarts'
+    // and 90% of draws valid.
+    let (sx, vy) = (
+        range(&|p| p.spread_ratio, 0.1),
+        range(&|p| p.valid[0], 0.25),
+    );
     let panels: [Panel; 2] = [
         (
-            "valid draws against spread (mean, range over seeds)",
+            "valid draws against spread (mean, range over seeds; dashed: the targets)",
             "spread of the kept solutions / random restarts'",
             "valid per draw",
-            range(&|p| p.spread_ratio, 0.1),
-            range(&|p| p.valid[0], 0.25),
+            (sx.0.min(0.75), sx.1.max(0.85)),
+            (vy.0, vy.1.max(0.91)),
         ),
         (
             "drawn error before refinement (median)",
             "position error (mm)",
             "rotation error (degrees)",
-            range(&|p| p.drawn[0], 0.1),
-            range(&|p| p.drawn[1], 0.1),
+            range(&|p| p.drawn[0], 0.12),
+            range(&|p| p.drawn[1], 0.12),
         ),
     ];
     let xy = |panel: usize, p: &LossPoint| match panel {
@@ -182,6 +190,14 @@ pub fn render_pose_loss(points: &[LossPoint], series: f64, path: &Path) -> Resul
                 .label_style((FONT, 13))
                 .draw()
                 .map_err(pe)?;
+            if panel == 0 {
+                let grey = RGBColor(150, 150, 150).stroke_width(1);
+                let (x, y) = (panels[0].3, panels[0].4);
+                for line in [[(0.8, y.0), (0.8, y.1)], [(x.0, 0.9), (x.1, 0.9)]] {
+                    c.draw_series(DashedLineSeries::new(line, 6, 4, grey))
+                        .map_err(pe)?;
+                }
+            }
             for (si, scene) in scenes.iter().enumerate() {
                 let colour = component_colour(si);
                 let of = |p: &&LossPoint| p.scene == *scene;
@@ -213,16 +229,21 @@ pub fn render_pose_loss(points: &[LossPoint], series: f64, path: &Path) -> Resul
                         )])
                         .map_err(pe)?;
                     }
-                    c.draw_series([Text::new(
+                    // The label beside its marker, a few pixels right and up.
+                    let text = Text::new(
                         label(p, series),
-                        (at.0, at.1),
+                        (9, -14),
                         (FONT, 12).into_font().color(&colour),
-                    )])
-                    .map_err(pe)?;
+                    );
+                    c.draw_series([EmptyElement::at(at) + text]).map_err(pe)?;
                 }
             }
             c.configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
+                .position(if panel == 0 {
+                    SeriesLabelPosition::UpperRight
+                } else {
+                    SeriesLabelPosition::UpperLeft
+                })
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
                 .label_font((FONT, 14))
