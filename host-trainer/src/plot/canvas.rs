@@ -268,3 +268,18 @@ pub(crate) fn component_colour(k: usize) -> RGBColor {
     let byte = |u: f64| ((u + m) * 255.0).round().clamp(0.0, 255.0) as u8;
     RGBColor(byte(r), byte(g), byte(b))
 }
+
+/// Draws a chart's series legend at `position`: the boxed, lightly shaded legend of the sweep
+/// figures.
+pub(crate) fn draw_legend<'a, CT: plotters::coord::CoordTranslate>(
+    c: &mut ChartContext<'a, BitMapBackend<'a>, CT>,
+    position: SeriesLabelPosition,
+) -> Result<()> {
+    c.configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT, 14))
+        .draw()
+        .map_err(pe)
+}

@@ -216,17 +216,12 @@ pub fn render_capacity(points: &[CurvePoint], nfe: u32, base: [u64; 3], path: &P
                     }
                 }
             }
-            c.configure_series_labels()
-                .position(if panel == 0 {
-                    SeriesLabelPosition::UpperLeft
-                } else {
-                    SeriesLabelPosition::UpperRight
-                })
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 14))
-                .draw()
-                .map_err(pe)?;
+            let legend = if panel == 0 {
+                SeriesLabelPosition::UpperLeft
+            } else {
+                SeriesLabelPosition::UpperRight
+            };
+            draw_legend(&mut c, legend)?;
         }
         Ok(())
     })

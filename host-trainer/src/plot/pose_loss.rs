@@ -238,17 +238,12 @@ pub fn render_pose_loss(points: &[LossPoint], series: f64, path: &Path) -> Resul
                     c.draw_series([EmptyElement::at(at) + text]).map_err(pe)?;
                 }
             }
-            c.configure_series_labels()
-                .position(if panel == 0 {
-                    SeriesLabelPosition::UpperRight
-                } else {
-                    SeriesLabelPosition::UpperLeft
-                })
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 14))
-                .draw()
-                .map_err(pe)?;
+            let legend = if panel == 0 {
+                SeriesLabelPosition::UpperRight
+            } else {
+                SeriesLabelPosition::UpperLeft
+            };
+            draw_legend(&mut c, legend)?;
         }
         Ok(())
     })
