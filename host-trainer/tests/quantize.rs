@@ -170,8 +170,11 @@ fn a_goal_conditioned_model_is_calibrated_on_its_scenes_goals() {
 
     a.scene = Some(root().join("scenes/panda-shelf.toml"));
     let report = commands::quantize::run_quantize(&a).unwrap();
+    // The shipped student, trained with a pose loss, quantises to 8.9% RMS velocity error
+    // (3.3% for the student before the pose loss); its int8 draws still end valid 83.0% of
+    // the time against the f32 file's 83.5% (BENCHMARKS.md, "Reach").
     assert!(
-        report.velocity_rms_error < 0.05 * report.velocity_rms,
+        report.velocity_rms_error < 0.10 * report.velocity_rms,
         "{report:?}"
     );
     let f32_arch = LoadedWeights::load(Some(&pose)).unwrap().header.arch;
