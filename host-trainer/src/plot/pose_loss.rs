@@ -207,7 +207,12 @@ pub fn render_pose_loss(points: &[LossPoint], series: f64, path: &Path) -> Resul
                     .filter(|p| p.weights[1] == series || p.weights[0] == 0.0)
                     .map(|p| xy(panel, p))
                     .collect();
-                c.draw_series(LineSeries::new(line, colour.stroke_width(2)))
+                // Segment by segment: a wide polyline's joins grow long spikes where the
+                // series turns back on itself, as the UR5's points do.
+                let segments = line
+                    .windows(2)
+                    .map(|w| PathElement::new(vec![w[0], w[1]], colour.stroke_width(2)));
+                c.draw_series(segments)
                     .map_err(pe)?
                     .label(*scene)
                     .legend(move |(x, y)| {
