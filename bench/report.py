@@ -355,30 +355,36 @@ def batch_section(out, get, peak_gmac=None):
 CAPACITY_BASE = (3, 200000, 20000)
 
 
+def complete_points(sweep):
+    """A bench sweep's complete points under `sweep` (directories with a `done` file naming
+    the point), sorted: (directory, the point's fields split at `:`)."""
+    if not os.path.isdir(sweep):
+        return
+    for name in sorted(os.listdir(sweep)):
+        d = os.path.join(sweep, name)
+        done = os.path.join(d, "done")
+        if os.path.isfile(done):
+            yield d, open(done).read().strip().removeprefix("point=").split(":")
+
+
+def seed_runs(d, stem):
+    """The result files `{stem}-seed-{s}.json` under `d` that exist, for seeds 0 to 7."""
+    files = (os.path.join(d, f"{stem}-seed-{s}.json") for s in range(8))
+    return [load_json(f) for f in files if os.path.isfile(f)]
+
+
 def capacity_points(cap):
     """The complete points of bench/capacity.sh under `cap`, each with its figures averaged
     over the sampling seeds: {(nfe, precision): (mean, lo, hi, tv_excess, coverage_deficit, seeds)}."""
     points = []
-    if not os.path.isdir(cap):
-        return points
-    for name in sorted(os.listdir(cap)):
-        d = os.path.join(cap, name)
-        done = os.path.join(d, "done")
-        if not os.path.isfile(done):
-            continue
-        spec = open(done).read().strip().removeprefix("point=")
-        scene, c, l, data, steps = spec.split(":")
+    for d, (scene, c, l, data, steps) in complete_points(cap):
         train = load_json(os.path.join(d, "train.json"))
         info = os.path.join(d, "int8-info.json")
         int8_bytes = load_json(info).get("file_bytes") if os.path.isfile(info) else None
         figs = {}
         for k in (1, 2, 4, 8):
             for prec in ("f32", "int8"):
-                runs = []
-                for seed in range(8):
-                    f = os.path.join(d, f"{prec}-euler-{k}-seed-{seed}.json")
-                    if os.path.isfile(f):
-                        runs.append(load_json(f))
+                runs = seed_runs(d, f"{prec}-euler-{k}")
                 if not runs:
                     continue
 
@@ -422,20 +428,9 @@ def pose_loss_section(d):
     )
     w("")
     points = []
-    if os.path.isdir(d):
-        for name in sorted(os.listdir(d)):
-            pd = os.path.join(d, name)
-            done = os.path.join(pd, "done")
-            if not os.path.isfile(done):
-                continue
-            spec = open(done).read().strip().removeprefix("point=")
-            scene, wt, rt = spec.split(":")
-            runs = [load_json(os.path.join(pd, f"reach-seed-{s}.json")) for s in range(8)
-                    if os.path.isfile(os.path.join(pd, f"reach-seed-{s}.json"))]
-            base = [load_json(os.path.join(d, f"{scene}-baseline-seed-{s}.json")) for s in range(8)
-                    if os.path.isfile(os.path.join(d, f"{scene}-baseline-seed-{s}.json"))]
-            if not runs or not base:
-                continue
+    for pd, (scene, wt, rt) in complete_points(d):
+        runs, base = seed_runs(pd, "reach"), seed_runs(d, f"{scene}-baseline")
+        if runs and base:
             train = load_json(os.path.join(pd, "train.json"))
             points.append((scene, float(rt), float(wt), runs, base, train))
     if not points:
@@ -589,12 +584,7 @@ def reach_section(reach):
     table_head(w, "| scene | starts | evaluations | iterations | valid per draw | goals solved | raw error (median) | us per valid solution | spread (rad) |", "llrrrrrrr")
 
     def runs(prefix):
-        out = []
-        for seed in range(8):
-            f = os.path.join(reach, f"{prefix}-seed-{seed}.json")
-            if os.path.isfile(f):
-                out.append(load_json(f))
-        return out
+        return seed_runs(reach, prefix)
 
     def stat(rs, key, scale=1.0, fmt="{:.1f}"):
         v = [r[key] * scale for r in rs if r.get(key) is not None]

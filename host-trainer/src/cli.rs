@@ -482,7 +482,7 @@ pub struct TrainArgs {
     pub pose_loss: f32,
     /// The rotation's weight within `--pose-loss` (0.05: on the Panda, at `--pose-loss 0.3`, the
     /// most valid draws of 0.01, 0.05 and 0.25, 0.25 drawing the solutions closest together).
-    #[arg(long, default_value_t = 0.05, value_parser = parse_weight, requires = "pose_loss")]
+    #[arg(long, default_value_t = crate::train::Recipe::default().pose_rotation, value_parser = parse_weight, requires = "pose_loss")]
     pub pose_rotation: f32,
     /// Print one JSON object at the end.
     #[arg(long)]

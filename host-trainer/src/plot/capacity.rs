@@ -3,7 +3,7 @@
 //! object per precision, evaluation count and seed).
 
 use super::canvas::*;
-use super::sweep::{complete_points, not_a_point, read_json};
+use super::sweep::{complete_points, not_a_point, read_json, seed_results};
 use crate::error::input;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -57,11 +57,7 @@ pub fn read_points(dir: &Path) -> Result<Vec<CurvePoint>> {
         let mut figures = BTreeMap::new();
         for k in [1u32, 2, 4, 8] {
             for prec in ["f32", "int8"] {
-                let runs: Vec<Value> = (0..8)
-                    .map(|seed| p.join(format!("{prec}-euler-{k}-seed-{seed}.json")))
-                    .filter(|f| f.exists())
-                    .map(|f| read_json(&f))
-                    .collect::<Result<_>>()?;
+                let runs = seed_results(&p, &format!("{prec}-euler-{k}"))?;
                 if let Some(fig) = summarise(&runs) {
                     figures.insert((k, prec.to_string()), fig);
                 }

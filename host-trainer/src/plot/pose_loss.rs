@@ -4,7 +4,7 @@
 //! restarts' objects per scene beside them).
 
 use super::canvas::*;
-use super::sweep::{complete_points, not_a_point, read_json};
+use super::sweep::{complete_points, not_a_point, read_json, seed_results};
 use crate::error::input;
 use anyhow::Result;
 use plotters::prelude::*;
@@ -46,8 +46,8 @@ pub fn read_loss_points(dir: &Path) -> Result<Vec<LossPoint>> {
             v.parse::<f64>()
                 .map_err(|_| input(format!("{}: `{v}` is not a weight", p.display())))
         };
-        let runs = seeds(&p, "reach-seed")?;
-        let baseline = seeds(dir, &format!("{scene}-baseline-seed"))?;
+        let runs = seed_results(&p, "reach")?;
+        let baseline = seed_results(dir, &format!("{scene}-baseline"))?;
         if runs.is_empty() || baseline.is_empty() {
             return Err(input(format!(
                 "{}: no reach results for the point or for random restarts",
@@ -84,15 +84,6 @@ pub fn read_loss_points(dir: &Path) -> Result<Vec<LossPoint>> {
     Ok(points)
 }
 
-/// The `reach --json` objects `{stem}-{seed}.json` for seeds 0 to 7 that exist under `dir`.
-fn seeds(dir: &Path, stem: &str) -> Result<Vec<Value>> {
-    (0..8)
-        .map(|seed| dir.join(format!("{stem}-{seed}.json")))
-        .filter(|f| f.exists())
-        .map(|f| read_json(&f))
-        .collect()
-}
-
 /// A number of a result object (NaN when absent).
 fn field(v: &Value, key: &str) -> f64 {
     v[key].as_f64().unwrap_or(f64::NAN)
@@ -103,11 +94,16 @@ fn mean(runs: &[Value], key: &str) -> f64 {
     runs.iter().map(|v| field(v, key)).sum::<f64>() / runs.len().max(1) as f64
 }
 
+/// Whether `p` is on the figure's line: of rotation weight `series`, or without a pose loss.
+fn on_series(p: &LossPoint, series: f64) -> bool {
+    p.weights[1] == series || p.weights[0] == 0.0
+}
+
 /// A point's label: its weight, and its rotation weight where that is not `series`'.
 fn label(p: &LossPoint, series: f64) -> String {
     if p.weights[0] == 0.0 {
         "none".to_string()
-    } else if p.weights[1] == series {
+    } else if on_series(p, series) {
         format!("{}", p.weights[0])
     } else {
         format!("{} (rot. {})", p.weights[0], p.weights[1])
@@ -204,7 +200,7 @@ pub fn render_pose_loss(points: &[LossPoint], series: f64, path: &Path) -> Resul
                 let line: Vec<(f64, f64)> = points
                     .iter()
                     .filter(of)
-                    .filter(|p| p.weights[1] == series || p.weights[0] == 0.0)
+                    .filter(|p| on_series(p, series))
                     .map(|p| xy(panel, p))
                     .collect();
                 // Segment by segment: a wide polyline's joins grow long spikes where the
@@ -220,7 +216,7 @@ pub fn render_pose_loss(points: &[LossPoint], series: f64, path: &Path) -> Resul
                     });
                 for p in points.iter().filter(of) {
                     let at = xy(panel, p);
-                    if p.weights[1] == series || p.weights[0] == 0.0 {
+                    if on_series(p, series) {
                         c.draw_series([Circle::new(at, 5, colour.filled())])
                             .map_err(pe)?;
                     } else {

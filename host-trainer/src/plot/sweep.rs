@@ -32,6 +32,18 @@ pub(crate) fn not_a_point(dir: &Path) -> anyhow::Error {
     input(format!("{}: `done` does not name a point", dir.display()))
 }
 
+/// The result files `{stem}-seed-{seed}.json` under `dir` that exist, for seeds 0 to 7.
+///
+/// # Errors
+/// One of them unreadable or not JSON.
+pub(crate) fn seed_results(dir: &Path, stem: &str) -> Result<Vec<Value>> {
+    (0..8)
+        .map(|seed| dir.join(format!("{stem}-seed-{seed}.json")))
+        .filter(|f| f.exists())
+        .map(|f| read_json(&f))
+        .collect()
+}
+
 /// A JSON result file, its name in the error when it cannot be read or parsed.
 pub(crate) fn read_json(path: &Path) -> Result<Value> {
     let name = path.display().to_string();
