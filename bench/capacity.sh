@@ -38,10 +38,11 @@ grid=(
   panda-shelf:48:3:200000:20000 panda-shelf:96:3:200000:20000 panda-shelf:192:3:200000:20000
   eight-link:48:3:200000:20000 eight-link:192:3:200000:20000
   iiwa-cell:48:3:200000:20000 iiwa-cell:192:3:200000:20000
+  four-link:96:4:200000:20000 panda-shelf:96:4:200000:20000
   four-link:96:6:200000:20000 panda-shelf:96:6:200000:20000
   four-link:96:3:60000:20000 panda-shelf:96:3:60000:20000
   four-link:96:3:1000000:20000 panda-shelf:96:3:1000000:20000
-  four-link:96:3:200000:60000 panda-shelf:96:3:200000:60000
+  four-link:96:3:200000:60000 panda-shelf:96:3:200000:60000 four-link:96:3:200000:200000
   eight-link:96:3:200000:20000
 )
 points=("$@")

@@ -6,6 +6,7 @@ Usage: bench/report.py OUT_DIR > BENCHMARKS.md    (Python 3, standard library on
        bench/report.py --reach REACH_DIR            (the reach section alone)
        bench/report.py --screen SCREEN_DIR          (the screening section alone)
        bench/report.py --pose-loss POSE_LOSS_DIR    (the pose-loss section alone)
+       bench/report.py --architecture ARCH_DIR      (the architecture section alone)
 
 Reads OUT_DIR/machine.txt, OUT_DIR/criterion.log (the `armflow-bench {json}` lines),
 OUT_DIR/eval/*.json (`armflow eval --json`), OUT_DIR/m4/*.json (`firmware-sim/qemu.sh`), and
@@ -373,6 +374,86 @@ def seed_runs(d, stem):
     return [load_json(f) for f in files if os.path.isfile(f)]
 
 
+def seed_figures(d, precisions):
+    """The `{prec}-euler-{k}-seed-{s}.json` evaluations under `d` averaged over their seeds:
+    {(k, prec): (mean free, lo, hi, tv_excess, coverage_deficit, seeds)} (pair figures on arms
+    of more than two joints), with the last set of runs read."""
+    figs, runs = {}, []
+    for k in (1, 2, 4, 8):
+        for prec in precisions:
+            runs = seed_runs(d, f"{prec}-euler-{k}")
+            if not runs:
+                continue
+
+            def pick(r, flat, pair, side):
+                if r.get("pairs"):
+                    return r["pairs"][side][pair]
+                return r[flat + ("_floor" if side == "floor" else "")]
+
+            free = [r["free_rate"] for r in runs]
+            tv = sum(pick(r, "tv", "mean_tv", "model") - pick(r, "tv", "mean_tv", "floor") for r in runs) / len(runs)
+            cov = sum(pick(r, "coverage", "coverage", "floor") - pick(r, "coverage", "coverage", "model") for r in runs) / len(runs)
+            figs[(k, prec)] = (sum(free) / len(free), min(free), max(free), tv, cov, len(runs))
+    return figs, runs
+
+
+def fmt_free(f):
+    """A free-rate figure of `seed_figures` as "mean% (lo-hi)"."""
+    if f is None:
+        return ""
+    return f"{100 * f[0]:.2f}% ({100 * f[1]:.2f}-{100 * f[2]:.2f})"
+
+
+ARCHITECTURE_FORMS = ("plain", "residual", "film", "norm", "film+norm")
+
+
+def architecture_section(d):
+    """The "Architecture" section: the trainer's architecture example, the core's network
+    against residual, FiLM and normalised blocks."""
+    p = []
+    w = p.append
+    w("## Architecture: residual blocks, FiLM and normalisation")
+    w("")
+    w(
+        "`cargo run --release -p armflow-trainer --example architecture -- target/architecture` "
+        "trains each form of the hidden blocks on the same data with the same recipe (`armflow "
+        "train --channels 96 --blocks 3 --data 200000 --steps 20000 --margin M`, M 0.02 planar "
+        "and 0.05 m spatial, the default component table) and samples the trained network on "
+        "the host at 1, 2, 4 and 8 Euler steps with sampling seeds 0, 1 and 2 (10,000 samples "
+        "each, measured as `armflow eval` measures). Forms: `plain` is the core's network (`h = "
+        "act(W h + b)`, the time embedding's projection added to the input projection once: "
+        "what `armflow train` ships); `residual` adds each block's output to its input; `film` "
+        "(residual) conditions every block on time by a scale and shift of its input, `(1 + "
+        "gamma(t)) h + beta(t)`, instead of the one addition; `norm` (residual) normalises each "
+        "block's input per row (zero mean, unit variance); `film+norm` both. Only `plain` and "
+        "`residual` have a weight format; the other forms are measured here first. Free rates "
+        "are the mean over the seeds with their range; TV and coverage the seeds' mean distance "
+        "from their floors (pair figures)."
+    )
+    w("")
+    points = []
+    for pd, (scene, form) in complete_points(d):
+        train = load_json(os.path.join(pd, "train.json"))
+        figs, runs = seed_figures(pd, ("f32",))
+        points.append((scene, ARCHITECTURE_FORMS.index(form) if form in ARCHITECTURE_FORMS else 99, form, train, figs, runs))
+    if not points:
+        w("No architecture results in `target/architecture`: run the `architecture` example.")
+        return p
+    table_head(w, "| scene | form | parameters | train s | free 1 eval | free 2 | free 4 | free 8 | TV - floor (8) | coverage - floor (8) | uniform |", "llrrrrrrrrr")
+    for scene, _, form, train, figs, runs in sorted(points):
+        f8 = figs.get((8, "f32"))
+        tv = "" if f8 is None else f"{f8[3]:+.4f}"
+        cov = "" if f8 is None else f"{-f8[4]:+.4f}"
+        uni = f"{100 * runs[0]['uniform_free_rate']:.1f}%" if runs else ""
+        w(
+            f"| {scene} | {form} | {fmt_int(train.get('params'))} | {train.get('wall_seconds', 0):.0f} | "
+            f"{fmt_free(figs.get((1, 'f32')))} | {fmt_free(figs.get((2, 'f32')))} | "
+            f"{fmt_free(figs.get((4, 'f32')))} | {fmt_free(f8)} | {tv} | {cov} | {uni} |"
+        )
+    w("")
+    return p
+
+
 def capacity_points(cap):
     """The complete points of bench/capacity.sh under `cap`, each with its figures averaged
     over the sampling seeds: {(nfe, precision): (mean, lo, hi, tv_excess, coverage_deficit, seeds)}."""
@@ -381,22 +462,7 @@ def capacity_points(cap):
         train = load_json(os.path.join(d, "train.json"))
         info = os.path.join(d, "int8-info.json")
         int8_bytes = load_json(info).get("file_bytes") if os.path.isfile(info) else None
-        figs = {}
-        for k in (1, 2, 4, 8):
-            for prec in ("f32", "int8"):
-                runs = seed_runs(d, f"{prec}-euler-{k}")
-                if not runs:
-                    continue
-
-                def pick(r, flat, pair, side):
-                    if r.get("pairs"):
-                        return r["pairs"][side][pair]
-                    return r[flat + ("_floor" if side == "floor" else "")]
-
-                free = [r["free_rate"] for r in runs]
-                tv = sum(pick(r, "tv", "mean_tv", "model") - pick(r, "tv", "mean_tv", "floor") for r in runs) / len(runs)
-                cov = sum(pick(r, "coverage", "coverage", "floor") - pick(r, "coverage", "coverage", "model") for r in runs) / len(runs)
-                figs[(k, prec)] = (sum(free) / len(free), min(free), max(free), tv, cov, len(runs))
+        figs, runs = seed_figures(d, ("f32", "int8"))
         points.append({
             "scene": scene, "shape": (int(c), int(l), int(data), int(steps)),
             "params": train.get("params"), "seconds": train.get("wall_seconds"),
@@ -491,11 +557,6 @@ def capacity_section(cap):
     w("")
     table_head(w, "| scene | channels x blocks | data | steps | parameters | int8 bytes | train s | free 1 eval | free 2 | free 8 | int8 free 8 | TV - floor (8) | coverage - floor (8) | uniform |", "llrrrrrrrrrrrr")
 
-    def fr(f):
-        if f is None:
-            return ""
-        return f"{100 * f[0]:.2f}% ({100 * f[1]:.2f}-{100 * f[2]:.2f})"
-
     for pt in points:
         c, l, data, steps = pt["shape"]
         f = pt["figs"]
@@ -505,8 +566,8 @@ def capacity_section(cap):
         uni = "" if pt["uniform"] is None else f"{100 * pt['uniform']:.1f}%"
         w(
             f"| {pt['scene']} | {c} x {l} | {data:,} | {steps:,} | {fmt_int(pt['params'])} | "
-            f"{fmt_int(pt['int8_bytes'])} | {pt['seconds']:.0f} | {fr(f.get((1, 'f32')))} | "
-            f"{fr(f.get((2, 'f32')))} | {fr(f8)} | {fr(f.get((8, 'int8')))} | "
+            f"{fmt_int(pt['int8_bytes'])} | {pt['seconds']:.0f} | {fmt_free(f.get((1, 'f32')))} | "
+            f"{fmt_free(f.get((2, 'f32')))} | {fmt_free(f8)} | {fmt_free(f.get((8, 'int8')))} | "
             f"{tv} | {cov} | {uni} |"
         )
     w("")
@@ -1019,6 +1080,7 @@ def main():
     p.extend(pose_loss_section(os.environ.get("POSE_LOSS_OUT", os.path.join(ROOT, "target", "pose-loss"))))
     p.extend(capacity_section(os.environ.get("CAPACITY_OUT", os.path.join(ROOT, "target", "capacity"))))
     p.extend(ceiling_section(os.environ.get("CEILING_OUT", os.path.join(ROOT, "target", "ceiling"))))
+    p.extend(architecture_section(os.environ.get("ARCHITECTURE_OUT", os.path.join(ROOT, "target", "architecture"))))
     w("## CI")
     w("")
     w(
@@ -1179,5 +1241,7 @@ if __name__ == "__main__":
         print("\n".join(screen_section(sys.argv[2])))
     elif len(sys.argv) == 3 and sys.argv[1] == "--pose-loss":
         print("\n".join(pose_loss_section(sys.argv[2])))
+    elif len(sys.argv) == 3 and sys.argv[1] == "--architecture":
+        print("\n".join(architecture_section(sys.argv[2])))
     else:
         main()

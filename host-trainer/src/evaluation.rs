@@ -185,11 +185,12 @@ impl Baseline {
 
 /// A model's samples on a scene, measured against `baseline` (drawn for the same scene).
 ///
-/// `samples` are flat (`n * D`), drawn with `sampler` in `sample_seconds`; the noise floors come
-/// from an independent rejection sample of the same size, seeded from the baseline's seed.
+/// `samples` are flat (`n * D`), drawn from the model named `weights` with `sampler` in
+/// `sample_seconds`; the noise floors come from an independent rejection sample of the same
+/// size, seeded from the baseline's seed.
 pub fn evaluate(
     scene: &LoadedScene,
-    weights: &LoadedWeights,
+    weights: &str,
     sampler: &Sampler,
     samples: &[f32],
     sample_seconds: f64,
@@ -240,7 +241,7 @@ pub fn evaluate(
         steps: sampler.steps(),
         seed,
         scene: scene.name.clone(),
-        weights: weights.name.clone(),
+        weights: weights.to_string(),
         uniform_draws: UNIFORM_DRAWS,
         reference_samples: REFERENCE_SAMPLES,
         outside_limits,
@@ -288,7 +289,7 @@ pub fn evaluate_seeds(
         };
         let seconds = start.elapsed().as_secs_f64();
         let baseline = Baseline::compute(scene, seed)?;
-        let mut report = evaluate(scene, weights, sampler, &samples, seconds, &baseline)?;
+        let mut report = evaluate(scene, &weights.name, sampler, &samples, seconds, &baseline)?;
         report.screen = used;
         runs.push(report);
         first.get_or_insert(samples);

@@ -199,7 +199,7 @@ pub fn choose(scene: &LoadedScene, w: &LoadedWeights, seed: u64, samples: usize)
         }
         let sampler = w.sampler(Some(solver), Some(steps))?;
         let x = crate::sampling::draw(w, &sampler, &cond, samples, seed)?;
-        let r = evaluate(scene, w, &sampler, &x, 0.0, &baseline)?;
+        let r = evaluate(scene, &w.name, &sampler, &x, 0.0, &baseline)?;
         candidates.push(Measured::of(&r, solver, steps));
     }
     if candidates.is_empty() {

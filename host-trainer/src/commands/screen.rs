@@ -253,7 +253,7 @@ pub fn screen(args: &ScreenArgs) -> Result<ScreenReport> {
     let baseline = Baseline::compute(&scene, derive(args.seed, Stream::ScreenCheck))?;
     let sampler = w.sampler(None, None)?;
     let one = |q: &[f32]| -> Result<(f64, f64)> {
-        let r = evaluate(&scene, &w, &sampler, q, 0.0, &baseline)?;
+        let r = evaluate(&scene, &w.name, &sampler, q, 0.0, &baseline)?;
         Ok(match &r.pairs {
             Some(p) => (
                 p.model.mean_tv - p.floor.mean_tv,

@@ -245,9 +245,107 @@ pub fn recipe(args: &TrainArgs, preset: Preset) -> Result<Recipe> {
     })
 }
 
+/// Everything a training run of `args` trains on, made before the network is trained: the
+/// scene, the recipe, the data (and their latent), the component table, the goals, a reflow's
+/// coupling.
+pub struct Prepared {
+    /// The scene trained on.
+    pub scene: LoadedScene,
+    /// The recipe, the scene's limits in it.
+    pub recipe: Recipe,
+    /// Configurations trained on (beside those held out).
+    pub n_data: usize,
+    /// The configurations in training coordinates (a reflow's coupled ends, when one is
+    /// asked for).
+    pub latent: Vec<f32>,
+    /// The clearance margin the data keep, and how it was chosen.
+    pub margin: (f32, Option<crate::margin_choice::MarginChoice>),
+    /// The component method and the partition it found (when more than one was asked for).
+    pub partition: (components::Method, Option<components::Partition>),
+    /// The mixture table trained with (none for one Gaussian).
+    pub mixture: Option<Mixture>,
+    /// Each configuration's goal, for a goal-conditioned model.
+    pub goal: Option<GoalData>,
+    /// A reflow's coupling.
+    pub coupling: Option<crate::reflow::Coupling>,
+}
+
+impl Prepared {
+    /// What [`train::train`] is given.
+    pub fn given(&self) -> train::Given<'_> {
+        train::Given {
+            mixture: self.mixture.as_ref(),
+            goal: self.goal.as_ref(),
+            starts: self.coupling.as_ref().map(|c| c.starts.as_slice()),
+            poses: self.goal.as_ref().map(|g| train::Poses {
+                check: &*self.scene.check,
+                goals: &g.goals,
+            }),
+        }
+    }
+}
+
 /// Trains, writes the weights and the loss curve (each atomically), and returns the report.
 pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     let start = Instant::now();
+    let p = prepare(args)?;
+    let recipe = &p.recipe;
+    let pairing = progress::bar((p.n_data + args.held_out) as u64, "OT pairing");
+    let steps = progress::bar(recipe.steps as u64, "training");
+    let trained = train::train(
+        &p.latent,
+        p.scene.joints(),
+        recipe,
+        p.given(),
+        |k| pairing.set_position(k as u64),
+        |step, loss| {
+            steps.set_position(step as u64);
+            steps.set_message(format!("loss {loss:.4}"));
+        },
+    )?;
+    pairing.finish_and_clear();
+    steps.finish_and_clear();
+
+    let final_loss = trained.loss.last().map_or(f32::NAN, |l| l.1);
+    let held_out = trained.held_out;
+    let loss_csv = crate::weights::loss_path(&args.out);
+    let mut curve = String::from("step,loss\n");
+    for (s, l) in &trained.loss {
+        curve.push_str(&format!("{s},{l}\n"));
+    }
+    let (arch, values, choice) = baked(args, &p.scene, recipe, trained)?;
+    let bytes = format::encode(&arch, &values)?;
+    crate::io::write_atomic(&loss_csv, curve.as_bytes())?;
+    crate::io::write_atomic(&args.out, &bytes)?;
+    let (method, partition) = &p.partition;
+    Ok(Report {
+        steps: recipe.steps,
+        final_loss,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        data: p.n_data,
+        params: arch.param_count(),
+        weight_bytes: bytes.len(),
+        out: args.out.clone(),
+        loss_csv,
+        components: p.mixture.as_ref().map_or(0, |m| m.k),
+        component_method: partition.as_ref().map(|_| method.name()),
+        pieces: partition.as_ref().map(|p| p.pieces),
+        int8: write_int8(args, &p.scene, &bytes)?,
+        margin: p.margin.0,
+        margin_choice: p.margin.1,
+        solver_choice: choice,
+        held_out,
+        reflow: p.coupling.map(|c| c.report),
+        pose_loss: (recipe.pose_loss > 0.0).then_some([recipe.pose_loss, recipe.pose_rotation]),
+    })
+}
+
+/// The scene, recipe, data, components, goals and coupling a run of `args` trains on.
+///
+/// # Errors
+/// Bad arguments, a scene that does not load or has too little free space, a teacher that
+/// does not fit.
+pub fn prepare(args: &TrainArgs) -> Result<Prepared> {
     let scene = LoadedScene::load(args.scene.as_deref())?;
     let d = scene.joints();
     let preset = Preset::for_joints(d);
@@ -320,60 +418,16 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
             reflow(args, &scene, t, (&data, keep), goal.as_ref(), &mut latent)
         })
         .transpose()?;
-    let pairing = progress::bar((n_data + args.held_out) as u64, "OT pairing");
-    let steps = progress::bar(recipe.steps as u64, "training");
-    let trained = train::train(
-        &latent,
-        d,
-        &recipe,
-        train::Given {
-            mixture: mixture.as_ref(),
-            goal: goal.as_ref(),
-            starts: coupling.as_ref().map(|c| c.starts.as_slice()),
-            poses: goal.as_ref().map(|g| train::Poses {
-                check: &*scene.check,
-                goals: &g.goals,
-            }),
-        },
-        |k| pairing.set_position(k as u64),
-        |step, loss| {
-            steps.set_position(step as u64);
-            steps.set_message(format!("loss {loss:.4}"));
-        },
-    )?;
-    pairing.finish_and_clear();
-    steps.finish_and_clear();
-
-    let final_loss = trained.loss.last().map_or(f32::NAN, |l| l.1);
-    let held_out = trained.held_out;
-    let loss_csv = crate::weights::loss_path(&args.out);
-    let mut curve = String::from("step,loss\n");
-    for (s, l) in &trained.loss {
-        curve.push_str(&format!("{s},{l}\n"));
-    }
-    let (arch, values, choice) = baked(args, &scene, &recipe, trained)?;
-    let bytes = format::encode(&arch, &values)?;
-    crate::io::write_atomic(&loss_csv, curve.as_bytes())?;
-    crate::io::write_atomic(&args.out, &bytes)?;
-    Ok(Report {
-        steps: recipe.steps,
-        final_loss,
-        wall_seconds: start.elapsed().as_secs_f64(),
-        data: n_data,
-        params: arch.param_count(),
-        weight_bytes: bytes.len(),
-        out: args.out.clone(),
-        loss_csv,
-        components: mixture.as_ref().map_or(0, |m| m.k),
-        component_method: partition.as_ref().map(|_| method.name()),
-        pieces: partition.as_ref().map(|p| p.pieces),
-        int8: write_int8(args, &scene, &bytes)?,
-        margin,
-        margin_choice,
-        solver_choice: choice,
-        held_out,
-        reflow: coupling.map(|c| c.report),
-        pose_loss: (recipe.pose_loss > 0.0).then_some([recipe.pose_loss, recipe.pose_rotation]),
+    Ok(Prepared {
+        scene,
+        recipe,
+        n_data,
+        latent,
+        margin: (margin, margin_choice),
+        partition: (method, partition),
+        mixture,
+        goal,
+        coupling,
     })
 }
 

@@ -22,11 +22,13 @@
 //! run and the trained network is the one the core evaluates.
 
 pub mod adamw;
+mod field;
 pub mod net;
 mod pairing;
 mod recipe;
 pub mod screen;
 
+pub use field::Field;
 pub use net::forward_batch;
 pub use pairing::{distance_sq, joint_diff, ot_pairs, ot_pairs_by_component};
 pub use recipe::{
@@ -183,14 +185,70 @@ fn one_hot(labels: &[u32], k: usize) -> Vec<f32> {
 /// across goals), each configuration's start (a reflow's coupling; no mixture, no OT), calling
 /// `progress(step, loss)` every `log_every` steps and `pairing(done)` while the OT pairs are
 /// computed.
+///
+/// # Errors
+/// Bad data, labels or goals that do not fit them, and a recipe with a block
+/// [`variant`](Recipe::variant), which has no weight format ([`train_field`] trains one).
 pub fn train(
+    data: &[f32],
+    joints: usize,
+    recipe: &Recipe,
+    given: Given<'_>,
+    pairing: impl FnMut(usize),
+    progress: impl FnMut(usize, f32),
+) -> Result<Trained> {
+    ensure!(
+        recipe.variant.is_plain(),
+        "a block variant ({}) has no weight format",
+        recipe.variant.name()
+    );
+    let mixture = given.mixture;
+    let fit = fit(data, joints, recipe, given, pairing, progress)?;
+    let table = mixture.map(|m| [&m.weights[..], &m.means[..], &m.scales[..]]);
+    let params = net::export(&fit.arch, &fit.net.tensors, table)?;
+    Ok(Trained {
+        arch: fit.arch,
+        params,
+        loss: fit.loss,
+        held_out: fit.held_out,
+    })
+}
+
+/// As [`train`], for any block [`variant`](Recipe::variant): the trained network itself, to be
+/// sampled on the host ([`Field`]), for measuring a variant before the core holds it.
+///
+/// # Errors
+/// As [`train`], but a variant is trained.
+pub fn train_field(
+    data: &[f32],
+    joints: usize,
+    recipe: &Recipe,
+    given: Given<'_>,
+    pairing: impl FnMut(usize),
+    progress: impl FnMut(usize, f32),
+) -> Result<Field> {
+    let mixture = given.mixture.cloned();
+    let fit = fit(data, joints, recipe, given, pairing, progress)?;
+    Field::new(fit.arch, fit.net, mixture, recipe.limits)
+}
+
+/// What a training run leaves before export.
+struct Fit {
+    arch: Arch,
+    net: Net,
+    loss: Vec<(usize, f32)>,
+    held_out: Option<HeldOut>,
+}
+
+/// The training run behind [`train`] and [`train_field`].
+fn fit(
     data: &[f32],
     joints: usize,
     recipe: &Recipe,
     given: Given<'_>,
     mut pairing: impl FnMut(usize),
     mut progress: impl FnMut(usize, f32),
-) -> Result<Trained> {
+) -> Result<Fit> {
     let d = joints;
     let Given {
         mixture,
@@ -246,7 +304,12 @@ pub fn train(
     }
     let periodic = recipe.periodic(d);
     let mut rng = Prng::seed_from_u64(recipe.seed);
-    let mut net = Net::new(&arch, &mut rng);
+    ensure!(
+        recipe.variant.is_plain() || recipe.residual,
+        "a block variant ({}) needs residual blocks",
+        recipe.variant.name()
+    );
+    let mut net = Net::with_variant(&arch, recipe.variant, &mut rng);
     let mut opt = AdamW::new(net.zeros(), recipe.lr, recipe.weight_decay);
     let mut ema = net.tensors.clone();
     let mut grads = net.zeros();
@@ -337,11 +400,9 @@ pub fn train(
             )
         })
         .transpose()?;
-    let table = mixture.map(|m| [&m.weights[..], &m.means[..], &m.scales[..]]);
-    let params = net::export(&arch, &net.tensors, table)?;
-    Ok(Trained {
+    Ok(Fit {
         arch,
-        params,
+        net,
         loss: log.points,
         held_out,
     })

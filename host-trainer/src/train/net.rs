@@ -32,18 +32,88 @@ enum Layer {
     Block(usize),
     /// The output projection.
     Out,
+    /// Block `l`'s FiLM projection of the time embedding (a [`Variant`] with `film` only):
+    /// `2C` outputs, the scale then the shift.
+    Film(usize),
 }
 
 /// Where a layer's weight sits in [`Net::tensors`] (its bias is the next one), for `blocks`
-/// blocks.
+/// blocks. A variant's FiLM layers come after the core's layers, so those keep their slots.
 const fn slot(layer: Layer, blocks: usize) -> usize {
     match layer {
         Layer::In => 0,
         Layer::Time => 2,
         Layer::Block(l) => 4 + 2 * l,
         Layer::Out => 4 + 2 * blocks,
+        Layer::Film(l) => 6 + 2 * blocks + 2 * l,
     }
 }
+
+/// A change of the hidden blocks that the core's weight format does not hold, trained and
+/// sampled on the host only to measure whether it would earn a place there (BENCHMARKS.md,
+/// "Architecture"; the `architecture` example). The default is the core's own network.
+///
+/// With both off, block `l` maps `h` to `h + act(W_l h + b_l)` and the time embedding's
+/// projection is added to the input projection once. With `film`, the time embedding
+/// conditions every block instead (feature-wise linear modulation): `u = n (1 + gamma_l(t)) +
+/// beta_l(t)`, `[gamma_l, beta_l] = F_l e(t) + f_l` (zero-initialised, so training starts
+/// from the plain block), and the input projection gets no time term. With `norm`, `n` is the
+/// block input normalised per row (zero mean, unit variance, no learned affine: `W_l` and
+/// FiLM carry the scale), else `n = h`. Both need a residual network.
+///
+/// # Example
+/// ```
+/// use armflow_trainer::train::net::Variant;
+/// assert!(Variant::default().is_plain());
+/// assert_eq!(Variant { film: true, norm: true }.name(), "film+norm");
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Variant {
+    /// Time conditioning by FiLM in every block instead of one addition at the input.
+    pub film: bool,
+    /// Each block's input normalised per row.
+    pub norm: bool,
+}
+
+impl Variant {
+    /// Every variant, the core's network first.
+    pub const ALL: [Self; 4] = [
+        Self {
+            film: false,
+            norm: false,
+        },
+        Self {
+            film: true,
+            norm: false,
+        },
+        Self {
+            film: false,
+            norm: true,
+        },
+        Self {
+            film: true,
+            norm: true,
+        },
+    ];
+
+    /// Whether this is the core's network.
+    pub const fn is_plain(self) -> bool {
+        !self.film && !self.norm
+    }
+
+    /// `plain`, `film`, `norm` or `film+norm`.
+    pub const fn name(self) -> &'static str {
+        match (self.film, self.norm) {
+            (false, false) => "plain",
+            (true, false) => "film",
+            (false, true) => "norm",
+            (true, true) => "film+norm",
+        }
+    }
+}
+
+/// The normalisation's `epsilon`, added to each row's variance.
+const NORM_EPS: f32 = 1e-5;
 
 /// `c = a b + beta c` for row-major `a` (`m x k`, or `k x m` read transposed when `ta`), `b`
 /// (`k x n`, or `n x k` when `tb`) and `c` (`m x n`).
@@ -81,6 +151,19 @@ pub(crate) fn sigmoid(x: f32) -> f32 {
     1.0 / (1.0 + (-x).exp())
 }
 
+/// Normalises `row` in place to zero mean and unit variance (plus [`NORM_EPS`]) and returns
+/// the inverse standard deviation it divided by.
+fn normalise(row: &mut [f32]) -> f32 {
+    let n = row.len() as f32;
+    let mean = row.iter().sum::<f32>() / n;
+    let var = row.iter().map(|x| (x - mean) * (x - mean)).sum::<f32>() / n;
+    let inv = 1.0 / (var + NORM_EPS).sqrt();
+    for x in row.iter_mut() {
+        *x = (*x - mean) * inv;
+    }
+    inv
+}
+
 /// The activations and gradients of one batch: every buffer the forward and backward passes
 /// write, kept between steps so that the passes allocate nothing.
 #[derive(Default)]
@@ -91,6 +174,16 @@ pub struct Tape {
     hidden: Vec<Vec<f32>>,
     /// Each block's pre-activation.
     pre: Vec<Vec<f32>>,
+    /// A variant's block input after the normalisation (`n`), after FiLM (`u`), the rows'
+    /// inverse standard deviations and the FiLM scales and shifts, per block (empty for the
+    /// plain network).
+    normed: Vec<Vec<f32>>,
+    modulated: Vec<Vec<f32>>,
+    inv_std: Vec<Vec<f32>>,
+    film: Vec<Vec<f32>>,
+    /// The gradients with respect to `u` and to the FiLM outputs.
+    grad_u: Vec<f32>,
+    grad_film: Vec<f32>,
     /// The velocities.
     pub(crate) out: Vec<f32>,
     /// The gradient of the loss with respect to the velocities, then to the hidden state.
@@ -111,17 +204,47 @@ pub struct Net {
     blocks: usize,
     activation: Activation,
     residual: bool,
+    variant: Variant,
 }
 
 impl Net {
     /// A freshly initialised network (`PyTorch`'s Linear initialisation, from `rng`).
     pub fn new(arch: &Arch, rng: &mut Prng) -> Self {
+        Self::with_variant(arch, Variant::default(), rng)
+    }
+
+    /// A freshly initialised network of a [`Variant`]: the core's layers initialised as
+    /// [`Net::new`] does them (the same draws from `rng`, so the plain variant is the same
+    /// network), the FiLM layers at zero.
+    ///
+    /// # Panics
+    /// When the variant is not plain and `arch` is not residual (an internal misuse: the
+    /// recipe refuses it first).
+    pub fn with_variant(arch: &Arch, variant: Variant, rng: &mut Prng) -> Self {
+        assert!(
+            variant.is_plain() || arch.residual,
+            "internal: a block variant needs a residual network"
+        );
         let mut net = Self::shaped(arch, Vec::new());
         for &(o, i) in &net.shapes {
             net.tensors.push(init(rng, o * i, i));
             net.tensors.push(init(rng, o, i));
         }
+        if variant.film {
+            let (c, e) = (arch.channels as usize, arch.time_dim() as usize);
+            for _ in 0..net.blocks {
+                net.shapes.push((2 * c, e));
+                net.tensors.push(vec![0.0; 2 * c * e]);
+                net.tensors.push(vec![0.0; 2 * c]);
+            }
+        }
+        net.variant = variant;
         net
+    }
+
+    /// The block variant.
+    pub const fn variant(&self) -> Variant {
+        self.variant
     }
 
     /// A network of `arch` holding `tensors` (empty, to be filled in [`slot`] order).
@@ -141,6 +264,7 @@ impl Net {
             blocks: arch.blocks as usize,
             activation: arch.activation,
             residual: arch.residual,
+            variant: Variant::default(),
         }
     }
 
@@ -197,31 +321,71 @@ impl Net {
     /// The velocities of a batch (`feat`, `emb` flat, one row each) into `tape.out`; `tape` keeps what [`Net::backward`] needs.
     pub fn forward(&self, feat: &[f32], emb: &[f32], tape: &mut Tape) {
         let c = self.shapes[0].0;
-        let d = self.shapes[self.shapes.len() - 1].0;
+        let d = self.shapes[self.blocks + 2].0;
         let rows = feat.len() / self.shapes[0].1.max(1);
         let fits = tape.rows == rows
             && tape.hidden.len() == self.blocks + 1
             && tape.grad_hidden.len() == rows * c
-            && tape.out.len() == rows * d;
+            && tape.out.len() == rows * d
+            && tape.normed.len() == self.variant_blocks();
         if !fits {
+            let per_block = |width: usize, on: bool| match on {
+                true => vec![vec![0.0; rows * width]; self.blocks],
+                false => Vec::new(),
+            };
+            let v = self.variant;
             *tape = Tape {
                 rows,
                 hidden: vec![vec![0.0; rows * c]; self.blocks + 1],
                 pre: vec![vec![0.0; rows * c]; self.blocks],
+                normed: per_block(c, !v.is_plain()),
+                modulated: per_block(c, !v.is_plain()),
+                inv_std: per_block(1, v.norm),
+                film: per_block(2 * c, v.film),
                 out: vec![0.0; rows * d],
                 grad_out: vec![0.0; rows * d],
                 grad_hidden: vec![0.0; rows * c],
                 grad_pre: vec![0.0; rows * c],
                 grad_in: vec![0.0; rows * c],
+                grad_u: vec![0.0; rows * c],
+                grad_film: vec![0.0; rows * 2 * c],
             };
         }
         self.linear(Layer::In, feat, rows, false, &mut tape.hidden[0]);
-        self.linear(Layer::Time, emb, rows, true, &mut tape.hidden[0]);
+        if !self.variant.film {
+            self.linear(Layer::Time, emb, rows, true, &mut tape.hidden[0]);
+        }
         for l in 0..self.blocks {
             let (before, after) = tape.hidden.split_at_mut(l + 1);
             let (h, next) = (&before[l], &mut after[0]);
             let z = &mut tape.pre[l];
-            self.linear(Layer::Block(l), h, rows, false, z);
+            if self.variant.is_plain() {
+                self.linear(Layer::Block(l), h, rows, false, z);
+            } else {
+                let (n, u) = (&mut tape.normed[l], &mut tape.modulated[l]);
+                n.copy_from_slice(h);
+                if self.variant.norm {
+                    for (row, inv) in n.chunks_exact_mut(c).zip(tape.inv_std[l].iter_mut()) {
+                        *inv = normalise(row);
+                    }
+                }
+                u.copy_from_slice(n);
+                if self.variant.film {
+                    let f = &mut tape.film[l];
+                    self.linear(Layer::Film(l), emb, rows, false, f);
+                    for ((u, n), f) in u
+                        .chunks_exact_mut(c)
+                        .zip(n.chunks_exact(c))
+                        .zip(f.chunks_exact(2 * c))
+                    {
+                        let (gamma, beta) = f.split_at(c);
+                        for (((u, &n), &g), &b) in u.iter_mut().zip(n).zip(gamma).zip(beta) {
+                            *u = n * (1.0 + g) + b;
+                        }
+                    }
+                }
+                self.linear(Layer::Block(l), u, rows, false, z);
+            }
             for ((y, &z), &h) in next.iter_mut().zip(z.iter()).zip(h) {
                 let a = match self.activation {
                     Activation::Relu => z.max(0.0),
@@ -237,6 +401,15 @@ impl Net {
             false,
             &mut tape.out,
         );
+    }
+
+    /// Blocks whose variant state the tape keeps (none for the plain network).
+    fn variant_blocks(&self) -> usize {
+        if self.variant.is_plain() {
+            0
+        } else {
+            self.blocks
+        }
     }
 
     /// The mean squared error of the velocities the last [`Net::forward`] left in `tape`
@@ -304,6 +477,11 @@ impl Net {
                 *g = h * slope;
             }
             let block = Layer::Block(l);
+            if !self.variant.is_plain() {
+                self.variant_block_grads(l, emb, tape, grads);
+                core::mem::swap(&mut tape.grad_in, &mut tape.grad_hidden);
+                continue;
+            }
             self.linear_grads(block, &tape.grad_pre, &tape.hidden[l], rows, grads);
             // Through a residual block the gradient also flows past it, unchanged.
             if self.residual {
@@ -319,8 +497,69 @@ impl Net {
             core::mem::swap(&mut tape.grad_in, &mut tape.grad_hidden);
         }
         self.linear_grads(Layer::In, &tape.grad_hidden, feat, rows, grads);
-        self.linear_grads(Layer::Time, &tape.grad_hidden, emb, rows, grads);
+        if self.variant.film {
+            for g in &mut grads[slot(Layer::Time, self.blocks)..][..2] {
+                g.fill(0.0);
+            }
+        } else {
+            self.linear_grads(Layer::Time, &tape.grad_hidden, emb, rows, grads);
+        }
         (sum / n) as f32
+    }
+
+    /// A variant block `l`'s part of the backward pass, from the gradient with respect to its
+    /// pre-activation (`tape.grad_pre`) and its output (`tape.grad_hidden`): its weights' and
+    /// FiLM layer's gradients into `grads`, the gradient with respect to its input into
+    /// `tape.grad_in`.
+    fn variant_block_grads(&self, l: usize, emb: &[f32], tape: &mut Tape, grads: &mut [Vec<f32>]) {
+        let (rows, c) = (tape.rows, self.shapes[0].0);
+        let block = Layer::Block(l);
+        self.linear_grads(block, &tape.grad_pre, &tape.modulated[l], rows, grads);
+        self.input_grad(block, &tape.grad_pre, rows, false, &mut tape.grad_u);
+        // Through FiLM: d gamma = g_u n, d beta = g_u, and g_n = g_u (1 + gamma), left in
+        // grad_u.
+        if self.variant.film {
+            let rows_of = tape
+                .grad_u
+                .chunks_exact_mut(c)
+                .zip(tape.normed[l].chunks_exact(c))
+                .zip(tape.film[l].chunks_exact(c * 2))
+                .zip(tape.grad_film.chunks_exact_mut(c * 2));
+            for (((gu, n), f), gf) in rows_of {
+                let (gamma, _) = f.split_at(c);
+                let (g_gamma, g_beta) = gf.split_at_mut(c);
+                for i in 0..c {
+                    g_gamma[i] = gu[i] * n[i];
+                    g_beta[i] = gu[i];
+                    gu[i] *= 1.0 + gamma[i];
+                }
+            }
+            self.linear_grads(Layer::Film(l), &tape.grad_film, emb, rows, grads);
+        }
+        // Through the normalisation, per row: g_h = s (g_n - mean(g_n) - n mean(g_n n)).
+        if self.variant.norm {
+            let rows_of = tape
+                .grad_u
+                .chunks_exact_mut(c)
+                .zip(tape.normed[l].chunks_exact(c))
+                .zip(&tape.inv_std[l]);
+            for ((g, n), &s) in rows_of {
+                let mean_g = g.iter().sum::<f32>() / c as f32;
+                let mean_gn = g.iter().zip(n).map(|(g, n)| g * n).sum::<f32>() / c as f32;
+                for (g, &n) in g.iter_mut().zip(n) {
+                    *g = s * (*g - mean_g - n * mean_gn);
+                }
+            }
+        }
+        // The residual path adds the block's output gradient unchanged.
+        for ((gi, &gh), &gu) in tape
+            .grad_in
+            .iter_mut()
+            .zip(&tape.grad_hidden)
+            .zip(&tape.grad_u)
+        {
+            *gi = gh + gu;
+        }
     }
 }
 

@@ -82,6 +82,10 @@ pub struct Recipe {
     pub activation: Activation,
     /// Residual blocks.
     pub residual: bool,
+    /// A block variant the core's format does not hold (FiLM, normalisation), for the
+    /// architecture measurement; a run with one cannot export weights
+    /// ([`train_field`](super::train_field) trains it).
+    pub variant: super::net::Variant,
     /// Optimiser steps.
     pub steps: usize,
     /// Pairs per step.
@@ -171,6 +175,10 @@ impl Default for Recipe {
             embedding: PRESET_EMBEDDING,
             activation: Activation::Relu,
             residual: false,
+            variant: super::net::Variant {
+                film: false,
+                norm: false,
+            },
             steps: preset.steps,
             batch: 256,
             lr: 3e-3,

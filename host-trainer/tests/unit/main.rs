@@ -37,6 +37,7 @@ mod solver_choice;
 mod torch;
 mod train;
 mod train_adamw;
+mod train_field;
 mod train_net;
 mod train_pairing;
 mod train_pose_loss;

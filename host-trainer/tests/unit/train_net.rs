@@ -3,7 +3,7 @@
 use armflow_core::Activation;
 use armflow_core::rng::{Prng, SeedableRng, uniform};
 use armflow_trainer::train::Recipe;
-use armflow_trainer::train::net::{Net, Tape};
+use armflow_trainer::train::net::{Net, Tape, Variant};
 
 /// The loss of `net` on one batch.
 fn loss(net: &Net, feat: &[f32], emb: &[f32], target: &[f32]) -> f64 {
@@ -69,4 +69,82 @@ fn gradient_matches_finite_differences() {
             assert!(along.abs() > 1e-4, "tensor {i}: no gradient");
         }
     }
+}
+
+/// Every block variant's gradient against central differences, with its FiLM layers moved off
+/// their zero start so that the scale and shift take part; the time projection, which a FiLM
+/// network does not use, has a zero gradient.
+#[test]
+fn variant_gradients_match_finite_differences() {
+    for variant in Variant::ALL {
+        let recipe = Recipe {
+            channels: 6,
+            blocks: 2,
+            embedding: 4,
+            activation: Activation::Silu,
+            residual: true,
+            ..Recipe::default()
+        };
+        let arch = recipe.arch(3, 0);
+        let mut rng = Prng::seed_from_u64(9);
+        let mut net = Net::with_variant(&arch, variant, &mut rng);
+        let core_tensors = 4 + 2 * 2 + 2;
+        assert_eq!(
+            net.tensors.len(),
+            core_tensors + if variant.film { 4 } else { 0 },
+            "{variant:?}"
+        );
+        let mut draw =
+            |n: usize| -> Vec<f32> { (0..n).map(|_| uniform(&mut rng, -1.0, 1.0)).collect() };
+        for t in &mut net.tensors[core_tensors..] {
+            assert!(t.iter().all(|&x| x == 0.0), "FiLM starts at zero");
+            *t = draw(t.len()).iter().map(|x| 0.5 * x).collect();
+        }
+        let rows = 5;
+        let feat = draw(rows * arch.input_width() as usize);
+        let emb = draw(rows * 4);
+        let target = draw(rows * 3);
+        let mut tape = Tape::default();
+        net.forward(&feat, &emb, &mut tape);
+        let mut grads = net.zeros();
+        net.backward(&feat, &emb, &target, &mut tape, &mut grads);
+        let h = 1e-3f32;
+        for (i, g) in grads.iter().enumerate() {
+            let u = draw(g.len());
+            let along: f64 = g
+                .iter()
+                .zip(&u)
+                .map(|(&g, &u)| f64::from(g) * f64::from(u))
+                .sum();
+            let base = net.tensors[i].clone();
+            let mut at = |sign: f32| {
+                for ((x, &b), &u) in net.tensors[i].iter_mut().zip(&base).zip(&u) {
+                    *x = b + sign * h * u;
+                }
+                loss(&net, &feat, &emb, &target)
+            };
+            let numeric = (at(1.0) - at(-1.0)) / (2.0 * f64::from(h));
+            net.tensors[i] = base;
+            let err = (numeric - along).abs();
+            assert!(
+                err < 2e-2 * along.abs() + 1e-4,
+                "{variant:?}, tensor {i}: numeric {numeric}, gradient {along}"
+            );
+            let unused = variant.film && (i == 2 || i == 3);
+            assert_eq!(
+                along == 0.0,
+                unused,
+                "{variant:?}, tensor {i}: gradient {along}"
+            );
+        }
+    }
+}
+
+/// The plain variant is the core's network: the same draws, the same tensors.
+#[test]
+fn the_plain_variant_is_the_network() {
+    let arch = Recipe::default().arch(2, 0);
+    let a = Net::new(&arch, &mut Prng::seed_from_u64(3));
+    let b = Net::with_variant(&arch, Variant::default(), &mut Prng::seed_from_u64(3));
+    assert_eq!(a.tensors, b.tensors);
 }
