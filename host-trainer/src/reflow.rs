@@ -163,11 +163,7 @@ pub fn couple(
                 })
             })
             .collect();
-        for h in handles {
-            h.join()
-                .map_err(|_| anyhow::anyhow!("a reflow thread panicked"))??;
-        }
-        Ok(())
+        crate::sampling::join_all(handles, "reflow").map(drop)
     })?;
     pb.finish_and_clear();
     Ok(Coupling {

@@ -92,15 +92,37 @@ pub fn draw_from(
                 })
             })
             .collect();
-        for h in handles {
-            h.join()
-                .map_err(|_| anyhow::anyhow!("a sampling thread panicked"))??;
-        }
-        Ok(())
+        join_all(handles, "sampling").map(drop)
     })?;
     pb.finish_and_clear();
     let labels = labels.into_iter().collect::<Option<Vec<usize>>>();
     Ok((out, labels))
+}
+
+/// Waits for every scoped thread of `handles` in order and returns their results, or the
+/// first error (a thread's panic as "a `what` thread panicked").
+///
+/// # Example
+/// ```
+/// use armflow_trainer::sampling::join_all;
+/// let sums = std::thread::scope(|s| {
+///     let handles: Vec<_> = [1, 2].into_iter().map(|x| s.spawn(move || Ok(x * 10))).collect();
+///     join_all(handles, "adding")
+/// })?;
+/// assert_eq!(sums, [10, 20]);
+/// # Ok::<(), anyhow::Error>(())
+/// ```
+pub fn join_all<T>(
+    handles: Vec<std::thread::ScopedJoinHandle<'_, Result<T>>>,
+    what: &str,
+) -> Result<Vec<T>> {
+    handles
+        .into_iter()
+        .map(|h| {
+            h.join()
+                .map_err(|_| anyhow::anyhow!("a {what} thread panicked"))?
+        })
+        .collect()
 }
 
 /// Samples integrated in one call of the batch integrator (a multiple of every block width).

@@ -154,14 +154,8 @@ impl LoadedScreen {
                     })
                 })
                 .collect();
-            let mut out = Vec::with_capacity(q.len() / d);
-            for h in handles {
-                out.extend(
-                    h.join()
-                        .map_err(|_| anyhow::anyhow!("a screening thread panicked"))??,
-                );
-            }
-            Ok(out)
+            let parts = crate::sampling::join_all(handles, "screening")?;
+            Ok(parts.concat())
         })
     }
 }

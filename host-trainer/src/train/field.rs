@@ -95,11 +95,7 @@ impl Field {
                 .zip(labels.chunks(per))
                 .map(|(x, labels)| scope.spawn(move || self.integrate(sampler, x, labels, k)))
                 .collect();
-            for h in handles {
-                h.join()
-                    .map_err(|_| anyhow::anyhow!("a sampling thread panicked"))??;
-            }
-            Ok(())
+            crate::sampling::join_all(handles, "sampling").map(drop)
         })?;
         for q in x.chunks_exact_mut(d) {
             ensure!(q.iter().all(|v| v.is_finite()), "a non-finite sample");

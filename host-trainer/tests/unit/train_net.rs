@@ -37,36 +37,54 @@ fn gradient_matches_finite_differences() {
         let feat = draw(rows * arch.input_width() as usize);
         let emb = draw(rows * 4);
         let target = draw(rows * 3);
-        let mut tape = Tape::default();
-        net.forward(&feat, &emb, &mut tape);
-        let mut grads = net.zeros();
-        net.backward(&feat, &emb, &target, &mut tape, &mut grads);
-        // Tensor by tensor, along a random direction u: (L(p + h u) - L(p - h u)) / 2h
-        // against g . u.
-        let h = 1e-3f32;
-        for (i, g) in grads.iter().enumerate() {
-            let u = draw(g.len());
-            let along: f64 = g
-                .iter()
-                .zip(&u)
-                .map(|(&g, &u)| f64::from(g) * f64::from(u))
-                .sum();
-            let base = net.tensors[i].clone();
-            let mut at = |sign: f32| {
-                for ((x, &b), &u) in net.tensors[i].iter_mut().zip(&base).zip(&u) {
-                    *x = b + sign * h * u;
-                }
-                loss(&net, &feat, &emb, &target)
-            };
-            let numeric = (at(1.0) - at(-1.0)) / (2.0 * f64::from(h));
-            net.tensors[i] = base;
-            let err = (numeric - along).abs();
-            assert!(
-                err < 2e-2 * along.abs() + 1e-4,
-                "{activation:?}, residual {residual}, tensor {i}: numeric {numeric}, \
-                 gradient {along}"
-            );
-            assert!(along.abs() > 1e-4, "tensor {i}: no gradient");
+        let label = format!("{activation:?}, residual {residual}");
+        check_gradients(&mut net, [&feat, &emb, &target], &mut rng, &label, |_| {
+            false
+        });
+    }
+}
+
+/// Checks `net`'s gradient on one batch (`[features, embeddings, targets]`) against central
+/// differences, tensor by tensor along a random direction `u` from `rng`: `(L(p + h u) - L(p -
+/// h u)) / 2h` against `g . u`; every tensor has a gradient except those `unused` names, whose
+/// gradient is zero.
+fn check_gradients(
+    net: &mut Net,
+    [feat, emb, target]: [&[f32]; 3],
+    rng: &mut Prng,
+    label: &str,
+    unused: impl Fn(usize) -> bool,
+) {
+    let mut tape = Tape::default();
+    net.forward(feat, emb, &mut tape);
+    let mut grads = net.zeros();
+    net.backward(feat, emb, target, &mut tape, &mut grads);
+    let h = 1e-3f32;
+    for (i, g) in grads.iter().enumerate() {
+        let u: Vec<f32> = (0..g.len()).map(|_| uniform(rng, -1.0, 1.0)).collect();
+        let along: f64 = g
+            .iter()
+            .zip(&u)
+            .map(|(&g, &u)| f64::from(g) * f64::from(u))
+            .sum();
+        let base = net.tensors[i].clone();
+        let mut at = |sign: f32| {
+            for ((x, &b), &u) in net.tensors[i].iter_mut().zip(&base).zip(&u) {
+                *x = b + sign * h * u;
+            }
+            loss(net, feat, emb, target)
+        };
+        let numeric = (at(1.0) - at(-1.0)) / (2.0 * f64::from(h));
+        net.tensors[i] = base;
+        let err = (numeric - along).abs();
+        assert!(
+            err < 2e-2 * along.abs() + 1e-4,
+            "{label}, tensor {i}: numeric {numeric}, gradient {along}"
+        );
+        if unused(i) {
+            assert_eq!(along, 0.0, "{label}, tensor {i}: a gradient");
+        } else {
+            assert!(along.abs() > 1e-4, "{label}, tensor {i}: no gradient");
         }
     }
 }
@@ -104,39 +122,10 @@ fn variant_gradients_match_finite_differences() {
         let feat = draw(rows * arch.input_width() as usize);
         let emb = draw(rows * 4);
         let target = draw(rows * 3);
-        let mut tape = Tape::default();
-        net.forward(&feat, &emb, &mut tape);
-        let mut grads = net.zeros();
-        net.backward(&feat, &emb, &target, &mut tape, &mut grads);
-        let h = 1e-3f32;
-        for (i, g) in grads.iter().enumerate() {
-            let u = draw(g.len());
-            let along: f64 = g
-                .iter()
-                .zip(&u)
-                .map(|(&g, &u)| f64::from(g) * f64::from(u))
-                .sum();
-            let base = net.tensors[i].clone();
-            let mut at = |sign: f32| {
-                for ((x, &b), &u) in net.tensors[i].iter_mut().zip(&base).zip(&u) {
-                    *x = b + sign * h * u;
-                }
-                loss(&net, &feat, &emb, &target)
-            };
-            let numeric = (at(1.0) - at(-1.0)) / (2.0 * f64::from(h));
-            net.tensors[i] = base;
-            let err = (numeric - along).abs();
-            assert!(
-                err < 2e-2 * along.abs() + 1e-4,
-                "{variant:?}, tensor {i}: numeric {numeric}, gradient {along}"
-            );
-            let unused = variant.film && (i == 2 || i == 3);
-            assert_eq!(
-                along == 0.0,
-                unused,
-                "{variant:?}, tensor {i}: gradient {along}"
-            );
-        }
+        let label = format!("{variant:?}");
+        // A FiLM network does not use the time projection (tensors 2 and 3).
+        let unused = |i| variant.film && (i == 2 || i == 3);
+        check_gradients(&mut net, [&feat, &emb, &target], &mut rng, &label, unused);
     }
 }
 
