@@ -16,11 +16,11 @@
 # Every point is baked for Euler x 8, whose time grid holds those of 1, 2 and 4 steps too (the
 # cheapest solver `train` would choose may not: a table for Euler x 2 cannot serve Euler x 4).
 #
-# Cost, measured on the 2-core machine the project is developed on: a training run is about
-# 80-90 s of data, components and OT pairing (200k configurations) plus, with the trainer's own
-# gradient, about 1.5 ms a step at 96 channels and 3 blocks on four-link (111 s at 20,000 steps,
-# 172 s at 60,000; candle took 236 s for the first); the 24 evaluations of a point 15 s on a
-# planar arm, about a minute on a spatial one.
+# Cost, measured on the 2-core machine the project is developed on (2026-12-25, two or three
+# points at a time): the whole `train` of four-link at 96 x 3, 200k configurations and 20,000
+# steps 42 s (73 s at 60,000 steps, 188 s at 200,000; 1M configurations 268 s, mostly data
+# and OT pairing); the 24 evaluations of a point 8-15 s on a planar arm, 15-30 s on a spatial
+# one; the 22 points of the grid 44 minutes together.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"

@@ -16,21 +16,23 @@ cargo build --release -j 2 -p armflow-trainer --example ceiling >&2
 ceiling="$root/target/release/examples/ceiling"
 
 # name:scene:weights
+# name:scene:weights:Euler steps (the shipped files at their own baked solver, which for
+# four-link is Euler x 2; the sweep's points at 8).
 models=(
-  four-link-shipped:four-link:weights/four-link.postcard
-  four-link-c96-s200k:four-link:"$cap/four-link-c96-b3-d200000-s200000/w.postcard"
-  four-link-c192:four-link:"$cap/four-link-c192-b3-d200000-s20000/w.postcard"
-  panda-shelf-shipped:panda-shelf:weights/panda-shelf.postcard
-  panda-shelf-c96-s60k:panda-shelf:"$cap/panda-shelf-c96-b3-d200000-s60000/w.postcard"
-  panda-shelf-c192:panda-shelf:"$cap/panda-shelf-c192-b3-d200000-s20000/w.postcard"
+  four-link-shipped:four-link:weights/four-link.postcard:2
+  four-link-c96-s200k:four-link:"$cap/four-link-c96-b3-d200000-s200000/w.postcard":8
+  four-link-c192:four-link:"$cap/four-link-c192-b3-d200000-s20000/w.postcard":8
+  panda-shelf-shipped:panda-shelf:weights/panda-shelf.postcard:8
+  panda-shelf-c96-s60k:panda-shelf:"$cap/panda-shelf-c96-b3-d200000-s60000/w.postcard":8
+  panda-shelf-c192:panda-shelf:"$cap/panda-shelf-c192-b3-d200000-s20000/w.postcard":8
 )
 for m in "${models[@]}"; do
-  IFS=: read -r name scene w <<<"$m"
+  IFS=: read -r name scene w k <<<"$m"
   if [[ ! -f "$w" ]]; then
     echo "$name: $w missing (bench/capacity.sh trains it), skipped" >&2
     continue
   fi
   echo "$name" >&2
-  "$ceiling" "scenes/$scene.toml" "$w" 8 > "$out/$name.json.part"
+  "$ceiling" "scenes/$scene.toml" "$w" "$k" > "$out/$name.json.part"
   mv "$out/$name.json.part" "$out/$name.json"
 done

@@ -404,7 +404,7 @@ def fmt_free(f):
     return f"{100 * f[0]:.2f}% ({100 * f[1]:.2f}-{100 * f[2]:.2f})"
 
 
-ARCHITECTURE_FORMS = ("plain", "residual", "film", "norm", "film+norm")
+ARCHITECTURE_FORMS = ("plain", "residual", "film", "norm", "film+norm", "no-ot", "one-gaussian")
 
 
 def architecture_section(d):
@@ -412,7 +412,7 @@ def architecture_section(d):
     against residual, FiLM and normalised blocks."""
     p = []
     w = p.append
-    w("## Architecture: residual blocks, FiLM and normalisation")
+    w("## Architecture: residual blocks, FiLM and normalisation; the recipe's levers")
     w("")
     w(
         "`cargo run --release -p armflow-trainer --example architecture -- target/architecture` "
@@ -426,7 +426,10 @@ def architecture_section(d):
         "(residual) conditions every block on time by a scale and shift of its input, `(1 + "
         "gamma(t)) h + beta(t)`, instead of the one addition; `norm` (residual) normalises each "
         "block's input per row (zero mean, unit variance); `film+norm` both. Only `plain` and "
-        "`residual` have a weight format; the other forms are measured here first. Free rates "
+        "`residual` have a weight format; the other forms are measured here first. The last two "
+        "rows of a scene are the plain network without one lever of the recipe: `no-ot` pairs "
+        "noise and data independently (`--ot-chunk 1`), `one-gaussian` starts from one "
+        "Gaussian (`--components 1`). Free rates "
         "are the mean over the seeds with their range; TV and coverage the seeds' mean distance "
         "from their floors (pair figures)."
     )
@@ -538,12 +541,12 @@ def capacity_section(cap):
         "0.05 m spatial), then "
         "evaluates the f32 and the int8 file at 1, 2, 4 and 8 Euler steps with sampling seeds "
         "0, 1 and 2 (10,000 samples each; `ARMFLOW_BENCH_CAPACITY=1 bench/run.sh` runs it "
-        "first; it resumes where it stopped). The points with 20,000 steps at 3 and 6 blocks "
-        "were trained with candle, the points with more steps by the trainer's own gradient "
-        "(2026-12-17), which trains a step about twice as fast: `train s` is not comparable "
-        "across the two. Re-trained the new way, four-link 96 x 3 at 20,000 steps gave 85.06% "
-        "(84.80-85.19) / 85.54% / 85.06% free at 1 / 2 / 8 evaluations, TV +0.0065 and "
-        "coverage +0.0035 from the floors, in 111 s (the row below: candle, 236 s). "
+        "first; it resumes where it stopped; its 22 points took 44 minutes together on this "
+        "2-core machine). Every point is trained by the trainer's own gradient (the grid was "
+        "re-run whole on 2026-12-25: its 60,000- and 200,000-step points gave the same figures "
+        "as before, bit for bit; its 20,000-step points at 3 and 6 blocks, until then trained "
+        "with candle, moved by 0.7 points at most). `train s` is the "
+        "whole `train` command: data, components and OT pairing, then the steps. "
         "Free rates are the mean over the seeds with their range; TV and coverage are the "
         "seeds' mean distance from their floors (pair figures on arms of more than two joints). "
         "Figure: `bench/capacity.png` "
@@ -583,8 +586,9 @@ def ceiling_section(ceil):
     w("")
     w(
         "`bench/ceiling.sh` runs the trainer's `ceiling` example (`cargo run --release -p "
-        "armflow-trainer --example ceiling -- SCENE W 8`) on shipped models and on the largest "
-        "points of the capacity sweep: 10,000 samples at Euler x 8 with each of sampling seeds "
+        "armflow-trainer --example ceiling -- SCENE W K`) on shipped models and on the largest "
+        "points of the capacity sweep: 10,000 samples at Euler x K (8; the shipped four-link "
+        "file at its own Euler x 2) with each of sampling seeds "
         "0, 1 and 2 (the means are shown). Depth: how far the colliding samples go into what "
         "they hit (the exact check's signed clearance, negated; metres on a spatial arm), the "
         "median and 90th percentile, beside the same for the collisions among 10,000 uniform "

@@ -6,7 +6,7 @@
 #
 # Usage: bench/run.sh            (about 15 minutes on two cores from a warm host build, 2026-12-18)
 # Env:   ARMFLOW_BENCH_FULL=1    also time the seed-shaped model at batch 1,000 (adds ~7 min)
-#        ARMFLOW_BENCH_CAPACITY=1  run the capacity sweep first (bench/capacity.sh, ~3 hours);
+#        ARMFLOW_BENCH_CAPACITY=1  run the capacity sweep first (bench/capacity.sh, ~45 minutes);
 #                                its results (target/capacity) are reported whenever present
 #        ARMFLOW_BENCH_CEILING=1   measure where the models' collisions are (bench/ceiling.sh,
 #                                ~10 min); its results (target/ceiling) are reported whenever present
@@ -181,7 +181,7 @@ SCREEN_OUT="$out/screen" ARMFLOW="$armflow" bench/screen.sh
 
 capacity="${CAPACITY_OUT:-$root/target/capacity}"
 if [[ "${ARMFLOW_BENCH_CAPACITY:-0}" == 1 ]]; then
-  stamp "capacity sweep (bench/capacity.sh: about 3 hours; resumes where it stopped)"
+  stamp "capacity sweep (bench/capacity.sh: about 45 minutes; resumes where it stopped)"
   CAPACITY_OUT="$capacity" ARMFLOW="$armflow" bench/capacity.sh
 fi
 if [[ -d "$capacity" ]]; then

@@ -6,7 +6,9 @@
 //! `cargo run --release -p armflow-trainer --example architecture -- OUT [SCENE:FORM ...]`
 //!
 //! FORM is `plain` (the core's network, what `armflow train` ships), `residual`, `film`,
-//! `norm` or `film+norm` (the last three residual). Without points it runs the grid below.
+//! `norm` or `film+norm` (the last three residual), or the plain network without one lever of
+//! the recipe: `no-ot` (independent pairing, `--ot-chunk 1`) or `one-gaussian` (no component
+//! table, `--components 1`). Without points it runs the grid below.
 //! Each point trains as `armflow train --scene scenes/SCENE.toml --channels 96 --blocks 3
 //! --data 200000 --steps 20000 --margin M` does (M 0.02 on a planar arm, 0.05 m on a spatial
 //! one, as `bench/capacity.sh`: the default component table, OT pairing, the seed), then
@@ -32,23 +34,33 @@ use std::time::Instant;
 
 /// The grid: every form on two planar arms (four and eight joints) and one spatial one.
 const GRID: [&str; 3] = ["four-link", "panda-shelf", "eight-link"];
-/// Every form, the core's first.
-const FORMS: [&str; 5] = ["plain", "residual", "film", "norm", "film+norm"];
+/// Every form, the core's first, then the recipe's levers turned off one at a time on it.
+const FORMS: [&str; 7] = [
+    "plain",
+    "residual",
+    "film",
+    "norm",
+    "film+norm",
+    "no-ot",
+    "one-gaussian",
+];
 /// The sampling seeds.
 const SEEDS: [u64; 3] = [0, 1, 2];
 /// Samples per seed.
 const SAMPLES: usize = 10_000;
 
-/// Whether a form is residual, and its block variant.
-fn form(name: &str) -> Result<(bool, Variant)> {
+/// Whether a form is residual, its block variant, and the `train` flags it adds.
+fn form(name: &str) -> Result<(bool, Variant, &'static [&'static str])> {
     let v = |film, norm| Variant { film, norm };
     Ok(match name {
-        "plain" => (false, v(false, false)),
-        "residual" => (true, v(false, false)),
-        "film" => (true, v(true, false)),
-        "norm" => (true, v(false, true)),
-        "film+norm" => (true, v(true, true)),
-        other => bail!("unknown form {other:?} (plain, residual, film, norm or film+norm)"),
+        "plain" => (false, v(false, false), &[]),
+        "residual" => (true, v(false, false), &[]),
+        "film" => (true, v(true, false), &[]),
+        "norm" => (true, v(false, true), &[]),
+        "film+norm" => (true, v(true, true), &[]),
+        "no-ot" => (false, v(false, false), &["--ot-chunk", "1"]),
+        "one-gaussian" => (false, v(false, false), &["--components", "1"]),
+        other => bail!("unknown form {other:?} (one of {})", FORMS.join(", ")),
     })
 }
 
@@ -58,7 +70,7 @@ fn write(path: &Path, text: &str) -> Result<()> {
 }
 
 fn run_point(out: &Path, scene: &str, name: &str) -> Result<()> {
-    let (residual, variant) = form(name)?;
+    let (residual, variant, flags) = form(name)?;
     let dir = out.join(format!("{scene}-c96-b3-d200000-s20000-{name}"));
     if dir.join("done").is_file() {
         eprintln!("{}: done before, skipped", dir.display());
@@ -71,7 +83,7 @@ fn run_point(out: &Path, scene: &str, name: &str) -> Result<()> {
         .lines()
         .any(|l| l.starts_with("convention") || l.starts_with("[[arm.joints]]"));
     let margin = if spatial { "0.05" } else { "0.02" };
-    let argv = [
+    let mut argv = vec![
         "armflow",
         "train",
         "--scene",
@@ -89,6 +101,7 @@ fn run_point(out: &Path, scene: &str, name: &str) -> Result<()> {
         "--out",
         "unused.postcard",
     ];
+    argv.extend_from_slice(flags);
     let Command::Train(args) = Cli::try_parse_from(argv)?.command else {
         bail!("internal: not a train command");
     };

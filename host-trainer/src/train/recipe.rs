@@ -10,9 +10,9 @@ pub const PRESET_CHANNELS: u32 = 48;
 /// components (measured: quality at 40 channels matches 48 on the seed scene).
 pub const MIXTURE_CHANNELS: u32 = 40;
 /// Hidden width of arms of more than two joints, with or without a component table: the knee
-/// of the capacity curve (`BENCHMARKS.md`, "Capacity": at 200,000 configurations and 60,000
-/// steps, 96 x 3 gave four-link 87.1% free at 8 evaluations against 80.0% for 40 x 3 and
-/// 87.6% for 192 x 3, the Panda 89.0% against 81.7% and 89.2%, in 3 to 4 minutes).
+/// of the capacity curve (`BENCHMARKS.md`, "Capacity": at 200,000 configurations, 96 x 3 with
+/// 60,000 steps gave four-link 87.1% free at 8 evaluations, against 80.0% for the 40 x 3
+/// shipped before and 87.2% for 192 x 3 with 20,000, the Panda 89.0% against 81.7% and 89.0%).
 pub const WIDE_CHANNELS: u32 = 96;
 /// Hidden blocks of the presets.
 pub const PRESET_BLOCKS: u32 = 3;
