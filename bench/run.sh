@@ -12,6 +12,9 @@
 #                                ~10 min); its results (target/ceiling) are reported whenever present
 #        ARMFLOW_BENCH_POSE_LOSS=1 sweep the goal students' pose loss (bench/pose-loss.sh, ~12
 #                                min); its results (target/pose-loss) are reported whenever present
+#        ARMFLOW_BENCH_ARCHITECTURE=1 train and measure the block forms and the recipe's levers
+#                                (the trainer's `architecture` example, ~30 min); its results
+#                                (target/architecture) are reported whenever present
 #        BENCH_OUT               where the raw results go (default target/bench-report)
 #        BENCH_N                 samples per quality row (default 10000)
 #        BENCH_SEEDS             sampling seeds every quality row is the mean of (default 0,1,2)
@@ -205,6 +208,13 @@ if [[ -d "$pose_loss" ]]; then
   cargo run --release -j 2 -p armflow-trainer --example pose_loss_figure -- "$pose_loss" bench/pose-loss.png
 fi
 
+architecture="${ARCHITECTURE_OUT:-$root/target/architecture}"
+if [[ "${ARMFLOW_BENCH_ARCHITECTURE:-0}" == 1 ]]; then
+  stamp "architecture: block forms and the recipe's levers (about 30 minutes; resumes where it stopped)"
+  cargo run --release -j 2 -p armflow-trainer --example architecture -- "$architecture"
+fi
+
 stamp "report"
-CAPACITY_OUT="$capacity" CEILING_OUT="$ceiling" POSE_LOSS_OUT="$pose_loss" python3 bench/report.py "$out" > BENCHMARKS.md
+CAPACITY_OUT="$capacity" CEILING_OUT="$ceiling" POSE_LOSS_OUT="$pose_loss" ARCHITECTURE_OUT="$architecture" \
+  python3 bench/report.py "$out" > BENCHMARKS.md
 stamp "wrote BENCHMARKS.md"

@@ -16,7 +16,9 @@
 //! 0, 1 and 2 (10,000 samples each, started from the same streams as `armflow eval --seed S`)
 //! and measures them as `armflow eval` does. It writes what `bench/capacity.sh` writes for a
 //! point (`OUT/NAME/train.json`, `f32-euler-K-seed-S.json`, then `done`), so
-//! `bench/report.py --architecture OUT` renders it; a point with `done` is skipped.
+//! `bench/report.py --architecture OUT` renders it; a point with `done` is skipped. The 21
+//! points of the grid take about 30 minutes together on a 2-core machine (a point 40-140 s);
+//! `ARMFLOW_BENCH_ARCHITECTURE=1 bench/run.sh` runs it.
 //!
 //! The variants have no weight format: this measures whether one would earn a place in the
 //! core (and its integer kernels) before it gets one.
