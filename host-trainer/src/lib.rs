@@ -26,7 +26,7 @@
 //! | [`sampling`] | drawing many configurations through the core's sampler, on every core |
 //! | [`screen`] | collision screens: loading a screen file, screened draws in batches |
 //! | [`torch`] | converting the seed's `PyTorch` `safetensors` into the core's format |
-//! | [`train`] | conditional flow matching: the recipe, OT pairing, the network and its gradient, `AdamW`, the training loop |
+//! | [`train`] | conditional flow matching: the recipe, OT pairing, the network and its gradient (and the block variants measured before the core holds them), `AdamW`, the training loop, a trained network sampled as it is |
 //! | [`plot`] | the PNG figures |
 //! | [`seeds`] | deriving independent seeds from one user seed |
 //! | [`solver_choice`] | a model's default solver, chosen by measuring every candidate |

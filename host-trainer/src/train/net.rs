@@ -53,8 +53,9 @@ const fn slot(layer: Layer, blocks: usize) -> usize {
 /// sampled on the host only to measure whether it would earn a place there (BENCHMARKS.md,
 /// "Architecture"; the `architecture` example). The default is the core's own network.
 ///
-/// With both off, block `l` maps `h` to `h + act(W_l h + b_l)` and the time embedding's
-/// projection is added to the input projection once. With `film`, the time embedding
+/// With both off, the blocks are the core's: block `l` maps `h` to `act(W_l h + b_l)` (plus
+/// `h` when residual) and the time embedding's projection is added to the input projection
+/// once. With `film`, the time embedding
 /// conditions every block instead (feature-wise linear modulation): `u = n (1 + gamma_l(t)) +
 /// beta_l(t)`, `[gamma_l, beta_l] = F_l e(t) + f_l` (zero-initialised, so training starts
 /// from the plain block), and the input projection gets no time term. With `norm`, `n` is the
@@ -327,7 +328,9 @@ impl Net {
             && tape.hidden.len() == self.blocks + 1
             && tape.grad_hidden.len() == rows * c
             && tape.out.len() == rows * d
-            && tape.normed.len() == self.variant_blocks();
+            && tape.normed.len() == self.variant_blocks()
+            && tape.film.len() == if self.variant.film { self.blocks } else { 0 }
+            && tape.inv_std.len() == if self.variant.norm { self.blocks } else { 0 };
         if !fits {
             let per_block = |width: usize, on: bool| match on {
                 true => vec![vec![0.0; rows * width]; self.blocks],
@@ -347,8 +350,16 @@ impl Net {
                 grad_hidden: vec![0.0; rows * c],
                 grad_pre: vec![0.0; rows * c],
                 grad_in: vec![0.0; rows * c],
-                grad_u: vec![0.0; rows * c],
-                grad_film: vec![0.0; rows * 2 * c],
+                grad_u: if v.is_plain() {
+                    Vec::new()
+                } else {
+                    vec![0.0; rows * c]
+                },
+                grad_film: if v.film {
+                    vec![0.0; rows * 2 * c]
+                } else {
+                    Vec::new()
+                },
             };
         }
         self.linear(Layer::In, feat, rows, false, &mut tape.hidden[0]);
