@@ -263,7 +263,7 @@ def int8_section(out, get, peak_gmac):
         ("cluttered-m4", "cluttered, Cortex-M4F", "`firmware` (size)"),
         # Every other scene bench/run.sh images with its int8 file.
         *((f"{n}-m4", f"{n}, Cortex-M4F", "`firmware` (size)")
-          for n in ("three-link", "four-link", "panda-shelf", "ur5-cell", "iiwa-cell")),
+          for n in ("three-link", "four-link", "eight-link", "panda-shelf", "ur5-cell", "iiwa-cell")),
         ("seed-m0", "seed, Cortex-M0", "`firmware-speed` (`--m0`)"),
         ("cluttered-m0", "cluttered, Cortex-M0", "`firmware-speed` (`--m0`)"),
     ):

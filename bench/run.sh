@@ -139,7 +139,7 @@ image cluttered-m4 scenes/cluttered.toml weights/cluttered.int8.postcard
 image cluttered-m0 scenes/cluttered.toml weights/cluttered.int8.postcard --m0
 # Every other scene shipped with an int8 file, on the Cortex-M4F (model against rejection per
 # valid configuration, measured in the same image).
-for name in three-link four-link panda-shelf ur5-cell iiwa-cell; do
+for name in three-link four-link eight-link panda-shelf ur5-cell iiwa-cell; do
   [[ -f "weights/$name.int8.postcard" ]] || continue
   image "$name-m4" "scenes/$name.toml" "weights/$name.int8.postcard"
 done

@@ -10,7 +10,8 @@
 //! teachers and the one-step students distilled from them (`.pose-teacher`, `.pose` and
 //! `.pose.int8`, 2026-12-18) when they were trained, the teachers also at Euler x 8, the grid
 //! their students' couplings were integrated on; teachers and students again when they were
-//! retrained with a pose loss after the kinematics' `f32` sine (2026-12-25).
+//! retrained with a pose loss after the kinematics' `f32` sine (2026-12-25); eight-link's
+//! quantised copy when it was first written (2026-12-25).
 
 use armflow_core::Solver;
 use armflow_core::rng::{Prng, SeedableRng};
@@ -21,6 +22,7 @@ use std::path::Path;
 const RECORDED: &[(&str, u64)] = &[
     ("weights/cluttered.int8.postcard", 0xcdcad80776f0ef5a),
     ("weights/cluttered.postcard", 0xa30195d5bdaf3b86),
+    ("weights/eight-link.int8.postcard", 0xca04c2dc15fcfe0c),
     ("weights/eight-link.postcard", 0xaa304fd0115f5d32),
     ("weights/four-link.int8.postcard", 0xf87e2e1e899db25a),
     ("weights/four-link.postcard", 0x54759161b21ef5b2),
