@@ -253,8 +253,6 @@ pub struct Prepared {
     pub scene: LoadedScene,
     /// The recipe, the scene's limits in it.
     pub recipe: Recipe,
-    /// Configurations trained on (beside those held out).
-    pub n_data: usize,
     /// The configurations in training coordinates (a reflow's coupled ends, when one is
     /// asked for).
     pub latent: Vec<f32>,
@@ -271,6 +269,11 @@ pub struct Prepared {
 }
 
 impl Prepared {
+    /// Configurations trained on (the latent's rows beside those held out).
+    pub fn n_data(&self) -> usize {
+        self.latent.len() / self.scene.joints() - self.recipe.held_out
+    }
+
     /// What [`train::train`] is given.
     pub fn given(&self) -> train::Given<'_> {
         train::Given {
@@ -290,7 +293,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
     let start = Instant::now();
     let p = prepare(args)?;
     let recipe = &p.recipe;
-    let pairing = progress::bar((p.n_data + args.held_out) as u64, "OT pairing");
+    let pairing = progress::bar((p.latent.len() / p.scene.joints()) as u64, "OT pairing");
     let steps = progress::bar(recipe.steps as u64, "training");
     let trained = train::train(
         &p.latent,
@@ -322,7 +325,7 @@ pub fn train_to_files(args: &TrainArgs) -> Result<Report> {
         steps: recipe.steps,
         final_loss,
         wall_seconds: start.elapsed().as_secs_f64(),
-        data: p.n_data,
+        data: p.n_data(),
         params: arch.param_count(),
         weight_bytes: bytes.len(),
         out: args.out.clone(),
@@ -421,7 +424,6 @@ pub fn prepare(args: &TrainArgs) -> Result<Prepared> {
     Ok(Prepared {
         scene,
         recipe,
-        n_data,
         latent,
         margin: (margin, margin_choice),
         partition: (method, partition),

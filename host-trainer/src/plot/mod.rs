@@ -11,6 +11,7 @@
 //! | `6-free-rate.png` | uniform versus model free rate, beside the seed's published figures |
 //! | [`capacity`] | the capacity sweep's curve (`bench/capacity.sh`; not part of `armflow plot`) |
 //! | [`pose_loss`] | the pose loss's trade-off (`bench/pose-loss.sh`; not part of `armflow plot`) |
+//! | [`sweep`] | reading a bench sweep's points, and the `main` of its figure examples |
 //! | [`spatial`] figures | spatial arms: poses in 3-D from two views; joint-pair marginals, model against reference |
 //!
 //! For arms of more than two joints the C-space panels show joints 1 and 2; the free/obstacle
@@ -22,7 +23,7 @@ mod figures;
 mod loss;
 pub mod pose_loss;
 pub mod spatial;
-mod sweep;
+pub mod sweep;
 
 pub use figures::{FIELD_TIMES, SNAPSHOT_TIMES, nearest_snapshots};
 pub use loss::{parse_loss, read_loss};

@@ -51,3 +51,38 @@ pub(crate) fn read_json(path: &Path) -> Result<Value> {
         std::fs::read_to_string(path).map_err(|e| input(format!("{name}: cannot read: {e}")))?;
     serde_json::from_str(&text).map_err(|e| input(format!("{name}: {e}")))
 }
+
+/// The `main` of a sweep's figure example: `[DIR] [OUT.png]` from the command line (defaults
+/// `dir` and `out`), `draw(DIR, OUT)` returning how many points it drew, then one line saying
+/// what was written, or the error and exit code 2.
+///
+/// # Example
+/// ```no_run
+/// use armflow_trainer::plot::sweep::figure_main;
+/// fn main() -> std::process::ExitCode {
+///     figure_main("target/capacity", "bench/capacity.png", |_dir, _out| Ok(0))
+/// }
+/// ```
+pub fn figure_main(
+    dir: &str,
+    out: &str,
+    draw: impl FnOnce(&Path, &Path) -> Result<usize>,
+) -> std::process::ExitCode {
+    let mut args = std::env::args_os().skip(1);
+    let dir = args
+        .next()
+        .map_or_else(|| PathBuf::from(dir), PathBuf::from);
+    let out = args
+        .next()
+        .map_or_else(|| PathBuf::from(out), PathBuf::from);
+    match draw(&dir, &out) {
+        Ok(n) => {
+            println!("wrote {} ({n} points)", out.display());
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}
