@@ -29,13 +29,15 @@
 //! `scenes/seed.toml`), `ARMFLOW_IMAGE_SEED` (default 7), `ARMFLOW_IMAGE_TICKS` (default
 //! 1000), `ARMFLOW_IMAGE_SAMPLES` (samples whose bits the image prints, default 100),
 //! `ARMFLOW_IMAGE_BASELINE` (free configurations of the rejection baseline, default 1000),
-//! `ARMFLOW_IMAGE_GOALS` (a pose-goal CSV: the image serves reach requests for them instead of
+//! `ARMFLOW_IMAGE_GOALS` (a goal CSV, pose or position goals as `armflow goals` writes them, of
+//! the weights' goal kind: the image serves reach requests for them instead of
 //! ticks; needs goal-conditioned weights and a spatial scene), `ARMFLOW_SCREEN` (a screen file,
 //! `armflow screen`: the image's loop puts every model draw to it before the exact check; sets
 //! cfg `armflow_screen` and writes `screen.rs`, its architecture and parameters decoded by the
 //! core's screen decoder into a `static` in flash; empty without it).
 use armflow_core::format::{self, Header};
 use armflow_core::quant::QuantArch;
+use armflow_core::reach::GoalKind;
 use armflow_core::{Arch, DecodeError};
 use armflow_scene_file::SceneSpec;
 use std::fmt::Write as _;
@@ -64,10 +66,23 @@ fn main() {
     }
     println!("cargo:rustc-check-cfg=cfg(armflow_reach)");
     if !inputs.goals.is_empty() {
-        if decoded.arch.goal.is_none() || !matches!(inputs.scene, SceneSpec::Spatial(_)) {
+        let Some(enc) = decoded
+            .arch
+            .goal
+            .filter(|_| matches!(inputs.scene, SceneSpec::Spatial(_)))
+        else {
             eprintln!(
                 "error: ARMFLOW_IMAGE_GOALS needs a spatial scene and goal-conditioned weights (armflow train --goal); {} is not",
                 inputs.weights.display()
+            );
+            std::process::exit(1)
+        };
+        if enc.kind != inputs.goals.kind {
+            eprintln!(
+                "error: ARMFLOW_IMAGE_GOALS holds {} goals but {} is conditioned on {} goals",
+                kind_name(inputs.goals.kind),
+                inputs.weights.display(),
+                kind_name(enc.kind)
             );
             std::process::exit(1)
         }
@@ -213,8 +228,31 @@ struct Inputs {
     scene: SceneSpec,
     /// The value of each of [`SETTINGS`].
     settings: [u64; SETTINGS.len()],
-    /// The pose goals of `ARMFLOW_IMAGE_GOALS` (none when unset).
-    goals: Vec<[f32; 7]>,
+    /// The goals of `ARMFLOW_IMAGE_GOALS` (none when unset).
+    goals: Goals,
+}
+
+/// The goals of a goal CSV: pose goals `x, y, z, qx, qy, qz, qw`, or position goals, whose
+/// rows hold `x, y, z` alone.
+struct Goals {
+    /// Which the CSV's header named.
+    kind: GoalKind,
+    /// One row a goal, as many numbers as its kind has.
+    rows: Vec<Vec<f32>>,
+}
+
+impl Goals {
+    fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+}
+
+/// The goal kind's name in messages.
+fn kind_name(kind: GoalKind) -> &'static str {
+    match kind {
+        GoalKind::Pose => "pose",
+        GoalKind::Position => "position",
+    }
 }
 
 impl Inputs {
@@ -256,7 +294,10 @@ impl Inputs {
                     std::process::exit(1)
                 })
             }
-            None => Vec::new(),
+            None => Goals {
+                kind: GoalKind::Pose,
+                rows: Vec::new(),
+            },
         };
         Self {
             manifest,
@@ -271,15 +312,18 @@ impl Inputs {
     }
 }
 
-/// The pose goals of a goal CSV (`x,y,z,qx,qy,qz,qw`, as `armflow goals` writes it); why not,
-/// as one line naming the row. The image checks each again when it builds its `Goal`.
-fn read_goals(path: &Path) -> Result<Vec<[f32; 7]>, String> {
+/// The goals of a goal CSV (header `x,y,z,qx,qy,qz,qw` for pose goals or `x,y,z` for position
+/// goals, as `armflow goals` writes them); why not, as one line naming the row. The image checks
+/// each again when it builds its `Goal`.
+fn read_goals(path: &Path) -> Result<Goals, String> {
     let text = fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    if lines.next().map(|l| l.replace(' ', "")) != Some("x,y,z,qx,qy,qz,qw".into()) {
-        return Err("the header must be `x,y,z,qx,qy,qz,qw` (the image serves pose goals)".into());
-    }
-    lines
+    let (kind, width) = match lines.next().map(|l| l.replace(' ', "")).as_deref() {
+        Some("x,y,z,qx,qy,qz,qw") => (GoalKind::Pose, 7),
+        Some("x,y,z") => (GoalKind::Position, 3),
+        _ => return Err("the header must be `x,y,z,qx,qy,qz,qw` or `x,y,z`".into()),
+    };
+    let rows = lines
         .enumerate()
         .map(|(row, l)| {
             let v: Vec<f32> = l
@@ -287,9 +331,14 @@ fn read_goals(path: &Path) -> Result<Vec<[f32; 7]>, String> {
                 .map(|f| f.trim().parse::<f32>())
                 .collect::<Result<_, _>>()
                 .map_err(|_| format!("row {row}: not a list of numbers"))?;
-            <[f32; 7]>::try_from(v).map_err(|v| format!("row {row}: {} numbers, not 7", v.len()))
+            if v.len() == width {
+                Ok(v)
+            } else {
+                Err(format!("row {row}: {} numbers, not {width}", v.len()))
+            }
         })
-        .collect()
+        .collect::<Result<_, _>>()?;
+    Ok(Goals { kind, rows })
 }
 
 /// The value of environment variable `var`, or `default` when it is unset.
@@ -460,7 +509,7 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
         ),
     ];
     items.extend(scene::items(&inputs.scene, &inputs.scene_path));
-    items.push(goals_item(&inputs.goals));
+    items.extend(goals_items(&inputs.goals));
     for (s, v) in SETTINGS.iter().zip(inputs.settings) {
         items.push((
             format!(
@@ -473,27 +522,45 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
     items
 }
 
-/// The item of the pose goals the image serves reach requests for, each number by its bits.
-fn goals_item(goals: &[[f32; 7]]) -> (String, String) {
-    let goals: Vec<String> = goals
-        .iter()
-        .map(|g| {
-            let v: Vec<String> = g
-                .iter()
-                .map(|x| format!("f32::from_bits({:#010x})", x.to_bits()))
-                .collect();
-            format!("[{}]", v.join(", "))
-        })
-        .collect();
-    (
-        "Pose goals `x, y, z, qx, qy, qz, qw` the image serves reach requests for
-         (`ARMFLOW_IMAGE_GOALS` at build time, cfg `armflow_reach`; none by default)."
-            .into(),
-        format!(
-            "pub const GOALS: &[[f32; 7]] = &[{}];",
-            goals.join(",\n    ")
+/// The items of the goals the image serves reach requests for, each number by its bits: the
+/// pose goals and the position goals, one of them empty.
+fn goals_items(goals: &Goals) -> [(String, String); 2] {
+    let of = |kind: GoalKind| -> String {
+        let rows: Vec<String> = goals
+            .rows
+            .iter()
+            .filter(|_| goals.kind == kind)
+            .map(|g| {
+                let v: Vec<String> = g
+                    .iter()
+                    .map(|x| format!("f32::from_bits({:#010x})", x.to_bits()))
+                    .collect();
+                format!("[{}]", v.join(", "))
+            })
+            .collect();
+        rows.join(",\n    ")
+    };
+    [
+        (
+            "Pose goals `x, y, z, qx, qy, qz, qw` the image serves reach requests for
+             (`ARMFLOW_IMAGE_GOALS` at build time with a pose header, cfg `armflow_reach`; none
+             by default)."
+                .into(),
+            format!(
+                "pub const POSE_GOALS: &[[f32; 7]] = &[{}];",
+                of(GoalKind::Pose)
+            ),
         ),
-    )
+        (
+            "Position goals `x, y, z` the image serves reach requests for (`ARMFLOW_IMAGE_GOALS`
+             at build time with a position header, cfg `armflow_reach`; none by default)."
+                .into(),
+            format!(
+                "pub const POSITION_GOALS: &[[f32; 3]] = &[{}];",
+                of(GoalKind::Position)
+            ),
+        ),
+    ]
 }
 
 /// `weights.rs`: the blob's parameters as one `static`.

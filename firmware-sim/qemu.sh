@@ -23,7 +23,8 @@
 #      scene; e.g. ARMFLOW_WEIGHTS=weights/panda-shelf.postcard
 #      ARMFLOW_SCENE=scenes/panda-shelf.toml for the Panda), both relative to the workspace root,
 #      ARMFLOW_IMAGE_SEED, ARMFLOW_IMAGE_TICKS, ARMFLOW_IMAGE_SAMPLES, ARMFLOW_IMAGE_BASELINE,
-#      ARMFLOW_IMAGE_GOALS (pose goals to serve reach requests for, with goal-conditioned weights)
+#      ARMFLOW_IMAGE_GOALS (pose or position goals to serve reach requests for, with weights
+#      conditioned on that kind of goal)
 #      (see build.rs),
 #      CARGO_TARGET_DIR, CARGO_BUILD_JOBS (default 2), QEMU (default qemu-system-arm).
 # Exit status: the image's (0 after a run, the boot error's code on refused weights, 1 on a

@@ -11,7 +11,9 @@
 //! `.pose.int8`, 2026-12-18) when they were trained, the teachers also at Euler x 8, the grid
 //! their students' couplings were integrated on; teachers and students again when they were
 //! retrained with a pose loss after the kinematics' `f32` sine (2026-12-25); eight-link's
-//! quantised copy when it was first written (2026-12-25).
+//! quantised copy when it was first written (2026-12-25); the Panda's position-goal teacher,
+//! student and its quantised copy (`.position-teacher`, `.position`, `.position.int8`) when
+//! they were trained (2026-12-25).
 
 use armflow_core::Solver;
 use armflow_core::rng::{Prng, SeedableRng};
@@ -39,6 +41,15 @@ const RECORDED: &[(&str, u64)] = &[
     (
         "weights/panda-shelf.pose-teacher.postcard",
         0x54178c5cbf76858d,
+    ),
+    (
+        "weights/panda-shelf.position.int8.postcard",
+        0x8c10d76470276d79,
+    ),
+    ("weights/panda-shelf.position.postcard", 0x04ea0cd49ff75e0b),
+    (
+        "weights/panda-shelf.position-teacher.postcard",
+        0x9030d8289a52e69f,
     ),
     ("weights/panda-shelf.postcard", 0x3e434ef67863c786),
     ("weights/panda-urdf.int8.postcard", 0x99f563493646a7d3),
@@ -69,6 +80,12 @@ const RECORDED_OTHERS: &[(&str, Solver, u32, u64)] = &[
         Solver::Euler,
         8,
         0xea74a010205fd817,
+    ),
+    (
+        "weights/panda-shelf.position-teacher.postcard",
+        Solver::Euler,
+        8,
+        0x17bffc456a42c91b,
     ),
     (
         "weights/ur5-cell.pose-teacher.postcard",

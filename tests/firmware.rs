@@ -692,56 +692,93 @@ fn spatial_host_loop_hands_on_only_free_configurations_inside_the_limits() {
     );
 }
 
-/// The Panda's goal-conditioned model, quantised (the firmware's default), in the Cortex-M4F
-/// image: reach requests for built-in pose goals (`ARMFLOW_IMAGE_GOALS`), from the model and
-/// from uniform starts, keep the solutions the host's `armflow reach` keeps with the same file,
-/// bit for bit, and report instructions per valid solution. (`tests/reach.rs` checks the `f32`
-/// model through the firmware loop on the host.)
+/// The Panda's goal-conditioned models, quantised (the firmware's default), in the Cortex-M4F
+/// image: reach requests for built-in goals (`ARMFLOW_IMAGE_GOALS`; pose goals with the pose
+/// model, position goals with the position model), from the model and from uniform starts, keep
+/// the solutions the host's `armflow reach` keeps with the same file, bit for bit, and report
+/// instructions per valid solution. (`tests/reach.rs` checks the `f32` models through the
+/// firmware loop on the host.)
 #[test]
 fn panda_reach_image_keeps_the_host_solutions() {
-    use common::reach::{PANDA_POSE_INT8, host_solutions, panda_goals};
+    use armflow_core::reach::GoalKind;
+    use common::reach::{PANDA_POSE_INT8, PANDA_POSITION_INT8, host_solutions, panda_goals};
     let _guard = lock();
     std::fs::create_dir_all(target_dir()).unwrap();
-    let goals = target_dir().join("reach-goals.csv");
-    panda_goals(&goals, 10);
-    let weights = root().join(PANDA_POSE_INT8);
+    for (kind, file) in [
+        (GoalKind::Pose, PANDA_POSE_INT8),
+        (GoalKind::Position, PANDA_POSITION_INT8),
+    ] {
+        let goals = target_dir().join(format!("reach-goals-{kind:?}.csv"));
+        panda_goals(&goals, 10, kind);
+        let weights = root().join(file);
+        let mut cmd = qemu();
+        cmd.env("CARGO_TARGET_DIR", target_dir())
+            .env("ARMFLOW_IMAGE_SEED", "7")
+            .env("ARMFLOW_SCENE", PANDA_SCENE)
+            .env("ARMFLOW_WEIGHTS", &weights)
+            .env("ARMFLOW_IMAGE_GOALS", &goals)
+            .env_remove("ARMFLOW_SCREEN");
+        let img = cmd.output().expect("qemu.sh runs");
+        eprintln!("reach image, {file}: {}\n{}", img.status, text(&img.stderr));
+        assert!(img.status.success(), "{}", text(&img.stdout));
+        let stdout = text(&img.stdout);
+        let reports: Vec<Value> = stdout
+            .lines()
+            .filter(|l| l.starts_with("{\"reach\""))
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        assert_eq!(reports.len(), 2, "{stdout}");
+        for (report, baseline) in reports.iter().zip([false, true]) {
+            let host: Vec<String> = host_solutions(&goals, file, baseline, 7)
+                .iter()
+                .map(|(row, q)| {
+                    let hex: Vec<String> = q.iter().map(|b| format!("{b:08x}")).collect();
+                    format!("{row}:{}", hex.join(":"))
+                })
+                .collect();
+            assert!(!host.is_empty());
+            assert_eq!(
+                hex_list(&report["kept_hex"]),
+                host,
+                "{file}, baseline {baseline}"
+            );
+            let per_valid = report["instructions_per_valid_solution"].as_u64().unwrap();
+            assert!(per_valid > 0, "{report}");
+            eprintln!(
+                "reach image, {file}, {}: {} of {} draws valid, {per_valid} instructions per valid solution, worst request {}",
+                report["reach"],
+                report["valid_draws"],
+                report["draws"],
+                report["worst_request_instructions"]
+            );
+        }
+    }
+}
+
+/// An image built with goals of the other kind than its weights' is refused at build time,
+/// with one line naming both, and no image.
+#[test]
+fn reach_image_refuses_goals_of_the_other_kind() {
+    use armflow_core::reach::GoalKind;
+    use common::reach::{PANDA_POSE_INT8, panda_goals};
+    let _guard = lock();
+    std::fs::create_dir_all(target_dir()).unwrap();
+    let goals = target_dir().join("reach-goals-wrong-kind.csv");
+    panda_goals(&goals, 2, GoalKind::Position);
     let mut cmd = qemu();
     cmd.env("CARGO_TARGET_DIR", target_dir())
-        .env("ARMFLOW_IMAGE_SEED", "7")
         .env("ARMFLOW_SCENE", PANDA_SCENE)
-        .env("ARMFLOW_WEIGHTS", &weights)
+        .env("ARMFLOW_WEIGHTS", root().join(PANDA_POSE_INT8))
         .env("ARMFLOW_IMAGE_GOALS", &goals)
         .env_remove("ARMFLOW_SCREEN");
     let img = cmd.output().expect("qemu.sh runs");
-    eprintln!("reach image: {}\n{}", img.status, text(&img.stderr));
-    assert!(img.status.success(), "{}", text(&img.stdout));
-    let stdout = text(&img.stdout);
-    let reports: Vec<Value> = stdout
-        .lines()
-        .filter(|l| l.starts_with("{\"reach\""))
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
-    assert_eq!(reports.len(), 2, "{stdout}");
-    for (report, baseline) in reports.iter().zip([false, true]) {
-        let host: Vec<String> = host_solutions(&goals, PANDA_POSE_INT8, baseline, 7)
-            .iter()
-            .map(|(row, q)| {
-                let hex: Vec<String> = q.iter().map(|b| format!("{b:08x}")).collect();
-                format!("{row}:{}", hex.join(":"))
-            })
-            .collect();
-        assert!(!host.is_empty());
-        assert_eq!(hex_list(&report["kept_hex"]), host, "baseline {baseline}");
-        let per_valid = report["instructions_per_valid_solution"].as_u64().unwrap();
-        assert!(per_valid > 0, "{report}");
-        eprintln!(
-            "reach image, {}: {} of {} draws valid, {per_valid} instructions per valid solution, worst request {}",
-            report["reach"],
-            report["valid_draws"],
-            report["draws"],
-            report["worst_request_instructions"]
-        );
-    }
+    assert!(!img.status.success());
+    let err = text(&img.stderr);
+    assert!(
+        err.contains("ARMFLOW_IMAGE_GOALS holds position goals but")
+            && err.contains("is conditioned on pose goals"),
+        "{err}"
+    );
 }
 
 /// The seed image built with the shipped screen (`ARMFLOW_SCREEN`): its loop puts every model

@@ -1,5 +1,5 @@
-//! The host side of the reach cross-checks (`tests/reach.rs`, `tests/firmware.rs`): goals for
-//! the Panda at the shelf, and the solutions `armflow reach` keeps for them.
+//! The host side of the reach cross-checks (`tests/reach.rs`, `tests/firmware.rs`): pose and
+//! position goals for the Panda at the shelf, and the solutions `armflow reach` keeps for them.
 
 use armflow_core::reach::{GoalKind, Refine};
 use armflow_trainer::cli::{GoalsArgs, ReachArgs};
@@ -14,17 +14,22 @@ pub const PANDA: &str = "scenes/panda-shelf.toml";
 pub const PANDA_POSE: &str = "weights/panda-shelf.pose.postcard";
 /// The same model quantised (`armflow quantize --scene`): what the firmware links by default.
 pub const PANDA_POSE_INT8: &str = "weights/panda-shelf.pose.int8.postcard";
+/// Its shipped model conditioned on position goals (`tests/reach.rs`).
+#[allow(dead_code)]
+pub const PANDA_POSITION: &str = "weights/panda-shelf.position.postcard";
+/// The same quantised.
+pub const PANDA_POSITION_INT8: &str = "weights/panda-shelf.position.int8.postcard";
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Writes `n` pose goals for the Panda (`armflow goals --seed 9`) to `path`.
-pub fn panda_goals(path: &Path, n: usize) {
+/// Writes `n` goals of `kind` for the Panda (`armflow goals --kind K --seed 9`) to `path`.
+pub fn panda_goals(path: &Path, n: usize, kind: GoalKind) {
     run_goals(&GoalsArgs {
         scene: Some(root().join(PANDA)),
         n,
-        kind: GoalKind::Pose,
+        kind,
         seed: 9,
         out: Some(path.to_path_buf()),
     })

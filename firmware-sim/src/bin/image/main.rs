@@ -26,8 +26,9 @@
 //! `UNUSABLE_INPUT` (64) when the baked scene is refused; `TELEMETRY_MISMATCH` (70) when the
 //! last telemetry frame disagrees with the loop; 1 on a panic; `HARD_FAULT` (99) on a hard fault.
 //!
-//! Built with `ARMFLOW_IMAGE_GOALS` (a pose-goal CSV) and goal-conditioned weights, the image
-//! serves reach requests for those goals instead of running ticks (`reach_run.rs`).
+//! Built with `ARMFLOW_IMAGE_GOALS` (a CSV of pose or position goals) and goal-conditioned
+//! weights of that goal kind, the image serves reach requests for those goals instead of
+//! running ticks (`reach_run.rs`).
 //!
 //! On the host this file compiles to a stub, so `cargo test --workspace` builds it.
 //!

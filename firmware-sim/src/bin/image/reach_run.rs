@@ -1,5 +1,5 @@
 //! The image's reach run (cfg `armflow_reach`: built with `ARMFLOW_IMAGE_GOALS`): every built-in
-//! pose goal served twice through the firmware loop's `Reacher`, from the goal-conditioned
+//! goal (pose or position, [`built::POSE_GOALS`] or [`built::POSITION_GOALS`]) served twice through the firmware loop's `Reacher`, from the goal-conditioned
 //! model and from uniform starts (the random-restart baseline), each request timed by `SysTick`
 //! under `-icount shift=0`. One JSON line per kind of start: the kept solutions' bits (goal row,
 //! then the angles), the counts, instructions per valid solution and the worst request.
@@ -18,7 +18,7 @@ use cortex_m_semihosting::hio::HostStream;
 /// Solutions kept per goal (the CLI's default).
 const KEEP: usize = 8;
 
-/// Serves every goal of [`built::GOALS`] with model and with uniform starts, prints the two
+/// Serves every built-in goal with model and with uniform starts, prints the two
 /// reports and exits (0; 1 when a goal or a request is refused). `overhead_milli` is the cost
 /// of an empty pair of readings (1/1000 instruction), taken off every request.
 pub fn run_and_exit<V: Condition<JOINTS>>(
@@ -34,8 +34,12 @@ pub fn run_and_exit<V: Condition<JOINTS>>(
         let (mut total, mut worst) = (0u64, 0u64);
         let _ = write!(out, "{{\"reach\":\"{label}\",\"kept_hex\":[");
         let mut first = true;
-        for (row, g) in built::GOALS.iter().enumerate() {
-            let Ok(goal) = Goal::pose([g[0], g[1], g[2]], [g[3], g[4], g[5], g[6]]) else {
+        let poses = built::POSE_GOALS
+            .iter()
+            .map(|g| Goal::pose([g[0], g[1], g[2]], [g[3], g[4], g[5], g[6]]));
+        let points = built::POSITION_GOALS.iter().map(|g| Goal::position(*g));
+        for (row, goal) in poses.chain(points).enumerate() {
+            let Ok(goal) = goal else {
                 let _ = writeln!(out, "]}}\ngoal row {row} refused");
                 exit::failure()
             };
@@ -75,7 +79,7 @@ pub fn run_and_exit<V: Condition<JOINTS>>(
         let _ = writeln!(
             out,
             "],\"goals\":{},\"solved\":{solved},\"draws\":{draws},\"valid_draws\":{valid},\"iterations\":{iterations},\"instructions\":{total},\"instructions_per_valid_solution\":{},\"worst_request_instructions\":{worst},\"nfe_per_draw\":{},\"boot_instructions\":{boot_insns}}}",
-            built::GOALS.len(),
+            built::POSE_GOALS.len() + built::POSITION_GOALS.len(),
             total / valid.max(1),
             if starts == Starts::Model {
                 sampler.nfe()
