@@ -629,11 +629,12 @@ def reach_section(reach):
     """The "Reach" section: bench/reach.sh's model and baseline runs, per scene."""
     p = []
     w = p.append
-    w("## Reach: collision-free IK solutions for a tool pose")
+    w("## Reach: collision-free IK solutions for a tool pose or point")
     w("")
     w(
         "`bench/reach.sh`: 1,000 pose goals per scene (`armflow goals --n 1000 --seed 1`, tool "
-        "poses of fresh free configurations), each given a budget of 16 draws and up to 8 "
+        "poses of fresh free configurations), and 1,000 position goals (`--kind position`, their "
+        "tool points alone) for the Panda's position model (rows \"panda-shelf, position\"), each given a budget of 16 draws and up to 8 "
         "solutions; every candidate is refined by the core's damped least squares (tolerance "
         "1 mm and 1 degree) and checked exactly. Model rows draw from the shipped "
         "goal-conditioned file (a one-step student, and its int8 copy); teacher rows from the "
@@ -657,7 +658,9 @@ def reach_section(reach):
             return ""
         return (fmt + " ({}-{})").format(sum(v) / len(v), fmt.format(min(v)), fmt.format(max(v)))
 
-    for scene in ("panda-shelf", "ur5-cell"):
+    runs_of = (("panda-shelf", "panda-shelf"), ("ur5-cell", "ur5-cell"),
+               ("panda-shelf-position", "panda-shelf, position"))
+    for scene, label in runs_of:
         info = os.path.join(reach, f"{scene}-model-info.json")
         nfe = str(load_json(info)["nfe"]) if os.path.isfile(info) else ""
         rows = [(f"{scene}-model", "model", nfe, "10"), (f"{scene}-model-int8", "model, int8", nfe, "10")]
@@ -670,24 +673,27 @@ def reach_section(reach):
             raw = ""
             if starts.startswith(("model", "teacher")):
                 mm = sum(r["raw_position_error_median_m"] for r in rs) / len(rs) * 1e3
-                deg = sum(r["raw_rotation_error_median_rad"] for r in rs) / len(rs) * 57.29578
-                raw = f"{mm:.0f} mm, {deg:.0f} deg"
+                raw = f"{mm:.0f} mm"
+                if rs[0].get("goal_kind") != "position":
+                    deg = sum(r["raw_rotation_error_median_rad"] for r in rs) / len(rs) * 57.29578
+                    raw += f", {deg:.0f} deg"
             solved = [r["solved"] / r["goals"] for r in rs]
             w(
-                f"| {scene} | {starts} | {nfe} | {it} | {stat(rs, 'valid_per_draw', 100, '{:.1f}')}% | "
+                f"| {label} | {starts} | {nfe} | {it} | {stat(rs, 'valid_per_draw', 100, '{:.1f}')}% | "
                 f"{100 * sum(solved) / len(solved):.1f}% | {raw} | {stat(rs, 'us_per_valid_solution')} | "
                 f"{stat(rs, 'mean_pairwise_distance_rad', 1, '{:.2f}')} |"
             )
     w("")
-    images = [(scene, kind, os.path.join(reach, f"{scene}-m4-{kind}.jsonl"))
-              for scene in ("panda-shelf", "ur5-cell") for kind in ("int8", "f32")]
+    images = [(label, kind, os.path.join(reach, f"{scene}-m4-{kind}.jsonl"))
+              for scene, label in runs_of for kind in ("int8", "f32")]
     images = [(scene, kind, [json.loads(line) for line in open(f) if line.strip()])
               for scene, kind, f in images if os.path.isfile(f)]
     if images:
         w("On the Cortex-M4F image (`firmware-sim/qemu.sh --icount`, QEMU `-icount shift=0`, "
           "the weights in flash, each scene's first 100 goals, image seed 7), bit for bit the "
-          "host's solutions with the same file (`tests/firmware.rs`: the Panda's int8 file), with "
-          "the quantised model (`weights/<scene>.pose.int8.postcard`, the firmware's default) and "
+          "host's solutions with the same file (`tests/firmware.rs`: the Panda's int8 files), with "
+          "the quantised model (`weights/<scene>.pose.int8.postcard`, `.position.int8` for position "
+          "goals, the firmware's default) and "
           "with the f32 one:")
         w("")
         table_head(w, "| scene | weights | starts | goals solved | valid per draw | refinement iterations | instructions per valid solution | worst request (instructions) | flash bytes |", "lllrrrrrr")
