@@ -80,9 +80,9 @@ fn main() {
         if enc.kind != inputs.goals.kind {
             eprintln!(
                 "error: ARMFLOW_IMAGE_GOALS holds {} goals but {} is conditioned on {} goals",
-                kind_name(inputs.goals.kind),
+                inputs.goals.kind.name(),
                 inputs.weights.display(),
-                kind_name(enc.kind)
+                enc.kind.name()
             );
             std::process::exit(1)
         }
@@ -244,14 +244,6 @@ struct Goals {
 impl Goals {
     fn is_empty(&self) -> bool {
         self.rows.is_empty()
-    }
-}
-
-/// The goal kind's name in messages.
-fn kind_name(kind: GoalKind) -> &'static str {
-    match kind {
-        GoalKind::Pose => "pose",
-        GoalKind::Position => "position",
     }
 }
 
@@ -526,10 +518,12 @@ fn built_items(inputs: &Inputs, decoded: &Decoded) -> Vec<(String, String)> {
 /// pose goals and the position goals, one of them empty.
 fn goals_items(goals: &Goals) -> [(String, String); 2] {
     let of = |kind: GoalKind| -> String {
+        if goals.kind != kind {
+            return String::new();
+        }
         let rows: Vec<String> = goals
             .rows
             .iter()
-            .filter(|_| goals.kind == kind)
             .map(|g| {
                 let v: Vec<String> = g
                     .iter()

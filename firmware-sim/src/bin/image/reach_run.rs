@@ -1,6 +1,7 @@
 //! The image's reach run (cfg `armflow_reach`: built with `ARMFLOW_IMAGE_GOALS`): every built-in
-//! goal (pose or position, [`built::POSE_GOALS`] or [`built::POSITION_GOALS`]) served twice through the firmware loop's `Reacher`, from the goal-conditioned
-//! model and from uniform starts (the random-restart baseline), each request timed by `SysTick`
+//! goal (pose or position, [`built::POSE_GOALS`] or [`built::POSITION_GOALS`]) served twice
+//! through the firmware loop's `Reacher`, from the goal-conditioned model and from uniform
+//! starts (the random-restart baseline), each request timed by `SysTick`
 //! under `-icount shift=0`. One JSON line per kind of start: the kept solutions' bits (goal row,
 //! then the angles), the counts, instructions per valid solution and the worst request.
 
